@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(PointCloudAnnotator VERSION 0.1.0 LANGUAGES CXX)
+
+option(PCAN_BUILD_TESTS "Build the test suite" ON)
+option(PCAN_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(PCAN_BUILD_PEER_BENCH "Build the side-by-side benchmark against PCL and Open3D (needs scripts/setup-peers)" OFF)
+option(PCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCAN_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(PcanWarnings)
+include(PcanSanitizers)
+include(PcanDependencies)
+
+add_subdirectory(src/core)
+add_subdirectory(src/io)
+add_subdirectory(src/cli)
+
+if(PCAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PCAN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+# System packages only (scripts/setup installs them); nothing is downloaded while configuring.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+if(PCAN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(PCAN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,8 @@
+add_executable(pcannotate
+  convert_command.cpp
+  info_command.cpp
+  json_writer.cpp
+  main.cpp
+  terminal_progress.cpp
+)
+target_link_libraries(pcannotate PRIVATE pcan_io CLI11::CLI11 pcan_build_flags)

@@ -1,0 +1,14 @@
+#pragma once
+// Each pcannotate sub-command registers itself on the app; its callback stores the exit status
+// (0 success, 1 bad input or failed write) in `exitCode`.
+
+namespace CLI {
+class App;
+}
+
+namespace pcan::cli {
+
+void addInfoCommand(CLI::App& app, int& exitCode);
+void addConvertCommand(CLI::App& app, int& exitCode);
+
+}  // namespace pcan::cli

@@ -1,0 +1,78 @@
+// pcannotate convert INPUT... -o OUTPUT: between PLY, PTX (input only) and the project packet.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "cli/terminal_progress.h"
+#include "io/dataset_io.h"
+
+namespace pcan::cli {
+
+namespace {
+
+struct ConvertOptions {
+  std::vector<std::string> inputs;
+  std::string output;
+  std::string to;
+  bool ascii = false;
+  bool quiet = false;
+  bool dropInvalid = false;
+};
+
+int runConvert(const ConvertOptions& o) {
+  io::SaveOptions save;
+  save.ascii = o.ascii;
+  if (!o.to.empty()) {
+    auto f = io::formatFromName(o.to);
+    if (!f) {
+      std::fprintf(stderr, "pcannotate: %s\n", f.error().describe().c_str());
+      return 1;
+    }
+    save.format = f.value();
+  } else if (auto f = io::formatFromPath(o.output); !f) {
+    std::fprintf(stderr, "pcannotate: %s (or give --to)\n", f.error().describe().c_str());
+    return 1;
+  }
+  TerminalProgress progress(o.quiet);
+  auto dataset = io::loadDataset(o.inputs, {o.dropInvalid, &progress});
+  if (!dataset) {
+    progress.finish();
+    std::fprintf(stderr, "pcannotate: %s\n", dataset.error().describe().c_str());
+    return 1;
+  }
+  save.progress = &progress;
+  auto status = io::saveDataset(o.output, dataset.value(), save);
+  progress.finish();
+  if (!status) {
+    std::fprintf(stderr, "pcannotate: %s\n", status.error().describe().c_str());
+    return 1;
+  }
+  for (const auto& note : dataset.value().notes) std::fprintf(stderr, "pcannotate: note: %s\n", note.c_str());
+  if (!o.quiet) {
+    std::fprintf(stderr, "wrote %s: %zu points, %zu maps\n", o.output.c_str(), dataset.value().cloud.pointCount(),
+                 dataset.value().maps.size());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addConvertCommand(CLI::App& app, int& exitCode) {
+  auto options = std::make_shared<ConvertOptions>();
+  auto* cmd = app.add_subcommand("convert", "Convert PLY/PTX/PCF to PLY or to the project packet (PCF + PMFs)");
+  cmd->add_option("inputs", options->inputs, "Input files (several PTX files make one dataset)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", options->output, "Output file: .ply, or .pcf (its PMFs are written beside it)")->required();
+  cmd->add_option("--to", options->to, "Output format when the extension does not tell: ply or pcf");
+  cmd->add_flag("--ascii", options->ascii, "Write ascii PLY instead of binary little endian");
+  cmd->add_flag("-q,--quiet", options->quiet, "No progress bar or summary");
+  cmd->add_flag("--drop-invalid", options->dropInvalid, "Drop points with NaN/inf coordinates instead of failing");
+  cmd->callback([options, &exitCode] { exitCode = runConvert(*options); });
+}
+
+}  // namespace pcan::cli

@@ -1,0 +1,26 @@
+// pcannotate: the headless command-line tool. Each sub-command is a thin call into the core
+// modules, the same functions the GUI calls.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pcannotate: load, inspect and convert point clouds for annotation"};
+  app.require_subcommand(1);
+  int exitCode = 0;
+  pcan::cli::addInfoCommand(app, exitCode);
+  pcan::cli::addConvertCommand(app, exitCode);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pcannotate: internal error: %s\n", e.what());
+    return 70;
+  }
+  return exitCode;
+}

@@ -1,0 +1,86 @@
+#include "io/dataset_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "io/packet/pcf.h"
+#include "io/ply/ply_reader.h"
+#include "io/ply/ply_writer.h"
+#include "io/ptx/ptx_reader.h"
+
+namespace pcan::io {
+
+using core::ErrorCode;
+
+core::Result<FileFormat> formatFromName(const std::string& rawName) {
+  std::string name = rawName;
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (name == "ply") return FileFormat::Ply;
+  if (name == "ptx") return FileFormat::Ptx;
+  if (name == "pcf") return FileFormat::Pcf;
+  return core::makeError(ErrorCode::UnknownFormat, "unknown format '" + rawName + "'; known formats: ply, ptx, pcf");
+}
+
+core::Result<FileFormat> formatFromPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  if (ext.empty()) {
+    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: .ply, .ptx, .pcf", path);
+  }
+  auto f = formatFromName(ext.substr(1));
+  if (!f) return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: .ply, .ptx, .pcf", path);
+  return f;
+}
+
+const char* formatName(FileFormat format) {
+  switch (format) {
+    case FileFormat::Ply: return "ply";
+    case FileFormat::Ptx: return "ptx";
+    case FileFormat::Pcf: return "pcf";
+  }
+  return "?";
+}
+
+core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths, const LoadOptions& options) {
+  if (paths.empty()) return core::makeError(ErrorCode::InvalidArgument, "no input file");
+  auto first = formatFromPath(paths[0]);
+  if (!first) return first.error();
+  for (const auto& p : paths) {
+    auto f = formatFromPath(p);
+    if (!f) return f.error();
+    if (f.value() != first.value() || (f.value() != FileFormat::Ptx && paths.size() > 1)) {
+      return core::makeError(ErrorCode::InvalidArgument,
+                             "only PTX files can be loaded together into one dataset; got " + paths[0] + " and " + p);
+    }
+  }
+  switch (first.value()) {
+    case FileFormat::Ply: return readPly(paths[0], {options.dropNonFinite, options.progress});
+    case FileFormat::Ptx: return readPtx(paths, {options.dropNonFinite, options.progress});
+    case FileFormat::Pcf: return readPacket(paths[0], options.progress);
+  }
+  return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
+}
+
+core::Status saveDataset(const std::string& path, const core::Dataset& dataset, const SaveOptions& options) {
+  FileFormat format;
+  if (options.format) {
+    format = *options.format;
+  } else {
+    auto f = formatFromPath(path);
+    if (!f) return f.error();
+    format = f.value();
+  }
+  switch (format) {
+    case FileFormat::Ply: {
+      PlyWriteOptions ply;
+      ply.ascii = options.ascii;
+      ply.progress = options.progress;
+      return writePly(path, dataset.cloud, ply);
+    }
+    case FileFormat::Pcf: return writePacket(path, dataset);
+    case FileFormat::Ptx: break;
+  }
+  return core::makeError(ErrorCode::InvalidArgument, "PTX is an input format only; write ply or pcf", path);
+}
+
+}  // namespace pcan::io

@@ -1,1 +1,17 @@
+# Google Benchmark programs (STYLE.md section 8): fixed inputs, points per second, results and the
+# commands that produce them in docs/performance.md. Nothing here runs in ctest.
 
+# Writes the seeded benchmark inputs (PLY binary/ascii 1 M and 10 M points, a 1 M point PTX) into a
+# folder given on the command line, /tmp/pcan-bench by default: never into the source tree.
+add_executable(bench_make_clouds make_clouds.cpp)
+target_link_libraries(bench_make_clouds PRIVATE pcan_io TBB::tbb pcan_build_flags)
+
+# readPly / readPtx on those files; PCAN_BENCH_DATA names the folder.
+add_executable(bench_load bench_load.cpp)
+target_link_libraries(bench_load PRIVATE pcan_io benchmark::benchmark pcan_build_flags)
+
+# The same files loaded by PCL and Open3D (scripts/setup-peers installs them); off by default so
+# that neither CI nor users need them.
+if(PCAN_BUILD_PEER_BENCH)
+  add_subdirectory(peers)
+endif()

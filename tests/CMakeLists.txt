@@ -1,1 +1,37 @@
+include(GoogleTest)
 
+add_library(pcan_test_support STATIC support/test_support.cpp)
+target_include_directories(pcan_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(pcan_test_support PUBLIC
+  PCAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  PCAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(pcan_test_support PUBLIC pcan_core GTest::gtest PRIVATE pcan_build_flags)
+
+# pcan_add_test(NAME LABEL LIBS... SOURCES ...): one gtest binary, its tests registered with ctest.
+function(pcan_add_test name label)
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} pcan_test_support GTest::gtest_main pcan_build_flags)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pcan_add_test(core_tests core LIBS pcan_core SOURCES
+  core/point_cloud_test.cpp
+  core/labelling_test.cpp
+  core/dataset_summary_test.cpp
+)
+pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
+  io/atomic_file_test.cpp
+  io/ply_reader_test.cpp
+  io/ply_writer_test.cpp
+  io/ptx_reader_test.cpp
+  io/packet_test.cpp
+  io/real_data_test.cpp
+)
+pcan_add_test(cli_tests cli LIBS pcan_io SOURCES cli/pcannotate_test.cpp)
+target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
+add_dependencies(cli_tests pcannotate)
+
+if(PCAN_FUZZ)
+  message(STATUS "fuzz targets are built from tests/fuzz")
+endif()

@@ -41,6 +41,21 @@ const char* formatName(FileFormat format) {
   return "?";
 }
 
+namespace {
+// Float offsets keep 1 mm up to 8 km from the origin. Points much farther (files of unrelated
+// places loaded together) are kept but the user is told how much precision they lost.
+void noteLostPrecision(core::Dataset& dataset) {
+  constexpr float kMillimetreRange = 8192.0f;
+  const auto [lo, hi] = dataset.cloud.localBounds();
+  const float reach = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+  if (reach <= kMillimetreRange) return;
+  const double ulpMm = static_cast<double>(reach) * 1.2e-7 * 1000.0;
+  dataset.notes.push_back("points lie up to " + std::to_string(static_cast<long long>(reach / 1000.0f)) +
+                          " km from the origin: positions keep only about " + std::to_string(ulpMm).substr(0, 5) +
+                          " mm precision (load distant datasets separately)");
+}
+}  // namespace
+
 core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths, const LoadOptions& options) {
   if (paths.empty()) return core::makeError(ErrorCode::InvalidArgument, "no input file");
   auto first = formatFromPath(paths[0]);
@@ -53,12 +68,16 @@ core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths, c
                              "only PTX files can be loaded together into one dataset; got " + paths[0] + " and " + p);
     }
   }
-  switch (first.value()) {
-    case FileFormat::Ply: return readPly(paths[0], {options.dropNonFinite, options.progress});
-    case FileFormat::Ptx: return readPtx(paths, {options.dropNonFinite, options.progress});
-    case FileFormat::Pcf: return readPacket(paths[0], options.progress);
-  }
-  return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
+  auto loaded = [&]() -> core::Result<core::Dataset> {
+    switch (first.value()) {
+      case FileFormat::Ply: return readPly(paths[0], {options.dropNonFinite, options.progress});
+      case FileFormat::Ptx: return readPtx(paths, {options.dropNonFinite, options.progress});
+      case FileFormat::Pcf: return readPacket(paths[0], options.progress);
+    }
+    return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
+  }();
+  if (loaded.ok()) noteLostPrecision(loaded.value());
+  return loaded;
 }
 
 core::Status saveDataset(const std::string& path, const core::Dataset& dataset, const SaveOptions& options) {

@@ -343,12 +343,17 @@ core::Status Reader::parseAsciiVertex(const ply::VertexLayout& layout, const Ver
       return lineError(token.empty() ? ErrorCode::CountMismatch : ErrorCode::Malformed,
                        token.empty() ? "vertex line has " + std::to_string(valueIndex) + " values, expected " +
                                            std::to_string(layout.columns.size())
-                                     : "property '" + std::to_string(valueIndex) + "' value '" + std::string(token) +
+                                     : "property '" + c.name + "' value '" + std::string(token) +
                                            "' is not a valid " + std::string(core::plyTypeName(c.type)),
                        p);
     }
     p = q;
-    target.store(c, i, v);
+    if (isCoordinate) {
+      target.store(c, i, v);
+    } else {
+      // Back to the declared type, so a uchar colour is not taken for a float in [0,1].
+      visitType(c.type, [&](auto tag) { target.store(c, i, static_cast<decltype(tag)>(v)); });
+    }
     ++valueIndex;
   }
   if (skipBlanks(p, end) != end) {

@@ -49,6 +49,7 @@ core::Result<VertexLayout> mapVertexProperties(const Element& vertex, core::Poin
   std::size_t offset = 0;
   for (const auto& prop : vertex.properties) {
     Column column;
+    column.name = prop.name;
     column.type = prop.type;
     column.isList = prop.isList;
     column.listCountType = prop.listCountType;

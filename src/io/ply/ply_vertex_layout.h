@@ -14,6 +14,7 @@ namespace pcan::io::ply {
 enum class Slot { X, Y, Z, NormalX, NormalY, NormalZ, Red, Green, Blue, Alpha, Intensity, Curvature, Extra, Skip };
 
 struct Column {
+  std::string name;  // as declared, for messages
   Slot slot = Slot::Skip;
   core::ScalarType type = core::ScalarType::Float32;
   bool isList = false;

@@ -4,6 +4,7 @@
 #include "io/ptx/ptx_reader.h"
 
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -94,8 +95,10 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
     for (int k = 0; k < count; ++k) {
       const char* q = parseNumber(p, e, out[k]);
       if (!q || !std::isfinite(out[k])) {
-        return lineError(ErrorCode::Malformed, std::string("expected ") + std::to_string(count) + " numbers (" +
-                                                   what + "), found '" + std::string(tokenAt(p, e)) + "'",
+        const auto token = tokenAt(p, e);
+        return lineError(ErrorCode::Malformed,
+                         std::string("expected ") + std::to_string(count) + " numbers (" + what + "), found " +
+                             (token.empty() ? "only " + std::to_string(k) : "'" + std::string(token) + "'"),
                          lineBegin);
       }
       p = q;
@@ -144,6 +147,12 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
   h.rows = static_cast<std::uint32_t>(rows);
   h.firstPointLine = body;
   return h;
+}
+
+std::string formatNumber(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
 }
 
 // Values on a line, up to 8 (enough to tell every layout apart).
@@ -278,7 +287,7 @@ core::Status Reader::parsePoints(const ScanHeader& h, const Eigen::Vector3d& ori
         for (int ch = 0; ch < 3; ++ch) {
           const double x = v[colourAt + ch];
           if (!(x >= 0 && x <= 255)) {
-            errors[c] = lineError(ErrorCode::InvalidValue, "colour value " + std::to_string(x) + " is outside 0..255", p);
+            errors[c] = lineError(ErrorCode::InvalidValue, "colour value " + formatNumber(x) + " is outside 0..255", p);
             return false;
           }
         }

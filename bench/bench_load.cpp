@@ -1,0 +1,130 @@
+// bench_load: how fast readPly and readPtx load the files of bench_make_clouds (docs/performance.md).
+//
+//   bench_make_clouds /tmp/pcan-bench
+//   PCAN_BENCH_DATA=/tmp/pcan-bench bench_load [--benchmark_filter=...] [--benchmark_repetitions=5]
+//
+// Benchmarks, for each file (missing ones are reported as errors, not run):
+//   bytes/FILE         read() of the whole file into a buffer allocated once: the floor, like cat
+//   load/FILE          readPly / readPtx, best case: glibc hands the same (already touched) pages back
+//                      to the next iteration when the arrays are under its 32 MiB mmap threshold
+//   load_fresh/FILE    the same with every large array in fresh pages (M_MMAP_THRESHOLD forced low),
+//                      what the first load in a process costs; registered last because mallopt()
+//                      changes the rest of the process
+// Counters: points/s and bytes/s (rates), faults = minor page faults per iteration.
+#include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <malloc.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/ply/ply_reader.h"
+#include "io/ptx/ptx_reader.h"
+
+namespace {
+
+std::string dataDir() {
+  const char* env = std::getenv("PCAN_BENCH_DATA");
+  return env && *env ? env : "/tmp/pcan-bench";
+}
+
+long minorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+// Reads the whole file once so it is in the page cache; false when it cannot be read.
+bool warmPageCache(const std::string& path, std::vector<char>& buffer) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const auto size = std::filesystem::file_size(path);
+  buffer.resize(size);
+  std::size_t got = 0;
+  while (got < size) {
+    const ssize_t n = ::read(fd, buffer.data() + got, size - got);
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return got == size;
+}
+
+enum class Kind { Bytes, Load, LoadFresh };
+
+void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
+  const std::string path = dataDir() + "/" + name;
+  std::vector<char> buffer;
+  if (!std::filesystem::exists(path) || !warmPageCache(path, buffer)) {
+    state.SkipWithError((path + " is missing: run bench_make_clouds " + dataDir()).c_str());
+    return;
+  }
+  const bool ptx = name.ends_with(".ptx");
+  if (kind == Kind::LoadFresh) {
+    // Fixed thresholds also switch off glibc's dynamic mmap threshold: every array above 128 KiB
+    // is mmapped and unmapped on free, so each iteration first-touches fresh pages.
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 128 * 1024);
+  }
+  if (kind != Kind::Bytes) buffer = {};
+  std::size_t points = 0;
+  long faults = 0;
+  for (auto _ : state) {
+    const long before = minorFaults();
+    if (kind == Kind::Bytes) {
+      const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+      std::size_t got = 0;
+      for (ssize_t n; (n = ::read(fd, buffer.data() + got, buffer.size() - got)) > 0;) got += static_cast<std::size_t>(n);
+      ::close(fd);
+      benchmark::DoNotOptimize(buffer.data());
+      if (got != buffer.size()) {
+        state.SkipWithError("short read");
+        break;
+      }
+      points = 0;
+    } else {
+      auto loaded = ptx ? pcan::io::readPtx({path}) : pcan::io::readPly(path);
+      if (!loaded) {
+        state.SkipWithError(loaded.error().describe().c_str());
+        break;
+      }
+      points = loaded.value().cloud.pointCount();
+      benchmark::DoNotOptimize(loaded.value().cloud.positions.data());
+      // The dataset is destroyed here, inside the timed region: freeing is part of a load's cost
+      // (a real program frees the previous cloud when it loads the next).
+    }
+    faults += minorFaults() - before;
+  }
+  const auto iterations = static_cast<double>(state.iterations());
+  const auto bytes = static_cast<double>(std::filesystem::file_size(path));
+  if (points > 0) state.counters["points/s"] = benchmark::Counter(static_cast<double>(points) * iterations, benchmark::Counter::kIsRate);
+  state.counters["bytes/s"] = benchmark::Counter(bytes * iterations, benchmark::Counter::kIsRate, benchmark::Counter::kIs1024);
+  state.counters["faults"] = benchmark::Counter(static_cast<double>(faults) / std::max(1.0, iterations));
+}
+
+const std::vector<std::string> kFiles{
+    "room-1m-binary.ply", "room-10m-binary.ply", "room-1m-ascii.ply", "room-10m-ascii.ply", "room-1m.ptx",
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (const auto& [prefix, kind] : {std::pair{"bytes/", Kind::Bytes}, std::pair{"load/", Kind::Load},
+                                     std::pair{"load_fresh/", Kind::LoadFresh}}) {
+    for (const auto& file : kFiles) {
+      benchmark::RegisterBenchmark((prefix + file).c_str(), BM_File, file, kind)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(1.0);
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,18 @@
+# bench_peers: PointCloudAnnotator, PCL and Open3D loading the same file (docs/performance.md).
+# Only with -DPCAN_BUILD_PEER_BENCH=ON; scripts/setup-peers installs libpcl-dev and libopen3d-dev.
+
+# Debian 12 workaround: PCLConfig.cmake always calls find_package(VTK), and VTK 9.1's exported
+# VTK::mpi lists MPI::MPI_C in its link interface without finding MPI itself, so generation fails
+# with 'The link interface of target "VTK::mpi" contains: MPI::MPI_C but the target was not
+# found'. FindMPI cannot supply it in this C++-only project (it searches MPI_C only when C is
+# enabled), and nothing here uses VTK or MPI: an empty stand-in target is enough.
+if(NOT TARGET MPI::MPI_C)
+  add_library(MPI::MPI_C INTERFACE IMPORTED)
+endif()
+find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+find_package(Open3D REQUIRED)
+
+add_executable(bench_peers bench_peers.cpp)
+# Only the two PCL libraries the loader needs (not ${PCL_LIBRARIES}, which drags in all of VTK).
+target_link_libraries(bench_peers PRIVATE pcan_io pcl_common pcl_io Open3D::Open3D pcan_build_flags)
+target_include_directories(bench_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,0 +1,105 @@
+// Runs the real pcannotate binary: exit codes, messages and outputs as a user sees them.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+
+#include "io/packet/pcf.h"
+#include "io/ply/ply_reader.h"
+#include "support/test_support.h"
+
+namespace pcan::cli {
+namespace {
+
+struct RunResult {
+  int status;
+  std::string output;  // stdout and stderr together
+};
+
+RunResult run(const std::string& args) {
+  const std::string command = std::string(PCAN_CLI_PATH) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  const int raw = ::pclose(pipe);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
+}
+
+TEST(Pcannotate, InfoJsonReportsScansAndOriginalCoordinates) {
+  const auto file = test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx");
+  const auto r = run("info --json " + file);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\"format\":\"ptx\""), std::string::npos);
+  EXPECT_NE(r.output.find("\"points\":8"), std::string::npos);
+  EXPECT_NE(r.output.find("\"scans\":[{\"name\":\"" + file + "#0\",\"rows\":2,\"cols\":2,\"valid\":4,\"invalid\":0}"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("\"bbox\":{\"min\":[636699.38"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"properties\":[\"x\",\"y\",\"z\",\"intensity\",\"scan\",\"row\",\"col\"]"), std::string::npos);
+}
+
+TEST(Pcannotate, InfoJsonForSeveralFilesIsAnArray) {
+  const auto r = run("info --json " + test::testData("valid/ply_ascii_crlf.ply") + " " +
+                     test::testData("valid/ptx_xyz_only.ptx"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.front(), '[');
+  EXPECT_NE(r.output.find("\"scans\":[]"), std::string::npos);
+}
+
+TEST(Pcannotate, BadInputExitsNonZeroWithPositionedMessage) {
+  const auto file = test::testData("invalid/ply_non_numeric_ascii.ply");
+  const auto r = run("info " + file);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.output, "pcannotate: " + file + ":9: property 'y' value 'five' is not a valid float\n");
+}
+
+TEST(Pcannotate, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run("frobnicate").status, 2);
+  EXPECT_EQ(run("convert").status, 2);
+  EXPECT_EQ(run("info /no/such/file.ply").status, 2);
+}
+
+TEST(Pcannotate, UnknownOutputFormatListsTheKnownOnes) {
+  test::TempDir dir;
+  const auto r = run("convert " + test::testData("valid/ptx_xyz_only.ptx") + " -o " + dir.path("x.las"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("unknown extension '.las'; known: .ply, .ptx, .pcf"), std::string::npos) << r.output;
+}
+
+TEST(Pcannotate, ConvertsPtxSetToPacketAndPly) {
+  test::TempDir dir;
+  const auto a = test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx");
+  const auto b = test::sharedData("ptx/pdal-autzen-15x71-rgb.ptx");
+  auto r = run("convert -q " + a + " " + b + " -o " + dir.path("set.pcf"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto packet = io::readPacket(dir.path("set.pcf"));
+  ASSERT_TRUE(packet.ok()) << packet.error().describe();
+  EXPECT_EQ(packet.value().maps.size(), 3u);
+  EXPECT_EQ(packet.value().cloud.pointCount(), 1073u);
+
+  r = run("convert -q " + dir.path("set.pcf") + " -o " + dir.path("set.ply") + " --ascii");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto ply = io::readPly(dir.path("set.ply"));
+  ASSERT_TRUE(ply.ok());
+  EXPECT_EQ(ply.value().sourceFormat, "ply ascii");
+  ASSERT_EQ(ply.value().cloud.pointCount(), 1073u);
+  // Georeferenced coordinates come back to the millimetre through ascii PLY.
+  EXPECT_NEAR((ply.value().cloud.globalPosition(8) - Eigen::Vector3d(637012.24, 849028.31, 431.66)).norm(), 0, 1e-3);
+  // Scan grid columns survive as extra fields, so labels can be mapped back to pixels.
+  ASSERT_NE(ply.value().cloud.findExtraField("row"), nullptr);
+}
+
+TEST(Pcannotate, FailedConvertLeavesExistingOutputAlone) {
+  test::TempDir dir;
+  test::writeBytes(dir.path("keep.ply"), "precious");
+  const auto r = run("convert " + test::testData("invalid/ply_truncated_binary.ply") + " -o " + dir.path("keep.ply"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(test::readBytes(dir.path("keep.ply")), "precious");
+}
+
+}  // namespace
+}  // namespace pcan::cli

@@ -1,0 +1,42 @@
+#pragma once
+// Test helpers: fixture paths (from compile definitions, never "../"), a fresh temporary folder per
+// test, file bytes, and seeded random clouds whose seed is printed on failure.
+
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "core/dataset.h"
+
+namespace pcan::test {
+
+// ../shared/data/<relative>: real files written by other programs (see its PROVENANCE.md).
+std::string sharedData(const std::string& relative);
+// tests/data/<relative>: small fixtures made by us.
+std::string testData(const std::string& relative);
+
+// A new empty folder, removed with everything in it when the object goes away.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] std::string path(const std::string& name) const;
+  [[nodiscard]] const std::filesystem::path& root() const { return m_root; }
+
+ private:
+  std::filesystem::path m_root;
+};
+
+std::string readBytes(const std::string& path);
+void writeBytes(const std::string& path, const std::string& bytes);
+
+// A file name made into a GoogleTest parameter name ("a-b.ply" -> "a_b_ply").
+std::string safeTestName(const std::string& text);
+
+// A cloud of `count` random points with every attribute filled (normals unit length), seeded.
+core::PointCloud makeRandomCloud(std::size_t count, std::uint32_t seed, bool withAllAttributes = true);
+
+}  // namespace pcan::test

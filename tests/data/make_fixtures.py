@@ -89,3 +89,27 @@ w("invalid/ptx_columns_not_a_number.ptx", "two\n1\n" + IDENT + "1 2 3 0.5\n")
 w("invalid/ptx_header_cut_short.ptx", "4\n4\n0 0 0\n1 0 0\n")
 w("invalid/ptx_huge_grid.ptx", ptx(1000000, 1000000, ["1 2 3 0.5"]))
 w("invalid/ptx_colour_out_of_range.ptx", ptx(1, 1, ["1 2 3 0.5 300 0 0"]))
+
+# ---- GLF + SLF written from docs/formats.md alone (an independent writer for the reader tests) -------
+# They annotate valid/packet_two_scans.pcf (4 points; map 0 has 2 pixels, map 1 has 3 pixels).
+def s16(text):
+    b = text.encode()
+    return struct.pack("<H", len(b)) + b
+
+groups = [  # id, name, rgb, flags, primitive type, 8 params, invalid pixels [(map, pixel)]
+    (5, "Plane_0", (10, 20, 30), 0b011, 1, (0, 0, 1, -0.5, 0, 0, 0, 0), [(1, 1)]),
+    (8, "ball", (200, 0, 0), 0b110, 2, (1, 2, 3, 0.25, 0, 0, 0, 0), []),
+]
+glf = b"PCAN_GLF" + struct.pack("<II", 1, 0) + struct.pack("<QI", 4, len(groups))
+for gid, name, rgb, flags, ptype, params, pixels in groups:
+    glf += struct.pack("<I", gid) + s16(name) + bytes(rgb) + struct.pack("<BB", flags, ptype)
+    glf += struct.pack("<8d", *params) + struct.pack("<I", len(pixels))
+    glf += b"".join(struct.pack("<HI", m, p) for m, p in pixels)
+point_groups = [5, 0xFFFFFFFF, 8, 5]
+glf += struct.pack("<4I", *point_groups)
+w("valid/packet_two_scans.glf", glf)
+labels = ["floor"]  # group 5 -> "floor", group 8 unlabelled
+slf = b"PCAN_SLF" + struct.pack("<II", 1, 0) + struct.pack("<QI", 4, len(labels)) + b"".join(s16(l) for l in labels)
+slf += struct.pack("<I", 2) + struct.pack("<II", 5, 0) + struct.pack("<II", 8, 0xFFFFFFFF)
+slf += struct.pack("<4I", 0, 0xFFFFFFFF, 0xFFFFFFFF, 0)
+w("valid/packet_two_scans.slf", slf)

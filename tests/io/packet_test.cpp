@@ -257,3 +257,37 @@ TEST(LabellingFiles, EveryPrefixOfGlfIsRejected) {
 
 }  // namespace
 }  // namespace pcan::io
+
+namespace pcan::io {
+namespace {
+
+// tests/data/make_fixtures.py wrote these GLF/SLF bytes from docs/formats.md alone.
+TEST(LabellingFiles, ReadsFilesWrittenFromTheSpecification) {
+  auto packet = readPacket(test::testData("valid/packet_two_scans.pcf"));
+  ASSERT_TRUE(packet.ok()) << packet.error().describe();
+  auto l = readLabelling(test::testData("valid/packet_two_scans.glf"), test::testData("valid/packet_two_scans.slf"),
+                         packet.value().cloud.pointCount(), {2, 3});
+  ASSERT_TRUE(l.ok()) << l.error().describe();
+  ASSERT_EQ(l.value().groups.size(), 2u);
+  const auto& plane = l.value().groups[0];
+  EXPECT_EQ(plane.id, 5u);
+  EXPECT_EQ(plane.name, "Plane_0");
+  EXPECT_EQ(plane.label, "floor");
+  EXPECT_EQ(plane.colour, (core::Rgb8{10, 20, 30}));
+  EXPECT_TRUE(plane.isLocked);
+  EXPECT_TRUE(plane.isVisible);
+  EXPECT_FALSE(plane.isSelected);
+  ASSERT_TRUE(plane.primitive.has_value());
+  EXPECT_EQ(plane.primitive->type, core::PrimitiveType::Plane);
+  EXPECT_EQ(plane.primitive->parameters[3], -0.5);
+  EXPECT_EQ(plane.invalidPixels, (std::vector<core::InvalidPixelRef>{{1, 1}}));
+  const auto& ball = l.value().groups[1];
+  EXPECT_EQ(ball.label, "");
+  EXPECT_FALSE(ball.isLocked);
+  EXPECT_TRUE(ball.isSelected);
+  EXPECT_EQ(ball.primitive->type, core::PrimitiveType::Sphere);
+  EXPECT_EQ(l.value().pointGroup, (core::Array<std::uint32_t>{5, core::kNoGroup, 8, 5}));
+}
+
+}  // namespace
+}  // namespace pcan::io

@@ -166,7 +166,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"ptx_columns_not_a_number.ptx", ":1: expected the number of columns, found 'two'"},
         BadFile{"ptx_header_cut_short.ptx", ":1: scan header needs 10 lines but only 4 remain"},
         BadFile{"ptx_huge_grid.ptx", ":1: scan declares 1000000 columns x 1000000 rows = 1000000000000 points but only 1 lines follow"},
-        BadFile{"ptx_colour_out_of_range.ptx", ":11: colour value 300 is outside 0..255"}),
+        BadFile{"ptx_colour_out_of_range.ptx", ":11: colour value 300 is outside 0..255"},
+        // Found by fuzz_ptx: a finite double whose float offset from the origin overflows.
+        BadFile{"ptx_point_beyond_float_range.ptx", ":15: point lies too far from the origin to be stored (use --drop-invalid to make such points invalid pixels)"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.file); });
 
 TEST(PtxReader, NonFinitePointBecomesInvalidPixelWhenAsked) {

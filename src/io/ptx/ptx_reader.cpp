@@ -299,7 +299,15 @@ core::Status Reader::parsePoints(const ScanHeader& h, const Eigen::Vector3d& ori
       pixels.isValid[k] = valid ? 1 : 0;
       if (valid) {
         const Eigen::Vector3d g = (m * Eigen::Vector4d(v[0], v[1], v[2], 1.0)).head<3>() - origin;
-        pixels.position[k] = {static_cast<float>(g.x()), static_cast<float>(g.y()), static_cast<float>(g.z())};
+        const core::Vec3f offset{static_cast<float>(g.x()), static_cast<float>(g.y()), static_cast<float>(g.z())};
+        if (!std::isfinite(offset.x) || !std::isfinite(offset.y) || !std::isfinite(offset.z)) {
+          if (!dropNonFinite) {
+            errors[c] = lineError(ErrorCode::InvalidValue, "point lies too far from the origin to be stored (use --drop-invalid to make such points invalid pixels)", p);
+            return false;
+          }
+          pixels.isValid[k] = 0;
+        }
+        pixels.position[k] = offset;
       }
       return true;
     });

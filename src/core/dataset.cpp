@@ -20,4 +20,22 @@ Status Dataset::validate() const {
   return {};
 }
 
+void Dataset::clearKeepingCapacity() {
+  PointCloud& c = cloud;
+  c.origin.setZero();
+  c.positions.clear();
+  c.normals.clear();
+  c.colours.clear();
+  c.alpha.clear();
+  c.intensity.clear();
+  c.curvature.clear();
+  c.scanIndex.clear();
+  c.row.clear();
+  c.col.clear();
+  c.extraFields.clear();
+  maps.clear();
+  notes.clear();
+  sourceFormat.clear();
+}
+
 }  // namespace pcan::core

@@ -19,6 +19,8 @@ struct Dataset {
   std::string sourceFormat;
 
   [[nodiscard]] Status validate() const;
+  // Empties everything but keeps the arrays' memory for the next load.
+  void clearKeepingCapacity();
 };
 
 }  // namespace pcan::core

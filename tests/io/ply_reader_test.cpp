@@ -140,3 +140,27 @@ TEST(PlyReader, EveryPrefixOfABinaryFileIsRejected) {
 
 }  // namespace
 }  // namespace pcan::io
+
+namespace pcan::io {
+namespace {
+
+TEST(PlyReader, ReadIntoReusedDatasetLeavesNothingOfThePreviousFile) {
+  core::Dataset reused;
+  ASSERT_TRUE(readPlyInto(test::sharedData("ply/assimp-pond-binary-le-points-normals-colors.ply"), reused).ok());
+  ASSERT_TRUE(reused.cloud.hasNormals());
+  const auto path = test::testData("valid/ply_ascii_crlf.ply");
+  ASSERT_TRUE(readPlyInto(path, reused).ok());
+  auto fresh = readPly(path);
+  ASSERT_TRUE(fresh.ok());
+  EXPECT_EQ(reused.cloud.pointCount(), 2u);
+  EXPECT_FALSE(reused.cloud.hasNormals());
+  EXPECT_FALSE(reused.cloud.hasColours());
+  EXPECT_TRUE(reused.cloud.extraFields.empty());
+  EXPECT_TRUE(reused.cloud.positions == fresh.value().cloud.positions);
+  EXPECT_EQ(reused.notes, fresh.value().notes);
+  EXPECT_FALSE(readPlyInto(test::testData("invalid/ply_truncated_binary.ply"), reused).ok());
+  EXPECT_EQ(reused.cloud.pointCount(), 0u);
+}
+
+}  // namespace
+}  // namespace pcan::io

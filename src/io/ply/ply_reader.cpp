@@ -144,7 +144,8 @@ class Reader {
   Reader(const char* data, std::size_t size, std::string path, const PlyReadOptions& options)
       : m_data(data), m_size(size), m_path(std::move(path)), m_options(options) {}
 
-  core::Result<core::Dataset> read();
+  // Fills `dataset`, which arrives empty (its arrays may keep capacity from an earlier load).
+  core::Status read(core::Dataset& dataset);
 
  private:
   core::Error byteError(ErrorCode code, std::string msg, std::size_t offset) const {
@@ -476,11 +477,10 @@ core::Status Reader::checkFinite(core::PointCloud& cloud, std::vector<std::strin
   return {};
 }
 
-core::Result<core::Dataset> Reader::read() {
+core::Status Reader::read(core::Dataset& dataset) {
   auto header = ply::parseHeader(m_data, m_size, m_path);
   if (!header) return header.error();
   const ply::Header& h = header.value();
-  core::Dataset dataset;
   const int vertexIndex = h.findElement("vertex");
   std::optional<ply::VertexLayout> layout;
   if (vertexIndex >= 0) {
@@ -540,20 +540,31 @@ core::Result<core::Dataset> Reader::read() {
       }
     }
   }
-  return dataset;
+  return {};
 }
 
 }  // namespace
 
 core::Result<core::Dataset> readPlyBuffer(const char* data, std::size_t size, const std::string& name,
                                           const PlyReadOptions& options) {
-  return Reader(data, size, name, options).read();
+  core::Dataset dataset;
+  if (auto s = Reader(data, size, name, options).read(dataset); !s) return s.error();
+  return dataset;
 }
 
 core::Result<core::Dataset> readPly(const std::string& path, const PlyReadOptions& options) {
+  core::Dataset dataset;
+  if (auto s = readPlyInto(path, dataset, options); !s) return s.error();
+  return dataset;
+}
+
+core::Status readPlyInto(const std::string& path, core::Dataset& dataset, const PlyReadOptions& options) {
   auto file = MappedFile::open(path);
   if (!file) return file.error();
-  return readPlyBuffer(file.value().data(), file.value().size(), path, options);
+  dataset.clearKeepingCapacity();
+  auto s = Reader(file.value().data(), file.value().size(), path, options).read(dataset);
+  if (!s) dataset.clearKeepingCapacity();
+  return s;
 }
 
 }  // namespace pcan::io

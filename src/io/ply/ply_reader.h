@@ -29,6 +29,11 @@ struct PlyReadOptions {
 };
 
 [[nodiscard]] core::Result<core::Dataset> readPly(const std::string& path, const PlyReadOptions& options = {});
+// The same into an existing dataset, reusing its arrays' memory: reloading or reading many files in
+// a row then touches no fresh pages (each costs microseconds on our VMs). On failure `dataset` is
+// left empty.
+[[nodiscard]] core::Status readPlyInto(const std::string& path, core::Dataset& dataset,
+                                       const PlyReadOptions& options = {});
 // The same on bytes in memory; `name` only appears in messages (fuzz targets, tests).
 [[nodiscard]] core::Result<core::Dataset> readPlyBuffer(const char* data, std::size_t size,
                                                         const std::string& name,

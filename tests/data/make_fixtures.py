@@ -43,6 +43,13 @@ faces = struct.pack("<B3iB", 3, 0, 1, 2, 9) + struct.pack("<B4iB", 4, 0, 1, 2, 0
 verts = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
 w("valid/ply_binary_faces_before_vertices.ply", hdr.encode() + faces + verts + struct.pack("<2i", 0, 1))
 
+# a list inside the vertex element (rows of varying size), little endian, double z far from zero
+hdr = ("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property list uchar ushort neighbours\nproperty double z\nproperty uchar red\nend_header\n")
+rows = struct.pack("<2fB2HdB", 1, 2, 2, 7, 8, 5000.25, 10) + struct.pack("<2fBdB", 3, 4, 0, 5001.5, 20) + \
+       struct.pack("<2fB3HdB", 5, 6, 3, 1, 2, 3, 5002.75, 30)
+w("valid/ply_binary_vertex_list_property.ply", hdr.encode() + rows)
+
 # ---- invalid PLY: one defect each -------------------------------------------------------------------
 w("invalid/ply_truncated_binary.ply", ply_header("binary_little_endian", 10, XYZ).encode() + struct.pack("<15f", *range(15)))
 w("invalid/ply_truncated_ascii.ply", ply_header("ascii", 4, XYZ) + "1 2 3\n4 5 6\n")

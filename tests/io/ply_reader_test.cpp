@@ -164,3 +164,28 @@ TEST(PlyReader, ReadIntoReusedDatasetLeavesNothingOfThePreviousFile) {
 
 }  // namespace
 }  // namespace pcan::io
+
+namespace pcan::io {
+namespace {
+
+TEST(PlyReader, ReadsBinaryVerticesWhoseRowsHoldLists) {
+  const auto d = load(testData("valid/ply_binary_vertex_list_property.ply"));
+  const auto& c = d.cloud;
+  ASSERT_EQ(c.pointCount(), 3u);
+  EXPECT_NE(c.origin, Eigen::Vector3d::Zero());  // double z
+  EXPECT_EQ(c.globalPosition(0), Eigen::Vector3d(1, 2, 5000.25));
+  EXPECT_EQ(c.globalPosition(1), Eigen::Vector3d(3, 4, 5001.5));
+  EXPECT_EQ(c.globalPosition(2), Eigen::Vector3d(5, 6, 5002.75));
+  EXPECT_EQ(c.colours[2].r, 30);
+  EXPECT_NE(std::find(d.notes.begin(), d.notes.end(), "skipped vertex list property 'neighbours'"), d.notes.end());
+}
+
+TEST(PlyReader, EveryPrefixOfVertexRowsWithListsIsRejected) {
+  const std::string bytes = test::readBytes(testData("valid/ply_binary_vertex_list_property.ply"));
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    EXPECT_FALSE(readPlyBuffer(bytes.data(), n, "prefix").ok()) << "prefix of " << n << " bytes";
+  }
+}
+
+}  // namespace
+}  // namespace pcan::io

@@ -155,7 +155,12 @@ class Reader {
     return core::makeLineError(code, std::move(msg), m_path, lineNumberAt(m_data, at));
   }
 
-  core::Result<std::size_t> skipBinaryElement(const ply::Element& e, std::size_t pos, bool swap) const;
+  // Walks the rows of a binary element and returns the offset after it; records where each row
+  // starts in rowStarts when given (rows with lists vary in size).
+  core::Result<std::size_t> skipBinaryElement(const ply::Element& e, std::size_t pos, bool swap,
+                                              std::vector<std::size_t>* rowStarts = nullptr) const;
+  core::Status readBinaryVerticesWithLists(const ply::Element& e, const ply::VertexLayout& layout, std::size_t& pos,
+                                           bool swap, core::PointCloud& cloud);
   core::Status readBinaryVertices(const ply::Element& e, const ply::VertexLayout& layout, std::size_t pos,
                                   bool swap, core::PointCloud& cloud);
   core::Status readAsciiBody(const ply::Header& header, int vertexIndex, const ply::VertexLayout* layout,
@@ -172,15 +177,17 @@ class Reader {
   Eigen::Vector3d m_origin = Eigen::Vector3d::Zero();
   std::size_t m_vertexBodyOffset = 0;     // binary: first byte of vertex rows
   std::size_t m_vertexStride = 0;
+  std::vector<std::size_t> m_vertexRowStarts;  // binary vertex rows with lists
   std::vector<LineChunk> m_lineChunks;     // ascii
   std::uint64_t m_vertexFirstLine = 0;     // ascii: ordinal of the first vertex line
 };
 
 // ---- binary ----------------------------------------------------------------------------------
 
-core::Result<std::size_t> Reader::skipBinaryElement(const ply::Element& e, std::size_t pos, bool swap) const {
+core::Result<std::size_t> Reader::skipBinaryElement(const ply::Element& e, std::size_t pos, bool swap,
+                                                    std::vector<std::size_t>* rowStarts) const {
   if (e.properties.empty() || e.count == 0) return pos;
-  if (!e.hasLists()) {
+  if (!e.hasLists() && !rowStarts) {
     const std::size_t row = e.fixedRowBytes();
     const std::size_t left = m_size - pos;
     if (e.count > left / row) {
@@ -191,7 +198,20 @@ core::Result<std::size_t> Reader::skipBinaryElement(const ply::Element& e, std::
     }
     return pos + static_cast<std::size_t>(e.count) * row;
   }
+  if (rowStarts) {
+    // Every row takes at least its scalars and list counts: a lying count fails before reserving.
+    std::size_t minRow = 0;
+    for (const auto& prop : e.properties) minRow += core::scalarSize(prop.isList ? prop.listCountType : prop.type);
+    if (e.count > (m_size - pos) / minRow) {
+      return byteError(ErrorCode::Truncated,
+                       "element '" + e.name + "' declares " + std::to_string(e.count) + " rows of at least " +
+                           std::to_string(minRow) + " bytes but only " + std::to_string(m_size - pos) + " bytes remain",
+                       pos);
+    }
+    rowStarts->reserve(static_cast<std::size_t>(e.count));
+  }
   for (std::uint64_t r = 0; r < e.count; ++r) {
+    if (rowStarts) rowStarts->push_back(pos);
     for (const auto& prop : e.properties) {
       if (!prop.isList) {
         pos += core::scalarSize(prop.type);
@@ -288,6 +308,51 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
     }
   });
   if (cancelled) return core::makeError(ErrorCode::Cancelled, "cancelled", m_path);
+  return {};
+}
+
+core::Status Reader::readBinaryVerticesWithLists(const ply::Element& e, const ply::VertexLayout& layout,
+                                                 std::size_t& pos, bool swap, core::PointCloud& cloud) {
+  std::vector<std::size_t> rowStarts;
+  auto end = skipBinaryElement(e, pos, swap, &rowStarts);
+  if (!end) return end.error();
+  m_vertexBodyOffset = pos;
+  m_vertexRowStarts = rowStarts;
+  pos = end.value();
+  const auto count = static_cast<std::size_t>(e.count);
+  // Decodes row r; with `sink` null it only returns the row's coordinates (for the origin).
+  auto decodeRow = [&](std::size_t r, const VertexTarget* sink) {
+    double xyz[3] = {0, 0, 0};
+    const char* p = m_data + rowStarts[r];
+    for (const auto& c : layout.columns) {
+      if (c.isList) {
+        std::uint64_t n = 0;
+        visitType(c.listCountType, [&](auto tag) {
+          using T = decltype(tag);
+          n = static_cast<std::uint64_t>(swap ? loadScalar<T, true>(p) : loadScalar<T, false>(p));
+        });
+        p += core::scalarSize(c.listCountType) + n * core::scalarSize(c.type);
+        continue;
+      }
+      visitType(c.type, [&](auto tag) {
+        using T = decltype(tag);
+        const T v = swap ? loadScalar<T, true>(p) : loadScalar<T, false>(p);
+        if (sink) sink->store(c, r, v);
+        if (c.slot == Slot::X) xyz[0] = static_cast<double>(v);
+        if (c.slot == Slot::Y) xyz[1] = static_cast<double>(v);
+        if (c.slot == Slot::Z) xyz[2] = static_cast<double>(v);
+      });
+      p += core::scalarSize(c.type);
+    }
+    return Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  };
+  if (layout.coordinatesNeedOrigin && count > 0) {
+    const Eigen::Vector3d first = decodeRow(0, nullptr);
+    m_origin = originFrom(first.x(), first.y(), first.z());
+  }
+  ply::allocateVertexArrays(layout, cloud, count);
+  const VertexTarget target{cloud, m_origin};
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t r) { decodeRow(r, &target); });
   return {};
 }
 
@@ -504,7 +569,8 @@ core::Status Reader::read(core::Dataset& dataset) {
         continue;
       }
       if (static_cast<int>(k) == vertexIndex) {
-        return byteError(ErrorCode::Malformed, "binary 'vertex' rows with list properties are not supported", pos);
+        if (auto s = readBinaryVerticesWithLists(e, *layout, pos, swap, dataset.cloud); !s) return s.error();
+        continue;
       }
       auto next = skipBinaryElement(e, pos, swap);
       if (!next) return next.error();
@@ -522,7 +588,10 @@ core::Status Reader::read(core::Dataset& dataset) {
 
   const bool binary = h.encoding != ply::Encoding::Ascii;
   auto locate = [&](std::size_t i) {
-    if (binary) return byteError(ErrorCode::InvalidValue, "vertex " + std::to_string(i) + " has a non-finite coordinate (use --drop-invalid to drop such points)", m_vertexBodyOffset + i * m_vertexStride);
+    if (binary) {
+      const std::size_t at = m_vertexRowStarts.empty() ? m_vertexBodyOffset + i * m_vertexStride : m_vertexRowStarts[i];
+      return byteError(ErrorCode::InvalidValue, "vertex " + std::to_string(i) + " has a non-finite coordinate (use --drop-invalid to drop such points)", at);
+    }
     return lineError(ErrorCode::InvalidValue, "vertex " + std::to_string(i) + " has a non-finite or out-of-range coordinate (use --drop-invalid to drop such points)",
                      findLine(m_lineChunks, m_vertexFirstLine + i));
   };

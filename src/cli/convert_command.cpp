@@ -1,10 +1,9 @@
 // pcannotate convert INPUT... -o OUTPUT: between PLY, PTX (input only) and the project packet.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 #include "cli/terminal_progress.h"
@@ -67,7 +66,8 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("inputs", options->inputs, "Input files (several PTX files make one dataset)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", options->output, "Output file: .ply, or .pcf (its PMFs are written beside it)")->required();
+  cmd->add_option("-o,--output", options->output, "Output file: .ply, or .pcf (its PMFs are written beside it)")
+      ->required();
   cmd->add_option("--to", options->to, "Output format when the extension does not tell: ply or pcf");
   cmd->add_flag("--ascii", options->ascii, "Write ascii PLY instead of binary little endian");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar or summary");

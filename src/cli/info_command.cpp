@@ -1,10 +1,9 @@
 // pcannotate info FILE... [--json]: what a file holds, without changing anything.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 #include "cli/json_writer.h"
@@ -31,12 +30,13 @@ std::string summaryJson(const std::string& file, const core::DatasetSummary& s) 
                     ",\"points\":" + std::to_string(s.points) + ",\"scans\":[";
   for (std::size_t k = 0; k < s.scans.size(); ++k) {
     const auto& scan = s.scans[k];
-    out += (k ? "," : "") + std::string("{\"name\":") + jsonString(scan.name) + ",\"rows\":" + std::to_string(scan.rows) +
-           ",\"cols\":" + std::to_string(scan.cols) + ",\"valid\":" + std::to_string(scan.validPixels) +
-           ",\"invalid\":" + std::to_string(scan.invalidPixels) + "}";
+    out += (k ? "," : "") + std::string("{\"name\":") + jsonString(scan.name) +
+           ",\"rows\":" + std::to_string(scan.rows) + ",\"cols\":" + std::to_string(scan.cols) +
+           ",\"valid\":" + std::to_string(scan.validPixels) + ",\"invalid\":" + std::to_string(scan.invalidPixels) +
+           "}";
   }
-  out += "],\"bbox\":{\"min\":" + triple(s.bboxMin) + ",\"max\":" + triple(s.bboxMax) + "},\"origin\":" + triple(s.origin) +
-         ",\"properties\":[";
+  out += "],\"bbox\":{\"min\":" + triple(s.bboxMin) + ",\"max\":" + triple(s.bboxMax) +
+         "},\"origin\":" + triple(s.origin) + ",\"properties\":[";
   for (std::size_t k = 0; k < s.properties.size(); ++k) out += (k ? "," : "") + jsonString(s.properties[k]);
   out += "],\"memoryBytes\":" + std::to_string(s.memoryBytes) + ",\"notes\":[";
   for (std::size_t k = 0; k < s.notes.size(); ++k) out += (k ? "," : "") + jsonString(s.notes[k]);
@@ -101,7 +101,8 @@ int runInfo(const InfoOptions& o) {
 
 void addInfoCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<InfoOptions>();
-  auto* cmd = app.add_subcommand("info", "Print format, points, scans, properties, bounding box and memory of each file");
+  auto* cmd =
+      app.add_subcommand("info", "Print format, points, scans, properties, bounding box and memory of each file");
   cmd->add_option("files", options->files, "PLY, PTX or PCF files")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", options->json, "One JSON object per file (an array for several)");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");

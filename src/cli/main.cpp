@@ -1,9 +1,8 @@
 // pcannotate: the headless command-line tool. Each sub-command is a thin call into the core
 // modules, the same functions the GUI calls.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-
-#include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 

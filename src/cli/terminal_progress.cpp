@@ -9,7 +9,9 @@ namespace pcan::cli {
 TerminalProgress::TerminalProgress(bool quiet)
     : m_enabled(!quiet && ::isatty(STDERR_FILENO)), m_start(std::chrono::steady_clock::now()) {}
 
-TerminalProgress::~TerminalProgress() { finish(); }
+TerminalProgress::~TerminalProgress() {
+  finish();
+}
 
 void TerminalProgress::report(double fraction, std::string_view message) {
   if (!m_enabled) return;

@@ -10,8 +10,7 @@ Status Dataset::validate() const {
   if (cloud.hasScanGrid()) {
     for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
       if (cloud.scanIndex[i] >= maps.size()) {
-        return makeError(ErrorCode::InvalidValue, "point " + std::to_string(i) +
-                                                      " refers to map " +
+        return makeError(ErrorCode::InvalidValue, "point " + std::to_string(i) + " refers to map " +
                                                       std::to_string(cloud.scanIndex[i]) + " of " +
                                                       std::to_string(maps.size()));
       }

@@ -20,7 +20,7 @@ struct DatasetSummary {
   std::string format;
   std::uint64_t points = 0;
   std::vector<ScanSummary> scans;
-  std::vector<std::string> properties;  // per-point attributes, PLY spelling ("x", "nx", "red", ...)
+  std::vector<std::string> properties;         // per-point attributes, PLY spelling ("x", "nx", "red", ...)
   std::array<double, 3> bboxMin{}, bboxMax{};  // original (global) coordinates
   std::array<double, 3> origin{};
   std::uint64_t memoryBytes = 0;

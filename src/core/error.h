@@ -14,8 +14,8 @@
 namespace pcan::core {
 
 enum class ErrorCode {
-  IoFailure,        // open/read/write/rename failed (errno text in the message)
-  UnknownFormat,    // extension, magic or format line not recognised
+  IoFailure,      // open/read/write/rename failed (errno text in the message)
+  UnknownFormat,  // extension, magic or format line not recognised
   UnsupportedVersion,
   Malformed,        // syntax or structure wrong
   Truncated,        // file ends before the header says it should
@@ -27,9 +27,9 @@ enum class ErrorCode {
 
 struct Error {
   ErrorCode code = ErrorCode::Malformed;
-  std::string message;                  // what went wrong, without the position prefix
-  std::string path;                     // file concerned, may be empty
-  std::optional<std::uint64_t> line;    // 1-based, text formats
+  std::string message;                      // what went wrong, without the position prefix
+  std::string path;                         // file concerned, may be empty
+  std::optional<std::uint64_t> line;        // 1-based, text formats
   std::optional<std::uint64_t> byteOffset;  // binary formats
 
   // "path:line: message", "path@byte N: message", "path: message" or just "message".
@@ -38,8 +38,7 @@ struct Error {
 
 [[nodiscard]] Error makeError(ErrorCode code, std::string message, std::string path = {});
 [[nodiscard]] Error makeLineError(ErrorCode code, std::string message, std::string path, std::uint64_t line);
-[[nodiscard]] Error makeByteError(ErrorCode code, std::string message, std::string path,
-                                  std::uint64_t byteOffset);
+[[nodiscard]] Error makeByteError(ErrorCode code, std::string message, std::string path, std::uint64_t byteOffset);
 
 // Either a value or an Error. Deliberately small: ok(), value(), error(), and moving out.
 template <typename T>

@@ -46,8 +46,7 @@ struct Labelling {
 
   [[nodiscard]] const GroupRecord* findGroup(std::uint32_t id) const;
   // pointCount: the dataset's; mapPixelCounts: rows*cols of each map (empty for PLY datasets).
-  [[nodiscard]] Status validate(std::size_t pointCount,
-                                const std::vector<std::uint64_t>& mapPixelCounts) const;
+  [[nodiscard]] Status validate(std::size_t pointCount, const std::vector<std::uint64_t>& mapPixelCounts) const;
 
   friend bool operator==(const Labelling&, const Labelling&) = default;
 };

@@ -5,10 +5,9 @@
 // colour, an intensity and the index of its valid 3D point in the dataset's PointCloud, or
 // kInvalidPoint (-1) when the scanner saw nothing there.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "core/array.h"
 #include "core/error.h"
@@ -28,8 +27,8 @@ struct PanoramicMap {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
   bool hasColour = false;  // the source carried RGB; colours are grey from intensity otherwise
 
-  Array<Rgb8> colours;           // rows * cols
-  Array<float> intensity;        // rows * cols
+  Array<Rgb8> colours;             // rows * cols
+  Array<float> intensity;          // rows * cols
   Array<std::int32_t> pointIndex;  // rows * cols, kInvalidPoint for invalid pixels
 
   [[nodiscard]] std::uint64_t pixelCount() const { return std::uint64_t{rows} * cols; }

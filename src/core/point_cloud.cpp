@@ -71,9 +71,8 @@ std::pair<Eigen::Vector3f, Eigen::Vector3f> PointCloud::localBounds() const {
 }
 
 std::size_t PointCloud::memoryBytes() const {
-  std::size_t total = bytesOf(positions) + bytesOf(normals) + bytesOf(colours) + bytesOf(alpha) +
-                      bytesOf(intensity) + bytesOf(curvature) + bytesOf(scanIndex) + bytesOf(row) +
-                      bytesOf(col);
+  std::size_t total = bytesOf(positions) + bytesOf(normals) + bytesOf(colours) + bytesOf(alpha) + bytesOf(intensity) +
+                      bytesOf(curvature) + bytesOf(scanIndex) + bytesOf(row) + bytesOf(col);
   for (const auto& field : extraFields) total += bytesOf(field.values);
   return total;
 }
@@ -81,8 +80,8 @@ std::size_t PointCloud::memoryBytes() const {
 Status PointCloud::validate() const {
   const std::size_t n = pointCount();
   const bool sizesOk = sizeMatches(normals, n) && sizeMatches(colours, n) && sizeMatches(alpha, n) &&
-                       sizeMatches(intensity, n) && sizeMatches(curvature, n) &&
-                       sizeMatches(scanIndex, n) && sizeMatches(row, n) && sizeMatches(col, n);
+                       sizeMatches(intensity, n) && sizeMatches(curvature, n) && sizeMatches(scanIndex, n) &&
+                       sizeMatches(row, n) && sizeMatches(col, n);
   if (!sizesOk) {
     return makeError(ErrorCode::CountMismatch, "an attribute array does not hold one entry per point");
   }
@@ -92,8 +91,8 @@ Status PointCloud::validate() const {
   for (const auto& field : extraFields) {
     if (field.values.size() != n) {
       return makeError(ErrorCode::CountMismatch, "extra field '" + field.name + "' has " +
-                                                     std::to_string(field.values.size()) +
-                                                     " values for " + std::to_string(n) + " points");
+                                                     std::to_string(field.values.size()) + " values for " +
+                                                     std::to_string(n) + " points");
     }
   }
   for (std::size_t i = 0; i < n; ++i) {

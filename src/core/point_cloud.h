@@ -12,12 +12,11 @@
 //
 // Thread safety: concurrent reads are safe; writes need exclusive access.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/array.h"
 #include "core/error.h"
@@ -69,12 +68,12 @@ class PointCloud {
 
   // ---- data (public: plain arrays, read and filled in place by io and spatial) ---------------
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // metres, global frame
-  Array<Vec3f> positions;   // metres, offsets from origin
-  Array<Vec3f> normals;     // unit length, oriented; empty when absent
+  Array<Vec3f> positions;                            // metres, offsets from origin
+  Array<Vec3f> normals;                              // unit length, oriented; empty when absent
   Array<Rgb8> colours;
   Array<std::uint8_t> alpha;
-  Array<float> intensity;   // as stored in the source file (PTX: [0,1] or integer form)
-  Array<float> curvature;   // lambda0 / sum(lambda), from normal estimation
+  Array<float> intensity;          // as stored in the source file (PTX: [0,1] or integer form)
+  Array<float> curvature;          // lambda0 / sum(lambda), from normal estimation
   Array<std::uint16_t> scanIndex;  // MapId of the map the point came from
   Array<std::uint32_t> row;
   Array<std::uint32_t> col;

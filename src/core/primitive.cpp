@@ -4,22 +4,32 @@ namespace pcan::core {
 
 int primitiveParameterCount(PrimitiveType type) {
   switch (type) {
-    case PrimitiveType::Plane: return 4;
-    case PrimitiveType::Sphere: return 4;
-    case PrimitiveType::Cylinder: return 7;
-    case PrimitiveType::Cone: return 7;
-    case PrimitiveType::Torus: return 8;
+    case PrimitiveType::Plane:
+      return 4;
+    case PrimitiveType::Sphere:
+      return 4;
+    case PrimitiveType::Cylinder:
+      return 7;
+    case PrimitiveType::Cone:
+      return 7;
+    case PrimitiveType::Torus:
+      return 8;
   }
   return 0;
 }
 
 std::string_view primitiveTypeName(PrimitiveType type) {
   switch (type) {
-    case PrimitiveType::Plane: return "plane";
-    case PrimitiveType::Sphere: return "sphere";
-    case PrimitiveType::Cylinder: return "cylinder";
-    case PrimitiveType::Cone: return "cone";
-    case PrimitiveType::Torus: return "torus";
+    case PrimitiveType::Plane:
+      return "plane";
+    case PrimitiveType::Sphere:
+      return "sphere";
+    case PrimitiveType::Cylinder:
+      return "cylinder";
+    case PrimitiveType::Cone:
+      return "cone";
+    case PrimitiveType::Torus:
+      return "torus";
   }
   return "unknown";
 }

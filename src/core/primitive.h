@@ -3,12 +3,11 @@
 // The thesis's cylinder has only axis and radius, which does not locate it; ours adds a point on
 // the axis. Angles are radians.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace pcan::core {
 

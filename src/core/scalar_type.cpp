@@ -25,20 +25,28 @@ constexpr std::array<TypeNames, 8> kNames{{
 std::size_t scalarSize(ScalarType type) {
   switch (type) {
     case ScalarType::Int8:
-    case ScalarType::UInt8: return 1;
+    case ScalarType::UInt8:
+      return 1;
     case ScalarType::Int16:
-    case ScalarType::UInt16: return 2;
+    case ScalarType::UInt16:
+      return 2;
     case ScalarType::Int32:
     case ScalarType::UInt32:
-    case ScalarType::Float32: return 4;
-    case ScalarType::Float64: return 8;
+    case ScalarType::Float32:
+      return 4;
+    case ScalarType::Float64:
+      return 8;
   }
   return 0;
 }
 
-bool isIntegral(ScalarType type) { return type != ScalarType::Float32 && type != ScalarType::Float64; }
+bool isIntegral(ScalarType type) {
+  return type != ScalarType::Float32 && type != ScalarType::Float64;
+}
 
-std::string_view plyTypeName(ScalarType type) { return kNames[static_cast<std::size_t>(type)].classic; }
+std::string_view plyTypeName(ScalarType type) {
+  return kNames[static_cast<std::size_t>(type)].classic;
+}
 
 std::optional<ScalarType> parsePlyTypeName(std::string_view name) {
   for (const auto& n : kNames) {

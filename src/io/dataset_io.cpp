@@ -15,7 +15,8 @@ using core::ErrorCode;
 
 core::Result<FileFormat> formatFromName(const std::string& rawName) {
   std::string name = rawName;
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (name == "ply") return FileFormat::Ply;
   if (name == "ptx") return FileFormat::Ptx;
   if (name == "pcf") return FileFormat::Pcf;
@@ -25,18 +26,23 @@ core::Result<FileFormat> formatFromName(const std::string& rawName) {
 core::Result<FileFormat> formatFromPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   if (ext.empty()) {
-    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: .ply, .ptx, .pcf", path);
+    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: .ply, .ptx, .pcf",
+                           path);
   }
   auto f = formatFromName(ext.substr(1));
-  if (!f) return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: .ply, .ptx, .pcf", path);
+  if (!f)
+    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: .ply, .ptx, .pcf", path);
   return f;
 }
 
 const char* formatName(FileFormat format) {
   switch (format) {
-    case FileFormat::Ply: return "ply";
-    case FileFormat::Ptx: return "ptx";
-    case FileFormat::Pcf: return "pcf";
+    case FileFormat::Ply:
+      return "ply";
+    case FileFormat::Ptx:
+      return "ptx";
+    case FileFormat::Pcf:
+      return "pcf";
   }
   return "?";
 }
@@ -70,9 +76,12 @@ core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths, c
   }
   auto loaded = [&]() -> core::Result<core::Dataset> {
     switch (first.value()) {
-      case FileFormat::Ply: return readPly(paths[0], {options.dropNonFinite, options.progress});
-      case FileFormat::Ptx: return readPtx(paths, {options.dropNonFinite, options.progress});
-      case FileFormat::Pcf: return readPacket(paths[0], options.progress);
+      case FileFormat::Ply:
+        return readPly(paths[0], {options.dropNonFinite, options.progress});
+      case FileFormat::Ptx:
+        return readPtx(paths, {options.dropNonFinite, options.progress});
+      case FileFormat::Pcf:
+        return readPacket(paths[0], options.progress);
     }
     return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
   }();
@@ -96,8 +105,10 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
       ply.progress = options.progress;
       return writePly(path, dataset.cloud, ply);
     }
-    case FileFormat::Pcf: return writePacket(path, dataset);
-    case FileFormat::Ptx: break;
+    case FileFormat::Pcf:
+      return writePacket(path, dataset);
+    case FileFormat::Ptx:
+      break;
   }
   return core::makeError(ErrorCode::InvalidArgument, "PTX is an input format only; write ply or pcf", path);
 }

@@ -1,6 +1,5 @@
 // Runs the real pcannotate binary: exit codes, messages and outputs as a user sees them.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <array>
@@ -39,12 +38,13 @@ TEST(Pcannotate, InfoJsonReportsScansAndOriginalCoordinates) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("\"bbox\":{\"min\":[636699.38"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"properties\":[\"x\",\"y\",\"z\",\"intensity\",\"scan\",\"row\",\"col\"]"), std::string::npos);
+  EXPECT_NE(r.output.find("\"properties\":[\"x\",\"y\",\"z\",\"intensity\",\"scan\",\"row\",\"col\"]"),
+            std::string::npos);
 }
 
 TEST(Pcannotate, InfoJsonForSeveralFilesIsAnArray) {
-  const auto r = run("info --json " + test::testData("valid/ply_ascii_crlf.ply") + " " +
-                     test::testData("valid/ptx_xyz_only.ptx"));
+  const auto r =
+      run("info --json " + test::testData("valid/ply_ascii_crlf.ply") + " " + test::testData("valid/ptx_xyz_only.ptx"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output.front(), '[');
   EXPECT_NE(r.output.find("\"scans\":[]"), std::string::npos);

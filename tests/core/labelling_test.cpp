@@ -18,7 +18,9 @@ Labelling twoGroups() {
   return l;
 }
 
-TEST(Labelling, ValidAcceptsConsistentState) { EXPECT_TRUE(twoGroups().validate(4, {10}).ok()); }
+TEST(Labelling, ValidAcceptsConsistentState) {
+  EXPECT_TRUE(twoGroups().validate(4, {10}).ok());
+}
 
 TEST(Labelling, RejectsPointInUnknownGroup) {
   auto l = twoGroups();
@@ -40,7 +42,9 @@ TEST(Labelling, RejectsInvalidPixelOutsideItsMap) {
   EXPECT_FALSE(l.validate(4, {}).ok());
 }
 
-TEST(Labelling, RejectsWrongPointCount) { EXPECT_FALSE(twoGroups().validate(5, {10}).ok()); }
+TEST(Labelling, RejectsWrongPointCount) {
+  EXPECT_FALSE(twoGroups().validate(5, {10}).ok());
+}
 
 }  // namespace
 }  // namespace pcan::core

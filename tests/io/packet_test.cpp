@@ -58,7 +58,8 @@ TEST(Packet, PtxSetRoundTripsBitIdentical) {
   ASSERT_TRUE(original.ok());
   std::vector<std::string> pmfs;
   ASSERT_TRUE(writePacket(dir.path("room.pcf"), original.value(), &pmfs).ok());
-  EXPECT_EQ(pmfs, (std::vector<std::string>{dir.path("room_map0.pmf"), dir.path("room_map1.pmf"), dir.path("room_map2.pmf")}));
+  EXPECT_EQ(pmfs, (std::vector<std::string>{dir.path("room_map0.pmf"), dir.path("room_map1.pmf"),
+                                            dir.path("room_map2.pmf")}));
   auto back = readPacket(dir.path("room.pcf"));
   ASSERT_TRUE(back.ok()) << back.error().describe();
   expectBitIdentical(original.value().cloud, back.value().cloud);
@@ -69,7 +70,8 @@ TEST(Packet, PtxSetRoundTripsBitIdentical) {
 TEST(Packet, PlyToPacketToPlyKeepsEveryValue) {
   test::TempDir dir;
   // assimp's pond has normals, colours and an extra 'psz' property; the BE file has doubles.
-  for (const char* name : {"ply/assimp-pond-binary-le-points-normals-colors.ply", "ply/happly-platonic-shelf-binary-big-endian-double.ply"}) {
+  for (const char* name : {"ply/assimp-pond-binary-le-points-normals-colors.ply",
+                           "ply/happly-platonic-shelf-binary-big-endian-double.ply"}) {
     auto ply = readPly(test::sharedData(name));
     ASSERT_TRUE(ply.ok());
     ASSERT_TRUE(writePacket(dir.path("p.pcf"), ply.value()).ok());
@@ -130,7 +132,8 @@ TEST_F(CorruptPacket, RejectsWrongMagic) {
 TEST_F(CorruptPacket, RejectsNewerVersion) {
   std::string bytes = m_pcf;
   bytes[8] = 9;
-  EXPECT_EQ(pcfError(bytes), "c.pcf@byte 8: PCF version 9 is not supported (this build reads up to 1; written by a newer version?)");
+  EXPECT_EQ(pcfError(bytes),
+            "c.pcf@byte 8: PCF version 9 is not supported (this build reads up to 1; written by a newer version?)");
 }
 
 TEST_F(CorruptPacket, RejectsLyingPointCountBeforeAllocating) {
@@ -165,7 +168,8 @@ TEST_F(CorruptPacket, RejectsPointIdOutOfRangeInMap) {
   test::writeBytes(m_dir.path("c_map1.pmf"), bytes);
   auto r = readPacket(m_dir.path("c.pcf"));
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().describe(), m_dir.path("c.pcf") + ": map '" + test::testData("valid/ptx_two_scans_two_sizes.ptx") +
+  EXPECT_EQ(r.error().describe(), m_dir.path("c.pcf") + ": map '" +
+                                      test::testData("valid/ptx_two_scans_two_sizes.ptx") +
                                       "#1' pixel refers to point 99 of 4");
 }
 

@@ -104,21 +104,31 @@ TEST_P(PlyReaderRejects, WithPositionedMessage) {
 INSTANTIATE_TEST_SUITE_P(
     InvalidFiles, PlyReaderRejects,
     ::testing::Values(
-        BadFile{"ply_truncated_binary.ply", "@byte 116: element 'vertex' declares 10 rows of 12 bytes (120) but only 60 bytes remain"},
+        BadFile{"ply_truncated_binary.ply",
+                "@byte 116: element 'vertex' declares 10 rows of 12 bytes (120) but only 60 bytes remain"},
         BadFile{"ply_truncated_ascii.ply", ":10: element 'vertex' declares 4 lines but the file ends after 2"},
-        BadFile{"ply_extra_lines_ascii.ply", ":9: the header declares 1 body lines but the file holds 2; this line is the first one too many"},
+        BadFile{"ply_extra_lines_ascii.ply",
+                ":9: the header declares 1 body lines but the file holds 2; this line is the first one too many"},
         BadFile{"ply_trailing_bytes_binary.ply", "@byte 127: 4 bytes follow the last element the header declares"},
         BadFile{"ply_count_not_a_number.ply", ":3: element 'vertex' count 'abc' is not a number"},
-        BadFile{"ply_unknown_type.ply", ":4: unknown type 'float128'; expected one of char uchar short ushort int uint float double (or int8 ... float64)"},
-        BadFile{"ply_unknown_encoding.ply", ":2: unknown encoding 'binary_middle_endian'; expected ascii, binary_little_endian or binary_big_endian"},
+        BadFile{"ply_unknown_type.ply",
+                ":4: unknown type 'float128'; expected one of char uchar short ushort int uint float double (or int8 "
+                "... float64)"},
+        BadFile{
+            "ply_unknown_encoding.ply",
+            ":2: unknown encoding 'binary_middle_endian'; expected ascii, binary_little_endian or binary_big_endian"},
         BadFile{"ply_not_ply.ply", ":1: expected 'ply' as the first line, found 'PLY?'"},
         BadFile{"ply_no_end_header.ply", ":5: file ends before 'end_header'"},
         BadFile{"ply_non_numeric_ascii.ply", ":9: property 'y' value 'five' is not a valid float"},
         BadFile{"ply_too_few_values_ascii.ply", ":9: vertex line has 2 values, expected 3"},
-        BadFile{"ply_nan_coordinate_ascii.ply", ":9: vertex 1 has a non-finite or out-of-range coordinate (use --drop-invalid to drop such points)"},
-        BadFile{"ply_inf_coordinate_binary.ply", "@byte 127: vertex 1 has a non-finite coordinate (use --drop-invalid to drop such points)"},
+        BadFile{"ply_nan_coordinate_ascii.ply",
+                ":9: vertex 1 has a non-finite or out-of-range coordinate (use --drop-invalid to drop such points)"},
+        BadFile{"ply_inf_coordinate_binary.ply",
+                "@byte 127: vertex 1 has a non-finite coordinate (use --drop-invalid to drop such points)"},
         BadFile{"ply_missing_z.ply", ":3: element 'vertex' has no scalar property 'z' (it has: x, y)"},
-        BadFile{"ply_absurd_vertex_count.ply", "@byte 128: element 'vertex' declares 99999999999999 rows of 12 bytes (1199999999999988) but only 12 bytes remain"},
+        BadFile{"ply_absurd_vertex_count.ply",
+                "@byte 128: element 'vertex' declares 99999999999999 rows of 12 bytes (1199999999999988) but only 12 "
+                "bytes remain"},
         BadFile{"ply_list_overruns_file.ply", "@byte 190: file ends inside row 0 of element 'face' (declared 1 rows)"},
         BadFile{"ply_uchar_out_of_range_ascii.ply", ":9: property 'red' value '300' is not a valid uchar"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.file); });

@@ -34,7 +34,8 @@ TEST_P(PlyRoundTrip, KeepsEveryValueExactly) {
   cloud.curvature.assign(cloud.pointCount(), 0.125f);
   cloud.extraFields.push_back({"label", core::ScalarType::UInt32, {}});
   cloud.extraFields.back().values.resize(cloud.pointCount());
-  for (std::size_t i = 0; i < cloud.pointCount(); ++i) cloud.extraFields.back().values[i] = static_cast<double>(i * 7919);
+  for (std::size_t i = 0; i < cloud.pointCount(); ++i)
+    cloud.extraFields.back().values[i] = static_cast<double>(i * 7919);
   PlyWriteOptions options;
   options.ascii = GetParam();
   const auto path = dir.path("cloud.ply");

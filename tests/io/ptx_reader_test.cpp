@@ -18,7 +18,9 @@ core::Dataset load(const std::vector<std::string>& paths, PtxReadOptions options
   return r.ok() ? std::move(r.value()) : core::Dataset{};
 }
 
-Eigen::Vector3d at(const core::Dataset& d, std::size_t i) { return d.cloud.globalPosition(i); }
+Eigen::Vector3d at(const core::Dataset& d, std::size_t i) {
+  return d.cloud.globalPosition(i);
+}
 
 TEST(PtxReader, MapsColumnMajorLinesToRowMajorPixels) {
   // 2 columns x 2 rows; line k is column k / 2, row k % 2; line 1 is invalid.
@@ -115,7 +117,8 @@ TEST(PtxReader, RealComplexTransformWithInvalidPoints) {
   EXPECT_EQ(m.pointIndex[0 * 2 + 1], 2);
   EXPECT_EQ(m.pointIndex[1 * 2 + 1], 3);
   // Independent registration: global = R^T-as-written applied by hand, then the translation.
-  const double r[3][3] = {{0.999979, -0.003604, -0.005365}, {0.003613, 0.999992, 0.001630}, {0.005359, -0.001650, 0.999984}};
+  const double r[3][3] = {
+      {0.999979, -0.003604, -0.005365}, {0.003613, 0.999992, 0.001630}, {0.005359, -0.001650, 0.999984}};
   const double local[3] = {-0.005630, 0.645218, -0.440506};
   Eigen::Vector3d expected(-3.028748, -3.819741, -1.384333);
   for (int axis = 0; axis < 3; ++axis) {
@@ -157,18 +160,23 @@ TEST_P(PtxReaderRejects, WithPositionedMessage) {
 INSTANTIATE_TEST_SUITE_P(
     InvalidFiles, PtxReaderRejects,
     ::testing::Values(
-        BadFile{"ptx_fewer_points_than_grid.ptx", ":1: scan declares 3 columns x 3 rows = 9 points but only 5 lines follow"},
+        BadFile{"ptx_fewer_points_than_grid.ptx",
+                ":1: scan declares 3 columns x 3 rows = 9 points but only 5 lines follow"},
         BadFile{"ptx_non_numeric_point.ptx", ":12: expected a number, found 'x'"},
         BadFile{"ptx_matrix_row_short.ptx", ":9: expected 4 numbers (registration matrix row), found only 3"},
-        BadFile{"ptx_nan_point.ptx", ":12: point has a non-finite coordinate (use --drop-invalid to make such points invalid pixels)"},
+        BadFile{"ptx_nan_point.ptx",
+                ":12: point has a non-finite coordinate (use --drop-invalid to make such points invalid pixels)"},
         BadFile{"ptx_zero_columns.ptx", ":1: scan size 0 columns x 5 rows is not plausible (each must be 1..1048576)"},
         BadFile{"ptx_inconsistent_values.ptx", ":12: point line has 4 values, expected 7 like the scan's first point"},
         BadFile{"ptx_columns_not_a_number.ptx", ":1: expected the number of columns, found 'two'"},
         BadFile{"ptx_header_cut_short.ptx", ":1: scan header needs 10 lines but only 4 remain"},
-        BadFile{"ptx_huge_grid.ptx", ":1: scan declares 1000000 columns x 1000000 rows = 1000000000000 points but only 1 lines follow"},
+        BadFile{"ptx_huge_grid.ptx",
+                ":1: scan declares 1000000 columns x 1000000 rows = 1000000000000 points but only 1 lines follow"},
         BadFile{"ptx_colour_out_of_range.ptx", ":11: colour value 300 is outside 0..255"},
         // Found by fuzz_ptx: a finite double whose float offset from the origin overflows.
-        BadFile{"ptx_point_beyond_float_range.ptx", ":15: point lies too far from the origin to be stored (use --drop-invalid to make such points invalid pixels)"}),
+        BadFile{"ptx_point_beyond_float_range.ptx",
+                ":15: point lies too far from the origin to be stored (use --drop-invalid to make such points invalid "
+                "pixels)"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.file); });
 
 TEST(PtxReader, NonFinitePointBecomesInvalidPixelWhenAsked) {

@@ -1,17 +1,21 @@
 #include "support/test_support.h"
 
+#include <unistd.h>
+
 #include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-#include <unistd.h>
-
 namespace pcan::test {
 
-std::string sharedData(const std::string& relative) { return std::string(PCAN_SHARED_DATA_DIR) + "/" + relative; }
-std::string testData(const std::string& relative) { return std::string(PCAN_TEST_DATA_DIR) + "/" + relative; }
+std::string sharedData(const std::string& relative) {
+  return std::string(PCAN_SHARED_DATA_DIR) + "/" + relative;
+}
+std::string testData(const std::string& relative) {
+  return std::string(PCAN_TEST_DATA_DIR) + "/" + relative;
+}
 
 TempDir::TempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "pcan-test-XXXXXX").string();
@@ -24,7 +28,9 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(m_root, ec);
 }
 
-std::string TempDir::path(const std::string& name) const { return (m_root / name).string(); }
+std::string TempDir::path(const std::string& name) const {
+  return (m_root / name).string();
+}
 
 std::string readBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -61,7 +67,8 @@ core::PointCloud makeRandomCloud(std::size_t count, std::uint32_t seed, bool wit
     }
     c.colours.resize(count);
     for (auto& col : c.colours) {
-      col = {static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng))};
+      col = {static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)),
+             static_cast<std::uint8_t>(byte(rng))};
     }
     c.intensity.resize(count);
     for (auto& i : c.intensity) i = static_cast<float>(byte(rng)) / 255.0f;

@@ -34,8 +34,7 @@ core::Result<AtomicFileWriter> AtomicFileWriter::create(const std::string& targe
   const int fd = ::mkstemp(pattern.data());
   if (fd < 0) {
     return makeError(ErrorCode::IoFailure,
-                     std::string("cannot create a temporary file beside it: ") + std::strerror(errno),
-                     targetPath);
+                     std::string("cannot create a temporary file beside it: ") + std::strerror(errno), targetPath);
   }
   // mkstemp makes the file 0600; give it the old file's mode, or an ordinary 0644 for a new one.
   struct stat old {};
@@ -71,8 +70,7 @@ void AtomicFileWriter::discard() {
 
 core::Status AtomicFileWriter::fail(const std::string& what) {
   if (!m_error) {
-    m_error = makeError(ErrorCode::IoFailure, what + ": " + std::strerror(errno) + " (file left unchanged)",
-                        m_target);
+    m_error = makeError(ErrorCode::IoFailure, what + ": " + std::strerror(errno) + " (file left unchanged)", m_target);
   }
   discard();
   return *m_error;

@@ -29,7 +29,8 @@ core::Status ByteReader::require(std::uint64_t count, std::size_t itemBytes, con
 
 core::Status ByteReader::readPreamble(const char (&magic)[9], std::uint32_t maxVersion, std::uint32_t& version) {
   if (remaining() < 16 || std::memcmp(m_data, magic, 8) != 0) {
-    return error(ErrorCode::UnknownFormat, std::string("not a ") + (magic + 5) + " file (no '" + magic + "' tag at the start)");
+    return error(ErrorCode::UnknownFormat,
+                 std::string("not a ") + (magic + 5) + " file (no '" + magic + "' tag at the start)");
   }
   m_pos = 8;
   std::uint32_t reserved = 0;

@@ -1,9 +1,9 @@
 #include "io/common/text_scan.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cstring>
-
-#include <tbb/parallel_for.h>
 
 namespace pcan::io {
 
@@ -51,9 +51,8 @@ std::vector<LineChunk> indexLines(const char* begin, const char* end, std::size_
     out.push_back({start, cut, 0, 0});
     start = cut;
   }
-  tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t i) {
-    out[i].lineCount = countNonBlankLines(out[i].begin, out[i].end);
-  });
+  tbb::parallel_for(std::size_t{0}, out.size(),
+                    [&](std::size_t i) { out[i].lineCount = countNonBlankLines(out[i].begin, out[i].end); });
   std::uint64_t first = 0;
   for (auto& c : out) {
     c.firstLine = first;

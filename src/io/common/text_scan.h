@@ -9,15 +9,17 @@
 // are recomputed on demand by lineNumberAt().
 
 #include <charconv>
-#include <cstring>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
 #include <vector>
 
 namespace pcan::io {
 
-inline bool isBlankChar(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool isBlankChar(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 inline const char* skipBlanks(const char* p, const char* end) {
   while (p < end && isBlankChar(*p)) ++p;

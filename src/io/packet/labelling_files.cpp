@@ -35,8 +35,10 @@ core::Status writeGlf(const std::string& path, const core::Labelling& l) {
     if (g.isVisible) flags |= kGroupVisible;
     if (g.isSelected) flags |= kGroupSelected;
     if (s) s = out.writeValue(flags);
-    if (s) s = out.writeValue(static_cast<std::uint8_t>(g.primitive ? static_cast<std::uint8_t>(g.primitive->type) : 0));
-    for (int k = 0; k < 8 && s; ++k) s = out.writeValue(g.primitive ? g.primitive->parameters[static_cast<std::size_t>(k)] : 0.0);
+    if (s)
+      s = out.writeValue(static_cast<std::uint8_t>(g.primitive ? static_cast<std::uint8_t>(g.primitive->type) : 0));
+    for (int k = 0; k < 8 && s; ++k)
+      s = out.writeValue(g.primitive ? g.primitive->parameters[static_cast<std::size_t>(k)] : 0.0);
     if (s) s = out.writeValue(static_cast<std::uint32_t>(g.invalidPixels.size()));
     for (const auto& px : g.invalidPixels) {
       if (s) s = out.writeValue(px.map);
@@ -105,14 +107,17 @@ core::Result<core::Labelling> readGlfBuffer(const char* data, std::size_t size, 
     if (s) s = in.readString(g.name, "group name");
     if (s) s = in.read(g.colour, "group colour");
     if (s) s = in.read(flags, "group flags");
-    if (s && flags > 7) s = in.error(ErrorCode::Malformed, "group " + std::to_string(g.id) + " has unknown flags " + std::to_string(flags));
+    if (s && flags > 7)
+      s = in.error(ErrorCode::Malformed,
+                   "group " + std::to_string(g.id) + " has unknown flags " + std::to_string(flags));
     if (s) s = in.read(type, "primitive type");
     core::Primitive prim;
     for (int p = 0; p < 8 && s; ++p) s = in.read(prim.parameters[static_cast<std::size_t>(p)], "primitive parameters");
     if (s && type != 0) {
       auto t = core::primitiveTypeFromCode(type);
       if (!t) {
-        s = in.error(ErrorCode::Malformed, "group " + std::to_string(g.id) + " has unknown primitive type " + std::to_string(type));
+        s = in.error(ErrorCode::Malformed,
+                     "group " + std::to_string(g.id) + " has unknown primitive type " + std::to_string(type));
       } else {
         prim.type = *t;
         g.primitive = prim;
@@ -176,8 +181,8 @@ core::Status applySlfBuffer(const char* data, std::size_t size, const std::strin
                                                  " but the GLF's has id " + std::to_string(l.groups[k].id));
     }
     if (s && labelId != kNoLabel && labelId >= labelCount) {
-      s = in.error(ErrorCode::InvalidValue, "group " + std::to_string(groupId) + " has label id " + std::to_string(labelId) +
-                                                " of " + std::to_string(labelCount));
+      s = in.error(ErrorCode::InvalidValue, "group " + std::to_string(groupId) + " has label id " +
+                                                std::to_string(labelId) + " of " + std::to_string(labelCount));
     }
     if (s) {
       l.groups[k].label = labelId == kNoLabel ? std::string() : labels[labelId];

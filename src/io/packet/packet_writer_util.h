@@ -17,8 +17,8 @@ inline core::Status writePreamble(AtomicFileWriter& out, const char (&magic)[9],
 // uint16 length + bytes; longer strings are refused rather than cut.
 inline core::Status writeString(AtomicFileWriter& out, const std::string& text) {
   if (text.size() > 0xFFFF) {
-    return core::makeError(core::ErrorCode::InvalidArgument, "name longer than 65535 bytes: '" + text.substr(0, 40) + "...'",
-                           out.targetPath());
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "name longer than 65535 bytes: '" + text.substr(0, 40) + "...'", out.targetPath());
   }
   if (auto s = out.writeValue(static_cast<std::uint16_t>(text.size())); !s) return s;
   return out.write(text);

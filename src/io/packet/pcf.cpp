@@ -72,7 +72,8 @@ core::Status readBlock(ByteReader& in, A& array, std::uint64_t count, const char
 }  // namespace
 
 core::Status writePmf(const std::string& path, const core::PanoramicMap& m) {
-  if (m.colours.size() != m.pixelCount() || m.intensity.size() != m.pixelCount() || m.pointIndex.size() != m.pixelCount()) {
+  if (m.colours.size() != m.pixelCount() || m.intensity.size() != m.pixelCount() ||
+      m.pointIndex.size() != m.pixelCount()) {
     return core::makeError(ErrorCode::InvalidArgument, "map pixel arrays do not hold rows*cols entries", path);
   }
   auto w = AtomicFileWriter::create(path);
@@ -141,7 +142,8 @@ core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size,
   core::Status s = in.read(count, "point count");
   if (s) s = in.read(mapCount, "map count");
   if (s) s = in.read(flags, "attribute flags");
-  if (s && (flags & ~kKnownPcfFlags)) s = in.error(ErrorCode::Malformed, "unknown attribute flags " + std::to_string(flags));
+  if (s && (flags & ~kKnownPcfFlags))
+    s = in.error(ErrorCode::Malformed, "unknown attribute flags " + std::to_string(flags));
   for (int k = 0; k < 3 && s; ++k) s = in.read(c.origin[k], "origin");
   if (s) s = in.read(extraCount, "extra field count");
   // Every name takes at least its 2-byte length: a lying count is caught before the loop runs long.

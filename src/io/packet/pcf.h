@@ -21,8 +21,7 @@ namespace pcan::io {
 
 // Single files, on bytes in memory (fuzz targets, tests). readPcfBuffer leaves maps empty and
 // returns the PMF names in `pmfNames`.
-[[nodiscard]] core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size,
-                                                           const std::string& name,
+[[nodiscard]] core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size, const std::string& name,
                                                            std::vector<std::string>& pmfNames);
 [[nodiscard]] core::Result<core::PanoramicMap> readPmfBuffer(const char* data, std::size_t size,
                                                              const std::string& name);

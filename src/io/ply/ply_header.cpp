@@ -55,7 +55,9 @@ std::vector<std::string_view> splitWords(std::string_view line) {
   return words;
 }
 
-std::string typeList() { return "char uchar short ushort int uint float double (or int8 ... float64)"; }
+std::string typeList() {
+  return "char uchar short ushort int uint float double (or int8 ... float64)";
+}
 
 }  // namespace
 
@@ -72,8 +74,8 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
   while (true) {
     if (p >= end) {
       ++lineNo;
-      return err(ErrorCode::Truncated, size > kMaxHeaderBytes ? "no 'end_header' in the first 1 MiB"
-                                                              : "file ends before 'end_header'");
+      return err(ErrorCode::Truncated,
+                 size > kMaxHeaderBytes ? "no 'end_header' in the first 1 MiB" : "file ends before 'end_header'");
     }
     const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
     if (!nl) {
@@ -87,8 +89,8 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
 
     if (lineNo == 1) {
       if (words.size() != 1 || words[0] != "ply") {
-        return err(ErrorCode::UnknownFormat, "expected 'ply' as the first line, found '" +
-                                                 std::string(line.substr(0, 40)) + "'");
+        return err(ErrorCode::UnknownFormat,
+                   "expected 'ply' as the first line, found '" + std::string(line.substr(0, 40)) + "'");
       }
       continue;
     }
@@ -106,9 +108,8 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
       } else if (words[1] == "binary_big_endian") {
         header.encoding = Encoding::BinaryBigEndian;
       } else {
-        return err(ErrorCode::UnknownFormat,
-                   "unknown encoding '" + std::string(words[1]) +
-                       "'; expected ascii, binary_little_endian or binary_big_endian");
+        return err(ErrorCode::UnknownFormat, "unknown encoding '" + std::string(words[1]) +
+                                                 "'; expected ascii, binary_little_endian or binary_big_endian");
       }
       if (words[2] != "1.0" && words[2] != "1") {
         return err(ErrorCode::UnsupportedVersion, "unsupported PLY version '" + std::string(words[2]) + "'");
@@ -122,15 +123,16 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
       const auto countText = words[2];
       auto [next, ec] = std::from_chars(countText.data(), countText.data() + countText.size(), element.count);
       if (ec != std::errc() || next != countText.data() + countText.size()) {
-        return err(ErrorCode::Malformed, "element '" + element.name + "' count '" + std::string(countText) +
-                                             "' is not a number");
+        return err(ErrorCode::Malformed,
+                   "element '" + element.name + "' count '" + std::string(countText) + "' is not a number");
       }
       header.elements.push_back(std::move(element));
     } else if (keyword == "property") {
       if (header.elements.empty()) return err(ErrorCode::Malformed, "property before any element");
       Property prop;
       if (words.size() >= 2 && words[1] == "list") {
-        if (words.size() != 5) return err(ErrorCode::Malformed, "expected 'property list <count type> <item type> <name>'");
+        if (words.size() != 5)
+          return err(ErrorCode::Malformed, "expected 'property list <count type> <item type> <name>'");
         auto countType = core::parsePlyTypeName(words[2]);
         auto itemType = core::parsePlyTypeName(words[3]);
         if (!countType || !itemType) {
@@ -146,7 +148,8 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
         if (words.size() != 3) return err(ErrorCode::Malformed, "expected 'property <type> <name>'");
         auto type = core::parsePlyTypeName(words[1]);
         if (!type) {
-          return err(ErrorCode::UnknownFormat, "unknown type '" + std::string(words[1]) + "'; expected one of " + typeList());
+          return err(ErrorCode::UnknownFormat,
+                     "unknown type '" + std::string(words[1]) + "'; expected one of " + typeList());
         }
         prop.type = *type;
         prop.name = std::string(words[2]);

@@ -36,8 +36,8 @@ struct Header {
   Encoding encoding = Encoding::BinaryLittleEndian;
   std::vector<Element> elements;
   std::vector<std::string> comments;  // "comment" and "obj_info" lines, text after the keyword
-  std::size_t bodyOffset = 0;          // first byte after "end_header\n"
-  std::uint64_t bodyFirstLine = 0;     // 1-based file line of the first body line
+  std::size_t bodyOffset = 0;         // first byte after "end_header\n"
+  std::uint64_t bodyFirstLine = 0;    // 1-based file line of the first body line
 
   [[nodiscard]] int findElement(std::string_view name) const;  // -1 when absent
 };

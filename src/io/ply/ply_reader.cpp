@@ -4,6 +4,8 @@
 // line chunks (io/common/text_scan.h) parsed by both cores straight into the final arrays.
 #include "io/ply/ply_reader.h"
 
+#include <tbb/parallel_for.h>
+
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -12,9 +14,8 @@
 #include <limits>
 #include <optional>
 
-#include <tbb/parallel_for.h>
-
 #include "io/common/mapped_file.h"
+#include "io/common/parallel_lines.h"
 #include "io/common/text_scan.h"
 #include "io/ply/ply_header.h"
 #include "io/ply/ply_vertex_layout.h"
@@ -34,7 +35,8 @@ template <typename T, bool Swap>
 inline T loadScalar(const char* p) {
   T v;
   if constexpr (Swap && sizeof(T) > 1) {
-    using U = std::conditional_t<sizeof(T) == 2, std::uint16_t, std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>;
+    using U = std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                                 std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>;
     U bits;
     std::memcpy(&bits, p, sizeof bits);
     if constexpr (sizeof(T) == 2) bits = __builtin_bswap16(bits);
@@ -51,14 +53,30 @@ inline T loadScalar(const char* p) {
 template <typename Fn>
 inline void visitType(ScalarType type, Fn&& fn) {
   switch (type) {
-    case ScalarType::Int8: fn(std::int8_t{}); break;
-    case ScalarType::UInt8: fn(std::uint8_t{}); break;
-    case ScalarType::Int16: fn(std::int16_t{}); break;
-    case ScalarType::UInt16: fn(std::uint16_t{}); break;
-    case ScalarType::Int32: fn(std::int32_t{}); break;
-    case ScalarType::UInt32: fn(std::uint32_t{}); break;
-    case ScalarType::Float32: fn(float{}); break;
-    case ScalarType::Float64: fn(double{}); break;
+    case ScalarType::Int8:
+      fn(std::int8_t{});
+      break;
+    case ScalarType::UInt8:
+      fn(std::uint8_t{});
+      break;
+    case ScalarType::Int16:
+      fn(std::int16_t{});
+      break;
+    case ScalarType::UInt16:
+      fn(std::uint16_t{});
+      break;
+    case ScalarType::Int32:
+      fn(std::int32_t{});
+      break;
+    case ScalarType::UInt32:
+      fn(std::uint32_t{});
+      break;
+    case ScalarType::Float32:
+      fn(float{});
+      break;
+    case ScalarType::Float64:
+      fn(double{});
+      break;
   }
 }
 
@@ -71,20 +89,47 @@ struct VertexTarget {
   template <typename T>
   void store(const Column& c, std::size_t i, T v) const {
     switch (c.slot) {
-      case Slot::X: cloud.positions[i].x = static_cast<float>(static_cast<double>(v) - origin.x()); break;
-      case Slot::Y: cloud.positions[i].y = static_cast<float>(static_cast<double>(v) - origin.y()); break;
-      case Slot::Z: cloud.positions[i].z = static_cast<float>(static_cast<double>(v) - origin.z()); break;
-      case Slot::NormalX: cloud.normals[i].x = static_cast<float>(v); break;
-      case Slot::NormalY: cloud.normals[i].y = static_cast<float>(v); break;
-      case Slot::NormalZ: cloud.normals[i].z = static_cast<float>(v); break;
-      case Slot::Red: cloud.colours[i].r = ply::toColourByte(v); break;
-      case Slot::Green: cloud.colours[i].g = ply::toColourByte(v); break;
-      case Slot::Blue: cloud.colours[i].b = ply::toColourByte(v); break;
-      case Slot::Alpha: cloud.alpha[i] = ply::toColourByte(v); break;
-      case Slot::Intensity: cloud.intensity[i] = static_cast<float>(v); break;
-      case Slot::Curvature: cloud.curvature[i] = static_cast<float>(v); break;
-      case Slot::Extra: cloud.extraFields[static_cast<std::size_t>(c.extraIndex)].values[i] = static_cast<double>(v); break;
-      case Slot::Skip: break;
+      case Slot::X:
+        cloud.positions[i].x = static_cast<float>(static_cast<double>(v) - origin.x());
+        break;
+      case Slot::Y:
+        cloud.positions[i].y = static_cast<float>(static_cast<double>(v) - origin.y());
+        break;
+      case Slot::Z:
+        cloud.positions[i].z = static_cast<float>(static_cast<double>(v) - origin.z());
+        break;
+      case Slot::NormalX:
+        cloud.normals[i].x = static_cast<float>(v);
+        break;
+      case Slot::NormalY:
+        cloud.normals[i].y = static_cast<float>(v);
+        break;
+      case Slot::NormalZ:
+        cloud.normals[i].z = static_cast<float>(v);
+        break;
+      case Slot::Red:
+        cloud.colours[i].r = ply::toColourByte(v);
+        break;
+      case Slot::Green:
+        cloud.colours[i].g = ply::toColourByte(v);
+        break;
+      case Slot::Blue:
+        cloud.colours[i].b = ply::toColourByte(v);
+        break;
+      case Slot::Alpha:
+        cloud.alpha[i] = ply::toColourByte(v);
+        break;
+      case Slot::Intensity:
+        cloud.intensity[i] = static_cast<float>(v);
+        break;
+      case Slot::Curvature:
+        cloud.curvature[i] = static_cast<float>(v);
+        break;
+      case Slot::Extra:
+        cloud.extraFields[static_cast<std::size_t>(c.extraIndex)].values[i] = static_cast<double>(v);
+        break;
+      case Slot::Skip:
+        break;
     }
   }
 
@@ -95,29 +140,52 @@ struct VertexTarget {
     auto fill = [&](auto* dst, std::size_t dstStride, auto convert) {
       for (std::size_t k = 0; k < count; ++k) dst[k * dstStride] = convert(loadScalar<T, Swap>(p + k * stride));
     };
-    auto coord = [](double o) {
-      return [o](T v) { return static_cast<float>(static_cast<double>(v) - o); };
-    };
+    auto coord = [](double o) { return [o](T v) { return static_cast<float>(static_cast<double>(v) - o); }; };
     auto toFloat = [](T v) { return static_cast<float>(v); };
     auto toByte = [](T v) { return ply::toColourByte(v); };
     switch (c.slot) {
-      case Slot::X: fill(&cloud.positions[first].x, 3, coord(origin.x())); break;
-      case Slot::Y: fill(&cloud.positions[first].y, 3, coord(origin.y())); break;
-      case Slot::Z: fill(&cloud.positions[first].z, 3, coord(origin.z())); break;
-      case Slot::NormalX: fill(&cloud.normals[first].x, 3, toFloat); break;
-      case Slot::NormalY: fill(&cloud.normals[first].y, 3, toFloat); break;
-      case Slot::NormalZ: fill(&cloud.normals[first].z, 3, toFloat); break;
-      case Slot::Red: fill(&cloud.colours[first].r, 3, toByte); break;
-      case Slot::Green: fill(&cloud.colours[first].g, 3, toByte); break;
-      case Slot::Blue: fill(&cloud.colours[first].b, 3, toByte); break;
-      case Slot::Alpha: fill(&cloud.alpha[first], 1, toByte); break;
-      case Slot::Intensity: fill(&cloud.intensity[first], 1, toFloat); break;
-      case Slot::Curvature: fill(&cloud.curvature[first], 1, toFloat); break;
+      case Slot::X:
+        fill(&cloud.positions[first].x, 3, coord(origin.x()));
+        break;
+      case Slot::Y:
+        fill(&cloud.positions[first].y, 3, coord(origin.y()));
+        break;
+      case Slot::Z:
+        fill(&cloud.positions[first].z, 3, coord(origin.z()));
+        break;
+      case Slot::NormalX:
+        fill(&cloud.normals[first].x, 3, toFloat);
+        break;
+      case Slot::NormalY:
+        fill(&cloud.normals[first].y, 3, toFloat);
+        break;
+      case Slot::NormalZ:
+        fill(&cloud.normals[first].z, 3, toFloat);
+        break;
+      case Slot::Red:
+        fill(&cloud.colours[first].r, 3, toByte);
+        break;
+      case Slot::Green:
+        fill(&cloud.colours[first].g, 3, toByte);
+        break;
+      case Slot::Blue:
+        fill(&cloud.colours[first].b, 3, toByte);
+        break;
+      case Slot::Alpha:
+        fill(&cloud.alpha[first], 1, toByte);
+        break;
+      case Slot::Intensity:
+        fill(&cloud.intensity[first], 1, toFloat);
+        break;
+      case Slot::Curvature:
+        fill(&cloud.curvature[first], 1, toFloat);
+        break;
       case Slot::Extra:
         fill(&cloud.extraFields[static_cast<std::size_t>(c.extraIndex)].values[first], 1,
              [](T v) { return static_cast<double>(v); });
         break;
-      case Slot::Skip: break;
+      case Slot::Skip:
+        break;
     }
   }
 };
@@ -161,8 +229,8 @@ class Reader {
                                               std::vector<std::size_t>* rowStarts = nullptr) const;
   core::Status readBinaryVerticesWithLists(const ply::Element& e, const ply::VertexLayout& layout, std::size_t& pos,
                                            bool swap, core::PointCloud& cloud);
-  core::Status readBinaryVertices(const ply::Element& e, const ply::VertexLayout& layout, std::size_t pos,
-                                  bool swap, core::PointCloud& cloud);
+  core::Status readBinaryVertices(const ply::Element& e, const ply::VertexLayout& layout, std::size_t pos, bool swap,
+                                  core::PointCloud& cloud);
   core::Status readAsciiBody(const ply::Header& header, int vertexIndex, const ply::VertexLayout* layout,
                              core::PointCloud& cloud);
   core::Status parseAsciiVertex(const ply::VertexLayout& layout, const VertexTarget& target, std::size_t i,
@@ -175,11 +243,11 @@ class Reader {
   std::string m_path;
   PlyReadOptions m_options;
   Eigen::Vector3d m_origin = Eigen::Vector3d::Zero();
-  std::size_t m_vertexBodyOffset = 0;     // binary: first byte of vertex rows
+  std::size_t m_vertexBodyOffset = 0;  // binary: first byte of vertex rows
   std::size_t m_vertexStride = 0;
   std::vector<std::size_t> m_vertexRowStarts;  // binary vertex rows with lists
-  std::vector<LineChunk> m_lineChunks;     // ascii
-  std::uint64_t m_vertexFirstLine = 0;     // ascii: ordinal of the first vertex line
+  std::vector<LineChunk> m_lineChunks;         // ascii
+  std::uint64_t m_vertexFirstLine = 0;         // ascii: ordinal of the first vertex line
 };
 
 // ---- binary ----------------------------------------------------------------------------------
@@ -229,9 +297,10 @@ core::Result<std::size_t> Reader::skipBinaryElement(const ply::Element& e, std::
         n = static_cast<std::int64_t>(swap ? loadScalar<T, true>(m_data + pos) : loadScalar<T, false>(m_data + pos));
       });
       if (n < 0) {
-        return byteError(ErrorCode::InvalidValue,
-                         "element '" + e.name + "' row " + std::to_string(r) + " has a negative list length " + std::to_string(n),
-                         pos);
+        return byteError(
+            ErrorCode::InvalidValue,
+            "element '" + e.name + "' row " + std::to_string(r) + " has a negative list length " + std::to_string(n),
+            pos);
       }
       pos += cs;
       const std::size_t item = core::scalarSize(prop.type);
@@ -274,7 +343,8 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
       axis = c.slot == Slot::X ? 0 : (c.slot == Slot::Y ? 1 : 2);
       visitType(c.type, [&](auto tag) {
         using T = decltype(tag);
-        xyz[axis] = static_cast<double>(swap ? loadScalar<T, true>(rows + c.byteOffset) : loadScalar<T, false>(rows + c.byteOffset));
+        xyz[axis] = static_cast<double>(swap ? loadScalar<T, true>(rows + c.byteOffset)
+                                             : loadScalar<T, false>(rows + c.byteOffset));
       });
     }
     m_origin = originFrom(xyz[0], xyz[1], xyz[2]);
@@ -303,7 +373,8 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
     }
     const std::size_t finished = done.fetch_add(1) + 1;
     if (m_options.progress && (finished % 64 == 0 || finished == blocks)) {
-      core::reportProgress(m_options.progress, static_cast<double>(finished) / static_cast<double>(blocks), "reading vertices");
+      core::reportProgress(m_options.progress, static_cast<double>(finished) / static_cast<double>(blocks),
+                           "reading vertices");
       if (core::cancelRequested(m_options.progress)) cancelled = true;
     }
   });
@@ -369,7 +440,8 @@ const char* parseAs(const char* p, const char* end, double& out) {
     using Wide = std::conditional_t<std::is_signed_v<T>, std::int64_t, std::uint64_t>;
     Wide v;
     p = parseNumber(p, end, v);
-    if (!p || v < static_cast<Wide>(std::numeric_limits<T>::min()) || v > static_cast<Wide>(std::numeric_limits<T>::max())) {
+    if (!p || v < static_cast<Wide>(std::numeric_limits<T>::min()) ||
+        v > static_cast<Wide>(std::numeric_limits<T>::max())) {
       return nullptr;
     }
     out = static_cast<double>(v);
@@ -384,7 +456,9 @@ core::Status Reader::parseAsciiVertex(const ply::VertexLayout& layout, const Ver
     if (c.isList) {
       std::uint64_t n = 0;
       const char* q = parseNumber(p, end, n);
-      if (!q) return lineError(ErrorCode::Malformed, "expected a list length, found '" + std::string(tokenAt(p, end)) + "'", p);
+      if (!q)
+        return lineError(ErrorCode::Malformed, "expected a list length, found '" + std::string(tokenAt(p, end)) + "'",
+                         p);
       p = q;
       for (std::uint64_t k = 0; k < n; ++k) {
         double ignored;
@@ -409,8 +483,8 @@ core::Status Reader::parseAsciiVertex(const ply::VertexLayout& layout, const Ver
       return lineError(token.empty() ? ErrorCode::CountMismatch : ErrorCode::Malformed,
                        token.empty() ? "vertex line has " + std::to_string(valueIndex) + " values, expected " +
                                            std::to_string(layout.columns.size())
-                                     : "property '" + c.name + "' value '" + std::string(token) +
-                                           "' is not a valid " + std::string(core::plyTypeName(c.type)),
+                                     : "property '" + c.name + "' value '" + std::string(token) + "' is not a valid " +
+                                           std::string(core::plyTypeName(c.type)),
                        p);
     }
     p = q;
@@ -433,7 +507,8 @@ core::Status Reader::readAsciiBody(const ply::Header& header, int vertexIndex, c
                                    core::PointCloud& cloud) {
   const char* body = m_data + header.bodyOffset;
   m_lineChunks = indexLines(body, m_data + m_size, 256);
-  const std::uint64_t totalLines = m_lineChunks.empty() ? 0 : m_lineChunks.back().firstLine + m_lineChunks.back().lineCount;
+  const std::uint64_t totalLines =
+      m_lineChunks.empty() ? 0 : m_lineChunks.back().firstLine + m_lineChunks.back().lineCount;
   std::uint64_t declared = 0;
   for (const auto& e : header.elements) declared += e.count;
   if (declared != totalLines) {
@@ -490,34 +565,11 @@ core::Status Reader::readAsciiBody(const ply::Header& header, int vertexIndex, c
 
   ply::allocateVertexArrays(*layout, cloud, count);
   const VertexTarget target{cloud, m_origin};
-  const std::uint64_t last = first + count;
-  std::vector<std::optional<core::Error>> errors(m_lineChunks.size());
-  std::atomic<std::size_t> done{0};
-  std::atomic<bool> cancelled{false};
-  tbb::parallel_for(std::size_t{0}, m_lineChunks.size(), [&](std::size_t k) {
-    const LineChunk& chunk = m_lineChunks[k];
-    if (cancelled.load(std::memory_order_relaxed)) return;
-    if (chunk.firstLine >= last || chunk.firstLine + chunk.lineCount <= first) return;
-    forEachLine(chunk, [&](std::uint64_t ordinal, const char* b, const char* e) {
-      if (ordinal < first) return true;
-      if (ordinal >= last) return false;
-      if (auto s = parseAsciiVertex(*layout, target, static_cast<std::size_t>(ordinal - first), b, e); !s) {
-        errors[k] = s.error();
-        return false;
-      }
-      return true;
-    });
-    const std::size_t finished = done.fetch_add(1) + 1;
-    if (m_options.progress && finished % 8 == 0) {
-      core::reportProgress(m_options.progress, static_cast<double>(finished) / static_cast<double>(m_lineChunks.size()), "parsing vertices");
-      if (core::cancelRequested(m_options.progress)) cancelled = true;
-    }
-  });
-  if (cancelled) return core::makeError(ErrorCode::Cancelled, "cancelled", m_path);
-  for (auto& e : errors) {
-    if (e) return *e;
-  }
-  return {};
+  return parseLinesInParallel(m_lineChunks, first, first + count, m_options.progress, "parsing vertices", m_path,
+                              [&](std::uint64_t ordinal, const char* b, const char* e) {
+                                return parseAsciiVertex(*layout, target, static_cast<std::size_t>(ordinal - first), b,
+                                                        e);
+                              });
 }
 
 // ---- common ----------------------------------------------------------------------------------
@@ -582,23 +634,29 @@ core::Status Reader::read(core::Dataset& dataset) {
     }
   }
   dataset.cloud.origin = m_origin;
-  dataset.sourceFormat = h.encoding == ply::Encoding::Ascii
-                             ? "ply ascii"
-                             : (h.encoding == ply::Encoding::BinaryLittleEndian ? "ply binary_little_endian" : "ply binary_big_endian");
+  dataset.sourceFormat =
+      h.encoding == ply::Encoding::Ascii
+          ? "ply ascii"
+          : (h.encoding == ply::Encoding::BinaryLittleEndian ? "ply binary_little_endian" : "ply binary_big_endian");
 
   const bool binary = h.encoding != ply::Encoding::Ascii;
   auto locate = [&](std::size_t i) {
     if (binary) {
       const std::size_t at = m_vertexRowStarts.empty() ? m_vertexBodyOffset + i * m_vertexStride : m_vertexRowStarts[i];
-      return byteError(ErrorCode::InvalidValue, "vertex " + std::to_string(i) + " has a non-finite coordinate (use --drop-invalid to drop such points)", at);
+      return byteError(
+          ErrorCode::InvalidValue,
+          "vertex " + std::to_string(i) + " has a non-finite coordinate (use --drop-invalid to drop such points)", at);
     }
-    return lineError(ErrorCode::InvalidValue, "vertex " + std::to_string(i) + " has a non-finite or out-of-range coordinate (use --drop-invalid to drop such points)",
+    return lineError(ErrorCode::InvalidValue,
+                     "vertex " + std::to_string(i) +
+                         " has a non-finite or out-of-range coordinate (use --drop-invalid to drop such points)",
                      findLine(m_lineChunks, m_vertexFirstLine + i));
   };
   if (auto s = checkFinite(dataset.cloud, dataset.notes, locate); !s) return s.error();
   for (std::size_t k = 0; k < h.elements.size(); ++k) {
     if (static_cast<int>(k) != vertexIndex && h.elements[k].count > 0) {
-      dataset.notes.push_back("skipped element '" + h.elements[k].name + "' (" + std::to_string(h.elements[k].count) + " rows)");
+      dataset.notes.push_back("skipped element '" + h.elements[k].name + "' (" + std::to_string(h.elements[k].count) +
+                              " rows)");
     }
   }
   if (layout) {

@@ -35,8 +35,7 @@ struct PlyReadOptions {
 [[nodiscard]] core::Status readPlyInto(const std::string& path, core::Dataset& dataset,
                                        const PlyReadOptions& options = {});
 // The same on bytes in memory; `name` only appears in messages (fuzz targets, tests).
-[[nodiscard]] core::Result<core::Dataset> readPlyBuffer(const char* data, std::size_t size,
-                                                        const std::string& name,
+[[nodiscard]] core::Result<core::Dataset> readPlyBuffer(const char* data, std::size_t size, const std::string& name,
                                                         const PlyReadOptions& options = {});
 
 }  // namespace pcan::io

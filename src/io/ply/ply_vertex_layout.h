@@ -24,7 +24,7 @@ struct Column {
 };
 
 struct VertexLayout {
-  std::vector<Column> columns;  // one per property, in file order
+  std::vector<Column> columns;         // one per property, in file order
   bool coordinatesNeedOrigin = false;  // x/y/z stored as double or as 32-bit integers
 };
 

@@ -1,12 +1,12 @@
 // PLY writer: docs/formats.md, "PLY". Rows are formatted in parallel blocks, written in order.
 #include "io/ply/ply_writer.h"
 
+#include <tbb/parallel_for.h>
+
 #include <array>
 #include <charconv>
 #include <cstring>
 #include <functional>
-
-#include <tbb/parallel_for.h>
 
 #include "io/common/atomic_file.h"
 
@@ -50,14 +50,30 @@ void appendAs(std::string& out, ScalarType type, double v, bool ascii) {
     }
   };
   switch (type) {
-    case ScalarType::Int8: emit(static_cast<std::int8_t>(v)); break;
-    case ScalarType::UInt8: emit(static_cast<std::uint8_t>(v)); break;
-    case ScalarType::Int16: emit(static_cast<std::int16_t>(v)); break;
-    case ScalarType::UInt16: emit(static_cast<std::uint16_t>(v)); break;
-    case ScalarType::Int32: emit(static_cast<std::int32_t>(v)); break;
-    case ScalarType::UInt32: emit(static_cast<std::uint32_t>(v)); break;
-    case ScalarType::Float32: emit(static_cast<float>(v)); break;
-    case ScalarType::Float64: emit(v); break;
+    case ScalarType::Int8:
+      emit(static_cast<std::int8_t>(v));
+      break;
+    case ScalarType::UInt8:
+      emit(static_cast<std::uint8_t>(v));
+      break;
+    case ScalarType::Int16:
+      emit(static_cast<std::int16_t>(v));
+      break;
+    case ScalarType::UInt16:
+      emit(static_cast<std::uint16_t>(v));
+      break;
+    case ScalarType::Int32:
+      emit(static_cast<std::int32_t>(v));
+      break;
+    case ScalarType::UInt32:
+      emit(static_cast<std::uint32_t>(v));
+      break;
+    case ScalarType::Float32:
+      emit(static_cast<float>(v));
+      break;
+    case ScalarType::Float64:
+      emit(v);
+      break;
   }
 }
 
@@ -66,9 +82,12 @@ std::vector<OutProperty> chooseProperties(const core::PointCloud& c) {
   const bool needDouble = c.origin != Eigen::Vector3d::Zero();
   const ScalarType coordType = needDouble ? ScalarType::Float64 : ScalarType::Float32;
   // Coordinates: with a zero origin the float offset is the value itself, written exactly.
-  props.push_back({"x", coordType, [&c](std::size_t i) { return c.origin.x() + static_cast<double>(c.positions[i].x); }});
-  props.push_back({"y", coordType, [&c](std::size_t i) { return c.origin.y() + static_cast<double>(c.positions[i].y); }});
-  props.push_back({"z", coordType, [&c](std::size_t i) { return c.origin.z() + static_cast<double>(c.positions[i].z); }});
+  props.push_back(
+      {"x", coordType, [&c](std::size_t i) { return c.origin.x() + static_cast<double>(c.positions[i].x); }});
+  props.push_back(
+      {"y", coordType, [&c](std::size_t i) { return c.origin.y() + static_cast<double>(c.positions[i].y); }});
+  props.push_back(
+      {"z", coordType, [&c](std::size_t i) { return c.origin.z() + static_cast<double>(c.positions[i].z); }});
   if (c.hasNormals()) {
     props.push_back({"nx", ScalarType::Float32, [&c](std::size_t i) { return static_cast<double>(c.normals[i].x); }});
     props.push_back({"ny", ScalarType::Float32, [&c](std::size_t i) { return static_cast<double>(c.normals[i].y); }});
@@ -79,9 +98,14 @@ std::vector<OutProperty> chooseProperties(const core::PointCloud& c) {
     props.push_back({"green", ScalarType::UInt8, [&c](std::size_t i) { return static_cast<double>(c.colours[i].g); }});
     props.push_back({"blue", ScalarType::UInt8, [&c](std::size_t i) { return static_cast<double>(c.colours[i].b); }});
   }
-  if (c.hasAlpha()) props.push_back({"alpha", ScalarType::UInt8, [&c](std::size_t i) { return static_cast<double>(c.alpha[i]); }});
-  if (c.hasIntensity()) props.push_back({"intensity", ScalarType::Float32, [&c](std::size_t i) { return static_cast<double>(c.intensity[i]); }});
-  if (c.hasCurvature()) props.push_back({"curvature", ScalarType::Float32, [&c](std::size_t i) { return static_cast<double>(c.curvature[i]); }});
+  if (c.hasAlpha())
+    props.push_back({"alpha", ScalarType::UInt8, [&c](std::size_t i) { return static_cast<double>(c.alpha[i]); }});
+  if (c.hasIntensity())
+    props.push_back(
+        {"intensity", ScalarType::Float32, [&c](std::size_t i) { return static_cast<double>(c.intensity[i]); }});
+  if (c.hasCurvature())
+    props.push_back(
+        {"curvature", ScalarType::Float32, [&c](std::size_t i) { return static_cast<double>(c.curvature[i]); }});
   if (c.hasScanGrid()) {
     props.push_back({"scan", ScalarType::UInt16, [&c](std::size_t i) { return static_cast<double>(c.scanIndex[i]); }});
     props.push_back({"row", ScalarType::UInt32, [&c](std::size_t i) { return static_cast<double>(c.row[i]); }});
@@ -133,8 +157,7 @@ core::Status writePly(const std::string& path, const core::PointCloud& cloud, co
   if (auto s = out.write(makeHeader(cloud, props, options)); !s) return s;
 
   const bool fast = !options.ascii && cloud.origin == Eigen::Vector3d::Zero() && !cloud.hasAlpha() &&
-                    !cloud.hasIntensity() && !cloud.hasCurvature() && !cloud.hasScanGrid() &&
-                    cloud.extraFields.empty();
+                    !cloud.hasIntensity() && !cloud.hasCurvature() && !cloud.hasScanGrid() && cloud.extraFields.empty();
   const std::size_t n = cloud.pointCount();
   constexpr std::size_t kBlock = 1 << 16;
   constexpr std::size_t kBlocksPerRound = 8;  // formatted in parallel, then written in order
@@ -160,8 +183,10 @@ core::Status writePly(const std::string& path, const core::PointCloud& cloud, co
     for (const auto& buf : buffers) {
       if (auto s = out.write(buf); !s) return s;
     }
-    core::reportProgress(options.progress, static_cast<double>(std::min(n, roundStart + kBlock * kBlocksPerRound)) / static_cast<double>(n),
-                         "writing PLY");
+    core::reportProgress(
+        options.progress,
+        static_cast<double>(std::min(n, roundStart + kBlock * kBlocksPerRound)) / static_cast<double>(n),
+        "writing PLY");
     if (core::cancelRequested(options.progress)) return core::makeError(core::ErrorCode::Cancelled, "cancelled", path);
   }
   return out.commit();

@@ -3,15 +3,16 @@
 // line's point number known from the chunk's first line), then compact valid points per scan.
 #include "io/ptx/ptx_reader.h"
 
+#include <tbb/parallel_for.h>
+
 #include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <optional>
 
-#include <tbb/parallel_for.h>
-
 #include "io/common/mapped_file.h"
+#include "io/common/parallel_lines.h"
 #include "io/common/text_scan.h"
 
 namespace pcan::io {
@@ -29,7 +30,7 @@ struct ScanHeader {
   Eigen::Matrix3d axes;
   Eigen::Matrix4d registration;
   std::uint64_t firstPointLine = 0;  // line ordinal of point 0
-  int valuesPerLine = 0;            // 3, 4, 6 or 7
+  int valuesPerLine = 0;             // 3, 4, 6 or 7
 };
 
 struct ScanPixels {  // per point line, in file order, before compaction
@@ -39,8 +40,7 @@ struct ScanPixels {  // per point line, in file order, before compaction
 
 class Reader {
  public:
-  Reader(const char* data, std::size_t size, std::string path, const PtxReadOptions& options,
-         std::size_t firstMap)
+  Reader(const char* data, std::size_t size, std::string path, const PtxReadOptions& options, std::size_t firstMap)
       : m_data(data), m_size(size), m_path(std::move(path)), m_options(options), m_firstMap(firstMap) {}
 
   // Appends this file's scans to `dataset`; `originSet` tells whether the dataset's origin is fixed.
@@ -83,8 +83,9 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
     const char* e = lineEnd(p);
     const char* q = parseNumber(p, e, out);
     if (!q || skipBlanks(q, e) != e) {
-      return lineError(ErrorCode::Malformed, std::string("expected the number of ") + what + ", found '" +
-                                                 std::string(tokenAt(p, e)) + "'", p);
+      return lineError(ErrorCode::Malformed,
+                       std::string("expected the number of ") + what + ", found '" + std::string(tokenAt(p, e)) + "'",
+                       p);
     }
     return {};
   };
@@ -104,8 +105,8 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
       p = q;
     }
     if (skipBlanks(p, e) != e) {
-      return lineError(ErrorCode::Malformed, std::string("expected ") + std::to_string(count) + " numbers (" + what +
-                                                 "), found more",
+      return lineError(ErrorCode::Malformed,
+                       std::string("expected ") + std::to_string(count) + " numbers (" + what + "), found more",
                        lineBegin);
     }
     return {};
@@ -138,8 +139,8 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
   const std::uint64_t body = firstLine + kHeaderLines;
   if (points > totalLines - body) {
     return lineError(ErrorCode::CountMismatch,
-                     "scan declares " + std::to_string(cols) + " columns x " + std::to_string(rows) + " rows = " +
-                         std::to_string(points) + " points but only " + std::to_string(totalLines - body) +
+                     "scan declares " + std::to_string(cols) + " columns x " + std::to_string(rows) +
+                         " rows = " + std::to_string(points) + " points but only " + std::to_string(totalLines - body) +
                          " lines follow",
                      lineStart(firstLine));
   }
@@ -236,95 +237,76 @@ core::Status Reader::parsePoints(const ScanHeader& h, const Eigen::Vector3d& ori
   pixels.isValid.resize(points);
   const Eigen::Matrix4d& m = h.registration;
   const bool dropNonFinite = m_options.dropNonFinite;
-  std::vector<std::optional<core::Error>> errors(m_chunks.size());
-  std::atomic<bool> cancelled{false};
-  std::atomic<std::size_t> done{0};
-
-  tbb::parallel_for(std::size_t{0}, m_chunks.size(), [&](std::size_t c) {
-    const LineChunk& chunk = m_chunks[c];
-    if (cancelled.load(std::memory_order_relaxed)) return;
-    if (chunk.firstLine >= last || chunk.firstLine + chunk.lineCount <= first) return;
-    forEachLine(chunk, [&](std::uint64_t ordinal, const char* p, const char* e) {
-      if (ordinal < first) return true;
-      if (ordinal >= last) return false;
-      const std::uint64_t k = ordinal - first;
-      const std::uint64_t pixel = (k % h.rows) * h.cols + k / h.rows;
-      double v[7] = {0, 0, 0, 0, 0, 0, 0};
-      const char* q = p;
-      int got = 0;
-      for (; got < layout; ++got) {
-        const char* next = parseNumber(q, e, v[got]);
-        if (!next) break;
-        q = next;
-      }
-      const bool isZero = got >= 3 && v[0] == 0 && v[1] == 0 && v[2] == 0;
-      if (got < layout && !(isZero && skipBlanks(q, e) == e)) {
-        const auto token = tokenAt(q, e);
-        errors[c] = lineError(token.empty() ? ErrorCode::CountMismatch : ErrorCode::Malformed,
-                              token.empty() ? "point line has " + std::to_string(got) + " values, expected " +
-                                                  std::to_string(layout) + " like the scan's first point"
-                                            : "expected a number, found '" + std::string(token) + "'",
-                              p);
-        return false;
-      }
-      if (skipBlanks(q, e) != e) {
-        errors[c] = lineError(ErrorCode::CountMismatch,
-                              "point line has more than the " + std::to_string(layout) + " values of the scan's first point", p);
-        return false;
-      }
-      bool valid = !isZero;
-      const bool finite = std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-      if (!finite) {
-        if (!dropNonFinite) {
-          errors[c] = lineError(ErrorCode::InvalidValue, "point has a non-finite coordinate (use --drop-invalid to make such points invalid pixels)", p);
-          return false;
+  core::ProgressRange progress(m_options.progress, static_cast<double>(scanNumber) / static_cast<double>(scanTotal),
+                               static_cast<double>(scanNumber + 1) / static_cast<double>(scanTotal));
+  return parseLinesInParallel(
+      m_chunks, first, last, m_options.progress ? &progress : nullptr, "parsing PTX points", m_path,
+      [&](std::uint64_t ordinal, const char* p, const char* e) -> core::Status {
+        const std::uint64_t k = ordinal - first;
+        const std::uint64_t pixel = (k % h.rows) * h.cols + k / h.rows;
+        double v[7] = {0, 0, 0, 0, 0, 0, 0};
+        const char* q = p;
+        int got = 0;
+        for (; got < layout; ++got) {
+          const char* next = parseNumber(q, e, v[got]);
+          if (!next) break;
+          q = next;
         }
-        valid = false;
-      }
-      const int colourAt = hasIntensity ? 4 : 3;
-      map.intensity[pixel] = hasIntensity ? static_cast<float>(v[3]) : 0.0f;
-      if (hasColour) {
-        for (int ch = 0; ch < 3; ++ch) {
-          const double x = v[colourAt + ch];
-          if (!(x >= 0 && x <= 255)) {
-            errors[c] = lineError(ErrorCode::InvalidValue, "colour value " + formatNumber(x) + " is outside 0..255", p);
-            return false;
-          }
+        const bool isZero = got >= 3 && v[0] == 0 && v[1] == 0 && v[2] == 0;
+        if (got < layout && !(isZero && skipBlanks(q, e) == e)) {
+          const auto token = tokenAt(q, e);
+          return lineError(token.empty() ? ErrorCode::CountMismatch : ErrorCode::Malformed,
+                           token.empty() ? "point line has " + std::to_string(got) + " values, expected " +
+                                               std::to_string(layout) + " like the scan's first point"
+                                         : "expected a number, found '" + std::string(token) + "'",
+                           p);
         }
-        map.colours[pixel] = {static_cast<std::uint8_t>(v[colourAt]), static_cast<std::uint8_t>(v[colourAt + 1]),
-                              static_cast<std::uint8_t>(v[colourAt + 2])};
-      } else {
-        map.colours[pixel] = {0, 0, 0};
-      }
-      pixels.isValid[k] = valid ? 1 : 0;
-      if (valid) {
-        const Eigen::Vector3d g = (m * Eigen::Vector4d(v[0], v[1], v[2], 1.0)).head<3>() - origin;
-        const core::Vec3f offset{static_cast<float>(g.x()), static_cast<float>(g.y()), static_cast<float>(g.z())};
-        if (!std::isfinite(offset.x) || !std::isfinite(offset.y) || !std::isfinite(offset.z)) {
+        if (skipBlanks(q, e) != e) {
+          return lineError(
+              ErrorCode::CountMismatch,
+              "point line has more than the " + std::to_string(layout) + " values of the scan's first point", p);
+        }
+        bool valid = !isZero;
+        const bool finite = std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+        if (!finite) {
           if (!dropNonFinite) {
-            errors[c] = lineError(ErrorCode::InvalidValue, "point lies too far from the origin to be stored (use --drop-invalid to make such points invalid pixels)", p);
-            return false;
+            return lineError(
+                ErrorCode::InvalidValue,
+                "point has a non-finite coordinate (use --drop-invalid to make such points invalid pixels)", p);
           }
-          pixels.isValid[k] = 0;
+          valid = false;
         }
-        pixels.position[k] = offset;
-      }
-      return true;
-    });
-    const std::size_t finished = done.fetch_add(1) + 1;
-    if (m_options.progress && finished % 8 == 0) {
-      core::reportProgress(m_options.progress,
-                           (static_cast<double>(scanNumber) + static_cast<double>(finished) / static_cast<double>(m_chunks.size())) /
-                               static_cast<double>(scanTotal),
-                           "parsing PTX points");
-      if (core::cancelRequested(m_options.progress)) cancelled = true;
-    }
-  });
-  if (cancelled) return core::makeError(ErrorCode::Cancelled, "cancelled", m_path);
-  for (auto& e : errors) {
-    if (e) return *e;
-  }
-  return {};
+        const int colourAt = hasIntensity ? 4 : 3;
+        map.intensity[pixel] = hasIntensity ? static_cast<float>(v[3]) : 0.0f;
+        if (hasColour) {
+          for (int ch = 0; ch < 3; ++ch) {
+            const double x = v[colourAt + ch];
+            if (!(x >= 0 && x <= 255)) {
+              return lineError(ErrorCode::InvalidValue, "colour value " + formatNumber(x) + " is outside 0..255", p);
+            }
+          }
+          map.colours[pixel] = {static_cast<std::uint8_t>(v[colourAt]), static_cast<std::uint8_t>(v[colourAt + 1]),
+                                static_cast<std::uint8_t>(v[colourAt + 2])};
+        } else {
+          map.colours[pixel] = {0, 0, 0};
+        }
+        pixels.isValid[k] = valid ? 1 : 0;
+        if (valid) {
+          const Eigen::Vector3d g = (m * Eigen::Vector4d(v[0], v[1], v[2], 1.0)).head<3>() - origin;
+          const core::Vec3f offset{static_cast<float>(g.x()), static_cast<float>(g.y()), static_cast<float>(g.z())};
+          if (!std::isfinite(offset.x) || !std::isfinite(offset.y) || !std::isfinite(offset.z)) {
+            if (!dropNonFinite) {
+              return lineError(ErrorCode::InvalidValue,
+                               "point lies too far from the origin to be stored (use --drop-invalid to make such "
+                               "points invalid pixels)",
+                               p);
+            }
+            pixels.isValid[k] = 0;
+          }
+          pixels.position[k] = offset;
+        }
+        return {};
+      });
 }
 
 // Moves the valid points of one scan (file order) into the cloud and links pixels to them.

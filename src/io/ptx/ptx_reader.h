@@ -29,8 +29,7 @@ struct PtxReadOptions {
 [[nodiscard]] core::Result<core::Dataset> readPtx(const std::vector<std::string>& paths,
                                                   const PtxReadOptions& options = {});
 // One buffer in memory; `name` only appears in messages (fuzz targets, tests).
-[[nodiscard]] core::Result<core::Dataset> readPtxBuffer(const char* data, std::size_t size,
-                                                        const std::string& name,
+[[nodiscard]] core::Result<core::Dataset> readPtxBuffer(const char* data, std::size_t size, const std::string& name,
                                                         const PtxReadOptions& options = {});
 
 }  // namespace pcan::io

@@ -229,7 +229,7 @@ class Reader {
                                               std::vector<std::size_t>* rowStarts = nullptr) const;
   core::Status readBinaryVerticesWithLists(const ply::Element& e, const ply::VertexLayout& layout, std::size_t& pos,
                                            bool swap, core::PointCloud& cloud);
-  core::Status readBinaryVertices(const ply::Element& e, const ply::VertexLayout& layout, std::size_t pos, bool swap,
+  core::Status readBinaryVertices(const ply::Element& e, ply::VertexLayout& layout, std::size_t pos, bool swap,
                                   core::PointCloud& cloud);
   core::Status readAsciiBody(const ply::Header& header, int vertexIndex, const ply::VertexLayout* layout,
                              core::PointCloud& cloud);
@@ -246,11 +246,63 @@ class Reader {
   std::size_t m_vertexBodyOffset = 0;  // binary: first byte of vertex rows
   std::size_t m_vertexStride = 0;
   std::vector<std::size_t> m_vertexRowStarts;  // binary vertex rows with lists
+  bool m_mayHoldNonFinite = true;              // cleared by a binary pass that checked every block
   std::vector<LineChunk> m_lineChunks;         // ascii
   std::uint64_t m_vertexFirstLine = 0;         // ascii: ordinal of the first vertex line
 };
 
 // ---- binary ----------------------------------------------------------------------------------
+
+// Three adjacent properties that fill one packed triple as they are (float x y z with a zero origin,
+// float nx ny nz, uchar red green blue, all native byte order): one 12- or 3-byte copy per row
+// instead of three converting loads. This is the layout almost every PLY writer emits.
+struct TripleGroup {
+  std::size_t byteOffset;
+  char* destination;  // first element of the target array
+  std::size_t bytes;  // 12 or 3
+};
+
+std::vector<TripleGroup> findTripleGroups(ply::VertexLayout& layout, bool swap, core::PointCloud& cloud) {
+  std::vector<TripleGroup> groups;
+  if (swap) return groups;
+  auto& cols = layout.columns;
+  for (std::size_t k = 0; k + 2 < cols.size(); ++k) {
+    const Slot s = cols[k].slot;
+    const bool adjacent = cols[k + 1].byteOffset == cols[k].byteOffset + core::scalarSize(cols[k].type) &&
+                          cols[k + 2].byteOffset == cols[k + 1].byteOffset + core::scalarSize(cols[k + 1].type);
+    auto same = [&](Slot a, Slot b, Slot c, core::ScalarType t) {
+      return cols[k].slot == a && cols[k + 1].slot == b && cols[k + 2].slot == c && cols[k].type == t &&
+             cols[k + 1].type == t && cols[k + 2].type == t;
+    };
+    char* dst = nullptr;
+    std::size_t bytes = 0;
+    if (same(Slot::X, Slot::Y, Slot::Z, core::ScalarType::Float32) && !layout.coordinatesNeedOrigin) {
+      dst = reinterpret_cast<char*>(cloud.positions.data());
+      bytes = 12;
+    } else if (same(Slot::NormalX, Slot::NormalY, Slot::NormalZ, core::ScalarType::Float32)) {
+      dst = reinterpret_cast<char*>(cloud.normals.data());
+      bytes = 12;
+    } else if (same(Slot::Red, Slot::Green, Slot::Blue, core::ScalarType::UInt8)) {
+      dst = reinterpret_cast<char*>(cloud.colours.data());
+      bytes = 3;
+    }
+    if (!dst || !adjacent || s == Slot::Skip) continue;
+    groups.push_back({cols[k].byteOffset, dst, bytes});
+    for (std::size_t j = k; j < k + 3; ++j) cols[j].isCopiedAsGroup = true;
+    k += 2;
+  }
+  return groups;
+}
+
+void copyTriples(const TripleGroup& g, const char* rows, std::size_t stride, std::size_t first, std::size_t count) {
+  const char* src = rows + g.byteOffset;
+  char* dst = g.destination + first * g.bytes;
+  if (g.bytes == 12) {
+    for (std::size_t k = 0; k < count; ++k) std::memcpy(dst + k * 12, src + k * stride, 12);
+  } else {
+    for (std::size_t k = 0; k < count; ++k) std::memcpy(dst + k * 3, src + k * stride, 3);
+  }
+}
 
 core::Result<std::size_t> Reader::skipBinaryElement(const ply::Element& e, std::size_t pos, bool swap,
                                                     std::vector<std::size_t>* rowStarts) const {
@@ -320,8 +372,8 @@ core::Result<std::size_t> Reader::skipBinaryElement(const ply::Element& e, std::
   return pos;
 }
 
-core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::VertexLayout& layout, std::size_t pos,
-                                        bool swap, core::PointCloud& cloud) {
+core::Status Reader::readBinaryVertices(const ply::Element& e, ply::VertexLayout& layout, std::size_t pos, bool swap,
+                                        core::PointCloud& cloud) {
   const std::size_t stride = e.fixedRowBytes();
   const std::size_t left = m_size - pos;
   if (e.count > left / stride) {
@@ -351,6 +403,8 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
   }
   ply::allocateVertexArrays(layout, cloud, count);
   const VertexTarget target{cloud, m_origin};
+  const auto groups = findTripleGroups(layout, swap, cloud);
+  std::atomic<bool> sawNonFinite{false};
 
   constexpr std::size_t kBlock = 8192;  // rows per block: a few hundred KiB, stays in L2
   const std::size_t blocks = (count + kBlock - 1) / kBlock;
@@ -360,8 +414,9 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
     if (cancelled.load(std::memory_order_relaxed)) return;
     const std::size_t first = b * kBlock;
     const std::size_t n = std::min(kBlock, count - first);
+    for (const auto& group : groups) copyTriples(group, rows + first * stride, stride, first, n);
     for (const auto& c : layout.columns) {
-      if (c.slot == Slot::Skip) continue;
+      if (c.slot == Slot::Skip || c.isCopiedAsGroup) continue;
       visitType(c.type, [&](auto tag) {
         using T = decltype(tag);
         if (swap) {
@@ -371,6 +426,11 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
         }
       });
     }
+    // Check the block's coordinates while they are in cache; the slow path locates or drops them.
+    for (std::size_t i = first; i < first + n; ++i) {
+      const core::Vec3f& p = cloud.positions[i];
+      if (!std::isfinite(p.x + p.y + p.z)) sawNonFinite.store(true, std::memory_order_relaxed);
+    }
     const std::size_t finished = done.fetch_add(1) + 1;
     if (m_options.progress && (finished % 64 == 0 || finished == blocks)) {
       core::reportProgress(m_options.progress, static_cast<double>(finished) / static_cast<double>(blocks),
@@ -379,6 +439,7 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, const ply::Vertex
     }
   });
   if (cancelled) return core::makeError(ErrorCode::Cancelled, "cancelled", m_path);
+  m_mayHoldNonFinite = sawNonFinite.load();
   return {};
 }
 
@@ -652,7 +713,9 @@ core::Status Reader::read(core::Dataset& dataset) {
                          " has a non-finite or out-of-range coordinate (use --drop-invalid to drop such points)",
                      findLine(m_lineChunks, m_vertexFirstLine + i));
   };
-  if (auto s = checkFinite(dataset.cloud, dataset.notes, locate); !s) return s.error();
+  if (m_mayHoldNonFinite) {
+    if (auto s = checkFinite(dataset.cloud, dataset.notes, locate); !s) return s.error();
+  }
   for (std::size_t k = 0; k < h.elements.size(); ++k) {
     if (static_cast<int>(k) != vertexIndex && h.elements[k].count > 0) {
       dataset.notes.push_back("skipped element '" + h.elements[k].name + "' (" + std::to_string(h.elements[k].count) +

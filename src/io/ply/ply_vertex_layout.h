@@ -19,8 +19,9 @@ struct Column {
   core::ScalarType type = core::ScalarType::Float32;
   bool isList = false;
   core::ScalarType listCountType = core::ScalarType::UInt8;
-  std::size_t byteOffset = 0;  // within a binary row (fixed-size rows only)
-  int extraIndex = -1;         // index into PointCloud::extraFields for Slot::Extra
+  std::size_t byteOffset = 0;    // within a binary row (fixed-size rows only)
+  int extraIndex = -1;           // index into PointCloud::extraFields for Slot::Extra
+  bool isCopiedAsGroup = false;  // binary fast path copies it with its two neighbours
 };
 
 struct VertexLayout {

@@ -5,11 +5,14 @@
 //
 // Benchmarks, for each file (missing ones are reported as errors, not run):
 //   bytes/FILE         read() of the whole file into a buffer allocated once: the floor, like cat
-//   load/FILE          readPly / readPtx, best case: glibc hands the same (already touched) pages back
-//                      to the next iteration when the arrays are under its 32 MiB mmap threshold
-//   load_fresh/FILE    the same with every large array in fresh pages (M_MMAP_THRESHOLD forced low),
-//                      what the first load in a process costs; registered last because mallopt()
-//                      changes the rest of the process
+//   load/FILE          readPly / readPtx into a new Dataset each iteration. Whether its pages are
+//                      fresh is up to glibc: arrays over 32 MiB (10 M points) are always mmapped
+//                      anew; smaller ones come back already touched once earlier frees have raised
+//                      glibc's mmap and trim thresholds (the `faults` counter tells which happened)
+//   reload/FILE        readPlyInto the same Dataset every iteration (PLY only): no fresh pages at all
+//   load_fresh/FILE    the same as load/ with every large array in fresh pages (M_MMAP_THRESHOLD
+//                      forced low), what the first load in a process costs; registered last because
+//                      mallopt() changes the rest of the process
 // Counters: points/s and bytes/s (rates), faults = minor page faults per iteration.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
@@ -54,7 +57,7 @@ bool warmPageCache(const std::string& path, std::vector<char>& buffer) {
   return got == size;
 }
 
-enum class Kind { Bytes, Load, LoadFresh };
+enum class Kind { Bytes, Load, Reload, LoadFresh };
 
 void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
   const std::string path = dataDir() + "/" + name;
@@ -70,7 +73,16 @@ void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
     mallopt(M_MMAP_THRESHOLD, 128 * 1024);
     mallopt(M_TRIM_THRESHOLD, 128 * 1024);
   }
+  if (kind == Kind::Reload && ptx) {
+    state.SkipWithError("no readPtxInto: PTX has no reload variant");
+    return;
+  }
   if (kind != Kind::Bytes) buffer = {};
+  pcan::core::Dataset reused;  // Kind::Reload: loaded once untimed, so every timed load reuses its memory
+  if (kind == Kind::Reload && !pcan::io::readPlyInto(path, reused)) {
+    state.SkipWithError(("cannot load " + path).c_str());
+    return;
+  }
   std::size_t points = 0;
   long faults = 0;
   for (auto _ : state) {
@@ -86,6 +98,13 @@ void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
         break;
       }
       points = 0;
+    } else if (kind == Kind::Reload) {
+      if (auto st = pcan::io::readPlyInto(path, reused); !st) {
+        state.SkipWithError(st.error().describe().c_str());
+        break;
+      }
+      points = reused.cloud.pointCount();
+      benchmark::DoNotOptimize(reused.cloud.positions.data());
     } else {
       auto loaded = ptx ? pcan::io::readPtx({path}) : pcan::io::readPly(path);
       if (!loaded) {
@@ -118,8 +137,9 @@ const std::vector<std::string> kFiles{
 
 int main(int argc, char** argv) {
   for (const auto& [prefix, kind] : {std::pair{"bytes/", Kind::Bytes}, std::pair{"load/", Kind::Load},
-                                     std::pair{"load_fresh/", Kind::LoadFresh}}) {
+                                     std::pair{"reload/", Kind::Reload}, std::pair{"load_fresh/", Kind::LoadFresh}}) {
     for (const auto& file : kFiles) {
+      if (kind == Kind::Reload && file.ends_with(".ptx")) continue;
       benchmark::RegisterBenchmark((prefix + file).c_str(), BM_File, file, kind)
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)

@@ -22,6 +22,7 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
 )
 pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
   io/atomic_file_test.cpp
+  io/text_scan_test.cpp
   io/ply_reader_test.cpp
   io/ply_writer_test.cpp
   io/ptx_reader_test.cpp

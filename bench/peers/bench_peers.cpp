@@ -5,6 +5,7 @@
 //
 // Loaders:
 //   pcan     pcan::io::readPly / readPtx (both cores)
+//   pcan-reload  pcan::io::readPlyInto one Dataset kept across the runs (reuses its memory)
 //   pcl      pcl::io::loadPLYFile into pcl::PointCloud<pcl::PointXYZRGBNormal>: the typed cloud a PCL
 //            program works on (parse into PCLPointCloud2, then fromPCLPointCloud2)
 //   pcl2     pcl::io::loadPLYFile into pcl::PCLPointCloud2: PCL's raw blob, its fastest path
@@ -65,6 +66,17 @@ std::vector<Loader> loaders() {
          keep = d;
          return n;
        }},
+      {"pcan-reload",  // readPlyInto one Dataset kept across runs: "best" is a reload into reused memory
+       [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
+         static pcan::core::Dataset reused;
+         if (isPtx(path)) return std::nullopt;
+         if (auto s = pcan::io::readPlyInto(path, reused); !s) {
+           std::cerr << s.error().describe() << "\n";
+           return std::nullopt;
+         }
+         keep.reset();
+         return reused.cloud.pointCount();
+       }},
       {"pcl",
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
          if (isPtx(path)) return std::nullopt;
@@ -121,14 +133,14 @@ int main(int argc, char** argv) {
     } else if (arg == "--tsv") {
       tsv = true;
     } else if (!arg.empty() && arg[0] == '-') {
-      std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcl|pcl2|open3d] [--tsv] FILE...\n";
+      std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcan-reload|pcl|pcl2|open3d] [--tsv] FILE...\n";
       return 2;
     } else {
       files.push_back(arg);
     }
   }
   if (files.empty()) {
-    std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcl|pcl2|open3d] [--tsv] FILE...\n";
+    std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcan-reload|pcl|pcl2|open3d] [--tsv] FILE...\n";
     return 2;
   }
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // "no curvature field" warnings per load

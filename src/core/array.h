@@ -6,7 +6,11 @@
 // first-touch every fresh page serially (about 2-15 us per 4 KiB page on our VMs), which costs more
 // than parsing a binary file. Callers must write every element they resize into.
 
+#include <sys/mman.h>
+
+#include <cstdint>
 #include <memory>
+#include <new>
 #include <type_traits>
 #include <vector>
 
@@ -21,6 +25,27 @@ struct DefaultInitAllocator : std::allocator<T> {
   DefaultInitAllocator() = default;
   template <typename U>
   DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+
+  // Arrays of 2 MiB and more get their own 2 MiB-aligned mapping with MADV_HUGEPAGE: the first
+  // touch then costs one fault per 2 MiB instead of one per 4 KiB.
+  static constexpr std::size_t kHuge = std::size_t{2} << 20;
+  static std::size_t mappedBytes(std::size_t n) { return (n * sizeof(T) + kHuge - 1) / kHuge * kHuge; }
+  T* allocate(std::size_t n) {
+    if (n * sizeof(T) < kHuge) return std::allocator<T>::allocate(n);
+    const std::size_t len = mappedBytes(n);
+    void* raw = ::mmap(nullptr, len + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const auto r = reinterpret_cast<std::uintptr_t>(raw);
+    const std::uintptr_t a = (r + kHuge - 1) / kHuge * kHuge;
+    if (a > r) ::munmap(raw, a - r);
+    if (r + kHuge > a) ::munmap(reinterpret_cast<void*>(a + len), r + kHuge - a);
+    ::madvise(reinterpret_cast<void*>(a), len, MADV_HUGEPAGE);
+    return reinterpret_cast<T*>(a);
+  }
+  void deallocate(T* p, std::size_t n) {
+    if (n * sizeof(T) < kHuge) return std::allocator<T>::deallocate(p, n);
+    ::munmap(p, mappedBytes(n));
+  }
 
   template <typename U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace pcan::io {
@@ -28,10 +29,59 @@ inline const char* skipBlanks(const char* p, const char* end) {
 
 // Reads one number at p (after blanks); accepts a leading '+'. Returns the position after it, or
 // nullptr when the text there is not a number of this type (or overflows it).
+// Plain decimals ("-12.345678", no exponent) with few enough digits that one IEEE division gives
+// the correctly rounded value (Clinger's fast path): the same result as from_chars, several times
+// faster. Returns nullptr to send anything else to from_chars.
+template <typename T>
+inline const char* parseSimpleDecimal(const char* p, const char* end, T& out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* q = p;
+  const bool negative = q < end && *q == '-';
+  q += negative;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction = 0;
+  const char* first = q;
+  while (q < end && static_cast<unsigned char>(*q - '0') < 10) {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+    ++digits;
+    ++q;
+  }
+  const bool hasInteger = q > first;
+  if (q < end && *q == '.') {
+    ++q;
+    const char* f = q;
+    while (q < end && static_cast<unsigned char>(*q - '0') < 10) {
+      mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+      ++digits;
+      ++q;
+    }
+    fraction = static_cast<int>(q - f);
+    if (!hasInteger && fraction == 0) return nullptr;
+  } else if (!hasInteger) {
+    return nullptr;
+  }
+  if (q < end && !isBlankChar(*q) && *q != '\n') return nullptr;  // exponent, letters: from_chars decides
+  if (digits > 19) return nullptr;
+  if constexpr (std::is_same_v<T, float>) {
+    if (mantissa > (std::uint64_t{1} << 24) || fraction > 10) return nullptr;
+    float v = static_cast<float>(mantissa) / static_cast<float>(kPow10[fraction]);
+    out = negative ? -v : v;
+  } else {
+    if (mantissa > (std::uint64_t{1} << 53) || fraction > 22) return nullptr;
+    double v = static_cast<double>(mantissa) / kPow10[fraction];
+    out = negative ? -v : v;
+  }
+  return q;
+}
+
 template <typename T>
 inline const char* parseNumber(const char* p, const char* end, T& out) {
   p = skipBlanks(p, end);
   if (p < end && *p == '+') ++p;
+  if constexpr (std::is_same_v<T, float> || std::is_same_v<T, double>) {
+    if (const char* q = parseSimpleDecimal(p, end, out)) return q;
+  }
   auto [next, ec] = std::from_chars(p, end, out);
   if (ec != std::errc() || next == p) return nullptr;
   // A number must end at a separator, not run into letters ("1.5abc").

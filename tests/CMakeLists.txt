@@ -4,7 +4,8 @@ add_library(pcan_test_support STATIC support/test_support.cpp)
 target_include_directories(pcan_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pcan_test_support PUBLIC
   PCAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-  PCAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  PCAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PCAN_SAMPLE_PTX="${PROJECT_SOURCE_DIR}/samples/two-scan-room.ptx")
 target_link_libraries(pcan_test_support PUBLIC pcan_core GTest::gtest PRIVATE pcan_build_flags)
 
 # pcan_add_test(NAME LABEL LIBS... SOURCES ...): one gtest binary, its tests registered with ctest.

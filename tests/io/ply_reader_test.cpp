@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <mutex>
 
+#include "io/ply/ply_writer.h"
 #include "support/test_support.h"
 
 namespace pcan::io {
@@ -194,6 +196,73 @@ TEST(PlyReader, EveryPrefixOfVertexRowsWithListsIsRejected) {
   const std::string bytes = test::readBytes(testData("valid/ply_binary_vertex_list_property.ply"));
   for (std::size_t n = 0; n < bytes.size(); ++n) {
     EXPECT_FALSE(readPlyBuffer(bytes.data(), n, "prefix").ok()) << "prefix of " << n << " bytes";
+  }
+}
+
+}  // namespace
+}  // namespace pcan::io
+
+namespace pcan::io {
+namespace {
+
+// A sink that records progress and asks to cancel once a fraction is reached.
+class CancellingSink final : public core::ProgressSink {
+ public:
+  explicit CancellingSink(double cancelAt) : m_cancelAt(cancelAt) {}
+  void report(double fraction, std::string_view) override {
+    std::lock_guard lock(m_mutex);
+    m_last = std::max(m_last, fraction);
+    ++m_reports;
+  }
+  bool isCancelRequested() const override {
+    std::lock_guard lock(m_mutex);
+    return m_last >= m_cancelAt;
+  }
+  int reports() const { return m_reports; }
+  double last() const { return m_last; }
+
+ private:
+  mutable std::mutex m_mutex;
+  double m_cancelAt;
+  double m_last = 0;
+  int m_reports = 0;
+};
+
+std::string writeBigCloud(const test::TempDir& dir, bool ascii) {
+  PlyWriteOptions options;
+  options.ascii = ascii;
+  const auto path = dir.path(ascii ? "big_ascii.ply" : "big.ply");
+  EXPECT_TRUE(writePly(path, test::makeRandomCloud(600000, 11), options).ok());
+  return path;
+}
+
+TEST(PlyReader, ReportsProgressUpToTheEnd) {
+  test::TempDir dir;
+  for (bool ascii : {false, true}) {
+    CancellingSink sink(2.0);  // never cancels
+    PlyReadOptions options;
+    options.progress = &sink;
+    auto d = readPly(writeBigCloud(dir, ascii), options);
+    ASSERT_TRUE(d.ok());
+    EXPECT_GT(sink.reports(), 1);
+    EXPECT_GT(sink.last(), 0.9);
+    EXPECT_LE(sink.last(), 1.0);
+  }
+}
+
+TEST(PlyReader, CancelReturnsCancelledAndKeepsNothing) {
+  test::TempDir dir;
+  for (bool ascii : {false, true}) {
+    CancellingSink sink(0.1);
+    PlyReadOptions options;
+    options.progress = &sink;
+    const auto path = writeBigCloud(dir, ascii);
+    auto d = readPly(path, options);
+    ASSERT_FALSE(d.ok());
+    EXPECT_EQ(d.error().code, core::ErrorCode::Cancelled);
+    core::Dataset reused;
+    EXPECT_EQ(readPlyInto(path, reused, options).error().code, core::ErrorCode::Cancelled);
+    EXPECT_EQ(reused.cloud.pointCount(), 0u);
   }
 }
 

@@ -173,6 +173,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"ptx_huge_grid.ptx",
                 ":1: scan declares 1000000 columns x 1000000 rows = 1000000000000 points but only 1 lines follow"},
         BadFile{"ptx_colour_out_of_range.ptx", ":11: colour value 300 is outside 0..255"},
+        // Found by fuzz_ptx: 8 values overflowed the parser's 7-value buffer.
+        BadFile{"ptx_eight_values_per_line.ptx", ":11: point line has 8 or more values; PTX points are x y z, x y z i, x y z r g b or x y z i r g b"},
+        BadFile{"ptx_five_values_per_line.ptx", ":11: point line has 5 values; PTX points are x y z, x y z i, x y z r g b or x y z i r g b"},
         // Found by fuzz_ptx: a finite double whose float offset from the origin overflows.
         BadFile{"ptx_point_beyond_float_range.ptx",
                 ":15: point lies too far from the origin to be stored (use --drop-invalid to make such points invalid "
@@ -197,6 +200,44 @@ TEST(PtxReader, EveryPrefixFailsCleanlyOrLoadsFewerScans) {
       EXPECT_TRUE(r.value().validate().ok());
     }
   }
+}
+
+}  // namespace
+}  // namespace pcan::io
+
+namespace pcan::io {
+namespace {
+
+class StopAtOnce final : public core::ProgressSink {
+ public:
+  void report(double, std::string_view) override {}
+  bool isCancelRequested() const override { return true; }
+};
+
+TEST(PtxReader, CancelReturnsCancelled) {
+  // The bundled sample is large enough (14 400 lines) for several chunks.
+  StopAtOnce sink;
+  PtxReadOptions options;
+  options.progress = &sink;
+  auto r = readPtx({PCAN_SAMPLE_PTX}, options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, core::ErrorCode::Cancelled);
+}
+
+TEST(PtxReader, BundledSampleIsTwoRegisteredScans) {
+  auto r = readPtx({PCAN_SAMPLE_PTX});
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  ASSERT_EQ(r.value().maps.size(), 2u);
+  EXPECT_EQ(r.value().maps[0].rows, 60u);
+  EXPECT_EQ(r.value().maps[0].cols, 120u);
+  // Registered into one room frame: the bounds are the room's walls (6 x 5 x 2.6 m, 3 mm noise).
+  const auto [lo, hi] = r.value().cloud.localBounds();
+  const Eigen::Vector3d min = r.value().cloud.origin + lo.cast<double>();
+  const Eigen::Vector3d max = r.value().cloud.origin + hi.cast<double>();
+  EXPECT_NEAR(min.x(), -3.0, 0.02);
+  EXPECT_NEAR(max.x(), 3.0, 0.02);
+  EXPECT_NEAR(min.y(), -2.5, 0.02);
+  EXPECT_NEAR(max.z(), 2.6, 0.02);
 }
 
 }  // namespace

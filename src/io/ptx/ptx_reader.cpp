@@ -362,7 +362,14 @@ core::Status Reader::read(core::Dataset& dataset, bool& originSet) {
   for (std::uint64_t line = 0; line < totalLines;) {
     auto h = parseHeader(line, totalLines);
     if (!h) return h.error();
-    h.value().valuesPerLine = detectValuesPerLine(h.value());
+    const int values = detectValuesPerLine(h.value());
+    if (values != 3 && values != 4 && values != 6 && values != 7) {
+      return lineError(ErrorCode::Malformed,
+                       "point line has " + std::string(values >= 8 ? "8 or more" : std::to_string(values)) +
+                           " values; PTX points are x y z, x y z i, x y z r g b or x y z i r g b",
+                       lineStart(h.value().firstPointLine));
+    }
+    h.value().valuesPerLine = values;
     line = h.value().firstPointLine + std::uint64_t{h.value().cols} * h.value().rows;
     headers.push_back(std::move(h.value()));
   }

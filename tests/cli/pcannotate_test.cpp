@@ -93,6 +93,20 @@ TEST(Pcannotate, ConvertsPtxSetToPacketAndPly) {
   ASSERT_NE(ply.value().cloud.findExtraField("row"), nullptr);
 }
 
+TEST(Pcannotate, ToOptionOverridesTheExtension) {
+  test::TempDir dir;
+  const auto in = test::testData("valid/ply_binary_be_all_types.ply");
+  auto r = run("convert -q " + in + " -o " + dir.path("cloud.dat") + " --to ply --ascii");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto back = io::readPly(dir.path("cloud.dat"));
+  ASSERT_TRUE(back.ok()) << back.error().describe();
+  EXPECT_EQ(back.value().sourceFormat, "ply ascii");
+  EXPECT_EQ(back.value().cloud.pointCount(), 2u);
+  r = run("convert -q " + in + " -o " + dir.path("x.dat") + " --to las");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.output, "pcannotate: unknown format 'las'; known formats: ply, ptx, pcf\n");
+}
+
 TEST(Pcannotate, FailedConvertLeavesExistingOutputAlone) {
   test::TempDir dir;
   test::writeBytes(dir.path("keep.ply"), "precious");

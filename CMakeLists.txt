@@ -19,6 +19,7 @@ include(PcanSanitizers)
 include(PcanDependencies)
 
 add_subdirectory(src/core)
+add_subdirectory(src/spatial)
 add_subdirectory(src/io)
 add_subdirectory(src/cli)
 

@@ -21,6 +21,9 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
   core/labelling_test.cpp
   core/dataset_summary_test.cpp
 )
+pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io SOURCES
+  spatial/kd_tree_test.cpp
+)
 pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
   io/atomic_file_test.cpp
   io/text_scan_test.cpp

@@ -23,6 +23,7 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
 )
 pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io SOURCES
   spatial/kd_tree_test.cpp
+  spatial/normal_estimation_test.cpp
 )
 pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
   io/atomic_file_test.cpp

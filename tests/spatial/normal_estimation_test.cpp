@@ -1,0 +1,125 @@
+#include "spatial/normal_estimation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "io/ptx/ptx_reader.h"
+#include "support/test_support.h"
+
+namespace pcan::spatial {
+namespace {
+
+double angleDeg(const core::Vec3f& n, const Eigen::Vector3d& truth) {
+  const double c = Eigen::Vector3d(n.x, n.y, n.z).normalized().dot(truth.normalized());
+  return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+TEST(NormalEstimation, TiltedPlaneGivesItsNormalTowardTheViewpoint) {
+  std::mt19937 rng(5);  // seed 5
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  std::normal_distribution<float> noise(0.0f, 0.001f);
+  const Eigen::Vector3d truth = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+  core::Dataset d;
+  for (int i = 0; i < 20000; ++i) {
+    const float x = u(rng), y = u(rng);
+    const float z = static_cast<float>(-(truth.x() * x + truth.y() * y) / truth.z()) + noise(rng);
+    d.cloud.positions.push_back({x, y, z});
+  }
+  KdTree tree(d.cloud);
+  NormalOptions options;
+  options.viewpoint = Eigen::Vector3d(0, 0, 10);
+  ASSERT_TRUE(estimateNormals(d, tree, options).ok());
+  double worst = 0;
+  for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
+    worst = std::max(worst, angleDeg(d.cloud.normals[i], truth));
+    EXPECT_LT(d.cloud.curvature[i], 0.01f);
+  }
+  EXPECT_LT(worst, 5.0);
+}
+
+TEST(NormalEstimation, SphereSeenFromItsCentreGetsInwardRadialNormals) {
+  std::mt19937 rng(9);  // seed 9
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  core::Dataset d;
+  for (int i = 0; i < 40000; ++i) {
+    Eigen::Vector3f v(g(rng), g(rng), g(rng));
+    v.normalize();
+    d.cloud.positions.push_back({v.x(), v.y(), v.z()});
+  }
+  KdTree tree(d.cloud);
+  NormalOptions options;
+  options.viewpoint = Eigen::Vector3d::Zero();
+  ASSERT_TRUE(estimateNormals(d, tree, options).ok());
+  double sum = 0;
+  for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
+    const auto& p = d.cloud.positions[i];
+    const double a = angleDeg(d.cloud.normals[i], -Eigen::Vector3d(p.x, p.y, p.z));
+    EXPECT_LT(a, 10.0) << i;
+    sum += a;
+  }
+  EXPECT_LT(sum / static_cast<double>(d.cloud.pointCount()), 1.0);
+}
+
+// The bundled two-scan room (samples/make_two_scan_room.py): floor z = 0, walls x = +-3, y = +-2.5,
+// scanners inside. Normals oriented toward each point's own scanner must point into the room.
+TEST(NormalEstimation, ScansOrientTowardTheirScanners) {
+  auto r = io::readPtx({PCAN_SAMPLE_PTX});
+  ASSERT_TRUE(r.ok());
+  core::Dataset& d = r.value();
+  KdTree tree(d.cloud);
+  ASSERT_TRUE(estimateNormals(d, tree).ok());
+  std::size_t floor = 0, floorGood = 0, flipped = 0, wall = 0, wallGood = 0;
+  for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
+    const Eigen::Vector3d p = d.cloud.globalPosition(i);
+    const auto& n = d.cloud.normals[i];
+    if (std::abs(p.z()) < 0.01 && std::abs(p.x()) < 2.7 && std::abs(p.y()) < 2.2) {
+      ++floor;
+      floorGood += angleDeg(n, Eigen::Vector3d::UnitZ()) < 10.0;
+      flipped += n.z < 0;
+    }
+    if (std::abs(p.x() - 3.0) < 0.01 && std::abs(p.y()) < 2.2 && p.z() > 0.3 && p.z() < 2.3) {
+      ++wall;
+      wallGood += angleDeg(n, -Eigen::Vector3d::UnitX()) < 10.0;
+      flipped += n.x > 0;
+    }
+  }
+  ASSERT_GT(floor, 500u);
+  ASSERT_GT(wall, 300u);
+  EXPECT_GT(static_cast<double>(floorGood) / static_cast<double>(floor), 0.95);
+  EXPECT_GT(static_cast<double>(wallGood) / static_cast<double>(wall), 0.95);
+  EXPECT_LT(static_cast<double>(flipped) / static_cast<double>(floor + wall), 0.005);
+}
+
+class CancelNow final : public core::ProgressSink {
+ public:
+  void report(double, std::string_view) override {}
+  bool isCancelRequested() const override { return true; }
+};
+
+TEST(NormalEstimation, CancelLeavesTheCloudUnchanged) {
+  core::Dataset d;
+  d.cloud = test::makeRandomCloud(200000, 4, false);
+  KdTree tree(d.cloud);
+  CancelNow sink;
+  NormalOptions options;
+  options.progress = &sink;
+  const auto s = estimateNormals(d, tree, options);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, core::ErrorCode::Cancelled);
+  EXPECT_FALSE(d.cloud.hasNormals());
+}
+
+TEST(NormalEstimation, RejectsTooFewNeighbours) {
+  core::Dataset d;
+  d.cloud.positions = {{0, 0, 0}};
+  KdTree tree(d.cloud);
+  NormalOptions options;
+  options.neighbourCount = 2;
+  EXPECT_EQ(estimateNormals(d, tree, options).error().message, "normals need at least 3 neighbours, got 2");
+}
+
+}  // namespace
+}  // namespace pcan::spatial

@@ -3,6 +3,7 @@ add_executable(pcannotate
   info_command.cpp
   json_writer.cpp
   main.cpp
+  normals_command.cpp
   terminal_progress.cpp
 )
-target_link_libraries(pcannotate PRIVATE pcan_io CLI11::CLI11 pcan_build_flags)
+target_link_libraries(pcannotate PRIVATE pcan_io pcan_spatial CLI11::CLI11 pcan_build_flags)

@@ -10,5 +10,7 @@ namespace pcan::cli {
 
 void addInfoCommand(CLI::App& app, int& exitCode);
 void addConvertCommand(CLI::App& app, int& exitCode);
+// normals and ptx2ply
+void addNormalsCommands(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   int exitCode = 0;
   pcan::cli::addInfoCommand(app, exitCode);
   pcan::cli::addConvertCommand(app, exitCode);
+  pcan::cli::addNormalsCommands(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 
 #include "io/packet/pcf.h"
@@ -105,6 +106,45 @@ TEST(Pcannotate, ToOptionOverridesTheExtension) {
   r = run("convert -q " + in + " -o " + dir.path("x.dat") + " --to las");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.output, "pcannotate: unknown format 'las'; known formats: ply, ptx, pcf\n");
+}
+
+TEST(Pcannotate, Ptx2plyWritesOrientedNormals) {
+  test::TempDir dir;
+  const auto r = run("ptx2ply -q " + dir.path("room.ply") + " " + PCAN_SAMPLE_PTX);
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto ply = io::readPly(dir.path("room.ply"));
+  ASSERT_TRUE(ply.ok());
+  const auto& c = ply.value().cloud;
+  ASSERT_TRUE(c.hasNormals());
+  ASSERT_TRUE(c.hasCurvature());
+  ASSERT_TRUE(c.hasColours());
+  // Floor points (z = 0 in the sample room) must have normals pointing up, toward the scanners.
+  std::size_t floor = 0, up = 0;
+  for (std::size_t i = 0; i < c.pointCount(); ++i) {
+    if (std::abs(c.globalPosition(i).z()) < 0.01) {
+      ++floor;
+      up += c.normals[i].z > 0.9f;
+    }
+  }
+  ASSERT_GT(floor, 500u);
+  EXPECT_GT(static_cast<double>(up) / static_cast<double>(floor), 0.95);
+}
+
+TEST(Pcannotate, NormalsKeepsExistingNormalsUnlessAskedToRecompute) {
+  test::TempDir dir;
+  const auto in = test::sharedData("ply/assimp-pond-binary-le-points-normals-colors.ply");
+  auto original = io::readPly(in);
+  ASSERT_TRUE(original.ok());
+  ASSERT_EQ(run("normals -q " + in + " -o " + dir.path("kept.ply")).status, 0);
+  auto kept = io::readPly(dir.path("kept.ply"));
+  ASSERT_TRUE(kept.ok());
+  EXPECT_TRUE(kept.value().cloud.normals == original.value().cloud.normals);
+  ASSERT_EQ(run("normals -q --recompute --viewpoint 0,5,0 " + in + " -o " + dir.path("new.ply")).status, 0);
+  auto recomputed = io::readPly(dir.path("new.ply"));
+  ASSERT_TRUE(recomputed.ok());
+  EXPECT_FALSE(recomputed.value().cloud.normals == original.value().cloud.normals);
+  EXPECT_TRUE(recomputed.value().cloud.hasCurvature());
+  EXPECT_EQ(run("normals " + in + " -o " + dir.path("x.ply") + " --viewpoint 1,2").status, 2);
 }
 
 TEST(Pcannotate, FailedConvertLeavesExistingOutputAlone) {

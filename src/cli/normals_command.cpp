@@ -1,0 +1,111 @@
+// pcannotate normals IN... -o OUT.ply and pcannotate ptx2ply OUT.ply IN.ptx...: estimate oriented
+// normals (spatial/normal_estimation.h) and write a PLY with normals and curvature.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/terminal_progress.h"
+#include "io/dataset_io.h"
+#include "spatial/kd_tree.h"
+#include "spatial/normal_estimation.h"
+
+namespace pcan::cli {
+
+namespace {
+
+struct NormalsCommandOptions {
+  std::vector<std::string> inputs;
+  std::string output;
+  int k = 16;
+  std::string viewpoint;  // "x,y,z"
+  bool recompute = false;
+  bool ascii = false;
+  bool quiet = false;
+};
+
+bool parseViewpoint(const std::string& text, Eigen::Vector3d& out) {
+  std::stringstream ss(text);
+  char c1 = 0, c2 = 0;
+  return static_cast<bool>(ss >> out.x() >> c1 >> out.y() >> c2 >> out.z()) && c1 == ',' && c2 == ',' && ss.eof();
+}
+
+int runNormals(const NormalsCommandOptions& o) {
+  spatial::NormalOptions normals;
+  normals.neighbourCount = o.k;
+  if (!o.viewpoint.empty()) {
+    Eigen::Vector3d v;
+    if (!parseViewpoint(o.viewpoint, v)) {
+      std::fprintf(stderr, "pcannotate: --viewpoint '%s' is not X,Y,Z\n", o.viewpoint.c_str());
+      return 2;
+    }
+    normals.viewpoint = v;
+  }
+  TerminalProgress progress(o.quiet);
+  auto dataset = io::loadDataset(o.inputs, {false, &progress});
+  if (!dataset) {
+    progress.finish();
+    std::fprintf(stderr, "pcannotate: %s\n", dataset.error().describe().c_str());
+    return 1;
+  }
+  auto& d = dataset.value();
+  if (!d.cloud.hasNormals() || o.recompute) {
+    const spatial::KdTree tree(d.cloud);
+    normals.progress = &progress;
+    if (auto s = spatial::estimateNormals(d, tree, normals); !s) {
+      progress.finish();
+      std::fprintf(stderr, "pcannotate: %s\n", s.error().describe().c_str());
+      return 1;
+    }
+    if (d.maps.empty() && !normals.viewpoint) {
+      std::fprintf(stderr,
+                   "pcannotate: note: no scanner positions and no --viewpoint: normal signs are not oriented\n");
+    }
+  }
+  io::SaveOptions save;
+  save.format = io::FileFormat::Ply;
+  save.ascii = o.ascii;
+  save.progress = &progress;
+  auto s = io::saveDataset(o.output, d, save);
+  progress.finish();
+  if (!s) {
+    std::fprintf(stderr, "pcannotate: %s\n", s.error().describe().c_str());
+    return 1;
+  }
+  if (!o.quiet) std::fprintf(stderr, "wrote %s: %zu points with normals\n", o.output.c_str(), d.cloud.pointCount());
+  return 0;
+}
+
+void addCommonOptions(CLI::App* cmd, NormalsCommandOptions& o) {
+  cmd->add_option("-k,--neighbours", o.k, "Neighbours per normal (PCA), default 16")->check(CLI::Range(3, 1000));
+  cmd->add_flag("--ascii", o.ascii, "Write ascii PLY");
+  cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
+}
+
+}  // namespace
+
+void addNormalsCommands(CLI::App& app, int& exitCode) {
+  auto normals = std::make_shared<NormalsCommandOptions>();
+  auto* cmd = app.add_subcommand("normals", "Estimate oriented normals and curvature, write a PLY");
+  cmd->add_option("inputs", normals->inputs, "PLY, PTX or PCF input (several PTX files make one dataset)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", normals->output, "Output PLY")->required();
+  cmd->add_option("--viewpoint", normals->viewpoint, "X,Y,Z to orient normals toward (clouds without scanners)");
+  cmd->add_flag("--recompute", normals->recompute, "Replace normals the input already has");
+  addCommonOptions(cmd, *normals);
+  cmd->callback([normals, &exitCode] { exitCode = runNormals(*normals); });
+
+  auto ptx = std::make_shared<NormalsCommandOptions>();
+  auto* ptx2ply =
+      app.add_subcommand("ptx2ply", "Registered PTX scans to one PLY with oriented normals, colours, intensity");
+  ptx2ply->add_option("output", ptx->output, "Output PLY")->required();
+  ptx2ply->add_option("inputs", ptx->inputs, "PTX files")->required()->check(CLI::ExistingFile);
+  addCommonOptions(ptx2ply, *ptx);
+  ptx2ply->callback([ptx, &exitCode] { exitCode = runNormals(*ptx); });
+}
+
+}  // namespace pcan::cli

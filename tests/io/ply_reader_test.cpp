@@ -141,14 +141,21 @@ TEST(PlyReader, MissingFileNamesThePath) {
   EXPECT_EQ(r.error().describe(), "/nonexistent/room.ply: cannot open: No such file or directory");
 }
 
-// A file cut at any byte must give an error, never a crash or invented values.
-TEST(PlyReader, EveryPrefixOfABinaryFileIsRejected) {
-  const std::string bytes = test::readBytes(testData("valid/ply_binary_faces_before_vertices.ply"));
+// A binary file cut at any byte must give an error, never a crash or invented values.
+class PlyReaderBinaryPrefixes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PlyReaderBinaryPrefixes, AreAllRejected) {
+  const std::string bytes = test::readBytes(testData(std::string("valid/") + GetParam()));
   ASSERT_TRUE(readPlyBuffer(bytes.data(), bytes.size(), "full").ok());
   for (std::size_t n = 0; n < bytes.size(); ++n) {
     EXPECT_FALSE(readPlyBuffer(bytes.data(), n, "prefix").ok()) << "prefix of " << n << " bytes";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ValidFiles, PlyReaderBinaryPrefixes,
+                         ::testing::Values("ply_binary_faces_before_vertices.ply",
+                                           "ply_binary_vertex_list_property.ply", "ply_binary_be_all_types.ply"),
+                         [](const auto& testInfo) { return test::safeTestName(testInfo.param); });
 
 }  // namespace
 }  // namespace pcan::io
@@ -190,13 +197,6 @@ TEST(PlyReader, ReadsBinaryVerticesWhoseRowsHoldLists) {
   EXPECT_EQ(c.globalPosition(2), Eigen::Vector3d(5, 6, 5002.75));
   EXPECT_EQ(c.colours[2].r, 30);
   EXPECT_NE(std::find(d.notes.begin(), d.notes.end(), "skipped vertex list property 'neighbours'"), d.notes.end());
-}
-
-TEST(PlyReader, EveryPrefixOfVertexRowsWithListsIsRejected) {
-  const std::string bytes = test::readBytes(testData("valid/ply_binary_vertex_list_property.ply"));
-  for (std::size_t n = 0; n < bytes.size(); ++n) {
-    EXPECT_FALSE(readPlyBuffer(bytes.data(), n, "prefix").ok()) << "prefix of " << n << " bytes";
-  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
 
@@ -28,8 +29,7 @@ int runConvert(const ConvertOptions& o) {
   if (!o.to.empty()) {
     auto f = io::formatFromName(o.to);
     if (!f) {
-      std::fprintf(stderr, "pcannotate: %s\n", f.error().describe().c_str());
-      return 1;
+      return reportError(f.error());
     }
     save.format = f.value();
   } else if (auto f = io::formatFromPath(o.output); !f) {
@@ -39,16 +39,13 @@ int runConvert(const ConvertOptions& o) {
   TerminalProgress progress(o.quiet);
   auto dataset = io::loadDataset(o.inputs, {o.dropInvalid, &progress});
   if (!dataset) {
-    progress.finish();
-    std::fprintf(stderr, "pcannotate: %s\n", dataset.error().describe().c_str());
-    return 1;
+    return reportError(dataset.error(), &progress);
   }
   save.progress = &progress;
   auto status = io::saveDataset(o.output, dataset.value(), save);
   progress.finish();
   if (!status) {
-    std::fprintf(stderr, "pcannotate: %s\n", status.error().describe().c_str());
-    return 1;
+    return reportError(status.error());
   }
   for (const auto& note : dataset.value().notes) std::fprintf(stderr, "pcannotate: note: %s\n", note.c_str());
   if (!o.quiet) {

@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/json_writer.h"
+#include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "core/dataset_summary.h"
 #include "io/dataset_io.h"
@@ -74,8 +75,7 @@ int runInfo(const InfoOptions& o) {
     auto dataset = io::loadDataset({file}, {o.dropInvalid, &progress});
     progress.finish();
     if (!dataset) {
-      std::fprintf(stderr, "pcannotate: %s\n", dataset.error().describe().c_str());
-      status = 1;
+      status = reportError(dataset.error());
       continue;
     }
     const auto summary = core::summarize(dataset.value());

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
 #include "spatial/kd_tree.h"
@@ -47,18 +48,14 @@ int runNormals(const NormalsCommandOptions& o) {
   TerminalProgress progress(o.quiet);
   auto dataset = io::loadDataset(o.inputs, {false, &progress});
   if (!dataset) {
-    progress.finish();
-    std::fprintf(stderr, "pcannotate: %s\n", dataset.error().describe().c_str());
-    return 1;
+    return reportError(dataset.error(), &progress);
   }
   auto& d = dataset.value();
   if (!d.cloud.hasNormals() || o.recompute) {
     const spatial::KdTree tree(d.cloud);
     normals.progress = &progress;
     if (auto s = spatial::estimateNormals(d, tree, normals); !s) {
-      progress.finish();
-      std::fprintf(stderr, "pcannotate: %s\n", s.error().describe().c_str());
-      return 1;
+      return reportError(s.error(), &progress);
     }
     if (d.maps.empty() && !normals.viewpoint) {
       std::fprintf(stderr,
@@ -72,8 +69,7 @@ int runNormals(const NormalsCommandOptions& o) {
   auto s = io::saveDataset(o.output, d, save);
   progress.finish();
   if (!s) {
-    std::fprintf(stderr, "pcannotate: %s\n", s.error().describe().c_str());
-    return 1;
+    return reportError(s.error());
   }
   if (!o.quiet) std::fprintf(stderr, "wrote %s: %zu points with normals\n", o.output.c_str(), d.cloud.pointCount());
   return 0;

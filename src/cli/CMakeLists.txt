@@ -1,10 +1,10 @@
 add_executable(pcannotate
   convert_command.cpp
   info_command.cpp
-  json_writer.cpp
   main.cpp
   normals_command.cpp
   report.cpp
+  simulate_command.cpp
   terminal_progress.cpp
 )
-target_link_libraries(pcannotate PRIVATE pcan_io pcan_spatial CLI11::CLI11 pcan_build_flags)
+target_link_libraries(pcannotate PRIVATE pcan_io pcan_spatial pcan_simulation CLI11::CLI11 pcan_build_flags)

@@ -12,5 +12,6 @@ void addInfoCommand(CLI::App& app, int& exitCode);
 void addConvertCommand(CLI::App& app, int& exitCode);
 // normals and ptx2ply
 void addNormalsCommands(CLI::App& app, int& exitCode);
+void addSimulateCommand(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "cli/json_writer.h"
+#include "io/common/json_writer.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "core/dataset_summary.h"
@@ -15,6 +15,9 @@
 namespace pcan::cli {
 
 namespace {
+
+using io::jsonNumber;
+using io::jsonString;
 
 struct InfoOptions {
   std::vector<std::string> files;

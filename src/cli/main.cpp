@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   pcan::cli::addInfoCommand(app, exitCode);
   pcan::cli::addConvertCommand(app, exitCode);
   pcan::cli::addNormalsCommands(app, exitCode);
+  pcan::cli::addSimulateCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@ add_library(pcan_core
   panoramic_map.cpp
   point_cloud.cpp
   primitive.cpp
+  primitive_geometry.cpp
   scalar_type.cpp
 )
 target_include_directories(pcan_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,10 +1,10 @@
-#include "cli/json_writer.h"
+#include "io/common/json_writer.h"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 
-namespace pcan::cli {
+namespace pcan::io {
 
 std::string jsonString(std::string_view text) {
   std::string out = "\"";
@@ -46,4 +46,4 @@ std::string jsonNumber(double value) {
   return std::string(buf, end);
 }
 
-}  // namespace pcan::cli
+}  // namespace pcan::io

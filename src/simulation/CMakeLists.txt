@@ -1,0 +1,8 @@
+add_library(pcan_simulation
+  room_scene.cpp
+  scan_simulator.cpp
+  scene.cpp
+  surfaces.cpp
+  truth_files.cpp
+)
+target_link_libraries(pcan_simulation PUBLIC pcan_core PRIVATE pcan_io TBB::tbb pcan_build_flags)

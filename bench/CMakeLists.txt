@@ -15,3 +15,12 @@ target_link_libraries(bench_load PRIVATE pcan_io benchmark::benchmark pcan_build
 if(PCAN_BUILD_PEER_BENCH)
   add_subdirectory(peers)
 endif()
+
+# Octree build, its Morton sort against tbb::parallel_sort, and box, oriented box, sphere and
+# frustum queries on the seeded scene of octree_scene.h (docs/octree-benchmark.md).
+add_executable(bench_octree bench_octree.cpp)
+target_link_libraries(bench_octree PRIVATE pcan_spatial benchmark::benchmark TBB::tbb pcan_build_flags)
+
+# Normals against the simulator's analytic truth, ours and other programs' (bench_normals_peers).
+add_executable(bench_normal_accuracy normal_accuracy.cpp)
+target_link_libraries(bench_normal_accuracy PRIVATE pcan_io pcan_spatial pcan_simulation pcan_build_flags)

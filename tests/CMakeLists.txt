@@ -20,10 +20,13 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
   core/point_cloud_test.cpp
   core/labelling_test.cpp
   core/dataset_summary_test.cpp
+  core/primitive_geometry_test.cpp
 )
-pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io SOURCES
+pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io pcan_simulation SOURCES
   spatial/kd_tree_test.cpp
   spatial/normal_estimation_test.cpp
+  spatial/octree_test.cpp
+  spatial/normal_accuracy_test.cpp
 )
 pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
   io/atomic_file_test.cpp
@@ -32,7 +35,14 @@ pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
   io/ply_writer_test.cpp
   io/ptx_reader_test.cpp
   io/packet_test.cpp
+  io/json_value_test.cpp
   io/real_data_test.cpp
+)
+pcan_add_test(simulation_tests simulation LIBS pcan_simulation pcan_io SOURCES
+  simulation/surfaces_test.cpp
+  simulation/scan_simulator_test.cpp
+  simulation/ptx_round_trip_test.cpp
+  simulation/truth_files_test.cpp
 )
 pcan_add_test(cli_tests cli LIBS pcan_io SOURCES cli/pcannotate_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")

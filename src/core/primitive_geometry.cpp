@@ -1,5 +1,6 @@
 #include "core/primitive_geometry.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace pcan::core {

@@ -1,4 +1,5 @@
 add_library(pcan_simulation
+  normal_accuracy.cpp
   room_scene.cpp
   scan_simulator.cpp
   scene.cpp

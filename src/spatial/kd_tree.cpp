@@ -58,15 +58,23 @@ std::vector<Neighbour> KdTree::knn(const Eigen::Vector3f& query, std::size_t k) 
 }
 
 std::vector<Neighbour> KdTree::radius(const Eigen::Vector3f& query, float radiusM) const {
-  std::vector<std::pair<std::uint32_t, float>> found;
-  if (pointCount() == 0 || !(radiusM >= 0)) return {};
+  std::vector<Neighbour> out;
+  radius(query, radiusM, out, true);
+  return out;
+}
+
+void KdTree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
+                    bool sortByDistance) const {
+  out.clear();
+  if (pointCount() == 0 || !(radiusM >= 0)) return;
+  thread_local std::vector<std::pair<std::uint32_t, float>> found;
+  found.clear();
   // L2_Simple works on squared distances, so the radius is given squared; nanoflann keeps points
   // strictly inside it, so the next float up makes the promised "<=".
   const float limit = std::nextafter(radiusM * radiusM, std::numeric_limits<float>::infinity());
-  m_impl->index.radiusSearch(query.data(), limit, found, nanoflann::SearchParams(32, 0.0f, true));
-  std::vector<Neighbour> out(found.size());
+  m_impl->index.radiusSearch(query.data(), limit, found, nanoflann::SearchParams(32, 0.0f, sortByDistance));
+  out.resize(found.size());
   for (std::size_t i = 0; i < found.size(); ++i) out[i] = {found[i].first, found[i].second};
-  return out;
 }
 
 }  // namespace pcan::spatial

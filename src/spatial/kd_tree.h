@@ -39,6 +39,9 @@ class KdTree {
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
   // Every point within radiusM of `query` (distance <= radiusM), nearest first.
   [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;
+  // The same into a caller's vector (reused across calls: no allocation once it is large enough),
+  // nearest first only when asked.
+  void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out, bool sortByDistance) const;
 
  private:
   struct Impl;

@@ -1,99 +1,160 @@
 #include "spatial/normal_estimation.h"
 
-#include <tbb/parallel_for.h>
-
-#include <Eigen/Eigenvalues>
-#include <atomic>
+#include <cmath>
 #include <vector>
+
+#include "spatial/neighbourhood_normals.h"
+#include "spatial/normal_orientation.h"
+#include "spatial/octree.h"
+#include "spatial/parallel_blocks.h"
 
 namespace pcan::spatial {
 
 core::Status NormalOptions::validate() const {
-  if (neighbourCount < 3) {
-    return core::makeError(core::ErrorCode::InvalidArgument,
-                           "normals need at least 3 neighbours, got " + std::to_string(neighbourCount));
+  auto bad = [](const std::string& what) { return core::makeError(core::ErrorCode::InvalidArgument, what); };
+  if (neighbourCount < 3) return bad("normals need at least 3 neighbours, got " + std::to_string(neighbourCount));
+  if (radius && !(*radius > 0 && std::isfinite(*radius))) return bad("the normal radius must be a positive length");
+  if (minimumRadius && !(*minimumRadius >= 0 && std::isfinite(*minimumRadius))) {
+    return bad("the minimum normal radius must be zero or a positive length");
   }
+  if (maxNeighbours < 3) return bad("maxNeighbours must be at least 3");
   return {};
 }
 
 namespace {
 
-struct PlaneFit {
-  Eigen::Vector3f normal;
-  float curvature;
-};
+bool usesScanGrid(const core::Dataset& d, const NormalOptions& o) {
+  return o.useScanGrid && !o.radius && d.cloud.hasScanGrid() && !d.maps.empty();
+}
 
-// PCA of the neighbours, centred on their mean (in double: float sums of nearby points cancel).
-PlaneFit fitPlane(const core::PointCloud& cloud, const std::uint32_t* ids, std::size_t count) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < count; ++k) {
-    const auto& p = cloud.positions[ids[k]];
-    mean += Eigen::Vector3d(p.x, p.y, p.z);
+// The window half-size whose (2h + 1)^2 candidate pixels are about 3k: 16 -> 3 (49 pixels).
+int halfWindowFor(int k) {
+  return std::clamp(static_cast<int>(std::lround((std::sqrt(3.0 * k) - 1) / 2)), 1, 5);
+}
+
+core::Status cancelled() { return core::makeError(core::ErrorCode::Cancelled, "normal estimation cancelled"); }
+
+// Flips each normal toward the scanner of its point, or toward the viewpoint; points without
+// either keep their sign. A poor fit (no plane) faces the viewer.
+void orientTowardViewers(const core::Dataset& dataset, const NormalOptions& o, detail::FittedNormals& fitted) {
+  const core::PointCloud& cloud = dataset.cloud;
+  std::vector<Eigen::Vector3f> scanners;
+  for (const auto& m : dataset.maps) scanners.push_back((m.viewpoint - cloud.origin).cast<float>());
+  const bool byScanner = cloud.hasScanGrid() && !scanners.empty();
+  const std::optional<Eigen::Vector3f> fixed =
+      o.viewpoint ? std::optional<Eigen::Vector3f>((*o.viewpoint - cloud.origin).cast<float>()) : std::nullopt;
+  if (!byScanner && !fixed) return;
+  forEachBlock(cloud.pointCount(), 1 << 16, nullptr, "", 0, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const core::Vec3f& p = cloud.positions[i];
+      const Eigen::Vector3f toViewer = (byScanner ? scanners[cloud.scanIndex[i]] : *fixed) - Eigen::Vector3f(p.x, p.y, p.z);
+      Eigen::Vector3f n(fitted.normals[i].x, fitted.normals[i].y, fitted.normals[i].z);
+      if (fitted.poorFit[i]) n = toViewer.normalized();
+      if (n.dot(toViewer) < 0) n = -n;
+      fitted.normals[i] = {n.x(), n.y(), n.z()};
+    }
+  });
+}
+
+std::size_t countPoorFits(const detail::FittedNormals& f) {
+  std::size_t poor = 0;
+  for (std::uint8_t p : f.poorFit) poor += p;
+  return poor;
+}
+
+bool needsPropagation(const core::Dataset& d, const NormalOptions& o) {
+  return !(d.cloud.hasScanGrid() && !d.maps.empty()) && !o.viewpoint && o.propagateOrientation &&
+         d.cloud.pointCount() > 0;
+}
+
+// Tree neighbourhoods over `points` (positions only are used), then propagation when asked.
+core::Status fitOverTree(const core::PointCloud& points, const KdTree& tree, const NormalOptions& o, bool propagate,
+                         NormalReport& report, detail::FittedNormals& fitted) {
+  report.noiseEstimateM = detail::estimateTreeNoise(points, tree, o.neighbourCount);
+  report.minimumRadiusM = o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * report.noiseEstimateM;
+  const detail::TreeParameters parameters{o.neighbourCount, o.radius.value_or(0.0), report.minimumRadiusM,
+                                          o.maxNeighbours};
+  if (!detail::fitTreeNormals(points, tree, parameters, fitted, o.progress)) return cancelled();
+  if (!propagate) return {};
+  // Propagation works on a copy so that a cancel leaves the cloud as it was.
+  core::PointCloud oriented;
+  oriented.positions = points.positions;
+  oriented.normals = std::move(fitted.normals);
+  core::ProgressRange stage(o.progress, 0.9, 1.0);
+  auto r = orientNormalsByPropagation(oriented, tree, 8, o.progress ? &stage : nullptr);
+  if (!r) return r.error();
+  fitted.normals = std::move(oriented.normals);
+  report.components = r.value().components;
+  return {};
+}
+
+// The same over a Morton-sorted copy with its own tree: successive queries and the tree's leaves
+// then touch nearby memory, which makes the queries several times faster on big clouds.
+core::Status fitOverSortedCopy(const core::PointCloud& cloud, const NormalOptions& o, bool propagate,
+                               NormalReport& report, detail::FittedNormals& fitted) {
+  core::reportProgress(o.progress, 0.0, "sorting points spatially");
+  const core::Array<std::uint32_t> order = mortonOrder(cloud);
+  core::PointCloud sorted;
+  sorted.positions.resize(cloud.pointCount());
+  for (std::size_t i = 0; i < order.size(); ++i) sorted.positions[i] = cloud.positions[order[i]];
+  core::reportProgress(o.progress, 0.0, "building k-d tree");
+  const KdTree tree(sorted);
+  detail::FittedNormals inSortedOrder;
+  if (auto s = fitOverTree(sorted, tree, o, propagate, report, inSortedOrder); !s) return s;
+  fitted.normals.resize(order.size());
+  fitted.curvature.resize(order.size());
+  fitted.poorFit.resize(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    fitted.normals[order[i]] = inSortedOrder.normals[i];
+    fitted.curvature[order[i]] = inSortedOrder.curvature[i];
+    fitted.poorFit[order[i]] = inSortedOrder.poorFit[i];
   }
-  mean /= static_cast<double>(count);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t k = 0; k < count; ++k) {
-    const auto& p = cloud.positions[ids[k]];
-    const Eigen::Vector3d d = Eigen::Vector3d(p.x, p.y, p.z) - mean;
-    cov.noalias() += d * d.transpose();
+  return {};
+}
+
+core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tree, const NormalOptions& o) {
+  if (auto s = o.validate(); !s) return s.error();
+  core::PointCloud& cloud = dataset.cloud;
+  if (tree && tree->pointCount() != cloud.pointCount()) {
+    return core::makeError(core::ErrorCode::InvalidArgument, "the k-d tree was built over another cloud");
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(cov);  // eigenvalues ascending
-  const Eigen::Vector3d lambda = solver.eigenvalues().cwiseMax(0.0);
-  const double sum = lambda.sum();
-  return {solver.eigenvectors().col(0).cast<float>().normalized(),
-          sum > 0 ? static_cast<float>(lambda[0] / sum) : 0.0f};
+  NormalReport report;
+  detail::FittedNormals fitted;
+  const bool propagate = needsPropagation(dataset, o);
+  if (usesScanGrid(dataset, o)) {
+    report.neighbourhood = NeighbourhoodKind::ScanGrid;
+    report.noiseEstimateM = detail::estimateGridNoise(dataset);
+    report.minimumRadiusM = o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * report.noiseEstimateM;
+    if (!detail::fitGridNormals(dataset, {halfWindowFor(o.neighbourCount), static_cast<std::size_t>(o.neighbourCount), report.minimumRadiusM}, fitted,
+                                o.progress)) {
+      return cancelled().error();
+    }
+  } else {
+    report.neighbourhood = o.radius ? NeighbourhoodKind::Radius : NeighbourhoodKind::KNearest;
+    auto s = tree ? fitOverTree(cloud, *tree, o, propagate, report, fitted)
+                  : fitOverSortedCopy(cloud, o, propagate, report, fitted);
+    if (!s) return s.error();
+  }
+  report.poorFits = countPoorFits(fitted);
+  orientTowardViewers(dataset, o, fitted);
+  report.orientation = cloud.hasScanGrid() && !dataset.maps.empty() ? OrientationKind::TowardScanners
+                       : o.viewpoint                               ? OrientationKind::TowardViewpoint
+                       : propagate                                 ? OrientationKind::Propagated
+                                                                   : OrientationKind::Unoriented;
+  cloud.normals = std::move(fitted.normals);
+  cloud.curvature = std::move(fitted.curvature);
+  core::reportProgress(o.progress, 1.0, "estimating normals");
+  return report;
 }
 
 }  // namespace
 
-core::Status estimateNormals(core::Dataset& dataset, const KdTree& tree, const NormalOptions& options) {
-  if (auto s = options.validate(); !s) return s;
-  core::PointCloud& cloud = dataset.cloud;
-  const std::size_t n = cloud.pointCount();
-  if (tree.pointCount() != n) {
-    return core::makeError(core::ErrorCode::InvalidArgument, "the k-d tree was built over another cloud");
-  }
-  // Viewpoints in the cloud's local frame: one per map, or the caller's.
-  std::vector<Eigen::Vector3f> scanners;
-  for (const auto& m : dataset.maps) scanners.push_back((m.viewpoint - cloud.origin).cast<float>());
-  const bool byScanner = cloud.hasScanGrid() && !scanners.empty();
-  const std::optional<Eigen::Vector3f> fixedView =
-      options.viewpoint ? std::optional<Eigen::Vector3f>((*options.viewpoint - cloud.origin).cast<float>())
-                        : std::nullopt;
+core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const NormalOptions& options) {
+  return estimateWith(dataset, nullptr, options);
+}
 
-  core::Array<core::Vec3f> normals(n);
-  core::Array<float> curvature(n);
-  const auto k = static_cast<std::size_t>(options.neighbourCount);
-  constexpr std::size_t kBlock = 4096;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  std::atomic<std::size_t> done{0};
-  std::atomic<bool> cancelled{false};
-  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
-    if (cancelled.load(std::memory_order_relaxed)) return;
-    std::vector<std::uint32_t> ids(k);
-    std::vector<float> d(k);
-    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
-      const auto& p = cloud.positions[i];
-      const Eigen::Vector3f q(p.x, p.y, p.z);
-      const std::size_t found = tree.knn(q, k, ids.data(), d.data());
-      PlaneFit fit = found >= 3 ? fitPlane(cloud, ids.data(), found) : PlaneFit{Eigen::Vector3f::UnitZ(), 0.0f};
-      const Eigen::Vector3f* view = byScanner ? &scanners[cloud.scanIndex[i]] : (fixedView ? &*fixedView : nullptr);
-      if (view && fit.normal.dot(*view - q) < 0) fit.normal = -fit.normal;
-      normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
-      curvature[i] = fit.curvature;
-    }
-    const std::size_t finished = done.fetch_add(1) + 1;
-    if (options.progress && finished % 16 == 0) {
-      core::reportProgress(options.progress, static_cast<double>(finished) / static_cast<double>(blocks),
-                           "estimating normals");
-      if (core::cancelRequested(options.progress)) cancelled = true;
-    }
-  });
-  if (cancelled) return core::makeError(core::ErrorCode::Cancelled, "normal estimation cancelled");
-  cloud.normals = std::move(normals);
-  cloud.curvature = std::move(curvature);
-  return {};
+core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const KdTree& tree, const NormalOptions& options) {
+  return estimateWith(dataset, &tree, options);
 }
 
 }  // namespace pcan::spatial

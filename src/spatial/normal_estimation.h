@@ -1,11 +1,23 @@
 #pragma once
-// Normal estimation by PCA over the k nearest neighbours (thesis 3.5, issue 3): the normal is the
-// eigenvector of the covariance's smallest eigenvalue, the curvature lambda0 / (lambda0 + lambda1 +
-// lambda2), in [0, 1/3] (0 on a plane). Each normal is then flipped toward a viewpoint: for points
-// from panoramic maps the scanner that saw them (thesis eq. 3.1), otherwise the one given.
+// Normal estimation (thesis 3.5, issue 3): a least-squares plane (plane_fit.h) over each point's
+// neighbourhood gives its normal and curvature; the normal is then oriented.
 //
-// Fills cloud.normals and cloud.curvature (replacing what was there). Both cores; progress and
-// cancel through the sink; a cancelled run leaves the cloud unchanged.
+// Neighbourhoods:
+// - Points from panoramic maps (PTX scans): the pixels around the point's own pixel, a window of
+//   about `neighbourCount` pixels whose stride grows with the sampling density so that it spans
+//   at least the minimum radius; pixels farther than twice that radius in 3D (the other side of a
+//   depth jump) are left out. No k-d tree is needed.
+// - Other points: the k nearest, or every point within `radius`, from a k-d tree.
+// In both, the neighbourhood never spans less than `minimumRadius`: without a floor, k neighbours
+// of a dense cloud span less than its noise and the error grows with density (issue 3: 9.8 deg
+// median at 5 M points for k = 16). By default the floor is 8x the noise level estimated from the
+// data, so noise-free data keeps plain k-nearest neighbourhoods. Radius neighbourhoods are thinned
+// evenly to at most `maxNeighbours` points, which keeps the cost bounded.
+//
+// Orientation: toward the scanner that saw each point (thesis eq. 3.1); for points without one,
+// toward `viewpoint` when given, else consistently by propagation over the neighbour graph
+// (normal_orientation.h). Fills cloud.normals and cloud.curvature. Both cores; progress and
+// cancel through the sink; a cancelled or failed run leaves the cloud unchanged.
 
 #include <Eigen/Core>
 #include <optional>
@@ -17,18 +29,40 @@
 
 namespace pcan::spatial {
 
+inline constexpr double kAutoRadiusPerNoise = 8.0;
+
 struct NormalOptions {
   int neighbourCount = 16;  // k, including the point itself; at least 3
-  // Unstructured clouds: flip toward this point (global frame, metres). Without it the sign is
-  // left as PCA gives it (consistent propagation over a neighbour graph is still to come).
-  std::optional<Eigen::Vector3d> viewpoint;
+  // Every point within this radius (metres) instead of the k nearest (k-d tree path only).
+  std::optional<double> radius;
+  // The neighbourhood's smallest extent, metres; nullopt: kAutoRadiusPerNoise x the estimated
+  // noise; 0: none (plain k nearest).
+  std::optional<double> minimumRadius;
+  int maxNeighbours = 64;
+  bool useScanGrid = true;  // scans: neighbours from the panoramic grid; false: always the k-d tree
+  std::optional<Eigen::Vector3d> viewpoint;  // global frame, metres
+  bool propagateOrientation = true;          // clouds without scanner or viewpoint
   core::ProgressSink* progress = nullptr;
 
   [[nodiscard]] core::Status validate() const;
 };
 
-// `tree` must be built over dataset.cloud.
-[[nodiscard]] core::Status estimateNormals(core::Dataset& dataset, const KdTree& tree,
-                                           const NormalOptions& options = {});
+enum class NeighbourhoodKind { ScanGrid, KNearest, Radius };
+enum class OrientationKind { TowardScanners, TowardViewpoint, Propagated, Unoriented };
+
+struct NormalReport {
+  NeighbourhoodKind neighbourhood = NeighbourhoodKind::KNearest;
+  OrientationKind orientation = OrientationKind::Unoriented;
+  double noiseEstimateM = 0;    // median plane-fit residual of a sample, metres
+  double minimumRadiusM = 0;    // the floor used (0: none)
+  std::size_t poorFits = 0;     // points with fewer than 3 usable neighbours (normal toward the viewer)
+  std::size_t components = 0;   // propagation: separately oriented parts of the neighbour graph
+};
+
+// Builds a k-d tree itself when the points need one.
+[[nodiscard]] core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const NormalOptions& options = {});
+// The same with a caller's k-d tree built over dataset.cloud (reused for other queries).
+[[nodiscard]] core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const KdTree& tree,
+                                                         const NormalOptions& options = {});
 
 }  // namespace pcan::spatial

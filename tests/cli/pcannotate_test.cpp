@@ -118,10 +118,12 @@ TEST(Pcannotate, Ptx2plyWritesOrientedNormals) {
   ASSERT_TRUE(c.hasNormals());
   ASSERT_TRUE(c.hasCurvature());
   ASSERT_TRUE(c.hasColours());
-  // Floor points (z = 0 in the sample room) must have normals pointing up, toward the scanners.
+  // Floor points (z = 0 in the sample room, walls at x = +-3, y = +-2.5) away from the walls must
+  // have normals pointing up, toward the scanners.
   std::size_t floor = 0, up = 0;
   for (std::size_t i = 0; i < c.pointCount(); ++i) {
-    if (std::abs(c.globalPosition(i).z()) < 0.01) {
+    const Eigen::Vector3d p = c.globalPosition(i);
+    if (std::abs(p.z()) < 0.01 && std::abs(p.x()) < 2.7 && std::abs(p.y()) < 2.2) {
       ++floor;
       up += c.normals[i].z > 0.9f;
     }

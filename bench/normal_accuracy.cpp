@@ -1,0 +1,143 @@
+// bench_normal_accuracy: normals on a `pcannotate simulate` folder against its analytic truth
+// (docs/performance.md, "Normal accuracy"), for our estimators and for normals other programs wrote.
+//
+//   bench_normal_accuracy DIR [--k K] [--min-radius M] [--normals NAME=FILE]...
+//
+// Loads DIR's PTX set, then for each of our methods estimates normals and prints, per primitive
+// type, the mean / median / 90th percentile angle to the true normal and the fraction wrongly
+// flipped (pointing away from the scanner that saw the point):
+//   grid        scan-grid neighbourhoods, oriented toward the scanners (what a PTX load does)
+//   knn-view    k-d tree neighbourhoods of the same points, oriented toward the scanners
+//   knn-prop    k-d tree neighbourhoods, oriented by propagation: the points as an unordered PLY
+//   knn-plain   k nearest only (--min-radius 0), oriented toward the scanners: what peers compute
+// Each --normals FILE holds raw little-endian float32 nx ny nz per point in the PTX set's point
+// order (bench_normals_peers --write-normals writes them).
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "io/ptx/ptx_reader.h"
+#include "simulation/normal_accuracy.h"
+#include "spatial/normal_estimation.h"
+
+namespace {
+
+using pcan::simulation::NormalAccuracy;
+
+void printRow(const std::string& method, double seconds, const NormalAccuracy& a) {
+  std::printf("| %s | %.2f |", method.c_str(), seconds);
+  for (const auto& s : a.byPrimitive) std::printf(" %.2f / %.2f |", s.meanDeg, s.medianDeg);
+  std::printf(" %.2f / %.2f / %.2f | %.3f %% |\n", a.all.meanDeg, a.all.medianDeg, a.all.p90Deg,
+              100.0 * a.all.wronglyFlipped);
+}
+
+void printHeader(const NormalAccuracy& a) {
+  std::printf("| method | seconds |");
+  for (const auto& s : a.byPrimitive) std::printf(" %s (%zu pts) mean / median ° |", s.name.c_str(), s.points);
+  std::printf(" all mean / median / p90 ° | wrongly flipped |\n|---|---:|");
+  for (std::size_t i = 0; i < a.byPrimitive.size(); ++i) std::printf("---:|");
+  std::printf("---:|---:|\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: bench_normal_accuracy DIR [--k K] [--min-radius M] [--normals NAME=FILE]...\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  int k = 16;
+  std::optional<double> minRadius;
+  std::vector<std::pair<std::string, std::string>> external;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i], value = argv[i + 1];
+    if (flag == "--k") k = std::stoi(value);
+    if (flag == "--min-radius") minRadius = std::stod(value);
+    if (flag == "--normals") {
+      const auto eq = value.find('=');
+      external.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+    }
+  }
+  auto truth = pcan::simulation::readTruthSet(dir);
+  if (!truth) {
+    std::fprintf(stderr, "%s\n", truth.error().describe().c_str());
+    return 1;
+  }
+  std::vector<std::string> ptx;
+  for (const auto& s : truth.value().truth.scans) {
+    const std::string path = dir + "/" + s.ptxFile;
+    if (ptx.empty() || ptx.back() != path) ptx.push_back(path);
+  }
+  auto loaded = pcan::io::readPtx(ptx);
+  if (!loaded) {
+    std::fprintf(stderr, "%s\n", loaded.error().describe().c_str());
+    return 1;
+  }
+  const pcan::core::Dataset scans = std::move(loaded.value());
+  std::printf("%zu points in %zu scans, k = %d\n\n", scans.cloud.pointCount(), scans.maps.size(), k);
+
+  auto evaluate = [&](const pcan::core::PointCloud& normalsOf) {
+    return pcan::simulation::evaluateNormals(scans.cloud, normalsOf.normals, truth.value().truth,
+                                             truth.value().pixelInstances);
+  };
+  bool header = false;
+  struct Method {
+    const char* name;
+    bool grid, keepScanners;
+    std::optional<double> minimumRadius;
+  };
+  const Method methods[] = {{"grid", true, true, minRadius},
+                            {"knn-view", false, true, minRadius},
+                            {"knn-prop", false, false, minRadius},
+                            {"knn-plain", false, true, 0.0}};
+  for (const Method& m : methods) {
+    pcan::core::Dataset d;
+    d.cloud.origin = scans.cloud.origin;
+    d.cloud.positions = scans.cloud.positions;
+    if (m.keepScanners) {
+      d.cloud.scanIndex = scans.cloud.scanIndex;
+      d.cloud.row = scans.cloud.row;
+      d.cloud.col = scans.cloud.col;
+      d.maps = scans.maps;
+    }
+    pcan::spatial::NormalOptions o;
+    o.neighbourCount = k;
+    o.useScanGrid = m.grid;
+    o.minimumRadius = m.minimumRadius;
+    const auto start = std::chrono::steady_clock::now();
+    auto r = pcan::spatial::estimateNormals(d, o);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!r) {
+      std::fprintf(stderr, "%s: %s\n", m.name, r.error().describe().c_str());
+      return 1;
+    }
+    const NormalAccuracy a = evaluate(d.cloud);
+    if (!header) {
+      printHeader(a);
+      header = true;
+    }
+    char label[160];
+    std::snprintf(label, sizeof label, "%s (noise %.2f mm, floor %.1f mm)", m.name, 1000 * r.value().noiseEstimateM,
+                  1000 * r.value().minimumRadiusM);
+    printRow(label, seconds, a);
+  }
+  for (const auto& [name, file] : external) {
+    std::ifstream in(file, std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.size() != scans.cloud.pointCount() * 12) {
+      std::fprintf(stderr, "%s: %zu bytes, expected %zu\n", file.c_str(), bytes.size(), scans.cloud.pointCount() * 12);
+      return 1;
+    }
+    pcan::core::PointCloud c;
+    c.normals.resize(scans.cloud.pointCount());
+    std::memcpy(c.normals.data(), bytes.data(), bytes.size());
+    printRow(name, 0.0, evaluate(c));
+  }
+  return 0;
+}

@@ -1,0 +1,200 @@
+// Plane fits over the panoramic grid of scans (neighbourhood_normals.h): a point's neighbours are
+// the nearest (in 3D) of the valid pixels of a (2h + 1)^2 window around its pixel, whose stride per
+// axis makes the window span the minimum radius on the surface.
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <cmath>
+#include <vector>
+
+#include "spatial/neighbourhood_normals.h"
+#include "spatial/parallel_blocks.h"
+#include "spatial/plane_fit.h"
+
+namespace pcan::spatial::detail {
+
+namespace {
+
+constexpr int kMaxStride = 32;
+constexpr int kSpacingBaseline = 4;  // pixels each side: spacing measured over 8 steps averages out noise
+
+// A map's geometry in the cloud's local frame, with its median angular steps.
+struct GridView {
+  const core::PanoramicMap* map;
+  Eigen::Vector3f scanner;
+  Eigen::Matrix3f toScan;  // global direction -> scan frame (for the elevation)
+  float rowStepRad = 0, colStepRad = 0;  // colStep: azimuth step at the horizon
+};
+
+Eigen::Vector3f position(const core::PointCloud& cloud, std::int32_t id) {
+  const core::Vec3f& p = cloud.positions[static_cast<std::size_t>(id)];
+  return {p.x, p.y, p.z};
+}
+
+float angleBetween(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// Median angle between the beams of adjacent valid pixels along rows and along columns (the
+// latter divided by cos(elevation) to give the step at the horizon).
+void measureAngularSteps(const core::PointCloud& cloud, GridView& g) {
+  const core::PanoramicMap& m = *g.map;
+  std::vector<float> rowSteps, colSteps;
+  const std::uint32_t every = std::max<std::uint32_t>(1, static_cast<std::uint32_t>(m.pixelCount() / 20000));
+  for (std::uint64_t k = 0; k < m.pixelCount(); k += every) {
+    const auto r = static_cast<std::uint32_t>(k / m.cols), c = static_cast<std::uint32_t>(k % m.cols);
+    const std::int32_t id = m.pointIndex[k];
+    if (id == core::kInvalidPoint || r + 1 >= m.rows || c + 1 >= m.cols) continue;
+    const Eigen::Vector3f d = (position(cloud, id) - g.scanner).normalized();
+    const std::int32_t below = m.pointIndex[k + m.cols], right = m.pointIndex[k + 1];
+    if (below != core::kInvalidPoint) rowSteps.push_back(angleBetween(d, position(cloud, below) - g.scanner));
+    const float cosElevation = std::sqrt(std::max(0.0f, 1.0f - std::pow((g.toScan * d).z(), 2.0f)));
+    if (right != core::kInvalidPoint && cosElevation > 0.2f) {
+      colSteps.push_back(angleBetween(d, position(cloud, right) - g.scanner) / cosElevation);
+    }
+  }
+  auto median = [](std::vector<float>& v) {
+    if (v.empty()) return 0.002f;  // about 1000 x 3000 pixels over a sphere: only a fallback
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  g.rowStepRad = median(rowSteps);
+  g.colStepRad = median(colSteps);
+}
+
+// Surface spacing between adjacent pixels along one axis at (r, c): measured between the pixels
+// kSpacingBaseline away on both sides when they lie on the same surface, else from the angle.
+float axisSpacing(const core::PointCloud& cloud, const core::PanoramicMap& m, int r, int c, int dr, int dc,
+                  float angularSpacing) {
+  for (int b = kSpacingBaseline; b >= 1; b /= 2) {
+    const int r1 = r - b * dr, c1 = c - b * dc, r2 = r + b * dr, c2 = c + b * dc;
+    if (r1 < 0 || c1 < 0 || r2 >= static_cast<int>(m.rows) || c2 >= static_cast<int>(m.cols)) continue;
+    const std::int32_t a = m.pointIndex[static_cast<std::uint64_t>(r1) * m.cols + static_cast<std::uint64_t>(c1)];
+    const std::int32_t z = m.pointIndex[static_cast<std::uint64_t>(r2) * m.cols + static_cast<std::uint64_t>(c2)];
+    if (a == core::kInvalidPoint || z == core::kInvalidPoint) continue;
+    const float d = (position(cloud, z) - position(cloud, a)).norm() / static_cast<float>(2 * b);
+    if (d < 20.0f * angularSpacing) return std::max(d, 0.25f * angularSpacing);  // else a depth jump
+  }
+  return angularSpacing;
+}
+
+struct WindowFit {
+  PlaneFit fit;
+  int count = 0;
+};
+
+struct WindowRequest {
+  int half;             // candidates: the (2 half + 1)^2 pixels of the window
+  std::size_t nearest;  // of which the nearest in 3D are fitted...
+  double minimumRadius;  // ...or all within this radius, if that is more; it also sets the stride
+  int forcedStride;     // > 0: this stride on both axes
+};
+
+constexpr int kMaxHalfWindow = 5;
+
+// Like k nearest neighbours, but the candidates come from the pixel window instead of a k-d tree:
+// nearest in 3D, so that a surface behind or in front (a depth jump) is left out.
+WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_t point, const WindowRequest& w) {
+  const core::PanoramicMap& m = *g.map;
+  const int r = static_cast<int>(cloud.row[point]), c = static_cast<int>(cloud.col[point]);
+  const core::Vec3f& centre = cloud.positions[point];
+  const Eigen::Vector3f p(centre.x, centre.y, centre.z);
+  const Eigen::Vector3f beam = p - g.scanner;
+  const float range = beam.norm();
+  const float cosElevation = std::sqrt(std::max(0.05f, 1.0f - std::pow((g.toScan * beam).z() / range, 2.0f)));
+  auto stride = [&](int dr, int dc, float angular) {
+    if (w.forcedStride > 0) return w.forcedStride;
+    if (w.minimumRadius <= 0) return 1;
+    const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
+    const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
+    return std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
+  };
+  const int rowStride = stride(1, 0, range * g.rowStepRad);
+  const int colStride = stride(0, 1, range * g.colStepRad * cosElevation);
+
+  struct Candidate {
+    float squaredDistance;
+    std::int32_t id;
+  };
+  std::array<Candidate, (2 * kMaxHalfWindow + 1) * (2 * kMaxHalfWindow + 1)> candidates;
+  std::size_t count = 0;
+  for (int dr = -w.half; dr <= w.half; ++dr) {
+    const int rr = r + dr * rowStride;
+    if (rr < 0 || rr >= static_cast<int>(m.rows)) continue;
+    const std::uint64_t rowStart = static_cast<std::uint64_t>(rr) * m.cols;
+    for (int dc = -w.half; dc <= w.half; ++dc) {
+      const int cc = c + dc * colStride;
+      if (cc < 0 || cc >= static_cast<int>(m.cols)) continue;
+      const std::int32_t id = m.pointIndex[rowStart + static_cast<std::uint64_t>(cc)];
+      if (id == core::kInvalidPoint) continue;
+      const core::Vec3f& q = cloud.positions[static_cast<std::size_t>(id)];
+      const float dx = q.x - centre.x, dy = q.y - centre.y, dz = q.z - centre.z;
+      candidates[count++] = {dx * dx + dy * dy + dz * dz, id};
+    }
+  }
+  float limit = std::numeric_limits<float>::infinity();
+  if (count > w.nearest) {
+    auto nth = candidates.begin() + static_cast<std::ptrdiff_t>(w.nearest - 1);
+    std::nth_element(candidates.begin(), nth, candidates.begin() + static_cast<std::ptrdiff_t>(count),
+                     [](const Candidate& a, const Candidate& b) { return a.squaredDistance < b.squaredDistance; });
+    limit = std::max(nth->squaredDistance, static_cast<float>(w.minimumRadius * w.minimumRadius));
+  }
+  ScatterAccumulator acc(centre);
+  for (std::size_t j = 0; j < count; ++j) {
+    if (candidates[j].squaredDistance <= limit) acc.add(cloud.positions[static_cast<std::size_t>(candidates[j].id)]);
+  }
+  return {acc.fit(), acc.count()};
+}
+
+std::vector<GridView> gridViews(const core::Dataset& dataset) {
+  std::vector<GridView> views;
+  for (const core::PanoramicMap& m : dataset.maps) {
+    GridView g{&m, (m.viewpoint - dataset.cloud.origin).cast<float>(),
+               m.registration.topLeftCorner<3, 3>().inverse().cast<float>()};
+    measureAngularSteps(dataset.cloud, g);
+    views.push_back(g);
+  }
+  return views;
+}
+
+}  // namespace
+
+double estimateGridNoise(const core::Dataset& dataset) {
+  const core::PointCloud& cloud = dataset.cloud;
+  const std::vector<GridView> views = gridViews(dataset);
+  std::vector<double> residuals;
+  const std::size_t every = std::max<std::size_t>(1, cloud.pointCount() / 20000);
+  for (std::size_t i = 0; i < cloud.pointCount(); i += every) {
+    // A 5 x 5 window at stride 2: wide enough that the fit does not absorb the noise.
+    const WindowFit w = fitWindow(cloud, views[cloud.scanIndex[i]], i, {2, 16, 0.0, 2});
+    if (w.fit.valid && w.count >= 12) residuals.push_back(w.fit.residualVariance);
+  }
+  if (residuals.empty()) return 0;
+  std::nth_element(residuals.begin(), residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2),
+                   residuals.end());
+  return std::sqrt(residuals[residuals.size() / 2]);
+}
+
+bool fitGridNormals(const core::Dataset& dataset, const GridParameters& parameters, FittedNormals& out,
+                    core::ProgressSink* progress) {
+  const core::PointCloud& cloud = dataset.cloud;
+  const std::size_t n = cloud.pointCount();
+  const std::vector<GridView> views = gridViews(dataset);
+  out.normals.resize(n);
+  out.curvature.resize(n);
+  out.poorFit.resize(n);
+  return forEachBlock(n, 4096, progress, "estimating normals", 0.0, 0.9, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowFit w =
+          fitWindow(cloud, views[cloud.scanIndex[i]], i,
+                    {std::min(parameters.halfWindow, kMaxHalfWindow), parameters.nearest, parameters.minimumRadius, 0});
+      out.normals[i] = {w.fit.normal.x(), w.fit.normal.y(), w.fit.normal.z()};
+      out.curvature[i] = w.fit.curvature;
+      out.poorFit[i] = w.fit.valid ? 0 : 1;
+    }
+  });
+}
+
+}  // namespace pcan::spatial::detail

@@ -1,0 +1,43 @@
+#pragma once
+// The two ways normal_estimation.cpp fits planes (internal to the spatial module): over the
+// panoramic grid of scans, and over k-d tree neighbourhoods. Each also estimates the noise level
+// from a sample of small neighbourhoods (median plane-fit residual).
+
+#include <cstddef>
+
+#include "core/array.h"
+#include "core/dataset.h"
+#include "core/progress.h"
+#include "spatial/kd_tree.h"
+
+namespace pcan::spatial::detail {
+
+struct FittedNormals {
+  core::Array<core::Vec3f> normals;  // unoriented
+  core::Array<float> curvature;
+  core::Array<std::uint8_t> poorFit;  // 1 where fewer than 3 usable neighbours (normal left +z)
+};
+
+struct GridParameters {
+  int halfWindow = 3;       // (2h + 1)^2 candidate pixels, at most 5
+  std::size_t nearest = 16;  // the nearest candidates fitted (all within minimumRadius if more)
+  double minimumRadius = 0;
+};
+
+[[nodiscard]] double estimateGridNoise(const core::Dataset& dataset);
+// false when cancelled.
+[[nodiscard]] bool fitGridNormals(const core::Dataset& dataset, const GridParameters& parameters, FittedNormals& out,
+                                  core::ProgressSink* progress);
+
+struct TreeParameters {
+  int neighbourCount = 16;
+  double radius = 0;  // > 0: radius neighbourhoods instead of k nearest
+  double minimumRadius = 0;
+  int maxNeighbours = 64;
+};
+
+[[nodiscard]] double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int neighbourCount);
+[[nodiscard]] bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const TreeParameters& parameters,
+                                  FittedNormals& out, core::ProgressSink* progress);
+
+}  // namespace pcan::spatial::detail

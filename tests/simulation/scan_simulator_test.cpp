@@ -1,0 +1,116 @@
+#include "simulation/scan_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "core/primitive_geometry.h"
+#include "simulation/room_scene.h"
+
+namespace pcan::simulation {
+namespace {
+
+ScanSettings smallGrid(std::uint64_t seed) {
+  ScanSettings s;
+  s.rows = 90;
+  s.cols = 180;
+  s.seed = seed;
+  return s;
+}
+
+SimulatedScans simulateRoom(std::uint64_t seed, int scans = 2) {
+  auto r = simulateScans(makeFurnishedRoom(seed), furnishedRoomScanners(scans, seed), smallGrid(seed));
+  EXPECT_TRUE(r.ok());
+  return std::move(r.value());
+}
+
+// Every valid point lies on the primitive of the instance its pixel names, within the range noise.
+TEST(ScanSimulator, EveryPointLiesOnItsTrueInstance) {
+  const Scene scene = makeFurnishedRoom(3);
+  const auto poses = furnishedRoomScanners(2, 3);
+  ScanSettings settings = smallGrid(3);
+  auto r = simulateScans(scene, poses, settings);
+  ASSERT_TRUE(r.ok());
+  const core::Dataset& d = r.value().dataset;
+  ASSERT_EQ(d.maps.size(), 2u);
+  ASSERT_TRUE(d.validate().ok());
+  std::size_t checked = 0, beyond3Sigma = 0;
+  std::set<std::uint32_t> seen;
+  for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
+    const std::size_t scan = d.cloud.scanIndex[i];
+    const std::uint64_t k = std::uint64_t{d.cloud.col[i]} * settings.rows + d.cloud.row[i];
+    const std::uint32_t id = r.value().pixelInstances[scan][k];
+    ASSERT_NE(id, kNoInstance);
+    ASSERT_GE(id, 1u);
+    ASSERT_LE(id, scene.surfaces().size());
+    seen.insert(id);
+    const core::Primitive p = primitiveOf(scene.surfaces()[id - 1].shape);
+    const double distance = std::abs(core::primitiveSignedDistance(p, d.cloud.globalPosition(i)));
+    ASSERT_LT(distance, 6 * settings.rangeNoiseM) << "point " << i;
+    beyond3Sigma += distance > 3 * settings.rangeNoiseM;
+    ++checked;
+    // The pixel maps back to the point.
+    EXPECT_EQ(d.maps[scan].pointIndex[std::uint64_t{d.cloud.row[i]} * settings.cols + d.cloud.col[i]],
+              static_cast<std::int32_t>(i));
+  }
+  EXPECT_GT(checked, 25000u);
+  EXPECT_LT(static_cast<double>(beyond3Sigma) / static_cast<double>(checked), 0.01);
+  EXPECT_GT(seen.size(), 40u);  // furniture, not only the room shell
+  // Windows and the door: some rays leave the room.
+  std::size_t invalid = 0;
+  for (const auto& truth : r.value().pixelInstances) {
+    for (std::uint32_t id : truth) invalid += id == kNoInstance;
+  }
+  EXPECT_GT(invalid, 100u);
+  EXPECT_EQ(invalid + d.cloud.pointCount(), 2u * settings.rows * settings.cols);
+}
+
+TEST(ScanSimulator, PointsFollowTheScannerEmissionOrder) {
+  const SimulatedScans s = simulateRoom(4, 1);
+  const core::PointCloud& c = s.dataset.cloud;
+  for (std::size_t i = 1; i < c.pointCount(); ++i) {
+    const std::uint64_t before = std::uint64_t{c.col[i - 1]} * 90 + c.row[i - 1];
+    const std::uint64_t now = std::uint64_t{c.col[i]} * 90 + c.row[i];
+    ASSERT_LT(before, now) << i;
+  }
+}
+
+TEST(ScanSimulator, TheSameSeedGivesTheSameScansAndAnotherSeedOthers) {
+  const SimulatedScans a = simulateRoom(7), b = simulateRoom(7), c = simulateRoom(8);
+  ASSERT_EQ(a.dataset.cloud.pointCount(), b.dataset.cloud.pointCount());
+  for (std::size_t i = 0; i < a.dataset.cloud.pointCount(); ++i) {
+    ASSERT_EQ(a.dataset.cloud.positions[i], b.dataset.cloud.positions[i]);
+    ASSERT_EQ(a.dataset.cloud.intensity[i], b.dataset.cloud.intensity[i]);
+  }
+  EXPECT_EQ(a.pixelInstances[1], b.pixelInstances[1]);
+  EXPECT_NE(a.pixelInstances[0], c.pixelInstances[0]);
+}
+
+TEST(ScanSimulator, NoiseFreeRangesAreExact) {
+  ScanSettings settings = smallGrid(5);
+  settings.rangeNoiseM = 0;
+  const Scene scene = makeFurnishedRoom(5);
+  auto r = simulateScans(scene, furnishedRoomScanners(1, 5), settings);
+  ASSERT_TRUE(r.ok());
+  const core::Dataset& d = r.value().dataset;
+  for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
+    const std::uint32_t id = r.value().pixelInstances[0][std::uint64_t{d.cloud.col[i]} * settings.rows + d.cloud.row[i]];
+    const core::Primitive p = primitiveOf(scene.surfaces()[id - 1].shape);
+    ASSERT_LT(std::abs(core::primitiveSignedDistance(p, d.cloud.globalPosition(i))), 2e-5) << i;  // float offsets
+  }
+}
+
+TEST(ScanSimulator, RejectsBadSettings) {
+  ScanSettings s = smallGrid(1);
+  s.rows = 1;
+  EXPECT_FALSE(simulateScans(makeFurnishedRoom(1), furnishedRoomScanners(1, 1), s).ok());
+  s = smallGrid(1);
+  s.elevationMinRad = 1.0;
+  s.elevationMaxRad = 0.5;
+  EXPECT_FALSE(simulateScans(makeFurnishedRoom(1), furnishedRoomScanners(1, 1), s).ok());
+  EXPECT_FALSE(simulateScans(makeFurnishedRoom(1), {}, smallGrid(1)).ok());
+}
+
+}  // namespace
+}  // namespace pcan::simulation

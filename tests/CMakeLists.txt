@@ -48,6 +48,14 @@ pcan_add_test(cli_tests cli LIBS pcan_io SOURCES cli/pcannotate_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
 add_dependencies(cli_tests pcannotate)
 
+# The simulation's files read by an independent Python reader written from docs/formats.md.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME SimulationTruth.PythonReaderAgreesWithTheFormatPage
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/simulation/check_truth.py $<TARGET_FILE:pcannotate>
+          ${CMAKE_CURRENT_BINARY_DIR}/check_truth)
+set_tests_properties(SimulationTruth.PythonReaderAgreesWithTheFormatPage PROPERTIES LABELS cli)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/check_truth)
+
 if(PCAN_FUZZ)
   message(STATUS "fuzz targets are built from tests/fuzz")
 endif()

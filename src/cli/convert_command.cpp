@@ -21,6 +21,7 @@ struct ConvertOptions {
   bool ascii = false;
   bool quiet = false;
   bool dropInvalid = false;
+  bool normals = false;
 };
 
 int runConvert(const ConvertOptions& o) {
@@ -37,7 +38,12 @@ int runConvert(const ConvertOptions& o) {
     return 1;
   }
   TerminalProgress progress(o.quiet);
-  auto dataset = io::loadDataset(o.inputs, {o.dropInvalid, &progress});
+  io::LoadOptions load;
+  load.dropNonFinite = o.dropInvalid;
+  load.progress = &progress;
+  // A conversion keeps what the file holds unless asked to add normals.
+  load.normals = o.normals ? io::NormalsOnLoad::WhenMissing : io::NormalsOnLoad::Skip;
+  auto dataset = io::loadDataset(o.inputs, load);
   if (!dataset) {
     return reportError(dataset.error(), &progress);
   }
@@ -68,6 +74,7 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--to", options->to, "Output format when the extension does not tell: ply or pcf");
   cmd->add_flag("--ascii", options->ascii, "Write ascii PLY instead of binary little endian");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar or summary");
+  cmd->add_flag("--normals", options->normals, "Estimate normals when the input has none (as `normals` does)");
   cmd->add_flag("--drop-invalid", options->dropInvalid, "Drop points with NaN/inf coordinates instead of failing");
   cmd->callback([options, &exitCode] { exitCode = runConvert(*options); });
 }

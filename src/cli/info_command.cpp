@@ -75,7 +75,11 @@ int runInfo(const InfoOptions& o) {
   // Consecutive PTX files are one dataset only for convert; info describes each file on its own.
   for (const auto& file : o.files) {
     TerminalProgress progress(o.quiet);
-    auto dataset = io::loadDataset({file}, {o.dropInvalid, &progress});
+    io::LoadOptions load;
+    load.dropNonFinite = o.dropInvalid;
+    load.progress = &progress;
+    load.normals = io::NormalsOnLoad::Skip;  // report the file as it is
+    auto dataset = io::loadDataset({file}, load);
     progress.finish();
     if (!dataset) {
       status = reportError(dataset.error());

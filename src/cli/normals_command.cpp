@@ -11,7 +11,6 @@
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
-#include "spatial/kd_tree.h"
 #include "spatial/normal_estimation.h"
 
 namespace pcan::cli {
@@ -22,6 +21,8 @@ struct NormalsCommandOptions {
   std::vector<std::string> inputs;
   std::string output;
   int k = 16;
+  double radius = 0;      // > 0: radius neighbourhoods
+  double minRadius = -1;  // < 0: automatic
   std::string viewpoint;  // "x,y,z"
   bool recompute = false;
   bool ascii = false;
@@ -35,8 +36,12 @@ bool parseViewpoint(const std::string& text, Eigen::Vector3d& out) {
 }
 
 int runNormals(const NormalsCommandOptions& o) {
-  spatial::NormalOptions normals;
+  io::LoadOptions load;
+  load.normals = o.recompute ? io::NormalsOnLoad::Recompute : io::NormalsOnLoad::WhenMissing;
+  spatial::NormalOptions& normals = load.normalOptions;
   normals.neighbourCount = o.k;
+  if (o.radius > 0) normals.radius = o.radius;
+  if (o.minRadius >= 0) normals.minimumRadius = o.minRadius;
   if (!o.viewpoint.empty()) {
     Eigen::Vector3d v;
     if (!parseViewpoint(o.viewpoint, v)) {
@@ -46,22 +51,12 @@ int runNormals(const NormalsCommandOptions& o) {
     normals.viewpoint = v;
   }
   TerminalProgress progress(o.quiet);
-  auto dataset = io::loadDataset(o.inputs, {false, &progress});
+  load.progress = &progress;
+  auto dataset = io::loadDataset(o.inputs, load);
   if (!dataset) {
     return reportError(dataset.error(), &progress);
   }
   auto& d = dataset.value();
-  if (!d.cloud.hasNormals() || o.recompute) {
-    const spatial::KdTree tree(d.cloud);
-    normals.progress = &progress;
-    if (auto s = spatial::estimateNormals(d, tree, normals); !s) {
-      return reportError(s.error(), &progress);
-    }
-    if (d.maps.empty() && !normals.viewpoint) {
-      std::fprintf(stderr,
-                   "pcannotate: note: no scanner positions and no --viewpoint: normal signs are not oriented\n");
-    }
-  }
   io::SaveOptions save;
   save.format = io::FileFormat::Ply;
   save.ascii = o.ascii;
@@ -71,12 +66,20 @@ int runNormals(const NormalsCommandOptions& o) {
   if (!s) {
     return reportError(s.error());
   }
-  if (!o.quiet) std::fprintf(stderr, "wrote %s: %zu points with normals\n", o.output.c_str(), d.cloud.pointCount());
+  if (!o.quiet) {
+    for (const auto& note : d.notes) std::fprintf(stderr, "pcannotate: note: %s\n", note.c_str());
+    std::fprintf(stderr, "wrote %s: %zu points with normals\n", o.output.c_str(), d.cloud.pointCount());
+  }
   return 0;
 }
 
 void addCommonOptions(CLI::App* cmd, NormalsCommandOptions& o) {
   cmd->add_option("-k,--neighbours", o.k, "Neighbours per normal (PCA), default 16")->check(CLI::Range(3, 1000));
+  cmd->add_option("--radius", o.radius, "Every point within this radius (metres) instead of the k nearest")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--min-radius", o.minRadius,
+                  "Smallest neighbourhood radius, metres (default: 8x the noise estimated from the data; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--ascii", o.ascii, "Write ascii PLY");
   cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
 }
@@ -90,7 +93,7 @@ void addNormalsCommands(CLI::App& app, int& exitCode) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", normals->output, "Output PLY")->required();
-  cmd->add_option("--viewpoint", normals->viewpoint, "X,Y,Z to orient normals toward (clouds without scanners)");
+  cmd->add_option("--viewpoint", normals->viewpoint, "X,Y,Z to orient normals toward (clouds without scanners; default: propagation)");
   cmd->add_flag("--recompute", normals->recompute, "Replace normals the input already has");
   addCommonOptions(cmd, *normals);
   cmd->callback([normals, &exitCode] { exitCode = runNormals(*normals); });

@@ -15,4 +15,4 @@ add_library(pcan_io
   ptx/ptx_reader.cpp
   ptx/ptx_writer.cpp
 )
-target_link_libraries(pcan_io PUBLIC pcan_core PRIVATE TBB::tbb pcan_build_flags)
+target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial PRIVATE TBB::tbb pcan_build_flags)

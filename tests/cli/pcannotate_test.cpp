@@ -5,9 +5,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
+#include "io/ptx/ptx_reader.h"
 #include "support/test_support.h"
 
 namespace pcan::cli {
@@ -155,6 +157,71 @@ TEST(Pcannotate, FailedConvertLeavesExistingOutputAlone) {
   const auto r = run("convert " + test::testData("invalid/ply_truncated_binary.ply") + " -o " + dir.path("keep.ply"));
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(test::readBytes(dir.path("keep.ply")), "precious");
+}
+
+}  // namespace
+}  // namespace pcan::cli
+
+namespace pcan::cli {
+namespace {
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Pcannotate, SimulateWritesAPtxSetWithItsTruth) {
+  test::TempDir dir;
+  const auto r = run("simulate -q -o " + dir.path("room") + " --scans 2 --rows 40 --cols 80 --seed 5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto scans = io::readPtx({dir.path("room/scan_0.ptx"), dir.path("room/scan_1.ptx")});
+  ASSERT_TRUE(scans.ok()) << scans.error().describe();
+  ASSERT_EQ(scans.value().maps.size(), 2u);
+  EXPECT_EQ(scans.value().maps[1].cols, 80u);
+  EXPECT_EQ(fileBytes(dir.path("room/scan_1.truth")).size(), 40u * 80u * 4u);
+  EXPECT_NE(fileBytes(dir.path("room/truth.json")).find("\"primitive\": \"torus\""), std::string::npos);
+  // The same seed writes the same bytes; all scans in one file with --single-file.
+  ASSERT_EQ(run("simulate -q -o " + dir.path("again") + " --scans 2 --rows 40 --cols 80 --seed 5").status, 0);
+  EXPECT_EQ(fileBytes(dir.path("room/scan_0.ptx")), fileBytes(dir.path("again/scan_0.ptx")));
+  ASSERT_EQ(run("simulate -q -o " + dir.path("one") + " --scans 2 --rows 40 --cols 80 --seed 5 --single-file").status, 0);
+  auto one = io::readPtx({dir.path("one/scans.ptx")});
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one.value().cloud.pointCount(), scans.value().cloud.pointCount());
+  EXPECT_NE(fileBytes(dir.path("one/truth.json")).find("\"ptx\": \"scans.ptx\", \"scanInFile\": 1"), std::string::npos);
+}
+
+TEST(Pcannotate, SimulateNamesAnOutputItCannotCreate) {
+  test::TempDir dir;
+  { std::ofstream(dir.path("taken")) << "a file"; }
+  const auto r = run("simulate -q -o " + dir.path("taken") + "/room --rows 10 --cols 10");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("cannot create " + dir.path("taken") + "/room"), std::string::npos) << r.output;
+}
+
+TEST(Pcannotate, NormalsOfAPlyWithoutThemArePropagatedOrTurnedTowardAViewpoint) {
+  test::TempDir dir;
+  ASSERT_EQ(run("simulate -q -o " + dir.path("room") + " --scans 1 --rows 100 --cols 200").status, 0);
+  ASSERT_EQ(run("convert -q " + dir.path("room/scan_0.ptx") + " -o " + dir.path("plain.ply")).status, 0);
+  auto plain = io::readPly(dir.path("plain.ply"));
+  ASSERT_TRUE(plain.ok());
+  ASSERT_FALSE(plain.value().cloud.hasNormals());  // convert keeps what the file holds
+  const auto r = run("normals " + dir.path("plain.ply") + " -o " + dir.path("propagated.ply") + " --min-radius 0");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("oriented by propagation"), std::string::npos) << r.output;
+  ASSERT_EQ(run("normals -q " + dir.path("plain.ply") + " -o " + dir.path("viewed.ply") + " --viewpoint 4,3,1.5").status, 0);
+  auto viewed = io::readPly(dir.path("viewed.ply"));
+  ASSERT_TRUE(viewed.ok());
+  // Toward (4, 3, 1.5), inside the room: floor normals point up.
+  std::size_t floor = 0, up = 0;
+  const auto& c = viewed.value().cloud;
+  for (std::size_t i = 0; i < c.pointCount(); ++i) {
+    if (std::abs(c.globalPosition(i).z()) > 0.01) continue;
+    ++floor;
+    up += c.normals[i].z > 0;
+  }
+  ASSERT_GT(floor, 1000u);
+  EXPECT_GT(static_cast<double>(up) / static_cast<double>(floor), 0.99);
+  EXPECT_EQ(run("normals -q " + dir.path("plain.ply") + " -o " + dir.path("x.ply") + " --radius -1").status, 2);
 }
 
 }  // namespace

@@ -21,8 +21,14 @@ struct RealFile {
 
 class RealDataLoads : public ::testing::TestWithParam<RealFile> {};
 
+LoadOptions asInTheFile() {
+  LoadOptions o;
+  o.normals = NormalsOnLoad::Skip;
+  return o;
+}
+
 TEST_P(RealDataLoads, WithStatedCounts) {
-  auto d = loadDataset({test::sharedData(GetParam().path)});
+  auto d = loadDataset({test::sharedData(GetParam().path)}, asInTheFile());
   ASSERT_TRUE(d.ok()) << d.error().describe();
   EXPECT_EQ(d.value().cloud.pointCount(), GetParam().points);
   EXPECT_EQ(d.value().maps.size(), GetParam().maps);
@@ -36,6 +42,25 @@ TEST_P(RealDataLoads, WithStatedCounts) {
   if (c.hasScanGrid()) props += " scan row col";
   for (const auto& f : c.extraFields) props += " " + f.name;
   EXPECT_EQ(props, GetParam().properties);
+}
+
+// By default every cloud comes with normals: its own when the file has them, else estimated ones.
+TEST_P(RealDataLoads, WithNormalsByDefault) {
+  auto plain = loadDataset({test::sharedData(GetParam().path)}, asInTheFile());
+  auto d = loadDataset({test::sharedData(GetParam().path)});
+  ASSERT_TRUE(d.ok() && plain.ok());
+  const auto& c = d.value().cloud;
+  if (c.pointCount() == 0) return;
+  ASSERT_TRUE(c.hasNormals());
+  EXPECT_TRUE(d.value().validate().ok());
+  if (plain.value().cloud.hasNormals()) {
+    EXPECT_TRUE(c.normals == plain.value().cloud.normals);  // as written, even when not unit length
+    EXPECT_FALSE(c.hasCurvature());
+  } else {
+    for (const auto& n : c.normals) ASSERT_NEAR(n.x * n.x + n.y * n.y + n.z * n.z, 1.0f, 1e-4f);
+    EXPECT_TRUE(c.hasCurvature());
+    EXPECT_NE(d.value().notes.back().find("estimated normals: "), std::string::npos);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

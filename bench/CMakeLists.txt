@@ -24,3 +24,7 @@ target_link_libraries(bench_octree PRIVATE pcan_spatial benchmark::benchmark TBB
 # Normals against the simulator's analytic truth, ours and other programs' (bench_normals_peers).
 add_executable(bench_normal_accuracy normal_accuracy.cpp)
 target_link_libraries(bench_normal_accuracy PRIVATE pcan_io pcan_spatial pcan_simulation pcan_build_flags)
+
+# The default simulated room, in memory and written as PTX + truth (issue 3: under 5 s).
+add_executable(bench_simulate bench_simulate.cpp)
+target_link_libraries(bench_simulate PRIVATE pcan_simulation pcan_io benchmark::benchmark pcan_build_flags)

@@ -197,7 +197,13 @@ core::Status writeTruthJson(const std::string& path, const Truth& truth) {
 }
 
 core::Result<Truth> readTruthJson(const std::string& path) {
-  auto doc = io::readJsonFile(path);
+  auto file = io::MappedFile::open(path);
+  if (!file) return file.error();
+  return parseTruthJson(std::string_view(file.value().data(), file.value().size()), path);
+}
+
+core::Result<Truth> parseTruthJson(std::string_view text, const std::string& path) {
+  auto doc = io::parseJson(text, path);
   if (!doc) return doc.error();
   const JsonValue& root = doc.value();
   const Reader r{path};
@@ -216,6 +222,7 @@ core::Result<Truth> readTruthJson(const std::string& path) {
   auto noise = r.number(root, "rangeNoiseM");
   if (!seed) return seed.error();
   if (!noise) return noise.error();
+  if (!(seed.value() >= 0 && seed.value() < 1.8e19)) return truthError(path, "seed out of range");
   truth.seed = static_cast<std::uint64_t>(seed.value());
   truth.rangeNoiseM = noise.value();
   auto scans = r.array(root, "scans");

@@ -51,6 +51,8 @@ struct Truth {
 
 [[nodiscard]] core::Status writeTruthJson(const std::string& path, const Truth& truth);
 [[nodiscard]] core::Result<Truth> readTruthJson(const std::string& path);
+// The same from text in memory; `name` appears in messages (fuzz target, tests).
+[[nodiscard]] core::Result<Truth> parseTruthJson(std::string_view text, const std::string& name);
 
 [[nodiscard]] core::Status writePixelTruth(const std::string& path, const core::Array<std::uint32_t>& instances);
 // Fails unless the file holds exactly expectedPixels ids.

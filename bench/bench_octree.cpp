@@ -5,6 +5,8 @@
 //
 // Benchmarks:
 //   build/1M, build/5M       Octree(cloud), default 64 points per leaf
+//   .../morton_ordered       the same cloud with its points stored in Morton order (what reordering
+//                            a cloud by mortonOrder gives): reading positions becomes sequential
 //   sort/radix/5M            mortonOrder(cloud): bounds, codes and our radix sort (what the build uses)
 //   sort/tbb_parallel_sort/5M  the same codes (bounds computed beforehand, untimed), sorted as
 //                            (code, id) pairs by tbb::parallel_sort, then the ids copied out
@@ -33,11 +35,22 @@ using pcan::spatial::Octree;
 
 constexpr std::size_t kQueryTarget = 100'000;
 
-const PointCloud& scene(std::size_t pointCount) {
-  static std::map<std::size_t, PointCloud> clouds;
-  auto it = clouds.find(pointCount);
-  if (it == clouds.end()) it = clouds.emplace(pointCount, pcan::bench::makeOctreeScene(pointCount)).first;
-  return it->second;
+enum class Layout { AsGenerated, MortonOrdered };
+
+// The scene of pointCount points, made once per size and layout.
+const PointCloud& scene(std::size_t pointCount, Layout layout = Layout::AsGenerated) {
+  static std::map<std::pair<std::size_t, Layout>, PointCloud> clouds;
+  const auto key = std::pair(pointCount, layout);
+  if (auto it = clouds.find(key); it != clouds.end()) return it->second;
+  PointCloud cloud = pcan::bench::makeOctreeScene(pointCount);
+  if (layout == Layout::MortonOrdered) {
+    const auto order = pcan::spatial::mortonOrder(cloud);
+    PointCloud sorted;
+    sorted.positions.resize(pointCount);
+    for (std::size_t i = 0; i < pointCount; ++i) sorted.positions[i] = cloud.positions[order[i]];
+    cloud = std::move(sorted);
+  }
+  return clouds.emplace(key, std::move(cloud)).first->second;
 }
 
 void setRate(benchmark::State& state, std::size_t points) {
@@ -45,8 +58,8 @@ void setRate(benchmark::State& state, std::size_t points) {
                                                   benchmark::Counter::kIsRate);
 }
 
-void BM_Build(benchmark::State& state, std::size_t pointCount) {
-  const PointCloud& cloud = scene(pointCount);
+void BM_Build(benchmark::State& state, std::size_t pointCount, Layout layout) {
+  const PointCloud& cloud = scene(pointCount, layout);
   for (auto _ : state) {
     Octree tree(cloud);
     benchmark::DoNotOptimize(tree.nodes().data());
@@ -122,9 +135,9 @@ pcan::spatial::Frustum frustumOfScale(double s) {
 }
 
 template <class Shape>
-void BM_Query(benchmark::State& state, Shape (*shapeOfScale)(double),
+void BM_Query(benchmark::State& state, Layout layout, Shape (*shapeOfScale)(double),
               void (Octree::*query)(const Shape&, std::vector<std::uint32_t>&) const) {
-  const PointCloud& cloud = scene(5'000'000);
+  const PointCloud& cloud = scene(5'000'000, layout);
   const Octree tree(cloud);
   std::vector<std::uint32_t> out;
   const Shape shape = shapeOfScale(pcan::bench::bisectScale(kQueryTarget, [&](double s) {
@@ -142,20 +155,24 @@ void BM_Query(benchmark::State& state, Shape (*shapeOfScale)(double),
 }  // namespace
 
 int main(int argc, char** argv) {
+  using namespace pcan::spatial;
   std::vector<benchmark::internal::Benchmark*> slow, fast;
-  for (const std::size_t n : {1'000'000, 5'000'000}) {
-    slow.push_back(benchmark::RegisterBenchmark(("build/" + std::to_string(n / 1'000'000) + "M").c_str(), BM_Build, n));
-  }
+  slow.push_back(benchmark::RegisterBenchmark("build/1M", BM_Build, 1'000'000, Layout::AsGenerated));
   slow.push_back(benchmark::RegisterBenchmark("sort/radix/5M", BM_SortRadix, 5'000'000));
   slow.push_back(benchmark::RegisterBenchmark("sort/tbb_parallel_sort/5M", BM_SortTbb, 5'000'000));
-  fast.push_back(benchmark::RegisterBenchmark("query/box/5M", BM_Query<pcan::spatial::Aabb>,
-                                              pcan::bench::sceneBoxOfScale, &Octree::boxQuery));
-  fast.push_back(benchmark::RegisterBenchmark("query/oriented_box/5M", BM_Query<pcan::spatial::OrientedBox>,
-                                              orientedBoxOfScale, &Octree::orientedBoxQuery));
-  fast.push_back(benchmark::RegisterBenchmark("query/sphere/5M", BM_Query<pcan::spatial::Sphere>, sphereOfScale,
-                                              &Octree::sphereQuery));
-  fast.push_back(benchmark::RegisterBenchmark("query/frustum/5M", BM_Query<pcan::spatial::Frustum>, frustumOfScale,
-                                              &Octree::frustumQuery));
+  for (const auto& [suffix, layout] :
+       {std::pair{"", Layout::AsGenerated}, {"/morton_ordered", Layout::MortonOrdered}}) {
+    const auto name = [&](const std::string& stem) { return stem + "/5M" + suffix; };
+    slow.push_back(benchmark::RegisterBenchmark(name("build").c_str(), BM_Build, 5'000'000, layout));
+    fast.push_back(benchmark::RegisterBenchmark(name("query/box").c_str(), BM_Query<Aabb>, layout,
+                                                pcan::bench::sceneBoxOfScale, &Octree::boxQuery));
+    fast.push_back(benchmark::RegisterBenchmark(name("query/oriented_box").c_str(), BM_Query<OrientedBox>, layout,
+                                                orientedBoxOfScale, &Octree::orientedBoxQuery));
+    fast.push_back(benchmark::RegisterBenchmark(name("query/sphere").c_str(), BM_Query<Sphere>, layout, sphereOfScale,
+                                                &Octree::sphereQuery));
+    fast.push_back(benchmark::RegisterBenchmark(name("query/frustum").c_str(), BM_Query<Frustum>, layout,
+                                                frustumOfScale, &Octree::frustumQuery));
+  }
   for (auto* b : slow) b->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1.0);
   for (auto* b : fast) b->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::Initialize(&argc, argv);

@@ -3,10 +3,13 @@
 //
 // The sort is most-significant digit first: one parallel pass over all points by the top 12 code
 // bits (octree levels 1-4) computes the codes from the positions and scatters them into 4096 runs;
-// each run is then sorted on its own, runs in parallel, by further 8-bit passes while it is long
-// and std::sort once it is short. A run skips straight to the first bit where its codes differ, so
-// clustered or coincident points cost no empty passes. Every pass is stable and the first one reads
-// the points in id order, so equal codes stay in id order, as std::sort's (code, id) order has them.
+// each run is then sorted on its own, runs in parallel, by further 9-bit passes (three levels)
+// while it is long and std::sort once it is short. A run skips straight to the level where its
+// codes first differ, so clustered or coincident points cost no empty passes. Every pass is stable
+// and the first one reads the points in id order, so equal codes stay in id order, as std::sort's
+// (code, id) order has them. Passes start on level boundaries, so each run they leave is the whole
+// of one cell; the octree leaves runs of at most maxPointsPerLeaf points unsorted, since such a
+// cell lies within one leaf.
 #include "spatial/octree.h"
 
 #include <tbb/parallel_for.h>
@@ -25,10 +28,11 @@ namespace {
 constexpr std::uint32_t kCellsPerAxis = std::uint32_t{1} << Octree::kMaxDepth;
 constexpr int kCodeBits = 3 * Octree::kMaxDepth;
 constexpr int kTopDigitBits = 12;                // 4096 runs: plenty to share between the cores
-constexpr int kDigitBits = 8;                    // within a run: a histogram that stays in L1
-constexpr std::size_t kSortBelow = 384;          // shorter runs: std::sort beats another pass
+constexpr int kDigitBits = 9;                    // within a run: three levels, a histogram in L1
+constexpr std::size_t kSortBelow = 192;          // shorter runs: std::sort beats another pass
 constexpr std::size_t kParallelAbove = 1 << 16;  // longer runs: passes and sub-runs in parallel
 constexpr std::size_t kPrefetchAhead = 16;       // points, when reading positions in Morton order
+constexpr std::size_t kCountOctantsUpTo = 512;   // smaller nodes: one counting pass beats 7 searches
 
 // Moves bit i of the low 21 bits of v to bit 3i.
 std::uint64_t spreadBits(std::uint32_t v) {
@@ -57,8 +61,10 @@ class CodeMap {
         tbb::blocked_range<std::size_t>(0, pos.size(), 1 << 14), empty,
         [&](const tbb::blocked_range<std::size_t>& r, Box b) {
           for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            const Eigen::Array3f p(pos[i].x, pos[i].y, pos[i].z);
-            if ((p.abs() <= std::numeric_limits<float>::max()).all()) b = {b.first.min(p), b.second.max(p)};
+            const core::Vec3f& p = pos[i];
+            if ((p.x - p.x) + (p.y - p.y) + (p.z - p.z) != 0.0f) continue;  // NaN or infinite
+            b.first = b.first.min(Eigen::Array3f(p.x, p.y, p.z));
+            b.second = b.second.max(Eigen::Array3f(p.x, p.y, p.z));
           }
           return b;
         },
@@ -138,11 +144,11 @@ std::vector<std::size_t> scatterByDigit(std::size_t n, int shift, int bits, cons
   return runStart;
 }
 
-void sortRun(Keyed* run, std::size_t n);
+void sortRun(Keyed* run, std::size_t n, std::size_t unsortedUpTo);
 
 // Sorts each run between consecutive runStart entries, in parallel when the runs are long.
-void sortRuns(Keyed* data, const std::vector<std::size_t>& runStart, bool isParallel) {
-  const auto sortOne = [&](std::size_t r) { sortRun(data + runStart[r], runStart[r + 1] - runStart[r]); };
+void sortRuns(Keyed* data, const std::vector<std::size_t>& runStart, std::size_t unsortedUpTo, bool isParallel) {
+  const auto sortOne = [&](std::size_t r) { sortRun(data + runStart[r], runStart[r + 1] - runStart[r], unsortedUpTo); };
   if (!isParallel) {
     for (std::size_t r = 0; r + 1 < runStart.size(); ++r) sortOne(r);
     return;
@@ -150,28 +156,38 @@ void sortRuns(Keyed* data, const std::vector<std::size_t>& runStart, bool isPara
   tbb::parallel_for(std::size_t{0}, runStart.size() - 1, sortOne);
 }
 
-void sortRun(Keyed* run, std::size_t n) {
+// Sorts run[0, n), the points of one cell, unless there are at most unsortedUpTo of them.
+void sortRun(Keyed* run, std::size_t n, std::size_t unsortedUpTo) {
+  if (n <= unsortedUpTo) return;
   if (n <= kSortBelow) return std::sort(run, run + n);
   std::uint64_t differing = 0;
   for (std::size_t i = 1; i < n; ++i) differing |= run[i].code ^ run[0].code;
   if (differing == 0) return;  // equal codes, already in id order
-  const int shift = static_cast<int>(std::bit_width(differing)) - kDigitBits;
+  // The digit ends with the level of the highest differing bit (3 bits a level, x lowest).
+  const int highest = static_cast<int>(std::bit_width(differing)) - 1;
+  const int shift = highest / 3 * 3 + 3 - kDigitBits;
   // A run under kParallelAbove fits in L2 and its scratch comes from malloc's reused memory.
   core::Array<Keyed> scratch(n);
   const auto runStart = scatterByDigit(
       n, shift, kDigitBits, [run](std::size_t i) { return run[i]; }, scratch.data());
   std::copy(scratch.begin(), scratch.end(), run);
-  sortRuns(run, runStart, n >= kParallelAbove);
+  sortRuns(run, runStart, unsortedUpTo, n >= kParallelAbove);
 }
 
-// Every point's (code, id), sorted.
-core::Array<Keyed> sortByCode(const core::PointCloud& cloud) {
+// Every point's (code, id), sorted, except within cells of at most unsortedUpTo points.
+core::Array<Keyed> sortByCode(const core::PointCloud& cloud, std::size_t unsortedUpTo) {
   const CodeMap map(cloud);
   const std::size_t n = cloud.pointCount();
   core::Array<Keyed> sorted(n);
-  const auto item = [&](std::size_t i) { return Keyed{map.code(cloud.positions[i]), static_cast<std::uint32_t>(i)}; };
+  // Computed once, not once per counting and once per scattering: the bit spreading costs more
+  // than reading 8 bytes back.
+  core::Array<std::uint64_t> codes(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) codes[i] = map.code(cloud.positions[i]);
+  });
+  const auto item = [&](std::size_t i) { return Keyed{codes[i], static_cast<std::uint32_t>(i)}; };
   const auto runStart = scatterByDigit(n, kCodeBits - kTopDigitBits, kTopDigitBits, item, sorted.data());
-  sortRuns(sorted.data(), runStart, true);
+  sortRuns(sorted.data(), runStart, unsortedUpTo, true);
   return sorted;
 }
 
@@ -191,14 +207,21 @@ struct Split {
 
 Split splitNode(const Keyed* sorted, const Node& node) {
   const int shift = 3 * (Octree::kMaxDepth - 1 - node.depth);
+  const auto octantOf = [&](const Keyed& k) { return static_cast<std::uint32_t>((k.code >> shift) & 7); };
   Split s{};
   s.bound[0] = node.begin;
   s.bound[8] = node.end;
-  for (std::uint32_t octant = 1; octant < 8; ++octant) {
-    const Keyed* from = sorted + s.bound[octant - 1];
-    const Keyed* to =
-        std::partition_point(from, sorted + node.end, [&](const Keyed& k) { return ((k.code >> shift) & 7) < octant; });
-    s.bound[octant] = static_cast<std::uint32_t>(to - sorted);
+  if (node.pointCount() <= kCountOctantsUpTo) {
+    std::array<std::uint32_t, 8> count{};
+    for (std::uint32_t k = node.begin; k < node.end; ++k) ++count[octantOf(sorted[k])];
+    for (std::size_t o = 1; o < 8; ++o) s.bound[o] = s.bound[o - 1] + count[o - 1];
+  } else {
+    for (std::uint32_t octant = 1; octant < 8; ++octant) {
+      const Keyed* from = sorted + s.bound[octant - 1];
+      const Keyed* to =
+          std::partition_point(from, sorted + node.end, [&](const Keyed& k) { return octantOf(k) < octant; });
+      s.bound[octant] = static_cast<std::uint32_t>(to - sorted);
+    }
   }
   for (std::size_t o = 0; o < 8; ++o) {
     if (s.bound[o + 1] > s.bound[o]) ++s.childCount;
@@ -285,7 +308,7 @@ std::uint64_t mortonEncode(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
 }
 
 core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud) {
-  const core::Array<Keyed> sorted = sortByCode(cloud);
+  const core::Array<Keyed> sorted = sortByCode(cloud, 1);
   core::Array<std::uint32_t> order(sorted.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sorted.size(), 1 << 16),
                     [&](const tbb::blocked_range<std::size_t>& r) {
@@ -296,7 +319,7 @@ core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud) {
 
 Octree::Octree(const core::PointCloud& cloud, std::uint32_t maxPointsPerLeaf)
     : m_cloud(&cloud), m_maxPointsPerLeaf(std::max<std::uint32_t>(maxPointsPerLeaf, 1)) {
-  const core::Array<Keyed> sorted = sortByCode(cloud);
+  const core::Array<Keyed> sorted = sortByCode(cloud, m_maxPointsPerLeaf);
   m_order.resize(sorted.size());
   const auto levelStart = buildLevels(sorted.data(), sorted.size(), m_maxPointsPerLeaf, m_nodes);
   fillBounds(sorted.data(), cloud, levelStart, m_nodes, m_order);

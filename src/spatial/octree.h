@@ -8,7 +8,8 @@
 // bit 1 of x in bit 3, ...). Sorted by code, the points of every octree cell are one contiguous
 // run, at every depth: the cell of depth d holding a point is the run of codes sharing its top 3d
 // bits. So the tree is read off the sorted codes level by level (binary searches for the eight
-// child runs of each node) and no point moves again; order() is that sorted permutation.
+// child runs of each node) and no point moves again; order() is that sorted permutation (the
+// sort leaves the points within a leaf in any order: nothing needs them sorted there).
 //
 // Level of detail: a node's points are the run order()[begin, end), and a run in Morton order walks
 // all of the node's sub-cells in turn, so every k-th entry of the run is an even subsample of the
@@ -93,9 +94,10 @@ struct Frustum {
 [[nodiscard]] std::uint64_t mortonEncode(std::uint32_t x, std::uint32_t y, std::uint32_t z);
 
 // The point ids sorted by Morton code over the cloud's bounding cube (the bounds of its finite
-// points, grown to a cube of their largest side, 2^21 cells a side), ties by id: the same
-// permutation as Octree::order(). Neighbours in the order are near in space, so reordering a
-// cloud's arrays by it makes spatial work cache-friendly. Both cores.
+// points, grown to a cube of their largest side, 2^21 cells a side), ties by id. Octree::order()
+// is the same but for the order within each leaf. Neighbours in the order are near in space, so
+// reordering a cloud's arrays by it makes spatial work cache-friendly (queries read positions in
+// place, so their leaf tests become sequential reads). Both cores.
 // Example: the 8 corners of the unit cube given in any order come back as (0,0,0), (1,0,0),
 // (0,1,0), (1,1,0), (0,0,1), (1,0,1), (0,1,1), (1,1,1).
 [[nodiscard]] core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud);
@@ -134,7 +136,8 @@ class Octree {
   // Breadth first: the root, then the nodes of depth 1, of depth 2, ...
   [[nodiscard]] std::span<const Node> nodes() const { return {m_nodes.data(), m_nodes.size()}; }
   [[nodiscard]] const Node& root() const { return m_nodes.front(); }
-  // order()[i] is a point id; every id appears once (see the Morton order above).
+  // order()[i] is a point id; every id appears once. The leaves follow each other in Morton order
+  // (mortonOrder() within a leaf's range holds the same ids, maybe in another order).
   [[nodiscard]] std::span<const std::uint32_t> order() const { return {m_order.data(), m_order.size()}; }
 
   // Each query clears `out` and fills it with the ids of the points the shape contains, in no

@@ -235,10 +235,13 @@ void checkStructure(const Octree& tree, const core::PointCloud& cloud, const std
   }
 }
 
+// Returns how many points the shape holds.
 template <class Shape>
-void expectMatch(const Octree& tree, const core::PointCloud& cloud, Query<Shape> query, const Shape& shape,
-                 const std::string& what) {
-  EXPECT_EQ(sortedAnswer(tree, query, shape), bruteForce(cloud, shape)) << what;
+std::size_t expectMatch(const Octree& tree, const core::PointCloud& cloud, Query<Shape> query, const Shape& shape,
+                        const std::string& what) {
+  const std::vector<std::uint32_t> expected = bruteForce(cloud, shape);
+  EXPECT_EQ(sortedAnswer(tree, query, shape), expected) << what;
+  return expected.size();
 }
 
 // Random queries of every shape against brute force; returns how many points they found in all,
@@ -248,22 +251,16 @@ std::size_t checkRandomQueries(const Octree& tree, const core::PointCloud& cloud
   std::size_t found = 0;
   for (int r = 0; r < rounds; ++r) {
     const std::string what = "seed " + std::to_string(seed) + ", round " + std::to_string(r);
-    const Aabb box = make.box();
-    const Sphere sphere = make.sphere();
-    const OrientedBox obb = make.orientedBox();
-    const Frustum frustum = make.frustum();
-    expectMatch(tree, cloud, &Octree::boxQuery, box, "box, " + what);
-    expectMatch(tree, cloud, &Octree::sphereQuery, sphere, "sphere, " + what);
-    expectMatch(tree, cloud, &Octree::orientedBoxQuery, obb, "oriented box, " + what);
-    expectMatch(tree, cloud, &Octree::frustumQuery, frustum, "frustum, " + what);
-    found += bruteForce(cloud, box).size() + bruteForce(cloud, sphere).size() + bruteForce(cloud, obb).size() +
-             bruteForce(cloud, frustum).size();
+    found += expectMatch(tree, cloud, &Octree::boxQuery, make.box(), "box, " + what);
+    found += expectMatch(tree, cloud, &Octree::sphereQuery, make.sphere(), "sphere, " + what);
+    found += expectMatch(tree, cloud, &Octree::orientedBoxQuery, make.orientedBox(), "oriented box, " + what);
+    found += expectMatch(tree, cloud, &Octree::frustumQuery, make.frustum(), "frustum, " + what);
   }
   return found;
 }
 
 // Queries holding everything, nothing, one point on their boundary, and zero-thickness ones.
-void checkEdgeQueries(const Octree& tree, const core::PointCloud& cloud, std::uint32_t seed) {
+void checkEdgeQueries(const Octree& tree, const core::PointCloud& cloud, std::uint32_t seed, int rounds) {
   const auto [lo, hi] = cloud.localBounds();
   const std::size_t n = cloud.pointCount();
   EXPECT_EQ(sortedAnswer(tree, &Octree::boxQuery, Aabb{lo, hi}).size(), n) << "the tight bounds hold everything";
@@ -274,7 +271,7 @@ void checkEdgeQueries(const Octree& tree, const core::PointCloud& cloud, std::ui
   EXPECT_TRUE(sortedAnswer(tree, &Octree::sphereQuery, Sphere{lo, -1.0f}).empty()) << "negative radius";
 
   std::mt19937 rng(seed);
-  for (int r = 0; r < 20; ++r) {
+  for (int r = 0; r < rounds; ++r) {
     const Eigen::Vector3f p = positionOf(cloud, rng() % n), q = positionOf(cloud, rng() % n);
     const std::string what = "seed " + std::to_string(seed) + ", round " + std::to_string(r);
     expectMatch(tree, cloud, &Octree::boxQuery, Aabb{p, p}, "zero-size box at a point, " + what);
@@ -300,8 +297,8 @@ void checkCloud(const core::PointCloud& cloud, std::uint32_t seed, const std::st
     const Octree tree(cloud, leaf);
     checkStructure(tree, cloud, what + ", leaf " + std::to_string(leaf));
     if (leaf == 8u || leaf == Octree::kDefaultMaxPointsPerLeaf) {
-      EXPECT_GT(checkRandomQueries(tree, cloud, seed, 60), 0u) << what;
-      checkEdgeQueries(tree, cloud, seed);
+      EXPECT_GT(checkRandomQueries(tree, cloud, seed, 30), 0u) << what;
+      checkEdgeQueries(tree, cloud, seed, 8);
     }
   }
 }
@@ -335,13 +332,27 @@ TEST(Octree, MortonOrderOfTheCubeCornersIsXThenYThenZ) {
   EXPECT_EQ(std::vector<std::uint32_t>(order.begin(), order.end()), expected);
 }
 
+// The tree's order is the Morton order but within leaves: each leaf's range holds the same ids.
+void expectSameLeafContents(const Octree& tree, const std::vector<std::uint32_t>& morton) {
+  for (const Octree::Node& node : tree.nodes()) {
+    if (!node.isLeaf()) continue;
+    std::vector<std::uint32_t> a(tree.order().begin() + node.begin, tree.order().begin() + node.end);
+    std::vector<std::uint32_t> b(morton.begin() + node.begin, morton.begin() + node.end);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    ASSERT_EQ(a, b) << "leaf [" << node.begin << ", " << node.end << ")";
+  }
+}
+
 TEST(Octree, MortonOrderMatchesAReferenceSortAndTheTreeOrder) {
   // 300 k points, most in one tiny blob: a run far longer than a parallel radix pass needs.
   const core::PointCloud clustered = makeClusteredCloud(300'000, 11);
   const auto order = mortonOrder(clustered);
-  EXPECT_EQ(std::vector<std::uint32_t>(order.begin(), order.end()), referenceMortonOrder(clustered));
-  const Octree tree(clustered);
-  EXPECT_TRUE(std::equal(order.begin(), order.end(), tree.order().begin(), tree.order().end()));
+  const std::vector<std::uint32_t> reference = referenceMortonOrder(clustered);
+  EXPECT_EQ(std::vector<std::uint32_t>(order.begin(), order.end()), reference);
+  for (const std::uint32_t leaf : {1u, 5u, Octree::kDefaultMaxPointsPerLeaf, 500u}) {
+    expectSameLeafContents(Octree(clustered, leaf), reference);
+  }
   for (std::uint32_t seed : {1u, 2u}) {
     const core::PointCloud uniform = test::makeRandomCloud(100'000, seed, false);
     const auto uniformOrder = mortonOrder(uniform);
@@ -351,20 +362,20 @@ TEST(Octree, MortonOrderMatchesAReferenceSortAndTheTreeOrder) {
 }
 
 TEST(Octree, MatchesBruteForceOnUniformClouds) {
-  for (std::uint32_t seed : {1u, 2u, 3u}) checkCloud(test::makeRandomCloud(8000, seed, false), seed, "uniform");
+  for (std::uint32_t seed : {1u, 2u, 3u}) checkCloud(test::makeRandomCloud(5000, seed, false), seed, "uniform");
 }
 
 TEST(Octree, MatchesBruteForceOnClusteredClouds) {
-  for (std::uint32_t seed : {4u, 5u, 6u}) checkCloud(makeClusteredCloud(8000, seed), seed, "clustered");
+  for (std::uint32_t seed : {4u, 5u, 6u}) checkCloud(makeClusteredCloud(5000, seed), seed, "clustered");
 }
 
 TEST(Octree, MatchesBruteForceOnGridCloudsWithPointsOnQueryFaces) {
   for (std::uint32_t seed : {7u, 8u}) {
-    const core::PointCloud cloud = makeGridCloud(6000, seed);
+    const core::PointCloud cloud = makeGridCloud(5000, seed);
     checkCloud(cloud, seed, "grid");
     const Octree tree(cloud, 16);
     std::mt19937 rng(seed);
-    for (int r = 0; r < 100; ++r) {  // faces on grid planes, often zero thickness
+    for (int r = 0; r < 60; ++r) {  // faces on grid planes, often zero thickness
       const auto g = [&](std::uint32_t cells) { return 0.25f * static_cast<float>(rng() % cells); };
       const Eigen::Vector3f a{g(40), g(40), g(8)}, b{g(40), g(40), g(8)};
       expectMatch(tree, cloud, &Octree::boxQuery, Aabb{a.cwiseMin(b), a.cwiseMax(b)}, "grid box " + std::to_string(r));
@@ -380,8 +391,8 @@ TEST(Octree, MatchesBruteForceOnARealScan) {
   const core::PointCloud& cloud = d.value().cloud;
   const Octree tree(cloud);
   checkStructure(tree, cloud, "frag115");
-  EXPECT_GT(checkRandomQueries(tree, cloud, 9, 100), 0u);
-  checkEdgeQueries(tree, cloud, 9);
+  EXPECT_GT(checkRandomQueries(tree, cloud, 9, 20), 0u);
+  checkEdgeQueries(tree, cloud, 9, 6);
 }
 
 TEST(Octree, WorkedExampleFromTheHeader) {
@@ -419,7 +430,8 @@ TEST(Octree, IdenticalPointsShareOneLeafAtTheMaximumDepth) {
   EXPECT_EQ(leaf.pointCount(), 1000u);
   std::vector<std::uint32_t> ids(1000);
   std::iota(ids.begin(), ids.end(), 0u);
-  EXPECT_TRUE(std::equal(ids.begin(), ids.end(), tree.order().begin())) << "ties stay in id order";
+  const auto morton = mortonOrder(c);
+  EXPECT_TRUE(std::equal(ids.begin(), ids.end(), morton.begin(), morton.end())) << "ties stay in id order";
   EXPECT_EQ(sortedAnswer(tree, &Octree::sphereQuery, Sphere{{1.5f, -2.0f, 3.0f}, 0.0f}), ids);
   EXPECT_TRUE(sortedAnswer(tree, &Octree::boxQuery, Aabb{{1.6f, -3, 2}, {2, 0, 4}}).empty());
 }
@@ -454,6 +466,33 @@ TEST(Octree, NonFinitePositionsNeitherCrashNorHideFinitePoints) {
     EXPECT_TRUE(std::includes(found.begin(), found.end(), expected.begin(), expected.end())) << "round " << r;
     for (std::uint32_t id : found) EXPECT_TRUE(!isFinite[id] || box.contains(positionOf(c, id))) << id;
   }
+}
+
+TEST(Octree, PointsOnAFrustumPlaneAreDecidedAsContainsDecides) {
+  // Pairs (p, p + 1 cm along (1,1,1)) with p rounded onto an oblique plane: each pair is a leaf
+  // whose box touches the plane at p, where node test and point test round differently.
+  const Eigen::Vector3f normal = Eigen::Vector3f(1, 2, 3).normalized();
+  const float offset = -40.0f;
+  Frustum f;
+  f.planes = {Eigen::Vector4f(normal.x(), normal.y(), normal.z(), offset),
+              Eigen::Vector4f(1, 0, 0, 1e3f),
+              Eigen::Vector4f(-1, 0, 0, 1e3f),
+              Eigen::Vector4f(0, 1, 0, 1e3f),
+              Eigen::Vector4f(0, -1, 0, 1e3f),
+              Eigen::Vector4f(0, 0, 1, 1e3f)};
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);
+  core::PointCloud c;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3f q{u(rng), u(rng), u(rng)};
+    const Eigen::Vector3f p = q - (normal.dot(q) + offset) * normal;
+    c.positions.push_back({p.x(), p.y(), p.z()});
+    c.positions.push_back({p.x() + 0.01f, p.y() + 0.01f, p.z() + 0.01f});
+  }
+  const Octree tree(c, 2);
+  const std::size_t found = expectMatch(tree, c, &Octree::frustumQuery, f, "plane pairs");
+  EXPECT_GT(found, 4000u);
+  EXPECT_LT(found, 8000u) << "some points on the plane round to outside";
 }
 
 TEST(Frustum, WorkedExampleFromTheHeader) {

@@ -23,8 +23,20 @@ core::Status NormalOptions::validate() const {
 
 namespace {
 
+// Points know their scanner and pixel: every scan index names a map and every row and col lies in
+// it (a PLY written from scans keeps scan, row and col but comes without its maps).
+bool hasScanners(const core::Dataset& d) {
+  const core::PointCloud& c = d.cloud;
+  if (!c.hasScanGrid() || d.maps.empty()) return false;
+  for (std::size_t i = 0; i < c.pointCount(); ++i) {
+    const std::size_t m = c.scanIndex[i];
+    if (m >= d.maps.size() || c.row[i] >= d.maps[m].rows || c.col[i] >= d.maps[m].cols) return false;
+  }
+  return true;
+}
+
 bool usesScanGrid(const core::Dataset& d, const NormalOptions& o) {
-  return o.useScanGrid && !o.radius && d.cloud.hasScanGrid() && !d.maps.empty();
+  return o.useScanGrid && !o.radius && hasScanners(d);
 }
 
 // The window half-size whose (2h + 1)^2 candidate pixels are about 3k: 16 -> 3 (49 pixels).
@@ -40,7 +52,7 @@ void orientTowardViewers(const core::Dataset& dataset, const NormalOptions& o, d
   const core::PointCloud& cloud = dataset.cloud;
   std::vector<Eigen::Vector3f> scanners;
   for (const auto& m : dataset.maps) scanners.push_back((m.viewpoint - cloud.origin).cast<float>());
-  const bool byScanner = cloud.hasScanGrid() && !scanners.empty();
+  const bool byScanner = hasScanners(dataset);
   const std::optional<Eigen::Vector3f> fixed =
       o.viewpoint ? std::optional<Eigen::Vector3f>((*o.viewpoint - cloud.origin).cast<float>()) : std::nullopt;
   if (!byScanner && !fixed) return;
@@ -63,8 +75,7 @@ std::size_t countPoorFits(const detail::FittedNormals& f) {
 }
 
 bool needsPropagation(const core::Dataset& d, const NormalOptions& o) {
-  return !(d.cloud.hasScanGrid() && !d.maps.empty()) && !o.viewpoint && o.propagateOrientation &&
-         d.cloud.pointCount() > 0;
+  return !hasScanners(d) && !o.viewpoint && o.propagateOrientation && d.cloud.pointCount() > 0;
 }
 
 // Tree neighbourhoods over `points` (positions only are used), then propagation when asked.
@@ -137,7 +148,7 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
   }
   report.poorFits = countPoorFits(fitted);
   orientTowardViewers(dataset, o, fitted);
-  report.orientation = cloud.hasScanGrid() && !dataset.maps.empty() ? OrientationKind::TowardScanners
+  report.orientation = hasScanners(dataset)                       ? OrientationKind::TowardScanners
                        : o.viewpoint                               ? OrientationKind::TowardViewpoint
                        : propagate                                 ? OrientationKind::Propagated
                                                                    : OrientationKind::Unoriented;

@@ -112,6 +112,24 @@ TEST(NormalEstimation, CancelLeavesTheCloudUnchanged) {
   EXPECT_FALSE(d.cloud.hasNormals());
 }
 
+// Scan, row and col that name no map (a PLY written from scans, a mismatched map list) are not
+// trusted: the tree and propagation take over instead of reading outside the maps.
+TEST(NormalEstimation, ScanColumnsWithoutTheirMapsFallBackToTheTree) {
+  core::Dataset d;
+  d.cloud = test::makeRandomCloud(5000, 12, false);
+  d.cloud.scanIndex.assign(d.cloud.pointCount(), 3);
+  d.cloud.row.assign(d.cloud.pointCount(), 7);
+  d.cloud.col.assign(d.cloud.pointCount(), 9);
+  d.maps.resize(1);
+  d.maps[0].rows = d.maps[0].cols = 2;
+  d.maps[0].allocatePixels();
+  auto r = estimateNormals(d);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.value().neighbourhood, NeighbourhoodKind::KNearest);
+  EXPECT_EQ(r.value().orientation, OrientationKind::Propagated);
+  EXPECT_EQ(d.cloud.normals.size(), 5000u);
+}
+
 TEST(NormalEstimation, RejectsTooFewNeighbours) {
   core::Dataset d;
   d.cloud.positions = {{0, 0, 0}};

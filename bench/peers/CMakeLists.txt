@@ -16,3 +16,11 @@ add_executable(bench_peers bench_peers.cpp)
 # Only the two PCL libraries the loader needs (not ${PCL_LIBRARIES}, which drags in all of VTK).
 target_link_libraries(bench_peers PRIVATE pcan_io pcl_common pcl_io Open3D::Open3D pcan_build_flags)
 target_include_directories(bench_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# bench_octree_peers: our Octree against PCL's OctreePointCloudSearch (docs/octree-benchmark.md).
+# A second find_package(PCL) only looks for the components not found yet.
+find_package(PCL 1.12 REQUIRED COMPONENTS common octree)
+add_executable(bench_octree_peers bench_octree_peers.cpp)
+target_link_libraries(bench_octree_peers PRIVATE pcan_spatial pcl_common pcl_octree pcan_build_flags)
+target_include_directories(bench_octree_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(bench_octree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

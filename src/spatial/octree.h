@@ -7,14 +7,15 @@
 // coordinates in the cloud's bounding cube interleaved (x in bit 0, y in bit 1, z in bit 2, then
 // bit 1 of x in bit 3, ...). Sorted by code, the points of every octree cell are one contiguous
 // run, at every depth: the cell of depth d holding a point is the run of codes sharing its top 3d
-// bits. So the tree is read off the sorted codes level by level (binary searches for the eight
-// child runs of each node) and no point moves again; order() is that sorted permutation (the
-// sort leaves the points within a leaf in any order: nothing needs them sorted there).
+// bits. So the tree is read off the sorted codes level by level (the eight child runs of a node
+// found by binary search, or by counting in small nodes) and no point moves again; order() is that
+// sorted permutation (except that the points within a leaf are in any order: nothing needs them
+// sorted there).
 //
 // Level of detail: a node's points are the run order()[begin, end), and a run in Morton order walks
-// all of the node's sub-cells in turn, so every k-th entry of the run is an even subsample of the
-// node: drawing a stride of each visible node's range is a level of detail, and the nodes of one
-// depth form a contiguous slice of nodes() (they are stored breadth first).
+// all of the node's sub-cells in turn (down to its leaves), so every k-th entry of the run is an
+// even subsample of the node: drawing a stride of each visible node's range is a level of detail,
+// and the nodes of one depth form a contiguous slice of nodes() (they are stored breadth first).
 //
 // Queries descend only into nodes whose bounds meet the shape, take nodes that lie wholly inside
 // it as their whole run (no per-point test), and test single points only in leaves that straddle
@@ -22,8 +23,8 @@
 // true, evaluated in float as written below (node tests leave a margin for rounding).
 //
 // Lifetime: the cloud must outlive the tree and its positions must not change while it exists.
-// Thread safety: any number of concurrent queries; the build uses both cores (oneTBB) itself.
-// Build: O(n) radix passes plus O(n log n) only within small runs; about 0.15 s for 5 M points on
+// Thread safety: any number of concurrent queries; the build itself runs on every core oneTBB has.
+// Build: O(n) radix passes plus O(n log n) only within small runs; about 0.13 s for 5 M points on
 // two cores (docs/octree-benchmark.md). At most 2^32 - 1 points.
 
 #include <Eigen/Core>

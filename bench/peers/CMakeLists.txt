@@ -9,13 +9,29 @@
 if(NOT TARGET MPI::MPI_C)
   add_library(MPI::MPI_C INTERFACE IMPORTED)
 endif()
-find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io features search kdtree)
 find_package(Open3D REQUIRED)
 
 add_executable(bench_peers bench_peers.cpp)
 # Only the two PCL libraries the loader needs (not ${PCL_LIBRARIES}, which drags in all of VTK).
 target_link_libraries(bench_peers PRIVATE pcan_io pcl_common pcl_io Open3D::Open3D pcan_build_flags)
 target_include_directories(bench_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# bench_normals_peers, bench_kdtree_peers: normal estimation and k-d tree queries by ours, Open3D,
+# PCL, CGAL and raw nanoflann (docs/spatial-benchmark.md). CGAL (libcgal-dev, header-only) only
+# here: CGAL::TBB_support defines CGAL_LINKED_WITH_TBB so that pca_estimate_normals runs in
+# parallel; OpenMP only to set Open3D's thread count (omp_set_num_threads).
+find_package(CGAL REQUIRED)
+include(CGAL_TBB_support)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+add_executable(bench_normals_peers bench_normals_peers.cpp)
+target_link_libraries(bench_normals_peers PRIVATE pcan_spatial pcan_io pcl_common pcl_features pcl_search pcl_kdtree
+                      Open3D::Open3D CGAL::CGAL CGAL::TBB_support TBB::tbb OpenMP::OpenMP_CXX pcan_build_flags)
+target_include_directories(bench_normals_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+add_executable(bench_kdtree_peers bench_kdtree_peers.cpp)
+target_link_libraries(bench_kdtree_peers PRIVATE pcan_spatial pcan_io pcl_common pcl_kdtree Open3D::Open3D
+                      nanoflann::nanoflann TBB::tbb pcan_build_flags)
+target_include_directories(bench_kdtree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # bench_octree_peers: our Octree against PCL's OctreePointCloudSearch (docs/octree-benchmark.md).
 # A second find_package(PCL) only looks for the components not found yet.

@@ -56,6 +56,7 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
     std::vector<std::uint32_t> ids(std::max(k, cap));
     std::vector<float> d(std::max(k, cap));
     std::vector<Neighbour> ball;
+    std::size_t lastWanted = k;
     for (std::size_t i = begin; i < end; ++i) {
       const core::Vec3f& p = cloud.positions[i];
       const Eigen::Vector3f q(p.x, p.y, p.z);
@@ -64,16 +65,19 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
         tree.radius(q, static_cast<float>(parameters.radius), ball, false);
         fit = fitThinned(cloud, p, [&](std::size_t j) { return ball[j].id; }, ball.size(), cap);
       } else {
-        std::size_t found = tree.knn(q, k, ids.data(), d.data());
-        // Too dense for the floor: more neighbours, as many as fill it (area grows with r^2),
-        // at most maxNeighbours. A second query costs less than a radius search, which would
-        // collect every point of the densest parts.
-        if (found == k && d[found - 1] < minSquared && cap > k) {
-          const double scale = minSquared / std::max(d[found - 1], 1e-12f);
-          const auto wanted = static_cast<std::size_t>(std::min<double>(static_cast<double>(cap), std::ceil(static_cast<double>(k) * scale)));
-          if (wanted > k) found = tree.knn(q, wanted, ids.data(), d.data());
+        // Neighbouring points need similar counts, so ask for what the previous point needed: one
+        // query instead of two where the floor applies. The count used depends only on the k-th
+        // distance, so the result is the same either way.
+        std::size_t found = tree.knn(q, std::max(k, lastWanted), ids.data(), d.data());
+        std::size_t use = std::min(found, k);
+        if (found >= k && d[k - 1] < minSquared && cap > k) {
+          const double scale = minSquared / std::max(d[k - 1], 1e-12f);
+          use = static_cast<std::size_t>(std::min<double>(static_cast<double>(cap), std::ceil(static_cast<double>(k) * scale)));
+          if (use > found) found = tree.knn(q, use, ids.data(), d.data());
+          use = std::min(use, found);
         }
-        fit = fitThinned(cloud, p, [&](std::size_t j) { return ids[j]; }, found, found);
+        lastWanted = use;
+        fit = fitThinned(cloud, p, [&](std::size_t j) { return ids[j]; }, use, use);
       }
       out.normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
       out.curvature[i] = fit.curvature;

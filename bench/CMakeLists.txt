@@ -17,7 +17,7 @@ if(PCAN_BUILD_PEER_BENCH)
 endif()
 
 # Octree build, its Morton sort against tbb::parallel_sort, and box, oriented box, sphere and
-# frustum queries on the seeded scene of octree_scene.h (docs/octree-benchmark.md).
+# frustum queries on the seeded scene of octree_scene.h (docs/performance.md).
 add_executable(bench_octree bench_octree.cpp)
 target_link_libraries(bench_octree PRIVATE pcan_spatial benchmark::benchmark TBB::tbb pcan_build_flags)
 

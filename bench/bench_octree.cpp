@@ -1,5 +1,5 @@
 // bench_octree: octree build, the Morton sort inside it, and queries of about 100 k points, on the
-// seeded scene of octree_scene.h (docs/octree-benchmark.md).
+// seeded scene of octree_scene.h (docs/performance.md).
 //
 //   bench_octree [--benchmark_filter=...] [--benchmark_repetitions=5]
 //

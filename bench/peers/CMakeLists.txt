@@ -18,7 +18,7 @@ target_link_libraries(bench_peers PRIVATE pcan_io pcl_common pcl_io Open3D::Open
 target_include_directories(bench_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # bench_normals_peers, bench_kdtree_peers: normal estimation and k-d tree queries by ours, Open3D,
-# PCL, CGAL and raw nanoflann (docs/spatial-benchmark.md). CGAL (libcgal-dev, header-only) only
+# PCL, CGAL and raw nanoflann (docs/performance.md). CGAL (libcgal-dev, header-only) only
 # here: CGAL::TBB_support defines CGAL_LINKED_WITH_TBB so that pca_estimate_normals runs in
 # parallel; OpenMP only to set Open3D's thread count (omp_set_num_threads).
 find_package(CGAL REQUIRED)
@@ -33,7 +33,7 @@ target_link_libraries(bench_kdtree_peers PRIVATE pcan_spatial pcan_io pcl_common
                       nanoflann::nanoflann TBB::tbb pcan_build_flags)
 target_include_directories(bench_kdtree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
-# bench_octree_peers: our Octree against PCL's OctreePointCloudSearch (docs/octree-benchmark.md).
+# bench_octree_peers: our Octree against PCL's OctreePointCloudSearch (docs/performance.md).
 # A second find_package(PCL) only looks for the components not found yet.
 find_package(PCL 1.12 REQUIRED COMPONENTS common octree)
 add_executable(bench_octree_peers bench_octree_peers.cpp)

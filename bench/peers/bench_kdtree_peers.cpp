@@ -1,6 +1,6 @@
 // bench_kdtree_peers: k-d tree build and kNN query time of PointCloudAnnotator's KdTree against raw
 // nanoflann, PCL and Open3D on the same float positions, in one program with one clock
-// (docs/spatial-benchmark.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
+// (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
 //
 //   bench_kdtree_peers [--runs N] [--only TREE] [--k 16] [--queries 100000] [--leaf 16]
 //                      [--threads 2] [--check 1000] [--tsv] FILE.ply...

@@ -1,6 +1,6 @@
 // bench_normals_peers: normal estimation time (k nearest neighbours, PCA) of PointCloudAnnotator
 // against Open3D, PCL and CGAL on the same float positions, in one program with one clock
-// (docs/spatial-benchmark.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
+// (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
 //
 //   bench_normals_peers [--runs N] [--only PEER] [--k 16] [--threads 2] [--leaf 16] [--viewpoint X,Y,Z]
 //                       [--orient-propagate] [--tsv] [--write-normals DIR] FILE.ply...

@@ -1,5 +1,5 @@
 // bench_octree_peers: our Octree against PCL's OctreePointCloudSearch on the same points, in one
-// program with one clock (docs/octree-benchmark.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
+// program with one clock (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
 //
 //   bench_octree_peers [--points N] [--runs R] [--resolutions 0.05,0.1,...]
 //

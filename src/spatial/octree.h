@@ -25,7 +25,7 @@
 // Lifetime: the cloud must outlive the tree and its positions must not change while it exists.
 // Thread safety: any number of concurrent queries; the build itself runs on every core oneTBB has.
 // Build: O(n) radix passes plus O(n log n) only within small runs; about 0.13 s for 5 M points on
-// two cores (docs/octree-benchmark.md). At most 2^32 - 1 points.
+// two cores (docs/performance.md). At most 2^32 - 1 points.
 
 #include <Eigen/Core>
 #include <array>

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "io/common/json_writer.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "core/dataset_summary.h"
+#include "io/common/json_writer.h"
 #include "io/dataset_io.h"
 
 namespace pcan::cli {

@@ -93,7 +93,8 @@ void addNormalsCommands(CLI::App& app, int& exitCode) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", normals->output, "Output PLY")->required();
-  cmd->add_option("--viewpoint", normals->viewpoint, "X,Y,Z to orient normals toward (clouds without scanners; default: propagation)");
+  cmd->add_option("--viewpoint", normals->viewpoint,
+                  "X,Y,Z to orient normals toward (clouds without scanners; default: propagation)");
   cmd->add_flag("--recompute", normals->recompute, "Replace normals the input already has");
   addCommonOptions(cmd, *normals);
   cmd->callback([normals, &exitCode] { exitCode = runNormals(*normals); });

@@ -9,10 +9,14 @@ namespace {
 
 using Eigen::Vector3d;
 
-Vector3d vec(const Primitive& p, int first) { return {p.parameters[first], p.parameters[first + 1], p.parameters[first + 2]}; }
+Vector3d vec(const Primitive& p, int first) {
+  return {p.parameters[first], p.parameters[first + 1], p.parameters[first + 2]};
+}
 
 // The component of v perpendicular to the unit axis a.
-Vector3d radial(const Vector3d& v, const Vector3d& a) { return v - v.dot(a) * a; }
+Vector3d radial(const Vector3d& v, const Vector3d& a) {
+  return v - v.dot(a) * a;
+}
 
 Vector3d unitOr(const Vector3d& v, const Vector3d& fallback) {
   const double n = v.norm();

@@ -32,7 +32,7 @@ struct LoadOptions {
   bool dropNonFinite = false;
   core::ProgressSink* progress = nullptr;
   NormalsOnLoad normals = NormalsOnLoad::WhenMissing;
-  spatial::NormalOptions normalOptions;  // its progress sink is ignored: `progress` above is used
+  spatial::NormalOptions normalOptions;           // its progress sink is ignored: `progress` above is used
   spatial::NormalReport* normalReport = nullptr;  // filled when normals were estimated
 };
 

@@ -22,8 +22,8 @@ const std::array<Vector2d, 6> kOutline = {Vector2d(0, 0), Vector2d(8, 0), Vector
                                           Vector2d(5, 4), Vector2d(5, 6), Vector2d(0, 6)};
 
 struct Opening {
-  int wall;             // index of the wall starting at kOutline[wall]
-  double s0, s1;        // along the wall from its start, metres
+  int wall;       // index of the wall starting at kOutline[wall]
+  double s0, s1;  // along the wall from its start, metres
   double z0, z1;
 };
 const std::array<Opening, 4> kOpenings = {{{0, 1.5, 2.7, 0.9, 2.1},  // windows
@@ -72,9 +72,13 @@ void addRoomShell(Scene& scene) {
   }
 }
 
-Vector3d planar(const Vector2d& xy, double z) { return {xy.x(), xy.y(), z}; }
+Vector3d planar(const Vector2d& xy, double z) {
+  return {xy.x(), xy.y(), z};
+}
 
-Vector2d turned(const Vector2d& v, double yaw) { return Eigen::Rotation2Dd(yaw) * v; }
+Vector2d turned(const Vector2d& v, double yaw) {
+  return Eigen::Rotation2Dd(yaw) * v;
+}
 
 void addVerticalLegs(Scene& scene, const SurfaceLook& l, const Vector2d& centre, double yaw, const Vector2d& half,
                      double radius, double length) {
@@ -132,8 +136,10 @@ Scene makeFurnishedRoom(std::uint64_t seed) {
                jitter.uniform(-0.05, 0.05));
   scene.add(look("ball 1", "ball", {200, 40, 40}, 0.6f),
             SphereSurface{{6.0 + jitter.uniform(-0.1, 0.1), 3.2 + jitter.uniform(-0.1, 0.1), 0.25}, 0.25});
-  scene.add(look("column 1", "column", {170, 170, 170}, 0.6f), CylinderSurface{{1.2, 4.7, 0}, Vector3d::UnitZ(), 0.2, kHeight});
-  scene.add(look("pipe 1", "pipe", {60, 140, 60}, 0.5f), CylinderSurface{{0, 5.85, 2.45}, Vector3d::UnitX(), 0.05, 5.0});
+  scene.add(look("column 1", "column", {170, 170, 170}, 0.6f),
+            CylinderSurface{{1.2, 4.7, 0}, Vector3d::UnitZ(), 0.2, kHeight});
+  scene.add(look("pipe 1", "pipe", {60, 140, 60}, 0.5f),
+            CylinderSurface{{0, 5.85, 2.45}, Vector3d::UnitX(), 0.05, 5.0});
   addLamp(scene, table);
   scene.add(look("ring 1", "ring", {250, 120, 20}, 0.7f),
             TorusSurface{{4.92, 5.0, 1.5}, Vector3d::UnitX(), 0.28, 0.06});

@@ -145,7 +145,8 @@ core::Result<SimulatedScans> simulateScans(const Scene& scene, const std::vector
       const SceneSurface& surface = scene.surfaces()[sample.surface];
       const std::uint64_t key = hashKey(s.seed, 0x100 + scan, k);
       const float shade = 0.75f + 0.25f * sample.cosIncidence;
-      const core::Rgb8 colour{jitterChannel(surface.colour.r, key, shade), jitterChannel(surface.colour.g, key + 1, shade),
+      const core::Rgb8 colour{jitterChannel(surface.colour.r, key, shade),
+                              jitterChannel(surface.colour.g, key + 1, shade),
                               jitterChannel(surface.colour.b, key + 2, shade)};
       const float intensity = std::clamp(surface.reflectivity * (0.2f + 0.8f * sample.cosIncidence), 0.0f, 1.0f);
       const Eigen::Vector3f p = rotation * sample.local + shift;

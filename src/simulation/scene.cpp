@@ -29,7 +29,8 @@ std::uint32_t Scene::add(const SurfaceLook& look, SurfaceShape shape) {
   const auto index = static_cast<std::uint32_t>(m_surfaces.size());
   const auto [lo, hi] = boundsOf(shape);
   m_surfaces.push_back({index + 1, look.className, look.objectName, look.colour, look.reflectivity, std::move(shape)});
-  auto it = std::find_if(m_objects.begin(), m_objects.end(), [&](const ObjectBounds& o) { return o.name == look.objectName; });
+  auto it = std::find_if(m_objects.begin(), m_objects.end(),
+                         [&](const ObjectBounds& o) { return o.name == look.objectName; });
   if (it == m_objects.end()) {
     m_objects.push_back({look.objectName, lo, hi, {}});
     it = std::prev(m_objects.end());
@@ -40,7 +41,8 @@ std::uint32_t Scene::add(const SurfaceLook& look, SurfaceShape shape) {
   return index + 1;
 }
 
-void Scene::addBox(const SurfaceLook& look, const Eigen::Vector3d& centre, const Eigen::Vector3d& halfSize, double yaw) {
+void Scene::addBox(const SurfaceLook& look, const Eigen::Vector3d& centre, const Eigen::Vector3d& halfSize,
+                   double yaw) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   // For each axis a, the two faces at +-halfSize[a]; (u, v) span the other two axes so that u x v
   // points outward.

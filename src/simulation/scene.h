@@ -27,8 +27,8 @@ struct SceneSurface {
 
 struct SceneHit {
   double distance;
-  Eigen::Vector3d normal;    // unit, facing the ray's origin
-  std::uint32_t surface;     // index into surfaces()
+  Eigen::Vector3d normal;  // unit, facing the ray's origin
+  std::uint32_t surface;   // index into surfaces()
 };
 
 struct SurfaceLook {

@@ -69,8 +69,8 @@ std::optional<SurfaceHit> hitCylinder(const CylinderSurface& c, const Ray& ray, 
   const Vector3d dPerp = ray.direction - ray.direction.dot(c.axis) * c.axis;
   const Vector3d wPerp = w - w.dot(c.axis) * c.axis;
   double roots[2];
-  const int count = solveQuadratic(dPerp.squaredNorm(), 2 * dPerp.dot(wPerp), wPerp.squaredNorm() - c.radius * c.radius,
-                                   roots);
+  const int count =
+      solveQuadratic(dPerp.squaredNorm(), 2 * dPerp.dot(wPerp), wPerp.squaredNorm() - c.radius * c.radius, roots);
   for (int i = 0; i < count; ++i) {
     const double t = roots[i];
     const double s = (w + t * ray.direction).dot(c.axis);
@@ -87,8 +87,8 @@ std::optional<SurfaceHit> hitCone(const ConeSurface& c, const Ray& ray, Interval
   const Vector3d w = ray.origin - c.apex;
   const double da = ray.direction.dot(c.axis), wa = w.dot(c.axis);
   double roots[2];
-  const int count =
-      solveQuadratic(da * da - cos2, 2 * (da * wa - cos2 * ray.direction.dot(w)), wa * wa - cos2 * w.squaredNorm(), roots);
+  const int count = solveQuadratic(da * da - cos2, 2 * (da * wa - cos2 * ray.direction.dot(w)),
+                                   wa * wa - cos2 * w.squaredNorm(), roots);
   for (int i = 0; i < count; ++i) {
     const double t = roots[i];
     const Vector3d p = w + t * ray.direction;

@@ -61,8 +61,8 @@ struct TorusSurface {
 using SurfaceShape = std::variant<PlanarPatch, SphereSurface, CylinderSurface, ConeSurface, TorusSurface>;
 
 struct SurfaceHit {
-  double distance;          // along the ray, > 0
-  Eigen::Vector3d normal;   // unit, of the surface at the hit (either side)
+  double distance;         // along the ray, > 0
+  Eigen::Vector3d normal;  // unit, of the surface at the hit (either side)
 };
 
 // Nearest intersection with distance in (minDistance, maxDistance), if any.

@@ -14,9 +14,9 @@ static_assert(std::endian::native == std::endian::little, "truth files are littl
 
 namespace {
 
-using io::JsonValue;
 using io::jsonNumber;
 using io::jsonString;
+using io::JsonValue;
 
 std::string jsonVector(const Eigen::Vector3d& v) {
   std::string out = "[";
@@ -183,11 +183,12 @@ core::Status writeTruthJson(const std::string& path, const Truth& truth) {
       params += jsonNumber(t.primitive.parameters[static_cast<std::size_t>(i)]);
     }
     j += "    {\"instance\": " + std::to_string(t.instance) + ", \"class\": " + jsonString(t.className) +
-         ", \"object\": " + jsonString(t.objectName) + ", \"primitive\": " +
-         jsonString(std::string(core::primitiveTypeName(t.primitive.type))) + ", \"parameters\": [" + params +
-         "], \"bounds\": [" + jsonNumber(t.boundsMin.x()) + ", " + jsonNumber(t.boundsMin.y()) + ", " +
-         jsonNumber(t.boundsMin.z()) + ", " + jsonNumber(t.boundsMax.x()) + ", " + jsonNumber(t.boundsMax.y()) + ", " +
-         jsonNumber(t.boundsMax.z()) + "]}" + (k + 1 < truth.instances.size() ? ",\n" : "\n");
+         ", \"object\": " + jsonString(t.objectName) +
+         ", \"primitive\": " + jsonString(std::string(core::primitiveTypeName(t.primitive.type))) +
+         ", \"parameters\": [" + params + "], \"bounds\": [" + jsonNumber(t.boundsMin.x()) + ", " +
+         jsonNumber(t.boundsMin.y()) + ", " + jsonNumber(t.boundsMin.z()) + ", " + jsonNumber(t.boundsMax.x()) + ", " +
+         jsonNumber(t.boundsMax.y()) + ", " + jsonNumber(t.boundsMax.z()) + "]}" +
+         (k + 1 < truth.instances.size() ? ",\n" : "\n");
   }
   j += "  ]\n}\n";
   auto writer = io::AtomicFileWriter::create(path);

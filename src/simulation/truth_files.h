@@ -28,9 +28,9 @@ struct TruthInstance {
 };
 
 struct TruthScan {
-  std::string ptxFile;          // relative to the truth folder
+  std::string ptxFile;           // relative to the truth folder
   std::uint32_t scanInFile = 0;  // which scan of that file (several with --single-file)
-  std::string truthFile;        // relative to the truth folder
+  std::string truthFile;         // relative to the truth folder
   std::uint32_t rows = 0, cols = 0;
   Eigen::Vector3d position;
   double yaw = 0;

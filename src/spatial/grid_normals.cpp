@@ -5,8 +5,8 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "spatial/neighbourhood_normals.h"
@@ -24,7 +24,7 @@ constexpr int kSpacingBaseline = 4;  // pixels each side: spacing measured over 
 struct GridView {
   const core::PanoramicMap* map;
   Eigen::Vector3f scanner;
-  Eigen::Matrix3f toScan;  // global direction -> scan frame (for the elevation)
+  Eigen::Matrix3f toScan;                // global direction -> scan frame (for the elevation)
   float rowStepRad = 0, colStepRad = 0;  // colStep: azimuth step at the horizon
 };
 
@@ -86,10 +86,10 @@ struct WindowFit {
 };
 
 struct WindowRequest {
-  int half;             // candidates: the (2 half + 1)^2 pixels of the window
-  std::size_t nearest;  // of which the nearest in 3D are fitted...
+  int half;              // candidates: the (2 half + 1)^2 pixels of the window
+  std::size_t nearest;   // of which the nearest in 3D are fitted...
   double minimumRadius;  // ...or all within this radius, if that is more; it also sets the stride
-  int forcedStride;     // > 0: this stride on both axes
+  int forcedStride;      // > 0: this stride on both axes
 };
 
 constexpr int kMaxHalfWindow = 5;

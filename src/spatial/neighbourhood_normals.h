@@ -19,7 +19,7 @@ struct FittedNormals {
 };
 
 struct GridParameters {
-  int halfWindow = 3;       // (2h + 1)^2 candidate pixels, at most 5
+  int halfWindow = 3;        // (2h + 1)^2 candidate pixels, at most 5
   std::size_t nearest = 16;  // the nearest candidates fitted (all within minimumRadius if more)
   double minimumRadius = 0;
 };

@@ -44,7 +44,9 @@ int halfWindowFor(int k) {
   return std::clamp(static_cast<int>(std::lround((std::sqrt(3.0 * k) - 1) / 2)), 1, 5);
 }
 
-core::Status cancelled() { return core::makeError(core::ErrorCode::Cancelled, "normal estimation cancelled"); }
+core::Status cancelled() {
+  return core::makeError(core::ErrorCode::Cancelled, "normal estimation cancelled");
+}
 
 // Flips each normal toward the scanner of its point, or toward the viewpoint; points without
 // either keep their sign. A poor fit (no plane) faces the viewer.
@@ -59,7 +61,8 @@ void orientTowardViewers(const core::Dataset& dataset, const NormalOptions& o, d
   forEachBlock(cloud.pointCount(), 1 << 16, nullptr, "", 0, 0, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const core::Vec3f& p = cloud.positions[i];
-      const Eigen::Vector3f toViewer = (byScanner ? scanners[cloud.scanIndex[i]] : *fixed) - Eigen::Vector3f(p.x, p.y, p.z);
+      const Eigen::Vector3f toViewer =
+          (byScanner ? scanners[cloud.scanIndex[i]] : *fixed) - Eigen::Vector3f(p.x, p.y, p.z);
       Eigen::Vector3f n(fitted.normals[i].x, fitted.normals[i].y, fitted.normals[i].z);
       if (fitted.poorFit[i]) n = toViewer.normalized();
       if (n.dot(toViewer) < 0) n = -n;
@@ -136,8 +139,10 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
     report.neighbourhood = NeighbourhoodKind::ScanGrid;
     report.noiseEstimateM = detail::estimateGridNoise(dataset);
     report.minimumRadiusM = o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * report.noiseEstimateM;
-    if (!detail::fitGridNormals(dataset, {halfWindowFor(o.neighbourCount), static_cast<std::size_t>(o.neighbourCount), report.minimumRadiusM}, fitted,
-                                o.progress)) {
+    if (!detail::fitGridNormals(
+            dataset,
+            {halfWindowFor(o.neighbourCount), static_cast<std::size_t>(o.neighbourCount), report.minimumRadiusM},
+            fitted, o.progress)) {
       return cancelled().error();
     }
   } else {
@@ -148,10 +153,10 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
   }
   report.poorFits = countPoorFits(fitted);
   orientTowardViewers(dataset, o, fitted);
-  report.orientation = hasScanners(dataset)                       ? OrientationKind::TowardScanners
-                       : o.viewpoint                               ? OrientationKind::TowardViewpoint
-                       : propagate                                 ? OrientationKind::Propagated
-                                                                   : OrientationKind::Unoriented;
+  report.orientation = hasScanners(dataset) ? OrientationKind::TowardScanners
+                       : o.viewpoint        ? OrientationKind::TowardViewpoint
+                       : propagate          ? OrientationKind::Propagated
+                                            : OrientationKind::Unoriented;
   cloud.normals = std::move(fitted.normals);
   cloud.curvature = std::move(fitted.curvature);
   core::reportProgress(o.progress, 1.0, "estimating normals");

@@ -39,7 +39,7 @@ struct NormalOptions {
   // noise; 0: none (plain k nearest).
   std::optional<double> minimumRadius;
   int maxNeighbours = 64;
-  bool useScanGrid = true;  // scans: neighbours from the panoramic grid; false: always the k-d tree
+  bool useScanGrid = true;                   // scans: neighbours from the panoramic grid; false: always the k-d tree
   std::optional<Eigen::Vector3d> viewpoint;  // global frame, metres
   bool propagateOrientation = true;          // clouds without scanner or viewpoint
   core::ProgressSink* progress = nullptr;
@@ -53,10 +53,10 @@ enum class OrientationKind { TowardScanners, TowardViewpoint, Propagated, Unorie
 struct NormalReport {
   NeighbourhoodKind neighbourhood = NeighbourhoodKind::KNearest;
   OrientationKind orientation = OrientationKind::Unoriented;
-  double noiseEstimateM = 0;    // median plane-fit residual of a sample, metres
-  double minimumRadiusM = 0;    // the floor used (0: none)
-  std::size_t poorFits = 0;     // points with fewer than 3 usable neighbours (normal toward the viewer)
-  std::size_t components = 0;   // propagation: separately oriented parts of the neighbour graph
+  double noiseEstimateM = 0;   // median plane-fit residual of a sample, metres
+  double minimumRadiusM = 0;   // the floor used (0: none)
+  std::size_t poorFits = 0;    // points with fewer than 3 usable neighbours (normal toward the viewer)
+  std::size_t components = 0;  // propagation: separately oriented parts of the neighbour graph
 };
 
 // Builds a k-d tree itself when the points need one.

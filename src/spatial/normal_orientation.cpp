@@ -16,7 +16,9 @@ namespace {
 
 constexpr int kBuckets = 128;
 
-float dot(const core::Vec3f& a, const core::Vec3f& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+float dot(const core::Vec3f& a, const core::Vec3f& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 
 // A monotone-enough priority queue for Prim's algorithm over bucketed weights: pushes may go below
 // the current minimum, so the cursor moves back to them.

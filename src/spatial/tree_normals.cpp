@@ -19,7 +19,8 @@ PlaneFit fitThinned(const core::PointCloud& cloud, const core::Vec3f& centre, co
                     std::size_t cap) {
   ScatterAccumulator acc(centre);
   const double step = count > cap ? static_cast<double>(count) / static_cast<double>(cap) : 1.0;
-  for (double at = 0; at < static_cast<double>(count); at += step) acc.add(cloud.positions[found(static_cast<std::size_t>(at))]);
+  for (double at = 0; at < static_cast<double>(count); at += step)
+    acc.add(cloud.positions[found(static_cast<std::size_t>(at))]);
   return acc.fit();
 }
 
@@ -34,7 +35,8 @@ double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int 
   for (std::size_t i = 0; i < cloud.pointCount(); i += every) {
     const core::Vec3f& p = cloud.positions[i];
     const std::size_t found = tree.knn({p.x, p.y, p.z}, k, ids.data(), d.data());
-    const PlaneFit f = fitThinned(cloud, p, [&](std::size_t j) { return ids[j]; }, found, found);
+    const PlaneFit f = fitThinned(
+        cloud, p, [&](std::size_t j) { return ids[j]; }, found, found);
     if (f.valid) residuals.push_back(f.residualVariance);
   }
   if (residuals.empty()) return 0;
@@ -63,7 +65,8 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
       PlaneFit fit;
       if (parameters.radius > 0) {
         tree.radius(q, static_cast<float>(parameters.radius), ball, false);
-        fit = fitThinned(cloud, p, [&](std::size_t j) { return ball[j].id; }, ball.size(), cap);
+        fit = fitThinned(
+            cloud, p, [&](std::size_t j) { return ball[j].id; }, ball.size(), cap);
       } else {
         // Neighbouring points need similar counts, so ask for what the previous point needed: one
         // query instead of two where the floor applies. The count used depends only on the k-th
@@ -72,12 +75,14 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
         std::size_t use = std::min(found, k);
         if (found >= k && d[k - 1] < minSquared && cap > k) {
           const double scale = minSquared / std::max(d[k - 1], 1e-12f);
-          use = static_cast<std::size_t>(std::min<double>(static_cast<double>(cap), std::ceil(static_cast<double>(k) * scale)));
+          use = static_cast<std::size_t>(
+              std::min<double>(static_cast<double>(cap), std::ceil(static_cast<double>(k) * scale)));
           if (use > found) found = tree.knn(q, use, ids.data(), d.data());
           use = std::min(use, found);
         }
         lastWanted = use;
-        fit = fitThinned(cloud, p, [&](std::size_t j) { return ids[j]; }, use, use);
+        fit = fitThinned(
+            cloud, p, [&](std::size_t j) { return ids[j]; }, use, use);
       }
       out.normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
       out.curvature[i] = fit.curvature;

@@ -183,7 +183,8 @@ TEST(Pcannotate, SimulateWritesAPtxSetWithItsTruth) {
   // The same seed writes the same bytes; all scans in one file with --single-file.
   ASSERT_EQ(run("simulate -q -o " + dir.path("again") + " --scans 2 --rows 40 --cols 80 --seed 5").status, 0);
   EXPECT_EQ(fileBytes(dir.path("room/scan_0.ptx")), fileBytes(dir.path("again/scan_0.ptx")));
-  ASSERT_EQ(run("simulate -q -o " + dir.path("one") + " --scans 2 --rows 40 --cols 80 --seed 5 --single-file").status, 0);
+  ASSERT_EQ(run("simulate -q -o " + dir.path("one") + " --scans 2 --rows 40 --cols 80 --seed 5 --single-file").status,
+            0);
   auto one = io::readPtx({dir.path("one/scans.ptx")});
   ASSERT_TRUE(one.ok());
   EXPECT_EQ(one.value().cloud.pointCount(), scans.value().cloud.pointCount());
@@ -208,7 +209,8 @@ TEST(Pcannotate, NormalsOfAPlyWithoutThemArePropagatedOrTurnedTowardAViewpoint) 
   const auto r = run("normals " + dir.path("plain.ply") + " -o " + dir.path("propagated.ply") + " --min-radius 0");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("oriented by propagation"), std::string::npos) << r.output;
-  ASSERT_EQ(run("normals -q " + dir.path("plain.ply") + " -o " + dir.path("viewed.ply") + " --viewpoint 4,3,1.5").status, 0);
+  ASSERT_EQ(
+      run("normals -q " + dir.path("plain.ply") + " -o " + dir.path("viewed.ply") + " --viewpoint 4,3,1.5").status, 0);
   auto viewed = io::readPly(dir.path("viewed.ply"));
   ASSERT_TRUE(viewed.ok());
   // Toward (4, 3, 1.5), inside the room: floor normals point up.

@@ -18,7 +18,9 @@ Primitive make(PrimitiveType type, std::initializer_list<double> values) {
   return p;
 }
 
-void expectNear(const Vector3d& a, const Vector3d& b) { EXPECT_LT((a - b).norm(), 1e-9) << a.transpose() << " vs " << b.transpose(); }
+void expectNear(const Vector3d& a, const Vector3d& b) {
+  EXPECT_LT((a - b).norm(), 1e-9) << a.transpose() << " vs " << b.transpose();
+}
 
 TEST(PrimitiveGeometry, PlaneDistanceIsSignedAlongItsNormal) {
   const Primitive plane = make(PrimitiveType::Plane, {0, 0, 1, -2});  // z = 2

@@ -8,7 +8,8 @@ namespace pcan::io {
 namespace {
 
 TEST(JsonValue, ReadsNestedValuesInOrder) {
-  auto r = parseJson(R"( {"a": [1, -2.5e3, true, null], "b": {"c": "x\"y\u00e9\ud83d\ude00"}, "a2": false} )", "t.json");
+  auto r =
+      parseJson(R"( {"a": [1, -2.5e3, true, null], "b": {"c": "x\"y\u00e9\ud83d\ude00"}, "a2": false} )", "t.json");
   ASSERT_TRUE(r.ok()) << r.error().describe();
   const JsonValue& v = r.value();
   const auto* a = v.find("a")->asArray();
@@ -26,7 +27,12 @@ TEST(JsonValue, ReadsNestedValuesInOrder) {
 TEST(JsonValue, ReadsWhatTheWriterWrites) {
   const double values[] = {0.1, -1e-300, 6.02214076e23, 1.0 / 3.0};
   for (double d : values) {
-    auto r = parseJson("[" + jsonNumber(d) + ", " + jsonString("tab\there \x01") + "]", "w.json");
+    std::string text = "[";  // appended piece by piece: GCC 12 warns (-Wrestrict) on the chain of +
+    text += jsonNumber(d);
+    text += ", ";
+    text += jsonString("tab\there \x01");
+    text += "]";
+    auto r = parseJson(text, "w.json");
     ASSERT_TRUE(r.ok()) << r.error().describe();
     EXPECT_EQ(*(*r.value().asArray())[0].asNumber(), d);
     EXPECT_EQ(*(*r.value().asArray())[1].asString(), "tab\there \x01");

@@ -95,7 +95,8 @@ TEST(ScanSimulator, NoiseFreeRangesAreExact) {
   ASSERT_TRUE(r.ok());
   const core::Dataset& d = r.value().dataset;
   for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
-    const std::uint32_t id = r.value().pixelInstances[0][std::uint64_t{d.cloud.col[i]} * settings.rows + d.cloud.row[i]];
+    const std::uint32_t id =
+        r.value().pixelInstances[0][std::uint64_t{d.cloud.col[i]} * settings.rows + d.cloud.row[i]];
     const core::Primitive p = primitiveOf(scene.surfaces()[id - 1].shape);
     ASSERT_LT(std::abs(core::primitiveSignedDistance(p, d.cloud.globalPosition(i))), 2e-5) << i;  // float offsets
   }

@@ -77,8 +77,8 @@ TEST(Surfaces, PatchHolesLetRaysThrough) {
   wall.holes = {{1, 1, 2, 2}};
   const Vector3d toWall = Vector3d::UnitY();
   EXPECT_TRUE(intersect(wall, {{0.5, -1, 0.5}, toWall}, 0, 10).has_value());
-  EXPECT_FALSE(intersect(wall, {{1.5, -1, 1.5}, toWall}, 0, 10).has_value());  // the window
-  EXPECT_FALSE(intersect(wall, {{4.5, -1, 1.5}, toWall}, 0, 10).has_value());  // beside the wall
+  EXPECT_FALSE(intersect(wall, {{1.5, -1, 1.5}, toWall}, 0, 10).has_value());   // the window
+  EXPECT_FALSE(intersect(wall, {{4.5, -1, 1.5}, toWall}, 0, 10).has_value());   // beside the wall
   EXPECT_FALSE(intersect(wall, {{0.5, -1, 0.5}, toWall}, 0, 0.5).has_value());  // beyond the range
   const auto hit = intersect(wall, {{0.5, -2, 0.5}, toWall}, 0, 10);
   ASSERT_TRUE(hit.has_value());

@@ -1,6 +1,8 @@
 // Normals against independent truth: the simulator's analytic surfaces (per primitive type and
 // orientation), a dense noisy plane, closed spheres for propagation, and a real scan's walls
 // against a plane fitted in the test.
+#include "simulation/normal_accuracy.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -9,7 +11,6 @@
 #include <random>
 
 #include "io/ply/ply_reader.h"
-#include "simulation/normal_accuracy.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
 #include "spatial/normal_estimation.h"

@@ -37,8 +37,8 @@ class Parser {
     return core::makeByteError(core::ErrorCode::Malformed, what, m_name, m_at);
   }
   void skipSpace() {
-    while (m_at < m_text.size() && (m_text[m_at] == ' ' || m_text[m_at] == '\t' || m_text[m_at] == '\n' ||
-                                    m_text[m_at] == '\r')) {
+    while (m_at < m_text.size() &&
+           (m_text[m_at] == ' ' || m_text[m_at] == '\t' || m_text[m_at] == '\n' || m_text[m_at] == '\r')) {
       ++m_at;
     }
   }
@@ -128,14 +128,30 @@ class Parser {
       if (m_at >= m_text.size()) break;
       const char e = m_text[m_at++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           std::uint32_t cp = 0;
           if (!hex4(cp)) return fail("bad \\u escape");
@@ -202,7 +218,9 @@ class Parser {
 
 }  // namespace
 
-core::Result<JsonValue> parseJson(std::string_view text, const std::string& name) { return Parser(text, name).document(); }
+core::Result<JsonValue> parseJson(std::string_view text, const std::string& name) {
+  return Parser(text, name).document();
+}
 
 core::Result<JsonValue> readJsonFile(const std::string& path) {
   auto file = MappedFile::open(path);

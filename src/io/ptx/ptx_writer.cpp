@@ -74,7 +74,8 @@ void formatColumns(const core::Dataset& dataset, const core::PanoramicMap& map, 
         if (!colour) *p++ = '\n';
         continue;
       }
-      const Eigen::Vector3d local = (toLocal * cloud.globalPosition(static_cast<std::size_t>(id)).homogeneous()).head<3>();
+      const Eigen::Vector3d local =
+          (toLocal * cloud.globalPosition(static_cast<std::size_t>(id)).homogeneous()).head<3>();
       for (int a = 0; a < 3; ++a) {
         p = appendFixed(p, local[a], decimals, scale);
         *p++ = ' ';
@@ -128,7 +129,8 @@ core::Status writePtx(const std::string& path, const core::Dataset& dataset, con
       for (const std::string& piece : pieces) {
         if (auto s = out.write(piece); !s) return s;
       }
-      const double done = (static_cast<double>(n) + static_cast<double>(batch) / map.cols) / static_cast<double>(maps.size());
+      const double done =
+          (static_cast<double>(n) + static_cast<double>(batch) / map.cols) / static_cast<double>(maps.size());
       core::reportProgress(options.progress, done, "writing PTX");
       if (core::cancelRequested(options.progress)) {
         return core::makeError(core::ErrorCode::Cancelled, "PTX write cancelled", path);

@@ -32,8 +32,8 @@ void BM_SimulateInMemory(benchmark::State& state) {
     benchmark::DoNotOptimize(points);
   }
   state.counters["points"] = static_cast<double>(points);
-  state.counters["points/s"] =
-      benchmark::Counter(static_cast<double>(points) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(points) * static_cast<double>(state.iterations()),
+                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimulateInMemory)->Unit(benchmark::kMillisecond)->Iterations(3);
 

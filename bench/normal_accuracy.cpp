@@ -12,6 +12,8 @@
 //   knn-plain   k nearest only (--min-radius 0), oriented toward the scanners: what peers compute
 // Each --normals FILE holds raw little-endian float32 nx ny nz per point in the PTX set's point
 // order (bench_normals_peers --write-normals writes them).
+#include "simulation/normal_accuracy.h"
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -22,7 +24,6 @@
 #include <vector>
 
 #include "io/ptx/ptx_reader.h"
-#include "simulation/normal_accuracy.h"
 #include "spatial/normal_estimation.h"
 
 namespace {

@@ -95,7 +95,7 @@ core::Status fitOverTree(const core::PointCloud& points, const KdTree& tree, con
   oriented.positions = points.positions;
   oriented.normals = std::move(fitted.normals);
   core::ProgressRange stage(o.progress, 0.9, 1.0);
-  auto r = orientNormalsByPropagation(oriented, tree, 8, o.progress ? &stage : nullptr);
+  auto r = orientNormalsByPropagation(oriented, tree, o.neighbourCount, o.progress ? &stage : nullptr);
   if (!r) return r.error();
   fitted.normals = std::move(oriented.normals);
   report.components = r.value().components;

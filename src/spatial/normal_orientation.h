@@ -28,7 +28,7 @@ struct PropagationReport {
 
 // cloud.normals must be present; `tree` built over cloud. Cancelled: normals unchanged.
 [[nodiscard]] core::Result<PropagationReport> orientNormalsByPropagation(core::PointCloud& cloud, const KdTree& tree,
-                                                                         int neighbourCount = 8,
+                                                                         int neighbourCount = 16,
                                                                          core::ProgressSink* progress = nullptr);
 
 }  // namespace pcan::spatial

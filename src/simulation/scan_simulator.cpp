@@ -44,7 +44,7 @@ struct PixelSample {
 
 Eigen::Vector3d beamDirection(const ScanSettings& s, std::uint32_t row, std::uint32_t col) {
   const double elevation = s.elevationMinRad + (s.elevationMaxRad - s.elevationMinRad) * row / (s.rows - 1);
-  const double azimuth = 2.0 * 3.14159265358979323846 * (col + 0.5) / s.cols;
+  const double azimuth = 2.0 * std::numbers::pi * (col + 0.5) / s.cols;
   return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
 }
 

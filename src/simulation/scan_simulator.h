@@ -12,6 +12,7 @@
 // count or order.
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "core/array.h"
@@ -28,8 +29,8 @@ inline constexpr std::uint32_t kNoInstance = 0xFFFFFFFFu;
 struct ScanSettings {
   std::uint32_t rows = 1000;
   std::uint32_t cols = 2000;
-  double elevationMinRad = -60.0 * 3.14159265358979323846 / 180.0;  // below: the tripod
-  double elevationMaxRad = 90.0 * 3.14159265358979323846 / 180.0;
+  double elevationMinRad = -60.0 * std::numbers::pi / 180.0;  // below: the tripod
+  double elevationMaxRad = 90.0 * std::numbers::pi / 180.0;
   double rangeNoiseM = 0.003;  // standard deviation along the ray
   double maxRangeM = 30.0;
   double minIncidenceCos = 0.02;

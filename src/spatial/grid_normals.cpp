@@ -171,10 +171,7 @@ double estimateGridNoise(const core::Dataset& dataset) {
     const WindowFit w = fitWindow(cloud, views[cloud.scanIndex[i]], i, {2, 16, 0.0, 2});
     if (w.fit.valid && w.count >= 12) residuals.push_back(w.fit.residualVariance);
   }
-  if (residuals.empty()) return 0;
-  std::nth_element(residuals.begin(), residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2),
-                   residuals.end());
-  return std::sqrt(residuals[residuals.size() / 2]);
+  return noiseFromResiduals(residuals);
 }
 
 bool fitGridNormals(const core::Dataset& dataset, const GridParameters& parameters, FittedNormals& out,

@@ -4,6 +4,7 @@
 // from a sample of small neighbourhoods (median plane-fit residual).
 
 #include <cstddef>
+#include <vector>
 
 #include "core/array.h"
 #include "core/dataset.h"
@@ -23,6 +24,9 @@ struct GridParameters {
   std::size_t nearest = 16;  // the nearest candidates fitted (all within minimumRadius if more)
   double minimumRadius = 0;
 };
+
+// The noise level from sampled plane-fit residual variances: the square root of their median.
+[[nodiscard]] double noiseFromResiduals(std::vector<double>& residualVariances);
 
 [[nodiscard]] double estimateGridNoise(const core::Dataset& dataset);
 // false when cancelled.

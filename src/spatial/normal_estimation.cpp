@@ -35,10 +35,6 @@ bool hasScanners(const core::Dataset& d) {
   return true;
 }
 
-bool usesScanGrid(const core::Dataset& d, const NormalOptions& o) {
-  return o.useScanGrid && !o.radius && hasScanners(d);
-}
-
 // The window half-size whose (2h + 1)^2 candidate pixels are about 3k: 16 -> 3 (49 pixels).
 int halfWindowFor(int k) {
   return std::clamp(static_cast<int>(std::lround((std::sqrt(3.0 * k) - 1) / 2)), 1, 5);
@@ -50,11 +46,11 @@ core::Status cancelled() {
 
 // Flips each normal toward the scanner of its point, or toward the viewpoint; points without
 // either keep their sign. A poor fit (no plane) faces the viewer.
-void orientTowardViewers(const core::Dataset& dataset, const NormalOptions& o, detail::FittedNormals& fitted) {
+void orientTowardViewers(const core::Dataset& dataset, bool byScanner, const NormalOptions& o,
+                         detail::FittedNormals& fitted) {
   const core::PointCloud& cloud = dataset.cloud;
   std::vector<Eigen::Vector3f> scanners;
   for (const auto& m : dataset.maps) scanners.push_back((m.viewpoint - cloud.origin).cast<float>());
-  const bool byScanner = hasScanners(dataset);
   const std::optional<Eigen::Vector3f> fixed =
       o.viewpoint ? std::optional<Eigen::Vector3f>((*o.viewpoint - cloud.origin).cast<float>()) : std::nullopt;
   if (!byScanner && !fixed) return;
@@ -75,10 +71,6 @@ std::size_t countPoorFits(const detail::FittedNormals& f) {
   std::size_t poor = 0;
   for (std::uint8_t p : f.poorFit) poor += p;
   return poor;
-}
-
-bool needsPropagation(const core::Dataset& d, const NormalOptions& o) {
-  return !hasScanners(d) && !o.viewpoint && o.propagateOrientation && d.cloud.pointCount() > 0;
 }
 
 // Tree neighbourhoods over `points` (positions only are used), then propagation when asked.
@@ -134,8 +126,9 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
   }
   NormalReport report;
   detail::FittedNormals fitted;
-  const bool propagate = needsPropagation(dataset, o);
-  if (usesScanGrid(dataset, o)) {
+  const bool scanners = hasScanners(dataset);  // one pass over the points, used four times
+  const bool propagate = !scanners && !o.viewpoint && o.propagateOrientation && cloud.pointCount() > 0;
+  if (scanners && o.useScanGrid && !o.radius) {
     report.neighbourhood = NeighbourhoodKind::ScanGrid;
     report.noiseEstimateM = detail::estimateGridNoise(dataset);
     report.minimumRadiusM = o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * report.noiseEstimateM;
@@ -152,11 +145,11 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
     if (!s) return s.error();
   }
   report.poorFits = countPoorFits(fitted);
-  orientTowardViewers(dataset, o, fitted);
-  report.orientation = hasScanners(dataset) ? OrientationKind::TowardScanners
-                       : o.viewpoint        ? OrientationKind::TowardViewpoint
-                       : propagate          ? OrientationKind::Propagated
-                                            : OrientationKind::Unoriented;
+  orientTowardViewers(dataset, scanners, o, fitted);
+  report.orientation = scanners      ? OrientationKind::TowardScanners
+                       : o.viewpoint ? OrientationKind::TowardViewpoint
+                       : propagate   ? OrientationKind::Propagated
+                                     : OrientationKind::Unoriented;
   cloud.normals = std::move(fitted.normals);
   cloud.curvature = std::move(fitted.curvature);
   core::reportProgress(o.progress, 1.0, "estimating normals");

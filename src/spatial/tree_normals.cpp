@@ -26,6 +26,13 @@ PlaneFit fitThinned(const core::PointCloud& cloud, const core::Vec3f& centre, co
 
 }  // namespace
 
+double noiseFromResiduals(std::vector<double>& residualVariances) {
+  if (residualVariances.empty()) return 0;
+  const auto middle = residualVariances.begin() + static_cast<std::ptrdiff_t>(residualVariances.size() / 2);
+  std::nth_element(residualVariances.begin(), middle, residualVariances.end());
+  return std::sqrt(*middle);
+}
+
 double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int neighbourCount) {
   const auto k = static_cast<std::size_t>(std::max(neighbourCount, 8));
   std::vector<std::uint32_t> ids(k);
@@ -39,10 +46,7 @@ double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int 
         cloud, p, [&](std::size_t j) { return ids[j]; }, found, found);
     if (f.valid) residuals.push_back(f.residualVariance);
   }
-  if (residuals.empty()) return 0;
-  std::nth_element(residuals.begin(), residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2),
-                   residuals.end());
-  return std::sqrt(residuals[residuals.size() / 2]);
+  return noiseFromResiduals(residuals);
 }
 
 bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const TreeParameters& parameters,

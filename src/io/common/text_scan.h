@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
@@ -125,5 +126,12 @@ bool forEachLine(const LineChunk& chunk, Fn&& fn) {
 
 // The start of the non-blank line with the given ordinal, or nullptr when there are fewer lines.
 const char* findLine(const std::vector<LineChunk>& chunks, std::uint64_t ordinal);
+
+// The shortest decimal text that reads back to the same double (error messages, PTX headers).
+inline std::string formatShortest(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
+}
 
 }  // namespace pcan::io

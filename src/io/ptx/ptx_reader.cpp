@@ -150,12 +150,6 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
   return h;
 }
 
-std::string formatNumber(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
-
 // Values on a line, up to 8 (enough to tell every layout apart).
 int countValues(const char* p, const char* e) {
   int n = 0;
@@ -282,7 +276,7 @@ core::Status Reader::parsePoints(const ScanHeader& h, const Eigen::Vector3d& ori
           for (int ch = 0; ch < 3; ++ch) {
             const double x = v[colourAt + ch];
             if (!(x >= 0 && x <= 255)) {
-              return lineError(ErrorCode::InvalidValue, "colour value " + formatNumber(x) + " is outside 0..255", p);
+              return lineError(ErrorCode::InvalidValue, "colour value " + formatShortest(x) + " is outside 0..255", p);
             }
           }
           map.colours[pixel] = {static_cast<std::uint8_t>(v[colourAt]), static_cast<std::uint8_t>(v[colourAt + 1]),

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "io/common/atomic_file.h"
+#include "io/common/text_scan.h"
 
 namespace pcan::io {
 
@@ -32,23 +33,17 @@ char* appendFixed(char* out, double value, int decimals, std::int64_t scale) {
   return out;
 }
 
-std::string formatHeaderNumber(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact form
-  return std::string(buf, end);
-}
-
 std::string scanHeader(const core::PanoramicMap& map) {
   std::string h = std::to_string(map.cols) + "\n" + std::to_string(map.rows) + "\n";
   auto line = [&h](double a, double b, double c) {
-    h += formatHeaderNumber(a) + " " + formatHeaderNumber(b) + " " + formatHeaderNumber(c) + "\n";
+    h += formatShortest(a) + " " + formatShortest(b) + " " + formatShortest(c) + "\n";
   };
   line(map.viewpoint.x(), map.viewpoint.y(), map.viewpoint.z());
   for (int r = 0; r < 3; ++r) line(map.axes(r, 0), map.axes(r, 1), map.axes(r, 2));
   for (int c = 0; c < 4; ++c) {  // transposed: line c is column c, the translation comes last
     const auto& m = map.registration;
-    h += formatHeaderNumber(m(0, c)) + " " + formatHeaderNumber(m(1, c)) + " " + formatHeaderNumber(m(2, c)) + " " +
-         formatHeaderNumber(m(3, c)) + "\n";
+    h += formatShortest(m(0, c)) + " " + formatShortest(m(1, c)) + " " + formatShortest(m(2, c)) + " " +
+         formatShortest(m(3, c)) + "\n";
   }
   return h;
 }

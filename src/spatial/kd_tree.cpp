@@ -1,54 +1,59 @@
+// KdTree's single queries (kd_tree_search.h does the walking).
 #include "spatial/kd_tree.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
+
+#include "spatial/kd_tree_search.h"
 
 namespace pcan::spatial {
 
-namespace {
-// nanoflann's dataset adaptor: three functions reading the cloud's positions in place.
-struct CloudAdaptor {
-  const core::PointCloud* cloud;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return cloud->pointCount(); }
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t dim) const {
-    const core::Vec3f& p = cloud->positions[i];
-    return dim == 0 ? p.x : (dim == 1 ? p.y : p.z);
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;  // let nanoflann compute it
-  }
-};
-
-using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
-                                                  std::uint32_t>;
-}  // namespace
-
-struct KdTree::Impl {
-  CloudAdaptor adaptor;
-  Index index;
-  Impl(const core::PointCloud& cloud, int leafSize)
-      : adaptor{&cloud},
-        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<std::size_t>(leafSize))) {
-    index.buildIndex();
-  }
-};
-
-KdTree::KdTree(const core::PointCloud& cloud, int leafSize) : m_impl(std::make_unique<Impl>(cloud, leafSize)) {}
+KdTree::KdTree(const core::PointCloud& cloud, int leafSize) : m_impl(std::make_unique<Impl>()) {
+  m_impl->cloudPoints = cloud.pointCount();
+  m_impl->layout = detail::buildTreeLayout(cloud, static_cast<std::size_t>(std::max(1, leafSize)));
+}
 KdTree::~KdTree() = default;
 
 std::size_t KdTree::pointCount() const {
-  return m_impl->adaptor.kdtree_get_point_count();
+  return m_impl->cloudPoints;
+}
+
+std::size_t KdTree::indexedCount() const {
+  return m_impl->layout.points.size();
+}
+
+std::vector<std::uint32_t> KdTree::leafOrder() const {
+  return leafOrder(0, indexedCount());
+}
+
+std::vector<std::uint32_t> KdTree::leafOrder(std::size_t beginRank, std::size_t endRank) const {
+  endRank = std::min(endRank, indexedCount());
+  std::vector<std::uint32_t> ids(endRank > beginRank ? endRank - beginRank : 0);
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = m_impl->layout.points[beginRank + i].id;
+  return ids;
 }
 
 std::size_t KdTree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
                         float* squaredDistances) const {
-  if (k == 0 || pointCount() == 0) return 0;
-  return m_impl->index.knnSearch(query.data(), k, ids, squaredDistances);
+  k = std::min(k, indexedCount());
+  if (k == 0) return 0;
+  return knnWithin(query, k, detail::kInfinity, ids, squaredDistances, true);
+}
+
+std::size_t KdTree::knnWithin(const Eigen::Vector3f& query, std::size_t k, float boundM2, std::uint32_t* ids,
+                              float* squaredDistances, bool sortByDistance) const {
+  k = std::min(k, indexedCount());
+  if (k == 0) return 0;
+  detail::NearestK nearest(k, ids, squaredDistances, std::nextafter(boundM2, detail::kInfinity));
+  detail::search(m_impl->layout, query, nearest);
+  const std::size_t found = sortByDistance ? nearest.sort() : nearest.size();
+  for (std::size_t i = 0; i < found; ++i) ids[i] = m_impl->layout.points[ids[i]].id;
+  return found;
 }
 
 std::vector<Neighbour> KdTree::knn(const Eigen::Vector3f& query, std::size_t k) const {
+  k = std::min(k, indexedCount());
   std::vector<std::uint32_t> ids(k);
   std::vector<float> d(k);
   const std::size_t n = knn(query, k, ids.data(), d.data());
@@ -66,15 +71,18 @@ std::vector<Neighbour> KdTree::radius(const Eigen::Vector3f& query, float radius
 void KdTree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
                     bool sortByDistance) const {
   out.clear();
-  if (pointCount() == 0 || !(radiusM >= 0)) return;
-  thread_local std::vector<std::pair<std::uint32_t, float>> found;
+  if (!(radiusM >= 0)) return;
+  // Points strictly below the bound are kept, so the next float up makes the promised "<=".
+  thread_local std::vector<detail::WithinBound::Found> found;
   found.clear();
-  // L2_Simple works on squared distances, so the radius is given squared; nanoflann keeps points
-  // strictly inside it, so the next float up makes the promised "<=".
-  const float limit = std::nextafter(radiusM * radiusM, std::numeric_limits<float>::infinity());
-  m_impl->index.radiusSearch(query.data(), limit, found, nanoflann::SearchParams(32, 0.0f, sortByDistance));
+  detail::WithinBound within(std::nextafter(radiusM * radiusM, detail::kInfinity), found);
+  detail::search(m_impl->layout, query, within);
   out.resize(found.size());
-  for (std::size_t i = 0; i < found.size(); ++i) out[i] = {found[i].first, found[i].second};
+  for (std::size_t i = 0; i < found.size(); ++i) out[i] = {m_impl->layout.points[found[i].rank].id, found[i].squaredDistance};
+  if (sortByDistance) {
+    std::sort(out.begin(), out.end(),
+              [](const Neighbour& a, const Neighbour& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
+  }
 }
 
 }  // namespace pcan::spatial

@@ -1,14 +1,20 @@
 #pragma once
 // KdTree: k-nearest-neighbour and radius queries over a PointCloud's positions (issue 3).
 //
-// Wraps nanoflann, which reads the cloud's position array in place through an adaptor (no copy);
-// no nanoflann type leaves this header. Coordinates are the cloud's local float offsets, metres.
+// The tree keeps its own copy of the positions (16 bytes a point) in leaf order, so queries read
+// contiguous memory and the cloud may change or go away after the build (the tree then answers
+// for the positions it was built on). Points with a non-finite coordinate are left out. Coordinates
+// are the cloud's local float offsets, metres. kd_tree_build.cpp says how it splits and why it is
+// not nanoflann's.
 //
-// Lifetime: the cloud must outlive the tree and its positions must not change while it exists.
-// Thread safety: any number of concurrent queries; building is single-threaded (nanoflann 1.4).
+// Build: O(n log n), both halves of every big node in parallel on oneTBB's threads; about 0.05 s
+// for 1 M points on two cores (docs/performance.md).
+// Thread safety: any number of concurrent queries.
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <memory>
 #include <vector>
 
@@ -30,13 +36,31 @@ class KdTree {
   KdTree(const KdTree&) = delete;
   KdTree& operator=(const KdTree&) = delete;
 
-  [[nodiscard]] std::size_t pointCount() const;
+  [[nodiscard]] std::size_t pointCount() const;  // of the cloud it was built on
+  [[nodiscard]] std::size_t indexedCount() const;  // of them with finite coordinates
+  // The indexed points' ids in the tree's own order, leaf by leaf: neighbouring entries are nearby
+  // points, so running one query per point in this order keeps the tree's memory in cache.
+  [[nodiscard]] std::vector<std::uint32_t> leafOrder() const;
+  [[nodiscard]] std::vector<std::uint32_t> leafOrder(std::size_t beginRank, std::size_t endRank) const;
 
-  // The min(k, pointCount()) nearest points to `query`, nearest first (ties in any order).
+  // The min(k, indexedCount()) nearest points to `query`, nearest first (ties in any order).
   // Example: points (0,0,0), (1,0,0), (5,0,0); knn((0.9,0,0), 2) -> ids 1, 0 at 0.01 and 0.81 m².
   [[nodiscard]] std::vector<Neighbour> knn(const Eigen::Vector3f& query, std::size_t k) const;
   // The same into caller-owned buffers of at least k entries (no allocation: for hot loops).
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
+  // The same among the points at most sqrt(boundM2) away, in any order unless sorted. A caller that
+  // knows k points lie within the bound (the triangle inequality from a neighbouring query) saves
+  // most of the search; the k-th distance is then squaredDistances[0] when unsorted (a max-heap).
+  std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float boundM2, std::uint32_t* ids,
+                        float* squaredDistances, bool sortByDistance) const;
+  // kNN(k) of every indexed point whose rank (index in leafOrder()) is in [beginRank, endRank), the
+  // point itself included (at distance 0): visit(id, neighbours, positions) once a point, in rank
+  // order, the neighbours in any order, positions[j] the position of neighbours[j]. The same sets
+  // as knn() (ties at the k-th place aside), several times faster: the tree is walked once for a
+  // leaf of queries, and each query then only measures the points near that leaf.
+  using KnnVisitor = std::function<void(std::uint32_t id, std::span<const Neighbour> neighbours,
+                                        std::span<const core::Vec3f> positions)>;
+  void knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, const KnnVisitor& visit) const;
   // Every point within radiusM of `query` (distance <= radiusM), nearest first.
   [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;
   // The same into a caller's vector (reused across calls: no allocation once it is large enough),

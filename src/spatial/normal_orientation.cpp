@@ -67,20 +67,21 @@ core::Result<PropagationReport> orientNormalsByPropagation(core::PointCloud& clo
   const auto k = static_cast<std::size_t>(std::clamp(neighbourCount, 1, 64));
   // The graph: each point's k nearest others (the first of k + 1 is the point itself).
   core::Array<std::uint32_t> graph(n * k);
-  const bool built = forEachBlock(n, 4096, progress, "orienting normals: neighbour graph", 0.0, 0.5,
-                                  [&](std::size_t begin, std::size_t end) {
-                                    std::vector<std::uint32_t> ids(k + 1);
-                                    std::vector<float> d(k + 1);
-                                    for (std::size_t i = begin; i < end; ++i) {
-                                      const core::Vec3f& p = cloud.positions[i];
-                                      const std::size_t found = tree.knn({p.x, p.y, p.z}, k + 1, ids.data(), d.data());
-                                      std::size_t out = 0;
-                                      for (std::size_t j = 0; j < found && out < k; ++j) {
-                                        if (ids[j] != i) graph[i * k + out++] = ids[j];
-                                      }
-                                      for (; out < k; ++out) graph[i * k + out] = static_cast<std::uint32_t>(i);
-                                    }
-                                  });
+  if (tree.indexedCount() < n) {  // points the tree left out (non-finite) link only to themselves
+    for (std::size_t i = 0; i < n; ++i) std::fill_n(&graph[i * k], k, static_cast<std::uint32_t>(i));
+  }
+  const bool built = forEachBlock(
+      tree.indexedCount(), 4096, progress, "orienting normals: neighbour graph", 0.0, 0.5,
+      [&](std::size_t begin, std::size_t end) {
+        tree.knnOfIndexed(begin, end, k + 1,
+                          [&](std::uint32_t i, std::span<const Neighbour> near, std::span<const core::Vec3f>) {
+                            std::size_t out = 0;
+                            for (std::size_t j = 0; j < near.size() && out < k; ++j) {
+                              if (near[j].id != i) graph[std::size_t{i} * k + out++] = near[j].id;
+                            }
+                            for (; out < k; ++out) graph[std::size_t{i} * k + out] = i;
+                          });
+      });
   if (!built) return core::makeError(core::ErrorCode::Cancelled, "normal orientation cancelled");
 
   // Seeds in order of height: each unvisited point starts a new part at its lowest point.

@@ -1,6 +1,6 @@
 // Plane fits over k-d tree neighbourhoods (neighbourhood_normals.h): the k nearest points, or all
-// within a radius (thinned evenly to maxNeighbours); where k nearest span less than the minimum
-// radius, more of the nearest, up to maxNeighbours.
+// within a radius (thinned evenly to maxNeighbours); where the k nearest span less than the
+// minimum radius, all within the minimum radius (thinned the same way).
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -55,44 +55,50 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
   out.normals.resize(n);
   out.curvature.resize(n);
   out.poorFit.resize(n);
+  if (tree.indexedCount() < n) {  // points the tree left out (non-finite) get no fit
+    std::fill(out.poorFit.begin(), out.poorFit.end(), std::uint8_t{1});
+    std::fill(out.normals.begin(), out.normals.end(), core::Vec3f{0, 0, 1});
+    std::fill(out.curvature.begin(), out.curvature.end(), 0.0f);
+  }
   const auto k = static_cast<std::size_t>(parameters.neighbourCount);
   const auto cap = static_cast<std::size_t>(parameters.maxNeighbours);
-  const auto minSquared = static_cast<float>(parameters.minimumRadius * parameters.minimumRadius);
-  return forEachBlock(n, 4096, progress, "estimating normals", 0.0, 0.9, [&](std::size_t begin, std::size_t end) {
-    std::vector<std::uint32_t> ids(std::max(k, cap));
-    std::vector<float> d(std::max(k, cap));
-    std::vector<Neighbour> ball;
-    std::size_t lastWanted = k;
-    for (std::size_t i = begin; i < end; ++i) {
-      const core::Vec3f& p = cloud.positions[i];
-      const Eigen::Vector3f q(p.x, p.y, p.z);
-      PlaneFit fit;
-      if (parameters.radius > 0) {
-        tree.radius(q, static_cast<float>(parameters.radius), ball, false);
-        fit = fitThinned(
-            cloud, p, [&](std::size_t j) { return ball[j].id; }, ball.size(), cap);
-      } else {
-        // Neighbouring points need similar counts, so ask for what the previous point needed: one
-        // query instead of two where the floor applies. The count used depends only on the k-th
-        // distance, so the result is the same either way.
-        std::size_t found = tree.knn(q, std::max(k, lastWanted), ids.data(), d.data());
-        std::size_t use = std::min(found, k);
-        if (found >= k && d[k - 1] < minSquared && cap > k) {
-          const double scale = minSquared / std::max(d[k - 1], 1e-12f);
-          use = static_cast<std::size_t>(
-              std::min<double>(static_cast<double>(cap), std::ceil(static_cast<double>(k) * scale)));
-          if (use > found) found = tree.knn(q, use, ids.data(), d.data());
-          use = std::min(use, found);
-        }
-        lastWanted = use;
-        fit = fitThinned(
-            cloud, p, [&](std::size_t j) { return ids[j]; }, use, use);
-      }
-      out.normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
-      out.curvature[i] = fit.curvature;
-      out.poorFit[i] = fit.valid ? 0 : 1;
-    }
-  });
+  const auto floorRadius = static_cast<float>(parameters.minimumRadius);
+  const auto radius = static_cast<float>(parameters.radius);
+  auto store = [&](std::uint32_t i, const PlaneFit& fit) {
+    out.normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
+    out.curvature[i] = fit.curvature;
+    out.poorFit[i] = fit.valid ? 0 : 1;
+  };
+  // Every point within `r` of point i, thinned evenly to cap.
+  auto fitBall = [&](std::uint32_t i, float r, std::vector<Neighbour>& ball) {
+    const core::Vec3f& p = cloud.positions[i];
+    tree.radius({p.x, p.y, p.z}, r, ball, false);
+    return fitThinned(
+        cloud, p, [&](std::size_t j) { return ball[j].id; }, ball.size(), cap);
+  };
+  return forEachBlock(tree.indexedCount(), 4096, progress, "estimating normals", 0.0, 0.9,
+                      [&](std::size_t begin, std::size_t end) {
+                        std::vector<Neighbour> ball;
+                        if (radius > 0) {
+                          const std::vector<std::uint32_t> order = tree.leafOrder(begin, end);
+                          for (std::uint32_t i : order) store(i, fitBall(i, radius, ball));
+                          return;
+                        }
+                        tree.knnOfIndexed(begin, end, k, [&](std::uint32_t i, std::span<const Neighbour> near,
+                                                             std::span<const core::Vec3f> positions) {
+                          float kth = 0;
+                          for (const Neighbour& nb : near) kth = std::max(kth, nb.squaredDistanceM2);
+                          // The density floor: where the k nearest span less than it, every point
+                          // within it.
+                          if (near.size() == k && cap > k && kth < floorRadius * floorRadius) {
+                            store(i, fitBall(i, floorRadius, ball));
+                            return;
+                          }
+                          ScatterAccumulator acc(cloud.positions[i]);
+                          for (const core::Vec3f& q : positions) acc.add(q);
+                          store(i, acc.fit());
+                        });
+                      });
 }
 
 }  // namespace pcan::spatial::detail

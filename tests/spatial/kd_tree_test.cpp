@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
+#include <span>
 
 #include "io/ply/ply_reader.h"
 #include "support/test_support.h"
@@ -20,9 +22,10 @@ float squaredDistance(const core::Vec3f& p, const Eigen::Vector3f& q) {
 std::vector<Neighbour> bruteKnn(const core::PointCloud& c, const Eigen::Vector3f& q, std::size_t k) {
   std::vector<Neighbour> all(c.pointCount());
   for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = {i, squaredDistance(c.positions[i], q)};
-  std::sort(all.begin(), all.end(),
-            [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
-  all.resize(std::min(k, all.size()));
+  const std::size_t keep = std::min(k, all.size());
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep), all.end(),
+                    [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
+  all.resize(keep);
   return all;
 }
 
@@ -42,13 +45,14 @@ void expectSameKnn(const std::vector<Neighbour>& tree, const std::vector<Neighbo
   }
 }
 
-void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM) {
-  KdTree tree(cloud);
+void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM, int leafSize = 16,
+                            int queries = 200) {
+  KdTree tree(cloud, leafSize);
   ASSERT_EQ(tree.pointCount(), cloud.pointCount());
   const auto [lo, hi] = cloud.localBounds();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  for (int n = 0; n < 200; ++n) {
+  for (int n = 0; n < queries; ++n) {
     // Half the queries on data points, half anywhere in the bounds.
     Eigen::Vector3f q;
     if (n % 2 == 0) {
@@ -77,6 +81,112 @@ TEST(KdTree, MatchesBruteForceOnARealScan) {
   auto d = io::readPly(test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply"));
   ASSERT_TRUE(d.ok());
   checkAgainstBruteForce(d.value().cloud, 7, 0.05f);
+}
+
+TEST(KdTree, MatchesBruteForceWithAnyLeafSize) {
+  const auto cloud = test::makeRandomCloud(3000, 11, false);
+  for (int leaf : {1, 2, 5, 64, 5000}) checkAgainstBruteForce(cloud, 11, 10.0f, leaf, 60);
+}
+
+// Big enough for the parallel part of the build (subtrees of more than 32 768 points), and
+// clustered: a dense blob, a thin line and far outliers, where middle splits are unbalanced.
+TEST(KdTree, MatchesBruteForceOnALargeClusteredCloud) {
+  core::PointCloud c;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> blob(0.0f, 0.05f);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 150000; ++i) c.positions.push_back({blob(rng), blob(rng), blob(rng)});
+  for (int i = 0; i < 50000; ++i) c.positions.push_back({3.0f + u(rng), 0.001f * u(rng), 2.0f});
+  for (int i = 0; i < 20; ++i) c.positions.push_back({1000.0f * u(rng), 1000.0f * u(rng), 1000.0f * u(rng)});
+  checkAgainstBruteForce(c, 5, 0.02f, 16, 60);
+}
+
+TEST(KdTree, CoincidentPointsAreAllFound) {
+  core::PointCloud c;
+  c.positions.assign(40000, core::Vec3f{1, 2, 3});  // one spot scanned many times
+  c.positions.push_back({1, 2, 4});
+  KdTree tree(c);
+  const auto near = tree.knn({1, 2, 3}, 16);
+  ASSERT_EQ(near.size(), 16u);
+  for (const auto& n : near) EXPECT_EQ(n.squaredDistanceM2, 0.0f);
+  EXPECT_EQ(tree.radius({1, 2, 3}, 0.0f).size(), 40000u);
+  EXPECT_EQ(tree.radius({1, 2, 3.5f}, 0.5f).size(), 40001u);
+  EXPECT_EQ(tree.knn({1, 2, 5}, 1)[0].id, 40000u);
+}
+
+TEST(KdTree, LeavesOutNonFinitePoints) {
+  core::PointCloud c;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  c.positions = {{0, 0, 0}, {nan, 0, 0}, {1, 0, 0}, {0, inf, 0}, {2, 0, 0}};
+  KdTree tree(c);
+  EXPECT_EQ(tree.pointCount(), 5u);
+  EXPECT_EQ(tree.indexedCount(), 3u);
+  const auto all = tree.knn({0, 0, 0}, 10);
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0].id, 0u);
+  EXPECT_EQ(all[1].id, 2u);
+  EXPECT_EQ(all[2].id, 4u);
+  auto order = tree.leafOrder();
+  std::sort(order.begin(), order.end());
+  EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 2, 4}));
+}
+
+// The build runs in parallel, but the tree (and so the order of equal-distance answers) must not
+// depend on how the tasks were scheduled.
+TEST(KdTree, BuildIsDeterministic) {
+  const auto cloud = test::makeRandomCloud(120000, 9, false);
+  const KdTree a(cloud), b(cloud);
+  const auto order = a.leafOrder();
+  EXPECT_EQ(order, b.leafOrder());
+  auto sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i);  // each point once
+}
+
+// knnOfIndexed against brute force, for the points of ranks [begin, end): each visited once, in
+// rank order, with the same sorted distances as brute force and positions matching the ids.
+void checkBatchedKnn(const core::PointCloud& cloud, std::size_t k, std::size_t begin, std::size_t end,
+                     std::size_t bruteEvery) {
+  const KdTree tree(cloud);
+  const auto order = tree.leafOrder();
+  std::size_t rank = begin;
+  tree.knnOfIndexed(begin, end, k, [&](std::uint32_t id, std::span<const Neighbour> near,
+                                       std::span<const core::Vec3f> positions) {
+    ASSERT_LT(rank, order.size());
+    EXPECT_EQ(id, order[rank]);
+    ASSERT_EQ(near.size(), positions.size());
+    for (std::size_t j = 0; j < near.size(); ++j) EXPECT_EQ(positions[j], cloud.positions[near[j].id]);
+    if (rank % bruteEvery == 0) {
+      std::vector<Neighbour> sorted(near.begin(), near.end());
+      std::sort(sorted.begin(), sorted.end(),
+                [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
+      const auto& p = cloud.positions[id];
+      expectSameKnn(sorted, bruteKnn(cloud, {p.x, p.y, p.z}, k));
+    }
+    ++rank;
+  });
+  EXPECT_EQ(rank, std::min(end, order.size()));
+}
+
+TEST(KdTree, BatchedKnnMatchesBruteForce) {
+  checkBatchedKnn(test::makeRandomCloud(4000, 21, false), 16, 0, 4000, 1);
+  checkBatchedKnn(test::makeRandomCloud(4000, 22, false), 5, 0, 4000, 3);
+  checkBatchedKnn(test::makeRandomCloud(4000, 23, false), 40, 0, 4000, 7);
+  checkBatchedKnn(test::makeRandomCloud(4000, 24, false), 16, 1003, 2950, 1);  // ranges cut leaves
+  checkBatchedKnn(test::makeRandomCloud(10, 25, false), 16, 0, 10, 1);         // fewer points than k
+}
+
+// Density that jumps between neighbouring leaves (the reach learnt on one leaf is then wrong for
+// the next), outliers, and coincident points.
+TEST(KdTree, BatchedKnnMatchesBruteForceWhereDensityJumps) {
+  core::PointCloud c;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 6000; ++i) c.positions.push_back({u(rng), u(rng), 0.0f});               // sparse sheet
+  for (int i = 0; i < 6000; ++i) c.positions.push_back({0.5f + 0.01f * u(rng), u(rng), 0.0f});  // dense strip in it
+  for (int i = 0; i < 30; ++i) c.positions.push_back({100 * u(rng), 100 * u(rng), 100 * u(rng)});
+  c.positions.insert(c.positions.end(), 300, core::Vec3f{0.25f, 0.25f, 0.0f});
+  checkBatchedKnn(c, 16, 0, c.pointCount(), 5);
 }
 
 TEST(KdTree, WorkedExampleFromTheHeader) {

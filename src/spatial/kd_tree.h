@@ -53,14 +53,17 @@ class KdTree {
   // most of the search; the k-th distance is then squaredDistances[0] when unsorted (a max-heap).
   std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float boundM2, std::uint32_t* ids,
                         float* squaredDistances, bool sortByDistance) const;
-  // kNN(k) of every indexed point whose rank (index in leafOrder()) is in [beginRank, endRank), the
-  // point itself included (at distance 0): visit(id, neighbours, positions) once a point, in rank
-  // order, the neighbours in any order, positions[j] the position of neighbours[j]. The same sets
-  // as knn() (ties at the k-th place aside), several times faster: the tree is walked once for a
-  // leaf of queries, and each query then only measures the points near that leaf.
+  // The neighbours of every indexed point whose rank (index in leafOrder()) is in [beginRank,
+  // endRank): its k nearest, the point itself included (at distance 0), or, where those all lie
+  // within minimumRadiusM, every point within it (a density floor; 0: none). visit(id,
+  // neighbours, positions) is called once a point, in rank order, the neighbours in any order,
+  // positions[j] the position of neighbours[j]. The same sets as knn() and radius() (ties at the
+  // k-th place aside), several times faster: the tree is walked once for a leaf of queries, and
+  // each query then only measures the points gathered near that leaf.
   using KnnVisitor = std::function<void(std::uint32_t id, std::span<const Neighbour> neighbours,
                                         std::span<const core::Vec3f> positions)>;
-  void knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, const KnnVisitor& visit) const;
+  void knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, float minimumRadiusM,
+                    const KnnVisitor& visit) const;
   // Every point within radiusM of `query` (distance <= radiusM), nearest first.
   [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;
   // The same into a caller's vector (reused across calls: no allocation once it is large enough),

@@ -1,4 +1,5 @@
-// KdTree::knnOfIndexed: the k nearest of many points at once, one leaf of queries at a time.
+// KdTree::knnOfIndexed: the k nearest (or the floor's ball) of many points at once, one leaf of
+// queries at a time.
 //
 // For a leaf's queries, every point within `reach` of the leaf's bounding box is gathered once
 // (one tree walk); each query then takes its k nearest among them, keeping only those within
@@ -7,7 +8,8 @@
 // the largest k-th distance of the previous leaf plus a margin: in leaf order neighbouring leaves
 // have similar density, so fallbacks are rare and the gathered set stays a few times k. On the
 // 1 M room scan (16 nearest, leaves of 16): about 105 points gathered a leaf, 2 % fallbacks, half
-// the time of one knn() a point.
+// the time of one knn() a point. With a floor the gathering reaches at least the floor, so each
+// query's ball is among the gathered points too.
 #include <algorithm>
 #include <cmath>
 
@@ -17,9 +19,10 @@ namespace pcan::spatial {
 
 namespace {
 
-// Beyond this many gathered points a leaf is answered query by query (the reach was too large,
-// say after a lone outlier).
+// Beyond this many gathered points (48 k, at least 2048) a leaf is answered query by query: the
+// reach was too large, say after a lone outlier.
 constexpr std::size_t kMaxGatheredPerNeighbour = 48;
+constexpr std::size_t kMaxGatheredAtLeast = 2048;
 // Reach over the previous leaf's widest k-th distance. Measured on the 1 M room scan: 1.0 leaves
 // 19 % of the queries to the fallback, 1.1 2 %, 1.5 0.2 % but gathers 40 % more.
 constexpr float kReachMargin = 1.1f;
@@ -43,7 +46,8 @@ struct Gathered {
 
 }  // namespace
 
-void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, const KnnVisitor& visit) const {
+void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, float minimumRadiusM,
+                          const KnnVisitor& visit) const {
   const detail::TreeLayout& t = m_impl->layout;
   endRank = std::min(endRank, t.points.size());
   k = std::min(k, t.points.size());
@@ -54,26 +58,37 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
   std::vector<float> d;
   std::vector<std::uint32_t> heapRanks(k);
   std::vector<float> heapDistances(k);
-  std::vector<Neighbour> neighbours(k);
-  std::vector<core::Vec3f> positions(k);
+  std::vector<Neighbour> neighbours;
+  std::vector<core::Vec3f> positions;
+  std::vector<detail::WithinBound::Found> ball;
+  const float floorSquared = minimumRadiusM > 0 ? minimumRadiusM * minimumRadiusM : -1.0f;
   float reach = -1;  // none yet
 
-  // Answers query `r` from the heap, whose entries are gathered indices (or ranks, if `direct`).
-  auto answer = [&](std::uint32_t r, std::size_t found, bool direct) {
-    for (std::size_t j = 0; j < found; ++j) {
-      const std::uint32_t rank = direct ? heapRanks[j] : near.rank[heapRanks[j]];
-      const detail::TreePoint& p = t.points[rank];
-      neighbours[j] = {p.id, heapDistances[j]};
-      positions[j] = {p.x, p.y, p.z};
-    }
-    visit(t.points[r].id, std::span(neighbours.data(), found), std::span(positions.data(), found));
+  auto emit = [&](std::uint32_t r) { visit(t.points[r].id, neighbours, positions); };
+  auto add = [&](std::uint32_t rank, float squaredDistance) {
+    const detail::TreePoint& p = t.points[rank];
+    neighbours.push_back({p.id, squaredDistance});
+    positions.push_back({p.x, p.y, p.z});
   };
+  // Query `r` by a full search: the k nearest, or the ball if they lie within the floor.
   auto searchAlone = [&](std::uint32_t r) {
     const detail::TreePoint& p = t.points[r];
+    const Eigen::Vector3f q(p.x, p.y, p.z);
     detail::NearestK heap(k, heapRanks.data(), heapDistances.data(), detail::kInfinity);
-    detail::search(t, Eigen::Vector3f(p.x, p.y, p.z), heap);
-    answer(r, heap.size(), true);
-    return heapDistances[0];  // the k-th (heap root)
+    detail::search(t, q, heap);
+    neighbours.clear();
+    positions.clear();
+    const float kth = heapDistances[0];  // the heap's root
+    if (heap.size() == k && kth <= floorSquared) {
+      ball.clear();
+      detail::WithinBound within(std::nextafter(floorSquared, detail::kInfinity), ball);
+      detail::search(t, q, within);
+      for (const auto& b : ball) add(b.rank, b.squaredDistance);
+    } else {
+      for (std::size_t j = 0; j < heap.size(); ++j) add(heapRanks[j], heapDistances[j]);
+    }
+    emit(r);
+    return kth;
   };
 
   // The leaf holding beginRank: the last whose first point is at or before it.
@@ -95,27 +110,32 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
         hi[a] = std::max(hi[a], t.points[r][a]);
       }
     }
+    // Gathering within the floor too makes every query's ball part of the gathered points.
+    const float gather = std::max(reach, minimumRadiusM);
     for (unsigned a = 0; a < 3; ++a) {
-      lo[a] -= reach;
-      hi[a] += reach;
+      lo[a] -= gather;
+      hi[a] += gather;
     }
     leaves.clear();
     detail::collectLeaves(t, 0, lo, hi, leaves);
+    // The queries' own leaf first: its points make each query's bound tight soonest.
     near.clear();
+    for (std::uint32_t r = node.first; r < node.first + node.count(); ++r) near.add(t.points[r], r);
     for (std::uint32_t l : leaves) {
+      if (l == *leaf) continue;
       const detail::TreeNode& n = t.nodes[l];
       for (std::uint32_t r = n.first; r < n.first + n.count(); ++r) near.add(t.points[r], r);
     }
 
     float widest = 0;
-    if (near.rank.size() > kMaxGatheredPerNeighbour * k) {
+    if (near.rank.size() > std::max(kMaxGatheredPerNeighbour * k, kMaxGatheredAtLeast)) {
       for (std::uint32_t r = qb; r < qe; ++r) widest = std::max(widest, searchAlone(r));
       reach = std::sqrt(widest) * kReachMargin;
       continue;
     }
     const std::size_t m = near.rank.size();
     d.resize(m);
-    const float limit = std::nextafter(reach * reach, detail::kInfinity);
+    const float limit = std::nextafter(gather * gather, detail::kInfinity);
     for (std::uint32_t r = qb; r < qe; ++r) {
       const detail::TreePoint& q = t.points[r];
       for (std::size_t j = 0; j < m; ++j) {  // vectorised: no branch
@@ -127,8 +147,18 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
         if (d[j] < heap.bound()) heap.add(d[j], static_cast<std::uint32_t>(j));
       }
       if (heap.size() == k) {
-        answer(r, k, false);
-        widest = std::max(widest, heapDistances[0]);
+        const float kth = heapDistances[0];
+        neighbours.clear();
+        positions.clear();
+        if (kth <= floorSquared) {
+          for (std::size_t j = 0; j < m; ++j) {
+            if (d[j] <= floorSquared) add(near.rank[j], d[j]);
+          }
+        } else {
+          for (std::size_t j = 0; j < k; ++j) add(near.rank[heapRanks[j]], heapDistances[j]);
+        }
+        emit(r);
+        widest = std::max(widest, kth);
       } else {
         widest = std::max(widest, searchAlone(r));
       }

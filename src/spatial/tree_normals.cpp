@@ -13,14 +13,13 @@ namespace pcan::spatial::detail {
 
 namespace {
 
-// Every step-th of the found points, so that at most `cap` remain, spread over the whole ball.
-template <typename Ids>
-PlaneFit fitThinned(const core::PointCloud& cloud, const core::Vec3f& centre, const Ids& found, std::size_t count,
-                    std::size_t cap) {
+// Every step-th of the `count` found points, so that at most `cap` remain, spread over the whole
+// ball (the points come leaf by leaf). positionOf(j): the j-th found point's position.
+template <typename PositionOf>
+PlaneFit fitThinned(const core::Vec3f& centre, std::size_t count, std::size_t cap, const PositionOf& positionOf) {
   ScatterAccumulator acc(centre);
   const double step = count > cap ? static_cast<double>(count) / static_cast<double>(cap) : 1.0;
-  for (double at = 0; at < static_cast<double>(count); at += step)
-    acc.add(cloud.positions[found(static_cast<std::size_t>(at))]);
+  for (double at = 0; at < static_cast<double>(count); at += step) acc.add(positionOf(static_cast<std::size_t>(at)));
   return acc.fit();
 }
 
@@ -42,8 +41,7 @@ double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int 
   for (std::size_t i = 0; i < cloud.pointCount(); i += every) {
     const core::Vec3f& p = cloud.positions[i];
     const std::size_t found = tree.knn({p.x, p.y, p.z}, k, ids.data(), d.data());
-    const PlaneFit f = fitThinned(
-        cloud, p, [&](std::size_t j) { return ids[j]; }, found, found);
+    const PlaneFit f = fitThinned(p, found, found, [&](std::size_t j) { return cloud.positions[ids[j]]; });
     if (f.valid) residuals.push_back(f.residualVariance);
   }
   return noiseFromResiduals(residuals);
@@ -73,8 +71,7 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
   auto fitBall = [&](std::uint32_t i, float r, std::vector<Neighbour>& ball) {
     const core::Vec3f& p = cloud.positions[i];
     tree.radius({p.x, p.y, p.z}, r, ball, false);
-    return fitThinned(
-        cloud, p, [&](std::size_t j) { return ball[j].id; }, ball.size(), cap);
+    return fitThinned(p, ball.size(), cap, [&](std::size_t j) { return cloud.positions[ball[j].id]; });
   };
   return forEachBlock(tree.indexedCount(), 4096, progress, "estimating normals", 0.0, 0.9,
                       [&](std::size_t begin, std::size_t end) {
@@ -84,19 +81,13 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
                           for (std::uint32_t i : order) store(i, fitBall(i, radius, ball));
                           return;
                         }
-                        tree.knnOfIndexed(begin, end, k, [&](std::uint32_t i, std::span<const Neighbour> near,
-                                                             std::span<const core::Vec3f> positions) {
-                          float kth = 0;
-                          for (const Neighbour& nb : near) kth = std::max(kth, nb.squaredDistanceM2);
-                          // The density floor: where the k nearest span less than it, every point
-                          // within it.
-                          if (near.size() == k && cap > k && kth < floorRadius * floorRadius) {
-                            store(i, fitBall(i, floorRadius, ball));
-                            return;
-                          }
-                          ScatterAccumulator acc(cloud.positions[i]);
-                          for (const core::Vec3f& q : positions) acc.add(q);
-                          store(i, acc.fit());
+                        // The density floor: where the k nearest span less than it, every point
+                        // within it (thinned).
+                        const float floor = cap > k ? floorRadius : 0.0f;
+                        tree.knnOfIndexed(begin, end, k, floor, [&](std::uint32_t i, std::span<const Neighbour>,
+                                                                    std::span<const core::Vec3f> positions) {
+                          store(i, fitThinned(cloud.positions[i], positions.size(), cap,
+                                              [&](std::size_t j) { return positions[j]; }));
                         });
                       });
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <span>
@@ -146,11 +147,11 @@ TEST(KdTree, BuildIsDeterministic) {
 // knnOfIndexed against brute force, for the points of ranks [begin, end): each visited once, in
 // rank order, with the same sorted distances as brute force and positions matching the ids.
 void checkBatchedKnn(const core::PointCloud& cloud, std::size_t k, std::size_t begin, std::size_t end,
-                     std::size_t bruteEvery) {
+                     std::size_t bruteEvery, float floorM = 0) {
   const KdTree tree(cloud);
   const auto order = tree.leafOrder();
   std::size_t rank = begin;
-  tree.knnOfIndexed(begin, end, k, [&](std::uint32_t id, std::span<const Neighbour> near,
+  tree.knnOfIndexed(begin, end, k, floorM, [&](std::uint32_t id, std::span<const Neighbour> near,
                                        std::span<const core::Vec3f> positions) {
     ASSERT_LT(rank, order.size());
     EXPECT_EQ(id, order[rank]);
@@ -161,7 +162,11 @@ void checkBatchedKnn(const core::PointCloud& cloud, std::size_t k, std::size_t b
       std::sort(sorted.begin(), sorted.end(),
                 [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
       const auto& p = cloud.positions[id];
-      expectSameKnn(sorted, bruteKnn(cloud, {p.x, p.y, p.z}, k));
+      auto expected = bruteKnn(cloud, {p.x, p.y, p.z}, k);
+      if (floorM > 0 && expected.size() == k && expected.back().squaredDistanceM2 <= floorM * floorM) {
+        expected = bruteKnn(cloud, {p.x, p.y, p.z}, bruteRadius(cloud, {p.x, p.y, p.z}, floorM).size());
+      }
+      expectSameKnn(sorted, expected);
     }
     ++rank;
   });
@@ -174,6 +179,15 @@ TEST(KdTree, BatchedKnnMatchesBruteForce) {
   checkBatchedKnn(test::makeRandomCloud(4000, 23, false), 40, 0, 4000, 7);
   checkBatchedKnn(test::makeRandomCloud(4000, 24, false), 16, 1003, 2950, 1);  // ranges cut leaves
   checkBatchedKnn(test::makeRandomCloud(10, 25, false), 16, 0, 10, 1);         // fewer points than k
+}
+
+// With a density floor: where the k nearest lie within it, every point within it instead.
+TEST(KdTree, BatchedKnnWithAFloorMatchesBruteForce) {
+  const auto cloud = test::makeRandomCloud(4000, 26, false);
+  const KdTree tree(cloud);
+  const auto& p = cloud.positions[0];
+  const float kth = std::sqrt(tree.knn({p.x, p.y, p.z}, 16).back().squaredDistanceM2);
+  for (float floor : {0.5f * kth, 1.5f * kth, 4.0f * kth}) checkBatchedKnn(cloud, 16, 0, 4000, 3, floor);
 }
 
 // Density that jumps between neighbouring leaves (the reach learnt on one leaf is then wrong for

@@ -38,17 +38,10 @@ std::size_t KdTree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32
                         float* squaredDistances) const {
   k = std::min(k, indexedCount());
   if (k == 0) return 0;
-  return knnWithin(query, k, detail::kInfinity, ids, squaredDistances, true);
-}
-
-std::size_t KdTree::knnWithin(const Eigen::Vector3f& query, std::size_t k, float boundM2, std::uint32_t* ids,
-                              float* squaredDistances, bool sortByDistance) const {
-  k = std::min(k, indexedCount());
-  if (k == 0) return 0;
-  detail::NearestK nearest(k, ids, squaredDistances, std::nextafter(boundM2, detail::kInfinity));
+  detail::NearestK nearest(k, ids, squaredDistances, detail::kInfinity);
   detail::search(m_impl->layout, query, nearest);
-  const std::size_t found = sortByDistance ? nearest.sort() : nearest.size();
-  for (std::size_t i = 0; i < found; ++i) ids[i] = m_impl->layout.points[ids[i]].id;
+  const std::size_t found = nearest.sort();
+  for (std::size_t i = 0; i < found; ++i) ids[i] = m_impl->layout.points[ids[i]].id;  // ranks to ids
   return found;
 }
 

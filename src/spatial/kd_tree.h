@@ -7,15 +7,15 @@
 // are the cloud's local float offsets, metres. kd_tree_build.cpp says how it splits and why it is
 // not nanoflann's.
 //
-// Build: O(n log n), both halves of every big node in parallel on oneTBB's threads; about 0.05 s
+// Build: O(n log n), both halves of every big node in parallel on oneTBB's threads; about 0.04 s
 // for 1 M points on two cores (docs/performance.md).
 // Thread safety: any number of concurrent queries.
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
-#include <span>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/point_cloud.h"
@@ -48,11 +48,6 @@ class KdTree {
   [[nodiscard]] std::vector<Neighbour> knn(const Eigen::Vector3f& query, std::size_t k) const;
   // The same into caller-owned buffers of at least k entries (no allocation: for hot loops).
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
-  // The same among the points at most sqrt(boundM2) away, in any order unless sorted. A caller that
-  // knows k points lie within the bound (the triangle inequality from a neighbouring query) saves
-  // most of the search; the k-th distance is then squaredDistances[0] when unsorted (a max-heap).
-  std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float boundM2, std::uint32_t* ids,
-                        float* squaredDistances, bool sortByDistance) const;
   // The neighbours of every indexed point whose rank (index in leafOrder()) is in [beginRank,
   // endRank): its k nearest, the point itself included (at distance 0), or, where those all lie
   // within minimumRadiusM, every point within it (a density floor; 0: none). visit(id,

@@ -94,8 +94,9 @@ core::Status fitOverTree(const core::PointCloud& points, const KdTree& tree, con
   return {};
 }
 
-// The same over a Morton-sorted copy with its own tree: successive queries and the tree's leaves
-// then touch nearby memory, which makes the queries several times faster on big clouds.
+// The same over a Morton-sorted copy with its own tree: the fits then read and write each point's
+// entries in about the tree's order instead of at random (a shuffled 1 M cloud: 0.48 s instead of
+// 0.63 s with a tree over the cloud as it is).
 core::Status fitOverSortedCopy(const core::PointCloud& cloud, const NormalOptions& o, bool propagate,
                                NormalReport& report, detail::FittedNormals& fitted) {
   core::reportProgress(o.progress, 0.0, "sorting points spatially");

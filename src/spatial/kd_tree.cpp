@@ -71,7 +71,8 @@ void KdTree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Nei
   detail::WithinBound within(std::nextafter(radiusM * radiusM, detail::kInfinity), found);
   detail::search(m_impl->layout, query, within);
   out.resize(found.size());
-  for (std::size_t i = 0; i < found.size(); ++i) out[i] = {m_impl->layout.points[found[i].rank].id, found[i].squaredDistance};
+  for (std::size_t i = 0; i < found.size(); ++i)
+    out[i] = {m_impl->layout.points[found[i].rank].id, found[i].squaredDistance};
   if (sortByDistance) {
     std::sort(out.begin(), out.end(),
               [](const Neighbour& a, const Neighbour& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });

@@ -36,7 +36,7 @@ class KdTree {
   KdTree(const KdTree&) = delete;
   KdTree& operator=(const KdTree&) = delete;
 
-  [[nodiscard]] std::size_t pointCount() const;  // of the cloud it was built on
+  [[nodiscard]] std::size_t pointCount() const;    // of the cloud it was built on
   [[nodiscard]] std::size_t indexedCount() const;  // of them with finite coordinates
   // The indexed points' ids in the tree's own order, leaf by leaf: neighbouring entries are nearby
   // points, so running one query per point in this order keeps the tree's memory in cache.
@@ -50,15 +50,17 @@ class KdTree {
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
   // The neighbours of every indexed point whose rank (index in leafOrder()) is in [beginRank,
   // endRank): its k nearest, the point itself included (at distance 0), or, where those all lie
-  // within minimumRadiusM, every point within it (a density floor; 0: none). visit(id,
-  // neighbours, positions) is called once a point, in rank order, the neighbours in any order,
-  // positions[j] the position of neighbours[j]. The same sets as knn() and radius() (ties at the
-  // k-th place aside), several times faster: the tree is walked once for a leaf of queries, and
-  // each query then only measures the points gathered near that leaf.
+  // within minimumRadiusM, every point within it (a density floor; 0: none). Balls of many more
+  // than ballLimit points (0: no limit) may come as an even subset of them, of at least k and
+  // about ballLimit or more points. visit(id, neighbours, positions) is called once a point, in
+  // rank order, the neighbours in any order, positions[j] the position of neighbours[j]. The same
+  // sets as knn() and radius() (ties at the k-th place aside), several times faster: the tree is
+  // walked once for a leaf of queries, and each query then only measures the points gathered
+  // near that leaf.
   using KnnVisitor = std::function<void(std::uint32_t id, std::span<const Neighbour> neighbours,
                                         std::span<const core::Vec3f> positions)>;
   void knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, float minimumRadiusM,
-                    const KnnVisitor& visit) const;
+                    std::size_t ballLimit, const KnnVisitor& visit) const;
   // Every point within radiusM of `query` (distance <= radiusM), nearest first.
   [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;
   // The same into a caller's vector (reused across calls: no allocation once it is large enough),

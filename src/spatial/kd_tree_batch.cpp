@@ -47,14 +47,15 @@ struct Gathered {
 }  // namespace
 
 void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, float minimumRadiusM,
-                          const KnnVisitor& visit) const {
+                          std::size_t ballLimit, const KnnVisitor& visit) const {
   const detail::TreeLayout& t = m_impl->layout;
   endRank = std::min(endRank, t.points.size());
   k = std::min(k, t.points.size());
   if (beginRank >= endRank || k == 0) return;
 
   std::vector<std::uint32_t> leaves;
-  Gathered near;
+  Gathered near, sparse;
+  std::size_t stride = 1;  // of the sparse subset, from the previous leaf's mean ball
   std::vector<float> d;
   std::vector<std::uint32_t> heapRanks(k);
   std::vector<float> heapDistances(k);
@@ -128,16 +129,43 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
     }
 
     float widest = 0;
-    if (near.rank.size() > std::max(kMaxGatheredPerNeighbour * k, kMaxGatheredAtLeast)) {
+    const std::size_t m = near.rank.size();
+    if (m / stride > std::max(kMaxGatheredPerNeighbour * k, kMaxGatheredAtLeast)) {
       for (std::uint32_t r = qb; r < qe; ++r) widest = std::max(widest, searchAlone(r));
       reach = std::sqrt(widest) * kReachMargin;
+      stride = 1;
       continue;
     }
-    const std::size_t m = near.rank.size();
+    // Where the balls are much larger than ballLimit, every stride-th gathered point stands in for
+    // them: a query whose ball among these already holds k points surely has its k nearest within
+    // the floor, so that subset is its answer. Other queries take the exact path below.
+    if (stride > 1) {
+      sparse.clear();
+      for (std::size_t j = 0; j < m; j += stride) sparse.add(t.points[near.rank[j]], near.rank[j]);
+    }
+    std::size_t ballPoints = 0, balls = 0;
     d.resize(m);
     const float limit = std::nextafter(gather * gather, detail::kInfinity);
     for (std::uint32_t r = qb; r < qe; ++r) {
       const detail::TreePoint& q = t.points[r];
+      if (stride > 1) {
+        const std::size_t ms = sparse.rank.size();
+        for (std::size_t j = 0; j < ms; ++j) {
+          const float dx = sparse.x[j] - q.x, dy = sparse.y[j] - q.y, dz = sparse.z[j] - q.z;
+          d[j] = dx * dx + dy * dy + dz * dz;
+        }
+        neighbours.clear();
+        positions.clear();
+        for (std::size_t j = 0; j < ms; ++j) {
+          if (d[j] <= floorSquared) add(sparse.rank[j], d[j]);
+        }
+        if (neighbours.size() >= k) {
+          emit(r);
+          ballPoints += neighbours.size() * stride;
+          ++balls;
+          continue;
+        }
+      }
       for (std::size_t j = 0; j < m; ++j) {  // vectorised: no branch
         const float dx = near.x[j] - q.x, dy = near.y[j] - q.y, dz = near.z[j] - q.z;
         d[j] = dx * dx + dy * dy + dz * dz;
@@ -154,6 +182,8 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
           for (std::size_t j = 0; j < m; ++j) {
             if (d[j] <= floorSquared) add(near.rank[j], d[j]);
           }
+          ballPoints += neighbours.size();
+          ++balls;
         } else {
           for (std::size_t j = 0; j < k; ++j) add(near.rank[heapRanks[j]], heapDistances[j]);
         }
@@ -163,6 +193,7 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
         widest = std::max(widest, searchAlone(r));
       }
     }
+    stride = balls > 0 && ballLimit > 0 ? std::max<std::size_t>(1, ballPoints / balls / ballLimit) : 1;
     reach = std::sqrt(widest) * kReachMargin;
   }
 }

@@ -163,7 +163,8 @@ Box copyFinitePoints(const core::PointCloud& cloud, core::Array<TreePoint>& out)
   std::vector<std::size_t> start(blocks + 1, 0);
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
     std::size_t count = 0;
-    for (std::size_t i = b * kFillBlock; i < std::min(n, (b + 1) * kFillBlock); ++i) count += finite(cloud.positions[i]);
+    for (std::size_t i = b * kFillBlock; i < std::min(n, (b + 1) * kFillBlock); ++i)
+      count += finite(cloud.positions[i]);
     start[b + 1] = count;
   });
   for (std::size_t b = 0; b < blocks; ++b) start[b + 1] += start[b];
@@ -191,16 +192,16 @@ TreeLayout buildTreeLayout(const core::PointCloud& cloud, std::size_t leafSize) 
   if (layout.points.empty()) return layout;
   std::copy(box.lo, box.lo + 3, layout.boundsMin);
   std::copy(box.hi, box.hi + 3, layout.boundsMax);
-  const auto root = buildParallel(layout.points.data(), std::max<std::size_t>(1, leafSize), 0, layout.points.size(), box);
+  const auto root =
+      buildParallel(layout.points.data(), std::max<std::size_t>(1, leafSize), 0, layout.points.size(), box);
   layout.nodes.reserve(4 * layout.points.size() / std::max<std::size_t>(1, leafSize) + 1);
   layout.nodes.resize(1);
   join(*root, layout.nodes, 0);
   for (std::uint32_t i = 0; i < layout.nodes.size(); ++i) {
     if (layout.nodes[i].isLeaf()) layout.leaves.push_back(i);
   }
-  std::sort(layout.leaves.begin(), layout.leaves.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return layout.nodes[a].first < layout.nodes[b].first;
-  });
+  std::sort(layout.leaves.begin(), layout.leaves.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return layout.nodes[a].first < layout.nodes[b].first; });
   return layout;
 }
 

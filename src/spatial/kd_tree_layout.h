@@ -27,7 +27,7 @@ struct TreeNode {
   // is the left child's largest coordinate, high the right child's smallest), so a query's
   // distance to the far side is |q - high| or |q - low|: the gap between the children counts.
   float low = 0, high = 0;
-  std::uint32_t first = 0;  // inner: index of the left child; leaf: first point
+  std::uint32_t first = 0;       // inner: index of the left child; leaf: first point
   std::uint32_t dimOrCount = 0;  // inner: dim (0..2); leaf: kLeaf | (point count << 2)
 
   [[nodiscard]] bool isLeaf() const { return (dimOrCount & 3u) == kLeaf; }
@@ -36,8 +36,8 @@ struct TreeNode {
 };
 
 struct TreeLayout {
-  core::Array<TreePoint> points;  // the finite points of the cloud, in leaf order
-  std::vector<TreeNode> nodes;    // empty when no point is finite
+  core::Array<TreePoint> points;      // the finite points of the cloud, in leaf order
+  std::vector<TreeNode> nodes;        // empty when no point is finite
   std::vector<std::uint32_t> leaves;  // node indices of the leaves, in the order of their points
   float boundsMin[3] = {0, 0, 0}, boundsMax[3] = {0, 0, 0};
 };

@@ -73,7 +73,7 @@ core::Result<PropagationReport> orientNormalsByPropagation(core::PointCloud& clo
   const bool built = forEachBlock(
       tree.indexedCount(), 4096, progress, "orienting normals: neighbour graph", 0.0, 0.5,
       [&](std::size_t begin, std::size_t end) {
-        tree.knnOfIndexed(begin, end, k + 1, 0.0f,
+        tree.knnOfIndexed(begin, end, k + 1, 0.0f, 0,
                           [&](std::uint32_t i, std::span<const Neighbour> near, std::span<const core::Vec3f>) {
                             std::size_t out = 0;
                             for (std::size_t j = 0; j < near.size() && out < k; ++j) {

@@ -73,23 +73,22 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
     tree.radius({p.x, p.y, p.z}, r, ball, false);
     return fitThinned(p, ball.size(), cap, [&](std::size_t j) { return cloud.positions[ball[j].id]; });
   };
-  return forEachBlock(tree.indexedCount(), 4096, progress, "estimating normals", 0.0, 0.9,
-                      [&](std::size_t begin, std::size_t end) {
-                        std::vector<Neighbour> ball;
-                        if (radius > 0) {
-                          const std::vector<std::uint32_t> order = tree.leafOrder(begin, end);
-                          for (std::uint32_t i : order) store(i, fitBall(i, radius, ball));
-                          return;
-                        }
-                        // The density floor: where the k nearest span less than it, every point
-                        // within it (thinned).
-                        const float floor = cap > k ? floorRadius : 0.0f;
-                        tree.knnOfIndexed(begin, end, k, floor, [&](std::uint32_t i, std::span<const Neighbour>,
-                                                                    std::span<const core::Vec3f> positions) {
-                          store(i, fitThinned(cloud.positions[i], positions.size(), cap,
-                                              [&](std::size_t j) { return positions[j]; }));
-                        });
-                      });
+  return forEachBlock(
+      tree.indexedCount(), 4096, progress, "estimating normals", 0.0, 0.9, [&](std::size_t begin, std::size_t end) {
+        std::vector<Neighbour> ball;
+        if (radius > 0) {
+          const std::vector<std::uint32_t> order = tree.leafOrder(begin, end);
+          for (std::uint32_t i : order) store(i, fitBall(i, radius, ball));
+          return;
+        }
+        // The density floor: where the k nearest span less than it, every point
+        // within it (thinned).
+        tree.knnOfIndexed(begin, end, k, floorRadius, cap,
+                          [&](std::uint32_t i, std::span<const Neighbour>, std::span<const core::Vec3f> positions) {
+                            store(i, fitThinned(cloud.positions[i], positions.size(), cap,
+                                                [&](std::size_t j) { return positions[j]; }));
+                          });
+      });
 }
 
 }  // namespace pcan::spatial::detail

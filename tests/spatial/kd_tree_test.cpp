@@ -151,25 +151,26 @@ void checkBatchedKnn(const core::PointCloud& cloud, std::size_t k, std::size_t b
   const KdTree tree(cloud);
   const auto order = tree.leafOrder();
   std::size_t rank = begin;
-  tree.knnOfIndexed(begin, end, k, floorM, [&](std::uint32_t id, std::span<const Neighbour> near,
-                                       std::span<const core::Vec3f> positions) {
-    ASSERT_LT(rank, order.size());
-    EXPECT_EQ(id, order[rank]);
-    ASSERT_EQ(near.size(), positions.size());
-    for (std::size_t j = 0; j < near.size(); ++j) EXPECT_EQ(positions[j], cloud.positions[near[j].id]);
-    if (rank % bruteEvery == 0) {
-      std::vector<Neighbour> sorted(near.begin(), near.end());
-      std::sort(sorted.begin(), sorted.end(),
-                [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
-      const auto& p = cloud.positions[id];
-      auto expected = bruteKnn(cloud, {p.x, p.y, p.z}, k);
-      if (floorM > 0 && expected.size() == k && expected.back().squaredDistanceM2 <= floorM * floorM) {
-        expected = bruteKnn(cloud, {p.x, p.y, p.z}, bruteRadius(cloud, {p.x, p.y, p.z}, floorM).size());
-      }
-      expectSameKnn(sorted, expected);
-    }
-    ++rank;
-  });
+  tree.knnOfIndexed(
+      begin, end, k, floorM, 0,
+      [&](std::uint32_t id, std::span<const Neighbour> near, std::span<const core::Vec3f> positions) {
+        ASSERT_LT(rank, order.size());
+        EXPECT_EQ(id, order[rank]);
+        ASSERT_EQ(near.size(), positions.size());
+        for (std::size_t j = 0; j < near.size(); ++j) EXPECT_EQ(positions[j], cloud.positions[near[j].id]);
+        if (rank % bruteEvery == 0) {
+          std::vector<Neighbour> sorted(near.begin(), near.end());
+          std::sort(sorted.begin(), sorted.end(),
+                    [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
+          const auto& p = cloud.positions[id];
+          auto expected = bruteKnn(cloud, {p.x, p.y, p.z}, k);
+          if (floorM > 0 && expected.size() == k && expected.back().squaredDistanceM2 <= floorM * floorM) {
+            expected = bruteKnn(cloud, {p.x, p.y, p.z}, bruteRadius(cloud, {p.x, p.y, p.z}, floorM).size());
+          }
+          expectSameKnn(sorted, expected);
+        }
+        ++rank;
+      });
   EXPECT_EQ(rank, std::min(end, order.size()));
 }
 
@@ -196,11 +197,42 @@ TEST(KdTree, BatchedKnnMatchesBruteForceWhereDensityJumps) {
   core::PointCloud c;
   std::mt19937 rng(8);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  for (int i = 0; i < 6000; ++i) c.positions.push_back({u(rng), u(rng), 0.0f});               // sparse sheet
+  for (int i = 0; i < 6000; ++i) c.positions.push_back({u(rng), u(rng), 0.0f});                 // sparse sheet
   for (int i = 0; i < 6000; ++i) c.positions.push_back({0.5f + 0.01f * u(rng), u(rng), 0.0f});  // dense strip in it
   for (int i = 0; i < 30; ++i) c.positions.push_back({100 * u(rng), 100 * u(rng), 100 * u(rng)});
   c.positions.insert(c.positions.end(), 300, core::Vec3f{0.25f, 0.25f, 0.0f});
   checkBatchedKnn(c, 16, 0, c.pointCount(), 5);
+}
+
+// Balls far larger than the limit come thinned: at least k points, all from the ball, each once,
+// and far fewer than the whole ball.
+TEST(KdTree, BatchedKnnThinsLargeBalls) {
+  core::PointCloud c;
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 60000; ++i) c.positions.push_back({u(rng), u(rng), 0.001f * u(rng)});  // 60 000 a m²
+  const KdTree tree(c);
+  const float floorM = 0.05f;  // about 470 points a ball
+  std::size_t visited = 0, thinned = 0, checked = 0;
+  tree.knnOfIndexed(0, tree.indexedCount(), 16, floorM, 32,
+                    [&](std::uint32_t id, std::span<const Neighbour> near, std::span<const core::Vec3f>) {
+                      ASSERT_GE(near.size(), 16u);
+                      if (visited++ % 20 != 0) return;
+                      const auto& p = c.positions[id];
+                      const auto ball = bruteRadius(c, {p.x, p.y, p.z}, floorM);
+                      std::vector<std::uint32_t> ids;
+                      for (const auto& n : near) {
+                        EXPECT_LE(n.squaredDistanceM2, floorM * floorM);
+                        ids.push_back(n.id);
+                      }
+                      std::sort(ids.begin(), ids.end());
+                      EXPECT_TRUE(std::adjacent_find(ids.begin(), ids.end()) == ids.end());
+                      EXPECT_TRUE(std::includes(ball.begin(), ball.end(), ids.begin(), ids.end()));
+                      if (near.size() < ball.size() / 4) ++thinned;
+                      ++checked;
+                    });
+  EXPECT_EQ(visited, c.pointCount());
+  EXPECT_GT(thinned, checked / 2);  // most balls came thinned
 }
 
 TEST(KdTree, WorkedExampleFromTheHeader) {

@@ -39,6 +39,6 @@ target_include_directories(bench_kdtree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
 # A second find_package(PCL) only looks for the components not found yet.
 find_package(PCL 1.12 REQUIRED COMPONENTS common octree)
 add_executable(bench_octree_peers bench_octree_peers.cpp)
-target_link_libraries(bench_octree_peers PRIVATE pcan_spatial pcl_common pcl_octree pcan_build_flags)
+target_link_libraries(bench_octree_peers PRIVATE pcan_spatial pcl_common pcl_octree TBB::tbb pcan_build_flags)
 target_include_directories(bench_octree_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_octree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -11,6 +11,8 @@
 //                  (one core: PCL's octree has no parallel build), then boxSearch
 //   pcl+bbox RES   the same after defineBoundingBox() (PCL's own min/max scan, timed), so the tree
 //                  need not grow its root while points arrive
+//   scan           no index: Aabb::contains on every point, both cores (tbb::parallel_reduce), as
+//                  the floor under any index's build + one query
 // The copy of our positions into a pcl::PointCloud<PointXYZ> is not timed (PCL programs hold one).
 // Build: best of R builds. Query: best of R rounds of 20 queries each, per query. Both answers are
 // compared as sorted id lists and the program fails if they differ. Prints a Markdown table.
@@ -25,6 +27,9 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include "octree_scene.h"
 #include "spatial/octree.h"
@@ -148,20 +153,49 @@ int main(int argc, char** argv) {
     }
   }
 
+  {
+    using Ids = std::vector<std::uint32_t>;
+    Ids found;
+    const auto scan = [&] {
+      found = tbb::parallel_reduce(
+          tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(cloud.pointCount()), 1 << 16), Ids{},
+          [&](const tbb::blocked_range<std::uint32_t>& r, Ids part) {
+            for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
+              const auto& p = cloud.positions[i];
+              if (box.contains({p.x, p.y, p.z})) part.push_back(i);
+            }
+            return part;
+          },
+          [](Ids a, const Ids& b) {
+            a.insert(a.end(), b.begin(), b.end());
+            return a;
+          });
+    };
+    const double queryS = bestSeconds(options.runs, 4, scan);
+    if (found != expected) {
+      std::fprintf(stderr, "the scan found %zu points, pcan %zu: the answers differ\n", found.size(), expected.size());
+      return 1;
+    }
+    rows.push_back({"scan (no index)", static_cast<double>(cloud.pointCount()), 0.0, queryS});
+  }
+
   const Row& pcan = rows.front();
-  const auto fastest = std::min_element(rows.begin() + 1, rows.end(), [](const Row& a, const Row& b) {
+  const auto fastest = std::min_element(rows.begin() + 1, rows.end() - 1, [](const Row& a, const Row& b) {
     return a.buildS + a.queryS < b.buildS + b.queryS;
   });
   std::printf("%zu points, box query holding %zu of them (PCL's answers equal ours)\n\n", cloud.pointCount(),
               expected.size());
   std::printf(
-      "| octree | points per leaf | build s | box query ms | build + query s | PCL / pcan, build + query "
-      "| PCL / pcan, query |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+      "| octree | points per leaf | build s | box query ms | build + query s | other / pcan, build + query "
+      "| other / pcan, query | build + 100 queries s | other / pcan, build + 100 queries |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  const double pcanHundred = pcan.buildS + 100 * pcan.queryS;
   for (const Row& r : rows) {
-    std::printf("| %s%s | %.1f | %.3f | %.3f | %.3f | %.1f | %.1f |\n", r.name.c_str(),
+    const double hundred = r.buildS + 100 * r.queryS;
+    std::printf("| %s%s | %.1f | %.3f | %.3f | %.3f | %.1f | %.1f | %.3f | %.1f |\n", r.name.c_str(),
                 &r == &*fastest ? " (fastest PCL)" : "", r.pointsPerLeaf, r.buildS, r.queryS * 1e3, r.buildS + r.queryS,
-                (r.buildS + r.queryS) / (pcan.buildS + pcan.queryS), r.queryS / pcan.queryS);
+                (r.buildS + r.queryS) / (pcan.buildS + pcan.queryS), r.queryS / pcan.queryS, hundred,
+                hundred / pcanHundred);
   }
   return 0;
 }

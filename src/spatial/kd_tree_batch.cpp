@@ -44,6 +44,22 @@ struct Gathered {
   }
 };
 
+// d[j] = squared distance from q to gathered point j. The query is copied and the pointers are
+// restrict so that the compiler vectorises the loop (with q read through a reference it did not).
+void squaredDistances(const Gathered& g, const detail::TreePoint& q, std::vector<float>& out) {
+  const std::size_t m = g.rank.size();
+  out.resize(std::max(out.size(), m));
+  const float qx = q.x, qy = q.y, qz = q.z;
+  const float* __restrict x = g.x.data();
+  const float* __restrict y = g.y.data();
+  const float* __restrict z = g.z.data();
+  float* __restrict d = out.data();
+  for (std::size_t j = 0; j < m; ++j) {
+    const float dx = x[j] - qx, dy = y[j] - qy, dz = z[j] - qz;
+    d[j] = dx * dx + dy * dy + dz * dz;
+  }
+}
+
 }  // namespace
 
 void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, float minimumRadiusM,
@@ -129,11 +145,21 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
     }
 
     float widest = 0;
+    std::size_t ballPoints = 0, balls = 0;  // for the next leaf's stride
+    auto nextStride = [&] {
+      return balls > 0 && ballLimit > 0 ? std::max<std::size_t>(1, ballPoints / balls / ballLimit) : 1;
+    };
     const std::size_t m = near.rank.size();
     if (m / stride > std::max(kMaxGatheredPerNeighbour * k, kMaxGatheredAtLeast)) {
-      for (std::uint32_t r = qb; r < qe; ++r) widest = std::max(widest, searchAlone(r));
+      for (std::uint32_t r = qb; r < qe; ++r) {
+        widest = std::max(widest, searchAlone(r));
+        if (neighbours.size() > k) {  // a ball
+          ballPoints += neighbours.size();
+          ++balls;
+        }
+      }
       reach = std::sqrt(widest) * kReachMargin;
-      stride = 1;
+      stride = nextStride();
       continue;
     }
     // Where the balls are much larger than ballLimit, every stride-th gathered point stands in for
@@ -143,17 +169,12 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
       sparse.clear();
       for (std::size_t j = 0; j < m; j += stride) sparse.add(t.points[near.rank[j]], near.rank[j]);
     }
-    std::size_t ballPoints = 0, balls = 0;
-    d.resize(m);
     const float limit = std::nextafter(gather * gather, detail::kInfinity);
     for (std::uint32_t r = qb; r < qe; ++r) {
       const detail::TreePoint& q = t.points[r];
       if (stride > 1) {
         const std::size_t ms = sparse.rank.size();
-        for (std::size_t j = 0; j < ms; ++j) {
-          const float dx = sparse.x[j] - q.x, dy = sparse.y[j] - q.y, dz = sparse.z[j] - q.z;
-          d[j] = dx * dx + dy * dy + dz * dz;
-        }
+        squaredDistances(sparse, q, d);
         neighbours.clear();
         positions.clear();
         for (std::size_t j = 0; j < ms; ++j) {
@@ -166,10 +187,7 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
           continue;
         }
       }
-      for (std::size_t j = 0; j < m; ++j) {  // vectorised: no branch
-        const float dx = near.x[j] - q.x, dy = near.y[j] - q.y, dz = near.z[j] - q.z;
-        d[j] = dx * dx + dy * dy + dz * dz;
-      }
+      squaredDistances(near, q, d);
       detail::NearestK heap(k, heapRanks.data(), heapDistances.data(), limit);
       for (std::size_t j = 0; j < m; ++j) {
         if (d[j] < heap.bound()) heap.add(d[j], static_cast<std::uint32_t>(j));
@@ -193,7 +211,7 @@ void KdTree::knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_
         widest = std::max(widest, searchAlone(r));
       }
     }
-    stride = balls > 0 && ballLimit > 0 ? std::max<std::size_t>(1, ballPoints / balls / ballLimit) : 1;
+    stride = nextStride();
     reach = std::sqrt(widest) * kReachMargin;
   }
 }

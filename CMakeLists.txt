@@ -20,6 +20,7 @@ include(PcanDependencies)
 
 add_subdirectory(src/core)
 add_subdirectory(src/spatial)
+add_subdirectory(src/selection)
 add_subdirectory(src/io)
 add_subdirectory(src/simulation)
 add_subdirectory(src/cli)

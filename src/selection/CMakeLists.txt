@@ -1,0 +1,4 @@
+add_library(pcan_selection
+  region_growing.cpp
+)
+target_link_libraries(pcan_selection PUBLIC pcan_core pcan_spatial PRIVATE TBB::tbb pcan_build_flags)

@@ -1,0 +1,233 @@
+#include "selection/region_growing.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "selection/similarity_keys.h"
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+
+namespace pcan::selection {
+namespace {
+
+// A map of rows x cols with blocky colours plus noise, some invalid pixels (which keep a colour),
+// and per-point normals that tilt slowly with a few sharp creases.
+core::Dataset makeMap(std::uint32_t rows, std::uint32_t cols, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> noise(-6, 6);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  core::Dataset d;
+  core::PanoramicMap m;
+  m.rows = rows;
+  m.cols = cols;
+  m.allocatePixels();
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    for (std::uint32_t c = 0; c < cols; ++c) {
+      const std::uint32_t p = r * cols + c;
+      const int block = static_cast<int>((r / 7 + c / 9) % 3);
+      auto channel = [&](int base) { return static_cast<std::uint8_t>(std::clamp(base + noise(rng), 0, 255)); };
+      m.colours[p] = {channel(60 + 50 * block), channel(100), channel(200 - 40 * block)};
+      m.intensity[p] = 0.5f;
+      if (u(rng) < 0.08f) {
+        m.pointIndex[p] = core::kInvalidPoint;
+        continue;
+      }
+      m.pointIndex[p] = static_cast<std::int32_t>(d.cloud.positions.size());
+      d.cloud.positions.push_back({static_cast<float>(c), static_cast<float>(r), 0.0f});
+      const float tilt = 0.02f * static_cast<float>(c) + (c % 17 == 0 ? 0.6f : 0.0f) + 0.005f * u(rng);
+      d.cloud.normals.push_back({std::sin(tilt), 0.0f, std::cos(tilt)});
+    }
+  }
+  d.maps.push_back(std::move(m));
+  return d;
+}
+
+double angleDegrees(const core::Vec3f& a, const core::Vec3f& b) {
+  const double dot = std::clamp(double{a.x} * b.x + double{a.y} * b.y + double{a.z} * b.z, -1.0, 1.0);
+  return std::acos(dot) * 180.0 / std::numbers::pi;
+}
+
+// Listing 3.2 of the thesis, as written: breadth first from the seed, a neighbour joins when its
+// colour distance to (or normal angle from) the pixel it grows from is at most the threshold.
+std::set<std::uint32_t> thesisRegion(const core::Dataset& d, std::uint32_t seed, Similarity s, double threshold) {
+  const core::PanoramicMap& m = d.maps[0];
+  std::set<std::uint32_t> region{seed};
+  std::deque<std::uint32_t> grow{seed};
+  while (!grow.empty()) {
+    const std::uint32_t u = grow.front();
+    grow.pop_front();
+    const int ur = static_cast<int>(u / m.cols), uc = static_cast<int>(u % m.cols);
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int r = ur + dr, c = uc + dc;
+        if ((dr == 0 && dc == 0) || r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols))
+          continue;
+        const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
+        bool similar;
+        if (s == Similarity::Colour) {
+          const double dr2 = m.colours[u].r - m.colours[v].r, dg = m.colours[u].g - m.colours[v].g,
+                       db = m.colours[u].b - m.colours[v].b;
+          similar = std::sqrt(dr2 * dr2 + dg * dg + db * db) <= threshold;
+        } else {
+          similar = m.pointIndex[u] >= 0 && m.pointIndex[v] >= 0 &&
+                    angleDegrees(d.cloud.normals[m.pointIndex[u]], d.cloud.normals[m.pointIndex[v]]) <= threshold;
+        }
+        if (similar && region.insert(v).second) grow.push_back(v);
+      }
+    }
+  }
+  return region;
+}
+
+std::set<std::uint32_t> pixelsOf(const RegionGrowth& g, double threshold) {
+  const auto span = g.pixelsInJoinOrder(threshold);
+  return {span.begin(), span.end()};
+}
+
+TEST(RegionGrowing, ColourRegionEqualsTheThesisAlgorithmAtEveryThreshold) {
+  for (std::uint32_t seed : {1u, 2u}) {
+    const core::Dataset d = makeMap(40, 70, seed);
+    const std::uint32_t start = 13 * 70 + 21;
+    auto g = RegionGrowth::grow(d, 0, 13, 21, Similarity::Colour);
+    ASSERT_TRUE(g.ok());
+    for (double t : {0.0, 3.0, 7.5, 9.9, 12.0, 16.1, 25.0, 60.0, 500.0}) {
+      EXPECT_EQ(pixelsOf(g.value(), t), thesisRegion(d, start, Similarity::Colour, t)) << "threshold " << t;
+    }
+  }
+}
+
+TEST(RegionGrowing, NormalRegionIsWithinAHundredthOfADegreeOfTheThesisAlgorithm) {
+  const core::Dataset d = makeMap(40, 70, 3);
+  const std::uint32_t start = 20 * 70 + 30;
+  ASSERT_GE(d.maps[0].pointIndex[start], 0);
+  auto g = RegionGrowth::grow(d, 0, 20, 30, Similarity::Normal);
+  ASSERT_TRUE(g.ok());
+  for (double t : {0.5, 1.5, 2.0, 3.3, 5.0, 20.0, 40.0}) {
+    const auto ours = pixelsOf(g.value(), t);
+    const auto exact = thesisRegion(d, start, Similarity::Normal, t);
+    const auto looser = thesisRegion(d, start, Similarity::Normal, t - 0.011);
+    EXPECT_TRUE(std::includes(exact.begin(), exact.end(), ours.begin(), ours.end())) << t;
+    EXPECT_TRUE(std::includes(ours.begin(), ours.end(), looser.begin(), looser.end())) << t;
+    EXPECT_GT(ours.size(), 1u) << t;
+  }
+}
+
+TEST(RegionGrowing, AngleKeysRoundTheAngleUpToAHundredth) {
+  const AngleKeys keys;
+  std::mt19937 rng(4);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  for (int i = 0; i < 20000; ++i) {
+    Eigen::Vector3f a(n(rng), n(rng), n(rng)), b = a + Eigen::Vector3f(n(rng), n(rng), n(rng)) * (i % 5 == 0 ? 1.0f : 0.01f);
+    a.normalize();
+    b.normalize();
+    const core::Vec3f va{a.x(), a.y(), a.z()}, vb{b.x(), b.y(), b.z()};
+    const double angle = angleDegrees(va, vb);
+    const double keyed = keys.key(va, vb) * AngleKeys::kDegreesPerKey;
+    EXPECT_GE(keyed, angle - 1e-6) << i;
+    EXPECT_LE(keyed, angle + 0.01 + 1e-6) << i;
+  }
+  EXPECT_EQ(keys.key({0, 0, 1}, {0, 0, 1}), 0u);
+  EXPECT_EQ(keys.key({0, 0, 1}, {0, 0, -1}), AngleKeys::kMaxKey);
+}
+
+TEST(RegionGrowing, SplitsValidPointsFromInvalidPixels) {
+  const core::Dataset d = makeMap(30, 30, 5);
+  auto g = RegionGrowth::grow(d, 0, 10, 10, Similarity::Colour);
+  ASSERT_TRUE(g.ok());
+  const PixelSelection s = g.value().at(1000.0);  // everything
+  EXPECT_EQ(s.points.size(), d.cloud.pointCount());
+  EXPECT_EQ(s.points.size() + s.invalidPixels.size(), 900u);
+  for (std::uint32_t p : s.invalidPixels) EXPECT_LT(d.maps[0].pointIndex[p], 0);
+  EXPECT_TRUE(std::is_sorted(s.points.begin(), s.points.end()));
+  EXPECT_EQ(g.value().joinThreshold(10 * 30 + 10), 0.0);
+}
+
+TEST(RegionGrowing, RefusesBadSeedsWithAClearError) {
+  const core::Dataset d = makeMap(20, 20, 6);
+  EXPECT_FALSE(RegionGrowth::grow(d, 0, 20, 0, Similarity::Colour).ok());  // outside
+  EXPECT_FALSE(RegionGrowth::grow(d, 1, 0, 0, Similarity::Colour).ok());   // no such scan
+  std::uint32_t invalid = 0;
+  while (d.maps[0].pointIndex[invalid] >= 0) ++invalid;
+  const auto r = RegionGrowth::grow(d, 0, invalid / 20, invalid % 20, Similarity::Normal);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("invalid"), std::string::npos);
+  // Colour growing from an invalid pixel is allowed: it has a colour.
+  EXPECT_TRUE(RegionGrowth::grow(d, 0, invalid / 20, invalid % 20, Similarity::Colour).ok());
+}
+
+TEST(RegionGrowing, DragMapsTheMouseDistanceOntoTheRange) {
+  EXPECT_DOUBLE_EQ(thresholdForDrag(0, 100, 0, 90), 0);
+  EXPECT_DOUBLE_EQ(thresholdForDrag(50, 100, 0, 90), 45);
+  EXPECT_DOUBLE_EQ(thresholdForDrag(500, 100, 0, 90), 90);
+  EXPECT_DOUBLE_EQ(thresholdForDrag(10, 0, 5, 90), 5);
+}
+
+// The simulated room: from a seed on the table top, a threshold between the table's own colour
+// steps and the step to anything around it selects exactly the table's pixels that touch the seed
+// (top and legs share a colour), measured against the simulator's per-pixel truth.
+TEST(RegionGrowing, SelectsExactlyTheTableInASimulatedScan) {
+  const simulation::Scene scene = simulation::makeFurnishedRoom(1);
+  simulation::ScanSettings settings;
+  settings.rows = 300;
+  settings.cols = 600;
+  auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(1, 1), settings);
+  ASSERT_TRUE(sim.ok());
+  const core::Dataset& d = sim.value().dataset;
+  const core::PanoramicMap& m = d.maps[0];
+  const auto& instances = sim.value().pixelInstances[0];
+  auto classOf = [&](std::uint32_t pixel) -> std::string {
+    const std::uint32_t id = instances[(pixel % m.cols) * m.rows + pixel / m.cols];
+    for (const auto& s : scene.surfaces()) {
+      if (s.instanceId == id) return s.className;
+    }
+    return "";
+  };
+  // The seed: the table pixel with the most table pixels around it.
+  std::uint32_t seed = 0;
+  int best = -1;
+  for (std::uint32_t p = 0; p < m.pixelCount(); ++p) {
+    if (classOf(p) != "table") continue;
+    int around = 0;
+    for (int dr = -3; dr <= 3; ++dr) {
+      for (int dc = -3; dc <= 3; ++dc) {
+        const int r = static_cast<int>(p / m.cols) + dr, c = static_cast<int>(p % m.cols) + dc;
+        if (r >= 0 && c >= 0 && r < static_cast<int>(m.rows) && c < static_cast<int>(m.cols) &&
+            classOf(static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c)) == "table")
+          ++around;
+      }
+    }
+    if (around > best) {
+      best = around;
+      seed = p;
+    }
+  }
+  ASSERT_EQ(best, 49) << "no table pixel with a full 7x7 table window";
+  // Truth: the table pixels 8-connected to the seed through table pixels.
+  std::set<std::uint32_t> truth{seed};
+  std::deque<std::uint32_t> queue{seed};
+  while (!queue.empty()) {
+    const std::uint32_t u = queue.front();
+    queue.pop_front();
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
+        if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
+        const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
+        if (classOf(v) == "table" && truth.insert(v).second) queue.push_back(v);
+      }
+    }
+  }
+  auto g = RegionGrowth::grow(d, 0, seed / m.cols, seed % m.cols, Similarity::Colour);
+  ASSERT_TRUE(g.ok());
+  EXPECT_EQ(pixelsOf(g.value(), 25.0), truth);
+  EXPECT_GT(truth.size(), 200u);
+}
+
+}  // namespace
+}  // namespace pcan::selection

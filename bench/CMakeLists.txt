@@ -28,3 +28,8 @@ target_link_libraries(bench_normal_accuracy PRIVATE pcan_io pcan_spatial pcan_si
 # The default simulated room, in memory and written as PTX + truth (issue 3: under 5 s).
 add_executable(bench_simulate bench_simulate.cpp)
 target_link_libraries(bench_simulate PRIVATE pcan_simulation pcan_io benchmark::benchmark pcan_build_flags)
+
+# Selection tools at issue 4's sizes: region growing on a 2 578 x 1 068 simulated panorama.
+add_executable(bench_selection bench_selection.cpp)
+target_link_libraries(bench_selection PRIVATE pcan_selection pcan_simulation pcan_spatial benchmark::benchmark
+                      pcan_build_flags)

@@ -6,7 +6,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numbers>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "selection/similarity_keys.h"
 
@@ -20,23 +22,62 @@ core::Error growError(std::string message) {
   return core::makeError(core::ErrorCode::InvalidArgument, "region growing: " + std::move(message));
 }
 
-// The keys a step from pixel u to pixel v costs; kNever where v cannot be joined.
+// The key a step from pixel u to pixel v costs; kNever where v cannot be joined. Normal mode reads
+// a copy of the normals in pixel order: through pointIndex, a step along a row of a PTX scan
+// (whose points come column by column) would jump across the cloud.
 class StepCost {
  public:
-  StepCost(const core::Dataset& d, const core::PanoramicMap& map, Similarity s)
-      : m_cloud(d.cloud), m_map(map), m_similarity(s) {}
+  StepCost(const core::Dataset& d, const core::PanoramicMap& map, Similarity s) : m_map(map), m_similarity(s) {
+    if (s != Similarity::Normal) return;
+    m_normals.resize(map.pixelCount());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_normals.size(), 1 << 14),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t p = r.begin(); p < r.end(); ++p) {
+                          const std::int32_t i = map.pointIndex[p];
+                          m_normals[p] = i < 0 ? core::Vec3f{0, 0, 0} : d.cloud.normals[static_cast<std::size_t>(i)];
+                        }
+                      });
+  }
   [[nodiscard]] std::uint32_t operator()(std::uint32_t u, std::uint32_t v) const {
     if (m_similarity == Similarity::Colour) return colourKey(m_map.colours[u], m_map.colours[v]);
-    const std::int32_t a = m_map.pointIndex[u], b = m_map.pointIndex[v];
-    if (a < 0 || b < 0) return kNever;
-    return m_angles.key(m_cloud.normals[static_cast<std::size_t>(a)], m_cloud.normals[static_cast<std::size_t>(b)]);
+    if (m_map.pointIndex[v] < 0) return kNever;  // u was joined, so it has a normal
+    return m_angles.key(m_normals[u], m_normals[v]);
   }
 
  private:
-  const core::PointCloud& m_cloud;
   const core::PanoramicMap& m_map;
   Similarity m_similarity;
+  core::Array<core::Vec3f> m_normals;  // per pixel (normal mode)
   AngleKeys m_angles;
+};
+
+// Dial's bucket queue for keys that only grow: one list per key, the lists threaded through one
+// flat pool (no allocation per bucket; pushes are sequential writes).
+class BucketQueue {
+ public:
+  explicit BucketQueue(std::uint32_t maxKey, std::size_t expected) : m_head(maxKey + std::size_t{1}, kEnd) {
+    m_pool.reserve(expected);
+  }
+  [[nodiscard]] std::uint32_t keyCount() const { return static_cast<std::uint32_t>(m_head.size()); }
+  void push(std::uint32_t key, std::uint32_t pixel) {
+    m_pool.push_back({pixel, m_head[key]});
+    m_head[key] = static_cast<std::uint32_t>(m_pool.size() - 1);
+  }
+  bool pop(std::uint32_t key, std::uint32_t& pixel) {
+    const std::uint32_t at = m_head[key];
+    if (at == kEnd) return false;
+    pixel = m_pool[at].pixel;
+    m_head[key] = m_pool[at].next;
+    return true;
+  }
+
+ private:
+  static constexpr std::uint32_t kEnd = std::numeric_limits<std::uint32_t>::max();
+  struct Entry {
+    std::uint32_t pixel, next;
+  };
+  std::vector<std::uint32_t> m_head;
+  core::Array<Entry> m_pool;  // huge pages: fresh 4 KiB pages cost more than the flood
 };
 
 }  // namespace
@@ -62,42 +103,47 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
   g.m_similarity = similarity;
   g.m_map = &map;
   const std::uint32_t pixels = static_cast<std::uint32_t>(map.pixelCount());
-  g.m_keyOfPixel.assign(pixels, kNever);
-  std::vector<std::uint8_t> done(pixels, 0);
-  std::vector<std::vector<std::uint32_t>> buckets(
-      (similarity == Similarity::Colour ? kMaxColourKey : AngleKeys::kMaxKey) + std::size_t{1});
+  g.m_keyOfPixel.resize(pixels);
+  std::fill(g.m_keyOfPixel.begin(), g.m_keyOfPixel.end(), kNever);
+  core::Array<std::uint8_t> done(pixels);
+  std::fill(done.begin(), done.end(), std::uint8_t{0});
+  BucketQueue queue(similarity == Similarity::Colour ? kMaxColourKey : AngleKeys::kMaxKey, 2 * std::size_t{pixels});
   const StepCost cost(dataset, map, similarity);
+  g.m_order.reserve(pixels);
+  g.m_keys.reserve(pixels);
 
   g.m_keyOfPixel[seed] = 0;
-  buckets[0].push_back(seed);
-  const auto rows = static_cast<std::int64_t>(map.rows), cols = static_cast<std::int64_t>(map.cols);
-  for (std::uint32_t key = 0; key < buckets.size(); ++key) {
-    auto& bucket = buckets[key];
-    while (!bucket.empty()) {
-      const std::uint32_t u = bucket.back();
-      bucket.pop_back();
+  queue.push(0, seed);
+  const std::uint32_t rows = map.rows, cols = map.cols;
+  // The 8 neighbours as index offsets, for pixels off the border; border pixels check each one.
+  const std::int64_t stride = cols;
+  const std::array<std::int64_t, 8> offsets{-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
+  const std::array<int, 8> rowStep{-1, -1, -1, 0, 0, 1, 1, 1}, colStep{-1, 0, 1, -1, 1, -1, 0, 1};
+  for (std::uint32_t key = 0; key < queue.keyCount(); ++key) {
+    std::uint32_t u;
+    while (queue.pop(key, u)) {
       if (done[u]) continue;  // reached at a lower key since
       done[u] = 1;
       g.m_order.push_back(u);
       g.m_keys.push_back(key);
-      const std::int64_t ur = u / cols, uc = u % cols;
-      for (std::int64_t dr = -1; dr <= 1; ++dr) {
-        for (std::int64_t dc = -1; dc <= 1; ++dc) {
-          const std::int64_t r = ur + dr, c = uc + dc;
-          if ((dr == 0 && dc == 0) || r < 0 || r >= rows || c < 0 || c >= cols) continue;
-          const auto v = static_cast<std::uint32_t>(r * cols + c);
-          if (done[v]) continue;
-          const std::uint32_t step = cost(u, v);
-          if (step == kNever) continue;
-          const std::uint32_t k = std::max(key, step);
-          if (k < g.m_keyOfPixel[v]) {
-            g.m_keyOfPixel[v] = k;
-            buckets[k].push_back(v);
-          }
+      const std::uint32_t ur = u / cols, uc = u % cols;
+      const bool inside = ur > 0 && uc > 0 && ur + 1 < rows && uc + 1 < cols;
+      for (int n = 0; n < 8; ++n) {
+        if (!inside) {
+          const std::int64_t r = std::int64_t{ur} + rowStep[n], c = std::int64_t{uc} + colStep[n];
+          if (r < 0 || c < 0 || r >= rows || c >= cols) continue;
+        }
+        const auto v = static_cast<std::uint32_t>(std::int64_t{u} + offsets[n]);
+        if (done[v]) continue;
+        const std::uint32_t step = cost(u, v);
+        if (step == kNever) continue;
+        const std::uint32_t k = std::max(key, step);
+        if (k < g.m_keyOfPixel[v]) {
+          g.m_keyOfPixel[v] = k;
+          queue.push(k, v);
         }
       }
     }
-    std::vector<std::uint32_t>().swap(bucket);  // free as we go
   }
   return g;
 }

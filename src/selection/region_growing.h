@@ -21,6 +21,7 @@
 #include <span>
 #include <vector>
 
+#include "core/array.h"
 #include "core/dataset.h"
 #include "core/error.h"
 
@@ -57,9 +58,11 @@ class RegionGrowth {
 
   Similarity m_similarity = Similarity::Colour;
   const core::PanoramicMap* m_map = nullptr;
-  std::vector<std::uint32_t> m_order;  // pixels reached, by nondecreasing key
-  std::vector<std::uint32_t> m_keys;   // their keys, same order
-  std::vector<std::uint32_t> m_keyOfPixel;  // per pixel; kNever when not reached
+  // Huge-page arrays (core::Array): on these machines first touching 4 KiB pages costs more than
+  // the flood itself.
+  core::Array<std::uint32_t> m_order;       // pixels reached, by nondecreasing key
+  core::Array<std::uint32_t> m_keys;        // their keys, same order
+  core::Array<std::uint32_t> m_keyOfPixel;  // per pixel; kNever when not reached
 };
 
 // The thesis's drag mapping (5.6.2): the mouse's distance from the seed, over the map's diagonal

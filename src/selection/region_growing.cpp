@@ -2,13 +2,13 @@
 // squared RGB distance; normal: the angle in hundredths of a degree), so no comparison heap.
 #include "selection/region_growing.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "selection/similarity_keys.h"
 
@@ -51,33 +51,56 @@ class StepCost {
   AngleKeys m_angles;
 };
 
-// Dial's bucket queue for keys that only grow: one list per key, the lists threaded through one
-// flat pool (no allocation per bucket; pushes are sequential writes).
+// Dial's bucket queue for keys that only grow: one stack per key, each a list of cache-line chunks
+// of 14 pixels, the chunks drawn from one pool and recycled through a free list. Pops read a
+// chunk's pixels in a row (one cache miss per 14), and the pool stays as small as the frontier.
 class BucketQueue {
  public:
-  explicit BucketQueue(std::uint32_t maxKey, std::size_t expected) : m_head(maxKey + std::size_t{1}, kEnd) {
-    m_pool.reserve(expected);
-  }
+  explicit BucketQueue(std::uint32_t maxKey) : m_head(maxKey + std::size_t{1}, kNone) {}
   [[nodiscard]] std::uint32_t keyCount() const { return static_cast<std::uint32_t>(m_head.size()); }
   void push(std::uint32_t key, std::uint32_t pixel) {
-    m_pool.push_back({pixel, m_head[key]});
-    m_head[key] = static_cast<std::uint32_t>(m_pool.size() - 1);
+    std::uint32_t c = m_head[key];
+    if (c == kNone || m_chunks[c].count == kChunkPixels) {
+      const std::uint32_t fresh = allocate();
+      m_chunks[fresh].next = c;
+      m_head[key] = c = fresh;
+    }
+    Chunk& chunk = m_chunks[c];
+    chunk.pixel[chunk.count++] = pixel;
   }
   bool pop(std::uint32_t key, std::uint32_t& pixel) {
-    const std::uint32_t at = m_head[key];
-    if (at == kEnd) return false;
-    pixel = m_pool[at].pixel;
-    m_head[key] = m_pool[at].next;
+    const std::uint32_t c = m_head[key];
+    if (c == kNone) return false;
+    Chunk& chunk = m_chunks[c];
+    pixel = chunk.pixel[--chunk.count];
+    if (chunk.count == 0) {
+      m_head[key] = chunk.next;
+      chunk.next = m_free;
+      m_free = c;
+    }
     return true;
   }
 
  private:
-  static constexpr std::uint32_t kEnd = std::numeric_limits<std::uint32_t>::max();
-  struct Entry {
-    std::uint32_t pixel, next;
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::uint32_t kChunkPixels = 14;
+  struct alignas(64) Chunk {
+    std::uint32_t next = kNone, count = 0;
+    std::uint32_t pixel[kChunkPixels];
   };
+  std::uint32_t allocate() {
+    if (m_free != kNone) {
+      const std::uint32_t c = m_free;
+      m_free = m_chunks[c].next;
+      m_chunks[c].count = 0;
+      return c;
+    }
+    m_chunks.emplace_back();
+    return static_cast<std::uint32_t>(m_chunks.size() - 1);
+  }
   std::vector<std::uint32_t> m_head;
-  core::Array<Entry> m_pool;  // huge pages: fresh 4 KiB pages cost more than the flood
+  std::vector<Chunk> m_chunks;
+  std::uint32_t m_free = kNone;
 };
 
 }  // namespace
@@ -107,7 +130,7 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
   std::fill(g.m_keyOfPixel.begin(), g.m_keyOfPixel.end(), kNever);
   core::Array<std::uint8_t> done(pixels);
   std::fill(done.begin(), done.end(), std::uint8_t{0});
-  BucketQueue queue(similarity == Similarity::Colour ? kMaxColourKey : AngleKeys::kMaxKey, 2 * std::size_t{pixels});
+  BucketQueue queue(similarity == Similarity::Colour ? kMaxColourKey : AngleKeys::kMaxKey);
   const StepCost cost(dataset, map, similarity);
   g.m_order.reserve(pixels);
   g.m_keys.reserve(pixels);
@@ -119,9 +142,19 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
   const std::int64_t stride = cols;
   const std::array<std::int64_t, 8> offsets{-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
   const std::array<int, 8> rowStep{-1, -1, -1, 0, 0, 1, 1, 1}, colStep{-1, 0, 1, -1, 1, -1, 0, 1};
+  // Pixels joining at the current key go on a plain stack instead of the bucket queue (the
+  // "plain queue" of Barnes et al.'s priority-flood): within one key the order does not matter,
+  // and the stack stays in cache while the queue's lists are scattered over its pool.
+  std::vector<std::uint32_t> sameKey;
   for (std::uint32_t key = 0; key < queue.keyCount(); ++key) {
     std::uint32_t u;
-    while (queue.pop(key, u)) {
+    for (;;) {
+      if (!sameKey.empty()) {
+        u = sameKey.back();
+        sameKey.pop_back();
+      } else if (!queue.pop(key, u)) {
+        break;
+      }
       if (done[u]) continue;  // reached at a lower key since
       done[u] = 1;
       g.m_order.push_back(u);
@@ -140,7 +173,11 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
         const std::uint32_t k = std::max(key, step);
         if (k < g.m_keyOfPixel[v]) {
           g.m_keyOfPixel[v] = k;
-          queue.push(k, v);
+          if (k == key) {
+            sameKey.push_back(v);
+          } else {
+            queue.push(k, v);
+          }
         }
       }
     }
@@ -155,8 +192,8 @@ double RegionGrowth::thresholdOfKey(std::uint32_t key) const {
 std::size_t RegionGrowth::prefixLength(double threshold) const {
   if (!(threshold >= 0)) return 1;  // the seed alone (also for NaN)
   // The largest key the threshold admits: key <= T^2 (colour), key <= T / 0.01 (normal).
-  const double limit = m_similarity == Similarity::Colour ? threshold * threshold
-                                                          : threshold / AngleKeys::kDegreesPerKey + 1e-9;
+  const double limit =
+      m_similarity == Similarity::Colour ? threshold * threshold : threshold / AngleKeys::kDegreesPerKey + 1e-9;
   const auto last = std::upper_bound(m_keys.begin(), m_keys.end(), limit,
                                      [](double l, std::uint32_t k) { return l < static_cast<double>(k); });
   return std::max<std::size_t>(1, static_cast<std::size_t>(last - m_keys.begin()));

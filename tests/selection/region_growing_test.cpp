@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -48,9 +49,11 @@ core::Dataset makeMap(std::uint32_t rows, std::uint32_t cols, std::uint32_t seed
   return d;
 }
 
+// In double and by atan2, which stays exact for tiny angles and normals a little off unit length
+// (acos of their dot product is off by 0.002 degree at 0.2 degree).
 double angleDegrees(const core::Vec3f& a, const core::Vec3f& b) {
-  const double dot = std::clamp(double{a.x} * b.x + double{a.y} * b.y + double{a.z} * b.z, -1.0, 1.0);
-  return std::acos(dot) * 180.0 / std::numbers::pi;
+  const Eigen::Vector3d x(a.x, a.y, a.z), y(b.x, b.y, b.z);
+  return std::atan2(x.cross(y).norm(), x.dot(y)) * 180.0 / std::numbers::pi;
 }
 
 // Listing 3.2 of the thesis, as written: breadth first from the seed, a neighbour joins when its
@@ -123,17 +126,18 @@ TEST(RegionGrowing, AngleKeysRoundTheAngleUpToAHundredth) {
   std::mt19937 rng(4);
   std::normal_distribution<float> n(0.0f, 1.0f);
   for (int i = 0; i < 20000; ++i) {
-    Eigen::Vector3f a(n(rng), n(rng), n(rng)), b = a + Eigen::Vector3f(n(rng), n(rng), n(rng)) * (i % 5 == 0 ? 1.0f : 0.01f);
+    Eigen::Vector3f a(n(rng), n(rng), n(rng)),
+        b = a + Eigen::Vector3f(n(rng), n(rng), n(rng)) * (i % 5 == 0 ? 1.0f : 0.01f);
     a.normalize();
     b.normalize();
     const core::Vec3f va{a.x(), a.y(), a.z()}, vb{b.x(), b.y(), b.z()};
     const double angle = angleDegrees(va, vb);
     const double keyed = keys.key(va, vb) * AngleKeys::kDegreesPerKey;
-    EXPECT_GE(keyed, angle - 1e-6) << i;
-    EXPECT_LE(keyed, angle + 0.01 + 1e-6) << i;
+    EXPECT_GE(keyed, angle - 1e-4) << i;  // float normals: about 1e-5 degree
+    EXPECT_LE(keyed, angle + 0.01 + 1e-4) << i;
   }
   EXPECT_EQ(keys.key({0, 0, 1}, {0, 0, 1}), 0u);
-  EXPECT_EQ(keys.key({0, 0, 1}, {0, 0, -1}), AngleKeys::kMaxKey);
+  EXPECT_GE(keys.key({0, 0, 1}, {0, 0, -1}), AngleKeys::kMaxKey - 2);  // float sin(89.99 deg) is 1
 }
 
 TEST(RegionGrowing, SplitsValidPointsFromInvalidPixels) {

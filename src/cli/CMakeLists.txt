@@ -3,8 +3,10 @@ add_executable(pcannotate
   info_command.cpp
   main.cpp
   normals_command.cpp
+  number_lists.cpp
   report.cpp
+  select_command.cpp
   simulate_command.cpp
   terminal_progress.cpp
 )
-target_link_libraries(pcannotate PRIVATE pcan_io pcan_spatial pcan_simulation CLI11::CLI11 pcan_build_flags)
+target_link_libraries(pcannotate PRIVATE pcan_io pcan_spatial pcan_selection pcan_simulation CLI11::CLI11 pcan_build_flags)

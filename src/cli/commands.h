@@ -13,5 +13,7 @@ void addConvertCommand(CLI::App& app, int& exitCode);
 // normals and ptx2ply
 void addNormalsCommands(CLI::App& app, int& exitCode);
 void addSimulateCommand(CLI::App& app, int& exitCode);
+// select sphere|box|obb|region
+void addSelectCommand(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   pcan::cli::addConvertCommand(app, exitCode);
   pcan::cli::addNormalsCommands(app, exitCode);
   pcan::cli::addSimulateCommand(app, exitCode);
+  pcan::cli::addSelectCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,11 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/number_lists.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
@@ -29,12 +29,6 @@ struct NormalsCommandOptions {
   bool quiet = false;
 };
 
-bool parseViewpoint(const std::string& text, Eigen::Vector3d& out) {
-  std::stringstream ss(text);
-  char c1 = 0, c2 = 0;
-  return static_cast<bool>(ss >> out.x() >> c1 >> out.y() >> c2 >> out.z()) && c1 == ',' && c2 == ',' && ss.eof();
-}
-
 int runNormals(const NormalsCommandOptions& o) {
   io::LoadOptions load;
   load.normals = o.recompute ? io::NormalsOnLoad::Recompute : io::NormalsOnLoad::WhenMissing;
@@ -44,7 +38,7 @@ int runNormals(const NormalsCommandOptions& o) {
   if (o.minRadius >= 0) normals.minimumRadius = o.minRadius;
   if (!o.viewpoint.empty()) {
     Eigen::Vector3d v;
-    if (!parseViewpoint(o.viewpoint, v)) {
+    if (!parsePoint(o.viewpoint, v)) {
       std::fprintf(stderr, "pcannotate: --viewpoint '%s' is not X,Y,Z\n", o.viewpoint.c_str());
       return 2;
     }

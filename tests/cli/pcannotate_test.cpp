@@ -226,5 +226,57 @@ TEST(Pcannotate, NormalsOfAPlyWithoutThemArePropagatedOrTurnedTowardAViewpoint) 
   EXPECT_EQ(run("normals -q " + dir.path("plain.ply") + " -o " + dir.path("x.ply") + " --radius -1").status, 2);
 }
 
+// The 2 x 2 PTX fixture: pixel (0,0) rgb (1,2,3) and (1,1) rgb (4,5,6) are points 0 and 1; the
+// invalid pixels (1,0) and (0,1) are black. By hand: seed to black 3.74, seed to (4,5,6) 5.20,
+// black to (4,5,6) 8.77.
+TEST(Pcannotate, SelectRegionPrintsPointsAndInvalidPixels) {
+  const auto file = test::testData("valid/ptx_crlf_short_invalid_lines.ptx");
+  auto r = run("select region --seed 0,0 --threshold 4 --json " + file);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "{\"points\":[0],\"invalidPixels\":[[0,1],[1,0]]}\n");
+  r = run("select region --seed 0,0 --threshold 5.2 " + file);
+  EXPECT_EQ(r.output, "0\n1\n");
+  r = run("select region --seed 0,0 --threshold 3 --count " + file);
+  EXPECT_EQ(r.output, "1\n");
+  r = run("select region --seed 2,0 --threshold 3 " + file);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("outside the 2 x 2 map"), std::string::npos) << r.output;
+  EXPECT_EQ(run("select region --seed 0,x --threshold 3 " + file).status, 2);
+}
+
+// Against a brute-force scan of the same file in the global frame.
+TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
+  const auto file = test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply");
+  auto d = io::readPly(file);
+  ASSERT_TRUE(d.ok());
+  const auto& c = d.value().cloud;
+  const auto [lo, hi] = c.localBounds();
+  const Eigen::Vector3d mid = c.origin + (0.5f * (lo + hi)).cast<double>();
+  std::string box, sphere;
+  for (std::uint32_t i = 0; i < c.pointCount(); ++i) {
+    const Eigen::Vector3d p = c.globalPosition(i);
+    if (((p - mid).array().abs() <= 0.3).all()) box += std::to_string(i) + "\n";
+    if ((p - mid).norm() <= 0.4) sphere += std::to_string(i) + "\n";
+  }
+  ASSERT_FALSE(box.empty());
+  char args[512];
+  std::snprintf(args, sizeof args, "select box --min %.9g,%.9g,%.9g --max %.9g,%.9g,%.9g -q %s", mid.x() - 0.3,
+                mid.y() - 0.3, mid.z() - 0.3, mid.x() + 0.3, mid.y() + 0.3, mid.z() + 0.3, file.c_str());
+  auto r = run(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, box);
+  std::snprintf(args, sizeof args, "select sphere --center %.9g,%.9g,%.9g --radius 0.4 -q %s", mid.x(), mid.y(),
+                mid.z(), file.c_str());
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, sphere);
+  std::snprintf(args, sizeof args,
+                "select obb --center %.9g,%.9g,%.9g --axes 0,1,0,1,0,0,0,0,1 --extents 0.6,0.6,0.6 -q %s", mid.x(),
+                mid.y(), mid.z(), file.c_str());
+  r = run(args);
+  EXPECT_EQ(r.output, box);
+  EXPECT_EQ(run("select obb --center 0,0,0 --axes 1,0,0,1,0,0,0,0,1 --extents 1,1,1 " + file).status, 2);
+}
+
 }  // namespace
 }  // namespace pcan::cli

@@ -33,3 +33,4 @@ target_link_libraries(bench_simulate PRIVATE pcan_simulation pcan_io benchmark::
 add_executable(bench_selection bench_selection.cpp)
 target_link_libraries(bench_selection PRIVATE pcan_selection pcan_simulation pcan_spatial benchmark::benchmark
                       pcan_build_flags)
+target_include_directories(bench_selection PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

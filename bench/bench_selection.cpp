@@ -4,7 +4,9 @@
 // Results in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include "octree_scene.h"
 #include "selection/region_growing.h"
+#include "selection/shape_selection.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
 #include "spatial/normal_estimation.h"
@@ -95,6 +97,48 @@ void BM_RegionSelectionAt(benchmark::State& state) {
   state.counters["selected"] = static_cast<double>(selected);
 }
 BENCHMARK(BM_RegionSelectionAt)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Sphere and box selections on the 5 M point scene of octree_scene.h (origin at 0, so global =
+// local), each grown to hold about 200 000 points: the octree query and the sort of the ids that
+// selection's combine modes need. The octree is built once, as the GUI keeps it.
+struct ShapeScene {
+  core::PointCloud cloud = bench::makeOctreeScene(5'000'000);
+  spatial::Octree tree{cloud};
+};
+const ShapeScene& shapeScene() {
+  static const ShapeScene s;
+  return s;
+}
+
+void BM_SelectSphere200k(benchmark::State& state) {
+  const ShapeScene& s = shapeScene();
+  const double radius = 12.0 * bench::bisectScale(200'000, [&](double scale) {
+                          return selection::selectSphere(s.tree, s.cloud, {10, 6, 0}, 12.0 * scale).size();
+                        });
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = selection::selectSphere(s.tree, s.cloud, {10, 6, 0}, radius).size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["selected"] = static_cast<double>(found);
+}
+BENCHMARK(BM_SelectSphere200k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SelectBox200k(benchmark::State& state) {
+  const ShapeScene& s = shapeScene();
+  const double scale = bench::bisectScale(200'000, [&](double sc) {
+    const auto b = bench::sceneBoxOfScale(sc);
+    return selection::selectBox(s.tree, s.cloud, b.min.cast<double>(), b.max.cast<double>()).size();
+  });
+  const auto box = bench::sceneBoxOfScale(scale);
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = selection::selectBox(s.tree, s.cloud, box.min.cast<double>(), box.max.cast<double>()).size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["selected"] = static_cast<double>(found);
+}
+BENCHMARK(BM_SelectBox200k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -42,3 +42,10 @@ add_executable(bench_octree_peers bench_octree_peers.cpp)
 target_link_libraries(bench_octree_peers PRIVATE pcan_spatial pcl_common pcl_octree TBB::tbb pcan_build_flags)
 target_include_directories(bench_octree_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_octree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# bench_selection_peers: sphere and box selections against PCL's octree and raw nanoflann.
+add_executable(bench_selection_peers bench_selection_peers.cpp)
+target_link_libraries(bench_selection_peers PRIVATE pcan_selection pcl_common pcl_octree nanoflann::nanoflann
+                      pcan_build_flags)
+target_include_directories(bench_selection_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(bench_selection_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

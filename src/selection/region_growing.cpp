@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "selection/similarity_keys.h"
+#include "selection/sort_ids.h"
 
 namespace pcan::selection {
 
@@ -213,8 +214,8 @@ PixelSelection RegionGrowth::at(double threshold) const {
       s.invalidPixels.push_back(pixel);
     }
   }
-  std::sort(s.points.begin(), s.points.end());
-  std::sort(s.invalidPixels.begin(), s.invalidPixels.end());
+  sortIds(s.points);
+  sortIds(s.invalidPixels);
   return s;
 }
 

@@ -1,6 +1,6 @@
 #include "selection/shape_selection.h"
 
-#include <algorithm>
+#include "selection/sort_ids.h"
 
 namespace pcan::selection {
 
@@ -11,7 +11,7 @@ Eigen::Vector3f local(const core::PointCloud& cloud, const Eigen::Vector3d& glob
 }
 
 std::vector<std::uint32_t> sorted(std::vector<std::uint32_t> ids) {
-  std::sort(ids.begin(), ids.end());
+  sortIds(ids);
   return ids;
 }
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "selection/combine.h"
+#include "selection/sort_ids.h"
 
 namespace pcan::selection {
 namespace {
@@ -63,6 +64,20 @@ TEST(ShapeSelection, DegenerateShapesSelectNothing) {
   const core::PointCloud empty;
   const spatial::Octree none(empty);
   EXPECT_TRUE(selectSphere(none, empty, {0, 0, 0}, 100).empty());
+}
+
+TEST(SortIds, MatchesStdSortSmallAndLarge) {
+  std::mt19937 rng(7);
+  for (std::size_t n : {0u, 5u, 4095u, 4096u, 100000u}) {
+    for (std::uint32_t range : {100u, 5000000u, 4294967295u}) {
+      std::vector<std::uint32_t> ids(n);
+      for (auto& id : ids) id = static_cast<std::uint32_t>(rng() % (std::uint64_t{range} + 1));
+      auto expected = ids;
+      std::sort(expected.begin(), expected.end());
+      sortIds(ids);
+      EXPECT_EQ(ids, expected) << n << " ids below " << range;
+    }
+  }
 }
 
 TEST(Combine, ReplaceAddSubtractIntersect) {

@@ -4,8 +4,12 @@
 // Results in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
+
 #include "octree_scene.h"
 #include "selection/region_growing.h"
+#include "selection/screen_selection.h"
 #include "selection/shape_selection.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
@@ -102,12 +106,23 @@ BENCHMARK(BM_RegionSelectionAt)->Unit(benchmark::kMillisecond)->UseRealTime();
 // local), each grown to hold about 200 000 points: the octree query and the sort of the ids that
 // selection's combine modes need. The octree is built once, as the GUI keeps it.
 struct ShapeScene {
-  core::PointCloud cloud = bench::makeOctreeScene(5'000'000);
-  spatial::Octree tree{cloud};
+  core::PointCloud cloud;
+  spatial::Octree tree;
+  explicit ShapeScene(core::PointCloud c) : cloud(std::move(c)), tree(cloud) {}
 };
-const ShapeScene& shapeScene() {
-  static const ShapeScene s;
-  return s;
+// The scene's points come in generation order (consecutive points far apart, the worst case);
+// the second scene holds the same points in Morton order, as a scan's own order nearly is.
+const ShapeScene& shapeScene(bool mortonOrdered = false) {
+  static const ShapeScene generated(bench::makeOctreeScene(5'000'000));
+  static const ShapeScene ordered([] {
+    core::PointCloud c = bench::makeOctreeScene(5'000'000);
+    const auto order = spatial::mortonOrder(c);
+    core::PointCloud sorted;
+    sorted.positions.resize(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) sorted.positions[i] = c.positions[order[i]];
+    return sorted;
+  }());
+  return mortonOrdered ? ordered : generated;
 }
 
 void BM_SelectSphere200k(benchmark::State& state) {
@@ -139,6 +154,87 @@ void BM_SelectBox200k(benchmark::State& state) {
   state.counters["selected"] = static_cast<double>(found);
 }
 BENCHMARK(BM_SelectBox200k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Screen tools on the same 5 M scene, seen from a corner of the room at 1280 x 720 (a camera as
+// the GUI's): a lasso of the whole screen (a 16-gon inside the viewport's border) and a rectangle
+// grown around the centre to about 200 000 points, both visible points only, then through.
+selection::Camera sceneCamera() {
+  const Eigen::Vector3d eye(1, 1, 1.6), target(10, 6, 0.5);
+  const Eigen::Vector3d f = (target - eye).normalized(), s = f.cross(Eigen::Vector3d::UnitZ()).normalized(),
+                        u = s.cross(f);
+  selection::Camera c;
+  c.view.setIdentity();
+  c.view.block<1, 3>(0, 0) = s.transpose();
+  c.view.block<1, 3>(1, 0) = u.transpose();
+  c.view.block<1, 3>(2, 0) = -f.transpose();
+  c.view.block<3, 1>(0, 3) = -c.view.block<3, 3>(0, 0) * eye;
+  const double t = 1.0 / std::tan(35.0 * 3.14159265358979 / 180.0), near = 0.1, far = 100;
+  c.width = 1280;
+  c.height = 720;
+  c.projection.setZero();
+  c.projection(0, 0) = t * c.height / c.width;
+  c.projection(1, 1) = t;
+  c.projection(2, 2) = -(far + near) / (far - near);
+  c.projection(2, 3) = -2 * far * near / (far - near);
+  c.projection(3, 2) = -1;
+  return c;
+}
+
+void BM_LassoWholeScreen(benchmark::State& state) {
+  const ShapeScene& s = shapeScene(state.range(1) != 0);
+  const selection::Camera camera = sceneCamera();
+  std::vector<Eigen::Vector2d> polygon;
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * 3.14159265358979 * i / 16;
+    polygon.emplace_back(640 + 700 * std::cos(a), 360 + 400 * std::sin(a));  // clipped by the viewport
+  }
+  selection::ScreenOptions o;
+  o.visibleOnly = state.range(0) != 0;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = selection::selectLasso(camera, s.cloud, s.tree, polygon, o).value().ids.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["selected"] = static_cast<double>(found);
+}
+// Args: visible only (1) or through (0); Morton-ordered cloud (1) or as generated (0).
+BENCHMARK(BM_LassoWholeScreen)
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_Rectangle200k(benchmark::State& state) {
+  const ShapeScene& s = shapeScene(state.range(1) != 0);
+  const selection::Camera camera = sceneCamera();
+  selection::ScreenOptions o;
+  o.visibleOnly = state.range(0) != 0;
+  const double half = 640 * bench::bisectScale(200'000, [&](double scale) {
+                        const double h = 640 * scale;
+                        return selection::selectRectangle(camera, s.cloud, s.tree, 640 - h, 360 - h * 0.5625, 640 + h,
+                                                          360 + h * 0.5625, o)
+                            .value()
+                            .ids.size();
+                      });
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = selection::selectRectangle(camera, s.cloud, s.tree, 640 - half, 360 - half * 0.5625, 640 + half,
+                                       360 + half * 0.5625, o)
+                .value()
+                .ids.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["selected"] = static_cast<double>(found);
+}
+BENCHMARK(BM_Rectangle200k)
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

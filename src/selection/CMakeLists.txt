@@ -1,6 +1,8 @@
 add_library(pcan_selection
+  camera.cpp
   combine.cpp
   region_growing.cpp
+  screen_selection.cpp
   shape_selection.cpp
   sort_ids.cpp
 )

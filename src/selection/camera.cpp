@@ -1,0 +1,52 @@
+#include "selection/camera.h"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace pcan::selection {
+
+core::Status Camera::validate() const {
+  if (!view.allFinite() || !projection.allFinite()) {
+    return core::makeError(core::ErrorCode::InvalidValue, "camera: the view and projection matrices must be finite");
+  }
+  if (width < 1 || height < 1) {
+    return core::makeError(core::ErrorCode::InvalidValue, "camera: the viewport must be at least 1 x 1 pixels");
+  }
+  const double det = (projection * view).determinant();
+  if (!std::isfinite(det) || std::abs(det) < 1e-300) {
+    return core::makeError(core::ErrorCode::InvalidValue, "camera: the view-projection matrix is singular");
+  }
+  return {};
+}
+
+Projector::Projector(const Camera& camera, const core::PointCloud& cloud)
+    : m_width(camera.width), m_height(camera.height) {
+  Eigen::Matrix4d fromLocal = Eigen::Matrix4d::Identity();
+  fromLocal.block<3, 1>(0, 3) = cloud.origin;
+  m_localToEye = camera.view * fromLocal;
+  m_localToClip = camera.projection * m_localToEye;
+}
+
+std::optional<ScreenPoint> Projector::project(const core::Vec3f& local) const {
+  const Eigen::Vector4d p(local.x, local.y, local.z, 1.0);
+  const Eigen::Vector4d clip = m_localToClip * p;
+  if (!(clip.w() > 0) || clip.z() < -clip.w() || clip.z() > clip.w()) return std::nullopt;
+  const double ndcX = clip.x() / clip.w(), ndcY = clip.y() / clip.w();
+  const double depth = -(m_localToEye.row(2).dot(p));
+  return ScreenPoint{(ndcX + 1.0) * 0.5 * m_width, (1.0 - ndcY) * 0.5 * m_height, depth};
+}
+
+spatial::Frustum Projector::frustumOf(double x0, double y0, double x1, double y1) const {
+  // Pixels to normalised device coordinates (y flips), then the matrix that maps the rectangle's
+  // NDC range onto [-1, 1], so that the clip volume of (that * localToClip) is the rectangle's.
+  const double left = 2.0 * x0 / m_width - 1.0, right = 2.0 * x1 / m_width - 1.0;
+  const double top = 1.0 - 2.0 * y0 / m_height, bottom = 1.0 - 2.0 * y1 / m_height;
+  Eigen::Matrix4d toUnit = Eigen::Matrix4d::Identity();
+  toUnit(0, 0) = 2.0 / (right - left);
+  toUnit(0, 3) = -(right + left) / (right - left);
+  toUnit(1, 1) = 2.0 / (top - bottom);
+  toUnit(1, 3) = -(top + bottom) / (top - bottom);
+  return spatial::Frustum::fromViewProjection((toUnit * m_localToClip).cast<float>());
+}
+
+}  // namespace pcan::selection

@@ -1,0 +1,48 @@
+#pragma once
+// Camera: what the screen-space tools (screen_selection.h) need to know of a 3D view, as plain
+// data: OpenGL's view and projection matrices (global frame, metres; the camera looks down its
+// -z) and the viewport in pixels. Screen coordinates are pixels from the viewport's top-left
+// corner, x right and y down, as mouse events give them; a pixel's centre is at +0.5.
+// docs/formats.md describes the camera file the command line reads.
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "core/error.h"
+#include "core/point_cloud.h"
+#include "spatial/octree.h"
+
+namespace pcan::selection {
+
+struct Camera {
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d projection = Eigen::Matrix4d::Identity();
+  int width = 0, height = 0;
+
+  // Finite matrices, an invertible view-projection and a viewport of at least 1 x 1.
+  [[nodiscard]] core::Status validate() const;
+};
+
+// A point on screen: pixel coordinates and the distance in front of the camera (eye-space -z).
+struct ScreenPoint {
+  double x, y, depth;
+};
+
+// Projects points of one cloud (given as its local float offsets) with one camera: the products of
+// the cloud's origin and the matrices are formed once, in double.
+class Projector {
+ public:
+  Projector(const Camera& camera, const core::PointCloud& cloud);
+  // nullopt when the point is behind the camera or outside its near/far range (clip w or z).
+  [[nodiscard]] std::optional<ScreenPoint> project(const core::Vec3f& local) const;
+  // The frustum (in the cloud's local frame) of the screen rectangle [x0, x1] x [y0, y1] pixels,
+  // between the camera's near and far planes.
+  [[nodiscard]] spatial::Frustum frustumOf(double x0, double y0, double x1, double y1) const;
+
+ private:
+  Eigen::Matrix4d m_localToClip;  // projection * view * translate(origin)
+  Eigen::Matrix4d m_localToEye;
+  int m_width, m_height;
+};
+
+}  // namespace pcan::selection

@@ -1,0 +1,252 @@
+#include "selection/screen_selection.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+namespace pcan::selection {
+namespace {
+
+// OpenGL's lookAt and perspective, written out.
+Camera makeCamera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fovYDeg, int width, int height,
+                  double near = 0.1, double far = 100) {
+  const Eigen::Vector3d f = (target - eye).normalized();
+  const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Camera c;
+  c.view.setIdentity();
+  c.view.block<1, 3>(0, 0) = s.transpose();
+  c.view.block<1, 3>(1, 0) = u.transpose();
+  c.view.block<1, 3>(2, 0) = -f.transpose();
+  c.view(0, 3) = -s.dot(eye);
+  c.view(1, 3) = -u.dot(eye);
+  c.view(2, 3) = f.dot(eye);
+  const double t = 1.0 / std::tan(fovYDeg * std::numbers::pi / 360.0), aspect = double(width) / height;
+  c.projection.setZero();
+  c.projection(0, 0) = t / aspect;
+  c.projection(1, 1) = t;
+  c.projection(2, 2) = -(far + near) / (far - near);
+  c.projection(2, 3) = -2 * far * near / (far - near);
+  c.projection(3, 2) = -1;
+  c.width = width;
+  c.height = height;
+  return c;
+}
+
+// A scene with occlusion, far from the global origin: a wall, a box-shaped cluster in front of it,
+// and scattered points.
+core::PointCloud makeScene(std::uint32_t seed) {
+  core::PointCloud c;
+  c.origin = {5000.0, 2000.0, 100.0};
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 20000; ++i) c.positions.push_back({8.0f * u(rng) - 4.0f, 6.0f, 3.0f * u(rng)});  // wall y = 6
+  for (int i = 0; i < 4000; ++i) c.positions.push_back({u(rng) - 0.5f, 3.0f + u(rng), 1.0f + u(rng)});
+  for (int i = 0; i < 3000; ++i) c.positions.push_back({10 * u(rng) - 5, 10 * u(rng) - 2, 4 * u(rng)});
+  return c;
+}
+
+Camera sceneCamera(const core::PointCloud& c) {
+  return makeCamera(c.origin + Eigen::Vector3d(0, -2, 1.5), c.origin + Eigen::Vector3d(0, 6, 1.5), 60, 320, 240);
+}
+
+// Brute force: every point projected, the front depth of every screen pixel from all of them.
+struct Reference {
+  std::vector<std::optional<ScreenPoint>> at;
+  std::vector<double> front;
+  int width;
+  Reference(const Camera& camera, const core::PointCloud& cloud, double pointSize)
+      : front(static_cast<std::size_t>(camera.width * camera.height), std::numeric_limits<double>::infinity()),
+        width(camera.width) {
+    const Projector projector(camera, cloud);
+    for (const auto& p : cloud.positions) at.push_back(projector.project(p));
+    const int r = static_cast<int>(std::floor(pointSize / 2));
+    for (const auto& s : at) {
+      if (!s) continue;
+      const int px = static_cast<int>(std::floor(s->x)), py = static_cast<int>(std::floor(s->y));
+      for (int y = py - r; y <= py + r; ++y) {
+        for (int x = px - r; x <= px + r; ++x) {
+          if (x < 0 || y < 0 || x >= camera.width || y >= camera.height) continue;
+          double& d = front[static_cast<std::size_t>(y * camera.width + x)];
+          d = std::min(d, s->depth);
+        }
+      }
+    }
+  }
+  template <typename Inside>
+  std::vector<std::uint32_t> select(const ScreenOptions& o, const Inside& inside, int height) const {
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t i = 0; i < at.size(); ++i) {
+      if (!at[i]) continue;
+      const int px = static_cast<int>(std::floor(at[i]->x)), py = static_cast<int>(std::floor(at[i]->y));
+      if (px < 0 || py < 0 || px >= width || py >= height || !inside(*at[i])) continue;
+      if (o.depthRange && (at[i]->depth < o.depthRange->first || at[i]->depth > o.depthRange->second)) continue;
+      if (o.visibleOnly && at[i]->depth > front[static_cast<std::size_t>(py * width + px)] + o.depthToleranceM)
+        continue;
+      ids.push_back(i);
+    }
+    return ids;
+  }
+};
+
+TEST(ScreenSelection, ProjectorMatchesAWorkedExample) {
+  core::PointCloud c;
+  c.origin = {100, 200, 300};
+  // At the origin of the cloud, looking along +y with a 90 degree vertical field of view.
+  const Camera cam = makeCamera(c.origin, c.origin + Eigen::Vector3d(0, 1, 0), 90, 200, 100);
+  const Projector p(cam, c);
+  const auto centre = p.project({0, 5, 0});
+  ASSERT_TRUE(centre);
+  EXPECT_NEAR(centre->x, 100, 1e-9);
+  EXPECT_NEAR(centre->y, 50, 1e-9);
+  EXPECT_NEAR(centre->depth, 5, 1e-9);
+  const auto top = p.project({0, 5, 5});  // 45 degrees up: the top edge
+  ASSERT_TRUE(top);
+  EXPECT_NEAR(top->y, 0, 1e-6);
+  EXPECT_FALSE(p.project({0, -5, 0}));  // behind
+}
+
+TEST(ScreenSelection, RectangleMatchesBruteForceVisibleAndThrough) {
+  const core::PointCloud c = makeScene(1);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  for (double size : {1.0, 3.0}) {
+    const Reference ref(cam, c, size);
+    for (bool visible : {true, false}) {
+      ScreenOptions o;
+      o.visibleOnly = visible;
+      o.pointSizePx = size;
+      auto r = selectRectangle(cam, c, tree, 140.5, 60.25, 100, 200, o);
+      ASSERT_TRUE(r.ok());
+      const auto expected = ref.select(
+          o, [](const ScreenPoint& p) { return p.x >= 100 && p.x <= 140.5 && p.y >= 60.25 && p.y <= 200; }, cam.height);
+      EXPECT_EQ(r.value().ids, expected) << "size " << size << " visible " << visible;
+      EXPECT_GT(expected.size(), 100u);
+    }
+  }
+  // Seen from the front, the cluster hides part of the wall: visible-only selects fewer.
+  ScreenOptions through;
+  through.visibleOnly = false;
+  const auto all = selectRectangle(cam, c, tree, 0, 0, 320, 240, through);
+  const auto front = selectRectangle(cam, c, tree, 0, 0, 320, 240);
+  ASSERT_TRUE(all.ok() && front.ok());
+  EXPECT_LT(front.value().ids.size(), all.value().ids.size());
+  // The thesis's near and far planes: the depths of the points inside.
+  EXPECT_GT(all.value().nearestDepth, 0);
+  EXPECT_LE(all.value().farthestDepth, 100);
+}
+
+TEST(ScreenSelection, DepthRangeNarrowsTheFrustum) {
+  const core::PointCloud c = makeScene(2);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  ScreenOptions o;
+  o.visibleOnly = false;
+  o.depthRange = std::pair{4.5, 5.5};  // the cluster lies 5 to 6 m away, the wall 8 m
+  auto r = selectRectangle(cam, c, tree, 0, 0, 320, 240, o);
+  ASSERT_TRUE(r.ok());
+  const Reference ref(cam, c, 3);
+  EXPECT_EQ(r.value().ids, ref.select(
+                               o, [](const ScreenPoint&) { return true; }, cam.height));
+  EXPECT_GE(r.value().nearestDepth, 4.5);
+  EXPECT_LE(r.value().farthestDepth, 5.5);
+}
+
+TEST(ScreenSelection, LassoMatchesBruteForceEvenWhenItCrossesItself) {
+  const core::PointCloud c = makeScene(3);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  const Reference ref(cam, c, 3);
+  // A bow tie (its two edges cross in the middle) and a concave star.
+  const std::vector<std::vector<Eigen::Vector2d>> polygons{{{40, 30}, {280, 210}, {280, 30}, {40, 210}},
+                                                           {{160, 10},
+                                                            {190, 100},
+                                                            {300, 110},
+                                                            {200, 150},
+                                                            {240, 230},
+                                                            {160, 170},
+                                                            {80, 230},
+                                                            {120, 150},
+                                                            {20, 110},
+                                                            {130, 100}}};
+  for (const auto& polygon : polygons) {
+    for (bool visible : {true, false}) {
+      ScreenOptions o;
+      o.visibleOnly = visible;
+      auto r = selectLasso(cam, c, tree, polygon, o);
+      ASSERT_TRUE(r.ok());
+      const auto expected = ref.select(
+          o,
+          [&](const ScreenPoint& p) {
+            // Even-odd at the pixel centre, written independently of the rasteriser.
+            const double x = std::floor(p.x) + 0.5, y = std::floor(p.y) + 0.5;
+            int crossings = 0;
+            for (std::size_t i = 0; i < polygon.size(); ++i) {
+              const auto& a = polygon[i];
+              const auto& b = polygon[(i + 1) % polygon.size()];
+              if ((a.y() > y) == (b.y() > y)) continue;
+              const double t = (y - a.y()) / (b.y() - a.y());
+              if (a.x() + t * (b.x() - a.x()) > x) ++crossings;
+            }
+            return crossings % 2 == 1;
+          },
+          cam.height);
+      EXPECT_EQ(r.value().ids, expected) << polygon.size() << " vertices, visible " << visible;
+      EXPECT_GT(expected.size(), 100u);
+    }
+  }
+}
+
+TEST(ScreenSelection, PickTakesTheNearestPointUnderTheCursor) {
+  const core::PointCloud c = makeScene(4);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  const Projector projector(cam, c);
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{160, 120}, {30, 200}, {300, 20}}) {
+    std::optional<std::uint32_t> expected;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::uint32_t i = 0; i < c.pointCount(); ++i) {
+      const auto s = projector.project(c.positions[i]);
+      if (s && std::hypot(s->x - x, s->y - y) <= 4 && s->depth < nearest) {
+        nearest = s->depth;
+        expected = i;
+      }
+    }
+    auto r = pickPoint(cam, c, tree, x, y, 4);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r.value(), expected) << x << "," << y;
+  }
+}
+
+TEST(ScreenSelection, DegenerateInputSelectsNothingOrFailsClearly) {
+  const core::PointCloud c = makeScene(5);
+  const spatial::Octree tree(c);
+  Camera cam = sceneCamera(c);
+  auto zero = selectRectangle(cam, c, tree, 50, 50, 50, 120);  // no width
+  ASSERT_TRUE(zero.ok());
+  EXPECT_TRUE(zero.value().ids.empty());
+  const std::vector<Eigen::Vector2d> line{{10, 10}, {100, 100}};
+  auto lasso = selectLasso(cam, c, tree, line);
+  ASSERT_TRUE(lasso.ok());
+  EXPECT_TRUE(lasso.value().ids.empty());
+  auto off = selectRectangle(cam, c, tree, 400, 300, 500, 400);  // beyond the viewport
+  ASSERT_TRUE(off.ok());
+  EXPECT_TRUE(off.value().ids.empty());
+  const core::PointCloud empty;
+  const spatial::Octree none(empty);
+  auto nothing = selectRectangle(cam, empty, none, 0, 0, 320, 240);
+  ASSERT_TRUE(nothing.ok());
+  EXPECT_TRUE(nothing.value().ids.empty());
+  cam.view(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  auto bad = selectRectangle(cam, c, tree, 0, 0, 10, 10);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("camera"), std::string::npos);
+  EXPECT_FALSE(pickPoint(cam, c, tree, 5, 5).ok());
+}
+
+}  // namespace
+}  // namespace pcan::selection

@@ -15,7 +15,8 @@
 // region at T lies between the exact one at T - 0.01 and at T.
 // Invalid pixels (no point) join by colour like any other (their colour is the file's, often
 // black); in normal mode they have no normal and never join. A seed on an invalid pixel in
-// normal mode, or outside the map, is an error.
+// normal mode, or outside the map, is an error. Neighbours do not wrap around the azimuth seam
+// (the first and last columns), as in the thesis. The dataset must outlive the RegionGrowth.
 
 #include <cstdint>
 #include <span>

@@ -1,4 +1,5 @@
 add_executable(pcannotate
+  camera_file.cpp
   convert_command.cpp
   info_command.cpp
   main.cpp

@@ -4,6 +4,7 @@
 // input order (file order for PLY; for PTX, scan by scan in the file's point order), the id the
 // exports use.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -11,12 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "cli/camera_file.h"
 #include "cli/commands.h"
 #include "cli/number_lists.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
+#include "selection/pixel_selection.h"
 #include "selection/region_growing.h"
+#include "selection/screen_selection.h"
 #include "selection/shape_selection.h"
 #include "spatial/octree.h"
 
@@ -30,10 +34,14 @@ struct SelectOptions {
   // sphere, box, obb
   std::string centre, min, max, axes, extents;
   double radius = 0;
-  // region
+  // region, pixel
   std::size_t scan = 0;
-  std::string seed, mode = "colour";
+  std::string seed, mode = "colour", pixel;
   double threshold = 0;
+  // frustum, lasso, point
+  std::string camera, rect, polygon, at, depth;
+  bool through = false;
+  double pointSize = 3, depthTolerance = 0.05, tolerance = 4;
 };
 
 int usage(const std::string& message) {
@@ -123,6 +131,74 @@ int runRegion(const SelectOptions& o) {
   return 0;
 }
 
+// "X,Y,X,Y,...": an even count of at least `pairs` numbers (0: any).
+bool parsePairs(const std::string& text, std::vector<Eigen::Vector2d>& out, std::size_t pairs) {
+  const std::size_t count = text.empty() ? 0 : static_cast<std::size_t>(std::count(text.begin(), text.end(), ',')) + 1;
+  if (count % 2 != 0 || count < 2 * pairs) return false;
+  std::vector<double> v(count);
+  if (!parseNumberList(text, v)) return false;
+  out.clear();
+  for (std::size_t i = 0; i < count; i += 2) out.emplace_back(v[i], v[i + 1]);
+  return true;
+}
+
+int runScreen(const SelectOptions& o, const std::string& tool) {
+  auto camera = readCameraFile(o.camera);
+  if (!camera) return reportError(camera.error());
+  std::vector<Eigen::Vector2d> points;
+  if (tool == "frustum" && (!parsePairs(o.rect, points, 2) || points.size() != 2)) {
+    return usage("--rect must be X0,Y0,X1,Y1 (pixels)");
+  }
+  if (tool == "lasso" && !parsePairs(o.polygon, points, 3))
+    return usage("--polygon must be X,Y,X,Y,X,Y,... (3 vertices or more)");
+  if (tool == "point" && (!parsePairs(o.at, points, 1) || points.size() != 1))
+    return usage("--at must be X,Y (pixels)");
+  selection::ScreenOptions screen;
+  screen.visibleOnly = !o.through;
+  screen.pointSizePx = o.pointSize;
+  screen.depthToleranceM = o.depthTolerance;
+  if (!o.depth.empty()) {
+    std::array<double, 2> range{};
+    if (!parseNumberList(o.depth, range) || range[0] > range[1]) return usage("--depth must be NEAR,FAR (metres)");
+    screen.depthRange = std::pair{range[0], range[1]};
+  }
+  TerminalProgress progress(o.quiet);
+  auto d = load(o, false, progress);
+  if (!d) return reportError(d.error());
+  const core::PointCloud& cloud = d.value().cloud;
+  const spatial::Octree tree(cloud);
+  if (tool == "point") {
+    auto picked = selection::pickPoint(camera.value(), cloud, tree, points[0].x(), points[0].y(), o.tolerance);
+    if (!picked) return reportError(picked.error());
+    std::vector<std::uint32_t> ids;
+    if (picked.value()) ids.push_back(*picked.value());
+    print(o, ids, nullptr, nullptr);
+    return 0;
+  }
+  auto r = tool == "frustum" ? selection::selectRectangle(camera.value(), cloud, tree, points[0].x(), points[0].y(),
+                                                          points[1].x(), points[1].y(), screen)
+                             : selection::selectLasso(camera.value(), cloud, tree, points, screen);
+  if (!r) return reportError(r.error());
+  print(o, r.value().ids, nullptr, nullptr);
+  return 0;
+}
+
+int runPixel(const SelectOptions& o) {
+  std::array<double, 2> at{};
+  if (!parseNumberList(o.pixel, at) || at[0] < 0 || at[1] < 0 || at[0] > 4e9 || at[1] > 4e9 ||
+      at[0] != std::floor(at[0]) || at[1] != std::floor(at[1])) {
+    return usage("--pixel must be ROW,COL (whole numbers)");
+  }
+  TerminalProgress progress(o.quiet);
+  auto d = load(o, false, progress);
+  if (!d) return reportError(d.error());
+  auto p = selection::pixelSelection(d.value(), o.scan, static_cast<std::uint32_t>(at[0]),
+                                     static_cast<std::uint32_t>(at[1]));
+  if (!p) return reportError(p.error());
+  print(o, p.value().points, &p.value().invalidPixels, &d.value().maps[o.scan]);
+  return 0;
+}
+
 }  // namespace
 
 void addSelectCommand(CLI::App& app, int& exitCode) {
@@ -164,6 +240,42 @@ void addSelectCommand(CLI::App& app, int& exitCode) {
   region->add_option("--threshold", o->threshold, "RGB units or degrees")->required()->check(CLI::NonNegativeNumber);
   common(region);
   region->callback([o, &exitCode] { exitCode = runRegion(*o); });
+
+  CLI::App* pixel =
+      select->add_subcommand("pixel", "The point of one pixel of a scan's panoramic map (or the invalid pixel)");
+  pixel->add_option("--scan", o->scan, "Which scan (0 = the first map)");
+  pixel->add_option("--pixel", o->pixel, "ROW,COL as for region --seed")->required();
+  common(pixel);
+  pixel->callback([o, &exitCode] { exitCode = runPixel(*o); });
+
+  auto screenOptions = [o](CLI::App* cmd) {
+    cmd->add_option("--camera", o->camera, "Camera file (docs/formats.md): view, projection, width, height")
+        ->required();
+    cmd->add_flag("--through", o->through, "Select at every depth, not only the visible (front-most) points");
+    cmd->add_option("--point-size", o->pointSize, "Drawn point size in pixels, for visibility (default 3)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--depth-tolerance", o->depthTolerance, "Metres behind the front surface still visible (0.05)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--depth", o->depth, "NEAR,FAR: only points at these distances from the camera (metres)");
+  };
+  CLI::App* frustum = select->add_subcommand("frustum", "Points seen inside a screen rectangle");
+  frustum->add_option("--rect", o->rect, "X0,Y0,X1,Y1 in pixels, y down from the top-left")->required();
+  screenOptions(frustum);
+  common(frustum);
+  frustum->callback([o, &exitCode] { exitCode = runScreen(*o, "frustum"); });
+
+  CLI::App* lasso = select->add_subcommand("lasso", "Points seen inside a polygon drawn on screen (even-odd rule)");
+  lasso->add_option("--polygon", o->polygon, "X,Y,X,Y,... in pixels, at least 3 vertices")->required();
+  screenOptions(lasso);
+  common(lasso);
+  lasso->callback([o, &exitCode] { exitCode = runScreen(*o, "lasso"); });
+
+  CLI::App* point = select->add_subcommand("point", "The point under the cursor (nearest the camera)");
+  point->add_option("--camera", o->camera, "Camera file (docs/formats.md)")->required();
+  point->add_option("--at", o->at, "X,Y in pixels")->required();
+  point->add_option("--tolerance", o->tolerance, "Pixels from the cursor (default 4)")->check(CLI::NonNegativeNumber);
+  common(point);
+  point->callback([o, &exitCode] { exitCode = runScreen(*o, "point"); });
 }
 
 }  // namespace pcan::cli

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "selection/pixel_selection.h"
 #include "selection/similarity_keys.h"
 #include "selection/sort_ids.h"
 
@@ -108,15 +109,9 @@ class BucketQueue {
 
 core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std::size_t mapIndex, std::uint32_t row,
                                               std::uint32_t col, Similarity similarity) {
-  if (mapIndex >= dataset.maps.size()) {
-    return growError("scan " + std::to_string(mapIndex) + " does not exist (the dataset has " +
-                     std::to_string(dataset.maps.size()) + " panoramic maps)");
-  }
-  const core::PanoramicMap& map = dataset.maps[mapIndex];
-  if (row >= map.rows || col >= map.cols) {
-    return growError("seed pixel (" + std::to_string(row) + ", " + std::to_string(col) + ") is outside the " +
-                     std::to_string(map.rows) + " x " + std::to_string(map.cols) + " map");
-  }
+  auto found = mapWithPixel(dataset, mapIndex, row, col);
+  if (!found) return growError(found.error().message);
+  const core::PanoramicMap& map = *found.value();
   const std::uint32_t seed = row * map.cols + col;
   if (similarity == Similarity::Normal) {
     if (!dataset.cloud.hasNormals()) return growError("normal-based growing needs normals");

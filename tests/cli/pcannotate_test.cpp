@@ -278,5 +278,55 @@ TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
   EXPECT_EQ(run("select obb --center 0,0,0 --axes 1,0,0,1,0,0,0,0,1 --extents 1,1,1 " + file).status, 2);
 }
 
+// A camera 10 m above the origin looking straight down (-z), 90 degree field of view, 100 x 100
+// pixels: by hand, (0,0,0) lands on pixel (50, 50) at depth 10, (1,0,0) on (55, 50), (0,1,0) on
+// (50, 45), and (0,0,-1) on (50, 50) again, 11 m away: hidden behind the first.
+struct ScreenFixture {
+  test::TempDir dir;
+  std::string cloud = dir.path("four.ply"), camera = dir.path("camera.json");
+  ScreenFixture() {
+    test::writeBytes(cloud,
+                     "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                     "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 -1\n");
+    test::writeBytes(camera,
+                     "{\"view\": [[1,0,0,0],[0,1,0,0],[0,0,1,-10],[0,0,0,1]],\n"
+                     " \"projection\": [[1,0,0,0],[0,1,0,0],[0,0,-1.002002002,-0.2002002002],[0,0,-1,0]],\n"
+                     " \"width\": 100, \"height\": 100}\n");
+  }
+};
+
+TEST(Pcannotate, SelectFrustumLassoAndPointFromACameraFile) {
+  const ScreenFixture f;
+  const std::string cam = " --camera " + f.camera + " -q " + f.cloud;
+  EXPECT_EQ(run("select frustum --rect 48,48,52,52" + cam).output, "0\n");
+  EXPECT_EQ(run("select frustum --rect 48,48,52,52 --through" + cam).output, "0\n3\n");
+  EXPECT_EQ(run("select frustum --rect 40,40,60,60" + cam).output, "0\n1\n2\n");
+  EXPECT_EQ(run("select frustum --rect 40,40,60,60 --depth 10.5,12 --through" + cam).output, "3\n");
+  // A quadrilateral around pixel (55, 50) only (its centre 55.5, 50.5 is inside), and a triangle
+  // whose slanted edge passes right of that centre (x = 55.92 at y = 50.5), so it misses.
+  EXPECT_EQ(run("select lasso --polygon 53,48,58,48,58,52,53,52" + cam).output, "1\n");
+  EXPECT_EQ(run("select lasso --polygon 53,47,58,47,58,53" + cam).output, "");
+  EXPECT_EQ(run("select point --at 54,51" + cam).output, "1\n");
+  EXPECT_EQ(run("select point --at 50,50" + cam).output, "0\n");  // the nearer of the two
+  EXPECT_EQ(run("select point --at 90,90" + cam).output, "");
+  EXPECT_EQ(run("select frustum --rect 1,2,3" + cam).status, 2);
+}
+
+TEST(Pcannotate, SelectRefusesABadCameraFileByName) {
+  const ScreenFixture f;
+  test::writeBytes(f.camera, "{\"view\": [[1,0,0,0],[0,1,0,0],[0,0,1,-10]], \"width\": 100, \"height\": 100}");
+  const auto r = run("select frustum --rect 0,0,10,10 --camera " + f.camera + " " + f.cloud);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find(f.camera), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'view' must be four rows of four numbers"), std::string::npos) << r.output;
+}
+
+TEST(Pcannotate, SelectPixelGivesItsPointOrTheInvalidPixel) {
+  const auto file = test::testData("valid/ptx_crlf_short_invalid_lines.ptx");
+  EXPECT_EQ(run("select pixel --pixel 1,1 " + file).output, "1\n");
+  EXPECT_EQ(run("select pixel --pixel 1,0 --json " + file).output, "{\"points\":[],\"invalidPixels\":[[1,0]]}\n");
+  EXPECT_EQ(run("select pixel --pixel 3,0 " + file).status, 1);
+}
+
 }  // namespace
 }  // namespace pcan::cli

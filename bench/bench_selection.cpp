@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "octree_scene.h"
+#include "selection/object_selection.h"
 #include "selection/region_growing.h"
 #include "selection/screen_selection.h"
 #include "selection/shape_selection.h"
@@ -101,6 +102,21 @@ void BM_RegionSelectionAt(benchmark::State& state) {
   state.counters["selected"] = static_cast<double>(selected);
 }
 BENCHMARK(BM_RegionSelectionAt)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One click on the floor of the same panorama's 2.6 M points (the largest smooth surface of the
+// room): smooth-surface growth over the k-d tree, built beforehand as the GUI keeps it.
+void BM_OneClickFloor(benchmark::State& state) {
+  const Panorama& p = panorama();
+  static const spatial::KdTree tree(p.dataset.cloud);
+  const std::int32_t seed = p.dataset.maps[0].pointIndex[p.seedRow * p.dataset.maps[0].cols + p.seedCol];
+  std::size_t selected = 0;
+  for (auto _ : state) {
+    selected = selection::selectSmoothRegion(p.dataset.cloud, tree, static_cast<std::uint32_t>(seed)).value().size();
+    benchmark::DoNotOptimize(selected);
+  }
+  state.counters["selected"] = static_cast<double>(selected);
+}
+BENCHMARK(BM_OneClickFloor)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Sphere and box selections on the 5 M point scene of octree_scene.h (origin at 0, so global =
 // local), each grown to hold about 200 000 points: the octree query and the sort of the ids that

@@ -1,6 +1,7 @@
 add_library(pcan_selection
   camera.cpp
   combine.cpp
+  object_selection.cpp
   pixel_selection.cpp
   region_growing.cpp
   screen_selection.cpp

@@ -1,0 +1,34 @@
+#pragma once
+// One-click object in 3D (issue 4, tool 8): from a clicked point, grow over k-d tree neighbours
+// while the surface stays smooth, so one click takes a wall, a table top or a chair's seat.
+//
+// Smooth-surface growth, as PCL's RegionGrowing and Rabbani et al. do it: a neighbour joins when
+// its normal is within maxAngleDeg of the normal of the point it is reached from (sign ignored:
+// normals of one surface may be flipped apart); only joined points whose curvature is at most
+// maxCurvature grow further, so the growth crosses no crease but takes the crease's own points.
+// Colour mode adds that a neighbour's colour must be within maxColourDistance (RGB units) of the
+// point it is reached from. Needs normals and curvature (estimated on load).
+
+#include <cstdint>
+#include <vector>
+
+#include "core/error.h"
+#include "core/point_cloud.h"
+#include "spatial/kd_tree.h"
+
+namespace pcan::selection {
+
+struct SmoothGrowth {
+  int neighbours = 16;
+  double maxAngleDeg = 8;
+  double maxCurvature = 0.05;
+  double maxColourDistance = -1;  // < 0: colour not used
+};
+
+// Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.
+[[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
+                                                                          const spatial::KdTree& tree,
+                                                                          std::uint32_t seed,
+                                                                          const SmoothGrowth& options = {});
+
+}  // namespace pcan::selection

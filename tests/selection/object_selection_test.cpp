@@ -1,0 +1,103 @@
+#include "selection/object_selection.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+#include "spatial/normal_estimation.h"
+
+namespace pcan::selection {
+namespace {
+
+// One simulated scan with normals, and every point's true instance and class.
+struct ScannedRoom {
+  simulation::Scene scene = simulation::makeFurnishedRoom(1);
+  core::Dataset dataset;
+  std::vector<std::uint32_t> instanceOfPoint;
+  std::map<std::uint32_t, std::string> classOf;
+  ScannedRoom() {
+    simulation::ScanSettings s;
+    s.rows = 400;
+    s.cols = 800;
+    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(1, 1), s);
+    dataset = std::move(sim.value().dataset);
+    const core::PanoramicMap& m = dataset.maps[0];
+    instanceOfPoint.resize(dataset.cloud.pointCount());
+    for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
+      if (m.pointIndex[pixel] < 0) continue;
+      instanceOfPoint[static_cast<std::size_t>(m.pointIndex[pixel])] =
+          sim.value().pixelInstances[0][(pixel % m.cols) * m.rows + pixel / m.cols];
+    }
+    for (const auto& surface : scene.surfaces()) classOf[surface.instanceId] = surface.className;
+    (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});
+  }
+};
+
+const ScannedRoom& room() {
+  static const ScannedRoom r;
+  return r;
+}
+
+// For each instance of `className` with at least minPoints points: a click on its point nearest
+// its centroid must select at least 95 % of it and nothing else beyond 1 % of the selection.
+void expectOneClickSelects(const std::string& className, std::size_t minPoints) {
+  const ScannedRoom& r = room();
+  const core::PointCloud& cloud = r.dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    if (r.classOf.at(r.instanceOfPoint[i]) == className) pointsOf[r.instanceOfPoint[i]].push_back(i);
+  }
+  int tested = 0;
+  for (const auto& [instance, points] : pointsOf) {
+    if (points.size() < minPoints) continue;
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (std::uint32_t i : points)
+      centroid += Eigen::Vector3f(cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z);
+    centroid /= static_cast<float>(points.size());
+    const std::uint32_t seed = *std::min_element(points.begin(), points.end(), [&](std::uint32_t a, std::uint32_t b) {
+      const auto& pa = cloud.positions[a];
+      const auto& pb = cloud.positions[b];
+      return (Eigen::Vector3f(pa.x, pa.y, pa.z) - centroid).squaredNorm() <
+             (Eigen::Vector3f(pb.x, pb.y, pb.z) - centroid).squaredNorm();
+    });
+    auto selected = selectSmoothRegion(cloud, tree, seed);
+    ASSERT_TRUE(selected.ok());
+    std::size_t hits = 0;
+    for (std::uint32_t i : selected.value()) hits += r.instanceOfPoint[i] == instance;
+    const double recall = static_cast<double>(hits) / static_cast<double>(points.size());
+    const double others = 1.0 - static_cast<double>(hits) / static_cast<double>(selected.value().size());
+    EXPECT_GE(recall, 0.95) << className << " " << instance << ": " << points.size() << " points";
+    EXPECT_LT(others, 0.01) << className << " " << instance;
+    ++tested;
+  }
+  EXPECT_GT(tested, 0);
+}
+
+TEST(ObjectSelection, OneClickTakesAWholeWallAndNothingElse) {
+  expectOneClickSelects("wall", 20000);
+}
+
+TEST(ObjectSelection, OneClickTakesTheFloor) {
+  expectOneClickSelects("floor", 20000);
+}
+
+TEST(ObjectSelection, RefusesBadInput) {
+  const ScannedRoom& r = room();
+  const spatial::KdTree tree(r.dataset.cloud);
+  EXPECT_FALSE(
+      selectSmoothRegion(r.dataset.cloud, tree, static_cast<std::uint32_t>(r.dataset.cloud.pointCount())).ok());
+  core::PointCloud bare;
+  bare.positions = r.dataset.cloud.positions;
+  const spatial::KdTree bareTree(bare);
+  const auto noNormals = selectSmoothRegion(bare, bareTree, 0);
+  ASSERT_FALSE(noNormals.ok());
+  EXPECT_NE(noNormals.error().message.find("normals"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pcan::selection

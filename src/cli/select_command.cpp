@@ -39,7 +39,8 @@ struct SelectOptions {
   std::string seed, mode = "colour", pixel;
   double threshold = 0;
   // frustum, lasso, point
-  std::string camera, rect, polygon, at, depth;
+  std::string camera, rect, polygon, at, depth, path;
+  double brushRadius = 10;
   bool through = false;
   double pointSize = 3, depthTolerance = 0.05, tolerance = 4;
 };
@@ -177,7 +178,8 @@ int runScreen(const SelectOptions& o, const std::string& tool) {
   }
   auto r = tool == "frustum" ? selection::selectRectangle(camera.value(), cloud, tree, points[0].x(), points[0].y(),
                                                           points[1].x(), points[1].y(), screen)
-                             : selection::selectLasso(camera.value(), cloud, tree, points, screen);
+           : tool == "lasso" ? selection::selectLasso(camera.value(), cloud, tree, points, screen)
+                             : selection::selectBrush(camera.value(), cloud, tree, points, o.brushRadius, screen);
   if (!r) return reportError(r.error());
   print(o, r.value().ids, nullptr, nullptr);
   return 0;
@@ -269,6 +271,13 @@ void addSelectCommand(CLI::App& app, int& exitCode) {
   screenOptions(lasso);
   common(lasso);
   lasso->callback([o, &exitCode] { exitCode = runScreen(*o, "lasso"); });
+
+  CLI::App* brush = select->add_subcommand("brush", "Points seen within --radius pixels of the cursor's path");
+  brush->add_option("--path", o->path, "X,Y,X,Y,... in pixels, at least 1 vertex")->required();
+  brush->add_option("--radius", o->brushRadius, "Brush radius in pixels (default 10)")->check(CLI::NonNegativeNumber);
+  screenOptions(brush);
+  common(brush);
+  brush->callback([o, &exitCode] { exitCode = runScreen(*o, "brush"); });
 
   CLI::App* point = select->add_subcommand("point", "The point under the cursor (nearest the camera)");
   point->add_option("--camera", o->camera, "Camera file (docs/formats.md)")->required();

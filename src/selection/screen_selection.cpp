@@ -174,6 +174,66 @@ std::vector<std::uint8_t> rasterise(std::span<const Eigen::Vector2d> polygon, co
   return mask;
 }
 
+// Squared distance from c to the segment ab.
+double squaredDistanceToSegment(const Eigen::Vector2d& c, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((c - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - c).squaredNorm();
+}
+
+// 1 where a pixel centre of `box` lies within `radius` of the path.
+std::vector<std::uint8_t> rasteriseStroke(std::span<const Eigen::Vector2d> path, double radius, const PixelBox& box) {
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(box.width()) * static_cast<std::size_t>(box.height()), 0);
+  const double r2 = radius * radius;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Eigen::Vector2d& a = path[i];
+    const Eigen::Vector2d& b = path[std::min(i + 1, path.size() - 1)];
+    // Only the pixels of this segment's own box, grown by the radius.
+    const int xa = std::max(box.x0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - radius)));
+    const int xb = std::min(box.x1, static_cast<int>(std::floor(std::max(a.x(), b.x()) + radius)));
+    const int ya = std::max(box.y0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - radius)));
+    const int yb = std::min(box.y1, static_cast<int>(std::floor(std::max(a.y(), b.y()) + radius)));
+    for (int y = ya; y <= yb; ++y) {
+      for (int x = xa; x <= xb; ++x) {
+        if (squaredDistanceToSegment({x + 0.5, y + 0.5}, a, b) <= r2) {
+          mask[static_cast<std::size_t>(y - box.y0) * static_cast<std::size_t>(box.width()) +
+               static_cast<std::size_t>(x - box.x0)] = 1;
+        }
+      }
+    }
+    if (path.size() > 1 && i + 2 == path.size()) break;  // the last vertex ended the last segment
+  }
+  return mask;
+}
+
+// The points of `box` whose pixel is set in `mask`.
+core::Result<ScreenSelection> selectMasked(const Camera& camera, const core::PointCloud& cloud,
+                                           const spatial::Octree& tree, const PixelBox& box,
+                                           const std::vector<std::uint8_t>& mask, const ScreenOptions& options) {
+  return selectWhere(camera, cloud, tree, box, options, [&](const ScreenPoint& p) {
+    const int px = static_cast<int>(std::floor(p.x)), py = static_cast<int>(std::floor(p.y));
+    return mask[static_cast<std::size_t>(py - box.y0) * static_cast<std::size_t>(box.width()) +
+                static_cast<std::size_t>(px - box.x0)] != 0;
+  });
+}
+
+// The pixel box of a set of vertices, grown by `margin`.
+PixelBox boundsOf(const Camera& camera, std::span<const Eigen::Vector2d> vertices, double margin) {
+  double x0 = vertices[0].x(), x1 = x0, y0 = vertices[0].y(), y1 = y0;
+  for (const auto& v : vertices) {
+    x0 = std::min(x0, v.x());
+    x1 = std::max(x1, v.x());
+    y0 = std::min(y0, v.y());
+    y1 = std::max(y1, v.y());
+  }
+  return pixelBox(camera, x0, y0, x1, y1, margin);
+}
+
+bool allFinite(std::span<const Eigen::Vector2d> vertices) {
+  return std::all_of(vertices.begin(), vertices.end(), [](const Eigen::Vector2d& v) { return v.allFinite(); });
+}
+
 }  // namespace
 
 core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::PointCloud& cloud,
@@ -192,27 +252,21 @@ core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::
 core::Result<ScreenSelection> selectLasso(const Camera& camera, const core::PointCloud& cloud,
                                           const spatial::Octree& tree, std::span<const Eigen::Vector2d> polygon,
                                           const ScreenOptions& options) {
-  bool finite = polygon.size() >= 3;
-  for (const auto& v : polygon) finite = finite && v.allFinite();
-  if (!finite) {
-    if (auto s = camera.validate(); !s) return s.error();
-    return ScreenSelection{};
-  }
-  double x0 = polygon[0].x(), x1 = x0, y0 = polygon[0].y(), y1 = y0;
-  for (const auto& v : polygon) {
-    x0 = std::min(x0, v.x());
-    x1 = std::max(x1, v.x());
-    y0 = std::min(y0, v.y());
-    y1 = std::max(y1, v.y());
-  }
-  const PixelBox box = pixelBox(camera, x0, y0, x1, y1, 0);
-  if (box.empty()) return selectWhere(camera, cloud, tree, box, options, [](const ScreenPoint&) { return false; });
-  const std::vector<std::uint8_t> mask = rasterise(polygon, box);
-  return selectWhere(camera, cloud, tree, box, options, [&](const ScreenPoint& p) {
-    const int px = static_cast<int>(std::floor(p.x)), py = static_cast<int>(std::floor(p.y));
-    return mask[static_cast<std::size_t>(py - box.y0) * static_cast<std::size_t>(box.width()) +
-                static_cast<std::size_t>(px - box.x0)] != 0;
-  });
+  if (auto s = camera.validate(); !s) return s.error();
+  if (polygon.size() < 3 || !allFinite(polygon)) return ScreenSelection{};
+  const PixelBox box = boundsOf(camera, polygon, 0);
+  if (box.empty()) return ScreenSelection{};
+  return selectMasked(camera, cloud, tree, box, rasterise(polygon, box), options);
+}
+
+core::Result<ScreenSelection> selectBrush(const Camera& camera, const core::PointCloud& cloud,
+                                          const spatial::Octree& tree, std::span<const Eigen::Vector2d> path,
+                                          double radiusPx, const ScreenOptions& options) {
+  if (auto s = camera.validate(); !s) return s.error();
+  if (path.empty() || !allFinite(path) || !(radiusPx >= 0) || !std::isfinite(radiusPx)) return ScreenSelection{};
+  const PixelBox box = boundsOf(camera, path, radiusPx);
+  if (box.empty()) return ScreenSelection{};
+  return selectMasked(camera, cloud, tree, box, rasteriseStroke(path, radiusPx, box), options);
 }
 
 core::Result<std::optional<std::uint32_t>> pickPoint(const Camera& camera, const core::PointCloud& cloud,

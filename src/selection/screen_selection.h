@@ -1,7 +1,7 @@
 #pragma once
-// Screen-space selection tools (issue 4, tools 1, 3 and 4; thesis 5.5.2): the points whose
-// projection falls inside a rectangle or a free-form polygon drawn on screen, and the point under
-// the cursor.
+// Screen-space selection tools (issue 4, tools 1, 3, 4 and 5; thesis 5.5.2): the points whose
+// projection falls inside a rectangle, a free-form polygon or a brush stroke drawn on screen, and
+// the point under the cursor.
 //
 // Visible points only, by default: a point counts only if nothing drawn in front of it covers its
 // pixel, as a user sees it. Each point covers the (2r + 1)^2 pixels around its own pixel, r =
@@ -52,6 +52,13 @@ struct ScreenSelection {
 [[nodiscard]] core::Result<ScreenSelection> selectLasso(const Camera& camera, const core::PointCloud& cloud,
                                                         const spatial::Octree& tree,
                                                         std::span<const Eigen::Vector2d> polygon,
+                                                        const ScreenOptions& options = {});
+
+// Brush: the points whose pixel centre lies within radiusPx of the cursor's path (a polyline of
+// at least one vertex; one vertex is a round brush). Rasterised once, like the lasso.
+[[nodiscard]] core::Result<ScreenSelection> selectBrush(const Camera& camera, const core::PointCloud& cloud,
+                                                        const spatial::Octree& tree,
+                                                        std::span<const Eigen::Vector2d> path, double radiusPx,
                                                         const ScreenOptions& options = {});
 
 // The visible point nearest the camera among those whose projection lies within tolerancePx of

@@ -306,6 +306,9 @@ TEST(Pcannotate, SelectFrustumLassoAndPointFromACameraFile) {
   // whose slanted edge passes right of that centre (x = 55.92 at y = 50.5), so it misses.
   EXPECT_EQ(run("select lasso --polygon 53,48,58,48,58,52,53,52" + cam).output, "1\n");
   EXPECT_EQ(run("select lasso --polygon 53,47,58,47,58,53" + cam).output, "");
+  // A stroke down to (50, 44): point 2's pixel centre (50.5, 45.5) is 1.58 px from its end.
+  EXPECT_EQ(run("select brush --path 50,20,50,44 --radius 2" + cam).output, "2\n");
+  EXPECT_EQ(run("select brush --path 50,20,50,44 --radius 1" + cam).output, "");
   EXPECT_EQ(run("select point --at 54,51" + cam).output, "1\n");
   EXPECT_EQ(run("select point --at 50,50" + cam).output, "0\n");  // the nearer of the two
   EXPECT_EQ(run("select point --at 90,90" + cam).output, "");

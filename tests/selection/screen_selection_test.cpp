@@ -201,6 +201,42 @@ TEST(ScreenSelection, LassoMatchesBruteForceEvenWhenItCrossesItself) {
   }
 }
 
+TEST(ScreenSelection, BrushMatchesBruteForce) {
+  const core::PointCloud c = makeScene(6);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  const Reference ref(cam, c, 3);
+  const std::vector<std::vector<Eigen::Vector2d>> paths{{{20, 40}, {120, 60}, {200, 200}, {300, 190}}, {{160, 120}}};
+  for (const auto& path : paths) {
+    for (bool visible : {true, false}) {
+      ScreenOptions o;
+      o.visibleOnly = visible;
+      auto r = selectBrush(cam, c, tree, path, 12.5, o);
+      ASSERT_TRUE(r.ok());
+      const auto expected = ref.select(
+          o,
+          [&](const ScreenPoint& p) {
+            const Eigen::Vector2d centre(std::floor(p.x) + 0.5, std::floor(p.y) + 0.5);
+            for (std::size_t i = 0; i < path.size(); ++i) {
+              const Eigen::Vector2d a = path[i], b = path[std::min(i + 1, path.size() - 1)];
+              // Distance to segment ab: to its ends, and to the foot of the perpendicular.
+              double best = std::min((centre - a).norm(), (centre - b).norm());
+              const Eigen::Vector2d ab = b - a;
+              if (ab.squaredNorm() > 0) {
+                const double t = std::clamp((centre - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+                best = std::min(best, (a + t * ab - centre).norm());
+              }
+              if (best <= 12.5) return true;
+            }
+            return false;
+          },
+          cam.height);
+      EXPECT_EQ(r.value().ids, expected) << path.size() << " vertices, visible " << visible;
+      EXPECT_GT(expected.size(), 20u);
+    }
+  }
+}
+
 TEST(ScreenSelection, PickTakesTheNearestPointUnderTheCursor) {
   const core::PointCloud c = makeScene(4);
   const spatial::Octree tree(c);

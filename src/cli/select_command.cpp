@@ -154,6 +154,7 @@ int runScreen(const SelectOptions& o, const std::string& tool) {
     return usage("--polygon must be X,Y,X,Y,X,Y,... (3 vertices or more)");
   if (tool == "point" && (!parsePairs(o.at, points, 1) || points.size() != 1))
     return usage("--at must be X,Y (pixels)");
+  if (tool == "brush" && !parsePairs(o.path, points, 1)) return usage("--path must be X,Y,X,Y,... (1 vertex or more)");
   selection::ScreenOptions screen;
   screen.visibleOnly = !o.through;
   screen.pointSizePx = o.pointSize;

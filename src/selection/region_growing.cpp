@@ -124,8 +124,6 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
   const std::uint32_t pixels = static_cast<std::uint32_t>(map.pixelCount());
   g.m_keyOfPixel.resize(pixels);
   std::fill(g.m_keyOfPixel.begin(), g.m_keyOfPixel.end(), kNever);
-  core::Array<std::uint8_t> done(pixels);
-  std::fill(done.begin(), done.end(), std::uint8_t{0});
   BucketQueue queue(similarity == Similarity::Colour ? kMaxColourKey : AngleKeys::kMaxKey);
   const StepCost cost(dataset, map, similarity);
   g.m_order.reserve(pixels);
@@ -151,8 +149,10 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
       } else if (!queue.pop(key, u)) {
         break;
       }
-      if (done[u]) continue;  // reached at a lower key since
-      done[u] = 1;
+      // A pixel's key only falls and it is queued once per key, so an entry whose key is not the
+      // pixel's is stale (it was reached lower since), and no pixel is taken twice. Taken pixels
+      // need no flag either: their key is at most the current one, so no step can lower it.
+      if (g.m_keyOfPixel[u] != key) continue;
       g.m_order.push_back(u);
       g.m_keys.push_back(key);
       const std::uint32_t ur = u / cols, uc = u % cols;
@@ -163,7 +163,7 @@ core::Result<RegionGrowth> RegionGrowth::grow(const core::Dataset& dataset, std:
           if (r < 0 || c < 0 || r >= rows || c >= cols) continue;
         }
         const auto v = static_cast<std::uint32_t>(std::int64_t{u} + offsets[n]);
-        if (done[v]) continue;
+        if (g.m_keyOfPixel[v] <= key) continue;  // taken, or already reached as cheaply as possible
         const std::uint32_t step = cost(u, v);
         if (step == kNever) continue;
         const std::uint32_t k = std::max(key, step);

@@ -47,6 +47,7 @@ pcan_add_test(simulation_tests simulation LIBS pcan_simulation pcan_io SOURCES
 pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOURCES
   selection/object_selection_test.cpp
   selection/region_growing_test.cpp
+  selection/scan_completion_test.cpp
   selection/screen_selection_test.cpp
   selection/shape_selection_test.cpp
 )

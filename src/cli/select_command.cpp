@@ -6,8 +6,10 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,8 +22,10 @@
 #include "io/dataset_io.h"
 #include "selection/pixel_selection.h"
 #include "selection/region_growing.h"
+#include "selection/scan_completion.h"
 #include "selection/screen_selection.h"
 #include "selection/shape_selection.h"
+#include "spatial/kd_tree.h"
 #include "spatial/octree.h"
 
 namespace pcan::cli {
@@ -39,7 +43,7 @@ struct SelectOptions {
   std::string seed, mode = "colour", pixel;
   double threshold = 0;
   // frustum, lasso, point
-  std::string camera, rect, polygon, at, depth, path;
+  std::string camera, rect, polygon, at, depth, path, ids;
   double brushRadius = 10;
   bool through = false;
   double pointSize = 3, depthTolerance = 0.05, tolerance = 4;
@@ -186,6 +190,41 @@ int runScreen(const SelectOptions& o, const std::string& tool) {
   return 0;
 }
 
+// The ids of an --ids file: one whole number per line (what `select` prints), blank lines allowed.
+core::Result<std::vector<std::uint32_t>> readIds(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return core::makeError(core::ErrorCode::IoFailure, "cannot open the id list", path);
+  std::vector<std::uint32_t> ids;
+  std::string line;
+  for (std::uint64_t number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::uint32_t id = 0;
+    const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), id);
+    if (error != std::errc() || end != line.data() + line.size()) {
+      return core::makeLineError(core::ErrorCode::Malformed, "'" + line + "' is not a point id", path, number);
+    }
+    ids.push_back(id);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+int runComplete(const SelectOptions& o) {
+  auto ids = readIds(o.ids);
+  if (!ids) return reportError(ids.error());
+  TerminalProgress progress(o.quiet);
+  auto d = load(o, true, progress);
+  if (!d) return reportError(d.error());
+  const core::PointCloud& cloud = d.value().cloud;
+  const spatial::KdTree tree(cloud);
+  auto completed = selection::completeAcrossScans(cloud, tree, ids.value());
+  if (!completed) return reportError(completed.error());
+  print(o, completed.value(), nullptr, nullptr);
+  return 0;
+}
+
 int runPixel(const SelectOptions& o) {
   std::array<double, 2> at{};
   if (!parseNumberList(o.pixel, at) || at[0] < 0 || at[1] < 0 || at[0] > 4e9 || at[1] > 4e9 ||
@@ -243,6 +282,12 @@ void addSelectCommand(CLI::App& app, int& exitCode) {
   region->add_option("--threshold", o->threshold, "RGB units or degrees")->required()->check(CLI::NonNegativeNumber);
   common(region);
   region->callback([o, &exitCode] { exitCode = runRegion(*o); });
+
+  CLI::App* complete =
+      select->add_subcommand("complete", "Add the other scans' points on the same surface as the listed points");
+  complete->add_option("--ids", o->ids, "File of point ids, one per line (what select prints)")->required();
+  common(complete);
+  complete->callback([o, &exitCode] { exitCode = runComplete(*o); });
 
   CLI::App* pixel =
       select->add_subcommand("pixel", "The point of one pixel of a scan's panoramic map (or the invalid pixel)");

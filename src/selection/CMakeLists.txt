@@ -4,6 +4,7 @@ add_library(pcan_selection
   object_selection.cpp
   pixel_selection.cpp
   region_growing.cpp
+  scan_completion.cpp
   screen_selection.cpp
   shape_selection.cpp
   sort_ids.cpp

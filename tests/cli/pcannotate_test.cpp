@@ -331,5 +331,23 @@ TEST(Pcannotate, SelectPixelGivesItsPointOrTheInvalidPixel) {
   EXPECT_EQ(run("select pixel --pixel 3,0 " + file).status, 1);
 }
 
+TEST(Pcannotate, SelectCompleteReadsAnIdListAndNamesItsBadLines) {
+  test::TempDir dir;
+  const std::string sim = dir.path("room");
+  ASSERT_EQ(run("simulate -o " + sim + " --scans 2 --rows 120 --cols 240 -q").status, 0);
+  const std::string scans = " " + sim + "/scan_0.ptx " + sim + "/scan_1.ptx";
+  // A region on the floor below scanner 0, then its completion: only more points.
+  const auto region = run("select region --seed 10,120 --threshold 30 -q" + scans);
+  ASSERT_EQ(region.status, 0) << region.output;
+  test::writeBytes(dir.path("ids.txt"), region.output);
+  const auto completed = run("select complete --ids " + dir.path("ids.txt") + " -q" + scans);
+  ASSERT_EQ(completed.status, 0) << completed.output;
+  EXPECT_GT(completed.output.size(), region.output.size());
+  test::writeBytes(dir.path("bad.txt"), "12\n\nseven\n");
+  const auto bad = run("select complete --ids " + dir.path("bad.txt") + scans);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find(dir.path("bad.txt") + ":3: 'seven' is not a point id"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace pcan::cli

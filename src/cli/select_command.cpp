@@ -42,7 +42,7 @@ struct SelectOptions {
   std::size_t scan = 0;
   std::string seed, mode = "colour", pixel;
   double threshold = 0;
-  // frustum, lasso, point
+  // frustum, lasso, brush, point; complete
   std::string camera, rect, polygon, at, depth, path, ids;
   double brushRadius = 10;
   bool through = false;

@@ -1,5 +1,6 @@
 #include "selection/camera.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
 
@@ -17,6 +18,24 @@ core::Status Camera::validate() const {
     return core::makeError(core::ErrorCode::InvalidValue, "camera: the view-projection matrix is singular");
   }
   return {};
+}
+
+Eigen::Vector3d moveInViewPlane(const Camera& camera, const Eigen::Vector3d& point, double dxPx, double dyPx) {
+  const Eigen::Matrix4d viewProjection = camera.projection * camera.view;
+  const Eigen::Vector4d clip = viewProjection * point.homogeneous();
+  if (!(clip.w() > 0) || camera.width < 1 || camera.height < 1) return point;
+  // Same normalised depth (so the same distance in front of the camera), new screen position.
+  Eigen::Vector4d ndc = clip / clip.w();
+  ndc.x() += 2.0 * dxPx / camera.width;
+  ndc.y() -= 2.0 * dyPx / camera.height;  // screen y points down
+  const Eigen::Vector4d moved = viewProjection.inverse() * ndc;
+  return moved.head<3>() / moved.w();
+}
+
+Eigen::Vector3d moveAlongView(const Camera& camera, const Eigen::Vector3d& point, double metres) {
+  // The view matrix's third row is the camera's +z axis in the global frame; it looks down -z.
+  const Eigen::Vector3d backward = camera.view.block<1, 3>(2, 0).transpose();
+  return point - metres * backward.normalized();
 }
 
 Projector::Projector(const Camera& camera, const core::PointCloud& cloud)

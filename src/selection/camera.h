@@ -23,6 +23,14 @@ struct Camera {
   [[nodiscard]] core::Status validate() const;
 };
 
+// Moving a selection sphere's centre (issue 4, tool 2), global frame. moveInViewPlane: as a drag of
+// (dx, dy) pixels moves it on screen, in the plane through it parallel to the screen, so it stays
+// under the cursor (unchanged when it is behind the camera). moveAlongView: along the camera's
+// viewing direction by `metres` (positive: away from the camera).
+[[nodiscard]] Eigen::Vector3d moveInViewPlane(const Camera& camera, const Eigen::Vector3d& point, double dxPx,
+                                              double dyPx);
+[[nodiscard]] Eigen::Vector3d moveAlongView(const Camera& camera, const Eigen::Vector3d& point, double metres);
+
 // A point on screen: pixel coordinates and the distance in front of the camera (eye-space -z).
 struct ScreenPoint {
   double x, y, depth;

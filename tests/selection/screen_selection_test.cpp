@@ -110,6 +110,28 @@ TEST(ScreenSelection, ProjectorMatchesAWorkedExample) {
   EXPECT_FALSE(p.project({0, -5, 0}));  // behind
 }
 
+// A sphere's centre dragged on screen stays under the cursor at the same depth; pushed along the
+// view it moves straight away from the camera.
+TEST(ScreenSelection, SphereCentreFollowsTheCursorAndTheViewAxis) {
+  core::PointCloud c;  // origin 0: local = global for the projector
+  const Camera cam = sceneCamera(c);
+  const Projector p(cam, c);
+  const Eigen::Vector3d start(0.7, 4.0, 1.2);
+  const auto at = [&](const Eigen::Vector3d& g) {
+    return p.project({static_cast<float>(g.x()), static_cast<float>(g.y()), static_cast<float>(g.z())}).value();
+  };
+  const ScreenPoint before = at(start);
+  const Eigen::Vector3d dragged = moveInViewPlane(cam, start, 25, -12);
+  const ScreenPoint after = at(dragged);
+  EXPECT_NEAR(after.x, before.x + 25, 1e-3);
+  EXPECT_NEAR(after.y, before.y - 12, 1e-3);
+  EXPECT_NEAR(after.depth, before.depth, 1e-5);
+  const Eigen::Vector3d pushed = moveAlongView(cam, start, 2.0);
+  EXPECT_NEAR(at(pushed).depth, before.depth + 2.0, 1e-5);
+  EXPECT_NEAR((pushed - start).norm(), 2.0, 1e-12);
+  EXPECT_EQ(moveInViewPlane(cam, Eigen::Vector3d(0, -10, 1.5), 5, 5), Eigen::Vector3d(0, -10, 1.5));  // behind
+}
+
 TEST(ScreenSelection, RectangleMatchesBruteForceVisibleAndThrough) {
   const core::PointCloud c = makeScene(1);
   const spatial::Octree tree(c);

@@ -118,6 +118,33 @@ void BM_OneClickFloor(benchmark::State& state) {
 }
 BENCHMARK(BM_OneClickFloor)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same click over a neighbour graph kept for the cloud (built once, untimed here; its build is
+// the next benchmark).
+void BM_OneClickFloorGraph(benchmark::State& state) {
+  const Panorama& p = panorama();
+  static const spatial::KdTree tree(p.dataset.cloud);
+  static const spatial::NeighbourGraph graph(tree, 16);
+  const std::int32_t seed = p.dataset.maps[0].pointIndex[p.seedRow * p.dataset.maps[0].cols + p.seedCol];
+  std::size_t selected = 0;
+  for (auto _ : state) {
+    selected = selection::selectSmoothRegion(p.dataset.cloud, graph, static_cast<std::uint32_t>(seed)).value().size();
+    benchmark::DoNotOptimize(selected);
+  }
+  state.counters["selected"] = static_cast<double>(selected);
+}
+BENCHMARK(BM_OneClickFloorGraph)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_NeighbourGraphBuild(benchmark::State& state) {
+  const Panorama& p = panorama();
+  static const spatial::KdTree tree(p.dataset.cloud);
+  for (auto _ : state) {
+    const spatial::NeighbourGraph graph(tree, 16);
+    benchmark::DoNotOptimize(graph.pointCount());
+  }
+  state.counters["points"] = static_cast<double>(p.dataset.cloud.pointCount());
+}
+BENCHMARK(BM_NeighbourGraphBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
 // Sphere and box selections on the 5 M point scene of octree_scene.h (origin at 0, so global =
 // local), each grown to hold about 200 000 points: the octree query and the sort of the ids that
 // selection's combine modes need. The octree is built once, as the GUI keeps it.

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/point_cloud.h"
 #include "spatial/kd_tree.h"
+#include "spatial/neighbour_graph.h"
 
 namespace pcan::selection {
 
@@ -28,6 +29,12 @@ struct SmoothGrowth {
 // Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
                                                                           const spatial::KdTree& tree,
+                                                                          std::uint32_t seed,
+                                                                          const SmoothGrowth& options = {});
+// The same over a neighbour graph kept for the cloud (its k replaces options.neighbours): each step
+// follows stored edges instead of querying the tree, for a click per mouse move.
+[[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
+                                                                          const spatial::NeighbourGraph& graph,
                                                                           std::uint32_t seed,
                                                                           const SmoothGrowth& options = {});
 

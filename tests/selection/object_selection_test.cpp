@@ -86,6 +86,30 @@ TEST(ObjectSelection, OneClickTakesTheFloor) {
   expectOneClickSelects("floor", 20000);
 }
 
+// The kept neighbour graph gives the same regions as tree queries (ties at the 16th place aside).
+TEST(ObjectSelection, TheNeighbourGraphGrowsTheSameRegions) {
+  const ScannedRoom& r = room();
+  const core::PointCloud& cloud = r.dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  const spatial::NeighbourGraph graph(tree, 16);
+  ASSERT_EQ(graph.pointCount(), cloud.pointCount());
+  for (std::uint32_t i = 0; i < cloud.pointCount(); i += 997) {  // each point's set equals knn()'s
+    const auto& p = cloud.positions[i];
+    auto expected = tree.knn({p.x, p.y, p.z}, 16);
+    std::vector<std::uint32_t> want, got(graph.neighbours(i).begin(), graph.neighbours(i).end());
+    for (const auto& n : expected) want.push_back(n.id);
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, want) << i;
+  }
+  for (std::uint32_t seed : {100u, static_cast<std::uint32_t>(cloud.pointCount() / 2)}) {
+    const auto a = selectSmoothRegion(cloud, tree, seed);
+    const auto b = selectSmoothRegion(cloud, graph, seed);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.value(), b.value());
+  }
+}
+
 TEST(ObjectSelection, RefusesBadInput) {
   const ScannedRoom& r = room();
   const spatial::KdTree tree(r.dataset.cloud);

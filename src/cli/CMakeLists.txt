@@ -1,5 +1,4 @@
 add_executable(pcannotate
-  camera_file.cpp
   convert_command.cpp
   info_command.cpp
   main.cpp

@@ -6,20 +6,19 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "cli/camera_file.h"
 #include "cli/commands.h"
 #include "cli/number_lists.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
+#include "io/selection/camera_file.h"
+#include "io/selection/id_list.h"
 #include "selection/pixel_selection.h"
 #include "selection/region_growing.h"
 #include "selection/scan_completion.h"
@@ -148,7 +147,7 @@ bool parsePairs(const std::string& text, std::vector<Eigen::Vector2d>& out, std:
 }
 
 int runScreen(const SelectOptions& o, const std::string& tool) {
-  auto camera = readCameraFile(o.camera);
+  auto camera = io::readCameraFile(o.camera);
   if (!camera) return reportError(camera.error());
   std::vector<Eigen::Vector2d> points;
   if (tool == "frustum" && (!parsePairs(o.rect, points, 2) || points.size() != 2)) {
@@ -190,29 +189,8 @@ int runScreen(const SelectOptions& o, const std::string& tool) {
   return 0;
 }
 
-// The ids of an --ids file: one whole number per line (what `select` prints), blank lines allowed.
-core::Result<std::vector<std::uint32_t>> readIds(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return core::makeError(core::ErrorCode::IoFailure, "cannot open the id list", path);
-  std::vector<std::uint32_t> ids;
-  std::string line;
-  for (std::uint64_t number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::uint32_t id = 0;
-    const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), id);
-    if (error != std::errc() || end != line.data() + line.size()) {
-      return core::makeLineError(core::ErrorCode::Malformed, "'" + line + "' is not a point id", path, number);
-    }
-    ids.push_back(id);
-  }
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  return ids;
-}
-
 int runComplete(const SelectOptions& o) {
-  auto ids = readIds(o.ids);
+  auto ids = io::readIdList(o.ids);
   if (!ids) return reportError(ids.error());
   TerminalProgress progress(o.quiet);
   auto d = load(o, true, progress);

@@ -14,5 +14,7 @@ add_library(pcan_io
   ply/ply_writer.cpp
   ptx/ptx_reader.cpp
   ptx/ptx_writer.cpp
+  selection/camera_file.cpp
+  selection/id_list.cpp
 )
-target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial PRIVATE TBB::tbb pcan_build_flags)
+target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection PRIVATE TBB::tbb pcan_build_flags)

@@ -1,10 +1,10 @@
-#include "cli/camera_file.h"
+#include "io/selection/camera_file.h"
 
 #include <cmath>
 
 #include "io/common/json_value.h"
 
-namespace pcan::cli {
+namespace pcan::io {
 
 namespace {
 
@@ -12,7 +12,7 @@ core::Error fileError(const std::string& path, const std::string& message) {
   return core::makeError(core::ErrorCode::Malformed, message, path);
 }
 
-bool readMatrix(const io::JsonValue* value, Eigen::Matrix4d& out) {
+bool readMatrix(const JsonValue* value, Eigen::Matrix4d& out) {
   const auto* rows = value ? value->asArray() : nullptr;
   if (!rows || rows->size() != 4) return false;
   for (int r = 0; r < 4; ++r) {
@@ -27,19 +27,16 @@ bool readMatrix(const io::JsonValue* value, Eigen::Matrix4d& out) {
   return true;
 }
 
-bool readPixels(const io::JsonValue* value, int& out) {
+bool readPixels(const JsonValue* value, int& out) {
   const double* v = value ? value->asNumber() : nullptr;
   if (!v || !(*v >= 1 && *v <= 65536) || *v != std::floor(*v)) return false;
   out = static_cast<int>(*v);
   return true;
 }
 
-}  // namespace
-
-core::Result<selection::Camera> readCameraFile(const std::string& path) {
-  auto json = io::readJsonFile(path);
+core::Result<selection::Camera> cameraFromJson(const core::Result<JsonValue>& json, const std::string& path) {
   if (!json) return json.error();
-  const io::JsonValue& root = json.value();
+  const JsonValue& root = json.value();
   if (!root.asObject()) return fileError(path, "a camera file is a JSON object");
   selection::Camera camera;
   if (!readMatrix(root.find("view"), camera.view)) {
@@ -55,4 +52,14 @@ core::Result<selection::Camera> readCameraFile(const std::string& path) {
   return camera;
 }
 
-}  // namespace pcan::cli
+}  // namespace
+
+core::Result<selection::Camera> parseCameraJson(std::string_view text, const std::string& name) {
+  return cameraFromJson(parseJson(text, name), name);
+}
+
+core::Result<selection::Camera> readCameraFile(const std::string& path) {
+  return cameraFromJson(readJsonFile(path), path);
+}
+
+}  // namespace pcan::io

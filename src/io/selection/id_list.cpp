@@ -1,0 +1,42 @@
+#include "io/selection/id_list.h"
+
+#include <algorithm>
+#include <charconv>
+#include <string>
+
+#include "io/common/mapped_file.h"
+
+namespace pcan::io {
+
+core::Result<std::vector<std::uint32_t>> parseIdList(std::string_view text, const std::string& name) {
+  std::vector<std::uint32_t> ids;
+  std::uint64_t number = 0;
+  while (!text.empty()) {
+    ++number;
+    const std::size_t end = std::min(text.find('\n'), text.size());
+    std::string_view line = text.substr(0, end);
+    text.remove_prefix(std::min(text.size(), end + 1));
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    std::uint32_t id = 0;
+    const auto [stop, error] = std::from_chars(line.data(), line.data() + line.size(), id);
+    if (error != std::errc() || stop != line.data() + line.size()) {
+      std::string message = "'";  // appended piece by piece: GCC 12 warns (-Wrestrict) on a chain of +
+      message += line;
+      message += "' is not a point id";
+      return core::makeLineError(core::ErrorCode::Malformed, std::move(message), name, number);
+    }
+    ids.push_back(id);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+core::Result<std::vector<std::uint32_t>> readIdList(const std::string& path) {
+  auto file = MappedFile::open(path);
+  if (!file) return file.error();
+  return parseIdList(std::string_view(file.value().data(), file.value().size()), path);
+}
+
+}  // namespace pcan::io

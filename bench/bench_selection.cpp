@@ -104,44 +104,46 @@ void BM_RegionSelectionAt(benchmark::State& state) {
 BENCHMARK(BM_RegionSelectionAt)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One click on the floor of the same panorama's 2.6 M points (the largest smooth surface of the
-// room): smooth-surface growth over the k-d tree, built beforehand as the GUI keeps it.
-void BM_OneClickFloor(benchmark::State& state) {
+// room): smooth-surface growth over the panorama's k-d tree or its neighbour graph, each built
+// once beforehand, as the GUI keeps them.
+const spatial::KdTree& panoramaTree() {
+  static const spatial::KdTree tree(panorama().dataset.cloud);
+  return tree;
+}
+const spatial::NeighbourGraph& panoramaGraph() {
+  static const spatial::NeighbourGraph graph(panoramaTree(), 16);
+  return graph;
+}
+
+template <typename Index>
+void clickFloor(benchmark::State& state, const Index& index) {
   const Panorama& p = panorama();
-  static const spatial::KdTree tree(p.dataset.cloud);
   const std::int32_t seed = p.dataset.maps[0].pointIndex[p.seedRow * p.dataset.maps[0].cols + p.seedCol];
   std::size_t selected = 0;
   for (auto _ : state) {
-    selected = selection::selectSmoothRegion(p.dataset.cloud, tree, static_cast<std::uint32_t>(seed)).value().size();
+    selected = selection::selectSmoothRegion(p.dataset.cloud, index, static_cast<std::uint32_t>(seed)).value().size();
     benchmark::DoNotOptimize(selected);
   }
   state.counters["selected"] = static_cast<double>(selected);
 }
+
+void BM_OneClickFloor(benchmark::State& state) {
+  clickFloor(state, panoramaTree());
+}
 BENCHMARK(BM_OneClickFloor)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same click over a neighbour graph kept for the cloud (built once, untimed here; its build is
-// the next benchmark).
+// The same click over the kept neighbour graph (its build is the next benchmark).
 void BM_OneClickFloorGraph(benchmark::State& state) {
-  const Panorama& p = panorama();
-  static const spatial::KdTree tree(p.dataset.cloud);
-  static const spatial::NeighbourGraph graph(tree, 16);
-  const std::int32_t seed = p.dataset.maps[0].pointIndex[p.seedRow * p.dataset.maps[0].cols + p.seedCol];
-  std::size_t selected = 0;
-  for (auto _ : state) {
-    selected = selection::selectSmoothRegion(p.dataset.cloud, graph, static_cast<std::uint32_t>(seed)).value().size();
-    benchmark::DoNotOptimize(selected);
-  }
-  state.counters["selected"] = static_cast<double>(selected);
+  clickFloor(state, panoramaGraph());
 }
 BENCHMARK(BM_OneClickFloorGraph)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_NeighbourGraphBuild(benchmark::State& state) {
-  const Panorama& p = panorama();
-  static const spatial::KdTree tree(p.dataset.cloud);
   for (auto _ : state) {
-    const spatial::NeighbourGraph graph(tree, 16);
+    const spatial::NeighbourGraph graph(panoramaTree(), 16);
     benchmark::DoNotOptimize(graph.pointCount());
   }
-  state.counters["points"] = static_cast<double>(p.dataset.cloud.pointCount());
+  state.counters["points"] = static_cast<double>(panorama().dataset.cloud.pointCount());
 }
 BENCHMARK(BM_NeighbourGraphBuild)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
@@ -202,25 +204,7 @@ BENCHMARK(BM_SelectBox200k)->Unit(benchmark::kMillisecond)->UseRealTime();
 // the GUI's): a lasso of the whole screen (a 16-gon inside the viewport's border) and a rectangle
 // grown around the centre to about 200 000 points, both visible points only, then through.
 selection::Camera sceneCamera() {
-  const Eigen::Vector3d eye(1, 1, 1.6), target(10, 6, 0.5);
-  const Eigen::Vector3d f = (target - eye).normalized(), s = f.cross(Eigen::Vector3d::UnitZ()).normalized(),
-                        u = s.cross(f);
-  selection::Camera c;
-  c.view.setIdentity();
-  c.view.block<1, 3>(0, 0) = s.transpose();
-  c.view.block<1, 3>(1, 0) = u.transpose();
-  c.view.block<1, 3>(2, 0) = -f.transpose();
-  c.view.block<3, 1>(0, 3) = -c.view.block<3, 3>(0, 0) * eye;
-  const double t = 1.0 / std::tan(35.0 * 3.14159265358979 / 180.0), near = 0.1, far = 100;
-  c.width = 1280;
-  c.height = 720;
-  c.projection.setZero();
-  c.projection(0, 0) = t * c.height / c.width;
-  c.projection(1, 1) = t;
-  c.projection(2, 2) = -(far + near) / (far - near);
-  c.projection(2, 3) = -2 * far * near / (far - near);
-  c.projection(3, 2) = -1;
-  return c;
+  return selection::Camera::lookingAt({1, 1, 1.6}, {10, 6, 0.5}, 70, 1280, 720);
 }
 
 void BM_LassoWholeScreen(benchmark::State& state) {

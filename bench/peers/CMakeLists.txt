@@ -27,12 +27,14 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_executable(bench_normals_peers bench_normals_peers.cpp)
 target_link_libraries(bench_normals_peers PRIVATE pcan_spatial pcan_io pcl_common pcl_features pcl_search pcl_kdtree
                       Open3D::Open3D CGAL::CGAL CGAL::TBB_support TBB::tbb OpenMP::OpenMP_CXX pcan_build_flags)
+target_include_directories(bench_normals_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_normals_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # Raw nanoflann, the k-d tree our own replaced (kd_tree_build.cpp says why), for comparison.
 find_package(nanoflann REQUIRED)
 add_executable(bench_kdtree_peers bench_kdtree_peers.cpp)
 target_link_libraries(bench_kdtree_peers PRIVATE pcan_spatial pcan_io pcl_common pcl_kdtree Open3D::Open3D
                       nanoflann::nanoflann TBB::tbb pcan_build_flags)
+target_include_directories(bench_kdtree_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_kdtree_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # bench_octree_peers: our Octree against PCL's OctreePointCloudSearch (docs/performance.md).

@@ -52,6 +52,7 @@
 #include <vector>
 
 #include "io/ply/ply_reader.h"
+#include "peers/pcl_cloud.h"
 #include "spatial/kd_tree.h"
 
 namespace {
@@ -164,12 +165,7 @@ std::vector<Contender> contenders() {
        [](int leafSize) { return leafSize; }},
       {"pcl",
        [](Input& in) {
-         auto c = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-         c->resize(in.cloud->pointCount());
-         for (std::size_t i = 0; i < in.cloud->pointCount(); ++i) {
-           const auto& p = in.cloud->positions[i];
-           (*c)[i] = pcl::PointXYZ(p.x, p.y, p.z);
-         }
+         auto c = pcan::bench::toPclCloud(*in.cloud);
          in.pclCloud = c;
        },
        [](Input& in, std::size_t k, int) {

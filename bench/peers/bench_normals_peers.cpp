@@ -75,6 +75,7 @@
 
 #include "io/common/atomic_file.h"
 #include "io/ply/ply_reader.h"
+#include "peers/pcl_cloud.h"
 #include "spatial/kd_tree.h"
 #include "spatial/normal_estimation.h"
 
@@ -201,12 +202,7 @@ std::vector<Peer> peers() {
       {"pcl",
        [](Input& in) {
          const auto& cloud = in.dataset.cloud;
-         in.pclCloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-         in.pclCloud->resize(cloud.pointCount());
-         for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
-           const auto& p = cloud.positions[i];
-           (*in.pclCloud)[i] = pcl::PointXYZ(p.x, p.y, p.z);
-         }
+         in.pclCloud = pcan::bench::toPclCloud(cloud);
        },
        [](Input& in, const Settings& s, std::vector<float>* normals) -> std::optional<Timing> {
          auto start = Clock::now();

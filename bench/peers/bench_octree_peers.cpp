@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "octree_scene.h"
+#include "peers/pcl_cloud.h"
 #include "spatial/octree.h"
 
 namespace {
@@ -117,12 +118,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> expected = ours;
   std::sort(expected.begin(), expected.end());
 
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pclCloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pclCloud->resize(cloud.pointCount());
-  for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
-    const auto& p = cloud.positions[i];
-    (*pclCloud)[i] = pcl::PointXYZ(p.x, p.y, p.z);
-  }
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr pclCloud = pcan::bench::toPclCloud(cloud);
   using PclOctree = pcl::octree::OctreePointCloudSearch<pcl::PointXYZ>;
   for (const bool withBox : {false, true}) {
     for (const double resolution : options.resolutions) {

@@ -50,7 +50,9 @@ struct Loader {
   std::function<std::optional<std::size_t>(const std::string&, std::shared_ptr<void>& keep)> load;
 };
 
-bool isPtx(const std::string& path) { return path.size() > 4 && path.substr(path.size() - 4) == ".ptx"; }
+bool isPtx(const std::string& path) {
+  return path.size() > 4 && path.substr(path.size() - 4) == ".ptx";
+}
 
 std::vector<Loader> loaders() {
   return {
@@ -97,7 +99,8 @@ std::vector<Loader> loaders() {
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
          if (isPtx(path)) return std::nullopt;
          auto cloud = std::make_shared<open3d::geometry::PointCloud>();
-         if (!open3d::io::ReadPointCloud(path, *cloud) || !cloud->HasNormals() || !cloud->HasColors()) return std::nullopt;
+         if (!open3d::io::ReadPointCloud(path, *cloud) || !cloud->HasNormals() || !cloud->HasColors())
+           return std::nullopt;
          keep = cloud;
          return cloud->points_.size();
        }},
@@ -169,18 +172,20 @@ int main(int argc, char** argv) {
 
   if (tsv) {
     for (const auto& r : rows) {
-      if (r.points) std::printf("%s\t%s\t%zu\t%.6f\t%.6f\n", r.file.c_str(), r.loader.c_str(), *r.points, r.first, r.best);
+      if (r.points)
+        std::printf("%s\t%s\t%zu\t%.6f\t%.6f\n", r.file.c_str(), r.loader.c_str(), *r.points, r.first, r.best);
     }
     return 0;
   }
-  std::printf("| file | loader | points | first (s) | best of %d (s) | Mpoints/s |\n|---|---|---:|---:|---:|---:|\n", runs);
+  std::printf("| file | loader | points | first (s) | best of %d (s) | Mpoints/s |\n|---|---|---:|---:|---:|---:|\n",
+              runs);
   for (const auto& r : rows) {
     if (!r.points) {
       std::printf("| %s | %s | - | - | - | - |\n", r.file.c_str(), r.loader.c_str());
       continue;
     }
-    std::printf("| %s | %s | %zu | %.4f | %.4f | %.1f |\n", r.file.c_str(), r.loader.c_str(), *r.points, r.first, r.best,
-                static_cast<double>(*r.points) / r.best / 1e6);
+    std::printf("| %s | %s | %zu | %.4f | %.4f | %.1f |\n", r.file.c_str(), r.loader.c_str(), *r.points, r.first,
+                r.best, static_cast<double>(*r.points) / r.best / 1e6);
   }
   return 0;
 }

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "octree_scene.h"
+#include "peers/pcl_cloud.h"
 #include "selection/shape_selection.h"
 
 namespace {
@@ -93,12 +94,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---:|---:|---:|---:|\n");
   std::printf("| pcan (octree, sorted ids) | %.3f | %.3f | 1.0 | 1.0 |\n", oursSphere * 1e3, oursBox * 1e3);
 
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pclCloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pclCloud->resize(cloud.pointCount());
-  for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
-    const auto& p = cloud.positions[i];
-    (*pclCloud)[i] = pcl::PointXYZ(p.x, p.y, p.z);
-  }
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr pclCloud = bench::toPclCloud(cloud);
   for (const double resolution : {0.1, 0.2, 0.5, 1.0}) {
     pcl::octree::OctreePointCloudSearch<pcl::PointXYZ> tree(resolution);
     tree.setInputCloud(pclCloud);

@@ -79,13 +79,26 @@ void print(const SelectOptions& o, const std::vector<std::uint32_t>& points,
   std::fputs(out.c_str(), stdout);
 }
 
-core::Result<core::Dataset> load(const SelectOptions& o, bool needNormals, TerminalProgress& progress) {
+core::Result<core::Dataset> load(const SelectOptions& o, bool needNormals) {
+  TerminalProgress progress(o.quiet);
   io::LoadOptions load;
   load.normals = needNormals ? io::NormalsOnLoad::WhenMissing : io::NormalsOnLoad::Skip;
   load.progress = &progress;
   auto d = io::loadDataset(o.inputs, load);
   progress.finish();
   return d;
+}
+
+// "ROW,COL" of a panoramic map: whole numbers within 32 bits.
+bool parsePixel(const std::string& text, std::uint32_t& row, std::uint32_t& col) {
+  std::array<double, 2> v{};
+  if (!parseNumberList(text, v)) return false;
+  for (double x : v) {
+    if (x < 0 || x > 4e9 || x != std::floor(x)) return false;
+  }
+  row = static_cast<std::uint32_t>(v[0]);
+  col = static_cast<std::uint32_t>(v[1]);
+  return true;
 }
 
 int runShape(const SelectOptions& o, const std::string& tool) {
@@ -103,8 +116,7 @@ int runShape(const SelectOptions& o, const std::string& tool) {
     for (int c = 0; c < 3; ++c) axes.col(c) = Eigen::Vector3d(a[3 * c], a[3 * c + 1], a[3 * c + 2]);
     if (!(axes.transpose() * axes).isIdentity(1e-6)) return usage("--axes must be three orthogonal unit vectors");
   }
-  TerminalProgress progress(o.quiet);
-  auto d = load(o, false, progress);
+  auto d = load(o, false);
   if (!d) return reportError(d.error());
   const core::PointCloud& cloud = d.value().cloud;
   const spatial::Octree tree(cloud);
@@ -117,17 +129,12 @@ int runShape(const SelectOptions& o, const std::string& tool) {
 }
 
 int runRegion(const SelectOptions& o) {
-  std::array<double, 2> seed{};
-  if (!parseNumberList(o.seed, seed) || seed[0] < 0 || seed[1] < 0 || seed[0] > 4e9 || seed[1] > 4e9 ||
-      seed[0] != std::floor(seed[0]) || seed[1] != std::floor(seed[1])) {
-    return usage("--seed must be ROW,COL (whole numbers)");
-  }
+  std::uint32_t row = 0, col = 0;
+  if (!parsePixel(o.seed, row, col)) return usage("--seed must be ROW,COL (whole numbers)");
   if (o.mode != "colour" && o.mode != "normal") return usage("--mode must be colour or normal");
   const auto similarity = o.mode == "colour" ? selection::Similarity::Colour : selection::Similarity::Normal;
-  TerminalProgress progress(o.quiet);
-  auto d = load(o, similarity == selection::Similarity::Normal, progress);
+  auto d = load(o, similarity == selection::Similarity::Normal);
   if (!d) return reportError(d.error());
-  const auto row = static_cast<std::uint32_t>(seed[0]), col = static_cast<std::uint32_t>(seed[1]);
   auto g = selection::RegionGrowth::grow(d.value(), o.scan, row, col, similarity);
   if (!g) return reportError(g.error());
   const selection::PixelSelection s = g.value().at(o.threshold);
@@ -167,8 +174,7 @@ int runScreen(const SelectOptions& o, const std::string& tool) {
     if (!parseNumberList(o.depth, range) || range[0] > range[1]) return usage("--depth must be NEAR,FAR (metres)");
     screen.depthRange = std::pair{range[0], range[1]};
   }
-  TerminalProgress progress(o.quiet);
-  auto d = load(o, false, progress);
+  auto d = load(o, false);
   if (!d) return reportError(d.error());
   const core::PointCloud& cloud = d.value().cloud;
   const spatial::Octree tree(cloud);
@@ -192,8 +198,7 @@ int runScreen(const SelectOptions& o, const std::string& tool) {
 int runComplete(const SelectOptions& o) {
   auto ids = io::readIdList(o.ids);
   if (!ids) return reportError(ids.error());
-  TerminalProgress progress(o.quiet);
-  auto d = load(o, true, progress);
+  auto d = load(o, true);
   if (!d) return reportError(d.error());
   const core::PointCloud& cloud = d.value().cloud;
   const spatial::KdTree tree(cloud);
@@ -204,16 +209,11 @@ int runComplete(const SelectOptions& o) {
 }
 
 int runPixel(const SelectOptions& o) {
-  std::array<double, 2> at{};
-  if (!parseNumberList(o.pixel, at) || at[0] < 0 || at[1] < 0 || at[0] > 4e9 || at[1] > 4e9 ||
-      at[0] != std::floor(at[0]) || at[1] != std::floor(at[1])) {
-    return usage("--pixel must be ROW,COL (whole numbers)");
-  }
-  TerminalProgress progress(o.quiet);
-  auto d = load(o, false, progress);
+  std::uint32_t row = 0, col = 0;
+  if (!parsePixel(o.pixel, row, col)) return usage("--pixel must be ROW,COL (whole numbers)");
+  auto d = load(o, false);
   if (!d) return reportError(d.error());
-  auto p = selection::pixelSelection(d.value(), o.scan, static_cast<std::uint32_t>(at[0]),
-                                     static_cast<std::uint32_t>(at[1]));
+  auto p = selection::pixelSelection(d.value(), o.scan, row, col);
   if (!p) return reportError(p.error());
   print(o, p.value().points, &p.value().invalidPixels, &d.value().maps[o.scan]);
   return 0;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
+#include <numbers>
 
 namespace pcan::selection {
 
@@ -18,6 +19,29 @@ core::Status Camera::validate() const {
     return core::makeError(core::ErrorCode::InvalidValue, "camera: the view-projection matrix is singular");
   }
   return {};
+}
+
+Camera Camera::lookingAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fovYDeg, int width,
+                         int height, double nearM, double farM) {
+  const Eigen::Vector3d f = (target - eye).normalized();
+  const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Camera c;
+  c.view.setIdentity();
+  c.view.block<1, 3>(0, 0) = s.transpose();
+  c.view.block<1, 3>(1, 0) = u.transpose();
+  c.view.block<1, 3>(2, 0) = -f.transpose();
+  c.view.block<3, 1>(0, 3) = -c.view.block<3, 3>(0, 0) * eye;
+  const double t = 1.0 / std::tan(fovYDeg * std::numbers::pi / 360.0);
+  c.projection.setZero();
+  c.projection(0, 0) = t * height / width;
+  c.projection(1, 1) = t;
+  c.projection(2, 2) = -(farM + nearM) / (farM - nearM);
+  c.projection(2, 3) = -2 * farM * nearM / (farM - nearM);
+  c.projection(3, 2) = -1;
+  c.width = width;
+  c.height = height;
+  return c;
 }
 
 Eigen::Vector3d moveInViewPlane(const Camera& camera, const Eigen::Vector3d& point, double dxPx, double dyPx) {

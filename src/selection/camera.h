@@ -21,6 +21,11 @@ struct Camera {
 
   // Finite matrices, an invertible view-projection and a viewport of at least 1 x 1.
   [[nodiscard]] core::Status validate() const;
+
+  // A perspective camera at `eye` looking at `target` with +z up (OpenGL's lookAt and
+  // perspective), the vertical field of view in degrees and the near/far planes in metres.
+  [[nodiscard]] static Camera lookingAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fovYDeg,
+                                        int width, int height, double nearM = 0.1, double farM = 100);
 };
 
 // Moving a selection sphere's centre (issue 4, tool 2), global frame. moveInViewPlane: as a drag of

@@ -4,53 +4,26 @@
 
 #include <algorithm>
 #include <map>
-#include <set>
 
-#include "simulation/room_scene.h"
-#include "simulation/scan_simulator.h"
-#include "spatial/normal_estimation.h"
+#include "simulated_room.h"
 
 namespace pcan::selection {
 namespace {
 
-// One simulated scan with normals, and every point's true instance and class.
-struct ScannedRoom {
-  simulation::Scene scene = simulation::makeFurnishedRoom(1);
-  core::Dataset dataset;
-  std::vector<std::uint32_t> instanceOfPoint;
-  std::map<std::uint32_t, std::string> classOf;
-  ScannedRoom() {
-    simulation::ScanSettings s;
-    s.rows = 400;
-    s.cols = 800;
-    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(1, 1), s);
-    dataset = std::move(sim.value().dataset);
-    const core::PanoramicMap& m = dataset.maps[0];
-    instanceOfPoint.resize(dataset.cloud.pointCount());
-    for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
-      if (m.pointIndex[pixel] < 0) continue;
-      instanceOfPoint[static_cast<std::size_t>(m.pointIndex[pixel])] =
-          sim.value().pixelInstances[0][(pixel % m.cols) * m.rows + pixel / m.cols];
-    }
-    for (const auto& surface : scene.surfaces()) classOf[surface.instanceId] = surface.className;
-    (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});
-  }
-};
-
-const ScannedRoom& room() {
-  static const ScannedRoom r;
+const test::SimulatedRoom& room() {
+  static const test::SimulatedRoom r(1, 400, 800, true);
   return r;
 }
 
 // For each instance of `className` with at least minPoints points: a click on its point nearest
 // its centroid must select at least 95 % of it and nothing else beyond 1 % of the selection.
 void expectOneClickSelects(const std::string& className, std::size_t minPoints) {
-  const ScannedRoom& r = room();
+  const test::SimulatedRoom& r = room();
   const core::PointCloud& cloud = r.dataset.cloud;
   const spatial::KdTree tree(cloud);
   std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
   for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
-    if (r.classOf.at(r.instanceOfPoint[i]) == className) pointsOf[r.instanceOfPoint[i]].push_back(i);
+    if (r.classOfPoint[i] == className) pointsOf[r.instanceOfPoint[i]].push_back(i);
   }
   int tested = 0;
   for (const auto& [instance, points] : pointsOf) {
@@ -88,7 +61,7 @@ TEST(ObjectSelection, OneClickTakesTheFloor) {
 
 // The kept neighbour graph gives the same regions as tree queries (ties at the 16th place aside).
 TEST(ObjectSelection, TheNeighbourGraphGrowsTheSameRegions) {
-  const ScannedRoom& r = room();
+  const test::SimulatedRoom& r = room();
   const core::PointCloud& cloud = r.dataset.cloud;
   const spatial::KdTree tree(cloud);
   const spatial::NeighbourGraph graph(tree, 16);
@@ -111,7 +84,7 @@ TEST(ObjectSelection, TheNeighbourGraphGrowsTheSameRegions) {
 }
 
 TEST(ObjectSelection, RefusesBadInput) {
-  const ScannedRoom& r = room();
+  const test::SimulatedRoom& r = room();
   const spatial::KdTree tree(r.dataset.cloud);
   EXPECT_FALSE(
       selectSmoothRegion(r.dataset.cloud, tree, static_cast<std::uint32_t>(r.dataset.cloud.pointCount())).ok());

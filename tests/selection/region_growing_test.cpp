@@ -11,8 +11,7 @@
 #include <set>
 
 #include "selection/similarity_keys.h"
-#include "simulation/room_scene.h"
-#include "simulation/scan_simulator.h"
+#include "simulated_room.h"
 
 namespace pcan::selection {
 namespace {
@@ -176,41 +175,12 @@ TEST(RegionGrowing, DragMapsTheMouseDistanceOntoTheRange) {
 // steps and the step to anything around it selects exactly the table's pixels that touch the seed
 // (top and legs share a colour), measured against the simulator's per-pixel truth.
 TEST(RegionGrowing, SelectsExactlyTheTableInASimulatedScan) {
-  const simulation::Scene scene = simulation::makeFurnishedRoom(1);
-  simulation::ScanSettings settings;
-  settings.rows = 300;
-  settings.cols = 600;
-  auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(1, 1), settings);
-  ASSERT_TRUE(sim.ok());
-  const core::Dataset& d = sim.value().dataset;
+  const test::SimulatedRoom room(1, 300, 600, false);
+  const core::Dataset& d = room.dataset;
   const core::PanoramicMap& m = d.maps[0];
-  const auto& instances = sim.value().pixelInstances[0];
-  auto classOf = [&](std::uint32_t pixel) -> std::string {
-    const std::uint32_t id = instances[(pixel % m.cols) * m.rows + pixel / m.cols];
-    for (const auto& s : scene.surfaces()) {
-      if (s.instanceId == id) return s.className;
-    }
-    return "";
-  };
-  // The seed: the table pixel with the most table pixels around it.
-  std::uint32_t seed = 0;
-  int best = -1;
-  for (std::uint32_t p = 0; p < m.pixelCount(); ++p) {
-    if (classOf(p) != "table") continue;
-    int around = 0;
-    for (int dr = -3; dr <= 3; ++dr) {
-      for (int dc = -3; dc <= 3; ++dc) {
-        const int r = static_cast<int>(p / m.cols) + dr, c = static_cast<int>(p % m.cols) + dc;
-        if (r >= 0 && c >= 0 && r < static_cast<int>(m.rows) && c < static_cast<int>(m.cols) &&
-            classOf(static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c)) == "table")
-          ++around;
-      }
-    }
-    if (around > best) {
-      best = around;
-      seed = p;
-    }
-  }
+  auto classOf = [&](std::uint32_t pixel) { return room.classOfPixel(0, pixel); };
+  int best = 0;
+  const std::uint32_t seed = room.mostCentralPixel(0, "table", best);
   ASSERT_EQ(best, 49) << "no table pixel with a full 7x7 table window";
   // Truth: the table pixels 8-connected to the seed through table pixels.
   std::set<std::uint32_t> truth{seed};

@@ -3,69 +3,23 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <deque>
 #include <iterator>
-#include <map>
 
 #include "selection/region_growing.h"
-#include "simulation/room_scene.h"
-#include "simulation/scan_simulator.h"
-#include "spatial/normal_estimation.h"
+#include "simulated_room.h"
 
 namespace pcan::selection {
 namespace {
-
-// Two simulated scans of the room with normals; each point's true class.
-struct TwoScans {
-  simulation::Scene scene = simulation::makeFurnishedRoom(1);
-  core::Dataset dataset;
-  std::vector<std::string> classOfPoint;
-  TwoScans() {
-    simulation::ScanSettings s;
-    s.rows = 300;
-    s.cols = 600;
-    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(2, 1), s);
-    dataset = std::move(sim.value().dataset);
-    std::map<std::uint32_t, std::string> classOf;
-    for (const auto& surface : scene.surfaces()) classOf[surface.instanceId] = surface.className;
-    classOfPoint.resize(dataset.cloud.pointCount());
-    for (std::size_t k = 0; k < dataset.maps.size(); ++k) {
-      const core::PanoramicMap& m = dataset.maps[k];
-      for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
-        if (m.pointIndex[pixel] < 0) continue;
-        classOfPoint[static_cast<std::size_t>(m.pointIndex[pixel])] =
-            classOf[sim.value().pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols]];
-      }
-    }
-    (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});
-  }
-};
 
 // A region grown on scan 0 from its most central table pixel, then completed: what is added comes
 // from scan 1 and is table; and it is most of scan 1's table points that lie within 2 cm of the
 // scan 0 selection (checked by brute force over the two sets).
 TEST(ScanCompletion, AddsTheOtherScansPointsOfTheSameTable) {
-  const TwoScans t;
+  const test::SimulatedRoom t(2, 300, 600, true);
   const core::PointCloud& cloud = t.dataset.cloud;
   const core::PanoramicMap& m = t.dataset.maps[0];
-  std::uint32_t seed = 0;
-  int best = -1;
-  for (std::uint32_t p = 0; p < m.pixelCount(); ++p) {
-    if (m.pointIndex[p] < 0 || t.classOfPoint[static_cast<std::size_t>(m.pointIndex[p])] != "table") continue;
-    int around = 0;
-    for (int dr = -3; dr <= 3; ++dr) {
-      for (int dc = -3; dc <= 3; ++dc) {
-        const int r = static_cast<int>(p / m.cols) + dr, c = static_cast<int>(p % m.cols) + dc;
-        if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
-        const std::int32_t q = m.pointIndex[static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c)];
-        around += q >= 0 && t.classOfPoint[static_cast<std::size_t>(q)] == "table";
-      }
-    }
-    if (around > best) {
-      best = around;
-      seed = p;
-    }
-  }
+  int around = 0;
+  const std::uint32_t seed = t.mostCentralPixel(0, "table", around);
   auto grown = RegionGrowth::grow(t.dataset, 0, seed / m.cols, seed % m.cols, Similarity::Colour);
   ASSERT_TRUE(grown.ok());
   const std::vector<std::uint32_t> first = grown.value().at(25.0).points;

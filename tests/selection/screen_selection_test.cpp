@@ -11,32 +11,6 @@
 namespace pcan::selection {
 namespace {
 
-// OpenGL's lookAt and perspective, written out.
-Camera makeCamera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fovYDeg, int width, int height,
-                  double near = 0.1, double far = 100) {
-  const Eigen::Vector3d f = (target - eye).normalized();
-  const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d u = s.cross(f);
-  Camera c;
-  c.view.setIdentity();
-  c.view.block<1, 3>(0, 0) = s.transpose();
-  c.view.block<1, 3>(1, 0) = u.transpose();
-  c.view.block<1, 3>(2, 0) = -f.transpose();
-  c.view(0, 3) = -s.dot(eye);
-  c.view(1, 3) = -u.dot(eye);
-  c.view(2, 3) = f.dot(eye);
-  const double t = 1.0 / std::tan(fovYDeg * std::numbers::pi / 360.0), aspect = double(width) / height;
-  c.projection.setZero();
-  c.projection(0, 0) = t / aspect;
-  c.projection(1, 1) = t;
-  c.projection(2, 2) = -(far + near) / (far - near);
-  c.projection(2, 3) = -2 * far * near / (far - near);
-  c.projection(3, 2) = -1;
-  c.width = width;
-  c.height = height;
-  return c;
-}
-
 // A scene with occlusion, far from the global origin: a wall, a box-shaped cluster in front of it,
 // and scattered points.
 core::PointCloud makeScene(std::uint32_t seed) {
@@ -51,7 +25,7 @@ core::PointCloud makeScene(std::uint32_t seed) {
 }
 
 Camera sceneCamera(const core::PointCloud& c) {
-  return makeCamera(c.origin + Eigen::Vector3d(0, -2, 1.5), c.origin + Eigen::Vector3d(0, 6, 1.5), 60, 320, 240);
+  return Camera::lookingAt(c.origin + Eigen::Vector3d(0, -2, 1.5), c.origin + Eigen::Vector3d(0, 6, 1.5), 60, 320, 240);
 }
 
 // Brute force: every point projected, the front depth of every screen pixel from all of them.
@@ -97,7 +71,7 @@ TEST(ScreenSelection, ProjectorMatchesAWorkedExample) {
   core::PointCloud c;
   c.origin = {100, 200, 300};
   // At the origin of the cloud, looking along +y with a 90 degree vertical field of view.
-  const Camera cam = makeCamera(c.origin, c.origin + Eigen::Vector3d(0, 1, 0), 90, 200, 100);
+  const Camera cam = Camera::lookingAt(c.origin, c.origin + Eigen::Vector3d(0, 1, 0), 90, 200, 100);
   const Projector p(cam, c);
   const auto centre = p.project({0, 5, 0});
   ASSERT_TRUE(centre);

@@ -1,0 +1,75 @@
+#pragma once
+// Test helper: the furnished room of the simulator scanned from its first `scans` viewpoints, with
+// every point's true instance and class, so selection tests compare against ground truth.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+#include "spatial/normal_estimation.h"
+
+namespace pcan::selection::test {
+
+struct SimulatedRoom {
+  simulation::Scene scene = simulation::makeFurnishedRoom(1);
+  core::Dataset dataset;
+  std::vector<std::uint32_t> instanceOfPoint;
+  std::vector<std::string> classOfPoint;
+
+  SimulatedRoom(int scans, std::uint32_t rows, std::uint32_t cols, bool normals) {
+    simulation::ScanSettings s;
+    s.rows = rows;
+    s.cols = cols;
+    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, 1), s);
+    dataset = std::move(sim.value().dataset);
+    std::map<std::uint32_t, std::string> classOf;
+    for (const auto& surface : scene.surfaces()) classOf[surface.instanceId] = surface.className;
+    instanceOfPoint.resize(dataset.cloud.pointCount());
+    classOfPoint.resize(dataset.cloud.pointCount());
+    for (std::size_t k = 0; k < dataset.maps.size(); ++k) {
+      const core::PanoramicMap& m = dataset.maps[k];
+      for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
+        if (m.pointIndex[pixel] < 0) continue;
+        const auto i = static_cast<std::size_t>(m.pointIndex[pixel]);
+        instanceOfPoint[i] = sim.value().pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols];
+        classOfPoint[i] = classOf[instanceOfPoint[i]];
+      }
+    }
+    if (normals) (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});
+  }
+
+  // The class a pixel of map k shows ("" for invalid pixels).
+  [[nodiscard]] std::string classOfPixel(std::size_t k, std::uint32_t pixel) const {
+    const std::int32_t i = dataset.maps[k].pointIndex[pixel];
+    return i < 0 ? std::string() : classOfPoint[static_cast<std::size_t>(i)];
+  }
+
+  // The pixel of map k showing `className` with the most pixels of that class in its 7 x 7 window:
+  // the middle of the class's largest visible patch. Sets `around` to that count (49: a full window).
+  [[nodiscard]] std::uint32_t mostCentralPixel(std::size_t k, const std::string& className, int& around) const {
+    const core::PanoramicMap& m = dataset.maps[k];
+    std::uint32_t best = 0;
+    around = -1;
+    for (std::uint32_t p = 0; p < m.pixelCount(); ++p) {
+      if (classOfPixel(k, p) != className) continue;
+      int count = 0;
+      for (int dr = -3; dr <= 3; ++dr) {
+        for (int dc = -3; dc <= 3; ++dc) {
+          const int r = static_cast<int>(p / m.cols) + dr, c = static_cast<int>(p % m.cols) + dc;
+          if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
+          count += classOfPixel(k, static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c)) == className;
+        }
+      }
+      if (count > around) {
+        around = count;
+        best = p;
+      }
+    }
+    return best;
+  }
+};
+
+}  // namespace pcan::selection::test

@@ -108,13 +108,13 @@ class DepthBuffer {
   std::vector<double> m_depth;
 };
 
-// The points of `box` for which inside(point) holds, after the visibility and depth filters.
+// The points of `box` for which inside(point) holds, after the visibility and depth filters;
+// `camera` is valid.
 template <typename Inside>
 core::Result<ScreenSelection> selectWhere(const Camera& camera, const core::PointCloud& cloud,
                                           const spatial::Octree& tree, const PixelBox& selectionBox,
                                           const ScreenOptions& o, const Inside& inside) {
-  if (auto s = camera.validate(); !s) return s.error();
-  ScreenSelection result;
+  ScreenSelection result;  // the camera was validated by the caller
   if (selectionBox.empty()) return result;
   const Projector projector(camera, cloud);
   // Occluders just outside the selection can still cover its pixels: look as far as a point's half
@@ -239,11 +239,9 @@ bool allFinite(std::span<const Eigen::Vector2d> vertices) {
 core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::PointCloud& cloud,
                                               const spatial::Octree& tree, double x0, double y0, double x1, double y1,
                                               const ScreenOptions& options) {
+  if (auto s = camera.validate(); !s) return s.error();
   const double left = std::min(x0, x1), right = std::max(x0, x1), top = std::min(y0, y1), bottom = std::max(y0, y1);
-  if (!(right > left) || !(bottom > top)) {
-    if (auto s = camera.validate(); !s) return s.error();
-    return ScreenSelection{};
-  }
+  if (!(right > left) || !(bottom > top)) return ScreenSelection{};
   const PixelBox box = pixelBox(camera, left, top, right, bottom, 0);
   return selectWhere(camera, cloud, tree, box, options,
                      [&](const ScreenPoint& p) { return p.x >= left && p.x <= right && p.y >= top && p.y <= bottom; });

@@ -263,6 +263,82 @@ BENCHMARK(BM_Rectangle200k)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The GUI's way: the index of the whole view is built once when the camera comes to rest, then
+// each mouse move of the lasso or rectangle asks it. Args as above.
+void BM_ScreenIndexBuild(benchmark::State& state) {
+  const ShapeScene& s = shapeScene(state.range(1) != 0);
+  selection::ViewOptions o;
+  o.visibleOnly = state.range(0) != 0;
+  selection::ScreenIndex index;
+  for (auto _ : state) {
+    if (!index.build(sceneCamera(), s.cloud, s.tree, o).ok()) state.SkipWithError("camera");
+  }
+  state.counters["binned"] = static_cast<double>(index.binnedCount());
+}
+BENCHMARK(BM_ScreenIndexBuild)
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+const selection::ScreenIndex& wholeViewIndex(bool visibleOnly, bool mortonOrdered) {
+  static selection::ScreenIndex indexes[2][2];
+  static bool built[2][2] = {};
+  selection::ScreenIndex& index = indexes[visibleOnly][mortonOrdered];
+  if (!built[visibleOnly][mortonOrdered]) {
+    selection::ViewOptions o;
+    o.visibleOnly = visibleOnly;
+    (void)index.build(sceneCamera(), shapeScene(mortonOrdered).cloud, shapeScene(mortonOrdered).tree, o);
+    built[visibleOnly][mortonOrdered] = true;
+  }
+  return index;
+}
+
+void BM_IndexedLassoWholeScreen(benchmark::State& state) {
+  const selection::ScreenIndex& index = wholeViewIndex(state.range(0) != 0, state.range(1) != 0);
+  std::vector<Eigen::Vector2d> polygon;
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * 3.14159265358979 * i / 16;
+    polygon.emplace_back(640 + 700 * std::cos(a), 360 + 400 * std::sin(a));
+  }
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = index.lasso(polygon).ids.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["selected"] = static_cast<double>(found);
+}
+BENCHMARK(BM_IndexedLassoWholeScreen)
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_IndexedRectangle200k(benchmark::State& state) {
+  const selection::ScreenIndex& index = wholeViewIndex(state.range(0) != 0, state.range(1) != 0);
+  const double half = 640 * bench::bisectScale(200'000, [&](double scale) {
+                        const double h = 640 * scale;
+                        return index.rectangle(640 - h, 360 - h * 0.5625, 640 + h, 360 + h * 0.5625).ids.size();
+                      });
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = index.rectangle(640 - half, 360 - half * 0.5625, 640 + half, 360 + half * 0.5625).ids.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["selected"] = static_cast<double>(found);
+}
+BENCHMARK(BM_IndexedRectangle200k)
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

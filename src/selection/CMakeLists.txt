@@ -5,7 +5,9 @@ add_library(pcan_selection
   pixel_selection.cpp
   region_growing.cpp
   scan_completion.cpp
+  screen_index.cpp
   screen_selection.cpp
+  screen_spans.cpp
   shape_selection.cpp
   sort_ids.cpp
 )

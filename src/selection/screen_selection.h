@@ -1,20 +1,13 @@
 #pragma once
-// Screen-space selection tools (issue 4, tools 1, 3, 4 and 5; thesis 5.5.2): the points whose
-// projection falls inside a rectangle, a free-form polygon or a brush stroke drawn on screen, and
-// the point under the cursor.
-//
-// Visible points only, by default: a point counts only if nothing drawn in front of it covers its
-// pixel, as a user sees it. Each point covers the (2r + 1)^2 pixels around its own pixel, r =
-// floor(pointSizePx / 2) (the drawn point size); a pixel's front depth is the smallest depth of the
-// points covering it; a point is visible when its depth is at most its pixel's front depth plus
-// depthToleranceM (points on the same surface stay visible). `visibleOnly = false` selects
-// through, at every depth.
+// Screen-space selection tools (issue 4, tools 1, 3, 4 and 5; thesis 5.5.2), one shot: the points
+// whose projection falls inside a rectangle, a free-form polygon or a brush stroke drawn on screen,
+// and the point under the cursor. Each builds a ScreenIndex (screen_index.h, where "visible only"
+// is defined) over its own screen bounds and asks it; the GUI keeps one index per camera instead
+// and asks it on every mouse move. A pixel belongs to a shape when its centre does
+// (screen_spans.h).
 //
 // Rectangle: the thesis's frustum, whose near and far planes sit at the smallest and largest depth
 // of the points inside (reported back; `depthRange` narrows it, the thesis's adjustable depth).
-// Lasso: a point is inside when the centre of its pixel is inside the polygon by the even-odd rule,
-// so self-crossing polygons are well defined. The polygon is rasterised once, so its edge count
-// does not multiply the per-point cost.
 // Candidates come from the octree's frustum query of the tool's screen bounds; answers are exact
 // against projecting every point (tests/selection/screen_selection_test.cpp does that).
 
@@ -27,23 +20,16 @@
 #include "core/error.h"
 #include "core/point_cloud.h"
 #include "selection/camera.h"
+#include "selection/screen_index.h"
 #include "spatial/octree.h"
 
 namespace pcan::selection {
 
-struct ScreenOptions {
-  bool visibleOnly = true;
-  double pointSizePx = 3;
-  double depthToleranceM = 0.05;
-  std::optional<std::pair<double, double>> depthRange;  // metres in front of the camera
+struct ScreenOptions : ViewOptions {
+  DepthRange depthRange;
 };
 
-struct ScreenSelection {
-  std::vector<std::uint32_t> ids;              // sorted
-  double nearestDepth = 0, farthestDepth = 0;  // of the selected points; 0 when none
-};
-
-// [x0, x1] x [y0, y1] in pixels (either corner first). An empty rectangle selects nothing.
+// [x0, x1] x [y0, y1] in pixels (either corner first). A rectangle without area selects nothing.
 [[nodiscard]] core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::PointCloud& cloud,
                                                             const spatial::Octree& tree, double x0, double y0,
                                                             double x1, double y1, const ScreenOptions& options = {});
@@ -55,7 +41,7 @@ struct ScreenSelection {
                                                         const ScreenOptions& options = {});
 
 // Brush: the points whose pixel centre lies within radiusPx of the cursor's path (a polyline of
-// at least one vertex; one vertex is a round brush). Rasterised once, like the lasso.
+// at least one vertex; one vertex is a round brush).
 [[nodiscard]] core::Result<ScreenSelection> selectBrush(const Camera& camera, const core::PointCloud& cloud,
                                                         const spatial::Octree& tree,
                                                         std::span<const Eigen::Vector2d> path, double radiusPx,

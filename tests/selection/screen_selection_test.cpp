@@ -119,7 +119,11 @@ TEST(ScreenSelection, RectangleMatchesBruteForceVisibleAndThrough) {
       auto r = selectRectangle(cam, c, tree, 140.5, 60.25, 100, 200, o);
       ASSERT_TRUE(r.ok());
       const auto expected = ref.select(
-          o, [](const ScreenPoint& p) { return p.x >= 100 && p.x <= 140.5 && p.y >= 60.25 && p.y <= 200; }, cam.height);
+          o, [](const ScreenPoint& p) {
+            // The pixel's centre inside the rectangle.
+            const double x = std::floor(p.x) + 0.5, y = std::floor(p.y) + 0.5;
+            return x >= 100 && x <= 140.5 && y >= 60.25 && y <= 200;
+          }, cam.height);
       EXPECT_EQ(r.value().ids, expected) << "size " << size << " visible " << visible;
       EXPECT_GT(expected.size(), 100u);
     }
@@ -252,6 +256,82 @@ TEST(ScreenSelection, PickTakesTheNearestPointUnderTheCursor) {
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r.value(), expected) << x << "," << y;
   }
+}
+
+// The GUI's way: one index of the whole view, asked for many shapes. Its answers must be the
+// brute force's, as the one-shot tools' are (whose index covers their own bounds only).
+TEST(ScreenSelection, IndexOfTheWholeViewAnswersEveryShapeLikeBruteForce) {
+  const core::PointCloud c = makeScene(7);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  const Reference ref(cam, c, 3);
+  const std::vector<Eigen::Vector2d> polygon{{40, 30}, {280, 210}, {280, 30}, {40, 210}};
+  const std::vector<Eigen::Vector2d> path{{20, 40}, {120, 60}, {200, 200}};
+  const auto inPolygon = [&](const ScreenPoint& p) {
+    const double x = std::floor(p.x) + 0.5, y = std::floor(p.y) + 0.5;
+    bool inside = false;
+    for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+      const auto &a = polygon[i], &b = polygon[j];
+      if ((a.y() > y) != (b.y() > y) && a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()) > x) inside = !inside;
+    }
+    return inside;
+  };
+  for (bool visible : {true, false}) {
+    ScreenOptions o;
+    o.visibleOnly = visible;
+    ScreenIndex index;
+    ASSERT_TRUE(index.build(cam, c, tree, o).ok());
+    EXPECT_EQ(index.region().area(), 320u * 240u);
+    for (const DepthRange& depth : {DepthRange{}, DepthRange{std::pair{4.5, 7.0}}}) {
+      o.depthRange = depth;
+      EXPECT_EQ(index.lasso(polygon, depth).ids, ref.select(o, inPolygon, cam.height)) << visible;
+      EXPECT_EQ(index.rectangle(0, 0, 320, 240, depth).ids,
+                ref.select(o, [](const ScreenPoint&) { return true; }, cam.height));
+      EXPECT_EQ(index.brush(path, 9, depth).ids, selectBrush(cam, c, tree, path, 9, o).value().ids);
+      EXPECT_EQ(index.lasso(polygon, depth).ids, selectLasso(cam, c, tree, polygon, o).value().ids);
+    }
+  }
+}
+
+// Pixel centres on a shape's edge belong to it: a rectangle from 10.5 to 20.5 holds pixels 10 to 20.
+TEST(ScreenSpans, CentresOnTheEdgeAreInsideAndSpansAreClipped) {
+  std::vector<PixelSpan> spans;
+  const PixelBox screen{0, 0, 99, 49};
+  rectangleSpans(20.5, 3.5, 10.5, 4.5, screen, spans);
+  ASSERT_EQ(spans.size(), 2u);
+  EXPECT_EQ(spans[0].y, 3);
+  EXPECT_EQ(spans[1].y, 4);
+  EXPECT_EQ(spans[0].x0, 10);
+  EXPECT_EQ(spans[0].x1, 21);
+  spans.clear();
+  rectangleSpans(-50, -50, 500, 10.4, screen, spans);  // clipped to the screen; row 10's centre is out
+  ASSERT_EQ(spans.size(), 10u);
+  EXPECT_EQ(spans.back().y, 9);
+  EXPECT_EQ(spans.back().x0, 0);
+  EXPECT_EQ(spans.back().x1, 100);
+  spans.clear();
+  // A triangle's spans equal a pixel-by-pixel even-odd test.
+  const std::vector<Eigen::Vector2d> triangle{{5.5, 2.5}, {60.25, 40.5}, {1.0, 30.0}};
+  polygonSpans(triangle, screen, spans);
+  std::size_t inside = 0, spanned = 0;
+  for (const auto& s : spans) spanned += static_cast<std::size_t>(s.x1 - s.x0);
+  for (int y = 0; y < 50; ++y) {
+    for (int x = 0; x < 100; ++x) {
+      bool in = false;
+      const double cx = x + 0.5, cy = y + 0.5;
+      for (std::size_t i = 0, j = 2; i < 3; j = i++) {
+        const auto &a = triangle[i], &b = triangle[j];
+        if ((a.y() > cy) != (b.y() > cy) && a.x() + (cy - a.y()) / (b.y() - a.y()) * (b.x() - a.x()) > cx) in = !in;
+      }
+      inside += in ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(spanned, inside);
+  EXPECT_GT(inside, 500u);
+  spans.clear();
+  const std::vector<Eigen::Vector2d> far{{1e300, 0}, {-1e300, 10}, {0, -1e300}};
+  polygonSpans(far, screen, spans);  // huge but finite: no overflow, spans inside the screen only
+  for (const auto& s : spans) EXPECT_TRUE(s.x0 >= 0 && s.x1 <= 100 && s.y >= 0 && s.y < 50);
 }
 
 TEST(ScreenSelection, DegenerateInputSelectsNothingOrFailsClearly) {

@@ -1,0 +1,85 @@
+#pragma once
+// ScreenIndex: what one camera sees, projected once and binned by pixel, so that the screen tools
+// (issue 4, tools 3 to 5) answer each mouse move of a rectangle, lasso or brush from the bins
+// instead of projecting the cloud again: the camera does not move while the user draws. The GUI
+// rebuilds it when the camera comes to rest or the view options change (a 5 M point cloud takes
+// about a tenth of a second; docs/performance.md); the one-shot functions of screen_selection.h
+// build one over their own screen bounds. Built, it is read-only: queries may run on any thread.
+//
+// Visible points only, by default: a point counts only if nothing drawn in front of it covers its
+// pixel, as a user sees it. Each point covers the (2r + 1)^2 pixels around its own pixel, r =
+// floor(pointSizePx / 2) (the drawn point size); a pixel's front depth is the smallest depth of the
+// points covering it; a point is visible when its depth is at most its pixel's front depth plus
+// depthToleranceM (points on the same surface stay visible). `visibleOnly = false` keeps every
+// point, at every depth.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "core/point_cloud.h"
+#include "selection/camera.h"
+#include "selection/screen_spans.h"
+#include "spatial/octree.h"
+
+namespace pcan::selection {
+
+struct ViewOptions {
+  bool visibleOnly = true;
+  double pointSizePx = 3;
+  double depthToleranceM = 0.05;
+};
+
+// Metres in front of the camera, both ends included: the thesis's adjustable frustum depth.
+using DepthRange = std::optional<std::pair<double, double>>;
+
+struct ScreenSelection {
+  std::vector<std::uint32_t> ids;              // sorted
+  double nearestDepth = 0, farthestDepth = 0;  // of the selected points; 0 when none
+};
+
+class ScreenIndex {
+ public:
+  // Bins the points the camera shows in `region` (the whole viewport when absent): each point by
+  // the pixel its projection falls in, hidden points left out when options.visibleOnly. Points
+  // clipped by the camera's near and far planes are left out. A new build reuses the buffers of
+  // the last one.
+  [[nodiscard]] core::Status build(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
+                                   const ViewOptions& options, std::optional<PixelBox> region = {});
+
+  // The points whose pixel lies on one of `spans` (those outside region() count for nothing).
+  [[nodiscard]] ScreenSelection select(std::span<const PixelSpan> spans, const DepthRange& depth = {}) const;
+  // The tools' shapes (screen_spans.h): pixel centres inside the rectangle, inside the polygon by
+  // the even-odd rule, within radiusPx of the path.
+  [[nodiscard]] ScreenSelection rectangle(double x0, double y0, double x1, double y1,
+                                          const DepthRange& depth = {}) const;
+  [[nodiscard]] ScreenSelection lasso(std::span<const Eigen::Vector2d> polygon, const DepthRange& depth = {}) const;
+  [[nodiscard]] ScreenSelection brush(std::span<const Eigen::Vector2d> path, double radiusPx,
+                                      const DepthRange& depth = {}) const;
+
+  [[nodiscard]] const PixelBox& region() const { return m_region; }
+  [[nodiscard]] std::size_t binnedCount() const { return m_ids.size(); }
+
+ private:
+  void project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
+               const PixelBox& grid, const PixelBox& viewport);
+  void binByPixel(const PixelBox& grid);
+  void keepVisible(const PixelBox& grid, const ViewOptions& options);
+
+  PixelBox m_region;
+  std::size_t m_cloudSize = 0;
+  // The bins: the points of region pixel p (row-major) are m_ids/m_depths[m_offsets[p], m_offsets[p + 1]).
+  std::vector<std::uint32_t> m_offsets, m_ids;
+  std::vector<double> m_depths;
+  // Kept between builds: fresh pages cost more than the work that fills them.
+  std::vector<std::uint32_t> m_candidates;  // ids projected, when not every point is
+  std::vector<std::int32_t> m_candidatePixel;
+  std::vector<double> m_candidateDepth;
+  std::vector<std::uint32_t> m_gridOffsets, m_gridIds;
+  std::vector<double> m_gridDepths, m_front;
+};
+
+}  // namespace pcan::selection

@@ -1,6 +1,6 @@
 // bench_selection: the selection tools at the sizes issue 4 names. Region growing on a simulated
-// 2 578 x 1 068 panorama (the thesis's map size): the first pass from a seed on the floor (the
-// largest region of the room) by colour and by normal, and a threshold change after it.
+// 2 578 x 1 068 panorama (the thesis's map size): the map's hierarchy, the first pass from a seed
+// on the floor by colour and by normal, and a threshold change after it.
 // Results in docs/performance.md.
 #include <benchmark/benchmark.h>
 
@@ -41,13 +41,40 @@ const Panorama& panorama() {
   return p;
 }
 
+// Once per map and mode (the GUI builds it in the background when a map loads): the hierarchy of
+// every seed's regions.
+void buildHierarchy(benchmark::State& state, selection::Similarity similarity) {
+  const Panorama& p = panorama();
+  for (auto _ : state) {
+    auto h = selection::RegionHierarchy::build(p.dataset, 0, similarity);
+    if (!h) state.SkipWithError(h.error().describe().c_str());
+    benchmark::DoNotOptimize(h.value().pixelCount());
+  }
+  state.counters["pixels"] = static_cast<double>(p.dataset.maps[0].pixelCount());
+}
+void BM_RegionHierarchyColour(benchmark::State& state) { buildHierarchy(state, selection::Similarity::Colour); }
+void BM_RegionHierarchyNormal(benchmark::State& state) { buildHierarchy(state, selection::Similarity::Normal); }
+BENCHMARK(BM_RegionHierarchyColour)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RegionHierarchyNormal)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+std::shared_ptr<const selection::RegionHierarchy> hierarchy(selection::Similarity similarity) {
+  static const auto colour = std::make_shared<const selection::RegionHierarchy>(
+      selection::RegionHierarchy::build(panorama().dataset, 0, selection::Similarity::Colour).value());
+  static const auto normal = std::make_shared<const selection::RegionHierarchy>(
+      selection::RegionHierarchy::build(panorama().dataset, 0, selection::Similarity::Normal).value());
+  return similarity == selection::Similarity::Colour ? colour : normal;
+}
+
+// The first pass of a click: a growth from a seed on the floor (the largest region of the room)
+// over the kept hierarchy, and its whole region's size (so every threshold is ready).
 void growOnce(benchmark::State& state, selection::Similarity similarity) {
   const Panorama& p = panorama();
+  const auto h = hierarchy(similarity);
   std::size_t reached = 0;
   for (auto _ : state) {
-    auto g = selection::RegionGrowth::grow(p.dataset, 0, p.seedRow, p.seedCol, similarity);
+    auto g = selection::RegionGrowth::grow(h, p.seedRow, p.seedCol);
     if (!g) state.SkipWithError(g.error().describe().c_str());
-    reached = g.value().pixelsInJoinOrder(1e9).size();
+    reached = g.value().pixels(1e9).size();
     benchmark::DoNotOptimize(reached);
   }
   state.counters["pixels"] = static_cast<double>(p.dataset.maps[0].pixelCount());
@@ -63,28 +90,30 @@ void BM_RegionGrowNormal(benchmark::State& state) {
 BENCHMARK(BM_RegionGrowColour)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RegionGrowNormal)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// A drag: what the GUI does on a threshold change after the pass: the region's prefix of the join
-// order (a binary search), and the pixels between the old and the new prefix marked in (or
-// cleared from) its mask. The thresholds sweep the colour range back and forth.
+// A drag: what the GUI does on a threshold change after the first pass: the region's run (a
+// binary search), and the pixels between the old and the new run marked in (or cleared from) its
+// mask. The thresholds sweep the colour range back and forth.
 void BM_RegionDragStep(benchmark::State& state) {
   const Panorama& p = panorama();
-  auto g = selection::RegionGrowth::grow(p.dataset, 0, p.seedRow, p.seedCol, selection::Similarity::Colour);
+  auto g = selection::RegionGrowth::grow(hierarchy(selection::Similarity::Colour), p.seedRow, p.seedCol);
   std::vector<std::uint8_t> mask(p.dataset.maps[0].pixelCount(), 0);
   double threshold = 0, step = 1.5;
-  std::size_t shown = 1;
-  mask[g.value().pixelsInJoinOrder(0).front()] = 1;
+  std::span<const std::uint32_t> shown = g.value().pixels(0);
+  mask[shown.front()] = 1;
   for (auto _ : state) {
     if (threshold + step > 60 || threshold + step < 0) step = -step;
     threshold += step;
-    const auto region = g.value().pixelsInJoinOrder(threshold);
-    const auto all = g.value().pixelsInJoinOrder(1e9);
-    for (std::size_t i = std::min(shown, region.size()); i < std::max(shown, region.size()); ++i) {
-      mask[all[i]] = region.size() > shown ? 1 : 0;
-    }
-    shown = region.size();
+    const std::span<const std::uint32_t> region = g.value().pixels(threshold);
+    // The runs nest: the bigger one's pixels before and after the smaller one change.
+    const bool grew = region.size() > shown.size();
+    const std::span<const std::uint32_t> big = grew ? region : shown, small = grew ? shown : region;
+    const auto before = static_cast<std::size_t>(small.data() - big.data());
+    for (std::size_t i = 0; i < before; ++i) mask[big[i]] = grew ? 1 : 0;
+    for (std::size_t i = before + small.size(); i < big.size(); ++i) mask[big[i]] = grew ? 1 : 0;
+    shown = region;
     benchmark::DoNotOptimize(mask.data());
   }
-  state.counters["last region"] = static_cast<double>(shown);
+  state.counters["last region"] = static_cast<double>(shown.size());
 }
 BENCHMARK(BM_RegionDragStep)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -92,7 +121,7 @@ BENCHMARK(BM_RegionDragStep)->Unit(benchmark::kMillisecond)->UseRealTime();
 // what adding it to a group takes), at a threshold holding most of the map.
 void BM_RegionSelectionAt(benchmark::State& state) {
   const Panorama& p = panorama();
-  auto g = selection::RegionGrowth::grow(p.dataset, 0, p.seedRow, p.seedCol, selection::Similarity::Colour);
+  auto g = selection::RegionGrowth::grow(hierarchy(selection::Similarity::Colour), p.seedRow, p.seedCol);
   std::size_t selected = 0;
   for (auto _ : state) {
     const selection::PixelSelection s = g.value().at(30.0);

@@ -4,6 +4,7 @@ add_library(pcan_selection
   object_selection.cpp
   pixel_selection.cpp
   region_growing.cpp
+  region_hierarchy.cpp
   scan_completion.cpp
   screen_index.cpp
   screen_selection.cpp

@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <deque>
 #include <numbers>
 #include <random>
@@ -88,7 +90,7 @@ std::set<std::uint32_t> thesisRegion(const core::Dataset& d, std::uint32_t seed,
 }
 
 std::set<std::uint32_t> pixelsOf(const RegionGrowth& g, double threshold) {
-  const auto span = g.pixelsInJoinOrder(threshold);
+  const auto span = g.pixels(threshold);
   return {span.begin(), span.end()};
 }
 
@@ -137,6 +139,50 @@ TEST(RegionGrowing, AngleKeysRoundTheAngleUpToAHundredth) {
   }
   EXPECT_EQ(keys.key({0, 0, 1}, {0, 0, 1}), 0u);
   EXPECT_GE(keys.key({0, 0, 1}, {0, 0, -1}), AngleKeys::kMaxKey - 2);  // float sin(89.99 deg) is 1
+}
+
+// Every pixel's join threshold is its minimax path cost from the seed (brute force: relax every
+// 8-neighbour step until nothing changes), and one hierarchy serves many seeds, whose runs nest.
+TEST(RegionGrowing, JoinThresholdIsTheMinimaxPathCostForEverySeedOfOneHierarchy) {
+  const core::Dataset d = makeMap(25, 31, 8);
+  const core::PanoramicMap& m = d.maps[0];
+  auto built = RegionHierarchy::build(d, 0, Similarity::Colour);
+  ASSERT_TRUE(built.ok());
+  const auto hierarchy = std::make_shared<const RegionHierarchy>(std::move(built).value());
+  for (std::uint32_t seed : {0u, 400u, 25u * 31u - 1u}) {
+    std::vector<double> cost(m.pixelCount(), std::numeric_limits<double>::infinity());
+    cost[seed] = 0;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t u = 0; u < m.pixelCount(); ++u) {
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
+            if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
+            const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
+            const double dR = m.colours[u].r - m.colours[v].r, dG = m.colours[u].g - m.colours[v].g,
+                         dB = m.colours[u].b - m.colours[v].b;
+            const double through = std::max(cost[u], std::sqrt(dR * dR + dG * dG + dB * dB));
+            if (through < cost[v]) cost[v] = through, changed = true;
+          }
+        }
+      }
+    }
+    auto g = RegionGrowth::grow(hierarchy, seed / m.cols, seed % m.cols);
+    ASSERT_TRUE(g.ok());
+    for (std::uint32_t p = 0; p < 25u * 31u; ++p) EXPECT_NEAR(g.value().joinThreshold(p), cost[p], 1e-9) << p;
+    std::span<const std::uint32_t> last = g.value().pixels(-1);
+    EXPECT_EQ(last.size(), 1u);
+    EXPECT_EQ(last.front(), seed);
+    for (double t : {2.0, 5.0, 9.0, 14.0, 30.0, 1000.0}) {
+      const std::span<const std::uint32_t> run = g.value().pixels(t);
+      EXPECT_LE(run.data(), last.data());
+      EXPECT_GE(run.data() + run.size(), last.data() + last.size());
+      for (std::uint32_t p : run) EXPECT_LE(cost[p], t);
+      EXPECT_EQ(run.size(), static_cast<std::size_t>(std::count_if(cost.begin(), cost.end(), [&](double c) { return c <= t; })));
+      last = run;
+    }
+  }
 }
 
 TEST(RegionGrowing, SplitsValidPointsFromInvalidPixels) {

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "octree_scene.h"
+#include "selection/cluster_selection.h"
 #include "selection/object_selection.h"
 #include "selection/region_growing.h"
 #include "selection/screen_selection.h"
@@ -166,6 +167,24 @@ void BM_OneClickFloorGraph(benchmark::State& state) {
   clickFloor(state, panoramaGraph());
 }
 BENCHMARK(BM_OneClickFloorGraph)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Cluster mode: a click on the seat of chair 1 (beside the table, table + (-0.4, -0.8) at 0.47 m):
+// the planes around it found, then the chair grown by radius queries.
+void BM_OneClickChairCluster(benchmark::State& state) {
+  const core::PointCloud& cloud = panorama().dataset.cloud;
+  const spatial::KdTree& tree = panoramaTree();
+  const auto seed = tree.knn(Eigen::Vector3f(2.6f, 1.2f, 0.47f) - cloud.origin.cast<float>(), 1).front().id;
+  std::size_t selected = 0, planes = 0;
+  for (auto _ : state) {
+    auto r = selection::selectCluster(cloud, tree, seed);
+    if (!r) state.SkipWithError(r.error().describe().c_str());
+    selected = r.value().ids.size();
+    planes = r.value().removedPlanes.size();
+  }
+  state.counters["selected"] = static_cast<double>(selected);
+  state.counters["planes"] = static_cast<double>(planes);
+}
+BENCHMARK(BM_OneClickChairCluster)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_NeighbourGraphBuild(benchmark::State& state) {
   for (auto _ : state) {

@@ -19,6 +19,8 @@
 #include "io/dataset_io.h"
 #include "io/selection/camera_file.h"
 #include "io/selection/id_list.h"
+#include "selection/cluster_selection.h"
+#include "selection/object_selection.h"
 #include "selection/pixel_selection.h"
 #include "selection/region_growing.h"
 #include "selection/scan_completion.h"
@@ -46,6 +48,10 @@ struct SelectOptions {
   double brushRadius = 10;
   bool through = false;
   double pointSize = 3, depthTolerance = 0.05, tolerance = 4;
+  // object
+  std::uint32_t point = 0;
+  std::string objectMode = "smooth";
+  double angle = 8, colourDistance = -1, gap = 0.05;
 };
 
 int usage(const std::string& message) {
@@ -79,10 +85,11 @@ void print(const SelectOptions& o, const std::vector<std::uint32_t>& points,
   std::fputs(out.c_str(), stdout);
 }
 
-core::Result<core::Dataset> load(const SelectOptions& o, bool needNormals) {
+core::Result<core::Dataset> load(const SelectOptions& o, bool needNormals,
+                                 io::NormalsOnLoad normals = io::NormalsOnLoad::WhenMissing) {
   TerminalProgress progress(o.quiet);
   io::LoadOptions load;
-  load.normals = needNormals ? io::NormalsOnLoad::WhenMissing : io::NormalsOnLoad::Skip;
+  load.normals = needNormals ? normals : io::NormalsOnLoad::Skip;
   load.progress = &progress;
   auto d = io::loadDataset(o.inputs, load);
   progress.finish();
@@ -208,6 +215,33 @@ int runComplete(const SelectOptions& o) {
   return 0;
 }
 
+int runObject(const SelectOptions& o) {
+  if (o.objectMode != "smooth" && o.objectMode != "cluster") return usage("--mode must be smooth or cluster");
+  auto d = load(o, true);
+  if (!d) return reportError(d.error());
+  if (o.objectMode == "smooth" && d.value().cloud.curvature.size() != d.value().cloud.pointCount()) {
+    d = load(o, true, io::NormalsOnLoad::Recompute);  // the file's normals came without curvature
+    if (!d) return reportError(d.error());
+  }
+  const core::PointCloud& cloud = d.value().cloud;
+  const spatial::KdTree tree(cloud);
+  if (o.objectMode == "cluster") {
+    selection::ClusterGrowth growth;
+    growth.toleranceM = o.gap;
+    auto r = selection::selectCluster(cloud, tree, o.point, growth);
+    if (!r) return reportError(r.error());
+    print(o, r.value().ids, nullptr, nullptr);
+    return 0;
+  }
+  selection::SmoothGrowth growth;
+  growth.maxAngleDeg = o.angle;
+  growth.maxColourDistance = o.colourDistance;
+  auto r = selection::selectSmoothRegion(cloud, tree, o.point, growth);
+  if (!r) return reportError(r.error());
+  print(o, r.value(), nullptr, nullptr);
+  return 0;
+}
+
 int runPixel(const SelectOptions& o) {
   std::uint32_t row = 0, col = 0;
   if (!parsePixel(o.pixel, row, col)) return usage("--pixel must be ROW,COL (whole numbers)");
@@ -260,6 +294,20 @@ void addSelectCommand(CLI::App& app, int& exitCode) {
   region->add_option("--threshold", o->threshold, "RGB units or degrees")->required()->check(CLI::NonNegativeNumber);
   common(region);
   region->callback([o, &exitCode] { exitCode = runRegion(*o); });
+
+  CLI::App* object = select->add_subcommand("object", "One click in 3D: the smooth surface or the object around a point");
+  object->add_option("--seed", o->point, "The clicked point's id")->required();
+  object->add_option("--mode", o->objectMode,
+                     "smooth (grow while the surface stays smooth) or cluster (the dominant planes set aside, the "
+                     "points within --gap of one another)");
+  object->add_option("--angle", o->angle, "smooth: largest normal angle between neighbours, degrees (8)")
+      ->check(CLI::Range(0.0, 90.0));
+  object->add_option("--colour-distance", o->colourDistance, "smooth: also keep neighbours' colours this close (RGB)")
+      ->check(CLI::NonNegativeNumber);
+  object->add_option("--gap", o->gap, "cluster: largest gap inside an object, metres (0.05)")
+      ->check(CLI::PositiveNumber);
+  common(object);
+  object->callback([o, &exitCode] { exitCode = runObject(*o); });
 
   CLI::App* complete =
       select->add_subcommand("complete", "Add the other scans' points on the same surface as the listed points");

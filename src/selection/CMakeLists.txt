@@ -1,6 +1,8 @@
 add_library(pcan_selection
   camera.cpp
+  cluster_selection.cpp
   combine.cpp
+  dominant_planes.cpp
   object_selection.cpp
   pixel_selection.cpp
   region_growing.cpp

@@ -244,6 +244,61 @@ TEST(Pcannotate, SelectRegionPrintsPointsAndInvalidPixels) {
   EXPECT_EQ(run("select region --seed 0,x --threshold 3 " + file).status, 2);
 }
 
+// A 0.3 m box on a 2 x 2 m floor, with exact normals: in cluster mode a click on the box takes it
+// all but its bottom 2 cm (within the floor plane's reach); in smooth mode a click on its top takes
+// the top face, whose edges stop the growth.
+TEST(Pcannotate, SelectObjectByClusterAndBySmoothSurface) {
+  test::TempDir dir;
+  std::string ply, cluster, top;
+  std::size_t count = 0, topCount = 0, seed = 0;
+  const auto add = [&](double x, double y, double z, int nx, int ny, int nz, bool onBox) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%.3f %.3f %.3f %d %d %d\n", x, y, z, nx, ny, nz);
+    ply += line;
+    if (onBox && z > 0.02) cluster += std::to_string(count) + "\n";
+    if (onBox && z > 0.3) {
+      top += std::to_string(count) + "\n";
+      if (topCount++ == 15 * 31 + 15) seed = count;
+    }
+    ++count;
+  };
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 100; ++j) add(-1 + 0.02 * i, -1 + 0.02 * j, 0, 0, 0, 1, false);
+  }
+  for (int i = 0; i < 31; ++i) {
+    for (int j = 0; j < 31; ++j) {
+      const double a = 0.01 * i, b = 0.005 + 0.01 * j;  // sides from 5 mm to 295 mm: none 2 cm high
+      if (j < 30) {
+        add(a, 0, b, 0, -1, 0, true);
+        add(a, 0.3, b, 0, 1, 0, true);
+        add(0, a, b, -1, 0, 0, true);
+        add(0.3, a, b, 1, 0, 0, true);
+      }
+      add(a, 0.01 * j, 0.305, 0, 0, 1, true);
+    }
+  }
+  const std::string file = dir.path("box.ply");
+  test::writeBytes(file, "ply\nformat ascii 1.0\nelement vertex " + std::to_string(count) +
+                             "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty "
+                             "float ny\nproperty float nz\nend_header\n" + ply);
+  auto r = run("select object --mode cluster --seed " + std::to_string(seed) + " -q " + file);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, cluster);
+  // Normals are estimated (the file has no curvature): near the edges they bend, so the growth
+  // stops a few rows short of them, and never goes over.
+  r = run("select object --seed " + std::to_string(seed) + " -q " + file);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream selected(r.output);
+  std::size_t inTop = 0;
+  for (std::string id; std::getline(selected, id);) {
+    EXPECT_NE(top.find("\n" + id + "\n"), std::string::npos) << id;
+    ++inTop;
+  }
+  EXPECT_GE(static_cast<double>(inTop), 0.7 * static_cast<double>(topCount));
+  EXPECT_EQ(run("select object --seed " + std::to_string(count) + " -q " + file).status, 1);  // no such point
+  EXPECT_EQ(run("select object --seed 0 --mode blob -q " + file).status, 2);
+}
+
 // Against a brute-force scan of the same file in the global frame.
 TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
   const auto file = test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply");

@@ -18,6 +18,7 @@ struct SimulatedRoom {
   core::Dataset dataset;
   std::vector<std::uint32_t> instanceOfPoint;
   std::vector<std::string> classOfPoint;
+  std::vector<std::string> objectOfPoint;  // "chair 2": the piece its surface belongs to
 
   SimulatedRoom(int scans, std::uint32_t rows, std::uint32_t cols, bool normals) {
     simulation::ScanSettings s;
@@ -25,10 +26,14 @@ struct SimulatedRoom {
     s.cols = cols;
     auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, 1), s);
     dataset = std::move(sim.value().dataset);
-    std::map<std::uint32_t, std::string> classOf;
-    for (const auto& surface : scene.surfaces()) classOf[surface.instanceId] = surface.className;
+    std::map<std::uint32_t, std::string> classOf, objectOf;
+    for (const auto& surface : scene.surfaces()) {
+      classOf[surface.instanceId] = surface.className;
+      objectOf[surface.instanceId] = surface.objectName;
+    }
     instanceOfPoint.resize(dataset.cloud.pointCount());
     classOfPoint.resize(dataset.cloud.pointCount());
+    objectOfPoint.resize(dataset.cloud.pointCount());
     for (std::size_t k = 0; k < dataset.maps.size(); ++k) {
       const core::PanoramicMap& m = dataset.maps[k];
       for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
@@ -36,6 +41,7 @@ struct SimulatedRoom {
         const auto i = static_cast<std::size_t>(m.pointIndex[pixel]);
         instanceOfPoint[i] = sim.value().pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols];
         classOfPoint[i] = classOf[instanceOfPoint[i]];
+        objectOfPoint[i] = objectOf[instanceOfPoint[i]];
       }
     }
     if (normals) (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});

@@ -1,0 +1,43 @@
+#pragma once
+// One-click object, cluster mode (issue 4, tool 8; object_selection.h is the smooth-surface mode):
+// the dominant planes around the click (floor, walls: dominant_planes.h) are set aside, then the
+// points within toleranceM of one another are grown from the clicked point, as LATTE and SAnE do
+// for vehicles on a road. One click takes a whole chair, legs and back included, or a ball on the
+// floor; objects that touch each other off those planes come together. A plane through the clicked
+// point is kept: a click on a table top takes the table, legs included (and what stands on it).
+//
+// A point is set aside when it lies within planeSearch.distanceM of a dominant plane, anywhere in
+// the cloud (the planes are unbounded, so the growth cannot leave the object along the floor).
+// Needs normals (estimated on load).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/error.h"
+#include "core/point_cloud.h"
+#include "selection/dominant_planes.h"
+#include "spatial/kd_tree.h"
+
+namespace pcan::selection {
+
+// Where a scan samples a surface sparsely (far away, at a grazing angle: scan lines far apart,
+// points close along each) its points lie farther apart than toleranceM: a point with fewer than
+// `sparseBelow` others within toleranceM joins those within maxGapM instead.
+struct ClusterGrowth {
+  double toleranceM = 0.05;  // the largest gap inside an object
+  int sparseBelow = 8;
+  double maxGapM = 0.25;
+  double planeSearchRadiusM = 1.5;   // where dominant planes are looked for around the click
+  PlaneSearch planeSearch;
+};
+
+struct ClusterSelection {
+  std::vector<std::uint32_t> ids;  // sorted, the seed included
+  std::vector<Eigen::Vector4d> removedPlanes;  // (n, d) in the global frame: n . x + d = 0
+};
+
+// The tree must be built over `cloud`.
+[[nodiscard]] core::Result<ClusterSelection> selectCluster(const core::PointCloud& cloud, const spatial::KdTree& tree,
+                                                           std::uint32_t seed, const ClusterGrowth& options = {});
+}  // namespace pcan::selection

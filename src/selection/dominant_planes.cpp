@@ -1,0 +1,99 @@
+#include "selection/dominant_planes.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace pcan::selection {
+
+namespace {
+
+constexpr float kNormalAgreement = 0.94f;  // cos 20 degrees
+
+Eigen::Vector3f vec(const core::Vec3f& p) { return {p.x, p.y, p.z}; }
+
+bool agrees(const LocalPlane& plane, const core::PointCloud& cloud, std::uint32_t id, float distanceM) {
+  return std::abs(plane.distance(cloud.positions[id])) <= distanceM &&
+         std::abs(plane.normal.dot(vec(cloud.normals[id]))) >= kNormalAgreement;
+}
+
+// The least-squares plane of the points (the smallest principal axis through their centroid).
+LocalPlane refit(const core::PointCloud& cloud, std::span<const std::uint32_t> ids, const LocalPlane& guess) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : ids) mean += vec(cloud.positions[i]).cast<double>();
+  mean /= static_cast<double>(ids.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::uint32_t i : ids) {
+    const Eigen::Vector3d d = vec(cloud.positions[i]).cast<double>() - mean;
+    covariance += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Vector3f normal = solver.eigenvectors().col(0).cast<float>();
+  if (!normal.allFinite() || ids.size() < 3) return guess;
+  if (normal.dot(guess.normal) < 0) normal = -normal;
+  return {normal, -normal.dot(mean.cast<float>())};
+}
+
+// Whether at most `share` of the points lie beyond `margin` on the plane's less populated side.
+bool boundsTheSpace(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> ids,
+                    float margin, double share) {
+  std::size_t above = 0, below = 0;
+  for (std::uint32_t i : ids) {
+    const float d = plane.distance(cloud.positions[i]);
+    above += d > margin;
+    below += d < -margin;
+  }
+  return static_cast<double>(std::min(above, below)) <= share * static_cast<double>(ids.size());
+}
+
+}  // namespace
+
+std::vector<LocalPlane> dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
+                                       const core::Vec3f& keep, const PlaneSearch& o) {
+  std::vector<LocalPlane> planes;
+  if (!cloud.hasNormals() || neighbourhood.size() < 3 || o.maxPlanes <= 0) return planes;
+  std::mt19937 rng(o.randomSeed);
+  // A fixed sample of the neighbourhood stands for it: shares are measured on the sample.
+  std::vector<std::uint32_t> sample(neighbourhood.begin(), neighbourhood.end());
+  if (sample.size() > o.samples) {
+    std::sort(sample.begin(), sample.end());  // the same sample whatever order the ids came in
+    std::shuffle(sample.begin(), sample.end(), rng);
+    sample.resize(o.samples);
+  }
+  std::vector<std::uint32_t> left = sample;
+  const double total = static_cast<double>(left.size());
+  std::vector<std::uint32_t> inliers;
+  for (int round = 0; round < o.maxPlanes + 2 && left.size() >= 3; ++round) {
+    LocalPlane best{};
+    std::size_t bestCount = 0;
+    std::uniform_int_distribution<std::size_t> pick(0, left.size() - 1);
+    for (std::size_t h = 0; h < o.hypotheses; ++h) {
+      const std::uint32_t at = left[pick(rng)];
+      Eigen::Vector3f n = vec(cloud.normals[at]);
+      if (!(n.squaredNorm() > 0.5f)) continue;
+      n.normalize();
+      const LocalPlane plane{n, -n.dot(vec(cloud.positions[at]))};
+      std::size_t count = 0;
+      for (std::uint32_t i : left) count += agrees(plane, cloud, i, o.distanceM);
+      if (count > bestCount) bestCount = count, best = plane;
+    }
+    if (static_cast<double>(bestCount) < o.minShare * total) break;
+    inliers.clear();
+    for (std::uint32_t i : left) {
+      if (agrees(best, cloud, i, o.distanceM)) inliers.push_back(i);
+    }
+    const LocalPlane fitted = refit(cloud, inliers, best);
+    std::erase_if(left, [&](std::uint32_t i) { return agrees(fitted, cloud, i, o.distanceM); });
+    // The clicked surface, and planes with points on both sides (parts of objects), stay.
+    if (std::abs(fitted.distance(keep)) <= o.distanceM ||
+        !boundsTheSpace(fitted, cloud, sample, o.distanceM, o.maxOtherSide)) {
+      continue;
+    }
+    planes.push_back(fitted);
+    if (static_cast<int>(planes.size()) == o.maxPlanes) break;
+  }
+  return planes;
+}
+
+}  // namespace pcan::selection

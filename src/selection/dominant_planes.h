@@ -1,0 +1,50 @@
+#pragma once
+// The dominant planes around a point (internal to one-click cluster selection, cluster_selection.h):
+// the floor, walls and other large flat surfaces near a click, found by RANSAC over the points
+// within a radius, so that what rests on them or leans against them falls apart into objects.
+//
+// A hypothesis is one sampled point and its normal; it scores the sampled points within
+// distanceM of its plane whose normals agree (within 20 degrees, sign ignored), and the best is
+// refitted to its inliers by least squares. Planes are taken largest first, each from the points
+// the earlier ones left, while one holds at least minShare of the neighbourhood. A plane counts
+// as dominant only when it bounds the space: at most maxOtherSide of the neighbourhood lies on
+// its far side. The floor, the walls and the ceiling do; a shelf's boards, a cabinet's top or a
+// table top beside a chair have points above and below. Nor is a plane through `keep` (the
+// clicked point) reported: the user chose that surface. The points of planes not reported are set
+// aside all the same before the next search.
+// looks at a few thousand points and takes a few milliseconds.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/point_cloud.h"
+
+namespace pcan::selection {
+
+struct LocalPlane {
+  Eigen::Vector3f normal;  // unit, in the cloud's local frame
+  float offset;            // normal . x + offset = 0 on the plane
+  [[nodiscard]] float distance(const core::Vec3f& p) const {
+    return normal.x() * p.x + normal.y() * p.y + normal.z() * p.z + offset;
+  }
+};
+
+struct PlaneSearch {
+  float distanceM = 0.02f;
+  double maxOtherSide = 0.03;
+  double minShare = 0.05;
+  int maxPlanes = 4;
+  std::size_t samples = 4000;    // points scored per hypothesis
+  std::size_t hypotheses = 300;  // per plane
+  std::uint32_t randomSeed = 1;
+};
+
+// `neighbourhood`: ids of points of `cloud` (which has normals); `keep`: a position whose plane is
+// not reported.
+[[nodiscard]] std::vector<LocalPlane> dominantPlanes(const core::PointCloud& cloud,
+                                                     std::span<const std::uint32_t> neighbourhood,
+                                                     const core::Vec3f& keep, const PlaneSearch& options);
+
+}  // namespace pcan::selection

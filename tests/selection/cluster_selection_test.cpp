@@ -1,0 +1,159 @@
+#include "selection/cluster_selection.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "simulated_room.h"
+
+namespace pcan::selection {
+namespace {
+
+const test::SimulatedRoom& room() {
+  static const test::SimulatedRoom r(1, 800, 1600, true);
+  return r;
+}
+
+std::vector<std::uint32_t> pointsOf(const std::string& object) {
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t i = 0; i < room().objectOfPoint.size(); ++i) {
+    if (room().objectOfPoint[i] == object) ids.push_back(i);
+  }
+  return ids;
+}
+
+// The object's point nearest its centroid: where a user would click it.
+std::uint32_t middleOf(const std::vector<std::uint32_t>& ids) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  const auto at = [&](std::uint32_t i) {
+    return Eigen::Vector3d(cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z);
+  };
+  for (std::uint32_t i : ids) centroid += at(i);
+  centroid /= static_cast<double>(ids.size());
+  return *std::min_element(ids.begin(), ids.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return (at(a) - centroid).squaredNorm() < (at(b) - centroid).squaredNorm();
+  });
+}
+
+struct Score {
+  double recall, others;
+};
+
+Score score(const std::vector<std::uint32_t>& selected, const std::string& object, std::size_t truth) {
+  std::size_t hits = 0;
+  for (std::uint32_t i : selected) hits += room().objectOfPoint[i] == object;
+  return {static_cast<double>(hits) / static_cast<double>(truth),
+          1.0 - static_cast<double>(hits) / static_cast<double>(selected.size())};
+}
+
+// Every piece of furniture standing on the floor or against a wall, clicked in its middle, comes
+// whole (a chair's legs, seat and back are separate surfaces of the truth) and alone.
+TEST(ClusterSelection, OneClickTakesAWholePieceOfFurniture) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  int tested = 0;
+  for (const std::string object : {"chair 1", "chair 2", "chair 3", "ball 1", "cabinet 1", "shelf 1"}) {
+    const std::vector<std::uint32_t> truth = pointsOf(object);
+    if (truth.size() < 300) continue;  // hidden from this scanner
+    auto selected = selectCluster(cloud, tree, middleOf(truth));
+    ASSERT_TRUE(selected.ok());
+    const Score s = score(selected.value().ids, object, truth.size());
+    EXPECT_GE(s.recall, 0.9) << object << ": " << truth.size() << " points";
+    EXPECT_LT(s.others, 0.05) << object;
+    EXPECT_GE(selected.value().removedPlanes.size(), 1u) << object;  // the floor at least
+    ++tested;
+  }
+  EXPECT_GE(tested, 4);
+}
+
+// The table's legs meet its top on the underside, which no scanner saw: the visible top ends 8 cm
+// from them, beyond the tolerance, so a click on the top takes the top (and the ring lying on it)
+// but not the legs, and none of the chairs around it.
+TEST(ClusterSelection, TheTableTopComesWithoutTheChairsAround) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  const std::vector<std::uint32_t> truth = pointsOf("table 1");
+  auto selected = selectCluster(cloud, tree, middleOf(truth));
+  ASSERT_TRUE(selected.ok());
+  std::map<std::string, std::size_t> byObject;
+  for (std::uint32_t i : selected.value().ids) ++byObject[room().objectOfPoint[i]];
+  std::size_t top = 0;
+  for (std::uint32_t i : truth) top += room().classOfPoint[i] == "table" && cloud.positions[i].z + cloud.origin.z() > 0.7;
+  EXPECT_GE(static_cast<double>(byObject["table 1"]), 0.95 * static_cast<double>(top));
+  for (const char* chair : {"chair 1", "chair 2", "chair 3"}) EXPECT_EQ(byObject[chair], 0u) << chair;
+}
+
+// Two boxes 0.5 m apart on a floor, far from the global origin, with exact normals: a click on one
+// takes that box, the floor found at its height; without the planes set aside the growth runs
+// over the floor into everything.
+TEST(ClusterSelection, TheFloorIsWhatKeepsObjectsApart) {
+  core::PointCloud c;
+  c.origin = {1000, 2000, 50};
+  std::vector<int> boxOf;
+  const auto add = [&](float x, float y, float z, core::Vec3f n, int box) {
+    c.positions.push_back({x, y, z});
+    c.normals.push_back(n);
+    boxOf.push_back(box);
+  };
+  for (int i = 0; i <= 200; ++i) {
+    for (int j = 0; j <= 200; ++j) add(-2.0f + 0.02f * i, -2.0f + 0.02f * j, 0.0f, {0, 0, 1}, 0);
+  }
+  for (int box = 1; box <= 2; ++box) {
+    const float x0 = box == 1 ? -0.7f : 0.2f;  // 0.4 m cubes, 0.5 m apart
+    for (int i = 0; i <= 40; ++i) {
+      for (int j = 0; j <= 40; ++j) {
+        const float a = 0.01f * i, b = 0.01f * j;
+        add(x0 + a, 0, b, {0, -1, 0}, box);
+        add(x0 + a, 0.4f, b, {0, 1, 0}, box);
+        add(x0, a, b, {-1, 0, 0}, box);
+        add(x0 + 0.4f, a, b, {1, 0, 0}, box);
+        add(x0 + a, b, 0.4f, {0, 0, 1}, box);
+      }
+    }
+  }
+  c.curvature.assign(c.pointCount(), 0.0f);
+  const spatial::KdTree tree(c);
+  // The middle of box 1's top: face 4 of step (20, 20).
+  const auto seed = static_cast<std::uint32_t>(std::find(boxOf.begin(), boxOf.end(), 1) - boxOf.begin() +
+                                               (20 * 41 + 20) * 5 + 4);
+  ASSERT_EQ(boxOf[seed], 1);
+  ASSERT_FLOAT_EQ(c.positions[seed].z, 0.4f);
+  auto found = selectCluster(c, tree, seed);
+  ASSERT_TRUE(found.ok());
+  std::size_t inBox = 0, others = 0, boxSize = 0;
+  for (int b : boxOf) boxSize += b == 1;
+  for (std::uint32_t i : found.value().ids) (boxOf[i] == 1 ? inBox : others) += 1;
+  EXPECT_EQ(others, 0u);
+  EXPECT_GE(static_cast<double>(inBox), 0.93 * static_cast<double>(boxSize));  // less the bottom 2 cm
+  bool floor = false;  // z = 50 in the global frame
+  for (const Eigen::Vector4d& p : found.value().removedPlanes) {
+    floor = floor || (std::abs(p.z()) > 1 - 1e-6 && std::abs(p.w() / p.z() + 50.0) < 1e-3);
+  }
+  EXPECT_TRUE(floor);
+  ClusterGrowth noPlanes;
+  noPlanes.planeSearch.maxPlanes = 0;
+  auto leaked = selectCluster(c, tree, seed, noPlanes);
+  ASSERT_TRUE(leaked.ok());
+  EXPECT_EQ(leaked.value().ids.size(), c.pointCount());
+}
+
+TEST(ClusterSelection, RefusesBadInput) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  EXPECT_FALSE(selectCluster(cloud, tree, static_cast<std::uint32_t>(cloud.pointCount())).ok());
+  ClusterGrowth bad;
+  bad.toleranceM = 0;
+  EXPECT_FALSE(selectCluster(cloud, tree, 0, bad).ok());
+  core::PointCloud bare;
+  bare.positions = cloud.positions;
+  const spatial::KdTree bareTree(bare);
+  const auto r = selectCluster(bare, bareTree, 0);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("normals"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pcan::selection

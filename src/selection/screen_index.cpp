@@ -38,6 +38,12 @@ void spreadMinimum(std::vector<double>& values, std::size_t lines, std::size_t l
 
 }  // namespace
 
+std::optional<std::pair<double, double>> frustumDepths(const ScreenSelection& selection, double defaultDepthM) {
+  if (selection.ids.empty()) return std::nullopt;
+  const double near = selection.nearestDepth;
+  return std::pair{near, selection.farthestDepth > near ? selection.farthestDepth : near + defaultDepthM};
+}
+
 core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
                                 const ViewOptions& options, std::optional<PixelBox> region) {
   if (auto s = camera.validate(); !s) return s;

@@ -41,6 +41,12 @@ struct ScreenSelection {
   double nearestDepth = 0, farthestDepth = 0;  // of the selected points; 0 when none
 };
 
+// The frustum the GUI draws for a rectangle selection (thesis 5.5.2): near and far at the nearest
+// and farthest selected depth, defaultDepthM deep when those coincide (one point); nullopt when
+// nothing is selected.
+[[nodiscard]] std::optional<std::pair<double, double>> frustumDepths(const ScreenSelection& selection,
+                                                                     double defaultDepthM = 1.0);
+
 class ScreenIndex {
  public:
   // Bins the points the camera shows in `region` (the whole viewport when absent): each point by

@@ -135,9 +135,16 @@ TEST(ScreenSelection, RectangleMatchesBruteForceVisibleAndThrough) {
   const auto front = selectRectangle(cam, c, tree, 0, 0, 320, 240);
   ASSERT_TRUE(all.ok() && front.ok());
   EXPECT_LT(front.value().ids.size(), all.value().ids.size());
-  // The thesis's near and far planes: the depths of the points inside.
+  // The thesis's near and far planes: the depths of the points inside; one metre deep around a
+  // single point.
   EXPECT_GT(all.value().nearestDepth, 0);
   EXPECT_LE(all.value().farthestDepth, 100);
+  EXPECT_EQ(frustumDepths(all.value()), (std::pair{all.value().nearestDepth, all.value().farthestDepth}));
+  ScreenSelection one;
+  one.ids = {7};
+  one.nearestDepth = one.farthestDepth = 4.5;
+  EXPECT_EQ(frustumDepths(one), (std::pair{4.5, 5.5}));
+  EXPECT_FALSE(frustumDepths(ScreenSelection{}));
 }
 
 TEST(ScreenSelection, DepthRangeNarrowsTheFrustum) {

@@ -255,14 +255,34 @@ selection::Camera sceneCamera() {
   return selection::Camera::lookingAt({1, 1, 1.6}, {10, 6, 0.5}, 70, 1280, 720);
 }
 
-void BM_LassoWholeScreen(benchmark::State& state) {
-  const ShapeScene& s = shapeScene(state.range(1) != 0);
-  const selection::Camera camera = sceneCamera();
+// A 16-gon a little larger than the viewport, which clips it.
+std::vector<Eigen::Vector2d> wholeScreenPolygon() {
   std::vector<Eigen::Vector2d> polygon;
   for (int i = 0; i < 16; ++i) {
     const double a = 2 * 3.14159265358979 * i / 16;
-    polygon.emplace_back(640 + 700 * std::cos(a), 360 + 400 * std::sin(a));  // clipped by the viewport
+    polygon.emplace_back(640 + 700 * std::cos(a), 360 + 400 * std::sin(a));
   }
+  return polygon;
+}
+
+// A rectangle of the viewport's shape around its centre, `half` pixels wide on each side.
+struct Rectangle {
+  double x0, y0, x1, y1;
+};
+Rectangle centredRectangle(double half) {
+  return {640 - half, 360 - half * 0.5625, 640 + half, 360 + half * 0.5625};
+}
+
+// Args of the screen benchmarks: visible only (1) or through (0); Morton-ordered cloud (1) or as
+// generated (0).
+void screenCases(benchmark::internal::Benchmark* b) {
+  b->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+void BM_LassoWholeScreen(benchmark::State& state) {
+  const ShapeScene& s = shapeScene(state.range(1) != 0);
+  const selection::Camera camera = sceneCamera();
+  const std::vector<Eigen::Vector2d> polygon = wholeScreenPolygon();
   selection::ScreenOptions o;
   o.visibleOnly = state.range(0) != 0;
   std::size_t found = 0;
@@ -272,47 +292,29 @@ void BM_LassoWholeScreen(benchmark::State& state) {
   }
   state.counters["selected"] = static_cast<double>(found);
 }
-// Args: visible only (1) or through (0); Morton-ordered cloud (1) or as generated (0).
-BENCHMARK(BM_LassoWholeScreen)
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_LassoWholeScreen)->Apply(screenCases);
 
 void BM_Rectangle200k(benchmark::State& state) {
   const ShapeScene& s = shapeScene(state.range(1) != 0);
   const selection::Camera camera = sceneCamera();
   selection::ScreenOptions o;
   o.visibleOnly = state.range(0) != 0;
-  const double half = 640 * bench::bisectScale(200'000, [&](double scale) {
-                        const double h = 640 * scale;
-                        return selection::selectRectangle(camera, s.cloud, s.tree, 640 - h, 360 - h * 0.5625, 640 + h,
-                                                          360 + h * 0.5625, o)
-                            .value()
-                            .ids.size();
-                      });
+  const auto select = [&](double half) {
+    const Rectangle r = centredRectangle(half);
+    return selection::selectRectangle(camera, s.cloud, s.tree, r.x0, r.y0, r.x1, r.y1, o).value().ids.size();
+  };
+  const double half = 640 * bench::bisectScale(200'000, [&](double scale) { return select(640 * scale); });
   std::size_t found = 0;
   for (auto _ : state) {
-    found = selection::selectRectangle(camera, s.cloud, s.tree, 640 - half, 360 - half * 0.5625, 640 + half,
-                                       360 + half * 0.5625, o)
-                .value()
-                .ids.size();
+    found = select(half);
     benchmark::DoNotOptimize(found);
   }
   state.counters["selected"] = static_cast<double>(found);
 }
-BENCHMARK(BM_Rectangle200k)
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_Rectangle200k)->Apply(screenCases);
 
 // The GUI's way: the index of the whole view is built once when the camera comes to rest, then
-// each mouse move of the lasso or rectangle asks it. Args as above.
+// each mouse move of the lasso or rectangle asks it.
 void BM_ScreenIndexBuild(benchmark::State& state) {
   const ShapeScene& s = shapeScene(state.range(1) != 0);
   selection::ViewOptions o;
@@ -323,13 +325,7 @@ void BM_ScreenIndexBuild(benchmark::State& state) {
   }
   state.counters["binned"] = static_cast<double>(index.binnedCount());
 }
-BENCHMARK(BM_ScreenIndexBuild)
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_ScreenIndexBuild)->Apply(screenCases);
 
 const selection::ScreenIndex& wholeViewIndex(bool visibleOnly, bool mortonOrdered) {
   static selection::ScreenIndex indexes[2][2];
@@ -346,11 +342,7 @@ const selection::ScreenIndex& wholeViewIndex(bool visibleOnly, bool mortonOrdere
 
 void BM_IndexedLassoWholeScreen(benchmark::State& state) {
   const selection::ScreenIndex& index = wholeViewIndex(state.range(0) != 0, state.range(1) != 0);
-  std::vector<Eigen::Vector2d> polygon;
-  for (int i = 0; i < 16; ++i) {
-    const double a = 2 * 3.14159265358979 * i / 16;
-    polygon.emplace_back(640 + 700 * std::cos(a), 360 + 400 * std::sin(a));
-  }
+  const std::vector<Eigen::Vector2d> polygon = wholeScreenPolygon();
   std::size_t found = 0;
   for (auto _ : state) {
     found = index.lasso(polygon).ids.size();
@@ -358,34 +350,23 @@ void BM_IndexedLassoWholeScreen(benchmark::State& state) {
   }
   state.counters["selected"] = static_cast<double>(found);
 }
-BENCHMARK(BM_IndexedLassoWholeScreen)
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_IndexedLassoWholeScreen)->Apply(screenCases);
 
 void BM_IndexedRectangle200k(benchmark::State& state) {
   const selection::ScreenIndex& index = wholeViewIndex(state.range(0) != 0, state.range(1) != 0);
-  const double half = 640 * bench::bisectScale(200'000, [&](double scale) {
-                        const double h = 640 * scale;
-                        return index.rectangle(640 - h, 360 - h * 0.5625, 640 + h, 360 + h * 0.5625).ids.size();
-                      });
+  const auto select = [&](double half) {
+    const Rectangle r = centredRectangle(half);
+    return index.rectangle(r.x0, r.y0, r.x1, r.y1).ids.size();
+  };
+  const double half = 640 * bench::bisectScale(200'000, [&](double scale) { return select(640 * scale); });
   std::size_t found = 0;
   for (auto _ : state) {
-    found = index.rectangle(640 - half, 360 - half * 0.5625, 640 + half, 360 + half * 0.5625).ids.size();
+    found = select(half);
     benchmark::DoNotOptimize(found);
   }
   state.counters["selected"] = static_cast<double>(found);
 }
-BENCHMARK(BM_IndexedRectangle200k)
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_IndexedRectangle200k)->Apply(screenCases);
 
 }  // namespace
 

@@ -1,0 +1,5 @@
+add_library(pcan_annotation
+  annotation.cpp
+  annotation_history.cpp
+)
+target_link_libraries(pcan_annotation PUBLIC pcan_core PRIVATE pcan_build_flags)

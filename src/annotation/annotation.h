@@ -1,0 +1,138 @@
+#pragma once
+// Annotation: the live, undoable group state of one dataset (issue 5; thesis 5.5.1 and 6.3).
+//
+// Rules, checked by every operation before it changes anything (a refused operation changes
+// nothing and leaves no undo step):
+// - a valid point belongs to at most one group: adding points to a group takes them out of their
+//   unlocked groups; points of a locked group are never moved (the add reports how many it
+//   refused); a locked group itself accepts no points and loses none, and cannot be deleted;
+// - invalid pixels are exempt (thesis): a pixel may be in several groups.
+// Every operation is one Change (change.h) on the undo stack; undo and redo apply it backward and
+// forward, any number of steps, the oldest dropped once the history outgrows its memory limit.
+// Listeners hear of every change of the state. Not thread-safe: the GUI changes it on one thread
+// and gives workers a toLabelling() copy (or reads between changes).
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "annotation/change.h"
+#include "annotation/group.h"
+#include "core/array.h"
+#include "core/error.h"
+#include "core/labelling.h"
+
+namespace pcan::annotation {
+
+struct AddReport {
+  std::size_t added = 0;            // moved into the group (from no group or an unlocked one)
+  std::size_t alreadyInGroup = 0;
+  std::size_t refusedLocked = 0;    // in a locked group: left there
+  std::size_t pixelsAdded = 0;
+};
+
+// What a listener hears after each operation, undo or redo.
+struct ChangeNotice {
+  bool membership = false;                 // some point changed group
+  std::vector<std::uint32_t> groups;       // groups created, deleted or edited (attributes, pixels, counts)
+  bool undo = false, redo = false;
+};
+
+class Annotation {
+ public:
+  // pointCount: the dataset's valid points; mapPixelCounts: rows * cols of each panoramic map.
+  Annotation(std::size_t pointCount, std::vector<std::uint64_t> mapPixelCounts);
+  // The state of GLF + SLF files (io/packet/labelling_files.h); checked against the dataset.
+  [[nodiscard]] static core::Result<Annotation> fromLabelling(core::Labelling labelling, std::size_t pointCount,
+                                                              std::vector<std::uint64_t> mapPixelCounts);
+  [[nodiscard]] core::Labelling toLabelling() const;
+
+  // --- queries
+  [[nodiscard]] std::size_t pointCount() const { return m_pointGroup.size(); }
+  [[nodiscard]] const std::vector<std::uint64_t>& mapPixelCounts() const { return m_mapPixelCounts; }
+  // The group of every point, kNoGroup for none: what the views colour by.
+  [[nodiscard]] std::span<const std::uint32_t> pointGroups() const { return {m_pointGroup.data(), m_pointGroup.size()}; }
+  [[nodiscard]] const std::map<std::uint32_t, Group>& groups() const { return m_groups; }
+  [[nodiscard]] const Group* group(std::uint32_t id) const;
+  [[nodiscard]] std::vector<std::uint32_t> pointsOf(std::uint32_t id) const;  // sorted; one pass over the points
+  [[nodiscard]] std::vector<std::string> labelsInUse() const;                  // sorted, for reuse
+  [[nodiscard]] std::vector<std::uint32_t> selectedGroups() const;
+
+  // --- operations (each one undo step; an error changes nothing)
+  [[nodiscard]] core::Result<std::uint32_t> createGroup(std::optional<GroupAttributes> attributes = {});
+  [[nodiscard]] core::Status deleteGroup(std::uint32_t id);
+  // Deletes every unlocked group; returns how many locked ones stayed.
+  [[nodiscard]] core::Result<std::size_t> clearAll();
+  [[nodiscard]] core::Status rename(std::uint32_t id, std::string name);
+  [[nodiscard]] core::Status setLabel(std::span<const std::uint32_t> ids, std::string label);
+  [[nodiscard]] core::Status setColour(std::uint32_t id, core::Rgb8 colour);
+  [[nodiscard]] core::Status setLocked(std::span<const std::uint32_t> ids, bool locked);
+  [[nodiscard]] core::Status setSelected(std::span<const std::uint32_t> ids, bool selected);
+  [[nodiscard]] core::Status setVisible(std::span<const std::uint32_t> ids, bool visible);
+  [[nodiscard]] core::Status setPrimitive(std::uint32_t id, std::optional<core::Primitive> primitive);
+  // The temporary selection into group `id`: point ids (any order, duplicates allowed) and invalid
+  // pixels.
+  [[nodiscard]] core::Result<AddReport> add(std::uint32_t id, std::span<const std::uint32_t> points,
+                                            std::span<const core::InvalidPixelRef> pixels = {});
+  // Out of group `id` into no group (those not in it are ignored); returns points + pixels removed.
+  [[nodiscard]] core::Result<std::size_t> remove(std::uint32_t id, std::span<const std::uint32_t> points,
+                                                 std::span<const core::InvalidPixelRef> pixels = {});
+  // A new group holding the points and pixels of `ids` (at least two, none locked), which are
+  // deleted; its label names the sources' labels ("chair + table"), no primitive.
+  [[nodiscard]] core::Result<std::uint32_t> unite(std::span<const std::uint32_t> ids);
+  // Replaces the whole state (an import); checked like fromLabelling.
+  [[nodiscard]] core::Status replaceAll(core::Labelling labelling);
+  // A change made elsewhere (a journal's record, a segmentation's result), checked first.
+  [[nodiscard]] core::Status applyChange(Change change);
+
+  // --- history
+  [[nodiscard]] bool canUndo() const { return !m_undo.empty(); }
+  [[nodiscard]] bool canRedo() const { return !m_redo.empty(); }
+  [[nodiscard]] const std::deque<Change>& undoSteps() const { return m_undo; }  // oldest first
+  core::Status undo();
+  core::Status redo();
+  void setHistoryLimit(std::size_t bytes) { m_historyLimit = bytes; }
+
+  // --- notifications: every change (operation, undo, redo) after it is made; and each Change as
+  // it is applied, forward or backward, for a journal.
+  using Listener = std::function<void(const ChangeNotice&)>;
+  using ChangeSink = std::function<void(const Change&, bool forward)>;
+  std::size_t subscribe(Listener listener);
+  void unsubscribe(std::size_t token);
+  void setChangeSink(ChangeSink sink) { m_sink = std::move(sink); }
+
+  friend bool operator==(const Annotation& a, const Annotation& b) { return a.toLabelling() == b.toLabelling(); }
+
+ private:
+  [[nodiscard]] core::Status checkGroups(std::span<const std::uint32_t> ids, bool mustBeUnlocked) const;
+  [[nodiscard]] core::Status checkPoints(std::span<const std::uint32_t> points) const;
+  [[nodiscard]] core::Status checkPixels(std::span<const core::InvalidPixelRef> pixels) const;
+  [[nodiscard]] core::Status checkChange(const Change& change) const;
+  core::Status editAttributes(std::span<const std::uint32_t> ids, std::string description,
+                              const std::function<void(GroupAttributes&)>& edit);
+  // Applies `change` (forward: to its after state) and returns what listeners hear.
+  ChangeNotice apply(const Change& change, bool forward);
+  void commit(Change change);  // applied already: onto the undo stack, redo cleared, heard
+  void notify(const ChangeNotice& notice);
+  void trimHistory();
+
+  core::Array<std::uint32_t> m_pointGroup;
+  std::vector<std::uint64_t> m_mapPixelCounts;
+  std::map<std::uint32_t, Group> m_groups;
+  std::uint32_t m_nextId = 1;
+  std::deque<Change> m_undo, m_redo;
+  std::size_t m_historyBytes = 0, m_historyLimit = std::size_t{1} << 30;
+  std::map<std::size_t, Listener> m_listeners;
+  std::size_t m_nextToken = 1;
+  ChangeSink m_sink;
+};
+
+// A distinct colour for group `id` (hues spaced by the golden angle).
+[[nodiscard]] core::Rgb8 defaultColour(std::uint32_t id);
+
+}  // namespace pcan::annotation

@@ -1,0 +1,186 @@
+#include "annotation/annotation.h"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+namespace pcan::annotation {
+namespace {
+
+std::vector<std::uint32_t> range(std::uint32_t begin, std::uint32_t end) {
+  std::vector<std::uint32_t> ids(end - begin);
+  std::iota(ids.begin(), ids.end(), begin);
+  return ids;
+}
+
+TEST(Annotation, APointBelongsToOneGroupAndMovesWhenAddedElsewhere) {
+  Annotation a(100, {});
+  const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value();
+  EXPECT_EQ(a.group(g1)->attributes.name, "Group_1");
+  const auto first = a.add(g1, range(0, 50)).value();
+  EXPECT_EQ(first.added, 50u);
+  const auto second = a.add(g2, range(40, 60)).value();
+  EXPECT_EQ(second.added, 20u);
+  EXPECT_EQ(a.group(g1)->pointCount, 40u);
+  EXPECT_EQ(a.group(g2)->pointCount, 20u);
+  EXPECT_EQ(a.pointsOf(g2), range(40, 60));
+  EXPECT_EQ(a.pointGroups()[45], g2);
+  // Again, with repeats and out of order: nothing new.
+  const std::vector<std::uint32_t> again{59, 40, 40, 41};
+  const auto third = a.add(g2, again).value();
+  EXPECT_EQ(third.added, 0u);
+  EXPECT_EQ(third.alreadyInGroup, 3u);
+}
+
+TEST(Annotation, LockedGroupsKeepTheirPointsAndRefuseChanges) {
+  Annotation a(100, {});
+  const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value();
+  ASSERT_TRUE(a.add(g1, range(0, 30)).ok());
+  const std::array<std::uint32_t, 1> one{g1};
+  ASSERT_TRUE(a.setLocked(one, true).ok());
+  const auto r = a.add(g2, range(20, 40)).value();
+  EXPECT_EQ(r.added, 10u);
+  EXPECT_EQ(r.refusedLocked, 10u);
+  EXPECT_EQ(a.group(g1)->pointCount, 30u);
+  const std::size_t steps = a.undoSteps().size();
+  EXPECT_FALSE(a.add(g1, range(50, 60)).ok());  // a locked group takes nothing
+  EXPECT_FALSE(a.remove(g1, range(0, 5)).ok());
+  EXPECT_FALSE(a.deleteGroup(g1).ok());
+  EXPECT_EQ(a.undoSteps().size(), steps);  // refused: no step
+  EXPECT_EQ(a.clearAll().value(), 1u);     // the locked one stays
+  EXPECT_EQ(a.groups().size(), 1u);
+  EXPECT_EQ(a.group(g1)->pointCount, 30u);
+}
+
+TEST(Annotation, InvalidPixelsAreExemptAndCheckedAgainstTheMaps) {
+  Annotation a(10, {6, 4});
+  const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value();
+  const std::vector<core::InvalidPixelRef> pixels{{0, 5}, {1, 3}, {0, 1}};
+  EXPECT_EQ(a.add(g1, {}, pixels).value().pixelsAdded, 3u);
+  EXPECT_EQ(a.add(g2, {}, pixels).value().pixelsAdded, 3u);  // the same pixels in two groups
+  EXPECT_EQ(a.group(g1)->invalidPixels, (std::vector<core::InvalidPixelRef>{{0, 1}, {0, 5}, {1, 3}}));
+  const std::vector<core::InvalidPixelRef> bad{{1, 4}};
+  const auto r = a.add(g1, {}, bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("pixel 4 of map 1"), std::string::npos);
+  const std::vector<core::InvalidPixelRef> some{{0, 5}, {0, 2}};
+  EXPECT_EQ(a.remove(g1, {}, some).value(), 1u);
+  EXPECT_EQ(a.group(g1)->invalidPixels.size(), 2u);
+}
+
+TEST(Annotation, UnionMakesANewGroupNamingTheSourcesLabels) {
+  Annotation a(100, {4});
+  const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value(), g3 = a.createGroup().value();
+  ASSERT_TRUE(a.add(g1, range(0, 10), std::vector<core::InvalidPixelRef>{{0, 1}}).ok());
+  ASSERT_TRUE(a.add(g2, range(10, 25), std::vector<core::InvalidPixelRef>{{0, 1}, {0, 2}}).ok());
+  ASSERT_TRUE(a.setLabel(std::vector<std::uint32_t>{g1}, "table").ok());
+  ASSERT_TRUE(a.setLabel(std::vector<std::uint32_t>{g2}, "chair").ok());
+  const std::array<std::uint32_t, 1> alone{g1};
+  EXPECT_FALSE(a.unite(alone).ok());
+  const std::uint32_t u = a.unite(std::vector<std::uint32_t>{g1, g2}).value();
+  EXPECT_EQ(a.group(u)->attributes.label, "chair + table");
+  EXPECT_EQ(a.group(u)->pointCount, 25u);
+  EXPECT_EQ(a.group(u)->invalidPixels.size(), 2u);
+  EXPECT_FALSE(a.group(u)->attributes.primitive);
+  EXPECT_EQ(a.group(g1), nullptr);
+  EXPECT_EQ(a.group(g2), nullptr);
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{g3}, true).ok());
+  EXPECT_FALSE(a.unite(std::vector<std::uint32_t>{u, g3}).ok());  // a locked source
+  ASSERT_TRUE(a.undo().ok());  // the lock
+  ASSERT_TRUE(a.undo().ok());  // the union
+  EXPECT_EQ(a.group(g1)->pointCount, 10u);
+  EXPECT_EQ(a.group(u), nullptr);
+  EXPECT_EQ(a.labelsInUse(), (std::vector<std::string>{"chair", "table"}));
+}
+
+TEST(Annotation, BadInputChangesNothing) {
+  Annotation a(10, {});
+  const std::uint32_t g = a.createGroup().value();
+  const auto r = a.add(g, std::vector<std::uint32_t>{3, 10});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("point 10 does not exist (the dataset has 10)"), std::string::npos);
+  EXPECT_EQ(a.group(g)->pointCount, 0u);
+  EXPECT_FALSE(a.add(g + 1, range(0, 2)).ok());
+  EXPECT_FALSE(a.rename(g, "").ok());
+  EXPECT_EQ(a.undoSteps().size(), 1u);  // the creation only
+  // An import of another dataset's annotation is refused and leaves this one as it was.
+  core::Labelling other;
+  other.pointGroup.resize(11);
+  std::fill(other.pointGroup.begin(), other.pointGroup.end(), core::kNoGroup);
+  ASSERT_FALSE(a.replaceAll(other).ok());
+  EXPECT_NE(a.group(g), nullptr);
+}
+
+TEST(Annotation, UndoRedoAndListeners) {
+  Annotation a(20, {});
+  std::vector<ChangeNotice> heard;
+  const std::size_t token = a.subscribe([&](const ChangeNotice& n) { heard.push_back(n); });
+  const std::uint32_t g = a.createGroup().value();
+  ASSERT_TRUE(a.add(g, range(0, 5)).ok());
+  ASSERT_EQ(heard.size(), 2u);
+  EXPECT_TRUE(heard[1].membership);
+  EXPECT_EQ(heard[1].groups, std::vector<std::uint32_t>{g});
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_TRUE(heard.back().undo);
+  EXPECT_EQ(a.group(g)->pointCount, 0u);
+  ASSERT_TRUE(a.redo().ok());
+  EXPECT_EQ(a.group(g)->pointCount, 5u);
+  ASSERT_TRUE(a.undo().ok());
+  ASSERT_TRUE(a.rename(g, "floor").ok());  // a new step ends the redo branch
+  EXPECT_FALSE(a.canRedo());
+  EXPECT_FALSE(a.redo().ok());
+  a.unsubscribe(token);
+  ASSERT_TRUE(a.undo().ok());
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_TRUE(a.groups().empty());
+  EXPECT_FALSE(a.undo().ok());
+  EXPECT_EQ(heard.size(), 6u);  // nothing after unsubscribing
+}
+
+TEST(Annotation, LabellingRoundTripAndIdsAreNotReused) {
+  Annotation a(50, {8});
+  const std::uint32_t g1 = a.createGroup().value();
+  const std::uint32_t g2 = a.createGroup().value();
+  ASSERT_TRUE(a.add(g1, range(0, 20), std::vector<core::InvalidPixelRef>{{0, 7}}).ok());
+  ASSERT_TRUE(a.add(g2, range(30, 35)).ok());
+  core::Primitive plane;
+  plane.parameters = {0, 0, 1, -2.5};
+  ASSERT_TRUE(a.setPrimitive(g2, plane).ok());
+  const auto back = Annotation::fromLabelling(a.toLabelling(), 50, {8});
+  ASSERT_TRUE(back.ok());
+  EXPECT_TRUE(back.value() == a);
+  EXPECT_FALSE(back.value().canUndo());
+  Annotation b = back.value();
+  EXPECT_EQ(b.createGroup().value(), 3u);  // after the largest id loaded
+  EXPECT_FALSE(Annotation::fromLabelling(a.toLabelling(), 49, {8}).ok());
+}
+
+TEST(Annotation, HistoryDropsTheOldestStepsBeyondItsLimit) {
+  Annotation a(1000, {});
+  a.setHistoryLimit(4 * 12 * 1000);
+  const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value();
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(a.add(i % 2 ? g1 : g2, range(0, 1000)).ok());
+  EXPECT_LE(a.undoSteps().size(), 4u);
+  EXPECT_GE(a.undoSteps().size(), 2u);
+}
+
+TEST(Annotation, ForeignChangesMustFitTheState) {
+  Annotation a(10, {});
+  Annotation b(10, {});
+  std::vector<Change> recorded;
+  a.setChangeSink([&](const Change& c, bool forward) {
+    ASSERT_TRUE(forward);
+    recorded.push_back(c);
+  });
+  const std::uint32_t g = a.createGroup().value();
+  ASSERT_TRUE(a.add(g, range(2, 6)).ok());
+  ASSERT_EQ(recorded.size(), 2u);
+  EXPECT_FALSE(b.applyChange(recorded[1]).ok());  // its group does not exist yet
+  ASSERT_TRUE(b.applyChange(recorded[0]).ok());
+  ASSERT_TRUE(b.applyChange(recorded[1]).ok());
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(b.applyChange(recorded[1]).ok());  // applied already
+}
+
+}  // namespace
+}  // namespace pcan::annotation

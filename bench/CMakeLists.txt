@@ -34,3 +34,7 @@ add_executable(bench_selection bench_selection.cpp)
 target_link_libraries(bench_selection PRIVATE pcan_selection pcan_simulation pcan_spatial benchmark::benchmark
                       pcan_build_flags)
 target_include_directories(bench_selection PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The annotation model at issue 5's sizes: a million points added or moved, and undone.
+add_executable(bench_annotation bench_annotation.cpp)
+target_link_libraries(bench_annotation PRIVATE pcan_annotation benchmark::benchmark pcan_build_flags)

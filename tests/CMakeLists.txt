@@ -56,6 +56,7 @@ pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOUR
 pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io SOURCES
   annotation/annotation_test.cpp
   annotation/annotation_property_test.cpp
+  annotation/journal_test.cpp
 )
 pcan_add_test(cli_tests cli LIBS pcan_io SOURCES cli/pcannotate_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")

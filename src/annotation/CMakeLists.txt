@@ -1,5 +1,6 @@
 add_library(pcan_annotation
   annotation.cpp
   annotation_history.cpp
+  fingerprint.cpp
 )
 target_link_libraries(pcan_annotation PUBLIC pcan_core PRIVATE pcan_build_flags)

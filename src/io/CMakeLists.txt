@@ -1,5 +1,7 @@
 add_library(pcan_io
   dataset_io.cpp
+  annotation/change_codec.cpp
+  annotation/journal.cpp
   common/atomic_file.cpp
   common/byte_reader.cpp
   common/json_value.cpp
@@ -17,4 +19,4 @@ add_library(pcan_io
   selection/camera_file.cpp
   selection/id_list.cpp
 )
-target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection PRIVATE TBB::tbb pcan_build_flags)
+target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection pcan_annotation PRIVATE TBB::tbb pcan_build_flags)

@@ -9,12 +9,15 @@
 #include <random>
 
 #include "annotation/annotation.h"
+#include "annotation/fingerprint.h"
+#include "random_session.h"
 
 namespace pcan::annotation {
 namespace {
 
-constexpr std::size_t kPoints = 3000;
-const std::vector<std::uint64_t> kMaps{400, 250};
+using test::kMaps;
+using test::kPoints;
+using test::Session;
 
 // Every point in no group or an existing one, counts right, pixels sorted, unique and on the maps.
 void expectInvariants(const Annotation& a, int step) {
@@ -35,109 +38,6 @@ void expectInvariants(const Annotation& a, int step) {
     }
   }
 }
-
-// A fingerprint of the whole state (FNV-1a over every field), to compare thousands of states.
-std::uint64_t fingerprint(const Annotation& a) {
-  std::uint64_t h = 14695981039346656037ull;
-  const auto mix = [&](const void* data, std::size_t size) {
-    for (std::size_t i = 0; i < size; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
-  };
-  for (const auto& [id, g] : a.groups()) {
-    const GroupAttributes& t = g.attributes;
-    const std::array<std::uint32_t, 6> fields{id, t.colour.r + 256u * t.colour.g + 65536u * t.colour.b, t.locked,
-                                              t.visible, t.selected, t.primitive ? 1u + static_cast<unsigned>(t.primitive->type) : 0u};
-    mix(fields.data(), sizeof fields);
-    mix(t.name.data(), t.name.size());
-    mix(t.label.data(), t.label.size());
-    if (t.primitive) mix(t.primitive->parameters.data(), sizeof t.primitive->parameters);
-    mix(g.invalidPixels.data(), g.invalidPixels.size() * sizeof(core::InvalidPixelRef));
-  }
-  mix(a.pointGroups().data(), a.pointGroups().size_bytes());
-  return h;
-}
-
-class Session {
- public:
-  explicit Session(std::uint32_t seed) : m_rng(seed) {}
-
-  // One random operation; returns whether it was an edit that must respect locks.
-  bool step(Annotation& a) {
-    const int kind = pick(0, 99);
-    std::vector<std::uint32_t> ids = someGroups(a);
-    const std::uint32_t any = anyGroup(a);
-    if (kind < 8) return (void)a.createGroup(), false;
-    if (kind < 12) return (void)a.deleteGroup(any), true;
-    if (kind < 13) return (void)a.clearAll(), true;
-    if (kind < 16) return (void)a.rename(any, pick(0, 9) ? "name " + std::to_string(pick(0, 99)) : ""), false;
-    if (kind < 20) return (void)a.setLabel(ids, pick(0, 4) ? "label " + std::to_string(pick(0, 5)) : ""), false;
-    if (kind < 22) return (void)a.setColour(any, core::Rgb8{static_cast<std::uint8_t>(pick(0, 255)), 1, 2}), false;
-    if (kind < 27) return (void)a.setLocked(ids, pick(0, 2) == 0), false;
-    if (kind < 29) return (void)a.setSelected(ids, pick(0, 1) == 0), false;
-    if (kind < 30) return (void)a.setVisible(ids, pick(0, 1) == 0), false;
-    if (kind < 32) {
-      core::Primitive p;
-      p.type = core::PrimitiveType::Sphere;
-      p.parameters = {1, 2, 3, 0.5 * pick(1, 4)};
-      return (void)a.setPrimitive(any, pick(0, 3) ? std::optional(p) : std::nullopt), false;
-    }
-    if (kind < 55) return (void)a.add(any, somePoints(), somePixels()), true;
-    if (kind < 65) return (void)a.remove(any, somePoints(), somePixels()), true;
-    if (kind < 69) return (void)a.unite(ids), true;
-    if (kind < 70) return (void)a.replaceAll(randomLabelling(a)), false;
-    if (kind < 85) return (void)a.undo(), false;
-    return (void)a.redo(), false;
-  }
-
- private:
-  int pick(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(m_rng); }
-  // A group id, now and then one that does not exist.
-  std::uint32_t anyGroup(const Annotation& a) {
-    if (a.groups().empty() || pick(0, 19) == 0) return static_cast<std::uint32_t>(pick(0, 200));
-    auto it = a.groups().begin();
-    std::advance(it, pick(0, static_cast<int>(a.groups().size()) - 1));
-    return it->first;
-  }
-  std::vector<std::uint32_t> someGroups(const Annotation& a) {
-    std::vector<std::uint32_t> ids;
-    for (int i = pick(1, 3); i > 0; --i) ids.push_back(anyGroup(a));
-    return ids;
-  }
-  // A run or a scatter of points, a few out of range now and then.
-  std::vector<std::uint32_t> somePoints() {
-    std::vector<std::uint32_t> ids;
-    if (pick(0, 1)) {
-      const int begin = pick(0, static_cast<int>(kPoints) - 1), length = pick(0, 800);
-      for (int i = begin; i < std::min<int>(begin + length, kPoints); ++i) ids.push_back(static_cast<std::uint32_t>(i));
-    } else {
-      for (int i = pick(0, 300); i > 0; --i) ids.push_back(static_cast<std::uint32_t>(pick(0, kPoints - 1)));
-    }
-    if (pick(0, 49) == 0) ids.push_back(static_cast<std::uint32_t>(kPoints + pick(0, 5)));
-    return ids;
-  }
-  std::vector<core::InvalidPixelRef> somePixels() {
-    std::vector<core::InvalidPixelRef> pixels;
-    for (int i = pick(0, 2) ? 0 : pick(1, 40); i > 0; --i) {
-      const auto map = static_cast<std::uint16_t>(pick(0, 1));
-      pixels.push_back({map, static_cast<std::uint32_t>(pick(0, static_cast<int>(kMaps[map]) - (pick(0, 99) ? 1 : 0)))});
-    }
-    return pixels;
-  }
-  core::Labelling randomLabelling(const Annotation& a) {
-    core::Labelling l;
-    const auto base = static_cast<std::uint32_t>(pick(1, 500));
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      core::GroupRecord r;
-      r.id = base + 7 * k;
-      r.name = "imported " + std::to_string(k);
-      r.invalidPixels = {{0, k}, {1, 2 * k}};
-      l.groups.push_back(r);
-    }
-    l.pointGroup.resize(pick(0, 30) ? a.pointCount() : a.pointCount() + 1);  // sometimes another dataset's
-    for (auto& g : l.pointGroup) g = pick(0, 3) ? core::kNoGroup : base + 7 * static_cast<std::uint32_t>(pick(0, 2));
-    return l;
-  }
-  std::mt19937 m_rng;
-};
 
 TEST(AnnotationProperty, TenThousandRandomOperationsUndoAndRedoExactly) {
   Annotation a(kPoints, kMaps);

@@ -1,0 +1,78 @@
+#pragma once
+// The annotation journal (issue 5; docs/formats.md, "Journal"): every change of the annotation,
+// appended beside the saved GLF/SLF as it happens, so that after a crash the work since the last
+// save is replayed on top of it.
+//
+// A journal starts from one saved state, named by its fingerprint (annotation/fingerprint.h), and
+// is begun anew at every save. Each record is one forward Change (an undo is written as the
+// inverted change), with its length and CRC-32; a record torn by a crash, or damaged, fails its
+// check and is dropped with everything after it, never misread. JournalWriter::append writes the
+// record to the file at once (a killed process loses nothing it appended) and fsyncs when a second
+// has passed since the last fsync; sync() fsyncs now (on idle, on close).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "annotation/annotation.h"
+#include "annotation/change.h"
+#include "core/error.h"
+
+namespace pcan::io {
+
+struct JournalBase {
+  std::uint64_t pointCount = 0;
+  std::uint32_t mapCount = 0;
+  std::uint64_t fingerprint = 0;  // of the saved state the journal starts from
+  friend bool operator==(const JournalBase&, const JournalBase&) = default;
+};
+
+[[nodiscard]] JournalBase journalBaseOf(const annotation::Annotation& saved);
+
+class JournalWriter {
+ public:
+  // Creates (or replaces, atomically) the journal at `path`, empty, starting from `base`.
+  [[nodiscard]] static core::Result<JournalWriter> begin(const std::string& path, const JournalBase& base);
+  JournalWriter(JournalWriter&& other) noexcept;
+  JournalWriter& operator=(JournalWriter&& other) noexcept;
+  JournalWriter(const JournalWriter&) = delete;
+  JournalWriter& operator=(const JournalWriter&) = delete;
+  ~JournalWriter();
+
+  core::Status append(const annotation::Change& change, bool forward = true);
+  core::Status sync();
+  [[nodiscard]] std::size_t recordCount() const { return m_records; }
+  [[nodiscard]] const std::string& path() const { return m_path; }
+
+ private:
+  JournalWriter() = default;
+  int m_fd = -1;
+  std::string m_path;
+  std::size_t m_records = 0;
+  std::int64_t m_lastSyncNs = 0;
+  std::string m_buffer;
+};
+
+struct JournalContents {
+  JournalBase base;
+  std::vector<annotation::Change> changes;
+  std::uint64_t validBytes = 0;    // header and whole records
+  std::uint64_t droppedBytes = 0;  // a torn or damaged tail
+  std::string dropReason;          // empty when nothing was dropped
+};
+
+// A journal's records up to the first that is torn or damaged. A file that is not a journal, or
+// whose header is damaged, is an error naming the file and byte offset.
+[[nodiscard]] core::Result<JournalContents> readJournal(const std::string& path);
+[[nodiscard]] core::Result<JournalContents> parseJournal(const char* data, std::size_t size, const std::string& name);
+
+// Applies the journal's changes to `annotation`, which must be the state it starts from (same
+// point and map counts, same fingerprint). Returns how many were applied; on an error the
+// annotation keeps the changes applied before it.
+[[nodiscard]] core::Result<std::size_t> replayJournal(annotation::Annotation& annotation,
+                                                      const JournalContents& journal);
+
+// CRC-32 (IEEE 802.3, as zlib's crc32), of a record's payload.
+[[nodiscard]] std::uint32_t crc32(const void* data, std::size_t size);
+
+}  // namespace pcan::io

@@ -6,6 +6,7 @@ add_executable(pcannotate
   number_lists.cpp
   report.cpp
   select_command.cpp
+  select_tools.cpp
   simulate_command.cpp
   terminal_progress.cpp
 )

@@ -23,6 +23,7 @@ add_subdirectory(src/spatial)
 add_subdirectory(src/selection)
 add_subdirectory(src/annotation)
 add_subdirectory(src/io)
+add_subdirectory(src/session)
 add_subdirectory(src/simulation)
 add_subdirectory(src/cli)
 

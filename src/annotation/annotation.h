@@ -62,6 +62,7 @@ class Annotation {
   [[nodiscard]] std::vector<std::uint32_t> pointsOf(std::uint32_t id) const;  // sorted; one pass over the points
   [[nodiscard]] std::vector<std::string> labelsInUse() const;                  // sorted, for reuse
   [[nodiscard]] std::vector<std::uint32_t> selectedGroups() const;
+  [[nodiscard]] std::uint32_t nextGroupId() const { return m_nextId; }  // ids are never reused
 
   // --- operations (each one undo step; an error changes nothing)
   [[nodiscard]] core::Result<std::uint32_t> createGroup(std::optional<GroupAttributes> attributes = {});

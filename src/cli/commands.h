@@ -15,5 +15,7 @@ void addNormalsCommands(CLI::App& app, int& exitCode);
 void addSimulateCommand(CLI::App& app, int& exitCode);
 // select sphere|box|obb|region
 void addSelectCommand(CLI::App& app, int& exitCode);
+// annotate (--ops, --recover) and replay
+void addAnnotateCommands(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

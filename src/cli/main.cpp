@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   pcan::cli::addNormalsCommands(app, exitCode);
   pcan::cli::addSimulateCommand(app, exitCode);
   pcan::cli::addSelectCommand(app, exitCode);
+  pcan::cli::addAnnotateCommands(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
 #include "io/ptx/ptx_reader.h"
@@ -402,6 +404,136 @@ TEST(Pcannotate, SelectCompleteReadsAnIdListAndNamesItsBadLines) {
   const auto bad = run("select complete --ids " + dir.path("bad.txt") + scans);
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.output.find(dir.path("bad.txt") + ":3: 'seven' is not a point id"), std::string::npos) << bad.output;
+}
+
+// The sample scan as a packet, and the ids `select` prints for a tool, as a sorted list.
+struct PacketFixture {
+  test::TempDir dir;
+  std::string pcf = dir.path("room.pcf");
+  PacketFixture() {
+    const auto r = run("convert -q " + std::string(PCAN_SAMPLE_PTX) + " -o " + pcf);
+    EXPECT_EQ(r.status, 0) << r.output;
+  }
+  std::vector<std::uint32_t> select(const std::string& tool) const {
+    std::vector<std::uint32_t> ids;
+    std::istringstream out(run("select " + tool + " -q " + pcf).output);
+    for (std::uint32_t id; out >> id;) ids.push_back(id);
+    return ids;
+  }
+  std::string script(const std::string& name, const std::string& text) const {
+    test::writeBytes(dir.path(name), text);
+    return dir.path(name);
+  }
+  core::Labelling saved() const {
+    auto d = io::readPacket(pcf);
+    EXPECT_TRUE(d.ok());
+    std::vector<std::uint64_t> pixels;
+    for (const auto& m : d.value().maps) pixels.push_back(m.pixelCount());
+    auto l = io::readLabelling(dir.path("room.glf"), dir.path("room.slf"), d.value().cloud.pointCount(), pixels);
+    EXPECT_TRUE(l.ok()) << l.error().describe();
+    return l.ok() ? l.value() : core::Labelling{};
+  }
+};
+
+std::vector<std::uint32_t> membersOf(const core::Labelling& l, std::uint32_t group) {
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t i = 0; i < l.pointGroup.size(); ++i) {
+    if (l.pointGroup[i] == group) ids.push_back(i);
+  }
+  return ids;
+}
+
+// A script's groups hold what the select command selects, locks hold, and the saved files say so.
+TEST(Pcannotate, AnnotateScriptBuildsGroupsFromTheSelectTools) {
+  const PacketFixture f;
+  const auto region = f.select("region --seed 5,5 --threshold 30");
+  const auto sphere = f.select("sphere --center 0,0,0 --radius 1");
+  ASSERT_GT(region.size(), 100u);
+  ASSERT_GT(sphere.size(), 100u);
+  const std::string ops = f.script("ops.txt",
+                                   "create floor   # the first group\n"
+                                   "select region --seed 5,5 --threshold 30\n"
+                                   "add\n"
+                                   "label . floor\n"
+                                   "create \"a ball\"\n"
+                                   "select sphere --center 0,0,0 --radius 1\n"
+                                   "add \"a ball\"\n"
+                                   "lock \"a ball\"\n"
+                                   "select box --min -100,-100,-100 --max 100,100,100\n"
+                                   "select subtract sphere --center 0,0,0 --radius 0.5\n"
+                                   "add floor\n"
+                                   "undo\n"
+                                   "redo\n");
+  auto r = run("annotate -q " + f.pcf + " --ops " + ops + " --save");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const core::Labelling l = f.saved();
+  ASSERT_EQ(l.groups.size(), 2u);
+  EXPECT_EQ(l.groups[0].name, "floor");
+  EXPECT_EQ(l.groups[0].label, "floor");
+  EXPECT_EQ(l.groups[1].name, "a ball");
+  EXPECT_TRUE(l.groups[1].isLocked);
+  EXPECT_EQ(membersOf(l, 2), sphere);  // locked: the last add took none of it
+  const auto inner = f.select("sphere --center 0,0,0 --radius 0.5");
+  std::size_t floor = 0;
+  for (std::uint32_t i = 0; i < l.pointGroup.size(); ++i) {
+    const bool inSphere = std::binary_search(sphere.begin(), sphere.end(), i);
+    const bool inInner = std::binary_search(inner.begin(), inner.end(), i);
+    const std::uint32_t want = inSphere ? 2 : (inInner ? core::kNoGroup : 1);
+    if (l.pointGroup[i] != want) {
+      ADD_FAILURE() << "point " << i << " in " << l.pointGroup[i] << ", expected " << want;
+      break;
+    }
+    floor += want == 1;
+  }
+  EXPECT_GT(floor, 1000u);
+}
+
+// Work not saved stays in the journal: a second script is refused until --recover, which saves
+// exactly what --save would have; replay applies a journal copy the same way.
+TEST(Pcannotate, UnsavedWorkIsRecoveredFromTheJournal) {
+  const PacketFixture f;
+  const std::string ops = f.script("ops.txt",
+                                   "create\nselect region --seed 5,5 --threshold 25\nadd\nlabel 1 wall\n"
+                                   "create\nselect pixel --scan 1 --pixel 3,4\nadd 2\n");
+  auto r = run("annotate -q " + f.pcf + " --ops " + ops);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(std::ifstream(f.dir.path("room.glf")).good());  // nothing saved
+  const std::string journal = test::readBytes(f.dir.path("room.journal"));
+  r = run("annotate -q " + f.pcf + " --ops " + ops);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("unsaved operations"), std::string::npos) << r.output;
+  r = run("annotate " + f.pcf + " --recover");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("recovered 5 operations"), std::string::npos) << r.output;
+  const core::Labelling recovered = f.saved();
+  ASSERT_EQ(recovered.groups.size(), 2u);
+  EXPECT_EQ(recovered.groups[0].label, "wall");
+  EXPECT_EQ(membersOf(recovered, 1), f.select("region --seed 5,5 --threshold 25"));
+  // The same journal replayed onto an empty annotation of a second packet.
+  const PacketFixture g;
+  test::writeBytes(g.dir.path("copy.journal"), journal);
+  r = run("replay " + g.pcf + " " + g.dir.path("copy.journal"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(g.saved() == recovered);
+  // A journal cut in its last record: the whole records are replayed, the rest dropped.
+  test::writeBytes(g.dir.path("torn.journal"), journal.substr(0, journal.size() - 3));
+  const PacketFixture h;
+  r = run("replay " + h.pcf + " " + g.dir.path("torn.journal"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("replayed 4 operations; dropped"), std::string::npos) << r.output;
+}
+
+TEST(Pcannotate, AnnotateScriptErrorsNameTheLine) {
+  const PacketFixture f;
+  auto r = run("annotate -q " + f.pcf + " --ops " + f.script("a.txt", "create\n\nfrobnicate 3\n"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("a.txt:3: unknown operation frobnicate"), std::string::npos) << r.output;
+  r = run("annotate -q --discard-journal " + f.pcf + " --ops " + f.script("b.txt", "select sphere --radius 1\n"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("b.txt:1: select: --center is required"), std::string::npos) << r.output;
+  r = run("annotate -q --discard-journal " + f.pcf + " --ops " + f.script("c.txt", "create\nselect box --min 0,0,0 --max 1,1,1\nadd 7\n"));
+  EXPECT_NE(r.output.find("c.txt:3: annotation: no group 7"), std::string::npos) << r.output;
+  EXPECT_EQ(run("annotate " + f.pcf).status, 2);
 }
 
 }  // namespace

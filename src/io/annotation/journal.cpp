@@ -82,6 +82,21 @@ core::Result<JournalWriter> JournalWriter::begin(const std::string& path, const 
   return w;
 }
 
+core::Result<JournalWriter> JournalWriter::resume(const std::string& path, const JournalContents& contents) {
+  JournalWriter w;
+  w.m_path = path;
+  w.m_fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (w.m_fd < 0) return ioError(path, "cannot open the journal");
+  if (::ftruncate(w.m_fd, static_cast<off_t>(contents.validBytes)) != 0 ||
+      ::lseek(w.m_fd, 0, SEEK_END) < 0) {
+    return ioError(path, "cannot cut the journal's torn tail");
+  }
+  w.m_records = contents.changes.size();
+  w.m_lastSyncNs = nowNs();
+  if (auto s = w.sync(); !s) return s.error();
+  return w;
+}
+
 JournalWriter::JournalWriter(JournalWriter&& o) noexcept
     : m_fd(std::exchange(o.m_fd, -1)), m_path(std::move(o.m_path)), m_records(o.m_records),
       m_lastSyncNs(o.m_lastSyncNs) {}

@@ -29,10 +29,20 @@ struct JournalBase {
 
 [[nodiscard]] JournalBase journalBaseOf(const annotation::Annotation& saved);
 
+struct JournalContents {
+  JournalBase base;
+  std::vector<annotation::Change> changes;
+  std::uint64_t validBytes = 0;    // header and whole records
+  std::uint64_t droppedBytes = 0;  // a torn or damaged tail
+  std::string dropReason;          // empty when nothing was dropped
+};
+
 class JournalWriter {
  public:
   // Creates (or replaces, atomically) the journal at `path`, empty, starting from `base`.
   [[nodiscard]] static core::Result<JournalWriter> begin(const std::string& path, const JournalBase& base);
+  // Goes on appending to a journal read by readJournal (after a recovery), its torn tail cut off.
+  [[nodiscard]] static core::Result<JournalWriter> resume(const std::string& path, const JournalContents& contents);
   JournalWriter(JournalWriter&& other) noexcept;
   JournalWriter& operator=(JournalWriter&& other) noexcept;
   JournalWriter(const JournalWriter&) = delete;
@@ -53,13 +63,6 @@ class JournalWriter {
   std::string m_buffer;
 };
 
-struct JournalContents {
-  JournalBase base;
-  std::vector<annotation::Change> changes;
-  std::uint64_t validBytes = 0;    // header and whole records
-  std::uint64_t droppedBytes = 0;  // a torn or damaged tail
-  std::string dropReason;          // empty when nothing was dropped
-};
 
 // A journal's records up to the first that is torn or damaged. A file that is not a journal, or
 // whose header is damaged, is an error naming the file and byte offset.

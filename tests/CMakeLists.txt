@@ -53,9 +53,10 @@ pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOUR
   selection/screen_selection_test.cpp
   selection/shape_selection_test.cpp
 )
-pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io SOURCES
+pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_session SOURCES
   annotation/annotation_test.cpp
   annotation/annotation_property_test.cpp
+  annotation/export_test.cpp
   annotation/journal_test.cpp
 )
 pcan_add_test(cli_tests cli LIBS pcan_io SOURCES cli/pcannotate_test.cpp)

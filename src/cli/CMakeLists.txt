@@ -2,6 +2,7 @@ add_executable(pcannotate
   annotate_command.cpp
   convert_command.cpp
   info_command.cpp
+  labels_command.cpp
   main.cpp
   normals_command.cpp
   number_lists.cpp

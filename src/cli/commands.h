@@ -17,5 +17,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode);
 void addSelectCommand(CLI::App& app, int& exitCode);
 // annotate (--ops, --recover) and replay
 void addAnnotateCommands(CLI::App& app, int& exitCode);
+// labels export|stats
+void addLabelsCommand(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

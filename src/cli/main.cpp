@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   pcan::cli::addSimulateCommand(app, exitCode);
   pcan::cli::addSelectCommand(app, exitCode);
   pcan::cli::addAnnotateCommands(app, exitCode);
+  pcan::cli::addLabelsCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

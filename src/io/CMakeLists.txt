@@ -2,6 +2,7 @@ add_library(pcan_io
   dataset_io.cpp
   annotation/change_codec.cpp
   annotation/journal.cpp
+  annotation/label_exports.cpp
   common/atomic_file.cpp
   common/byte_reader.cpp
   common/json_value.cpp

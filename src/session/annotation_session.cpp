@@ -110,6 +110,12 @@ core::Status AnnotationSession::save() {
   return {};
 }
 
+core::Status AnnotationSession::import(const std::string& glf, const std::string& slf) {
+  auto l = io::readLabelling(glf, slf, m_dataset.cloud.pointCount(), mapPixelCounts(m_dataset));
+  if (!l) return l.error();
+  return m_annotation->replaceAll(std::move(l).value());
+}
+
 core::Status AnnotationSession::syncJournal() { return m_journal ? m_journal->sync() : core::Status{}; }
 
 }  // namespace pcan::session

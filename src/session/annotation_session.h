@@ -48,6 +48,9 @@ class AnnotationSession {
   // Starts journaling every change; a journal with unsaved operations is refused unless
   // discardUnsaved (they are lost: the caller asked).
   [[nodiscard]] core::Status startJournal(bool discardUnsaved = false);
+  // Replaces the annotation by another GLF + SLF pair (one undo step); a pair that does not fit
+  // the dataset is refused with the reader's error and the annotation left as it was.
+  [[nodiscard]] core::Status import(const std::string& glf, const std::string& slf);
   // GLF + SLF, then a new journal from the saved state.
   [[nodiscard]] core::Status save();
   [[nodiscard]] bool modified() const { return m_modified; }

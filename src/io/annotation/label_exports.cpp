@@ -1,0 +1,143 @@
+#include "io/annotation/label_exports.h"
+
+#include <sstream>
+
+#include "io/common/atomic_file.h"
+#include "io/common/json_writer.h"
+#include "io/ply/ply_writer.h"
+
+namespace pcan::io {
+
+namespace {
+
+core::Status writeText(const std::string& path, const std::string& text) {
+  auto out = AtomicFileWriter::create(path);
+  if (!out) return out.error();
+  if (auto s = out.value().write(text); !s) return s;
+  return out.value().commit();
+}
+
+std::string primitiveJson(const std::optional<core::Primitive>& p) {
+  if (!p) return "null";
+  std::ostringstream s;
+  s << "{\"type\":" << jsonString(core::primitiveTypeName(p->type)) << ",\"parameters\":[";
+  for (int i = 0; i < core::primitiveParameterCount(p->type); ++i) {
+    s << (i ? "," : "") << jsonNumber(p->parameters[static_cast<std::size_t>(i)]);
+  }
+  s << "]}";
+  return s.str();
+}
+
+// Two CSV fields: the type, and the parameters separated by spaces (both empty without one).
+std::string primitiveCsv(const std::optional<core::Primitive>& p) {
+  if (!p) return ",";
+  std::ostringstream s;
+  s << core::primitiveTypeName(p->type) << ",";
+  for (int i = 0; i < core::primitiveParameterCount(p->type); ++i) {
+    s << (i ? " " : "") << jsonNumber(p->parameters[static_cast<std::size_t>(i)]);
+  }
+  return s.str();
+}
+
+// A CSV field: quoted when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::ostringstream s;
+  s << '"';
+  for (char c : text) s << (c == '"' ? "\"\"" : std::string(1, c));
+  s << '"';
+  return s.str();
+}
+
+std::string joinedGroups(const annotation::ExportedInstance& e, const char* separator) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < e.groups.size(); ++i) s << (i ? separator : "") << e.groups[i];
+  return s.str();
+}
+
+}  // namespace
+
+core::Status writeLabelledPly(const std::string& path, const core::Dataset& dataset,
+                              const annotation::Annotation& annotation, const annotation::ExportPlan& plan,
+                              bool ascii) {
+  if (annotation.pointCount() != dataset.cloud.pointCount()) {
+    return core::makeError(core::ErrorCode::CountMismatch, "the annotation is for another dataset", path);
+  }
+  core::PointCloud cloud = dataset.cloud;
+  for (const char* name : {"label", "instance"}) {
+    if (cloud.findExtraField(name)) {
+      return core::makeError(core::ErrorCode::InvalidArgument,
+                             std::string("the cloud already has a property named ") + name, path);
+    }
+  }
+  const auto addField = [&](const char* name, const std::vector<std::uint32_t>& values) {
+    core::ExtraField f;
+    f.name = name;
+    f.sourceType = core::ScalarType::UInt32;
+    f.values.resize(values.size());
+    std::copy(values.begin(), values.end(), f.values.begin());
+    cloud.extraFields.push_back(std::move(f));
+  };
+  addField("label", plan.pointLabels(annotation));
+  addField("instance", plan.pointInstances(annotation));
+  PlyWriteOptions options;
+  options.ascii = ascii;
+  options.comments = {"pcannotate labels: label and instance ids as in the label map; 0 = in no group"};
+  return writePly(path, cloud, options);
+}
+
+core::Status writeLabelMap(const std::string& path, const annotation::ExportPlan& plan) {
+  std::ostringstream s;
+  s << "{\n  \"labels\": [\n    {\"id\": 0, \"name\": \"none\"}";
+  for (const annotation::ExportedLabel& l : plan.labels) {
+    s << ",\n    {\"id\": " << l.id << ", \"name\": " << jsonString(l.name) << ", \"colour\": [" << int{l.colour.r}
+      << ", " << int{l.colour.g} << ", " << int{l.colour.b} << "]}";
+  }
+  s << "\n  ],\n  \"instances\": [\n    {\"id\": 0, \"label\": 0}";
+  for (const annotation::ExportedInstance& e : plan.instances) {
+    s << ",\n    {\"id\": " << e.id << ", \"label\": " << e.label << ", \"groups\": [" << joinedGroups(e, ",")
+      << "], \"points\": " << e.points << ", \"invalidPixels\": " << e.invalidPixels
+      << ", \"primitive\": " << primitiveJson(e.primitive) << "}";
+  }
+  s << "\n  ]\n}\n";
+  return writeText(path, s.str());
+}
+
+core::Status writeSemanticKitti(const std::string& path, const annotation::Annotation& annotation,
+                                const annotation::ExportPlan& plan) {
+  if (plan.labels.size() > 0xFFFF || plan.instances.size() > 0xFFFF) {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "SemanticKITTI labels hold at most 65 535 labels and instances", path);
+  }
+  const std::vector<std::uint32_t> labels = plan.pointLabels(annotation), instances = plan.pointInstances(annotation);
+  std::vector<std::uint32_t> packed(labels.size());
+  for (std::size_t i = 0; i < packed.size(); ++i) packed[i] = labels[i] | (instances[i] << 16);
+  auto out = AtomicFileWriter::create(path);
+  if (!out) return out.error();
+  if (auto s = out.value().write(packed.data(), packed.size() * sizeof(std::uint32_t)); !s) return s;
+  return out.value().commit();
+}
+
+core::Status writeSummaryCsv(const std::string& path, const annotation::ExportPlan& plan) {
+  std::ostringstream s;
+  s << "instance,label_id,label,groups,points,invalid_pixels,primitive,parameters\n";
+  for (const annotation::ExportedInstance& e : plan.instances) {
+    s << e.id << "," << e.label << "," << csvField(plan.labels[e.label - 1].name) << "," << joinedGroups(e, " ") << ","
+      << e.points << "," << e.invalidPixels << "," << primitiveCsv(e.primitive) << "\n";
+  }
+  return writeText(path, s.str());
+}
+
+core::Status writeSummaryJson(const std::string& path, const annotation::ExportPlan& plan) {
+  std::ostringstream s;
+  s << "[";
+  for (const annotation::ExportedInstance& e : plan.instances) {
+    s << (e.id > 1 ? ",\n " : "\n ") << "{\"instance\": " << e.id << ", \"label\": " << jsonString(plan.labels[e.label - 1].name)
+      << ", \"labelId\": " << e.label << ", \"groups\": [" << joinedGroups(e, ",") << "], \"points\": " << e.points
+      << ", \"invalidPixels\": " << e.invalidPixels << ", \"primitive\": " << primitiveJson(e.primitive) << "}";
+  }
+  s << "\n]\n";
+  return writeText(path, s.str());
+}
+
+}  // namespace pcan::io

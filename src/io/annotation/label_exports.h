@@ -1,0 +1,30 @@
+#pragma once
+// The annotation in the forms ML pipelines read (issue 5; docs/formats.md, "Label exports"), each
+// from an ExportPlan (annotation/export_plan.h) and each written atomically:
+// - a PLY of the points with uint32 `label` and `instance` properties (the cloud's own properties
+//   kept: with `scan`, `row`, `col` for points from panoramic maps, so labels map back to pixels);
+// - the JSON label map that goes with it: label and instance ids to names, groups and primitives;
+// - SemanticKITTI `.label`: one uint32 per point, the label in the low 16 bits, the instance in
+//   the high 16;
+// - a summary table, CSV or JSON: one row per instance (label, points, primitive).
+
+#include <string>
+
+#include "annotation/annotation.h"
+#include "annotation/export_plan.h"
+#include "core/dataset.h"
+#include "core/error.h"
+
+namespace pcan::io {
+
+[[nodiscard]] core::Status writeLabelledPly(const std::string& path, const core::Dataset& dataset,
+                                            const annotation::Annotation& annotation,
+                                            const annotation::ExportPlan& plan, bool ascii = false);
+[[nodiscard]] core::Status writeLabelMap(const std::string& path, const annotation::ExportPlan& plan);
+// Refuses more than 65 535 labels or instances (they would not fit 16 bits).
+[[nodiscard]] core::Status writeSemanticKitti(const std::string& path, const annotation::Annotation& annotation,
+                                              const annotation::ExportPlan& plan);
+[[nodiscard]] core::Status writeSummaryCsv(const std::string& path, const annotation::ExportPlan& plan);
+[[nodiscard]] core::Status writeSummaryJson(const std::string& path, const annotation::ExportPlan& plan);
+
+}  // namespace pcan::io

@@ -37,6 +37,7 @@ pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
   io/packet_test.cpp
   io/json_value_test.cpp
   io/selection_inputs_test.cpp
+  io/label_list_test.cpp
   io/real_data_test.cpp
 )
 pcan_add_test(simulation_tests simulation LIBS pcan_simulation pcan_io SOURCES

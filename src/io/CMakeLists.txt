@@ -3,6 +3,7 @@ add_library(pcan_io
   annotation/change_codec.cpp
   annotation/journal.cpp
   annotation/label_exports.cpp
+  annotation/label_list.cpp
   common/atomic_file.cpp
   common/byte_reader.cpp
   common/json_value.cpp

@@ -2,7 +2,6 @@
 // pipelines read (io/annotation/label_exports.h, docs/formats.md "Label exports"), and its counts.
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -41,27 +40,18 @@ annotation::ExportPlan plan(const session::AnnotationSession& s, const LabelsOpt
 }
 
 int runExport(const LabelsOptions& o) {
-  auto s = openSaved(o);
-  if (!s) return reportError(s.error());
-  const annotation::ExportPlan p = plan(s.value(), o);
-  core::Status written;
-  if (o.format == "ply") {
-    written = io::writeLabelledPly(o.output, s.value().dataset(), s.value().annotation(), p, o.ascii);
-    if (written) {
-      const std::string map = std::filesystem::path(o.output).replace_extension(".labels.json").string();
-      written = io::writeLabelMap(map, p);
-    }
-  } else if (o.format == "kitti") {
-    written = io::writeSemanticKitti(o.output, s.value().annotation(), p);
-  } else if (o.format == "summary-csv") {
-    written = io::writeSummaryCsv(o.output, p);
-  } else if (o.format == "summary-json") {
-    written = io::writeSummaryJson(o.output, p);
-  } else {
+  if (o.format != "ply" && o.format != "kitti" && o.format != "summary-csv" && o.format != "summary-json") {
     std::fprintf(stderr, "pcannotate: --format must be ply, kitti, summary-csv or summary-json\n");
     return 2;
   }
-  if (!written) return reportError(written.error());
+  auto s = openSaved(o);
+  if (!s) return reportError(s.error());
+  annotation::ExportOptions e;
+  e.keepInstances = o.keepInstances;
+  e.recordEmptyGroups = o.emptyGroups;
+  if (auto w = io::writeLabels(o.format, o.output, s.value().dataset(), s.value().annotation(), e, o.ascii); !w) {
+    return reportError(w.error());
+  }
   return 0;
 }
 

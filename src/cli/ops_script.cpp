@@ -9,6 +9,7 @@
 
 #include "cli/number_lists.h"
 #include "cli/select_tools.h"
+#include "io/annotation/label_exports.h"
 #include "selection/combine.h"
 
 namespace pcan::cli {
@@ -156,6 +157,22 @@ class Interpreter {
         if (auto s = op == "undo" ? a.undo() : a.redo(); !s) return s;
       }
       return say(op + " " + std::to_string(times));
+    }
+    if (op == "export") {
+      annotation::ExportOptions options;
+      std::vector<std::string> files;
+      for (std::size_t i = 1; i < w.size(); ++i) {
+        if (w[i] == "--keep-instances") {
+          options.keepInstances = true;
+        } else if (w[i] == "--empty-groups") {
+          options.recordEmptyGroups = true;
+        } else {
+          files.push_back(w[i]);
+        }
+      }
+      if (files.size() != 2) return wrong("export FORMAT PATH [--keep-instances] [--empty-groups]");
+      if (auto s = io::writeLabels(files[0], files[1], m_session.dataset(), a, options); !s) return s;
+      return say("exported " + files[0] + " to " + files[1]);
     }
     if (op == "save") {
       if (auto s = m_session.save(); !s) return s;

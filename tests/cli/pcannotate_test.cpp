@@ -536,5 +536,47 @@ TEST(Pcannotate, AnnotateScriptErrorsNameTheLine) {
   EXPECT_EQ(run("annotate " + f.pcf).status, 2);
 }
 
+// labels export writes what the saved annotation holds; a script's export line the same before
+// saving; stats counts per label.
+TEST(Pcannotate, LabelsExportAndStats) {
+  const PacketFixture f;
+  const std::string ops = f.script("ops.txt",
+                                   "create\nselect region --seed 5,5 --threshold 30\nadd\nlabel . floor\n"
+                                   "create\nselect sphere --center 0,0,1 --radius 0.6\nadd\n"
+                                   "export summary-csv " + f.dir.path("script.csv") + "\nsave\n");
+  auto r = run("annotate -q " + f.pcf + " --ops " + ops);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run("labels export " + f.pcf + " --format summary-csv -o " + f.dir.path("cli.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(test::readBytes(f.dir.path("cli.csv")), test::readBytes(f.dir.path("script.csv")));
+  const core::Labelling l = f.saved();
+  r = run("labels export " + f.pcf + " -o " + f.dir.path("out.ply"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto ply = io::readPly(f.dir.path("out.ply"));
+  ASSERT_TRUE(ply.ok()) << ply.error().describe();
+  const core::ExtraField* instance = ply.value().cloud.findExtraField("instance");
+  ASSERT_NE(instance, nullptr);
+  // Each point's scan, row and column, to map labels back to pixels.
+  const core::PointCloud& c = ply.value().cloud;
+  EXPECT_TRUE(c.hasScanGrid() || (c.findExtraField("scan") && c.findExtraField("row") && c.findExtraField("col")));
+  // Labels sort by name: floor is 1, Unlabelled_2 is 2; instances follow the groups.
+  for (std::size_t i = 0; i < l.pointGroup.size(); ++i) {
+    const double want = l.pointGroup[i] == core::kNoGroup ? 0 : l.pointGroup[i];
+    if (instance->values[i] != want) {
+      ADD_FAILURE() << "point " << i;
+      break;
+    }
+  }
+  EXPECT_NE(test::readBytes(f.dir.path("out.labels.json")).find("\"name\": \"Unlabelled_2\""), std::string::npos);
+  r = run("labels export " + f.pcf + " --format kitti -o " + f.dir.path("out.label"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(test::readBytes(f.dir.path("out.label")).size(), 4 * l.pointGroup.size());
+  r = run("labels stats " + f.pcf);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("floor"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Unlabelled_2"), std::string::npos) << r.output;
+  EXPECT_EQ(run("labels export " + f.pcf + " --format xml -o x").status, 2);
+}
+
 }  // namespace
 }  // namespace pcan::cli

@@ -1,5 +1,6 @@
 #include "io/annotation/label_exports.h"
 
+#include <filesystem>
 #include <sstream>
 
 #include "io/common/atomic_file.h"
@@ -138,6 +139,21 @@ core::Status writeSummaryJson(const std::string& path, const annotation::ExportP
   }
   s << "\n]\n";
   return writeText(path, s.str());
+}
+
+core::Status writeLabels(const std::string& format, const std::string& path, const core::Dataset& dataset,
+                         const annotation::Annotation& annotation, const annotation::ExportOptions& options,
+                         bool ascii) {
+  const annotation::ExportPlan plan = annotation::planExport(annotation, options);
+  if (format == "ply") {
+    if (auto s = writeLabelledPly(path, dataset, annotation, plan, ascii); !s) return s;
+    return writeLabelMap(std::filesystem::path(path).replace_extension(".labels.json").string(), plan);
+  }
+  if (format == "kitti") return writeSemanticKitti(path, annotation, plan);
+  if (format == "summary-csv") return writeSummaryCsv(path, plan);
+  if (format == "summary-json") return writeSummaryJson(path, plan);
+  return core::makeError(core::ErrorCode::InvalidArgument,
+                         "the export format must be ply, kitti, summary-csv or summary-json, not " + format);
 }
 
 }  // namespace pcan::io

@@ -27,4 +27,11 @@ namespace pcan::io {
 [[nodiscard]] core::Status writeSummaryCsv(const std::string& path, const annotation::ExportPlan& plan);
 [[nodiscard]] core::Status writeSummaryJson(const std::string& path, const annotation::ExportPlan& plan);
 
+// One of the above by name, as `labels export --format` and an annotate script's `export` line
+// take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "kitti",
+// "summary-csv" or "summary-json".
+[[nodiscard]] core::Status writeLabels(const std::string& format, const std::string& path,
+                                       const core::Dataset& dataset, const annotation::Annotation& annotation,
+                                       const annotation::ExportOptions& options, bool ascii = false);
+
 }  // namespace pcan::io

@@ -5,6 +5,7 @@
 
 #include "io/common/json_value.h"
 #include "io/common/mapped_file.h"
+#include "io/common/text_scan.h"
 
 namespace pcan::io {
 
@@ -48,17 +49,11 @@ bool splitWords(std::string_view line, std::vector<std::string>& out) {
 core::Result<std::vector<LabelEntry>> parseText(std::string_view text, const std::string& name) {
   std::vector<LabelEntry> out;
   std::vector<std::string> words;
-  std::uint64_t number = 0;
-  while (!text.empty()) {
-    ++number;
-    const std::size_t end = std::min(text.find('\n'), text.size());
-    std::string_view line = text.substr(0, end);
-    text.remove_prefix(std::min(text.size(), end + 1));
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  auto read = forEachLine(text, [&](std::string_view line, std::uint64_t number) -> core::Status {
     if (!splitWords(line, words)) {
       return core::makeLineError(core::ErrorCode::Malformed, "a quote is not closed", name, number);
     }
-    if (words.empty() || words[0].starts_with("//")) continue;
+    if (words.empty() || words[0].starts_with("//")) return {};
     LabelEntry e;
     e.name = words[0];
     for (std::size_t w = 1; w < words.size(); ++w) {
@@ -76,7 +71,9 @@ core::Result<std::vector<LabelEntry>> parseText(std::string_view text, const std
     }
     if (e.name.empty()) return core::makeLineError(core::ErrorCode::Malformed, "an empty label name", name, number);
     out.push_back(std::move(e));
-  }
+    return {};
+  });
+  if (!read) return read.error();
   return out;
 }
 

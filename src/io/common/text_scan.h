@@ -8,6 +8,7 @@
 // tabs, '\r') are skipped by both passes; real file line numbers, needed only for error messages,
 // are recomputed on demand by lineNumberAt().
 
+#include <algorithm>
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +19,22 @@
 #include <vector>
 
 namespace pcan::io {
+
+// Calls visit(line, number) for every line of `text` (numbers from 1; the line without its "\n"
+// or "\r\n"), in order, until one returns a failure (a Status that is not ok), which it returns.
+template <typename Visit>
+auto forEachLine(std::string_view text, Visit&& visit) -> decltype(visit(text, std::uint64_t{})) {
+  std::uint64_t number = 0;
+  while (!text.empty()) {
+    ++number;
+    const std::size_t end = std::min(text.find('\n'), text.size());
+    std::string_view line = text.substr(0, end);
+    text.remove_prefix(std::min(text.size(), end + 1));
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (auto status = visit(line, number); !status) return status;
+  }
+  return {};
+}
 
 inline bool isBlankChar(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';

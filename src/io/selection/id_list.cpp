@@ -5,19 +5,14 @@
 #include <string>
 
 #include "io/common/mapped_file.h"
+#include "io/common/text_scan.h"
 
 namespace pcan::io {
 
 core::Result<std::vector<std::uint32_t>> parseIdList(std::string_view text, const std::string& name) {
   std::vector<std::uint32_t> ids;
-  std::uint64_t number = 0;
-  while (!text.empty()) {
-    ++number;
-    const std::size_t end = std::min(text.find('\n'), text.size());
-    std::string_view line = text.substr(0, end);
-    text.remove_prefix(std::min(text.size(), end + 1));
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty()) continue;
+  auto read = forEachLine(text, [&](std::string_view line, std::uint64_t number) -> core::Status {
+    if (line.empty()) return {};
     std::uint32_t id = 0;
     const auto [stop, error] = std::from_chars(line.data(), line.data() + line.size(), id);
     if (error != std::errc() || stop != line.data() + line.size()) {
@@ -27,7 +22,9 @@ core::Result<std::vector<std::uint32_t>> parseIdList(std::string_view text, cons
       return core::makeLineError(core::ErrorCode::Malformed, std::move(message), name, number);
     }
     ids.push_back(id);
-  }
+    return {};
+  });
+  if (!read) return read.error();
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   return ids;

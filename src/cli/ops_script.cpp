@@ -9,7 +9,6 @@
 
 #include "cli/number_lists.h"
 #include "cli/select_tools.h"
-#include "io/annotation/label_exports.h"
 #include "selection/combine.h"
 
 namespace pcan::cli {
@@ -171,7 +170,7 @@ class Interpreter {
         }
       }
       if (files.size() != 2) return wrong("export FORMAT PATH [--keep-instances] [--empty-groups]");
-      if (auto s = io::writeLabels(files[0], files[1], m_session.dataset(), a, options); !s) return s;
+      if (auto s = m_session.exportAs(files[0], files[1], options); !s) return s;
       return say("exported " + files[0] + " to " + files[1]);
     }
     if (op == "save") {

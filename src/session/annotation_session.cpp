@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "io/annotation/label_exports.h"
 #include "io/packet/labelling_files.h"
 
 namespace pcan::session {
@@ -114,6 +115,18 @@ core::Status AnnotationSession::import(const std::string& glf, const std::string
   auto l = io::readLabelling(glf, slf, m_dataset.cloud.pointCount(), mapPixelCounts(m_dataset));
   if (!l) return l.error();
   return m_annotation->replaceAll(std::move(l).value());
+}
+
+core::Status AnnotationSession::exportAs(const std::string& format, const std::string& path,
+                                         const annotation::ExportOptions& options) {
+  if (auto s = io::writeLabels(format, path, m_dataset, *m_annotation, options); !s) return s;
+  m_lastExport = LastExport{format, path, options};
+  return {};
+}
+
+core::Status AnnotationSession::exportAgain() {
+  if (!m_lastExport) return core::makeError(core::ErrorCode::InvalidArgument, "nothing exported yet: export as first");
+  return io::writeLabels(m_lastExport->format, m_lastExport->path, m_dataset, *m_annotation, m_lastExport->options);
 }
 
 core::Status AnnotationSession::syncJournal() { return m_journal ? m_journal->sync() : core::Status{}; }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "annotation/annotation.h"
+#include "annotation/export_plan.h"
 #include "core/dataset.h"
 #include "core/error.h"
 #include "io/annotation/journal.h"
@@ -51,6 +52,11 @@ class AnnotationSession {
   // Replaces the annotation by another GLF + SLF pair (one undo step); a pair that does not fit
   // the dataset is refused with the reader's error and the annotation left as it was.
   [[nodiscard]] core::Status import(const std::string& glf, const std::string& slf);
+  // Export As: the annotation as it stands in `format` (io/annotation/label_exports.h) at `path`,
+  // remembered; Export: again where and how the last export went (an error before the first).
+  [[nodiscard]] core::Status exportAs(const std::string& format, const std::string& path,
+                                      const annotation::ExportOptions& options = {});
+  [[nodiscard]] core::Status exportAgain();
   // GLF + SLF, then a new journal from the saved state.
   [[nodiscard]] core::Status save();
   [[nodiscard]] bool modified() const { return m_modified; }
@@ -69,6 +75,11 @@ class AnnotationSession {
   std::optional<io::JournalWriter> m_journal;
   core::Status m_journalError;
   bool m_modified = false;
+  struct LastExport {
+    std::string format, path;
+    annotation::ExportOptions options;
+  };
+  std::optional<LastExport> m_lastExport;
 };
 
 }  // namespace pcan::session

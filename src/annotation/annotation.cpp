@@ -307,6 +307,50 @@ core::Result<AddReport> Annotation::add(std::uint32_t id, std::span<const std::u
   return report;
 }
 
+core::Result<std::vector<std::uint32_t>> Annotation::createGroups(std::span<const NewGroup> groups,
+                                                                std::string description, std::size_t* refusedLocked) {
+  for (const NewGroup& g : groups) {
+    if (auto s = checkPoints(g.points); !s) return s.error();
+  }
+  if (groups.size() >= core::kNoGroup - m_nextId) return refused("no group ids left");
+  Change c;
+  c.description = std::move(description);
+  c.nextIdBefore = m_nextId;
+  c.nextIdAfter = m_nextId + static_cast<std::uint32_t>(groups.size());
+  std::vector<std::uint32_t> ids;
+  // Which points a new group has claimed already: the first claim wins.
+  std::vector<std::uint8_t> claimed(m_pointGroup.size(), 0);
+  std::size_t refusedCount = 0;
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const auto id = static_cast<std::uint32_t>(m_nextId + k);
+    ids.push_back(id);
+    GroupAttributes a = groups[k].attributes;
+    if (a.name.empty()) a.name = groupName(id);
+    c.groups.push_back({id, std::nullopt, std::move(a)});
+    std::uint32_t lastOwner = core::kNoGroup;
+    bool lastLocked = false;
+    for (std::uint32_t p : sortedUnique(groups[k].points)) {
+      if (claimed[p]) continue;
+      claimed[p] = 1;
+      const std::uint32_t owner = m_pointGroup[p];
+      if (owner != lastOwner) {
+        lastOwner = owner;
+        lastLocked = owner != core::kNoGroup && m_groups.at(owner).attributes.locked;
+      }
+      if (lastLocked) {
+        ++refusedCount;
+        continue;
+      }
+      c.points.push_back(p);
+      c.before.push_back(owner);
+      c.after.push_back(id);
+    }
+  }
+  if (refusedLocked) *refusedLocked = refusedCount;
+  if (!groups.empty()) commit(std::move(c));
+  return ids;
+}
+
 core::Result<std::size_t> Annotation::remove(std::uint32_t id, std::span<const std::uint32_t> points,
                                              std::span<const core::InvalidPixelRef> pixels) {
   const std::array<std::uint32_t, 1> one{id};

@@ -29,6 +29,12 @@
 
 namespace pcan::annotation {
 
+// A group to create with its points, for results that make many groups at once (a segmentation).
+struct NewGroup {
+  GroupAttributes attributes;  // an empty name becomes "Group_<id>"
+  std::vector<std::uint32_t> points;
+};
+
 struct AddReport {
   std::size_t added = 0;            // moved into the group (from no group or an unlocked one)
   std::size_t alreadyInGroup = 0;
@@ -80,6 +86,12 @@ class Annotation {
   // pixels.
   [[nodiscard]] core::Result<AddReport> add(std::uint32_t id, std::span<const std::uint32_t> points,
                                             std::span<const core::InvalidPixelRef> pixels = {});
+  // New groups holding their points (taken from unlocked groups; points of locked groups are
+  // refused and counted; a point listed twice goes to the first group listing it), all one undo
+  // step described as `description`. Returns the new ids in order.
+  [[nodiscard]] core::Result<std::vector<std::uint32_t>> createGroups(std::span<const NewGroup> groups,
+                                                                      std::string description,
+                                                                      std::size_t* refusedLocked = nullptr);
   // Out of group `id` into no group (those not in it are ignored); returns points + pixels removed.
   [[nodiscard]] core::Result<std::size_t> remove(std::uint32_t id, std::span<const std::uint32_t> points,
                                                  std::span<const core::InvalidPixelRef> pixels = {});

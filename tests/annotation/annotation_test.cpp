@@ -182,5 +182,29 @@ TEST(Annotation, ForeignChangesMustFitTheState) {
   EXPECT_FALSE(b.applyChange(recorded[1]).ok());  // applied already
 }
 
+// A segmentation's result: many groups in one step, points taken from unlocked groups only.
+TEST(Annotation, CreateGroupsIsOneStepAndRespectsLocks) {
+  Annotation a(100, {});
+  const std::uint32_t locked = a.createGroup().value();
+  ASSERT_TRUE(a.add(locked, range(0, 10)).ok());
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{locked}, true).ok());
+  std::vector<NewGroup> planes(2);
+  planes[0].attributes.name = "Plane_1";
+  planes[0].points = range(5, 40);
+  planes[1].attributes.name = "Plane_2";
+  planes[1].points = range(30, 60);  // 30-39 claimed by the first already
+  std::size_t refused = 0;
+  const std::size_t steps = a.undoSteps().size();
+  const auto ids = a.createGroups(planes, "segment planes", &refused);
+  ASSERT_TRUE(ids.ok());
+  EXPECT_EQ(refused, 5u);
+  EXPECT_EQ(a.group(ids.value()[0])->pointCount, 30u);
+  EXPECT_EQ(a.group(ids.value()[1])->pointCount, 20u);
+  EXPECT_EQ(a.undoSteps().size(), steps + 1);
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_EQ(a.groups().size(), 1u);
+  EXPECT_EQ(a.group(locked)->pointCount, 10u);
+}
+
 }  // namespace
 }  // namespace pcan::annotation

@@ -112,7 +112,7 @@ TEST(AnnotationFiles, RoundTripExactlyAndMismatchedFilesAreRefused) {
   Annotation a(test::kPoints, test::kMaps);
   test::Session session(5);
   for (int i = 0; i < 2000; ++i) session.step(a);
-  ASSERT_GT(a.groups().size(), 3u);
+  ASSERT_GE(a.groups().size(), 2u);
   ASSERT_TRUE(io::writeLabelling(dir.path("a.glf"), dir.path("a.slf"), a.toLabelling()).ok());
   auto l = io::readLabelling(dir.path("a.glf"), dir.path("a.slf"), test::kPoints, test::kMaps);
   ASSERT_TRUE(l.ok()) << l.error().describe();

@@ -42,7 +42,12 @@ class Session {
     }
     if (kind < 55) return (void)a.add(any, somePoints(), somePixels()), true;
     if (kind < 65) return (void)a.remove(any, somePoints(), somePixels()), true;
-    if (kind < 69) return (void)a.unite(ids), true;
+    if (kind < 68) return (void)a.unite(ids), true;
+    if (kind < 69) {
+      std::vector<NewGroup> made(static_cast<std::size_t>(pick(1, 3)));
+      for (NewGroup& g : made) g.points = somePoints();
+      return (void)a.createGroups(made, "segment"), true;
+    }
     if (kind < 70) return (void)a.replaceAll(randomLabelling(a)), false;
     if (kind < 85) return (void)a.undo(), false;
     return (void)a.redo(), false;

@@ -8,9 +8,10 @@ add_executable(pcannotate
   number_lists.cpp
   ops_script.cpp
   report.cpp
+  segment_command.cpp
   select_command.cpp
   select_tools.cpp
   simulate_command.cpp
   terminal_progress.cpp
 )
-target_link_libraries(pcannotate PRIVATE pcan_session pcan_io pcan_spatial pcan_selection pcan_simulation CLI11::CLI11 pcan_build_flags)
+target_link_libraries(pcannotate PRIVATE pcan_session pcan_segmentation pcan_io pcan_spatial pcan_selection pcan_simulation CLI11::CLI11 pcan_build_flags)

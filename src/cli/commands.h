@@ -19,5 +19,7 @@ void addSelectCommand(CLI::App& app, int& exitCode);
 void addAnnotateCommands(CLI::App& app, int& exitCode);
 // labels export|stats
 void addLabelsCommand(CLI::App& app, int& exitCode);
+// segment planes
+void addSegmentCommand(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

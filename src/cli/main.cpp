@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   pcan::cli::addSelectCommand(app, exitCode);
   pcan::cli::addAnnotateCommands(app, exitCode);
   pcan::cli::addLabelsCommand(app, exitCode);
+  pcan::cli::addSegmentCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

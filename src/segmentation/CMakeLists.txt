@@ -2,5 +2,6 @@ find_package(CGAL REQUIRED)
 add_library(pcan_segmentation
   efficient_ransac.cpp
   plane_detection.cpp
+  plane_groups.cpp
 )
-target_link_libraries(pcan_segmentation PUBLIC pcan_core PRIVATE CGAL::CGAL TBB::tbb pcan_build_flags)
+target_link_libraries(pcan_segmentation PUBLIC pcan_core pcan_annotation PRIVATE CGAL::CGAL TBB::tbb pcan_build_flags)

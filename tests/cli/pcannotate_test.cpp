@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "io/common/json_value.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
@@ -576,6 +577,37 @@ TEST(Pcannotate, LabelsExportAndStats) {
   EXPECT_NE(r.output.find("floor"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("Unlabelled_2"), std::string::npos) << r.output;
   EXPECT_EQ(run("labels export " + f.pcf + " --format xml -o x").status, 2);
+}
+
+// The sample room's floor, ceiling and four walls become groups with their planes; a locked
+// group keeps its points; the result is a packet with its annotation.
+TEST(Pcannotate, SegmentPlanesWritesGroupsWithPlanes) {
+  const PacketFixture f;
+  const std::string ops = f.script("lock.txt", "create\nselect sphere --center 0,0,0 --radius 1\nadd\nlock .\nsave\n");
+  ASSERT_EQ(run("annotate -q " + f.pcf + " --ops " + ops).status, 0);
+  const std::string out = f.dir.path("seg.pcf");
+  auto r = run("segment planes -q --json " + f.pcf + " -o " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto json = io::parseJson(r.output, "stdout");
+  ASSERT_TRUE(json.ok()) << r.output;
+  ASSERT_GE(json.value().find("planes")->asArray()->size(), 6u) << r.output;
+  auto d = io::readPacket(out);
+  ASSERT_TRUE(d.ok());
+  std::vector<std::uint64_t> pixels;
+  for (const auto& m : d.value().maps) pixels.push_back(m.pixelCount());
+  auto l = io::readLabelling(f.dir.path("seg.glf"), f.dir.path("seg.slf"), d.value().cloud.pointCount(), pixels);
+  ASSERT_TRUE(l.ok()) << l.error().describe();
+  std::size_t planes = 0;
+  for (const auto& g : l.value().groups) {
+    if (g.name.rfind("Plane_", 0) != 0) continue;
+    ++planes;
+    ASSERT_TRUE(g.primitive);
+    EXPECT_EQ(g.primitive->type, core::PrimitiveType::Plane);
+    EXPECT_NEAR(std::hypot(g.primitive->parameters[0], g.primitive->parameters[1], g.primitive->parameters[2]), 1.0, 1e-9);
+  }
+  EXPECT_GE(planes, 6u);
+  EXPECT_EQ(membersOf(l.value(), 1), f.select("sphere --center 0,0,0 --radius 1"));  // the locked group
+  EXPECT_EQ(run("segment planes -q " + f.pcf + " -o " + f.dir.path("x.ply")).status, 2);
 }
 
 }  // namespace

@@ -1,0 +1,156 @@
+// pcannotate segment planes IN... -o OUT.pcf: global plane detection (segmentation/), each plane
+// a group Plane_<k> with its plane primitive, written as the packet OUT.pcf with its annotation
+// (OUT.glf + OUT.slf). An input packet's own annotation is kept and added to.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/report.h"
+#include "cli/terminal_progress.h"
+#include "io/common/json_writer.h"
+#include "io/dataset_io.h"
+#include "io/packet/labelling_files.h"
+#include "io/packet/pcf.h"
+#include "segmentation/plane_groups.h"
+#include "session/annotation_session.h"
+
+namespace pcan::cli {
+
+namespace {
+
+struct SegmentOptions {
+  std::vector<std::string> inputs;
+  std::string output, scope = "unlocked";
+  double epsilon = 0, clusterEpsilon = 0, normalDeg = 25.84, probability = 0.05;
+  std::size_t minPoints = 0;
+  bool raw = false, json = false, quiet = false;
+};
+
+// The dataset and the annotation to add to: a packet's own, or an empty one.
+struct Loaded {
+  core::Dataset dataset;
+  std::unique_ptr<annotation::Annotation> annotation;
+};
+
+core::Result<Loaded> load(const SegmentOptions& o, TerminalProgress& progress) {
+  io::LoadOptions options;
+  options.progress = &progress;
+  options.normals = io::NormalsOnLoad::WhenMissing;
+  Loaded l;
+  if (o.inputs.size() == 1 && std::filesystem::path(o.inputs[0]).extension() == ".pcf") {
+    auto s = session::AnnotationSession::open(o.inputs[0], options);
+    if (!s) return s.error();
+    l.dataset = s.value().dataset();
+    l.annotation = std::make_unique<annotation::Annotation>(s.value().annotation());
+    return l;
+  }
+  auto d = io::loadDataset(o.inputs, options);
+  if (!d) return d.error();
+  l.dataset = std::move(d).value();
+  std::vector<std::uint64_t> pixels;
+  for (const core::PanoramicMap& m : l.dataset.maps) pixels.push_back(m.pixelCount());
+  l.annotation = std::make_unique<annotation::Annotation>(l.dataset.cloud.pointCount(), pixels);
+  return l;
+}
+
+void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const annotation::Annotation& a,
+           const std::vector<std::uint32_t>& ids) {
+  if (o.json) {
+    std::string s = "{\"coverage\":" + io::jsonNumber(d.coverage()) + ",\"epsilon\":" + io::jsonNumber(d.epsilonM) +
+                    ",\"clusterEpsilon\":" + io::jsonNumber(d.clusterEpsilonM) + ",\"planes\":[";
+    for (std::size_t k = 0; k < d.planes.size(); ++k) {
+      const segmentation::DetectedPlane& p = d.planes[k];
+      s += k ? "," : "";
+      s += "{\"group\":" + std::to_string(ids[k]) + ",\"name\":" + io::jsonString(a.group(ids[k])->attributes.name);
+      s += ",\"points\":" + std::to_string(p.inliers.size()) + ",\"normal\":[" + io::jsonNumber(p.normal.x()) + ",";
+      s += io::jsonNumber(p.normal.y()) + "," + io::jsonNumber(p.normal.z()) + "],\"d\":" + io::jsonNumber(p.offset);
+      s += ",\"noise\":" + io::jsonNumber(p.noiseM) + "}";
+    }
+    s += "]}\n";
+    std::fputs(s.c_str(), stdout);
+    return;
+  }
+  std::printf("%-10s %10s %28s %12s %10s\n", "group", "points", "normal", "d (m)", "noise (m)");
+  for (std::size_t k = 0; k < d.planes.size(); ++k) {
+    const segmentation::DetectedPlane& p = d.planes[k];
+    std::printf("%-10s %10zu %9.5f %9.5f %9.5f %12.4f %10.4f\n", a.group(ids[k])->attributes.name.c_str(),
+                p.inliers.size(), p.normal.x(), p.normal.y(), p.normal.z(), p.offset, p.noiseM);
+  }
+  std::printf("%zu planes, coverage %.3f of %zu points (epsilon %.4f m, cluster epsilon %.4f m, at least %zu points)\n",
+              d.planes.size(), d.coverage(), d.considered, d.epsilonM, d.clusterEpsilonM, d.minPoints);
+}
+
+int runPlanes(const SegmentOptions& o) {
+  const segmentation::SegmentScope scope = o.scope == "all"        ? segmentation::SegmentScope::All
+                                           : o.scope == "selected" ? segmentation::SegmentScope::SelectedGroups
+                                                                   : segmentation::SegmentScope::AllButLocked;
+  if (o.scope != "all" && o.scope != "selected" && o.scope != "unlocked") {
+    std::fprintf(stderr, "pcannotate: --scope must be unlocked, all or selected\n");
+    return 2;
+  }
+  if (std::filesystem::path(o.output).extension() != ".pcf") {
+    std::fprintf(stderr, "pcannotate: -o must name a .pcf (its annotation goes beside it)\n");
+    return 2;
+  }
+  TerminalProgress progress(o.quiet);
+  auto loaded = load(o, progress);
+  if (!loaded) return reportError(loaded.error(), &progress);
+  Loaded& l = loaded.value();
+  segmentation::PlaneDetectionOptions options;
+  if (o.epsilon > 0) options.epsilonM = o.epsilon;
+  if (o.clusterEpsilon > 0) options.clusterEpsilonM = o.clusterEpsilon;
+  if (o.minPoints > 0) options.minPoints = o.minPoints;
+  options.normalThresholdDeg = o.normalDeg;
+  options.probability = o.probability;
+  options.refine = !o.raw;
+  const std::vector<std::uint32_t> points = segmentation::pointsInScope(*l.annotation, scope);
+  if (points.empty()) {
+    progress.finish();
+    std::fprintf(stderr, "pcannotate: no points in scope %s\n", o.scope.c_str());
+    return 1;
+  }
+  auto detected = segmentation::detectPlanes(l.dataset.cloud, points, options, &progress);
+  if (!detected) return reportError(detected.error(), &progress);
+  auto ids = segmentation::addPlaneGroups(*l.annotation, detected.value());
+  if (!ids) return reportError(ids.error(), &progress);
+  progress.report(1.0, "writing");
+  const session::AnnotationPaths out = session::AnnotationPaths::of(o.output);
+  if (auto s = io::writePacket(out.pcf, l.dataset); !s) return reportError(s.error(), &progress);
+  if (auto s = io::writeLabelling(out.glf, out.slf, l.annotation->toLabelling()); !s) {
+    return reportError(s.error(), &progress);
+  }
+  progress.finish();
+  print(o, detected.value(), *l.annotation, ids.value());
+  return 0;
+}
+
+}  // namespace
+
+void addSegmentCommand(CLI::App& app, int& exitCode) {
+  auto o = std::make_shared<SegmentOptions>();
+  CLI::App* segment = app.add_subcommand("segment", "Shape detection");
+  segment->require_subcommand(1);
+  CLI::App* planes = segment->add_subcommand("planes", "Planes over the whole cloud, each a group with its plane");
+  planes->add_option("inputs", o->inputs, "PLY, PTX (several make one dataset) or a PCF (its annotation is kept)")
+      ->required();
+  planes->add_option("-o,--output", o->output, "OUT.pcf: the packet, with OUT.glf + OUT.slf beside it")->required();
+  planes->add_option("--epsilon", o->epsilon, "Distance to the plane, metres (1 % of the bounding box diagonal)")
+      ->check(CLI::PositiveNumber);
+  planes->add_option("--cluster-epsilon", o->clusterEpsilon, "Largest gap in a plane, metres (1 % of the diagonal)")
+      ->check(CLI::PositiveNumber);
+  planes->add_option("--normal-deg", o->normalDeg, "Largest angle between a point's normal and its plane's (25.84)")
+      ->check(CLI::Range(0.0, 90.0));
+  planes->add_option("--min-points", o->minPoints, "Fewest points of a plane (1 % of the points)");
+  planes->add_option("--probability", o->probability, "RANSAC's chance of missing the largest plane (0.05)")
+      ->check(CLI::Range(0.0001, 0.9999));
+  planes->add_option("--scope", o->scope, "unlocked (default: every point but locked groups'), all, selected");
+  planes->add_flag("--raw", o->raw, "CGAL's answer as it is, without the refinement");
+  planes->add_flag("--json", o->json, "Print the planes as JSON");
+  planes->add_flag("-q,--quiet", o->quiet, "No progress bar");
+  planes->callback([o, &exitCode] { exitCode = runPlanes(*o); });
+}
+
+}  // namespace pcan::cli

@@ -1,5 +1,6 @@
 add_library(pcan_simulation
   normal_accuracy.cpp
+  plane_recovery.cpp
   room_scene.cpp
   scan_simulator.cpp
   scene.cpp

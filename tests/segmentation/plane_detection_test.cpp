@@ -2,12 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
-#include <cmath>
-#include <map>
-#include <numbers>
+#include <algorithm>
 
 #include "../selection/simulated_room.h"
+#include "simulation/plane_recovery.h"
 
 namespace pcan::segmentation {
 namespace {
@@ -17,49 +15,38 @@ const selection::test::SimulatedRoom& room() {
   return r;
 }
 
-struct PlaneScore {
-  std::uint32_t instance;
-  std::string name;
-  std::size_t truth = 0;
-  double precision = 0, recall = 0, angleDeg = 180;
-};
-
-// For every planar surface of the truth with more than 1 % of the points: the detected plane that
-// holds most of it, its precision and recall, and the angle between their normals.
-std::vector<PlaneScore> score(const PlaneDetection& d) {
-  const auto& r = room();
-  std::map<std::uint32_t, std::size_t> sizes;
-  for (std::uint32_t inst : r.instanceOfPoint) ++sizes[inst];
-  std::vector<PlaneScore> out;
-  const std::size_t n = r.instanceOfPoint.size();
-  for (const auto& [instance, size] : sizes) {
-    const simulation::SceneSurface& s = r.scene.surfaces()[instance - 1];
-    const auto* patch = std::get_if<simulation::PlanarPatch>(&s.shape);
-    if (!patch || size * 100 <= n) continue;
-    PlaneScore best{instance, s.objectName + " / " + s.className, size};
-    for (const DetectedPlane& p : d.planes) {
-      std::size_t hits = 0;
-      for (std::uint32_t i : p.inliers) hits += r.instanceOfPoint[i] == instance;
-      const double recall = static_cast<double>(hits) / static_cast<double>(size);
-      if (recall <= best.recall) continue;
-      best.recall = recall;
-      best.precision = static_cast<double>(hits) / static_cast<double>(p.inliers.size());
-      const Eigen::Vector3d truthNormal = patch->u.cross(patch->v).normalized();
-      best.angleDeg = std::acos(std::min(1.0, std::abs(truthNormal.dot(p.normal)))) * 180 / std::numbers::pi;
-    }
-    out.push_back(best);
-  }
-  return out;
+std::vector<simulation::PlaneRecovery> score(const PlaneDetection& d) {
+  std::vector<simulation::PlaneFound> found;
+  for (const DetectedPlane& p : d.planes) found.push_back({p.normal, p.inliers});
+  return simulation::scorePlanes(room().scene, room().instanceOfPoint, found);
 }
 
-double worst(const std::vector<PlaneScore>& scores, double PlaneScore::*field) {
+double worst(const std::vector<simulation::PlaneRecovery>& scores, double simulation::PlaneRecovery::*field) {
   double w = 1;
-  for (const PlaneScore& s : scores) w = std::min(w, s.*field);
+  for (const auto& s : scores) w = std::min(w, s.*field);
   return w;
 }
 
+// Issue 6's check: every planar surface of more than 1 % of the points, precision and recall at
+// least 0.95 against the truth, normals within 1 degree.
+TEST(PlaneDetection, RecoversEveryLargePlanarSurfaceOfTheSimulatedRoom) {
+  auto d = detectPlanes(room().dataset.cloud, {});
+  ASSERT_TRUE(d.ok()) << d.error().describe();
+  const auto scores = score(d.value());
+  ASSERT_GE(scores.size(), 6u);  // floor, ceiling, walls at least
+  for (const auto& s : scores) {
+    std::printf("%-10s %8zu points: precision %.4f recall %.4f normal %.3f deg\n", s.name.c_str(), s.truthPoints,
+                s.precision, s.recall, s.angleDeg);
+    EXPECT_GE(s.precision, 0.95) << s.name;
+    EXPECT_GE(s.recall, 0.95) << s.name;
+    EXPECT_LE(s.angleDeg, 1.0) << s.name;
+  }
+  std::printf("%zu planes, coverage %.3f, epsilon %.3f m\n", d.value().planes.size(), d.value().coverage(),
+              d.value().epsilonM);
+}
+
 // CGAL's answer as it is (the thesis's defaults: epsilon and cluster epsilon 10 cm here) takes
-// the feet of the furniture into the floor; the refinement is what reaches 0.95.
+// the feet of the furniture into the floor; the refinement is what reaches 0.95 everywhere.
 TEST(PlaneDetection, RefinementImprovesOnCgalAsItIs) {
   PlaneDetectionOptions raw;
   raw.refine = false;
@@ -67,27 +54,33 @@ TEST(PlaneDetection, RefinementImprovesOnCgalAsItIs) {
   auto refined = detectPlanes(room().dataset.cloud, {});
   ASSERT_TRUE(plain.ok() && refined.ok());
   const auto a = score(plain.value()), b = score(refined.value());
-  std::printf("CGAL as it is: worst precision %.4f, worst recall %.4f, coverage %.3f\n", worst(a, &PlaneScore::precision),
-              worst(a, &PlaneScore::recall), plain.value().coverage());
-  EXPECT_GT(worst(b, &PlaneScore::precision), worst(a, &PlaneScore::precision));
+  std::printf("CGAL as it is: worst precision %.4f, worst recall %.4f, coverage %.3f\n",
+              worst(a, &simulation::PlaneRecovery::precision), worst(a, &simulation::PlaneRecovery::recall),
+              plain.value().coverage());
+  EXPECT_GT(worst(b, &simulation::PlaneRecovery::precision), worst(a, &simulation::PlaneRecovery::precision));
 }
 
-TEST(PlaneDetection, RecoversEveryLargePlanarSurfaceOfTheSimulatedRoom) {
-  auto d = detectPlanes(room().dataset.cloud, {});
-  ASSERT_TRUE(d.ok()) << d.error().describe();
-  const auto scores = score(d.value());
-  ASSERT_GE(scores.size(), 6u);  // floor, ceiling, walls at least
-  for (const PlaneScore& s : scores) {
-    std::printf("%-28s %8zu points: precision %.4f recall %.4f normal %.3f deg\n", s.name.c_str(), s.truth,
-                s.precision, s.recall, s.angleDeg);
+// Deterministic for a seed; a subset is honoured; bad parameters and no normals are refused.
+TEST(PlaneDetection, SubsetsSeedsAndBadInput) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  std::vector<std::uint32_t> half;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); i += 2) half.push_back(i);
+  auto a = detectPlanes(cloud, half), b = detectPlanes(cloud, half);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a.value().considered, half.size());
+  ASSERT_EQ(a.value().planes.size(), b.value().planes.size());
+  for (std::size_t k = 0; k < a.value().planes.size(); ++k) {
+    EXPECT_EQ(a.value().planes[k].inliers, b.value().planes[k].inliers);
+    for (std::uint32_t i : a.value().planes[k].inliers) ASSERT_EQ(i % 2, 0u);
   }
-  std::printf("%zu planes, coverage %.3f, epsilon %.3f m\n", d.value().planes.size(), d.value().coverage(),
-              d.value().epsilonM);
-  for (const PlaneScore& s : scores) {
-    EXPECT_GE(s.precision, 0.95) << s.name;
-    EXPECT_GE(s.recall, 0.95) << s.name;
-    EXPECT_LE(s.angleDeg, 1.0) << s.name;
-  }
+  PlaneDetectionOptions bad;
+  bad.epsilonM = -1;
+  EXPECT_FALSE(detectPlanes(cloud, {}, bad).ok());
+  core::PointCloud bare;
+  bare.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_FALSE(detectPlanes(bare, {}).ok());
+  const std::vector<std::uint32_t> outside{static_cast<std::uint32_t>(cloud.pointCount())};
+  EXPECT_FALSE(detectPlanes(cloud, outside).ok());
 }
 
 }  // namespace

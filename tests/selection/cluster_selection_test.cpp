@@ -99,13 +99,13 @@ TEST(ClusterSelection, TheFloorIsWhatKeepsObjectsApart) {
     boxOf.push_back(box);
   };
   for (int i = 0; i <= 200; ++i) {
-    for (int j = 0; j <= 200; ++j) add(-2.0f + 0.02f * i, -2.0f + 0.02f * j, 0.0f, {0, 0, 1}, 0);
+    for (int j = 0; j <= 200; ++j) add(-2.0f + 0.02f * static_cast<float>(i), -2.0f + 0.02f * static_cast<float>(j), 0.0f, {0, 0, 1}, 0);
   }
   for (int box = 1; box <= 2; ++box) {
     const float x0 = box == 1 ? -0.7f : 0.2f;  // 0.4 m cubes, 0.5 m apart
     for (int i = 0; i <= 40; ++i) {
       for (int j = 0; j <= 40; ++j) {
-        const float a = 0.01f * i, b = 0.01f * j;
+        const float a = 0.01f * static_cast<float>(i), b = 0.01f * static_cast<float>(j);
         add(x0 + a, 0, b, {0, -1, 0}, box);
         add(x0 + a, 0.4f, b, {0, 1, 0}, box);
         add(x0, a, b, {-1, 0, 0}, box);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "simulation/plane_recovery.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
 #include "spatial/normal_estimation.h"
@@ -25,25 +26,19 @@ struct SimulatedRoom {
     s.rows = rows;
     s.cols = cols;
     auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, 1), s);
-    dataset = std::move(sim.value().dataset);
     std::map<std::uint32_t, std::string> classOf, objectOf;
     for (const auto& surface : scene.surfaces()) {
       classOf[surface.instanceId] = surface.className;
       objectOf[surface.instanceId] = surface.objectName;
     }
-    instanceOfPoint.resize(dataset.cloud.pointCount());
-    classOfPoint.resize(dataset.cloud.pointCount());
-    objectOfPoint.resize(dataset.cloud.pointCount());
-    for (std::size_t k = 0; k < dataset.maps.size(); ++k) {
-      const core::PanoramicMap& m = dataset.maps[k];
-      for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
-        if (m.pointIndex[pixel] < 0) continue;
-        const auto i = static_cast<std::size_t>(m.pointIndex[pixel]);
-        instanceOfPoint[i] = sim.value().pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols];
-        classOfPoint[i] = classOf[instanceOfPoint[i]];
-        objectOfPoint[i] = objectOf[instanceOfPoint[i]];
-      }
+    instanceOfPoint = simulation::pointInstances(sim.value());
+    classOfPoint.resize(instanceOfPoint.size());
+    objectOfPoint.resize(instanceOfPoint.size());
+    for (std::size_t i = 0; i < instanceOfPoint.size(); ++i) {
+      classOfPoint[i] = classOf[instanceOfPoint[i]];
+      objectOfPoint[i] = objectOf[instanceOfPoint[i]];
     }
+    dataset = std::move(sim.value().dataset);
     if (normals) (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});
   }
 

@@ -51,3 +51,12 @@ target_link_libraries(bench_selection_peers PRIVATE pcan_selection pcl_common pc
                       pcan_build_flags)
 target_include_directories(bench_selection_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_selection_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# bench_planes_peers: global plane detection against CGAL as it is, Open3D SegmentPlane and PCL
+# SACSegmentation, each repeated until fewer than 1 % of the points remain.
+find_package(PCL 1.12 REQUIRED COMPONENTS common segmentation sample_consensus filters)
+add_executable(bench_planes_peers bench_planes_peers.cpp)
+target_link_libraries(bench_planes_peers PRIVATE pcan_segmentation pcan_simulation pcan_spatial pcl_common
+                      pcl_segmentation pcl_sample_consensus Open3D::Open3D pcan_build_flags)
+target_include_directories(bench_planes_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(bench_planes_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

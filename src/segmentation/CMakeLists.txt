@@ -1,4 +1,3 @@
-find_package(CGAL REQUIRED)
 add_library(pcan_segmentation
   efficient_ransac.cpp
   plane_detection.cpp

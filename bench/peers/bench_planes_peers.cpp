@@ -1,0 +1,197 @@
+// bench_planes_peers: global plane detection on the simulated furnished room, ours against CGAL's
+// Efficient RANSAC as it is, Open3D's SegmentPlane and PCL's SACSegmentation, the last two applied
+// repeatedly until fewer than 1 % of the points remain (the way users of those libraries do it),
+// in one program with one clock (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
+//
+//   bench_planes_peers [--rows R --cols C] [--scans S] [--peers 0|1] [--distance M]
+//
+// Input: S scans (default 3) of R x C pixels (default 420 x 840: about 1 M points) of the room,
+// with our normals (untimed; every contestant gets the same points and normals). Quality: for
+// every planar surface of the truth holding more than 1 % of the points, the detected plane
+// holding most of it (simulation/plane_recovery.h); reported: planes found, surfaces recovered
+// (precision and recall >= 0.95), worst precision, worst recall, worst normal angle, coverage.
+// Open3D and PCL get a distance threshold of --distance (default 0.02 m), 3 points a sample and
+// 1 000 iterations a plane, and stop when a plane holds fewer than 1 % of the points.
+#include <open3d/geometry/PointCloud.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/filters/extract_indices.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "peers/pcl_cloud.h"
+#include "segmentation/plane_detection.h"
+#include "simulation/plane_recovery.h"
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+#include "spatial/normal_estimation.h"
+
+namespace {
+
+using namespace pcan;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::uint32_t rows = 420, cols = 840;
+  int scans = 3;
+  bool peers = true;
+  double distance = 0.02;
+};
+
+struct Planes {
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<std::vector<std::uint32_t>> inliers;
+};
+
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+void report(const char* who, double s, const Planes& p, const simulation::Scene& scene,
+            const std::vector<std::uint32_t>& instances) {
+  std::vector<simulation::PlaneFound> found;
+  std::size_t on = 0;
+  for (std::size_t k = 0; k < p.normals.size(); ++k) {
+    found.push_back({p.normals[k], p.inliers[k]});
+    on += p.inliers[k].size();
+  }
+  const auto scores = simulation::scorePlanes(scene, instances, found);
+  double precision = 1, recall = 1, angle = 0;
+  std::size_t recovered = 0;
+  for (const auto& r : scores) {
+    precision = std::min(precision, r.precision);
+    recall = std::min(recall, r.recall);
+    angle = std::max(angle, r.angleDeg);
+    recovered += r.precision >= 0.95 && r.recall >= 0.95;
+  }
+  std::printf("| %s | %.2f | %zu | %zu of %zu | %.4f | %.4f | %.3f | %.3f |\n", who, s, p.normals.size(), recovered,
+              scores.size(), precision, recall, angle, static_cast<double>(on) / static_cast<double>(instances.size()));
+}
+
+Planes ours(const core::PointCloud& cloud, bool refine) {
+  segmentation::PlaneDetectionOptions o;
+  o.refine = refine;
+  auto d = segmentation::detectPlanes(cloud, {}, o);
+  Planes p;
+  for (auto& plane : d.value().planes) {
+    p.normals.push_back(plane.normal);
+    p.inliers.push_back(std::move(plane.inliers));
+  }
+  return p;
+}
+
+Planes open3dRepeated(const core::PointCloud& cloud, double distance) {
+  open3d::geometry::PointCloud pc;
+  std::vector<std::uint32_t> ids(cloud.pointCount());
+  for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
+    pc.points_.emplace_back(cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z);
+    ids[i] = static_cast<std::uint32_t>(i);
+  }
+  Planes p;
+  const std::size_t floor = cloud.pointCount() / 100;
+  while (pc.points_.size() >= floor && pc.points_.size() >= 3) {
+    const auto [model, inliers] = pc.SegmentPlane(distance, 3, 1000);
+    if (inliers.size() < floor) break;
+    p.normals.emplace_back(model.x(), model.y(), model.z());
+    std::vector<std::uint32_t> mine;
+    for (std::size_t i : inliers) mine.push_back(ids[i]);
+    std::sort(mine.begin(), mine.end());
+    p.inliers.push_back(std::move(mine));
+    std::vector<char> taken(pc.points_.size(), 0);
+    for (std::size_t i : inliers) taken[i] = 1;
+    std::vector<std::uint32_t> keptIds;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      if (!taken[i]) keptIds.push_back(ids[i]);
+    }
+    pc = *pc.SelectByIndex(inliers, true);
+    ids.swap(keptIds);
+  }
+  return p;
+}
+
+Planes pclRepeated(const core::PointCloud& cloud, double distance) {
+  auto pc = bench::toPclCloud(cloud);
+  std::vector<std::uint32_t> ids(cloud.pointCount());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::uint32_t>(i);
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(distance);
+  seg.setMaxIterations(1000);
+  Planes p;
+  const std::size_t floor = cloud.pointCount() / 100;
+  while (pc->size() >= floor && pc->size() >= 3) {
+    pcl::PointIndices::Ptr inliers(new pcl::PointIndices);
+    pcl::ModelCoefficients coefficients;
+    seg.setInputCloud(pc);
+    seg.segment(*inliers, coefficients);
+    if (inliers->indices.size() < floor || coefficients.values.size() < 4) break;
+    p.normals.emplace_back(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+    std::vector<std::uint32_t> mine;
+    std::vector<char> taken(pc->size(), 0);
+    for (int i : inliers->indices) {
+      mine.push_back(ids[static_cast<std::size_t>(i)]);
+      taken[static_cast<std::size_t>(i)] = 1;
+    }
+    std::sort(mine.begin(), mine.end());
+    p.inliers.push_back(std::move(mine));
+    auto rest = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    std::vector<std::uint32_t> keptIds;
+    for (std::size_t i = 0; i < pc->size(); ++i) {
+      if (taken[i]) continue;
+      rest->push_back((*pc)[i]);
+      keptIds.push_back(ids[i]);
+    }
+    pc = rest;
+    ids.swap(keptIds);
+  }
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i], value = argv[i + 1];
+    if (flag == "--rows") o.rows = static_cast<std::uint32_t>(std::stoul(value));
+    else if (flag == "--cols") o.cols = static_cast<std::uint32_t>(std::stoul(value));
+    else if (flag == "--scans") o.scans = std::stoi(value);
+    else if (flag == "--peers") o.peers = value != "0";
+    else if (flag == "--distance") o.distance = std::stod(value);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", flag.c_str());
+      return 2;
+    }
+  }
+  const simulation::Scene scene = simulation::makeFurnishedRoom(1);
+  simulation::ScanSettings s;
+  s.rows = o.rows;
+  s.cols = o.cols;
+  auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(o.scans, 1), s);
+  const std::vector<std::uint32_t> instances = simulation::pointInstances(sim.value());
+  core::Dataset& d = sim.value().dataset;
+  (void)spatial::estimateNormals(d, spatial::NormalOptions{});
+  std::printf("%zu points, %d scans of %u x %u\n\n", d.cloud.pointCount(), o.scans, o.rows, o.cols);
+  std::printf("| method | seconds | planes | surfaces recovered | worst precision | worst recall | worst normal (deg) | coverage |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  auto t = Clock::now();
+  Planes p = ours(d.cloud, true);
+  report("pcan (CGAL + refinement)", seconds(t), p, scene, instances);
+  t = Clock::now();
+  p = ours(d.cloud, false);
+  report("CGAL Efficient RANSAC as it is", seconds(t), p, scene, instances);
+  if (!o.peers) return 0;
+  t = Clock::now();
+  p = open3dRepeated(d.cloud, o.distance);
+  report("Open3D SegmentPlane, repeated", seconds(t), p, scene, instances);
+  t = Clock::now();
+  p = pclRepeated(d.cloud, o.distance);
+  report("PCL SACSegmentation, repeated", seconds(t), p, scene, instances);
+  return 0;
+}

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "../selection/simulated_room.h"
 #include "simulation/plane_recovery.h"
@@ -81,6 +82,28 @@ TEST(PlaneDetection, SubsetsSeedsAndBadInput) {
   EXPECT_FALSE(detectPlanes(bare, {}).ok());
   const std::vector<std::uint32_t> outside{static_cast<std::uint32_t>(cloud.pointCount())};
   EXPECT_FALSE(detectPlanes(cloud, outside).ok());
+}
+
+// A cancel asked for while RANSAC runs ends the detection with a Cancelled error (the delay is
+// measured and reported, not asserted: docs/performance.md).
+TEST(PlaneDetection, CancelEndsItWithACancelledError) {
+  struct CancelEarly : core::ProgressSink {
+    std::chrono::steady_clock::time_point askedAt{};
+    bool asked = false;
+    void report(double fraction, std::string_view) override {
+      if (!asked && fraction > 0.05) {
+        asked = true;
+        askedAt = std::chrono::steady_clock::now();
+      }
+    }
+    [[nodiscard]] bool isCancelRequested() const override { return asked; }
+  } sink;
+  auto d = detectPlanes(room().dataset.cloud, {}, {}, &sink);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().code, core::ErrorCode::Cancelled);
+  ASSERT_TRUE(sink.asked);
+  std::printf("cancelled %.1f ms after the request\n",
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sink.askedAt).count());
 }
 
 }  // namespace

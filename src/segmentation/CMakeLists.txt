@@ -2,5 +2,7 @@ add_library(pcan_segmentation
   efficient_ransac.cpp
   plane_detection.cpp
   plane_groups.cpp
+  primitive_refit.cpp
+  shape_fitting.cpp
 )
-target_link_libraries(pcan_segmentation PUBLIC pcan_core pcan_annotation PRIVATE CGAL::CGAL TBB::tbb pcan_build_flags)
+target_link_libraries(pcan_segmentation PUBLIC pcan_core pcan_annotation PRIVATE pcan_spatial CGAL::CGAL TBB::tbb pcan_build_flags)

@@ -2,12 +2,12 @@
 // The one place CGAL's Efficient RANSAC is compiled (internal to segmentation): its templates take
 // most of a minute to build, so every caller goes through this plain interface.
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <vector>
 
+#include "core/primitive.h"
 #include "core/vec.h"
 
 namespace pcan::segmentation::detail {
@@ -18,16 +18,15 @@ struct RansacParameters {
   std::uint32_t randomSeed = 1;
 };
 
-struct RansacPlane {
-  Eigen::Vector3d normal;  // unit, in the frame of the points given
-  double offset = 0;
+struct RansacShape {
+  core::Primitive primitive;  // in the frame of the points given; plane and axis directions unit
   std::vector<std::uint32_t> members;  // indices into the points given
 };
 
-// Planes of points (with their normals) in detection order; nullopt-like false from `keepGoing`
-// (called with the fraction done) stops it, and the function returns false.
-bool detectRansacPlanes(std::span<const core::Vec3f> points, std::span<const core::Vec3f> normals,
-                        const RansacParameters& parameters, const std::function<bool(double)>& keepGoing,
-                        std::vector<RansacPlane>& planes);
+// The shapes of the given types (each a factory of Efficient RANSAC) in detection order. False
+// when `keepGoing` (called with the fraction done) stopped it.
+bool detectRansacShapes(std::span<const core::Vec3f> points, std::span<const core::Vec3f> normals,
+                        std::span<const core::PrimitiveType> types, const RansacParameters& parameters,
+                        const std::function<bool(double)>& keepGoing, std::vector<RansacShape>& shapes);
 
 }  // namespace pcan::segmentation::detail

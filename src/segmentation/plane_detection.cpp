@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -177,14 +178,18 @@ core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::sp
   const double normalCos = std::cos(o.normalThresholdDeg * std::numbers::pi / 180.0);
   detail::RansacParameters p{result.epsilonM, result.clusterEpsilonM, normalCos, o.probability, result.minPoints,
                              o.randomSeed};
-  std::vector<detail::RansacPlane> found;
+  std::vector<detail::RansacShape> found;
   const auto keepGoing = [&](double fraction) {
     core::reportProgress(progress, 0.8 * std::clamp(fraction, 0.0, 1.0), "plane detection: RANSAC");
     return !core::cancelRequested(progress);
   };
-  if (!detail::detectRansacPlanes(points, normals, p, keepGoing, found)) return cancelled();
+  const std::array<core::PrimitiveType, 1> planesOnly{core::PrimitiveType::Plane};
+  if (!detail::detectRansacShapes(points, normals, planesOnly, p, keepGoing, found)) return cancelled();
   std::vector<Working> planes;
-  for (detail::RansacPlane& f : found) planes.push_back({f.normal, f.offset, 0, std::move(f.members)});
+  for (detail::RansacShape& f : found) {
+    const auto& q = f.primitive.parameters;
+    planes.push_back({Eigen::Vector3d(q[0], q[1], q[2]), q[3], 0, std::move(f.members)});
+  }
   if (o.refine) {
     core::reportProgress(progress, 0.8, "plane detection: refining");
     for (Working& w : planes) refit(w, points);

@@ -3,6 +3,7 @@ add_library(pcan_segmentation
   plane_detection.cpp
   plane_groups.cpp
   primitive_refit.cpp
+  quadric_fit.cpp
   shape_fitting.cpp
 )
 target_link_libraries(pcan_segmentation PUBLIC pcan_core pcan_annotation PRIVATE pcan_spatial CGAL::CGAL TBB::tbb pcan_build_flags)

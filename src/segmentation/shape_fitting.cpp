@@ -185,6 +185,7 @@ core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const
     }
     report.fits.push_back(std::move(fit));
   }
+  report.quadric = fitQuadric(global);
   double bestCoverage = 0, lowestError = std::numeric_limits<double>::infinity();
   for (const ShapeFit& f : report.fits) bestCoverage = std::max(bestCoverage, f.coverage);
   const auto acceptable = [&](const ShapeFit& f) {

@@ -13,7 +13,8 @@
 // global defaults poor on a rough selection): the noise is measured (the median distance of
 // points to the plane of their 16 nearest, x 1.4826) and epsilon is 3 noise widths (at least
 // 0.2 % of the selection's size), the cluster epsilon 4 point spacings, the minimum 10 % of the
-// selected points. Needs normals.
+// selected points. A general quadric (quadric_fit.h) is fitted to the whole selection as a sixth
+// option. Needs normals.
 
 #include <cstdint>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "core/point_cloud.h"
 #include "core/primitive.h"
 #include "core/progress.h"
+#include "segmentation/quadric_fit.h"
 
 namespace pcan::segmentation {
 
@@ -51,6 +53,7 @@ struct FitReport {
   std::vector<std::uint32_t> selection;  // sorted, what `distances` follow
   std::vector<ShapeFit> fits;            // plane, sphere, cylinder, cone, torus
   std::optional<core::PrimitiveType> recommended;
+  QuadricFit quadric;  // the sixth option, over the whole selection (not recommended: it fits clutter too)
   double epsilonM = 0, clusterEpsilonM = 0, noiseM = 0;
   std::size_t minPoints = 0;
   [[nodiscard]] const ShapeFit* fit(core::PrimitiveType type) const;

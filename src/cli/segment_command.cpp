@@ -14,7 +14,7 @@
 #include "io/dataset_io.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
-#include "segmentation/plane_groups.h"
+#include "segmentation/result_groups.h"
 #include "session/annotation_session.h"
 
 namespace pcan::cli {

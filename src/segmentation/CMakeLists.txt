@@ -1,7 +1,7 @@
 add_library(pcan_segmentation
   efficient_ransac.cpp
   plane_detection.cpp
-  plane_groups.cpp
+  result_groups.cpp
   primitive_refit.cpp
   quadric_fit.cpp
   shape_fitting.cpp

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "../selection/simulated_room.h"
+#include "segmentation/result_groups.h"
 
 namespace pcan::segmentation {
 namespace {
@@ -109,6 +110,35 @@ TEST(ShapeFitting, RecommendsTheRightTypeWithParametersWithinTwoPercent) {
     }
   }
   EXPECT_EQ(tested, 6);  // the ball, the column, the pipe, the lamp shade and both rings
+}
+
+// Accepting a fit: a group of its inliers with the primitive; the group it was fitted on keeps
+// the outliers; one undo step puts everything back.
+TEST(ShapeFitting, AcceptingAFitMakesAGroupOfItsInliers) {
+  const auto& r = room();
+  std::uint32_t ball = 0;
+  for (const auto& surface : r.scene.surfaces()) {
+    if (surface.objectName == "ball 1") ball = surface.instanceId;
+  }
+  const std::vector<std::uint32_t> selection = roughSelection(ball);
+  auto report = fitShapes(r.dataset.cloud, selection);
+  ASSERT_TRUE(report.ok());
+  annotation::Annotation a(r.dataset.cloud.pointCount(), {});
+  const std::uint32_t rough = a.createGroup().value();
+  ASSERT_TRUE(a.add(rough, selection).ok());
+  const auto id = acceptFit(a, report.value(), core::PrimitiveType::Sphere);
+  ASSERT_TRUE(id.ok()) << id.error().describe();
+  const annotation::Group* g = a.group(id.value());
+  EXPECT_EQ(g->attributes.name, "Sphere_1");
+  ASSERT_TRUE(g->attributes.primitive);
+  EXPECT_EQ(g->attributes.primitive->type, core::PrimitiveType::Sphere);
+  EXPECT_EQ(a.pointsOf(id.value()), report.value().fit(core::PrimitiveType::Sphere)->inliers);
+  EXPECT_EQ(a.group(rough)->pointCount, selection.size() - g->pointCount);
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_EQ(a.group(rough)->pointCount, selection.size());
+  FitReport none;
+  none.fits.push_back({});
+  EXPECT_FALSE(acceptFit(a, none, core::PrimitiveType::Plane).ok());
 }
 
 }  // namespace

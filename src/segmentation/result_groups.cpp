@@ -1,6 +1,7 @@
-#include "segmentation/plane_groups.h"
+#include "segmentation/result_groups.h"
 
 #include <algorithm>
+#include <cctype>
 
 namespace pcan::segmentation {
 
@@ -41,6 +42,28 @@ core::Result<std::vector<std::uint32_t>> addPlaneGroups(annotation::Annotation& 
     groups.push_back(std::move(g));
   }
   return a.createGroups(groups, "segment " + std::to_string(groups.size()) + " planes", refusedLocked);
+}
+
+core::Result<std::uint32_t> acceptFit(annotation::Annotation& a, const FitReport& report, core::PrimitiveType type,
+                                      std::size_t* refusedLocked) {
+  const ShapeFit* fit = report.fit(type);
+  if (!fit || !fit->found) {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "no " + std::string(core::primitiveTypeName(type)) + " was found to accept");
+  }
+  std::string name(core::primitiveTypeName(type));
+  name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(name[0])));
+  std::size_t k = 0;
+  for (const auto& [id, g] : a.groups()) k += g.attributes.name.starts_with(name + "_");
+  annotation::NewGroup g;
+  g.attributes.name = name + "_" + std::to_string(k + 1);
+  g.attributes.colour = annotation::defaultColour(a.nextGroupId());
+  g.attributes.primitive = fit->primitive;
+  g.points = fit->inliers;
+  auto ids = a.createGroups(std::span(&g, 1), "accept the " + std::string(core::primitiveTypeName(type)) + " fit",
+                            refusedLocked);
+  if (!ids) return ids.error();
+  return ids.value().front();
 }
 
 }  // namespace pcan::segmentation

@@ -1,7 +1,8 @@
 #pragma once
-// A global segmentation's result in the annotation (issue 6): the points it looks at, and each
-// detected plane as a new group `Plane_<k>` carrying its plane primitive (n, d), its points taken
-// from unlocked groups by the one-group rule, the whole result one undo step.
+// Segmentation results in the annotation (issue 6), each one undo step, points taken from
+// unlocked groups by the one-group rule: a global segmentation's planes as groups `Plane_<k>`
+// carrying their plane primitive (n, d), and an accepted local fit as a group `<Type>_<k>` of its
+// inliers (so the groups it was fitted on keep only the outliers, unless locked).
 
 #include <cstdint>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "annotation/annotation.h"
 #include "core/error.h"
 #include "segmentation/plane_detection.h"
+#include "segmentation/shape_fitting.h"
 
 namespace pcan::segmentation {
 
@@ -24,5 +26,9 @@ enum class SegmentScope {
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> addPlaneGroups(annotation::Annotation& annotation,
                                                                       const PlaneDetection& detection,
                                                                       std::size_t* refusedLocked = nullptr);
+
+// The accepted fit of `report` (its type must have been found): returns the new group's id.
+[[nodiscard]] core::Result<std::uint32_t> acceptFit(annotation::Annotation& annotation, const FitReport& report,
+                                                    core::PrimitiveType type, std::size_t* refusedLocked = nullptr);
 
 }  // namespace pcan::segmentation

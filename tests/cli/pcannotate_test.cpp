@@ -610,5 +610,31 @@ TEST(Pcannotate, SegmentPlanesWritesGroupsWithPlanes) {
   EXPECT_EQ(run("segment planes -q " + f.pcf + " -o " + f.dir.path("x.ply")).status, 2);
 }
 
+// segment fit on a patch of the sample room's floor: a plane recommended, z up; --accept makes
+// it a group of the packet's annotation.
+TEST(Pcannotate, SegmentFitRecommendsAndAccepts) {
+  const PacketFixture f;
+  const std::string ids = f.dir.path("patch.txt");
+  test::writeBytes(ids, run("select box -q --min -1,-1,-0.1 --max 1,1,0.1 " + f.pcf).output);
+  auto r = run("segment fit -q --json " + f.pcf + " --ids " + ids);
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto json = io::parseJson(r.output, "stdout");
+  ASSERT_TRUE(json.ok()) << r.output;
+  ASSERT_NE(json.value().find("recommended")->asString(), nullptr) << r.output;
+  EXPECT_EQ(*json.value().find("recommended")->asString(), "plane");
+  const auto& plane = (*json.value().find("fits")->asArray())[0];
+  EXPECT_NEAR(std::abs(*(*plane.find("parameters")->asArray())[2].asNumber()), 1.0, 1e-3);
+  EXPECT_EQ(json.value().find("quadric")->find("coefficients")->asArray()->size(), 10u);
+  r = run("segment fit -q " + f.pcf + " --ids " + ids + " --accept plane");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("accepted: group 1 (Plane_1)"), std::string::npos) << r.output;
+  const core::Labelling l = f.saved();
+  ASSERT_EQ(l.groups.size(), 1u);
+  ASSERT_TRUE(l.groups[0].primitive);
+  EXPECT_EQ(l.groups[0].primitive->type, core::PrimitiveType::Plane);
+  EXPECT_EQ(run("segment fit -q " + f.pcf).status, 2);
+  EXPECT_EQ(run("segment fit -q " + f.pcf + " --group nobody").status, 1);
+}
+
 }  // namespace
 }  // namespace pcan::cli

@@ -38,3 +38,8 @@ target_include_directories(bench_selection PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The annotation model at issue 5's sizes: a million points added or moved, and undone.
 add_executable(bench_annotation bench_annotation.cpp)
 target_link_libraries(bench_annotation PRIVATE pcan_annotation benchmark::benchmark pcan_build_flags)
+
+# Segmentation at issue 6's sizes: global planes on 1 M points, six fits on a 50 k selection.
+add_executable(bench_segmentation bench_segmentation.cpp)
+target_link_libraries(bench_segmentation PRIVATE pcan_segmentation pcan_simulation pcan_spatial benchmark::benchmark
+                      pcan_build_flags)

@@ -70,9 +70,12 @@ void measure(const core::PointCloud& selected, double& noise, double& spacing) {
 // CGAL points the other way is turned first (the surface of one nappe depends on it).
 void refine(ShapeFit& fit, std::vector<std::uint32_t>& members, const std::vector<Eigen::Vector3d>& points,
             std::span<const core::Vec3f> normals, double epsilon, double normalCos) {
+  // An even subset of at most 3 000 members: the fit's parameters settle long before, and each
+  // Levenberg-Marquardt step costs a distance per parameter per point.
   const auto gather = [&](const std::vector<std::uint32_t>& ids) {
     std::vector<Eigen::Vector3d> out;
-    for (std::uint32_t m : ids) out.push_back(points[m]);
+    const std::size_t step = std::max<std::size_t>(1, ids.size() / 3000);
+    for (std::size_t k = 0; k < ids.size(); k += step) out.push_back(points[ids[k]]);
     return out;
   };
   if (fit.type == core::PrimitiveType::Cone) {

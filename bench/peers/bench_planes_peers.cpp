@@ -3,7 +3,7 @@
 // repeatedly until fewer than 1 % of the points remain (the way users of those libraries do it),
 // in one program with one clock (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
 //
-//   bench_planes_peers [--rows R --cols C] [--scans S] [--peers 0|1] [--distance M]
+//   bench_planes_peers [--rows R --cols C] [--scans S] [--peers 0|1] [--distance M] [--region-growing 0|1]
 //
 // Input: S scans (default 3) of R x C pixels (default 420 x 840: about 1 M points) of the room,
 // with our normals (untimed; every contestant gets the same points and normals). Quality: for
@@ -40,7 +40,7 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   std::uint32_t rows = 420, cols = 840;
   int scans = 3;
-  bool peers = true;
+  bool peers = true, regionGrowing = false;
   double distance = 0.02;
 };
 
@@ -72,9 +72,11 @@ void report(const char* who, double s, const Planes& p, const simulation::Scene&
               scores.size(), precision, recall, angle, static_cast<double>(on) / static_cast<double>(instances.size()));
 }
 
-Planes ours(const core::PointCloud& cloud, bool refine) {
+Planes ours(const core::PointCloud& cloud, bool refine,
+           segmentation::PlaneMethod method = segmentation::PlaneMethod::EfficientRansac) {
   segmentation::PlaneDetectionOptions o;
   o.refine = refine;
+  o.method = method;
   auto d = segmentation::detectPlanes(cloud, {}, o);
   Planes p;
   for (auto& plane : d.value().planes) {
@@ -164,6 +166,7 @@ int main(int argc, char** argv) {
     else if (flag == "--scans") o.scans = std::stoi(value);
     else if (flag == "--peers") o.peers = value != "0";
     else if (flag == "--distance") o.distance = std::stod(value);
+    else if (flag == "--region-growing") o.regionGrowing = value != "0";
     else {
       std::fprintf(stderr, "unknown option %s\n", flag.c_str());
       return 2;
@@ -186,6 +189,11 @@ int main(int argc, char** argv) {
   t = Clock::now();
   p = ours(d.cloud, false);
   report("CGAL Efficient RANSAC as it is", seconds(t), p, scene, instances);
+  if (o.regionGrowing) {  // minutes on a million points: only when asked
+    t = Clock::now();
+    p = ours(d.cloud, true, segmentation::PlaneMethod::RegionGrowing);
+    report("pcan (CGAL region growing + refinement)", seconds(t), p, scene, instances);
+  }
   if (!o.peers) return 0;
   t = Clock::now();
   p = open3dRepeated(d.cloud, o.distance);

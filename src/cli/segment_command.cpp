@@ -32,6 +32,7 @@ struct SegmentOptions {
   std::vector<std::string> inputs;
   std::string output, scope = "unlocked";
   std::string ids, group, accept;  // segment fit
+  std::string method = "ransac";
   double epsilon = 0, clusterEpsilon = 0, normalDeg = 25.84, probability = 0.05;
   std::size_t minPoints = 0;
   bool raw = false, json = false, quiet = false;
@@ -114,6 +115,12 @@ int runPlanes(const SegmentOptions& o) {
   options.normalThresholdDeg = o.normalDeg;
   options.probability = o.probability;
   options.refine = !o.raw;
+  if (o.method != "ransac" && o.method != "region-growing") {
+    std::fprintf(stderr, "pcannotate: --method must be ransac or region-growing\n");
+    return 2;
+  }
+  options.method = o.method == "ransac" ? segmentation::PlaneMethod::EfficientRansac
+                                        : segmentation::PlaneMethod::RegionGrowing;
   const std::vector<std::uint32_t> points = segmentation::pointsInScope(*l.annotation, scope);
   if (points.empty()) {
     progress.finish();
@@ -263,6 +270,7 @@ void addSegmentCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::Range(0.0001, 0.9999));
   planes->add_option("--scope", o->scope, "unlocked (default: every point but locked groups'), all, selected");
   planes->add_flag("--raw", o->raw, "CGAL's answer as it is, without the refinement");
+  planes->add_option("--method", o->method, "ransac (CGAL's Efficient RANSAC, default) or region-growing");
   planes->add_flag("--json", o->json, "Print the planes as JSON");
   planes->add_flag("-q,--quiet", o->quiet, "No progress bar");
   planes->callback([o, &exitCode] { exitCode = runPlanes(*o); });

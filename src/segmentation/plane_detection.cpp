@@ -12,6 +12,7 @@
 #include <unordered_set>
 
 #include "segmentation/efficient_ransac.h"
+#include "segmentation/region_growing_planes.h"
 
 namespace pcan::segmentation {
 
@@ -183,12 +184,25 @@ core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::sp
     core::reportProgress(progress, 0.8 * std::clamp(fraction, 0.0, 1.0), "plane detection: RANSAC");
     return !core::cancelRequested(progress);
   };
-  const std::array<core::PrimitiveType, 1> planesOnly{core::PrimitiveType::Plane};
-  if (!detail::detectRansacShapes(points, normals, planesOnly, p, keepGoing, found)) return cancelled();
   std::vector<Working> planes;
-  for (detail::RansacShape& f : found) {
-    const auto& q = f.primitive.parameters;
-    planes.push_back({Eigen::Vector3d(q[0], q[1], q[2]), q[3], 0, std::move(f.members)});
+  if (o.method == PlaneMethod::EfficientRansac) {
+    const std::array<core::PrimitiveType, 1> planesOnly{core::PrimitiveType::Plane};
+    if (!detail::detectRansacShapes(points, normals, planesOnly, p, keepGoing, found)) return cancelled();
+    for (detail::RansacShape& f : found) {
+      const auto& q = f.primitive.parameters;
+      planes.push_back({Eigen::Vector3d(q[0], q[1], q[2]), q[3], 0, std::move(f.members)});
+    }
+  } else {
+    core::reportProgress(progress, 0.0, "plane detection: region growing");
+    std::vector<std::vector<std::uint32_t>> regions;
+    detail::growPlaneRegions(points, normals, result.epsilonM, o.normalThresholdDeg, result.minPoints, 12, regions);
+    if (core::cancelRequested(progress)) return cancelled();
+    for (auto& r : regions) {
+      const core::Vec3f& n = normals[r.front()];
+      Working w{Eigen::Vector3d(n.x, n.y, n.z), 0, 0, std::move(r)};
+      refit(w, points);  // its least-squares plane (the region's own is CGAL's internal)
+      planes.push_back(std::move(w));
+    }
   }
   if (o.refine) {
     core::reportProgress(progress, 0.8, "plane detection: refining");

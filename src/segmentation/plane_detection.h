@@ -1,7 +1,7 @@
 #pragma once
 // Global plane detection (issue 6; thesis 3.4.2, 5.5.3): the planes of a whole cloud, or of a
-// subset of its points, through CGAL's Efficient RANSAC (Schnabel et al. 2007), then refined so
-// that each plane holds its surface's points and only them:
+// subset of its points, through CGAL's Efficient RANSAC (Schnabel et al. 2007) or its region
+// growing, then refined so that each plane holds its surface's points and only them:
 // 1. each plane is refitted to its inliers by least squares, and its noise measured (the median
 //    absolute residual);
 // 2. coplanar fragments (normals within 2 degrees, offsets within their noise) are merged: a wall
@@ -24,8 +24,15 @@
 
 namespace pcan::segmentation {
 
+enum class PlaneMethod {
+  EfficientRansac,  // CGAL's Efficient RANSAC (thesis 3.4.2), cancellable at any time
+  RegionGrowing,    // CGAL's region growing over the 12 nearest neighbours (epsilon, the normal
+                    // threshold, the minimum size); cancellable only between its steps
+};
+
 // Defaults: thesis table 5.1.
 struct PlaneDetectionOptions {
+  PlaneMethod method = PlaneMethod::EfficientRansac;
   std::optional<double> epsilonM;         // default 1 % of the bounding box diagonal
   std::optional<double> clusterEpsilonM;  // default 1 % of the bounding box diagonal
   double normalThresholdDeg = 25.84;      // cos = 0.9

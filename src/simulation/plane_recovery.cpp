@@ -26,8 +26,9 @@ std::vector<PlaneRecovery> scorePlanes(const Scene& scene, std::span<const std::
   std::map<std::uint32_t, std::size_t> sizes;
   for (std::uint32_t instance : instanceOfPoint) ++sizes[instance];
   std::vector<PlaneRecovery> out;
-  const auto n = static_cast<double>(instanceOfPoint.size());
-  for (const auto& [instance, size] : sizes) {
+  const auto n = static_cast<double>(instanceOfPoint.size() - sizes[0]);  // instance 0: no surface, or left out
+  for (const auto& [surfaceInstance, size] : sizes) {
+    const std::uint32_t instance = surfaceInstance;  // a plain name: clang 14 cannot capture a binding
     if (instance == 0 || instance > scene.surfaces().size()) continue;
     const SceneSurface& s = scene.surfaces()[instance - 1];
     const auto* patch = std::get_if<PlanarPatch>(&s.shape);

@@ -16,7 +16,8 @@
 
 namespace pcan::simulation {
 
-// The instance id each point of `scans.dataset` shows.
+// The instance id each point of `scans.dataset` shows. Instance 0 means none: scorePlanes leaves
+// such points out (set the ids of points outside a subset to 0 to score a subset).
 [[nodiscard]] std::vector<std::uint32_t> pointInstances(const SimulatedScans& scans);
 
 struct PlaneFound {

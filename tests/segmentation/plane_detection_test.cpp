@@ -30,6 +30,8 @@ double worst(const std::vector<simulation::PlaneRecovery>& scores, double simula
 
 // Issue 6's check: every planar surface of more than 1 % of the points, precision and recall at
 // least 0.95 against the truth, normals within 1 degree.
+// Issue 6's check: every planar surface of more than 1 % of the points, precision and recall at
+// least 0.95 against the truth, normals within 1 degree.
 TEST(PlaneDetection, RecoversEveryLargePlanarSurfaceOfTheSimulatedRoom) {
   auto d = detectPlanes(room().dataset.cloud, {});
   ASSERT_TRUE(d.ok()) << d.error().describe();
@@ -44,6 +46,37 @@ TEST(PlaneDetection, RecoversEveryLargePlanarSurfaceOfTheSimulatedRoom) {
   }
   std::printf("%zu planes, coverage %.3f, epsilon %.3f m\n", d.value().planes.size(), d.value().coverage(),
               d.value().epsilonM);
+}
+
+// The second method, CGAL's region growing, on every 20th point (its regions refit as they grow:
+// the whole room takes six minutes). What it finds is as clean, but it splits the walls that
+// windows and doors cut into pieces too small to keep: it recovers floor and ceiling, not all
+// walls (docs/performance.md has the figures).
+TEST(PlaneDetection, RegionGrowingFindsCleanPlanesButNotEveryWall) {
+  PlaneDetectionOptions o;
+  o.method = PlaneMethod::RegionGrowing;
+  std::vector<std::uint32_t> subset;
+  std::vector<std::uint32_t> instances = room().instanceOfPoint;
+  for (std::uint32_t i = 0; i < instances.size(); ++i) {
+    if (i % 20 == 0) {
+      subset.push_back(i);
+    } else {
+      instances[i] = 0;  // not looked at: not scored
+    }
+  }
+  auto d = detectPlanes(room().dataset.cloud, subset, o);
+  ASSERT_TRUE(d.ok()) << d.error().describe();
+  std::vector<simulation::PlaneFound> found;
+  for (const DetectedPlane& p : d.value().planes) found.push_back({p.normal, p.inliers});
+  for (const auto& s : simulation::scorePlanes(room().scene, instances, found)) {
+    std::printf("%-10s %8zu points: precision %.4f recall %.4f\n", s.name.c_str(), s.truthPoints, s.precision, s.recall);
+    if (s.recall > 0) {
+      EXPECT_GE(s.precision, 0.95) << s.name;
+    }
+    if (s.name == "floor" || s.name == "ceiling") {
+      EXPECT_GE(s.recall, 0.95) << s.name;
+    }
+  }
 }
 
 // CGAL's answer as it is (the thesis's defaults: epsilon and cluster epsilon 10 cm here) takes

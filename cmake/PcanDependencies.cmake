@@ -3,6 +3,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)  # PNG snapshots (io/image)
 # Shape detection (src/segmentation); header-only. Found here, at the top, so that its CMake modules
 # (CGAL_TBB_support, used by the peer benchmarks) are on the module path everywhere.
 find_package(CGAL REQUIRED)

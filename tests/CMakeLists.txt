@@ -65,7 +65,7 @@ pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simula
   segmentation/quadric_fit_test.cpp
   segmentation/shape_fitting_test.cpp
 )
-pcan_add_test(cli_tests cli LIBS pcan_io SOURCES cli/pcannotate_test.cpp)
+pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
 add_dependencies(cli_tests pcannotate)
 

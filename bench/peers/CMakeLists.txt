@@ -56,7 +56,7 @@ target_include_directories(bench_selection_peers SYSTEM PRIVATE ${PCL_INCLUDE_DI
 # SACSegmentation, each repeated until fewer than 1 % of the points remain.
 find_package(PCL 1.12 REQUIRED COMPONENTS common segmentation sample_consensus filters)
 add_executable(bench_planes_peers bench_planes_peers.cpp)
-target_link_libraries(bench_planes_peers PRIVATE pcan_segmentation pcan_simulation pcan_spatial pcl_common
+target_link_libraries(bench_planes_peers PRIVATE pcan_segmentation pcan_simulation pcan_spatial pcan_io pcl_common
                       pcl_segmentation pcl_sample_consensus Open3D::Open3D pcan_build_flags)
 target_include_directories(bench_planes_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_planes_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

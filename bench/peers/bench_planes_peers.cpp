@@ -1,9 +1,11 @@
 // bench_planes_peers: global plane detection on the simulated furnished room, ours against CGAL's
 // Efficient RANSAC as it is, Open3D's SegmentPlane and PCL's SACSegmentation, the last two applied
 // repeatedly until fewer than 1 % of the points remain (the way users of those libraries do it),
+// and CloudCompare's RANSAC plugin from its command line,
 // in one program with one clock (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
 //
 //   bench_planes_peers [--rows R --cols C] [--scans S] [--peers 0|1] [--distance M] [--region-growing 0|1]
+//                      [--cloudcompare 0|1]
 //
 // Input: S scans (default 3) of R x C pixels (default 420 x 840: about 1 M points) of the room,
 // with our normals (untimed; every contestant gets the same points and normals). Quality: for
@@ -19,11 +21,18 @@
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include "io/ply/ply_reader.h"
+#include "io/ply/ply_writer.h"
+#include "spatial/kd_tree.h"
 
 #include "peers/pcl_cloud.h"
 #include "segmentation/plane_detection.h"
@@ -40,7 +49,7 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   std::uint32_t rows = 420, cols = 840;
   int scans = 3;
-  bool peers = true, regionGrowing = false;
+  bool peers = true, regionGrowing = false, cloudCompare = true;
   double distance = 0.02;
 };
 
@@ -155,6 +164,62 @@ Planes pclRepeated(const core::PointCloud& cloud, double distance) {
   return p;
 }
 
+// CloudCompare's RANSAC plugin (Schnabel's own code) from its command line, on the same points and
+// normals written as a PLY, with our defaults (epsilon and bitmap epsilon 1 % of the diagonal,
+// 1 % of the points, 25.84 degrees, probability 0.05); its time is the run's minus a run that only
+// loads the file. Each plane comes back as a PLY sub-cloud, matched to our points by position.
+Planes cloudCompare(const core::PointCloud& cloud, double& seconds) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pcan-planes-cloudcompare";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  const std::string ply = (dir / "room.ply").string();
+  (void)io::writePly(ply, cloud);
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
+  for (const auto& p : cloud.positions) {
+    lo = lo.cwiseMin(Eigen::Vector3f(p.x, p.y, p.z));
+    hi = hi.cwiseMax(Eigen::Vector3f(p.x, p.y, p.z));
+  }
+  const double epsilon = 0.01 * (hi - lo).norm();
+  const std::string cc = "QT_QPA_PLATFORM=offscreen CloudCompare -SILENT -AUTO_SAVE OFF -C_EXPORT_FMT PLY -O " + ply;
+  const std::string ransac = cc + " -RANSAC EPSILON_ABSOLUTE " + std::to_string(epsilon) + " BITMAP_EPSILON_ABSOLUTE " +
+                             std::to_string(epsilon) + " SUPPORT_POINTS " + std::to_string(cloud.pointCount() / 100) +
+                             " MAX_NORMAL_DEV 25.84 PROBABILITY 0.05 ENABLE_PRIMITIVE PLANE OUTPUT_INDIVIDUAL_SUBCLOUDS"
+                             " OUT_CLOUD_DIR " + (dir / "out").string() + " > " + (dir / "log.txt").string() + " 2>&1";
+  auto t = Clock::now();
+  (void)std::system((cc + " > /dev/null 2>&1").c_str());
+  const double load = std::chrono::duration<double>(Clock::now() - t).count();
+  t = Clock::now();
+  (void)std::system(ransac.c_str());
+  seconds = std::chrono::duration<double>(Clock::now() - t).count() - load;
+  const spatial::KdTree tree(cloud);
+  Planes p;
+  for (const auto& entry : fs::directory_iterator(dir / "out")) {
+    if (entry.path().extension() != ".ply") continue;
+    auto sub = io::readPly(entry.path().string());
+    if (!sub) continue;
+    const core::PointCloud& c = sub.value().cloud;
+    std::vector<std::uint32_t> ids;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < c.pointCount(); ++i) {
+      const Eigen::Vector3d g = c.globalPosition(i);
+      const Eigen::Vector3f local = (g - cloud.origin).cast<float>();
+      const auto near = tree.knn(local, 1);
+      if (near.empty() || near[0].squaredDistanceM2 > 1e-8f) continue;
+      ids.push_back(near[0].id);
+      mean += g;
+    }
+    if (ids.size() < 3) continue;
+    mean /= static_cast<double>(ids.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < c.pointCount(); ++i) cov += (c.globalPosition(i) - mean) * (c.globalPosition(i) - mean).transpose();
+    p.normals.push_back(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0));
+    std::sort(ids.begin(), ids.end());
+    p.inliers.push_back(std::move(ids));
+  }
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -167,6 +232,7 @@ int main(int argc, char** argv) {
     else if (flag == "--peers") o.peers = value != "0";
     else if (flag == "--distance") o.distance = std::stod(value);
     else if (flag == "--region-growing") o.regionGrowing = value != "0";
+    else if (flag == "--cloudcompare") o.cloudCompare = value != "0";
     else {
       std::fprintf(stderr, "unknown option %s\n", flag.c_str());
       return 2;
@@ -201,5 +267,10 @@ int main(int argc, char** argv) {
   t = Clock::now();
   p = pclRepeated(d.cloud, o.distance);
   report("PCL SACSegmentation, repeated", seconds(t), p, scene, instances);
+  if (o.cloudCompare) {
+    double s = 0;
+    p = cloudCompare(d.cloud, s);
+    report("CloudCompare RANSAC plugin (-RANSAC)", s, p, scene, instances);
+  }
   return 0;
 }

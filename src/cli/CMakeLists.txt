@@ -7,6 +7,7 @@ add_executable(pcannotate
   normals_command.cpp
   number_lists.cpp
   ops_script.cpp
+  render_command.cpp
   report.cpp
   segment_command.cpp
   select_command.cpp

@@ -21,5 +21,7 @@ void addAnnotateCommands(CLI::App& app, int& exitCode);
 void addLabelsCommand(CLI::App& app, int& exitCode);
 // segment planes
 void addSegmentCommand(CLI::App& app, int& exitCode);
+// render
+void addRenderCommand(CLI::App& app, int& exitCode);
 
 }  // namespace pcan::cli

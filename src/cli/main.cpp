@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   pcan::cli::addAnnotateCommands(app, exitCode);
   pcan::cli::addLabelsCommand(app, exitCode);
   pcan::cli::addSegmentCommand(app, exitCode);
+  pcan::cli::addRenderCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

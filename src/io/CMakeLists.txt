@@ -10,6 +10,7 @@ add_library(pcan_io
   common/json_writer.cpp
   common/mapped_file.cpp
   common/text_scan.cpp
+  image/png_writer.cpp
   packet/labelling_files.cpp
   packet/pcf.cpp
   ply/ply_header.cpp
@@ -21,4 +22,4 @@ add_library(pcan_io
   selection/camera_file.cpp
   selection/id_list.cpp
 )
-target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection pcan_annotation PRIVATE TBB::tbb pcan_build_flags)
+target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection pcan_annotation PRIVATE TBB::tbb ZLIB::ZLIB pcan_build_flags)

@@ -1,5 +1,6 @@
 // Runs the real pcannotate binary: exit codes, messages and outputs as a user sees them.
 #include <gtest/gtest.h>
+#include <zlib.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -634,6 +635,40 @@ TEST(Pcannotate, SegmentFitRecommendsAndAccepts) {
   EXPECT_EQ(l.groups[0].primitive->type, core::PrimitiveType::Plane);
   EXPECT_EQ(run("segment fit -q " + f.pcf).status, 2);
   EXPECT_EQ(run("segment fit -q " + f.pcf + " --group nobody").status, 1);
+}
+
+// render writes a valid PNG of the asked size; decoded (zlib), the planes' colours are in it.
+TEST(Pcannotate, RenderWritesAPngOfTheGroups) {
+  const PacketFixture f;
+  ASSERT_EQ(run("segment planes -q " + f.pcf + " -o " + f.dir.path("seg.pcf")).status, 0);
+  auto r = run("render " + f.dir.path("seg.pcf") + " -o " + f.dir.path("seg.png") + " --width 200 --height 120");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string png = test::readBytes(f.dir.path("seg.png"));
+  ASSERT_GT(png.size(), 33u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  const auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{static_cast<unsigned char>(png[at])} << 24) | (std::uint32_t{static_cast<unsigned char>(png[at + 1])} << 16) |
+           (std::uint32_t{static_cast<unsigned char>(png[at + 2])} << 8) | std::uint32_t{static_cast<unsigned char>(png[at + 3])};
+  };
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(be32(16), 200u);
+  EXPECT_EQ(be32(20), 120u);
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  const std::uint32_t length = be32(idat - 4);
+  std::vector<unsigned char> raw(static_cast<std::size_t>(121 * 200 * 3));
+  uLongf rawSize = static_cast<uLongf>(raw.size());
+  ASSERT_EQ(::uncompress(raw.data(), &rawSize, reinterpret_cast<const unsigned char*>(png.data() + idat + 4), length), Z_OK);
+  ASSERT_EQ(rawSize, 120u * (1 + 200 * 3));
+  std::size_t coloured = 0;
+  for (std::size_t y = 0; y < 120; ++y) {
+    for (std::size_t x = 0; x < 200; ++x) {
+      const unsigned char* p = raw.data() + y * 601 + 1 + 3 * x;
+      coloured += !(p[0] == 255 && p[1] == 255 && p[2] == 255) && !(p[0] == p[1] && p[1] == p[2]);  // neither background nor grey
+    }
+  }
+  EXPECT_GT(coloured, 2000u);
+  EXPECT_EQ(run("render " + f.pcf + " -o x.png --colour heat").status, 2);
 }
 
 }  // namespace

@@ -20,6 +20,12 @@ namespace {
 
 constexpr double kMergeCos = 0.99939;  // cos 2 degrees
 constexpr double kNoiseFloorM = 2e-4;
+constexpr std::size_t kRansacPoints = 1'000'000;
+// Reassignment takes a point within 4 noise widths of a plane whose normal is within 60 degrees of
+// its own (or the user's threshold, if looser), and one within 1.5 noise widths whatever its
+// normal: near edges the estimated normals bend, and a point that close to a plane is on it
+// unless it faces away (a chair leg beside the floor does).
+constexpr double kReassignCos = 0.5;
 
 struct Working {
   Eigen::Vector3d normal;
@@ -113,9 +119,11 @@ void reassign(std::vector<Working>& planes, const std::vector<core::Vec3f>& poin
       const Eigen::Vector3d n(normals[i].x, normals[i].y, normals[i].z);
       double nearest = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < planes.size(); ++k) {
-        const double tolerance = std::min(epsilon, 3 * planes[k].noise);
+        const double tolerance = std::min(epsilon, 4 * planes[k].noise);
         const double d = std::abs(planes[k].normal.dot(p) + planes[k].offset);
-        if (d > tolerance || d >= nearest || std::abs(planes[k].normal.dot(n)) < normalCos) continue;
+        if (d > tolerance || d >= nearest) continue;
+        // Within the noise itself a point is on the plane whatever its estimated normal says.
+        if (d > 1.5 * planes[k].noise && std::abs(planes[k].normal.dot(n)) < normalCos) continue;
         if (!supports[k].near(p)) continue;
         nearest = d;
         best[i] = static_cast<std::uint32_t>(k);
@@ -186,10 +194,25 @@ core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::sp
   };
   std::vector<Working> planes;
   if (o.method == PlaneMethod::EfficientRansac) {
+    // With the refinement, RANSAC only has to find the planes: every point is assigned afterwards.
+    // Past a million points it looks at an even subset (its time grows with the points, not the
+    // planes), with the minimum scaled to match.
+    const std::size_t stride = o.refine ? (points.size() + kRansacPoints - 1) / kRansacPoints : 1;
+    std::vector<core::Vec3f> sampledPoints, sampledNormals;
+    for (std::size_t i = 0; stride > 1 && i < points.size(); i += stride) {
+      sampledPoints.push_back(points[i]);
+      sampledNormals.push_back(normals[i]);
+    }
+    detail::RansacParameters sampled = p;
+    sampled.minPoints = std::max<std::size_t>(3, p.minPoints / stride);
     const std::array<core::PrimitiveType, 1> planesOnly{core::PrimitiveType::Plane};
-    if (!detail::detectRansacShapes(points, normals, planesOnly, p, keepGoing, found)) return cancelled();
+    if (!detail::detectRansacShapes(stride > 1 ? sampledPoints : points, stride > 1 ? sampledNormals : normals,
+                                    planesOnly, sampled, keepGoing, found)) {
+      return cancelled();
+    }
     for (detail::RansacShape& f : found) {
       const auto& q = f.primitive.parameters;
+      for (std::uint32_t& m : f.members) m = static_cast<std::uint32_t>(m * stride);  // back to every point's index
       planes.push_back({Eigen::Vector3d(q[0], q[1], q[2]), q[3], 0, std::move(f.members)});
     }
   } else {
@@ -209,7 +232,7 @@ core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::sp
     for (Working& w : planes) refit(w, points);
     mergeCoplanar(planes, points);
     if (core::cancelRequested(progress)) return cancelled();
-    reassign(planes, points, normals, result.epsilonM, result.clusterEpsilonM, normalCos);
+    reassign(planes, points, normals, result.epsilonM, result.clusterEpsilonM, std::min(normalCos, kReassignCos));
     std::erase_if(planes, [&](const Working& w) { return w.members.size() < result.minPoints; });
     for (Working& w : planes) refit(w, points);
   }

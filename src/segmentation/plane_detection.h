@@ -6,10 +6,12 @@
 //    absolute residual);
 // 2. coplanar fragments (normals within 2 degrees, offsets within their noise) are merged: a wall
 //    that a door splits is one wall;
-// 3. every point is given to the nearest plane within 3 noise widths (at most epsilon) whose normal
-//    agrees with its own (the normal threshold), and only where it touches that plane's support
-//    (a grid of cluster-epsilon cells over its points), so that distant coplanar clutter stays out;
+// 3. every point is given to the nearest plane within 4 noise widths (at most epsilon) whose normal
+//    agrees with its own (within 60 degrees: normals bend near edges; within 1.5 noise widths any
+//    normal), and only where it touches that plane's support (a grid of cluster-epsilon cells over
+//    its points), so that distant coplanar clutter stays out;
 // 4. planes left with fewer than the minimum points go, the rest are refitted.
+// Since step 3 assigns every point, RANSAC runs on an even subset of at most a million of them.
 // Needs normals. Long: progress and cancel through the sink (cancel is an error).
 
 #include <Eigen/Core>

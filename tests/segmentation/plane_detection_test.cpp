@@ -70,7 +70,7 @@ TEST(PlaneDetection, RegionGrowingFindsCleanPlanesButNotEveryWall) {
   for (const DetectedPlane& p : d.value().planes) found.push_back({p.normal, p.inliers});
   for (const auto& s : simulation::scorePlanes(room().scene, instances, found)) {
     std::printf("%-10s %8zu points: precision %.4f recall %.4f\n", s.name.c_str(), s.truthPoints, s.precision, s.recall);
-    if (s.recall > 0) {
+    if (s.recall > 0.05) {  // a plane that holds a real part of it (not a corner point)
       EXPECT_GE(s.precision, 0.95) << s.name;
     }
     if (s.name == "floor" || s.name == "ceiling") {

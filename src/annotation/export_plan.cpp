@@ -64,9 +64,9 @@ std::vector<std::uint32_t> ExportPlan::pointInstances(const Annotation& a) const
   return out;
 }
 
-std::vector<std::uint32_t> ExportPlan::pointLabels(const Annotation& a) const {
-  std::vector<std::uint32_t> out = pointInstances(a);
-  for (std::uint32_t& v : out) v = v == 0 ? 0 : instances[v - 1].label;
+std::vector<std::uint32_t> ExportPlan::labelsOf(std::span<const std::uint32_t> perPoint) const {
+  std::vector<std::uint32_t> out(perPoint.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = perPoint[i] == 0 ? 0 : instances[perPoint[i] - 1].label;
   return out;
 }
 

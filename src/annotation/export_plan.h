@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,12 @@ struct ExportPlan {
   std::vector<ExportedInstance> instances;  // by id, from 1
   std::map<std::uint32_t, std::uint32_t> instanceOfGroup;
   // Per point: its label id and instance id (0: none).
-  [[nodiscard]] std::vector<std::uint32_t> pointLabels(const Annotation& annotation) const;
   [[nodiscard]] std::vector<std::uint32_t> pointInstances(const Annotation& annotation) const;
+  [[nodiscard]] std::vector<std::uint32_t> pointLabels(const Annotation& annotation) const {
+    return labelsOf(pointInstances(annotation));
+  }
+  // The label ids of per-point instance ids (pointInstances' answer), for callers that need both.
+  [[nodiscard]] std::vector<std::uint32_t> labelsOf(std::span<const std::uint32_t> instances) const;
 };
 
 [[nodiscard]] ExportPlan planExport(const Annotation& annotation, const ExportOptions& options = {});

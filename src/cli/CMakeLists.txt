@@ -1,4 +1,5 @@
 add_executable(pcannotate
+  annotated_input.cpp
   annotate_command.cpp
   convert_command.cpp
   info_command.cpp

@@ -7,18 +7,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <string>
 
+#include "cli/annotated_input.h"
 #include "cli/commands.h"
 #include "cli/report.h"
-#include "io/dataset_io.h"
 #include "io/image/png_writer.h"
 #include "io/selection/camera_file.h"
 #include "selection/camera.h"
-#include "session/annotation_session.h"
 
 namespace pcan::cli {
 
@@ -48,18 +46,11 @@ int runRender(const RenderOptions& o) {
   }
   io::LoadOptions load;
   load.normals = io::NormalsOnLoad::WhenMissing;  // for the shading
-  core::Dataset dataset;
-  std::unique_ptr<annotation::Annotation> groups;
-  if (std::filesystem::path(o.input).extension() == ".pcf") {
-    auto s = session::AnnotationSession::open(o.input, load);
-    if (!s) return reportError(s.error());
-    dataset = s.value().dataset();
-    groups = std::make_unique<annotation::Annotation>(s.value().annotation());
-  } else {
-    auto d = io::loadDataset({o.input}, load);
-    if (!d) return reportError(d.error());
-    dataset = std::move(d).value();
-  }
+  auto input = AnnotatedInput::open({o.input}, load);
+  if (!input) return reportError(input.error());
+  const core::Dataset& dataset = input.value().dataset();
+  // Only a packet's points are coloured by group: others are in none.
+  const annotation::Annotation* groups = input.value().isPacket() ? &input.value().annotation() : nullptr;
   const core::PointCloud& cloud = dataset.cloud;
   selection::Camera camera;
   if (!o.camera.empty()) {

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/annotated_input.h"
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
@@ -37,33 +38,6 @@ struct SegmentOptions {
   std::size_t minPoints = 0;
   bool raw = false, json = false, quiet = false;
 };
-
-// The dataset and the annotation to add to: a packet's own, or an empty one.
-struct Loaded {
-  core::Dataset dataset;
-  std::unique_ptr<annotation::Annotation> annotation;
-};
-
-core::Result<Loaded> load(const SegmentOptions& o, TerminalProgress& progress) {
-  io::LoadOptions options;
-  options.progress = &progress;
-  options.normals = io::NormalsOnLoad::WhenMissing;
-  Loaded l;
-  if (o.inputs.size() == 1 && std::filesystem::path(o.inputs[0]).extension() == ".pcf") {
-    auto s = session::AnnotationSession::open(o.inputs[0], options);
-    if (!s) return s.error();
-    l.dataset = s.value().dataset();
-    l.annotation = std::make_unique<annotation::Annotation>(s.value().annotation());
-    return l;
-  }
-  auto d = io::loadDataset(o.inputs, options);
-  if (!d) return d.error();
-  l.dataset = std::move(d).value();
-  std::vector<std::uint64_t> pixels;
-  for (const core::PanoramicMap& m : l.dataset.maps) pixels.push_back(m.pixelCount());
-  l.annotation = std::make_unique<annotation::Annotation>(l.dataset.cloud.pointCount(), pixels);
-  return l;
-}
 
 void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const annotation::Annotation& a,
            const std::vector<std::uint32_t>& ids) {
@@ -105,9 +79,12 @@ int runPlanes(const SegmentOptions& o) {
     return 2;
   }
   TerminalProgress progress(o.quiet);
-  auto loaded = load(o, progress);
+  io::LoadOptions load;
+  load.progress = &progress;
+  load.normals = io::NormalsOnLoad::WhenMissing;
+  auto loaded = AnnotatedInput::open(o.inputs, load);
   if (!loaded) return reportError(loaded.error(), &progress);
-  Loaded& l = loaded.value();
+  AnnotatedInput& l = loaded.value();
   segmentation::PlaneDetectionOptions options;
   if (o.epsilon > 0) options.epsilonM = o.epsilon;
   if (o.clusterEpsilon > 0) options.clusterEpsilonM = o.clusterEpsilon;
@@ -121,24 +98,24 @@ int runPlanes(const SegmentOptions& o) {
   }
   options.method = o.method == "ransac" ? segmentation::PlaneMethod::EfficientRansac
                                         : segmentation::PlaneMethod::RegionGrowing;
-  const std::vector<std::uint32_t> points = segmentation::pointsInScope(*l.annotation, scope);
+  const std::vector<std::uint32_t> points = segmentation::pointsInScope(l.annotation(), scope);
   if (points.empty()) {
     progress.finish();
     std::fprintf(stderr, "pcannotate: no points in scope %s\n", o.scope.c_str());
     return 1;
   }
-  auto detected = segmentation::detectPlanes(l.dataset.cloud, points, options, &progress);
+  auto detected = segmentation::detectPlanes(l.dataset().cloud, points, options, &progress);
   if (!detected) return reportError(detected.error(), &progress);
-  auto ids = segmentation::addPlaneGroups(*l.annotation, detected.value());
+  auto ids = segmentation::addPlaneGroups(l.annotation(), detected.value());
   if (!ids) return reportError(ids.error(), &progress);
   progress.report(1.0, "writing");
   const session::AnnotationPaths out = session::AnnotationPaths::of(o.output);
-  if (auto s = io::writePacket(out.pcf, l.dataset); !s) return reportError(s.error(), &progress);
-  if (auto s = io::writeLabelling(out.glf, out.slf, l.annotation->toLabelling()); !s) {
+  if (auto s = io::writePacket(out.pcf, l.dataset()); !s) return reportError(s.error(), &progress);
+  if (auto s = io::writeLabelling(out.glf, out.slf, l.annotation().toLabelling()); !s) {
     return reportError(s.error(), &progress);
   }
   progress.finish();
-  print(o, detected.value(), *l.annotation, ids.value());
+  print(o, detected.value(), l.annotation(), ids.value());
   return 0;
 }
 

@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,6 +12,7 @@
 
 #include "segmentation/efficient_ransac.h"
 #include "segmentation/region_growing_planes.h"
+#include "spatial/plane_fit.h"
 
 namespace pcan::segmentation {
 
@@ -38,20 +38,14 @@ Eigen::Vector3d at(const std::vector<core::Vec3f>& p, std::uint32_t i) { return 
 // Least squares plane through the members (keeping the normal's side), and its noise.
 void refit(Working& w, const std::vector<core::Vec3f>& points) {
   if (w.members.size() < 3) return;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : w.members) mean += at(points, i);
-  mean /= static_cast<double>(w.members.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (std::uint32_t i : w.members) {
-    const Eigen::Vector3d d = at(points, i) - mean;
-    covariance += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  Eigen::Vector3d n = solver.eigenvectors().col(0);
-  if (!n.allFinite()) return;
+  spatial::ScatterAccumulator scatter(points[w.members.front()]);
+  for (std::uint32_t i : w.members) scatter.add(points[i]);
+  const spatial::PlaneFit fit = scatter.fit();
+  if (!fit.valid) return;
+  Eigen::Vector3d n = fit.normal.cast<double>().normalized();
   if (n.dot(w.normal) < 0) n = -n;
-  w.normal = n.normalized();
-  w.offset = -w.normal.dot(mean);
+  w.normal = n;
+  w.offset = -w.normal.dot(scatter.mean());
   std::vector<double> residual(w.members.size());
   for (std::size_t k = 0; k < w.members.size(); ++k) residual[k] = std::abs(w.normal.dot(at(points, w.members[k])) + w.offset);
   auto middle = residual.begin() + static_cast<std::ptrdiff_t>(residual.size() / 2);

@@ -1,6 +1,5 @@
 #include "segmentation/shape_fitting.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include "segmentation/efficient_ransac.h"
 #include "segmentation/primitive_refit.h"
 #include "spatial/kd_tree.h"
+#include "spatial/plane_fit.h"
 
 namespace pcan::segmentation {
 
@@ -42,18 +42,11 @@ void measure(const core::PointCloud& selected, double& noise, double& spacing) {
     const auto near = tree.knn({p.x, p.y, p.z}, 16);
     if (near.size() < 5) continue;
     gaps.push_back(std::sqrt(near[1].squaredDistanceM2));
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& q : near) mean += Eigen::Vector3d(selected.positions[q.id].x, selected.positions[q.id].y, selected.positions[q.id].z);
-    mean /= static_cast<double>(near.size());
-    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-    for (const auto& q : near) {
-      const Eigen::Vector3d d =
-          Eigen::Vector3d(selected.positions[q.id].x, selected.positions[q.id].y, selected.positions[q.id].z) - mean;
-      c += d * d.transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> s(c);
-    const Eigen::Vector3d normal = s.eigenvectors().col(0);
-    residuals.push_back(std::abs(normal.dot(Eigen::Vector3d(p.x, p.y, p.z) - mean)));
+    spatial::ScatterAccumulator scatter(p);
+    for (const auto& q : near) scatter.add(selected.positions[q.id]);
+    const spatial::PlaneFit fit = scatter.fit();
+    if (!fit.valid) continue;
+    residuals.push_back(std::abs(fit.normal.cast<double>().dot(Eigen::Vector3d(p.x, p.y, p.z) - scatter.mean())));
   }
   const auto median = [](std::vector<double>& v) {
     if (v.empty()) return 0.0;

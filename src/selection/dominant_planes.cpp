@@ -1,9 +1,10 @@
 #include "selection/dominant_planes.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include "spatial/plane_fit.h"
 
 namespace pcan::selection {
 
@@ -20,19 +21,13 @@ bool agrees(const LocalPlane& plane, const core::PointCloud& cloud, std::uint32_
 
 // The least-squares plane of the points (the smallest principal axis through their centroid).
 LocalPlane refit(const core::PointCloud& cloud, std::span<const std::uint32_t> ids, const LocalPlane& guess) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : ids) mean += vec(cloud.positions[i]).cast<double>();
-  mean /= static_cast<double>(ids.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (std::uint32_t i : ids) {
-    const Eigen::Vector3d d = vec(cloud.positions[i]).cast<double>() - mean;
-    covariance += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  Eigen::Vector3f normal = solver.eigenvectors().col(0).cast<float>();
-  if (!normal.allFinite() || ids.size() < 3) return guess;
-  if (normal.dot(guess.normal) < 0) normal = -normal;
-  return {normal, -normal.dot(mean.cast<float>())};
+  if (ids.size() < 3) return guess;
+  spatial::ScatterAccumulator scatter(cloud.positions[ids.front()]);
+  for (std::uint32_t i : ids) scatter.add(cloud.positions[i]);
+  const spatial::PlaneFit fit = scatter.fit();
+  if (!fit.valid) return guess;
+  const Eigen::Vector3f normal = fit.normal.dot(guess.normal) < 0 ? Eigen::Vector3f(-fit.normal) : fit.normal;
+  return {normal, -normal.dot(scatter.mean().cast<float>())};
 }
 
 // Whether at most `share` of the points lie beyond `margin` on the plane's less populated side.

@@ -36,6 +36,8 @@ class ScatterAccumulator {
     ++m_count;
   }
   [[nodiscard]] int count() const { return m_count; }
+  // The points' centroid (the reference when there are none).
+  [[nodiscard]] Eigen::Vector3d mean() const { return m_count > 0 ? Eigen::Vector3d(m_ref + m_sum / m_count) : m_ref; }
 
   [[nodiscard]] PlaneFit fit() const {
     PlaneFit f;

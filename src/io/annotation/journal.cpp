@@ -2,8 +2,8 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
-#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -28,6 +28,11 @@ std::int64_t nowNs() {
       .count();
 }
 
+// CRC-32 (IEEE 802.3), zlib's.
+std::uint32_t crc32(const void* data, std::size_t size) {
+  return static_cast<std::uint32_t>(::crc32(0, static_cast<const Bytef*>(data), static_cast<uInt>(size)));
+}
+
 core::Error ioError(const std::string& path, const std::string& what) {
   return core::makeError(core::ErrorCode::IoFailure, what + ": " + std::strerror(errno), path);
 }
@@ -45,22 +50,6 @@ std::string header(const JournalBase& base) {
 }
 
 }  // namespace
-
-std::uint32_t crc32(const void* data, std::size_t size) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) c = table[(c ^ bytes[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
 
 JournalBase journalBaseOf(const annotation::Annotation& saved) {
   return {saved.pointCount(), static_cast<std::uint32_t>(saved.mapPixelCounts().size()),

@@ -75,7 +75,4 @@ class JournalWriter {
 [[nodiscard]] core::Result<std::size_t> replayJournal(annotation::Annotation& annotation,
                                                       const JournalContents& journal);
 
-// CRC-32 (IEEE 802.3, as zlib's crc32), of a record's payload.
-[[nodiscard]] std::uint32_t crc32(const void* data, std::size_t size);
-
 }  // namespace pcan::io

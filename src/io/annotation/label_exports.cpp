@@ -79,8 +79,9 @@ core::Status writeLabelledPly(const std::string& path, const core::Dataset& data
     std::copy(values.begin(), values.end(), f.values.begin());
     cloud.extraFields.push_back(std::move(f));
   };
-  addField("label", plan.pointLabels(annotation));
-  addField("instance", plan.pointInstances(annotation));
+  const std::vector<std::uint32_t> instances = plan.pointInstances(annotation);
+  addField("label", plan.labelsOf(instances));
+  addField("instance", instances);
   PlyWriteOptions options;
   options.ascii = ascii;
   options.comments = {"pcannotate labels: label and instance ids as in the label map; 0 = in no group"};
@@ -110,7 +111,7 @@ core::Status writeSemanticKitti(const std::string& path, const annotation::Annot
     return core::makeError(core::ErrorCode::InvalidArgument,
                            "SemanticKITTI labels hold at most 65 535 labels and instances", path);
   }
-  const std::vector<std::uint32_t> labels = plan.pointLabels(annotation), instances = plan.pointInstances(annotation);
+  const std::vector<std::uint32_t> instances = plan.pointInstances(annotation), labels = plan.labelsOf(instances);
   std::vector<std::uint32_t> packed(labels.size());
   for (std::size_t i = 0; i < packed.size(); ++i) packed[i] = labels[i] | (instances[i] << 16);
   auto out = AtomicFileWriter::create(path);

@@ -39,6 +39,14 @@ struct SegmentOptions {
   bool raw = false, json = false, quiet = false;
 };
 
+// Both commands need normals (estimated when the input has none), with progress on stderr.
+io::LoadOptions loadWithNormals(TerminalProgress& progress) {
+  io::LoadOptions load;
+  load.progress = &progress;
+  load.normals = io::NormalsOnLoad::WhenMissing;
+  return load;
+}
+
 void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const annotation::Annotation& a,
            const std::vector<std::uint32_t>& ids) {
   if (o.json) {
@@ -79,10 +87,7 @@ int runPlanes(const SegmentOptions& o) {
     return 2;
   }
   TerminalProgress progress(o.quiet);
-  io::LoadOptions load;
-  load.progress = &progress;
-  load.normals = io::NormalsOnLoad::WhenMissing;
-  auto loaded = AnnotatedInput::open(o.inputs, load);
+  auto loaded = AnnotatedInput::open(o.inputs, loadWithNormals(progress));
   if (!loaded) return reportError(loaded.error(), &progress);
   AnnotatedInput& l = loaded.value();
   segmentation::PlaneDetectionOptions options;
@@ -182,10 +187,7 @@ int runFit(const SegmentOptions& o) {
     return 2;
   }
   TerminalProgress progress(o.quiet);
-  io::LoadOptions options;
-  options.progress = &progress;
-  options.normals = io::NormalsOnLoad::WhenMissing;
-  auto s = session::AnnotationSession::open(o.inputs[0], options);
+  auto s = session::AnnotationSession::open(o.inputs[0], loadWithNormals(progress));
   if (!s) return reportError(s.error(), &progress);
   session::AnnotationSession& session = s.value();
   std::vector<std::uint32_t> selection;

@@ -63,9 +63,10 @@ pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_sess
 pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simulation SOURCES
   segmentation/plane_detection_test.cpp
   segmentation/quadric_fit_test.cpp
+  segmentation/result_groups_test.cpp
   segmentation/shape_fitting_test.cpp
 )
-pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp)
+pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp cli/output_safety_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
 add_dependencies(cli_tests pcannotate)
 

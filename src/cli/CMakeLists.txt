@@ -6,8 +6,10 @@ add_executable(pcannotate
   labels_command.cpp
   main.cpp
   normals_command.cpp
+  number_checks.cpp
   number_lists.cpp
   ops_script.cpp
+  output_check.cpp
   render_command.cpp
   report.cpp
   segment_command.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/output_check.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
@@ -36,6 +37,12 @@ int runConvert(const ConvertOptions& o) {
   } else if (auto f = io::formatFromPath(o.output); !f) {
     std::fprintf(stderr, "pcannotate: %s (or give --to)\n", f.error().describe().c_str());
     return 1;
+  } else {
+    save.format = f.value();
+  }
+  const bool packet = save.format == io::FileFormat::Pcf;
+  if (int refused = refuseBadOutput(o.output, o.inputs, packet ? OutputRule{"a packet", "pcf"} : OutputRule{"PLY", "ply"})) {
+    return refused;
   }
   TerminalProgress progress(o.quiet);
   io::LoadOptions load;

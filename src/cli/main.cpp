@@ -5,8 +5,10 @@
 #include <exception>
 
 #include "cli/commands.h"
+#include "io/common/temporary_files.h"
 
 int main(int argc, char** argv) {
+  pcan::io::removeTemporariesOnInterrupt();  // Ctrl-C leaves no half-written file behind
   CLI::App app{"pcannotate: load, inspect and convert point clouds for annotation"};
   app.require_subcommand(1);
   int exitCode = 0;

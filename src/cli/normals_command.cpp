@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/number_checks.h"
 #include "cli/number_lists.h"
+#include "cli/output_check.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
@@ -30,6 +32,7 @@ struct NormalsCommandOptions {
 };
 
 int runNormals(const NormalsCommandOptions& o) {
+  if (int refused = refuseBadOutput(o.output, o.inputs, {"PLY", "ply"})) return refused;
   io::LoadOptions load;
   load.normals = o.recompute ? io::NormalsOnLoad::Recompute : io::NormalsOnLoad::WhenMissing;
   spatial::NormalOptions& normals = load.normalOptions;
@@ -70,10 +73,10 @@ int runNormals(const NormalsCommandOptions& o) {
 void addCommonOptions(CLI::App* cmd, NormalsCommandOptions& o) {
   cmd->add_option("-k,--neighbours", o.k, "Neighbours per normal (PCA), default 16")->check(CLI::Range(3, 1000));
   cmd->add_option("--radius", o.radius, "Every point within this radius (metres) instead of the k nearest")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteAbove(0));
   cmd->add_option("--min-radius", o.minRadius,
                   "Smallest neighbourhood radius, metres (default: 8x the noise estimated from the data; 0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteAbove(0, true));
   cmd->add_flag("--ascii", o.ascii, "Write ascii PLY");
   cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
 }

@@ -9,41 +9,48 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/annotated_input.h"
 #include "cli/commands.h"
+#include "cli/number_checks.h"
+#include "cli/output_check.h"
 #include "cli/report.h"
 #include "io/image/png_writer.h"
 #include "io/selection/camera_file.h"
 #include "selection/camera.h"
+#include "selection/overview_camera.h"
 
 namespace pcan::cli {
 
 namespace {
 
 struct RenderOptions {
-  std::string input, output, camera, colour = "group";
+  std::string input, output, camera, colour = "auto";
   int width = 960, height = 600;
-  double pointSize = 2, maxZ = std::numeric_limits<double>::infinity();
+  double pointSize = 2;
+  double maxZ = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
 };
 
-// Above a corner of the bounding box, looking at its centre.
-selection::Camera defaultCamera(const core::PointCloud& cloud, const RenderOptions& o) {
-  const auto [lo, hi] = cloud.localBounds();
-  const Eigen::Vector3d a = cloud.origin + lo.cast<double>();
-  Eigen::Vector3d b = cloud.origin + hi.cast<double>();
-  b.z() = std::min(b.z(), o.maxZ);
-  const Eigen::Vector3d centre = 0.5 * (a + b), size = b - a;
-  const Eigen::Vector3d eye = centre + Eigen::Vector3d(-0.55 * size.x(), -0.95 * size.y(), 0.9 * size.norm());
-  return selection::Camera::lookingAt(eye, centre, 45, o.width, o.height, 0.05, 10 * size.norm() + 1);
+// The colour a point is drawn in: its group's, else (auto, rgb) the file's own, else grey.
+core::Rgb8 pointColour(const RenderOptions& o, const core::PointCloud& cloud, const annotation::Annotation* groups,
+                       std::size_t i) {
+  if (o.colour != "rgb" && groups) {
+    const std::uint32_t g = groups->pointGroups()[i];
+    if (g != core::kNoGroup) return groups->group(g)->attributes.colour;
+    if (o.colour == "group") return {95, 95, 95};
+  }
+  if (o.colour != "group" && cloud.hasColours()) return cloud.colours[i];
+  return {150, 150, 150};
 }
 
 int runRender(const RenderOptions& o) {
-  if (o.colour != "group" && o.colour != "rgb") {
-    std::fprintf(stderr, "pcannotate: --colour must be group or rgb\n");
+  if (o.colour != "auto" && o.colour != "group" && o.colour != "rgb") {
+    std::fprintf(stderr, "pcannotate: --colour must be auto, group or rgb\n");
     return 2;
   }
+  if (int refused = refuseBadOutput(o.output, {o.input}, {"PNG", "png"})) return refused;
   io::LoadOptions load;
   load.normals = io::NormalsOnLoad::WhenMissing;  // for the shading
   auto input = AnnotatedInput::open({o.input}, load);
@@ -53,12 +60,15 @@ int runRender(const RenderOptions& o) {
   const annotation::Annotation* groups = input.value().isPacket() ? &input.value().annotation() : nullptr;
   const core::PointCloud& cloud = dataset.cloud;
   selection::Camera camera;
+  const selection::Overview overview = selection::overviewCamera(
+      dataset, o.width, o.height, std::isnan(o.maxZ) ? std::nullopt : std::optional<double>(o.maxZ));
+  const double maxZ = overview.maxZ.value_or(std::numeric_limits<double>::infinity());
   if (!o.camera.empty()) {
     auto c = io::readCameraFile(o.camera);
     if (!c) return reportError(c.error());
     camera = c.value();
   } else {
-    camera = defaultCamera(cloud, o);
+    camera = overview.camera;
   }
   if (auto s = camera.validate(); !s) return reportError(s.error());
   const selection::Projector projector(camera, cloud);
@@ -67,16 +77,13 @@ int runRender(const RenderOptions& o) {
   std::vector<float> depth(w * h, std::numeric_limits<float>::infinity());
   std::vector<std::uint8_t> rgb(w * h * 3, 255);
   const int r = std::max(0, static_cast<int>(o.pointSize / 2));
+  std::size_t drawn = 0;
   for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
-    if (cloud.globalPosition(i).z() > o.maxZ) continue;
+    if (cloud.globalPosition(i).z() > maxZ) continue;
     const auto s = projector.project(cloud.positions[i]);
     if (!s || !(s->x >= 0 && s->x < camera.width && s->y >= 0 && s->y < camera.height)) continue;
-    core::Rgb8 c{150, 150, 150};
-    if (o.colour == "rgb" && cloud.hasColours()) c = cloud.colours[i];
-    if (o.colour == "group" && groups) {
-      const std::uint32_t g = groups->pointGroups()[i];
-      c = g == core::kNoGroup ? core::Rgb8{95, 95, 95} : groups->group(g)->attributes.colour;
-    }
+    ++drawn;
+    const core::Rgb8 c = pointColour(o, cloud, groups, i);
     double shade = 1;
     if (cloud.hasNormals()) {
       const core::Vec3f& n = cloud.normals[i];
@@ -94,6 +101,13 @@ int runRender(const RenderOptions& o) {
       }
     }
   }
+  if (drawn == 0) {
+    const auto [lo, hi] = cloud.localBounds();
+    std::fprintf(stderr, "pcannotate: %s: nothing to draw: no point is in view%s (the cloud spans z %.3f to %.3f)\n",
+                 o.input.c_str(), overview.maxZ ? " at or below --max-z" : "", cloud.origin.z() + lo.z(),
+                 cloud.origin.z() + hi.z());
+    return 1;
+  }
   if (auto s = io::writePng(o.output, camera.width, camera.height, rgb); !s) return reportError(s.error());
   return 0;
 }
@@ -105,12 +119,13 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   CLI::App* render = app.add_subcommand("render", "A PNG snapshot of a cloud, coloured by group or by its colours");
   render->add_option("input", o->input, "A packet's PCF (coloured by its annotation's groups), PLY or PTX")->required();
   render->add_option("-o,--output", o->output, "OUT.png")->required();
-  render->add_option("--camera", o->camera, "Camera file (docs/formats.md); default: above a corner, at the centre");
+  render->add_option("--camera", o->camera, "Camera file (docs/formats.md); default: the whole cloud from above at 50 degrees, an indoor scan's ceiling cut away");
   render->add_option("--width", o->width, "Pixels (960)")->check(CLI::Range(16, 8192));
   render->add_option("--height", o->height, "Pixels (600)")->check(CLI::Range(16, 8192));
-  render->add_option("--point-size", o->pointSize, "Pixels (2)")->check(CLI::Range(1.0, 32.0));
-  render->add_option("--colour", o->colour, "group (default: in no group is dark grey) or rgb");
-  render->add_option("--max-z", o->maxZ, "Leave out points above this height (a ceiling), global frame");
+  render->add_option("--point-size", o->pointSize, "Pixels (2)")->check(finiteBetween(1, 32));
+  render->add_option("--colour", o->colour, "auto (default: groups' colours over the file's own), group (in no group: dark grey) or rgb (the file's)");
+  render->add_option("--max-z", o->maxZ, "Leave out points above this height, global frame (default: an indoor scan's top 10 %, its ceiling)")
+      ->check(finiteNumber());
   render->callback([o, &exitCode] { exitCode = runRender(*o); });
 }
 

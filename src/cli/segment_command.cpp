@@ -10,10 +10,13 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/annotated_input.h"
 #include "cli/commands.h"
+#include "cli/number_checks.h"
+#include "cli/output_check.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/common/json_writer.h"
@@ -31,7 +34,7 @@ namespace {
 
 struct SegmentOptions {
   std::vector<std::string> inputs;
-  std::string output, scope = "unlocked";
+  std::string output, scope = "unlabelled";
   std::string ids, group, accept;  // segment fit
   std::string method = "ransac";
   double epsilon = 0, clusterEpsilon = 0, normalDeg = 25.84, probability = 0.05;
@@ -47,16 +50,20 @@ io::LoadOptions loadWithNormals(TerminalProgress& progress) {
   return load;
 }
 
+// The table says what the annotation holds after the change: each new group's own point count.
 void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const annotation::Annotation& a,
-           const std::vector<std::uint32_t>& ids) {
+           const segmentation::PlaneGroups& made) {
   if (o.json) {
     std::string s = "{\"coverage\":" + io::jsonNumber(d.coverage()) + ",\"epsilon\":" + io::jsonNumber(d.epsilonM) +
-                    ",\"clusterEpsilon\":" + io::jsonNumber(d.clusterEpsilonM) + ",\"planes\":[";
-    for (std::size_t k = 0; k < d.planes.size(); ++k) {
-      const segmentation::DetectedPlane& p = d.planes[k];
+                    ",\"clusterEpsilon\":" + io::jsonNumber(d.clusterEpsilonM) +
+                    ",\"refusedLocked\":" + std::to_string(made.refusedLocked) +
+                    ",\"droppedPlanes\":" + std::to_string(made.droppedPlanes) + ",\"planes\":[";
+    for (std::size_t k = 0; k < made.groups.size(); ++k) {
+      const segmentation::DetectedPlane& p = d.planes[made.planes[k]];
+      const annotation::Group* g = a.group(made.groups[k]);
       s += k ? "," : "";
-      s += "{\"group\":" + std::to_string(ids[k]) + ",\"name\":" + io::jsonString(a.group(ids[k])->attributes.name);
-      s += ",\"points\":" + std::to_string(p.inliers.size()) + ",\"normal\":[" + io::jsonNumber(p.normal.x()) + ",";
+      s += "{\"group\":" + std::to_string(made.groups[k]) + ",\"name\":" + io::jsonString(g->attributes.name);
+      s += ",\"points\":" + std::to_string(g->pointCount) + ",\"normal\":[" + io::jsonNumber(p.normal.x()) + ",";
       s += io::jsonNumber(p.normal.y()) + "," + io::jsonNumber(p.normal.z()) + "],\"d\":" + io::jsonNumber(p.offset);
       s += ",\"noise\":" + io::jsonNumber(p.noiseM) + "}";
     }
@@ -65,27 +72,34 @@ void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const
     return;
   }
   std::printf("%-10s %10s %28s %12s %10s\n", "group", "points", "normal", "d (m)", "noise (m)");
-  for (std::size_t k = 0; k < d.planes.size(); ++k) {
-    const segmentation::DetectedPlane& p = d.planes[k];
-    std::printf("%-10s %10zu %9.5f %9.5f %9.5f %12.4f %10.4f\n", a.group(ids[k])->attributes.name.c_str(),
-                p.inliers.size(), p.normal.x(), p.normal.y(), p.normal.z(), p.offset, p.noiseM);
+  std::size_t grouped = 0;
+  for (std::size_t k = 0; k < made.groups.size(); ++k) {
+    const segmentation::DetectedPlane& p = d.planes[made.planes[k]];
+    const annotation::Group* g = a.group(made.groups[k]);
+    grouped += g->pointCount;
+    std::printf("%-10s %10zu %9.5f %9.5f %9.5f %12.4f %10.4f\n", g->attributes.name.c_str(), g->pointCount,
+                p.normal.x(), p.normal.y(), p.normal.z(), p.offset, p.noiseM);
   }
-  std::printf("%zu planes, coverage %.3f of %zu points (epsilon %.4f m, cluster epsilon %.4f m, at least %zu points)\n",
-              d.planes.size(), d.coverage(), d.considered, d.epsilonM, d.clusterEpsilonM, d.minPoints);
+  std::printf("%zu planes made groups of %zu of the %zu points in scope (epsilon %.4f m, cluster epsilon %.4f m, at least %zu points)\n",
+              made.groups.size(), grouped, d.considered, d.epsilonM, d.clusterEpsilonM, d.minPoints);
+  if (made.refusedLocked > 0) {
+    std::printf("%zu points of the planes stayed in their locked groups; %zu planes had no other point and were left out\n",
+                made.refusedLocked, made.droppedPlanes);
+  }
 }
 
 int runPlanes(const SegmentOptions& o) {
-  const segmentation::SegmentScope scope = o.scope == "all"        ? segmentation::SegmentScope::All
-                                           : o.scope == "selected" ? segmentation::SegmentScope::SelectedGroups
-                                                                   : segmentation::SegmentScope::AllButLocked;
-  if (o.scope != "all" && o.scope != "selected" && o.scope != "unlocked") {
-    std::fprintf(stderr, "pcannotate: --scope must be unlocked, all or selected\n");
+  static const std::map<std::string, segmentation::SegmentScope> scopes{
+      {"unlabelled", segmentation::SegmentScope::Unlabelled},
+      {"unlocked", segmentation::SegmentScope::AllButLocked},
+      {"all", segmentation::SegmentScope::All},
+      {"selected", segmentation::SegmentScope::SelectedGroups}};
+  if (!scopes.contains(o.scope)) {
+    std::fprintf(stderr, "pcannotate: --scope must be unlabelled, unlocked, all or selected, not '%s'\n", o.scope.c_str());
     return 2;
   }
-  if (std::filesystem::path(o.output).extension() != ".pcf") {
-    std::fprintf(stderr, "pcannotate: -o must name a .pcf (its annotation goes beside it)\n");
-    return 2;
-  }
+  const segmentation::SegmentScope scope = scopes.at(o.scope);
+  if (int refused = refuseBadOutput(o.output, o.inputs, {"a packet", "pcf", true})) return refused;
   TerminalProgress progress(o.quiet);
   auto loaded = AnnotatedInput::open(o.inputs, loadWithNormals(progress));
   if (!loaded) return reportError(loaded.error(), &progress);
@@ -111,16 +125,18 @@ int runPlanes(const SegmentOptions& o) {
   }
   auto detected = segmentation::detectPlanes(l.dataset().cloud, points, options, &progress);
   if (!detected) return reportError(detected.error(), &progress);
-  auto ids = segmentation::addPlaneGroups(l.annotation(), detected.value());
-  if (!ids) return reportError(ids.error(), &progress);
+  auto made = segmentation::addPlaneGroups(l.annotation(), detected.value());
+  if (!made) return reportError(made.error(), &progress);
   progress.report(1.0, "writing");
   const session::AnnotationPaths out = session::AnnotationPaths::of(o.output);
-  if (auto s = io::writePacket(out.pcf, l.dataset()); !s) return reportError(s.error(), &progress);
-  if (auto s = io::writeLabelling(out.glf, out.slf, l.annotation().toLabelling()); !s) {
+  io::StagedFileSet files;  // the packet and its annotation replace the old ones together
+  if (auto s = io::stagePacket(out.pcf, l.dataset(), files); !s) return reportError(s.error(), &progress);
+  if (auto s = io::stageLabelling(out.glf, out.slf, l.annotation().toLabelling(), files); !s) {
     return reportError(s.error(), &progress);
   }
+  if (auto s = files.commit(); !s) return reportError(s.error(), &progress);
   progress.finish();
-  print(o, detected.value(), l.annotation(), ids.value());
+  print(o, detected.value(), l.annotation(), made.value());
   return 0;
 }
 
@@ -172,6 +188,21 @@ void printFits(const SegmentOptions& o, const segmentation::FitReport& r) {
   std::printf("%zu points, noise %.4f m, epsilon %.4f m\n", r.selection.size(), r.noiseM, r.epsilonM);
 }
 
+// A group by id or by name; a name several groups share is refused with their ids.
+core::Result<std::uint32_t> findGroup(const annotation::Annotation& a, const std::string& key, const std::string& glf) {
+  std::vector<std::uint32_t> byName;
+  for (const auto& [id, g] : a.groups()) {
+    if (std::to_string(id) == key) return id;
+    if (g.attributes.name == key) byName.push_back(id);
+  }
+  if (byName.size() == 1) return byName.front();
+  if (byName.empty()) return core::makeError(core::ErrorCode::InvalidArgument, "has no group " + key, glf);
+  std::string ids;
+  for (std::uint32_t id : byName) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  return core::makeError(core::ErrorCode::InvalidArgument,
+                         "groups " + ids + " are all named " + key + ": give the id", glf);
+}
+
 int runFit(const SegmentOptions& o) {
   if (o.ids.empty() == o.group.empty()) {
     std::fprintf(stderr, "pcannotate: segment fit takes --ids FILE or --group G\n");
@@ -191,21 +222,16 @@ int runFit(const SegmentOptions& o) {
   if (!s) return reportError(s.error(), &progress);
   session::AnnotationSession& session = s.value();
   std::vector<std::uint32_t> selection;
+  std::optional<std::uint32_t> source;  // --group: the group fitted, which an accepted fit gets in place
   if (!o.ids.empty()) {
     auto ids = io::readIdList(o.ids);
     if (!ids) return reportError(ids.error(), &progress);
     selection = std::move(ids).value();
   } else {
-    const auto& groups = session.annotation().groups();
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) {
-      return std::to_string(g.first) == o.group || g.second.attributes.name == o.group;
-    });
-    if (it == groups.end()) {
-      progress.finish();
-      std::fprintf(stderr, "pcannotate: %s has no group %s\n", session.paths().glf.c_str(), o.group.c_str());
-      return 1;
-    }
-    selection = session.annotation().pointsOf(it->first);
+    auto g = findGroup(session.annotation(), o.group, session.paths().glf);
+    if (!g) return reportError(g.error(), &progress);
+    source = g.value();
+    selection = session.annotation().pointsOf(*source);
   }
   auto report = segmentation::fitShapes(session.dataset().cloud, selection, {}, &progress);
   if (!report) return reportError(report.error(), &progress);
@@ -218,12 +244,25 @@ int runFit(const SegmentOptions& o) {
     return 1;
   }
   if (auto j = session.startJournal(); !j) return reportError(j.error());
-  auto id = segmentation::acceptFit(session.annotation(), report.value(), *type);
-  if (!id) return reportError(id.error());
+  std::uint32_t id = 0;
+  if (source) {
+    if (auto a = segmentation::acceptFitInPlace(session.annotation(), *source, report.value(), *type); !a) {
+      return reportError(a.error());
+    }
+    id = *source;
+  } else {
+    std::size_t refused = 0;
+    auto made = segmentation::acceptFit(session.annotation(), report.value(), *type, &refused);
+    if (!made) return reportError(made.error());
+    id = made.value();
+    if (refused > 0) std::fprintf(stderr, "pcannotate: note: %zu inliers stayed in their locked groups\n", refused);
+  }
   if (auto saved = session.save(); !saved) return reportError(saved.error());
   if (!o.json) {
-    std::printf("accepted: group %u (%s), saved %s\n", id.value(), session.annotation().group(id.value())->attributes.name.c_str(),
-                session.paths().glf.c_str());
+    const annotation::Group* g = session.annotation().group(id);
+    std::printf("accepted: group %u (%s%s%s) is a %s of %zu points, saved %s\n", id, g->attributes.name.c_str(),
+                g->attributes.label.empty() ? "" : ", label ", g->attributes.label.c_str(),
+                std::string(core::primitiveTypeName(*type)).c_str(), g->pointCount, session.paths().glf.c_str());
   }
   return 0;
 }
@@ -239,15 +278,16 @@ void addSegmentCommand(CLI::App& app, int& exitCode) {
       ->required();
   planes->add_option("-o,--output", o->output, "OUT.pcf: the packet, with OUT.glf + OUT.slf beside it")->required();
   planes->add_option("--epsilon", o->epsilon, "Distance to the plane, metres (1 % of the bounding box diagonal)")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteAbove(0));
   planes->add_option("--cluster-epsilon", o->clusterEpsilon, "Largest gap in a plane, metres (1 % of the diagonal)")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteAbove(0));
   planes->add_option("--normal-deg", o->normalDeg, "Largest angle between a point's normal and its plane's (25.84)")
-      ->check(CLI::Range(0.0, 90.0));
-  planes->add_option("--min-points", o->minPoints, "Fewest points of a plane (1 % of the points)");
+      ->check(finiteBetween(0, 90));
+  planes->add_option("--min-points", o->minPoints, "Fewest points of a plane (1 % of the points)")
+      ->check(wholeNumberUpTo(4294967295u));
   planes->add_option("--probability", o->probability, "RANSAC's chance of missing the largest plane (0.05)")
-      ->check(CLI::Range(0.0001, 0.9999));
-  planes->add_option("--scope", o->scope, "unlocked (default: every point but locked groups'), all, selected");
+      ->check(finiteBetween(0.0001, 0.9999));
+  planes->add_option("--scope", o->scope, "unlabelled (default: points in no group or an unlocked unlabelled one), unlocked, all, selected");
   planes->add_flag("--raw", o->raw, "CGAL's answer as it is, without the refinement");
   planes->add_option("--method", o->method, "ransac (CGAL's Efficient RANSAC, default) or region-growing");
   planes->add_flag("--json", o->json, "Print the planes as JSON");
@@ -259,9 +299,9 @@ void addSegmentCommand(CLI::App& app, int& exitCode) {
       ->required()
       ->expected(1);
   fit->add_option("--ids", o->ids, "The selection: a file of point ids, one per line (what select prints)");
-  fit->add_option("--group", o->group, "The selection: a group of the packet's annotation (id or name)");
+  fit->add_option("--group", o->group, "The selection: a group of the packet's annotation (id or name); --accept gives it the shape in place");
   fit->add_option("--accept", o->accept,
-                  "best, plane, sphere, cylinder, cone or torus: that fit becomes a group of its inliers, saved");
+                  "best, plane, sphere, cylinder, cone or torus: --group keeps its name, label and points and gets the shape; --ids makes a group of the inliers; saved");
   fit->add_flag("--json", o->json, "Print the fits as JSON");
   fit->add_flag("-q,--quiet", o->quiet, "No progress bar");
   fit->callback([o, &exitCode] { exitCode = runFit(*o); });

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "cli/number_checks.h"
 #include "cli/number_lists.h"
 #include "io/selection/camera_file.h"
 #include "io/selection/id_list.h"
@@ -188,7 +189,7 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
   };
   CLI::App* sphere = tool("sphere", "Points within --radius of --center (global frame, metres)");
   sphere->add_option("--center", o->centre, "X,Y,Z")->required();
-  sphere->add_option("--radius", o->radius, "Metres")->required()->check(CLI::NonNegativeNumber);
+  sphere->add_option("--radius", o->radius, "Metres")->required()->check(finiteAbove(0));
 
   CLI::App* box = tool("box", "Points in the axis-aligned box (bounds included)");
   box->add_option("--min", o->min, "X,Y,Z")->required();
@@ -200,23 +201,23 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
   obb->add_option("--extents", o->extents, "Full side lengths along the axes, metres")->required();
 
   CLI::App* region = tool("region", "Region growing on a scan's panoramic map");
-  region->add_option("--scan", o->scan, "Which scan (0 = the first map)");
+  region->add_option("--scan", o->scan, "Which scan (0 = the first map)")->check(wholeNumberUpTo(65535));
   region
       ->add_option("--seed", o->seed,
                    "ROW,COL: ROW within a PTX column, COL the column (PTX point number COL x rows + ROW)")
       ->required();
   region->add_option("--mode", o->mode, "colour (RGB distance) or normal (angle in degrees)");
-  region->add_option("--threshold", o->threshold, "RGB units or degrees")->required()->check(CLI::NonNegativeNumber);
+  region->add_option("--threshold", o->threshold, "RGB units or degrees")->required()->check(finiteAbove(0, true));
 
   CLI::App* object = tool("object", "One click in 3D: the smooth surface or the object around a point");
-  object->add_option("--seed", o->point, "The clicked point's id")->required();
+  object->add_option("--seed", o->point, "The clicked point's id")->required()->check(wholeNumberUpTo(4294967295u));
   object->add_option("--mode", o->objectMode,
                      "smooth (grow while the surface stays smooth) or cluster (the dominant planes set aside, the "
                      "points within --gap of one another)");
   object->add_option("--angle", o->angle, "smooth: largest normal angle between neighbours, degrees (8)")
-      ->check(CLI::Range(0.0, 90.0));
+      ->check(finiteBetween(0, 90));
   object->add_option("--colour-distance", o->colourDistance, "smooth: also keep neighbours' colours this close (RGB)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteAbove(0, true));
   object->add_option("--gap", o->gap, "cluster: largest gap inside an object, metres (0.05)")
       ->check(CLI::PositiveNumber);
 
@@ -224,7 +225,7 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
   complete->add_option("--ids", o->ids, "File of point ids, one per line (what select prints)")->required();
 
   CLI::App* pixel = tool("pixel", "The point of one pixel of a scan's panoramic map (or the invalid pixel)");
-  pixel->add_option("--scan", o->scan, "Which scan (0 = the first map)");
+  pixel->add_option("--scan", o->scan, "Which scan (0 = the first map)")->check(wholeNumberUpTo(65535));
   pixel->add_option("--pixel", o->pixel, "ROW,COL as for region --seed")->required();
 
   const auto screenOptions = [o](CLI::App* cmd) {
@@ -232,9 +233,9 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
         ->required();
     cmd->add_flag("--through", o->through, "Select at every depth, not only the visible (front-most) points");
     cmd->add_option("--point-size", o->pointSize, "Drawn point size in pixels, for visibility (default 3)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(finiteAbove(0, true));
     cmd->add_option("--depth-tolerance", o->depthTolerance, "Metres behind the front surface still visible (0.05)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(finiteAbove(0, true));
     cmd->add_option("--depth", o->depth, "NEAR,FAR: only points at these distances from the camera (metres)");
   };
   CLI::App* frustum = tool("frustum", "Points seen inside a screen rectangle");
@@ -247,13 +248,13 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
 
   CLI::App* brush = tool("brush", "Points seen within --radius pixels of the cursor's path");
   brush->add_option("--path", o->path, "X,Y,X,Y,... in pixels, at least 1 vertex")->required();
-  brush->add_option("--radius", o->brushRadius, "Brush radius in pixels (default 10)")->check(CLI::NonNegativeNumber);
+  brush->add_option("--radius", o->brushRadius, "Brush radius in pixels (default 10)")->check(finiteAbove(0, true));
   screenOptions(brush);
 
   CLI::App* point = tool("point", "The point under the cursor (nearest the camera)");
   point->add_option("--camera", o->camera, "Camera file (docs/formats.md)")->required();
   point->add_option("--at", o->at, "X,Y in pixels")->required();
-  point->add_option("--tolerance", o->tolerance, "Pixels from the cursor (default 4)")->check(CLI::NonNegativeNumber);
+  point->add_option("--tolerance", o->tolerance, "Pixels from the cursor (default 4)")->check(finiteAbove(0, true));
 }
 
 }  // namespace pcan::cli

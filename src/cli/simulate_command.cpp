@@ -8,8 +8,10 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/number_checks.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
+#include "io/common/staged_files.h"
 #include "io/ptx/ptx_writer.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
@@ -55,27 +57,34 @@ int runSimulate(SimulateOptions& o) {
     files.push_back(f);
   }
   const fs::path dir(o.outputDir);
+  // Every file is staged and the set replaces an earlier run's whole, so the truth always matches
+  // the scans beside it, even after Ctrl-C.
+  io::StagedFileSet staged;
+  const auto stage = [&](const std::string& name) { return staged.stage((dir / name).string()); };
+  const auto failed = [&](const core::Status& s, const std::string& name) {
+    core::Error e = s.error();
+    e.path = (dir / name).string();
+    return reportError(e, &progress);
+  };
   for (int k = 0; k < o.scans; ++k) {
     if (o.singleFile && k > 0) break;
     io::PtxWriteOptions write;
     if (!o.singleFile) write.maps = {static_cast<std::size_t>(k)};
     write.progress = &progress;
-    if (auto s = io::writePtx((dir / files[static_cast<std::size_t>(k)].ptxFile).string(), dataset, write); !s) {
-      return reportError(s.error(), &progress);
-    }
+    const std::string& name = files[static_cast<std::size_t>(k)].ptxFile;
+    if (auto s = io::writePtx(stage(name), dataset, write); !s) return failed(s, name);
   }
   for (int k = 0; k < o.scans; ++k) {
     const auto& f = files[static_cast<std::size_t>(k)];
-    if (auto s = simulation::writePixelTruth((dir / f.truthFile).string(),
+    if (auto s = simulation::writePixelTruth(stage(f.truthFile),
                                              simulated.value().pixelInstances[static_cast<std::size_t>(k)]);
         !s) {
-      return reportError(s.error(), &progress);
+      return failed(s, f.truthFile);
     }
   }
   const simulation::Truth truth = simulation::describeTruth(scene, poses, o.settings, files);
-  if (auto s = simulation::writeTruthJson((dir / "truth.json").string(), truth); !s) {
-    return reportError(s.error(), &progress);
-  }
+  if (auto s = simulation::writeTruthJson(stage("truth.json"), truth); !s) return failed(s, "truth.json");
+  if (auto s = staged.commit(); !s) return reportError(s.error(), &progress);
   progress.finish();
   if (!o.quiet) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -94,16 +103,17 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand(
       "simulate", "Scan a simulated furnished room from several viewpoints: PTX files plus ground truth");
   cmd->add_option("-o,--output", o->outputDir, "Folder for the PTX files, truth.json and scan_<k>.truth")->required();
-  cmd->add_option("--seed", o->seed, "Seed for furniture jitter, scanner placement and noise (default 1)");
+  cmd->add_option("--seed", o->seed, "Seed for furniture jitter, scanner placement and noise (default 1)")
+      ->check(wholeNumberUpTo(18446744073709551615u));
   cmd->add_option("--scans", o->scans, "Number of scanner positions (default 3)")->check(CLI::Range(1, 64));
   cmd->add_option("--rows", o->settings.rows, "Rows per scan: elevation steps (default 1000)")
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--cols", o->settings.cols, "Columns per scan: azimuth steps (default 2000)")
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--noise", o->settings.rangeNoiseM, "Range noise standard deviation, metres (default 0.003)")
-      ->check(CLI::Range(0.0, 0.5));
+      ->check(finiteBetween(0, 0.5));
   cmd->add_option("--max-range", o->settings.maxRangeM, "Maximum range, metres (default 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteAbove(0));
   cmd->add_flag("--single-file", o->singleFile, "All scans in one scans.ptx instead of scan_<k>.ptx each");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress bar or summary");
   cmd->callback([o, &exitCode] { exitCode = runSimulate(*o); });

@@ -5,6 +5,8 @@ add_library(pcan_io
   annotation/label_exports.cpp
   annotation/label_list.cpp
   common/atomic_file.cpp
+  common/staged_files.cpp
+  common/temporary_files.cpp
   common/byte_reader.cpp
   common/json_value.cpp
   common/json_writer.cpp

@@ -106,9 +106,11 @@ core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths, c
   for (const auto& p : paths) {
     auto f = formatFromPath(p);
     if (!f) return f.error();
-    if (f.value() != first.value() || (f.value() != FileFormat::Ptx && paths.size() > 1)) {
+    if (paths.size() > 1 && f.value() != FileFormat::Ptx) {
       return core::makeError(ErrorCode::InvalidArgument,
-                             "only PTX files can be loaded together into one dataset; got " + paths[0] + " and " + p);
+                             "only PTX files can be loaded together into one dataset, and this one of the " +
+                                 std::to_string(paths.size()) + " inputs is not PTX",
+                             p);
     }
   }
   auto loaded = [&]() -> core::Result<core::Dataset> {

@@ -16,6 +16,7 @@ std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& a, Segmen
       last = groups[i];
       const annotation::Group* g = last == core::kNoGroup ? nullptr : a.group(last);
       lastIn = scope == SegmentScope::All ||
+               (scope == SegmentScope::Unlabelled && !(g && (g->attributes.locked || !g->attributes.label.empty()))) ||
                (scope == SegmentScope::AllButLocked && !(g && g->attributes.locked)) ||
                (scope == SegmentScope::SelectedGroups && g && g->attributes.selected);
     }
@@ -24,46 +25,109 @@ std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& a, Segmen
   return ids;
 }
 
-core::Result<std::vector<std::uint32_t>> addPlaneGroups(annotation::Annotation& a, const PlaneDetection& detection,
-                                                        std::size_t* refusedLocked) {
+namespace {
+
+// Those of `points` not in a locked group: what a new group can take.
+std::vector<std::uint32_t> movablePoints(const annotation::Annotation& a, const std::vector<std::uint32_t>& points) {
+  std::vector<std::uint32_t> movable;
+  movable.reserve(points.size());
+  const auto groups = a.pointGroups();
+  for (std::uint32_t p : points) {
+    const std::uint32_t g = p < groups.size() ? groups[p] : core::kNoGroup;
+    if (g == core::kNoGroup || !a.group(g)->attributes.locked) movable.push_back(p);
+  }
+  return movable;
+}
+
+// The label every one of `points` has through its group, or "" when any is in no group, in an
+// unlabelled group, or the labels differ.
+std::string sharedLabel(const annotation::Annotation& a, const std::vector<std::uint32_t>& points) {
+  const auto groups = a.pointGroups();
+  std::string label;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::uint32_t g = groups[points[i]];
+    if (g == core::kNoGroup) return {};
+    const std::string& l = a.group(g)->attributes.label;
+    if (l.empty() || (i > 0 && l != label)) return {};
+    label = l;
+  }
+  return label;
+}
+
+core::Error notFound(core::PrimitiveType type) {
+  return core::makeError(core::ErrorCode::InvalidArgument,
+                         "no " + std::string(core::primitiveTypeName(type)) + " was found to accept");
+}
+
+}  // namespace
+
+core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& a, const PlaneDetection& detection) {
   // Plane_<k> counts on from the planes an earlier segmentation left.
   std::size_t k = 0;
   for (const auto& [id, g] : a.groups()) k += g.attributes.name.starts_with("Plane_");
+  PlaneGroups result;
   std::vector<annotation::NewGroup> groups;
-  for (const DetectedPlane& p : detection.planes) {
+  for (std::size_t p = 0; p < detection.planes.size(); ++p) {
+    const DetectedPlane& plane = detection.planes[p];
     annotation::NewGroup g;
+    g.points = movablePoints(a, plane.inliers);
+    result.refusedLocked += plane.inliers.size() - g.points.size();
+    if (g.points.empty()) {
+      ++result.droppedPlanes;
+      continue;
+    }
     g.attributes.name = "Plane_" + std::to_string(++k);
     g.attributes.colour = annotation::defaultColour(a.nextGroupId() + static_cast<std::uint32_t>(groups.size()));
-    core::Primitive plane;
-    plane.type = core::PrimitiveType::Plane;
-    plane.parameters = {p.normal.x(), p.normal.y(), p.normal.z(), p.offset};
-    g.attributes.primitive = plane;
-    g.points = p.inliers;
+    core::Primitive primitive;
+    primitive.type = core::PrimitiveType::Plane;
+    primitive.parameters = {plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset};
+    g.attributes.primitive = primitive;
     groups.push_back(std::move(g));
+    result.planes.push_back(p);
   }
-  return a.createGroups(groups, "segment " + std::to_string(groups.size()) + " planes", refusedLocked);
+  if (groups.empty()) return result;
+  auto ids = a.createGroups(groups, "segment " + std::to_string(groups.size()) + " planes");
+  if (!ids) return ids.error();
+  result.groups = std::move(ids).value();
+  return result;
 }
 
 core::Result<std::uint32_t> acceptFit(annotation::Annotation& a, const FitReport& report, core::PrimitiveType type,
                                       std::size_t* refusedLocked) {
   const ShapeFit* fit = report.fit(type);
-  if (!fit || !fit->found) {
+  if (!fit || !fit->found) return notFound(type);
+  annotation::NewGroup g;
+  g.points = movablePoints(a, fit->inliers);
+  if (refusedLocked) *refusedLocked = fit->inliers.size() - g.points.size();
+  if (g.points.empty()) {
     return core::makeError(core::ErrorCode::InvalidArgument,
-                           "no " + std::string(core::primitiveTypeName(type)) + " was found to accept");
+                           "every inlier of the " + std::string(core::primitiveTypeName(type)) +
+                               " fit is in a locked group: nothing to accept");
   }
   std::string name(core::primitiveTypeName(type));
   name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(name[0])));
   std::size_t k = 0;
-  for (const auto& [id, g] : a.groups()) k += g.attributes.name.starts_with(name + "_");
-  annotation::NewGroup g;
+  for (const auto& [id, group] : a.groups()) k += group.attributes.name.starts_with(name + "_");
   g.attributes.name = name + "_" + std::to_string(k + 1);
+  g.attributes.label = sharedLabel(a, g.points);
   g.attributes.colour = annotation::defaultColour(a.nextGroupId());
   g.attributes.primitive = fit->primitive;
-  g.points = fit->inliers;
-  auto ids = a.createGroups(std::span(&g, 1), "accept the " + std::string(core::primitiveTypeName(type)) + " fit",
-                            refusedLocked);
+  auto ids = a.createGroups(std::span(&g, 1), "accept the " + std::string(core::primitiveTypeName(type)) + " fit");
   if (!ids) return ids.error();
   return ids.value().front();
+}
+
+core::Status acceptFitInPlace(annotation::Annotation& a, std::uint32_t id, const FitReport& report,
+                              core::PrimitiveType type) {
+  const ShapeFit* fit = report.fit(type);
+  if (!fit || !fit->found) return notFound(type);
+  const annotation::Group* g = a.group(id);
+  if (!g) return core::makeError(core::ErrorCode::InvalidArgument, "no group " + std::to_string(id));
+  if (g->attributes.locked) {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "group " + std::to_string(id) + " (" + g->attributes.name + ") is locked: unlock it to give it a shape");
+  }
+  return a.setPrimitive(id, fit->primitive);
 }
 
 }  // namespace pcan::segmentation

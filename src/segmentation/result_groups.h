@@ -15,20 +15,35 @@
 namespace pcan::segmentation {
 
 enum class SegmentScope {
-  AllButLocked,    // every point but those of locked groups (the default: they would be refused)
-  All,             // every point
+  Unlabelled,      // the default: points nobody has labelled yet (in no group, or in an unlocked group without a label)
+  AllButLocked,    // every point but those of locked groups
+  All,             // every point (those of locked groups are detected on but stay where they are)
   SelectedGroups,  // the points of the groups selected in the group list
 };
 
 [[nodiscard]] std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& annotation, SegmentScope scope);
 
-// Returns the new groups' ids, largest plane first; `refusedLocked` counts points left in locked groups.
-[[nodiscard]] core::Result<std::vector<std::uint32_t>> addPlaneGroups(annotation::Annotation& annotation,
-                                                                      const PlaneDetection& detection,
-                                                                      std::size_t* refusedLocked = nullptr);
+// What a detection became in the annotation. A plane's points in locked groups stay there; a plane
+// left with none is not made a group at all, so no group is ever created empty.
+struct PlaneGroups {
+  std::vector<std::uint32_t> groups;  // the new groups' ids, largest plane first
+  std::vector<std::size_t> planes;    // the index in detection.planes of each
+  std::size_t refusedLocked = 0;      // planes' points left in locked groups
+  std::size_t droppedPlanes = 0;      // planes whose every point is locked
+};
+[[nodiscard]] core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& annotation,
+                                                       const PlaneDetection& detection);
 
-// The accepted fit of `report` (its type must have been found): returns the new group's id.
+// The accepted fit of a selection of points (`report`, whose type must have been found): a new
+// group `<Type>_<k>` of its inliers, carrying the label they share when every one of them was in
+// groups of that one label. Refused when none of them can move (all in locked groups).
 [[nodiscard]] core::Result<std::uint32_t> acceptFit(annotation::Annotation& annotation, const FitReport& report,
                                                     core::PrimitiveType type, std::size_t* refusedLocked = nullptr);
+
+// The accepted fit of a whole group `id`, in place: the group keeps its name, label, colour and
+// every point (the outliers' distances show in the error colouring) and gets the primitive. One
+// undo step; refused for a locked group.
+[[nodiscard]] core::Status acceptFitInPlace(annotation::Annotation& annotation, std::uint32_t id,
+                                            const FitReport& report, core::PrimitiveType type);
 
 }  // namespace pcan::segmentation

@@ -4,6 +4,7 @@ add_library(pcan_selection
   combine.cpp
   dominant_planes.cpp
   object_selection.cpp
+  overview_camera.cpp
   pixel_selection.cpp
   region_growing.cpp
   region_hierarchy.cpp

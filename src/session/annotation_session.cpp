@@ -28,6 +28,14 @@ AnnotationSession& AnnotationSession::operator=(AnnotationSession&&) noexcept = 
 AnnotationSession::~AnnotationSession() = default;
 
 core::Result<AnnotationSession> AnnotationSession::open(const std::string& packet, const io::LoadOptions& load) {
+  // Only a packet carries an annotation; another file is not silently swapped for a .pcf beside it.
+  const std::string extension = std::filesystem::path(packet).extension().string();
+  if (extension != ".pcf" && extension != ".glf") {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "this needs a packet's .pcf (with its .glf + .slf annotation); make one with "
+                           "`pcannotate convert " + packet + " -o NAME.pcf`",
+                           packet);
+  }
   AnnotationSession s;
   s.m_paths = AnnotationPaths::of(packet);
   auto d = io::loadDataset({s.m_paths.pcf}, load);

@@ -14,28 +14,14 @@
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
 #include "io/ptx/ptx_reader.h"
+#include "cli/cli_support.h"
 #include "support/test_support.h"
 
 namespace pcan::cli {
 namespace {
 
-struct RunResult {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run(const std::string& args) {
-  const std::string command = std::string(PCAN_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
-
 TEST(Pcannotate, InfoJsonReportsScansAndOriginalCoordinates) {
+  PCAN_REQUIRE_SHARED_DATA();
   const auto file = test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx");
   const auto r = run("info --json " + file);
   ASSERT_EQ(r.status, 0) << r.output;
@@ -78,6 +64,7 @@ TEST(Pcannotate, UnknownOutputFormatListsTheKnownOnes) {
 }
 
 TEST(Pcannotate, ConvertsPtxSetToPacketAndPly) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   const auto a = test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx");
   const auto b = test::sharedData("ptx/pdal-autzen-15x71-rgb.ptx");
@@ -139,6 +126,7 @@ TEST(Pcannotate, Ptx2plyWritesOrientedNormals) {
 }
 
 TEST(Pcannotate, NormalsKeepsExistingNormalsUnlessAskedToRecompute) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   const auto in = test::sharedData("ply/assimp-pond-binary-le-points-normals-colors.ply");
   auto original = io::readPly(in);
@@ -305,6 +293,7 @@ TEST(Pcannotate, SelectObjectByClusterAndBySmoothSurface) {
 
 // Against a brute-force scan of the same file in the global frame.
 TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
+  PCAN_REQUIRE_SHARED_DATA();
   const auto file = test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply");
   auto d = io::readPly(file);
   ASSERT_TRUE(d.ok());
@@ -406,43 +395,6 @@ TEST(Pcannotate, SelectCompleteReadsAnIdListAndNamesItsBadLines) {
   const auto bad = run("select complete --ids " + dir.path("bad.txt") + scans);
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.output.find(dir.path("bad.txt") + ":3: 'seven' is not a point id"), std::string::npos) << bad.output;
-}
-
-// The sample scan as a packet, and the ids `select` prints for a tool, as a sorted list.
-struct PacketFixture {
-  test::TempDir dir;
-  std::string pcf = dir.path("room.pcf");
-  PacketFixture() {
-    const auto r = run("convert -q " + std::string(PCAN_SAMPLE_PTX) + " -o " + pcf);
-    EXPECT_EQ(r.status, 0) << r.output;
-  }
-  std::vector<std::uint32_t> select(const std::string& tool) const {
-    std::vector<std::uint32_t> ids;
-    std::istringstream out(run("select " + tool + " -q " + pcf).output);
-    for (std::uint32_t id; out >> id;) ids.push_back(id);
-    return ids;
-  }
-  std::string script(const std::string& name, const std::string& text) const {
-    test::writeBytes(dir.path(name), text);
-    return dir.path(name);
-  }
-  core::Labelling saved() const {
-    auto d = io::readPacket(pcf);
-    EXPECT_TRUE(d.ok());
-    std::vector<std::uint64_t> pixels;
-    for (const auto& m : d.value().maps) pixels.push_back(m.pixelCount());
-    auto l = io::readLabelling(dir.path("room.glf"), dir.path("room.slf"), d.value().cloud.pointCount(), pixels);
-    EXPECT_TRUE(l.ok()) << l.error().describe();
-    return l.ok() ? l.value() : core::Labelling{};
-  }
-};
-
-std::vector<std::uint32_t> membersOf(const core::Labelling& l, std::uint32_t group) {
-  std::vector<std::uint32_t> ids;
-  for (std::uint32_t i = 0; i < l.pointGroup.size(); ++i) {
-    if (l.pointGroup[i] == group) ids.push_back(i);
-  }
-  return ids;
 }
 
 // A script's groups hold what the select command selects, locks hold, and the saved files say so.

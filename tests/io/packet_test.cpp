@@ -52,6 +52,7 @@ void expectBitIdentical(const core::PanoramicMap& a, const core::PanoramicMap& b
 }
 
 TEST(Packet, PtxSetRoundTripsBitIdentical) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   auto original = readPtx({test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx"),
                            test::sharedData("ptx/pdal-complex-transform-invalid-points.ptx")});
@@ -68,6 +69,7 @@ TEST(Packet, PtxSetRoundTripsBitIdentical) {
 }
 
 TEST(Packet, PlyToPacketToPlyKeepsEveryValue) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   // assimp's pond has normals, colours and an extra 'psz' property; the BE file has doubles.
   for (const char* name : {"ply/assimp-pond-binary-le-points-normals-colors.ply",
@@ -86,6 +88,7 @@ TEST(Packet, PlyToPacketToPlyKeepsEveryValue) {
 }
 
 TEST(Packet, SaveLoadSaveGivesIdenticalFiles) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   auto d = readPtx({test::sharedData("ptx/pdal-autzen-15x71-rgb.ptx")});
   ASSERT_TRUE(d.ok());

@@ -164,6 +164,7 @@ namespace pcan::io {
 namespace {
 
 TEST(PlyReader, ReadIntoReusedDatasetLeavesNothingOfThePreviousFile) {
+  PCAN_REQUIRE_SHARED_DATA();
   core::Dataset reused;
   ASSERT_TRUE(readPlyInto(test::sharedData("ply/assimp-pond-binary-le-points-normals-colors.ply"), reused).ok());
   ASSERT_TRUE(reused.cloud.hasNormals());

@@ -68,6 +68,7 @@ TEST(PlyWriter, RestoresGeoreferencedCoordinatesAsDoubles) {
 }
 
 TEST(PlyWriter, ReadsBackWhatTheRealFileHeld) {
+  PCAN_REQUIRE_SHARED_DATA();
   // A file written by another program (assimp's pond: normals, diffuse_* colours, psz) survives
   // being rewritten by us.
   test::TempDir dir;

@@ -89,6 +89,7 @@ TEST(PtxReader, SeveralFilesMakeOneDataset) {
 // ---- real files written by other programs -----------------------------------------------------
 
 TEST(PtxReader, RealScaledTransformMakesBothScansAgree) {
+  PCAN_REQUIRE_SHARED_DATA();
   // PROVENANCE.md: once scan 1's matrix (x+600000, y+800000, 2z+400) is applied, its 4 points
   // equal the 4 points of scan 2, which has the identity.
   const auto d = load({sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx")});
@@ -104,6 +105,7 @@ TEST(PtxReader, RealScaledTransformMakesBothScansAgree) {
 }
 
 TEST(PtxReader, RealComplexTransformWithInvalidPoints) {
+  PCAN_REQUIRE_SHARED_DATA();
   const auto d = load({sharedData("ptx/pdal-complex-transform-invalid-points.ptx")});
   ASSERT_EQ(d.maps.size(), 1u);
   const auto& m = d.maps[0];
@@ -130,6 +132,7 @@ TEST(PtxReader, RealComplexTransformWithInvalidPoints) {
 }
 
 TEST(PtxReader, RealGeoreferencedFileKeepsMillimetres) {
+  PCAN_REQUIRE_SHARED_DATA();
   const auto d = load({sharedData("ptx/pdal-autzen-15x71-rgb.ptx")});
   ASSERT_EQ(d.cloud.pointCount(), 1065u);
   EXPECT_EQ(d.maps[0].cols, 15u);

@@ -28,6 +28,7 @@ LoadOptions asInTheFile() {
 }
 
 TEST_P(RealDataLoads, WithStatedCounts) {
+  PCAN_REQUIRE_SHARED_DATA();
   auto d = loadDataset({test::sharedData(GetParam().path)}, asInTheFile());
   ASSERT_TRUE(d.ok()) << d.error().describe();
   EXPECT_EQ(d.value().cloud.pointCount(), GetParam().points);
@@ -46,6 +47,7 @@ TEST_P(RealDataLoads, WithStatedCounts) {
 
 // By default every cloud comes with normals: its own when the file has them, else estimated ones.
 TEST_P(RealDataLoads, WithNormalsByDefault) {
+  PCAN_REQUIRE_SHARED_DATA();
   auto plain = loadDataset({test::sharedData(GetParam().path)}, asInTheFile());
   auto d = loadDataset({test::sharedData(GetParam().path)});
   ASSERT_TRUE(d.ok() && plain.ok());
@@ -83,6 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.path); });
 
 TEST(RealData, SizedTypeNamesAreUnderstoodButTheFileHasNoZ) {
+  PCAN_REQUIRE_SHARED_DATA();
   // PDAL's sized_dims.ply declares int8 x, uint16 y, int32 j, float64 i: every sized spelling is
   // accepted, and the file is refused only because x/y/z are required.
   const auto path = test::sharedData("ply/pdal-ascii-sized-type-names.ply");
@@ -99,6 +102,7 @@ T littleEndianAt(const std::string& bytes, std::size_t offset) {
 }
 
 TEST(RealData, BinaryValuesMatchTheFileBytes) {
+  PCAN_REQUIRE_SHARED_DATA();
   // open3d frag_115: float xyz nx ny nz, uchar rgb; 27-byte rows right after the header.
   const auto path = test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply");
   const std::string bytes = test::readBytes(path);
@@ -116,6 +120,7 @@ TEST(RealData, BinaryValuesMatchTheFileBytes) {
 }
 
 TEST(RealData, BigEndianDoublesMatchTheFileBytes) {
+  PCAN_REQUIRE_SHARED_DATA();
   const auto path = test::sharedData("ply/happly-platonic-shelf-binary-big-endian-double.ply");
   const std::string bytes = test::readBytes(path);
   const std::size_t body = bytes.find("end_header\n") + 11;
@@ -133,6 +138,7 @@ TEST(RealData, BigEndianDoublesMatchTheFileBytes) {
 }
 
 TEST(RealData, AsciiValuesMatchTheText) {
+  PCAN_REQUIRE_SHARED_DATA();
   auto d = readPly(test::sharedData("ply/pdal-ascii-vcg-extra-props-char-color.ply"));
   ASSERT_TRUE(d.ok());
   const auto& c = d.value().cloud;

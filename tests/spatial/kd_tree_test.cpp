@@ -78,6 +78,7 @@ TEST(KdTree, MatchesBruteForceOnRandomClouds) {
 }
 
 TEST(KdTree, MatchesBruteForceOnARealScan) {
+  PCAN_REQUIRE_SHARED_DATA();
   // Open3D's indoor RGB-D fragment (PROVENANCE.md): 64 365 points, dense surfaces.
   auto d = io::readPly(test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply"));
   ASSERT_TRUE(d.ok());

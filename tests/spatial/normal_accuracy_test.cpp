@@ -184,6 +184,7 @@ TEST(NormalOrientation, PropagationMakesEachClosedSurfaceConsistent) {
 // A real indoor scan (Open3D's fragment, see PROVENANCE.md): its dominant plane, found by a RANSAC
 // written here, and our normals on that plane's inliers.
 TEST(NormalAccuracy, RealScanWallsAgreeWithAPlaneFit) {
+  PCAN_REQUIRE_SHARED_DATA();
   auto r = io::readPly(test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply"));
   ASSERT_TRUE(r.ok()) << r.error().describe();
   core::Dataset& d = r.value();

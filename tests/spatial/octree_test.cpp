@@ -385,6 +385,7 @@ TEST(Octree, MatchesBruteForceOnGridCloudsWithPointsOnQueryFaces) {
 }
 
 TEST(Octree, MatchesBruteForceOnARealScan) {
+  PCAN_REQUIRE_SHARED_DATA();
   // Open3D's indoor RGB-D fragment (PROVENANCE.md): 64 365 points on dense surfaces.
   auto d = io::readPly(test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply"));
   ASSERT_TRUE(d.ok());

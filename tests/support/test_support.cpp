@@ -4,14 +4,23 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 namespace pcan::test {
 
+std::string sharedDataDir() {
+  const char* set = std::getenv("PCAN_SHARED_DATA");
+  return set && *set ? std::string(set) : std::string(PCAN_SHARED_DATA_DIR);
+}
+bool hasSharedData() {
+  std::error_code ec;
+  return std::filesystem::is_directory(sharedDataDir(), ec);
+}
 std::string sharedData(const std::string& relative) {
-  return std::string(PCAN_SHARED_DATA_DIR) + "/" + relative;
+  return sharedDataDir() + "/" + relative;
 }
 std::string testData(const std::string& relative) {
   return std::string(PCAN_TEST_DATA_DIR) + "/" + relative;

@@ -11,8 +11,17 @@
 
 namespace pcan::test {
 
-// ../shared/data/<relative>: real files written by other programs (see its PROVENANCE.md).
+// <corpus>/<relative>: real files written by other programs (see the corpus's PROVENANCE.md). The
+// corpus is $PCAN_SHARED_DATA when set, else ../shared/data beside the checkout.
 std::string sharedData(const std::string& relative);
+std::string sharedDataDir();
+bool hasSharedData();
+
+// First line of every test that reads the shared corpus: a clone without it skips, naming the folder.
+#define PCAN_REQUIRE_SHARED_DATA()                                                                        \
+  if (!::pcan::test::hasSharedData())                                                                    \
+  GTEST_SKIP() << "needs the shared real-data corpus, not found at " << ::pcan::test::sharedDataDir() \
+               << " (set PCAN_SHARED_DATA to a copy of it)"
 // tests/data/<relative>: small fixtures made by us.
 std::string testData(const std::string& relative);
 

@@ -142,13 +142,17 @@ core::Status writeSummaryJson(const std::string& path, const annotation::ExportP
   return writeText(path, s.str());
 }
 
+std::string labelMapPath(const std::string& plyPath) {
+  return std::filesystem::path(plyPath).replace_extension(".labels.json").string();
+}
+
 core::Status writeLabels(const std::string& format, const std::string& path, const core::Dataset& dataset,
                          const annotation::Annotation& annotation, const annotation::ExportOptions& options,
                          bool ascii) {
   const annotation::ExportPlan plan = annotation::planExport(annotation, options);
   if (format == "ply") {
     if (auto s = writeLabelledPly(path, dataset, annotation, plan, ascii); !s) return s;
-    return writeLabelMap(std::filesystem::path(path).replace_extension(".labels.json").string(), plan);
+    return writeLabelMap(labelMapPath(path), plan);
   }
   if (format == "kitti") return writeSemanticKitti(path, annotation, plan);
   if (format == "summary-csv") return writeSummaryCsv(path, plan);

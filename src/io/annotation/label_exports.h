@@ -27,6 +27,10 @@ namespace pcan::io {
 [[nodiscard]] core::Status writeSummaryCsv(const std::string& path, const annotation::ExportPlan& plan);
 [[nodiscard]] core::Status writeSummaryJson(const std::string& path, const annotation::ExportPlan& plan);
 
+// The label map written beside a PLY export: OUT with its extension replaced by ".labels.json"
+// ("room.ply" -> "room.labels.json").
+[[nodiscard]] std::string labelMapPath(const std::string& plyPath);
+
 // One of the above by name, as `labels export --format` and an annotate script's `export` line
 // take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "kitti",
 // "summary-csv" or "summary-json".

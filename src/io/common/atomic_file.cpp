@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <utility>
 
+#include "io/common/temporary_files.h"
+
 namespace pcan::io {
 
 using core::ErrorCode;
@@ -43,6 +45,7 @@ core::Result<AtomicFileWriter> AtomicFileWriter::create(const std::string& targe
   writer.m_fd = fd;
   writer.m_target = targetPath;
   writer.m_tempPath = pattern;
+  writer.m_token = registerTemporary(pattern);
   writer.m_buffer.resize(kBufferBytes);
   return writer;
 }
@@ -54,6 +57,7 @@ AtomicFileWriter::AtomicFileWriter(AtomicFileWriter&& other) noexcept
       m_buffer(std::move(other.m_buffer)),
       m_used(std::exchange(other.m_used, 0)),
       m_written(std::exchange(other.m_written, 0)),
+      m_token(std::exchange(other.m_token, -1)),
       m_committed(std::exchange(other.m_committed, true)),
       m_error(std::move(other.m_error)) {}
 
@@ -66,6 +70,7 @@ void AtomicFileWriter::discard() {
   m_fd = -1;
   if (!m_tempPath.empty()) ::unlink(m_tempPath.c_str());
   m_tempPath.clear();
+  forgetTemporary(std::exchange(m_token, -1));
 }
 
 core::Status AtomicFileWriter::fail(const std::string& what) {
@@ -119,6 +124,7 @@ core::Status AtomicFileWriter::commit() {
   if (std::rename(m_tempPath.c_str(), m_target.c_str()) != 0) return fail("rename over the target failed");
   m_committed = true;
   m_tempPath.clear();
+  forgetTemporary(std::exchange(m_token, -1));
   // Make the rename itself durable.
   const int dir = ::open(folderOf(m_target).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {

@@ -4,7 +4,8 @@
 // Bytes go to a uniquely named temporary file in the target's folder (same filesystem); commit()
 // flushes, fsyncs and closes it, checking each step, then renames it over the target and fsyncs the
 // folder. Until commit() succeeds the target is never opened, so a failed or interrupted save
-// leaves the previous file intact; the destructor of an uncommitted writer deletes the temporary.
+// leaves the previous file intact; the destructor of an uncommitted writer deletes the temporary,
+// and so does an interrupt (io/common/temporary_files.h).
 
 #include <cstddef>
 #include <optional>
@@ -50,6 +51,7 @@ class AtomicFileWriter {
   std::vector<char> m_buffer;
   std::size_t m_used = 0;
   std::size_t m_written = 0;
+  int m_token = -1;  // in the interrupt cleanup's registry (io/common/temporary_files.h)
   bool m_committed = false;
   std::optional<core::Error> m_error;
 };

@@ -28,16 +28,18 @@ core::Status ByteReader::require(std::uint64_t count, std::size_t itemBytes, con
 }
 
 core::Status ByteReader::readPreamble(const char (&magic)[9], std::uint32_t maxVersion, std::uint32_t& version) {
+  // "PCAN_GLF" names GLF; "PCANJRNL" is the journal.
+  const std::string format = std::string(magic).starts_with("PCAN_") ? std::string(magic + 5) : std::string("journal");
   if (remaining() < 16 || std::memcmp(m_data, magic, 8) != 0) {
     return error(ErrorCode::UnknownFormat,
-                 std::string("not a ") + (magic + 5) + " file (no '" + magic + "' tag at the start)");
+                 "not a " + format + " file (no '" + magic + "' tag at the start)");
   }
   m_pos = 8;
   std::uint32_t reserved = 0;
   if (auto s = read(version, "version"); !s) return s;
   if (version == 0 || version > maxVersion) {
     m_pos = 8;
-    return error(ErrorCode::UnsupportedVersion, std::string(magic + 5) + " version " + std::to_string(version) +
+    return error(ErrorCode::UnsupportedVersion, format + " version " + std::to_string(version) +
                                                     " is not supported (this build reads up to " +
                                                     std::to_string(maxVersion) + "; written by a newer version?)");
   }

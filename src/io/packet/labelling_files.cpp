@@ -2,6 +2,7 @@
 #include "io/packet/labelling_files.h"
 
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "io/common/atomic_file.h"
@@ -147,6 +148,23 @@ core::Result<core::Labelling> readGlfBuffer(const char* data, std::size_t size, 
     s = in.readArray(l.pointGroup.data(), pointCount, "per-point group ids");
   }
   if (!s) return s.error();
+  // A point's group must be one of the file's own: the SLF would otherwise be blamed for it.
+  const std::size_t base = in.offset() - static_cast<std::size_t>(pointCount) * 4;
+  std::set<std::uint32_t> ids;
+  for (const auto& g : l.groups) ids.insert(g.id);
+  std::uint32_t known = core::kNoGroup;  // points come in runs of one group
+  for (std::size_t i = 0; i < l.pointGroup.size(); ++i) {
+    const std::uint32_t g = l.pointGroup[i];
+    if (g == known) continue;
+    if (ids.contains(g)) {
+      known = g;
+    } else if (g != core::kNoGroup) {
+      return core::makeByteError(ErrorCode::InvalidValue,
+                                 "point " + std::to_string(i) + " is in group " + std::to_string(g) +
+                                     ", which the file does not define",
+                                 name, base + i * 4);
+    }
+  }
   return l;
 }
 
@@ -213,9 +231,23 @@ core::Status applySlfBuffer(const char* data, std::size_t size, const std::strin
   return {};
 }
 
+core::Status stageLabelling(const std::string& glfPath, const std::string& slfPath, const core::Labelling& labelling,
+                            StagedFileSet& set) {
+  // Errors name the files the user knows, not the staged ones.
+  const auto named = [](core::Status s, const std::string& path) {
+    if (s) return s;
+    auto e = s.error();
+    e.path = path;
+    return core::Status(e);
+  };
+  if (auto s = named(writeGlf(set.stage(glfPath), labelling), glfPath); !s) return s;
+  return named(writeSlf(set.stage(slfPath), labelling), slfPath);
+}
+
 core::Status writeLabelling(const std::string& glfPath, const std::string& slfPath, const core::Labelling& labelling) {
-  if (auto s = writeGlf(glfPath, labelling); !s) return s;
-  return writeSlf(slfPath, labelling);
+  StagedFileSet set;
+  if (auto s = stageLabelling(glfPath, slfPath, labelling, set); !s) return s;
+  return set.commit();
 }
 
 core::Result<core::Labelling> readLabelling(const std::string& glfPath, const std::string& slfPath,

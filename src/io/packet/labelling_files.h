@@ -8,12 +8,16 @@
 
 #include "core/error.h"
 #include "core/labelling.h"
+#include "io/common/staged_files.h"
 
 namespace pcan::io {
 
-// Writes both files, each atomically (GLF first).
+// Writes both files, replaced together (io/common/staged_files.h): never a new GLF with an old SLF.
 [[nodiscard]] core::Status writeLabelling(const std::string& glfPath, const std::string& slfPath,
                                           const core::Labelling& labelling);
+// The same files staged in `set`, replaced when the caller commits it (with its other files).
+[[nodiscard]] core::Status stageLabelling(const std::string& glfPath, const std::string& slfPath,
+                                          const core::Labelling& labelling, StagedFileSet& set);
 // Reads both and checks them against each other and against the dataset they annotate:
 // pointCount points, maps of mapPixelCounts pixels each.
 [[nodiscard]] core::Result<core::Labelling> readLabelling(const std::string& glfPath, const std::string& slfPath,

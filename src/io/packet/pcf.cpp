@@ -204,17 +204,41 @@ core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size,
   return c;
 }
 
-core::Status writePacket(const std::string& pcfPath, const core::Dataset& dataset, std::vector<std::string>* pmfPaths) {
+namespace {
+
+core::Status stagePacketFiles(const std::string& pcfPath, const core::Dataset& dataset, StagedFileSet& set,
+                              std::vector<std::string>* pmfPaths) {
   const std::filesystem::path pcf(pcfPath);
   const std::string stem = pcf.stem().string();
   std::vector<std::string> names;
   for (std::size_t k = 0; k < dataset.maps.size(); ++k) {
     names.push_back(stem + "_map" + std::to_string(k) + ".pmf");
     const std::string path = (pcf.parent_path() / names.back()).string();
-    if (auto s = writePmf(path, dataset.maps[k]); !s) return s;
+    if (auto s = writePmf(set.stage(path), dataset.maps[k]); !s) {
+      auto e = s.error();
+      e.path = path;
+      return e;
+    }
     if (pmfPaths) pmfPaths->push_back(path);
   }
-  return writePcf(pcfPath, dataset.cloud, names);
+  if (auto s = writePcf(set.stage(pcfPath), dataset.cloud, names); !s) {
+    auto e = s.error();
+    e.path = pcfPath;
+    return e;
+  }
+  return {};
+}
+
+}  // namespace
+
+core::Status stagePacket(const std::string& pcfPath, const core::Dataset& dataset, StagedFileSet& set) {
+  return stagePacketFiles(pcfPath, dataset, set, nullptr);
+}
+
+core::Status writePacket(const std::string& pcfPath, const core::Dataset& dataset, std::vector<std::string>* pmfPaths) {
+  StagedFileSet set;
+  if (auto s = stagePacketFiles(pcfPath, dataset, set, pmfPaths); !s) return s;
+  return set.commit();
 }
 
 core::Result<core::Dataset> readPacket(const std::string& pcfPath, core::ProgressSink* progress) {

@@ -68,6 +68,9 @@ pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simula
 pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
 add_dependencies(cli_tests pcannotate)
+pcan_add_test(cli_script_tests cli LIBS pcan_io SOURCES cli/annotate_script_test.cpp)
+target_compile_definitions(cli_script_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
+add_dependencies(cli_script_tests pcannotate)
 
 # The simulation's files read by an independent Python reader written from docs/formats.md.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -8,6 +8,7 @@ add_executable(pcannotate
   normals_command.cpp
   number_lists.cpp
   ops_script.cpp
+  ops_script_words.cpp
   render_command.cpp
   report.cpp
   segment_command.cpp

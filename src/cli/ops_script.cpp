@@ -2,12 +2,13 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 
-#include "cli/number_lists.h"
+#include "cli/ops_script_words.h"
 #include "cli/select_tools.h"
 #include "selection/combine.h"
 
@@ -15,35 +16,17 @@ namespace pcan::cli {
 
 namespace {
 
-// Splits a line into words; "double quotes" keep spaces inside one word. '#' starts a comment.
-std::vector<std::string> words(const std::string& line) {
-  std::vector<std::string> out;
-  std::string current;
-  bool quoted = false, any = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-      any = true;
-    } else if (!quoted && c == '#') {
-      break;
-    } else if (!quoted && (c == ' ' || c == '\t' || c == '\r')) {
-      if (any) out.push_back(std::move(current));
-      current.clear();
-      any = false;
-    } else {
-      current += c;
-      any = true;
-    }
-  }
-  if (any) out.push_back(std::move(current));
-  return out;
-}
-
 std::string joined(const std::vector<std::string>& w, std::size_t from) {
   std::string s;
   for (std::size_t i = from; i < w.size(); ++i) s += (i > from ? " " : "") + w[i];
   return s;
 }
+
+bool isAllDigits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+constexpr std::uint64_t kMaxHistorySteps = 1000000;  // more than any history holds: undo stops where it ends
 
 // The temporary selection: points, and invalid pixels of any map.
 struct Temporary {
@@ -75,112 +58,45 @@ class Interpreter {
   Interpreter(session::AnnotationSession& s, bool quiet) : m_session(s), m_quiet(quiet) {}
 
   // One line's words; an error message (no position) when it fails.
-  core::Status run(const std::vector<std::string>& w) {
+  core::Status run(const std::vector<ScriptWord>& line) {
+    m_line = &line;
+    std::vector<std::string> w;
+    for (const ScriptWord& word : line) w.push_back(word.text);
     const std::string& op = w[0];
-    annotation::Annotation& a = m_session.annotation();
-    if (op == "create") {
-      std::optional<annotation::GroupAttributes> attributes;
-      if (w.size() > 1) {
-        attributes.emplace();
-        attributes->name = joined(w, 1);
-        attributes->colour = annotation::defaultColour(a.nextGroupId());
-      }
-      auto id = a.createGroup(std::move(attributes));
-      if (!id) return id.error();
-      m_current = id.value();
-      return say("group " + std::to_string(id.value()) + " (" + a.group(id.value())->attributes.name + ")");
-    }
-    if (op == "delete") return withGroups(w, 1, [&](auto ids) { return each(ids, [&](auto id) { return a.deleteGroup(id); }); });
-    if (op == "clear") {
-      auto kept = a.clearAll();
-      if (!kept) return kept.error();
-      return say("cleared; " + std::to_string(kept.value()) + " locked groups kept");
-    }
-    if (op == "rename") {
-      if (w.size() < 3) return wrong("rename GROUP NAME");
-      return withGroups(w, 1, [&](auto ids) { return each(ids, [&](auto id) { return a.rename(id, joined(w, 2)); }); }, 1);
-    }
-    if (op == "label" || op == "unlabel") {
-      if (op == "label" && w.size() < 3) return wrong("label GROUP LABEL");
-      return withGroups(w, 1, [&](auto ids) { return a.setLabel(ids, op == "label" ? joined(w, 2) : ""); }, 1);
-    }
-    if (op == "recolour" || op == "recolor") {
-      std::array<double, 3> rgb{};
-      if (w.size() != 3 || !parseNumberList(w[2], rgb) ||
-          std::any_of(rgb.begin(), rgb.end(), [](double c) { return c < 0 || c > 255 || c != static_cast<int>(c); })) {
-        return wrong("recolour GROUP R,G,B (0 to 255)");
-      }
-      const core::Rgb8 colour{static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]),
-                              static_cast<std::uint8_t>(rgb[2])};
-      return withGroups(w, 1, [&](auto ids) { return each(ids, [&](auto id) { return a.setColour(id, colour); }); });
-    }
-    if (op == "lock" || op == "unlock") return withGroups(w, 1, [&](auto ids) { return a.setLocked(ids, op == "lock"); });
+    if (op == "create") return create(w);
+    if (op == "delete") return remove(w);
+    if (op == "clear") return clear();
+    if (op == "rename") return rename(w);
+    if (op == "label" || op == "unlabel") return label(w);
+    if (op == "recolour" || op == "recolor") return recolour(w);
+    if (op == "lock" || op == "unlock") return flag(w, &annotation::Annotation::setLocked, op == "lock", op + "ed");
     if (op == "select-group" || op == "deselect-group") {
-      return withGroups(w, 1, [&](auto ids) { return a.setSelected(ids, op == "select-group"); });
+      return flag(w, &annotation::Annotation::setSelected, op == "select-group",
+                  op == "select-group" ? "selected in the group list:" : "deselected in the group list:");
     }
-    if (op == "show" || op == "hide") return withGroups(w, 1, [&](auto ids) { return a.setVisible(ids, op == "show"); });
+    if (op == "show" || op == "hide") return flag(w, &annotation::Annotation::setVisible, op == "show", op == "show" ? "showed" : "hid");
     if (op == "primitive") return primitive(w);
     if (op == "select") return select(w);
     if (op == "clear-selection") {
       m_temporary = {};
       return say("temporary selection cleared");
     }
-    if (op == "add" || op == "remove") {
-      return withGroups(w, 1, [&](auto ids) -> core::Status {
-        if (ids.size() != 1) return wrong(op + " takes one group");
-        if (op == "add") {
-          auto r = a.add(ids[0], m_temporary.points, m_temporary.pixels);
-          if (!r) return r.error();
-          return say("added " + std::to_string(r.value().added) + " points and " + std::to_string(r.value().pixelsAdded) +
-                     " invalid pixels to group " + std::to_string(ids[0]) + "; " +
-                     std::to_string(r.value().refusedLocked) + " refused (locked), " +
-                     std::to_string(r.value().alreadyInGroup) + " already in it");
-        }
-        auto r = a.remove(ids[0], m_temporary.points, m_temporary.pixels);
-        if (!r) return r.error();
-        return say("removed " + std::to_string(r.value()) + " from group " + std::to_string(ids[0]));
-      });
-    }
-    if (op == "union") {
-      return withGroups(w, 1, [&](auto ids) -> core::Status {
-        auto u = a.unite(ids);
-        if (!u) return u.error();
-        m_current = u.value();
-        return say("group " + std::to_string(u.value()) + " (" + a.group(u.value())->attributes.label + ")");
-      });
-    }
-    if (op == "undo" || op == "redo") {
-      int times = 1;
-      if (w.size() > 2 || (w.size() == 2 && !(std::istringstream(w[1]) >> times))) return wrong(op + " [N]");
-      for (int i = 0; i < times; ++i) {
-        if (auto s = op == "undo" ? a.undo() : a.redo(); !s) return s;
-      }
-      return say(op + " " + std::to_string(times));
-    }
-    if (op == "export") {
-      annotation::ExportOptions options;
-      std::vector<std::string> files;
-      for (std::size_t i = 1; i < w.size(); ++i) {
-        if (w[i] == "--keep-instances") {
-          options.keepInstances = true;
-        } else if (w[i] == "--empty-groups") {
-          options.recordEmptyGroups = true;
-        } else {
-          files.push_back(w[i]);
-        }
-      }
-      if (files.size() != 2) return wrong("export FORMAT PATH [--keep-instances] [--empty-groups]");
-      if (auto s = m_session.exportAs(files[0], files[1], options); !s) return s;
-      return say("exported " + files[0] + " to " + files[1]);
-    }
+    if (op == "add" || op == "remove") return move(w);
+    if (op == "union") return unite(w);
+    if (op == "undo" || op == "redo") return history(w);
+    if (op == "export") return exportAs(w);
     if (op == "save") {
       if (auto s = m_session.save(); !s) return s;
       return say("saved " + m_session.paths().glf + " and " + m_session.paths().slf);
     }
-    return wrong("unknown operation " + op);
+    return wrong("unknown operation " + op +
+                 "; known: create delete clear rename label unlabel recolour lock unlock select-group "
+                 "deselect-group show hide primitive select clear-selection add remove union undo redo export save");
   }
 
  private:
+  annotation::Annotation& model() { return m_session.annotation(); }
+
   core::Status say(const std::string& what) {
     if (!m_quiet) std::printf("%s\n", what.c_str());
     return {};
@@ -188,42 +104,88 @@ class Interpreter {
   static core::Error wrong(const std::string& message) {
     return core::makeError(core::ErrorCode::InvalidArgument, message);
   }
-  // The groups words[from...] name: ids, names, "." (the current group), "selected" or "all".
-  // `single` > 0: only the first `single` words name groups (the rest is a name or a label).
-  template <typename Body>
-  core::Status withGroups(const std::vector<std::string>& w, std::size_t from, Body&& body, std::size_t single = 0) {
-    const annotation::Annotation& a = m_session.annotation();
+
+  // ---------------------------------------------------------------- group names
+
+  // "group 3 (chair)", "groups 1 (floor), 2 (wall)", "no groups"; at most ten listed.
+  std::string describe(std::span<const std::uint32_t> ids) {
+    if (ids.empty()) return "no groups";
+    std::string s = ids.size() == 1 ? "group " : "groups ";
+    for (std::size_t i = 0; i < ids.size() && i < 10; ++i) {
+      const annotation::Group* g = model().group(ids[i]);
+      s += (i > 0 ? ", " : "") + std::to_string(ids[i]) + (g ? " (" + g->attributes.name + ")" : "");
+    }
+    if (ids.size() > 10) s += " and " + std::to_string(ids.size() - 10) + " more";
+    return s;
+  }
+  std::string describe(std::uint32_t id) { return describe(std::span<const std::uint32_t>(&id, 1)); }
+
+  // Names are unique in a script's hands, so that a name always means one group.
+  core::Status checkNameFree(const std::string& name, std::span<const std::uint32_t> except = {}) {
+    if (name.empty()) return wrong("a group's name cannot be empty");
+    for (const auto& [id, g] : model().groups()) {
+      if (g.attributes.name == name && std::find(except.begin(), except.end(), id) == except.end()) {
+        return wrong("the name " + name + " is taken by group " + std::to_string(id));
+      }
+    }
+    return {};
+  }
+  // The name the model gives a group created without one (annotation.h: "Group_<id>").
+  std::string defaultName() { return "Group_" + std::to_string(model().nextGroupId()); }
+
+  // One group word: a quoted word is a name; a bare one is ".", "all", "selected", an id (digits) or a name.
+  core::Status resolve(const ScriptWord& word, std::vector<std::uint32_t>& ids) {
+    const std::string& name = word.text;
+    if (!word.quoted && (name == "all" || name == "selected")) {
+      for (const auto& [id, g] : model().groups()) {
+        if (name == "all" || g.attributes.selected) ids.push_back(id);
+      }
+      return {};
+    }
+    if (!word.quoted && name == ".") {
+      if (!m_current) return wrong("'.' names no group yet");
+      ids.push_back(*m_current);
+      return {};
+    }
+    std::vector<std::uint32_t> named;
+    for (const auto& [id, g] : model().groups()) {
+      if (g.attributes.name == name) named.push_back(id);
+    }
+    if (!word.quoted && isAllDigits(name)) return resolveId(name, named, ids);
+    if (named.empty()) return wrong("no group named " + name);
+    if (named.size() > 1) return wrong(std::to_string(named.size()) + " groups are named " + name + " (" + describe(named) + "); name one by its id");
+    ids.push_back(named[0]);
+    return {};
+  }
+  // A bare number is an id; a missing id that is some group's name gets a hint how to name it.
+  core::Status resolveId(const std::string& digits, const std::vector<std::uint32_t>& named, std::vector<std::uint32_t>& ids) {
+    std::uint32_t id = 0;
+    const auto [next, error] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+    const bool exists = error == std::errc() && model().group(id) != nullptr;
+    if (!exists && !named.empty()) {
+      return wrong("no group " + digits + "; " + describe(named) + " is named " + digits + ": write \"" + digits +
+                   "\" in quotes to mean a name");
+    }
+    if (error != std::errc()) return wrong("no group " + digits);
+    ids.push_back(id);  // a missing one is refused by the operation, with the model's message
+    return {};
+  }
+
+  // The groups words[from...] name (see resolve). `single` > 0: only the first `single` words name
+  // groups (the rest is a name or a label). None given: the current group.
+  core::Result<std::vector<std::uint32_t>> groups(std::size_t from, std::size_t single = 0) {
+    const std::vector<ScriptWord>& w = *m_line;
     std::vector<std::uint32_t> ids;
     const std::size_t end = single > 0 ? std::min(w.size(), from + single) : w.size();
     if (from >= end) {
-      if (!m_current) return wrong(w[0] + ": which group? (none created yet)");
+      if (!m_current) return wrong(w[0].text + ": which group? (none created yet)");
       ids.push_back(*m_current);
     }
     for (std::size_t i = from; i < end; ++i) {
-      const std::string& name = w[i];
-      if (name == "all" || name == "selected") {
-        for (const auto& [id, g] : a.groups()) {
-          if (name == "all" || g.attributes.selected) ids.push_back(id);
-        }
-        continue;
-      }
-      if (name == ".") {
-        if (!m_current) return wrong("'.' names no group yet");
-        ids.push_back(*m_current);
-        continue;
-      }
-      std::uint32_t id = 0;
-      if (std::istringstream in(name); (in >> id) && in.eof()) {
-        ids.push_back(id);
-        continue;
-      }
-      const auto it = std::find_if(a.groups().begin(), a.groups().end(),
-                                   [&](const auto& g) { return g.second.attributes.name == name; });
-      if (it == a.groups().end()) return wrong("no group named " + name);
-      ids.push_back(it->first);
+      if (auto s = resolve(w[i], ids); !s) return s.error();
     }
     if (ids.size() == 1) m_current = ids[0];
-    return body(std::span<const std::uint32_t>(ids));
+    return ids;
   }
   template <typename Body>
   static core::Status each(std::span<const std::uint32_t> ids, Body&& body) {
@@ -232,26 +194,150 @@ class Interpreter {
     }
     return {};
   }
+
+  // ---------------------------------------------------------------- operations
+
+  core::Status create(const std::vector<std::string>& w) {
+    annotation::GroupAttributes attributes;
+    attributes.name = w.size() > 1 ? joined(w, 1) : defaultName();
+    attributes.colour = annotation::defaultColour(model().nextGroupId());
+    if (auto s = checkNameFree(attributes.name); !s) return wrong("create: " + s.error().message);
+    auto id = model().createGroup(std::move(attributes));
+    if (!id) return id.error();
+    m_current = id.value();
+    return say("created " + describe(id.value()));
+  }
+  core::Status remove(const std::vector<std::string>&) {
+    auto ids = groups(1);
+    if (!ids) return ids.error();
+    const std::string what = describe(ids.value());
+    if (auto s = each(ids.value(), [&](auto id) { return model().deleteGroup(id); }); !s) return s;
+    return say("deleted " + what);
+  }
+  core::Status clear() {
+    auto kept = model().clearAll();
+    if (!kept) return kept.error();
+    return say("cleared; " + std::to_string(kept.value()) + " locked groups kept");
+  }
+  core::Status rename(const std::vector<std::string>& w) {
+    if (w.size() < 3) return wrong("rename GROUP NAME");
+    auto ids = groups(1, 1);
+    if (!ids) return ids.error();
+    if (ids.value().size() != 1) return wrong("rename takes one group, not " + describe(ids.value()));
+    const std::string name = joined(w, 2), before = describe(ids.value());
+    if (auto s = checkNameFree(name, ids.value()); !s) return wrong("rename: " + s.error().message);
+    if (auto s = model().rename(ids.value()[0], name); !s) return s;
+    return say("renamed " + before + " to " + name);
+  }
+  core::Status label(const std::vector<std::string>& w) {
+    const bool isLabel = w[0] == "label";
+    if (isLabel && w.size() < 3) return wrong("label GROUP LABEL");
+    auto ids = groups(1, 1);
+    if (!ids) return ids.error();
+    const std::string text = isLabel ? joined(w, 2) : "";
+    if (auto s = model().setLabel(ids.value(), text); !s) return s;
+    return say(isLabel ? "labelled " + describe(ids.value()) + " as " + text : "unlabelled " + describe(ids.value()));
+  }
+  core::Status recolour(const std::vector<std::string>& w) {
+    if (w.size() != 3) return wrong("recolour GROUP R,G,B (0 to 255)");
+    const auto colour = parseColour(w[2]);
+    if (!colour) return colour.error();
+    auto ids = groups(1, 1);
+    if (!ids) return ids.error();
+    if (auto s = each(ids.value(), [&](auto id) { return model().setColour(id, colour.value()); }); !s) return s;
+    return say("recoloured " + describe(ids.value()) + " to " + w[2]);
+  }
+  // lock/unlock, select-group/deselect-group, show/hide: one flag of the groups named.
+  core::Status flag(const std::vector<std::string>&,
+                    core::Status (annotation::Annotation::*set)(std::span<const std::uint32_t>, bool), bool on,
+                    const std::string& verb) {
+    auto ids = groups(1);
+    if (!ids) return ids.error();
+    if (auto s = (model().*set)(ids.value(), on); !s) return s;
+    return say(verb + " " + describe(ids.value()));
+  }
   core::Status primitive(const std::vector<std::string>& w) {
-    if (w.size() < 3) return wrong("primitive GROUP none | TYPE P1,P2,... (docs/formats.md, GLF)");
-    std::optional<core::Primitive> p;
-    if (w[2] != "none") {
-      static const std::map<std::string, core::PrimitiveType> types{{"plane", core::PrimitiveType::Plane},
-                                                                    {"sphere", core::PrimitiveType::Sphere},
-                                                                    {"cylinder", core::PrimitiveType::Cylinder},
-                                                                    {"cone", core::PrimitiveType::Cone},
-                                                                    {"torus", core::PrimitiveType::Torus}};
-      const auto type = types.find(w[2]);
-      if (type == types.end() || w.size() != 4) return wrong("primitive GROUP plane|sphere|cylinder|cone|torus P1,P2,...");
-      p.emplace();
-      p->type = type->second;
-      std::vector<double> values(static_cast<std::size_t>(core::primitiveParameterCount(p->type)));
-      if (!parseNumberList(w[3], values)) {
-        return wrong("a " + w[2] + " takes " + std::to_string(values.size()) + " numbers");
-      }
-      std::copy(values.begin(), values.end(), p->parameters.begin());
+    const bool none = w.size() == 3 && w[2] == "none";
+    if (w.size() != 4 && !none) {
+      return wrong("primitive GROUP none | primitive GROUP TYPE P1,P2,... (plane, sphere, cylinder, cone, torus; docs/formats.md, GLF)");
     }
-    return withGroups(w, 1, [&](auto ids) { return each(ids, [&](auto id) { return m_session.annotation().setPrimitive(id, p); }); }, 1);
+    std::optional<core::Primitive> p;
+    if (!none) {
+      auto parsed = parsePrimitive(w[2], w[3]);
+      if (!parsed) return parsed.error();
+      p = parsed.value();
+    }
+    auto ids = groups(1, 1);
+    if (!ids) return ids.error();
+    if (auto s = each(ids.value(), [&](auto id) { return model().setPrimitive(id, p); }); !s) return s;
+    if (!p) return say("removed the primitive of " + describe(ids.value()));
+    return say("gave " + describe(ids.value()) + " the " + w[2] + " " + formatParameters(*p));
+  }
+  core::Status move(const std::vector<std::string>& w) {
+    auto ids = groups(1);
+    if (!ids) return ids.error();
+    if (ids.value().size() != 1) return wrong(w[0] + " takes one group");
+    const std::uint32_t id = ids.value()[0];
+    if (w[0] == "add") {
+      auto r = model().add(id, m_temporary.points, m_temporary.pixels);
+      if (!r) return r.error();
+      return say("added " + std::to_string(r.value().added) + " points and " + std::to_string(r.value().pixelsAdded) +
+                 " invalid pixels to group " + std::to_string(id) + "; " + std::to_string(r.value().refusedLocked) +
+                 " refused (locked), " + std::to_string(r.value().alreadyInGroup) + " already in it");
+    }
+    auto r = model().remove(id, m_temporary.points, m_temporary.pixels);
+    if (!r) return r.error();
+    return say("removed " + std::to_string(r.value()) + " from group " + std::to_string(id));
+  }
+  core::Status unite(const std::vector<std::string>&) {
+    auto ids = groups(1);
+    if (!ids) return ids.error();
+    const std::string sources = describe(ids.value());
+    if (auto s = checkNameFree(defaultName(), ids.value()); !s) return wrong("union: " + s.error().message);
+    auto u = model().unite(ids.value());
+    if (!u) return u.error();
+    m_current = u.value();
+    const std::string& label = model().group(u.value())->attributes.label;
+    return say("united " + sources + " into " + describe(u.value()) + (label.empty() ? ", unlabelled" : ", labelled " + label));
+  }
+  // undo/redo [N]: as many steps as there are, up to N; fewer is not an error but is said.
+  core::Status history(const std::vector<std::string>& w) {
+    const bool isUndo = w[0] == "undo";
+    if (w.size() > 2) return wrong(w[0] + " [N]");
+    std::uint64_t asked = 1;
+    if (w.size() == 2) {
+      auto n = parseCount(w[1], 1, kMaxHistorySteps, w[0] + " N");
+      if (!n) return n.error();
+      asked = n.value();
+    }
+    std::string steps;
+    std::uint64_t done = 0;
+    for (; done < asked && (isUndo ? model().canUndo() : model().canRedo()); ++done) {
+      const std::string before = isUndo ? model().undoSteps().back().description : "";
+      if (auto s = isUndo ? model().undo() : model().redo(); !s) return s;
+      steps += (done > 0 ? "; " : "") + (isUndo ? before : model().undoSteps().back().description);
+    }
+    const std::string verb = isUndo ? "undid" : "redid";
+    if (done == 0) return say(std::string("nothing to ") + w[0]);
+    const std::string count = std::to_string(done) + (done == 1 ? " step" : " steps");
+    if (done < asked) return say(verb + " " + count + " of the " + std::to_string(asked) + " asked (nothing more to " + w[0] + "): " + steps);
+    return say(verb + " " + count + ": " + steps);
+  }
+  core::Status exportAs(const std::vector<std::string>& w) {
+    annotation::ExportOptions options;
+    std::vector<std::string> files;
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      if (w[i] == "--keep-instances") {
+        options.keepInstances = true;
+      } else if (w[i] == "--empty-groups") {
+        options.recordEmptyGroups = true;
+      } else {
+        files.push_back(w[i]);
+      }
+    }
+    if (files.size() != 2) return wrong("export FORMAT PATH [--keep-instances] [--empty-groups]");
+    if (auto s = m_session.exportAs(files[0], files[1], options); !s) return s;
+    return say("exported " + files[0] + " to " + files[1]);
   }
   // select [add|subtract|intersect] TOOL OPTIONS...: the select command's tools and options.
   core::Status select(const std::vector<std::string>& w) {
@@ -287,6 +373,7 @@ class Interpreter {
 
   session::AnnotationSession& m_session;
   bool m_quiet;
+  const std::vector<ScriptWord>* m_line = nullptr;  // the line being run
   std::optional<std::uint32_t> m_current;
   Temporary m_temporary;
 };
@@ -299,9 +386,9 @@ core::Status runOpsScript(session::AnnotationSession& session, const std::string
   Interpreter interpreter(session, quiet);
   std::string line;
   for (std::uint64_t number = 1; std::getline(in, line); ++number) {
-    const std::vector<std::string> w = words(line);
-    if (w.empty()) continue;
-    if (auto s = interpreter.run(w); !s) {
+    auto w = splitScriptLine(line);
+    if (w && w.value().empty()) continue;
+    if (auto s = w ? interpreter.run(w.value()) : core::Status(w.error()); !s) {
       core::Error e = s.error();
       if (!e.path.empty()) e.message = e.describe();  // a file the line named: keep its position too
       e.path = path;

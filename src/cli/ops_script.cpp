@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
-#include <sstream>
+#include <span>
 
 #include "cli/ops_script_words.h"
 #include "cli/select_tools.h"
@@ -39,7 +39,8 @@ std::vector<core::InvalidPixelRef> combinePixels(const std::vector<core::Invalid
                                                  selection::CombineMode mode) {
   std::vector<core::InvalidPixelRef> out;
   switch (mode) {
-    case selection::CombineMode::Replace: return b;
+    case selection::CombineMode::Replace:
+      return b;
     case selection::CombineMode::Add:
       std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out), annotation::pixelBefore);
       break;
@@ -64,17 +65,18 @@ class Interpreter {
     for (const ScriptWord& word : line) w.push_back(word.text);
     const std::string& op = w[0];
     if (op == "create") return create(w);
-    if (op == "delete") return remove(w);
+    if (op == "delete") return deleteGroups();
     if (op == "clear") return clear();
     if (op == "rename") return rename(w);
     if (op == "label" || op == "unlabel") return label(w);
     if (op == "recolour" || op == "recolor") return recolour(w);
-    if (op == "lock" || op == "unlock") return flag(w, &annotation::Annotation::setLocked, op == "lock", op + "ed");
+    if (op == "lock" || op == "unlock") return flag(&annotation::Annotation::setLocked, op == "lock", op + "ed");
     if (op == "select-group" || op == "deselect-group") {
-      return flag(w, &annotation::Annotation::setSelected, op == "select-group",
+      return flag(&annotation::Annotation::setSelected, op == "select-group",
                   op == "select-group" ? "selected in the group list:" : "deselected in the group list:");
     }
-    if (op == "show" || op == "hide") return flag(w, &annotation::Annotation::setVisible, op == "show", op == "show" ? "showed" : "hid");
+    if (op == "show" || op == "hide")
+      return flag(&annotation::Annotation::setVisible, op == "show", op == "show" ? "showed" : "hid");
     if (op == "primitive") return primitive(w);
     if (op == "select") return select(w);
     if (op == "clear-selection") {
@@ -82,7 +84,7 @@ class Interpreter {
       return say("temporary selection cleared");
     }
     if (op == "add" || op == "remove") return move(w);
-    if (op == "union") return unite(w);
+    if (op == "union") return unite();
     if (op == "undo" || op == "redo") return history(w);
     if (op == "export") return exportAs(w);
     if (op == "save") {
@@ -153,12 +155,15 @@ class Interpreter {
     }
     if (!word.quoted && isAllDigits(name)) return resolveId(name, named, ids);
     if (named.empty()) return wrong("no group named " + name);
-    if (named.size() > 1) return wrong(std::to_string(named.size()) + " groups are named " + name + " (" + describe(named) + "); name one by its id");
+    if (named.size() > 1)
+      return wrong(std::to_string(named.size()) + " groups are named " + name + " (" + describe(named) +
+                   "); name one by its id");
     ids.push_back(named[0]);
     return {};
   }
   // A bare number is an id; a missing id that is some group's name gets a hint how to name it.
-  core::Status resolveId(const std::string& digits, const std::vector<std::uint32_t>& named, std::vector<std::uint32_t>& ids) {
+  core::Status resolveId(const std::string& digits, const std::vector<std::uint32_t>& named,
+                         std::vector<std::uint32_t>& ids) {
     std::uint32_t id = 0;
     const auto [next, error] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
     const bool exists = error == std::errc() && model().group(id) != nullptr;
@@ -207,7 +212,7 @@ class Interpreter {
     m_current = id.value();
     return say("created " + describe(id.value()));
   }
-  core::Status remove(const std::vector<std::string>&) {
+  core::Status deleteGroups() {
     auto ids = groups(1);
     if (!ids) return ids.error();
     const std::string what = describe(ids.value());
@@ -248,8 +253,7 @@ class Interpreter {
     return say("recoloured " + describe(ids.value()) + " to " + w[2]);
   }
   // lock/unlock, select-group/deselect-group, show/hide: one flag of the groups named.
-  core::Status flag(const std::vector<std::string>&,
-                    core::Status (annotation::Annotation::*set)(std::span<const std::uint32_t>, bool), bool on,
+  core::Status flag(core::Status (annotation::Annotation::*set)(std::span<const std::uint32_t>, bool), bool on,
                     const std::string& verb) {
     auto ids = groups(1);
     if (!ids) return ids.error();
@@ -259,7 +263,9 @@ class Interpreter {
   core::Status primitive(const std::vector<std::string>& w) {
     const bool none = w.size() == 3 && w[2] == "none";
     if (w.size() != 4 && !none) {
-      return wrong("primitive GROUP none | primitive GROUP TYPE P1,P2,... (plane, sphere, cylinder, cone, torus; docs/formats.md, GLF)");
+      return wrong(
+          "primitive GROUP none | primitive GROUP TYPE P1,P2,... (plane, sphere, cylinder, cone, torus; "
+          "docs/formats.md, GLF)");
     }
     std::optional<core::Primitive> p;
     if (!none) {
@@ -289,7 +295,7 @@ class Interpreter {
     if (!r) return r.error();
     return say("removed " + std::to_string(r.value()) + " from group " + std::to_string(id));
   }
-  core::Status unite(const std::vector<std::string>&) {
+  core::Status unite() {
     auto ids = groups(1);
     if (!ids) return ids.error();
     const std::string sources = describe(ids.value());
@@ -298,7 +304,8 @@ class Interpreter {
     if (!u) return u.error();
     m_current = u.value();
     const std::string& label = model().group(u.value())->attributes.label;
-    return say("united " + sources + " into " + describe(u.value()) + (label.empty() ? ", unlabelled" : ", labelled " + label));
+    return say("united " + sources + " into " + describe(u.value()) +
+               (label.empty() ? ", unlabelled" : ", labelled " + label));
   }
   // undo/redo [N]: as many steps as there are, up to N; fewer is not an error but is said.
   core::Status history(const std::vector<std::string>& w) {
@@ -320,7 +327,9 @@ class Interpreter {
     const std::string verb = isUndo ? "undid" : "redid";
     if (done == 0) return say(std::string("nothing to ") + w[0]);
     const std::string count = std::to_string(done) + (done == 1 ? " step" : " steps");
-    if (done < asked) return say(verb + " " + count + " of the " + std::to_string(asked) + " asked (nothing more to " + w[0] + "): " + steps);
+    if (done < asked)
+      return say(verb + " " + count + " of the " + std::to_string(asked) + " asked (nothing more to " + w[0] +
+                 "): " + steps);
     return say(verb + " " + count + ": " + steps);
   }
   core::Status exportAs(const std::vector<std::string>& w) {
@@ -344,12 +353,13 @@ class Interpreter {
     std::size_t at = 1;
     selection::CombineMode mode = selection::CombineMode::Replace;
     if (w.size() > 1 && (w[1] == "add" || w[1] == "subtract" || w[1] == "intersect")) {
-      mode = w[1] == "add" ? selection::CombineMode::Add
+      mode = w[1] == "add"        ? selection::CombineMode::Add
              : w[1] == "subtract" ? selection::CombineMode::Subtract
                                   : selection::CombineMode::Intersect;
       at = 2;
     }
-    if (at >= w.size()) return wrong("select [add|subtract|intersect] TOOL OPTIONS... (the tools of pcannotate select)");
+    if (at >= w.size())
+      return wrong("select [add|subtract|intersect] TOOL OPTIONS... (the tools of pcannotate select)");
     auto options = std::make_shared<SelectOptions>();
     std::string tool;
     CLI::App app{"select"};

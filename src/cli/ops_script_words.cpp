@@ -13,7 +13,9 @@ namespace pcan::cli {
 
 namespace {
 
-core::Error wrong(const std::string& message) { return core::makeError(core::ErrorCode::InvalidArgument, message); }
+core::Error wrong(const std::string& message) {
+  return core::makeError(core::ErrorCode::InvalidArgument, message);
+}
 
 // The comma-separated pieces of `text` as written, for messages that quote what the user typed.
 std::vector<std::string> pieces(const std::string& text) {
@@ -58,8 +60,10 @@ core::Status checkPositive(const core::Primitive& p, std::size_t at, const std::
 // The rules of each type beyond "finite numbers"; normals and axes become unit vectors.
 core::Status checkShape(core::Primitive& p, const std::string& type, const std::vector<std::string>& typed) {
   switch (p.type) {
-    case core::PrimitiveType::Plane: return makeUnit(p, 0, "plane's normal", 3);
-    case core::PrimitiveType::Sphere: return checkPositive(p, 3, "a sphere's radius", typed);
+    case core::PrimitiveType::Plane:
+      return makeUnit(p, 0, "plane's normal", 3);
+    case core::PrimitiveType::Sphere:
+      return checkPositive(p, 3, "a sphere's radius", typed);
     case core::PrimitiveType::Cylinder:
       if (auto s = makeUnit(p, 3, "cylinder's axis"); !s) return s;
       return checkPositive(p, 6, "a cylinder's radius", typed);

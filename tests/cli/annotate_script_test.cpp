@@ -31,7 +31,9 @@ RunResult run(const std::string& args) {
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
 }
 
-bool has(const RunResult& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
+bool has(const RunResult& r, const std::string& text) {
+  return r.output.find(text) != std::string::npos;
+}
 
 // The sample scan as a packet; scripts run on it and what they saved.
 struct ScriptFixture {
@@ -78,7 +80,8 @@ TEST(AnnotateScript, RecolourSetsTheColourAndRefusesOutOfRangeValues) {
   for (const std::string bad : {"256,0,0", "-1,0,0", "1e308,0,0", "nan,0,0", "1.5,0,0", "1,2"}) {
     r = f.script("create\nrecolour . " + bad + "\n");
     EXPECT_EQ(r.status, 1);
-    EXPECT_TRUE(has(r, kScript + ":2: recolour: expected R,G,B, three whole numbers from 0 to 255, found '" + bad + "'"))
+    EXPECT_TRUE(
+        has(r, kScript + ":2: recolour: expected R,G,B, three whole numbers from 0 to 255, found '" + bad + "'"))
         << r.output;
   }
 }
@@ -96,7 +99,8 @@ TEST(AnnotateScript, UndoOfMoreStepsThanThereAreUndoesThemAllAndSaysSo) {
   for (const std::string bad : {"0", "-3", "99999999999999999999999", "2.5", "nan", "1e3"}) {
     r = f.script("create\nundo " + bad + "\n");
     EXPECT_EQ(r.status, 1);
-    EXPECT_TRUE(has(r, kScript + ":2: undo N: expected a whole number from 1 to 1000000, found '" + bad + "'")) << r.output;
+    EXPECT_TRUE(has(r, kScript + ":2: undo N: expected a whole number from 1 to 1000000, found '" + bad + "'"))
+        << r.output;
   }
 }
 
@@ -190,7 +194,8 @@ TEST(AnnotateScript, DuplicateNamesAreRefusedAndAmbiguousNamesNamed) {
   ASSERT_TRUE(io::writeLabelling(f.dir.path("room.glf"), f.dir.path("room.slf"), twins).ok());
   r = f.script("label twin x\n");
   EXPECT_EQ(r.status, 1);
-  EXPECT_TRUE(has(r, kScript + ":1: 2 groups are named twin (groups 1 (twin), 2 (twin)); name one by its id")) << r.output;
+  EXPECT_TRUE(has(r, kScript + ":1: 2 groups are named twin (groups 1 (twin), 2 (twin)); name one by its id"))
+      << r.output;
   r = f.script("label 2 x\n");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(f.saved().groups[1].label, "x");

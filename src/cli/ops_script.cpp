@@ -155,9 +155,10 @@ class Interpreter {
     }
     if (!word.quoted && isAllDigits(name)) return resolveId(name, named, ids);
     if (named.empty()) return wrong("no group named " + name);
-    if (named.size() > 1)
+    if (named.size() > 1) {
       return wrong(std::to_string(named.size()) + " groups are named " + name + " (" + describe(named) +
                    "); name one by its id");
+    }
     ids.push_back(named[0]);
     return {};
   }
@@ -165,13 +166,12 @@ class Interpreter {
   core::Status resolveId(const std::string& digits, const std::vector<std::uint32_t>& named,
                          std::vector<std::uint32_t>& ids) {
     std::uint32_t id = 0;
-    const auto [next, error] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
-    const bool exists = error == std::errc() && model().group(id) != nullptr;
-    if (!exists && !named.empty()) {
+    const bool fits = std::from_chars(digits.data(), digits.data() + digits.size(), id).ec == std::errc();
+    if ((!fits || model().group(id) == nullptr) && !named.empty()) {
       return wrong("no group " + digits + "; " + describe(named) + " is named " + digits + ": write \"" + digits +
                    "\" in quotes to mean a name");
     }
-    if (error != std::errc()) return wrong("no group " + digits);
+    if (!fits) return wrong("no group " + digits);  // more than any id
     ids.push_back(id);  // a missing one is refused by the operation, with the model's message
     return {};
   }

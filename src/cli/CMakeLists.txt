@@ -9,6 +9,7 @@ add_executable(pcannotate
   number_checks.cpp
   number_lists.cpp
   ops_script.cpp
+  ops_script_words.cpp
   output_check.cpp
   render_command.cpp
   report.cpp

@@ -66,7 +66,7 @@ pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simula
   segmentation/result_groups_test.cpp
   segmentation/shape_fitting_test.cpp
 )
-pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp cli/output_safety_test.cpp)
+pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp cli/output_safety_test.cpp cli/messages_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
 add_dependencies(cli_tests pcannotate)
 pcan_add_test(cli_script_tests cli LIBS pcan_io SOURCES cli/annotate_script_test.cpp)

@@ -1,35 +1,14 @@
 // The annotate script's language (docs/annotate.md) as a user sees it: the real pcannotate run on
 // the sample scan's packet, its messages and what it saved.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <optional>
-#include <sstream>
 
-#include "io/packet/labelling_files.h"
-#include "io/packet/pcf.h"
+#include "cli/cli_support.h"
 #include "support/test_support.h"
 
 namespace pcan::cli {
 namespace {
-
-struct RunResult {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run(const std::string& args) {
-  const std::string command = std::string(PCAN_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
 
 bool has(const RunResult& r, const std::string& text) {
   return r.output.find(text) != std::string::npos;

@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cli/cli_support.h"
 #include "io/common/json_value.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
 #include "io/ptx/ptx_reader.h"
-#include "cli/cli_support.h"
 #include "support/test_support.h"
 
 namespace pcan::cli {

@@ -8,6 +8,7 @@
 #include <random>
 #include <span>
 
+#include "io/dataset_io.h"
 #include "io/ply/ply_reader.h"
 #include "support/test_support.h"
 
@@ -83,6 +84,14 @@ TEST(KdTree, MatchesBruteForceOnARealScan) {
   auto d = io::readPly(test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply"));
   ASSERT_TRUE(d.ok());
   checkAgainstBruteForce(d.value().cloud, 7, 0.05f);
+}
+
+// The same on the scan that ships with the repository, so a clone without the corpus still checks
+// a real scan's structure: two panoramas of a furnished room.
+TEST(KdTree, MatchesBruteForceOnTheBundledSampleScan) {
+  auto d = io::loadDataset({PCAN_SAMPLE_PTX});
+  ASSERT_TRUE(d.ok()) << d.error().describe();
+  checkAgainstBruteForce(d.value().cloud, 7, 0.1f);
 }
 
 TEST(KdTree, MatchesBruteForceWithAnyLeafSize) {

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "io/dataset_io.h"
 #include "io/ply/ply_reader.h"
 #include "support/test_support.h"
 
@@ -392,6 +393,18 @@ TEST(Octree, MatchesBruteForceOnARealScan) {
   const core::PointCloud& cloud = d.value().cloud;
   const Octree tree(cloud);
   checkStructure(tree, cloud, "frag115");
+  EXPECT_GT(checkRandomQueries(tree, cloud, 9, 20), 0u);
+  checkEdgeQueries(tree, cloud, 9, 6);
+}
+
+// The same on the scan that ships with the repository, so a clone without the corpus still checks
+// a real scan's structure.
+TEST(Octree, MatchesBruteForceOnTheBundledSampleScan) {
+  auto d = io::loadDataset({PCAN_SAMPLE_PTX});
+  ASSERT_TRUE(d.ok()) << d.error().describe();
+  const core::PointCloud& cloud = d.value().cloud;
+  const Octree tree(cloud);
+  checkStructure(tree, cloud, "two-scan-room");
   EXPECT_GT(checkRandomQueries(tree, cloud, 9, 20), 0u);
   checkEdgeQueries(tree, cloud, 9, 6);
 }

@@ -11,6 +11,7 @@
 
 #include "cli/cli_support.h"
 #include "io/common/json_value.h"
+#include "io/dataset_io.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
@@ -292,35 +293,38 @@ TEST(Pcannotate, SelectObjectByClusterAndBySmoothSurface) {
 }
 
 // Against a brute-force scan of the same file in the global frame.
+// On the bundled sample scan (so a clone without the corpus runs it too).
 TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
-  PCAN_REQUIRE_SHARED_DATA();
-  const auto file = test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply");
-  auto d = io::readPly(file);
+  const std::string file = PCAN_SAMPLE_PTX;
+  io::LoadOptions asIs;
+  asIs.normals = io::NormalsOnLoad::Skip;
+  auto d = io::loadDataset({file}, asIs);
   ASSERT_TRUE(d.ok());
   const auto& c = d.value().cloud;
   const auto [lo, hi] = c.localBounds();
   const Eigen::Vector3d mid = c.origin + (0.5f * (lo + hi)).cast<double>();
+  const double half = 0.2 * static_cast<double>((hi - lo).norm()), radius = 1.3 * half;
   std::string box, sphere;
   for (std::uint32_t i = 0; i < c.pointCount(); ++i) {
     const Eigen::Vector3d p = c.globalPosition(i);
-    if (((p - mid).array().abs() <= 0.3).all()) box += std::to_string(i) + "\n";
-    if ((p - mid).norm() <= 0.4) sphere += std::to_string(i) + "\n";
+    if (((p - mid).array().abs() <= half).all()) box += std::to_string(i) + "\n";
+    if ((p - mid).norm() <= radius) sphere += std::to_string(i) + "\n";
   }
   ASSERT_FALSE(box.empty());
   char args[512];
-  std::snprintf(args, sizeof args, "select box --min %.9g,%.9g,%.9g --max %.9g,%.9g,%.9g -q %s", mid.x() - 0.3,
-                mid.y() - 0.3, mid.z() - 0.3, mid.x() + 0.3, mid.y() + 0.3, mid.z() + 0.3, file.c_str());
+  std::snprintf(args, sizeof args, "select box --min %.17g,%.17g,%.17g --max %.17g,%.17g,%.17g -q %s", mid.x() - half,
+                mid.y() - half, mid.z() - half, mid.x() + half, mid.y() + half, mid.z() + half, file.c_str());
   auto r = run(args);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, box);
-  std::snprintf(args, sizeof args, "select sphere --center %.9g,%.9g,%.9g --radius 0.4 -q %s", mid.x(), mid.y(),
-                mid.z(), file.c_str());
+  std::snprintf(args, sizeof args, "select sphere --center %.17g,%.17g,%.17g --radius %.17g -q %s", mid.x(), mid.y(),
+                mid.z(), radius, file.c_str());
   r = run(args);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, sphere);
   std::snprintf(args, sizeof args,
-                "select obb --center %.9g,%.9g,%.9g --axes 0,1,0,1,0,0,0,0,1 --extents 0.6,0.6,0.6 -q %s", mid.x(),
-                mid.y(), mid.z(), file.c_str());
+                "select obb --center %.17g,%.17g,%.17g --axes 0,1,0,1,0,0,0,0,1 --extents %.17g,%.17g,%.17g -q %s",
+                mid.x(), mid.y(), mid.z(), 2 * half, 2 * half, 2 * half, file.c_str());
   r = run(args);
   EXPECT_EQ(r.output, box);
   EXPECT_EQ(run("select obb --center 0,0,0 --axes 1,0,0,1,0,0,0,0,1 --extents 1,1,1 " + file).status, 2);

@@ -10,7 +10,6 @@ add_executable(pcannotate
   number_lists.cpp
   ops_script.cpp
   ops_script_words.cpp
-  output_check.cpp
   render_command.cpp
   report.cpp
   segment_command.cpp

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "cli/output_check.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"
@@ -41,7 +40,7 @@ int runConvert(const ConvertOptions& o) {
     save.format = f.value();
   }
   const bool packet = save.format == io::FileFormat::Pcf;
-  if (int refused = refuseBadOutput(o.output, o.inputs, packet ? OutputRule{"a packet", "pcf"} : OutputRule{"PLY", "ply"})) {
+  if (int refused = refuseBadOutput(o.output, o.inputs, packet ? io::OutputRule{"a packet", "pcf"} : io::OutputRule{"PLY", "ply"})) {
     return refused;
   }
   TerminalProgress progress(o.quiet);

@@ -8,7 +8,6 @@
 
 #include "annotation/export_plan.h"
 #include "cli/commands.h"
-#include "cli/output_check.h"
 #include "cli/report.h"
 #include "io/annotation/label_exports.h"
 #include "session/annotation_session.h"
@@ -45,13 +44,9 @@ int runExport(const LabelsOptions& o) {
     std::fprintf(stderr, "pcannotate: --format must be ply, kitti, summary-csv or summary-json\n");
     return 2;
   }
-  const OutputRule rule = o.format == "ply"           ? OutputRule{"PLY", "ply"}
-                          : o.format == "kitti"       ? OutputRule{"SemanticKITTI labels", "label"}
-                          : o.format == "summary-csv" ? OutputRule{"CSV", "csv"}
-                                                      : OutputRule{"JSON", "json"};
-  if (int refused = refuseBadOutput(o.output, {o.packet}, rule)) return refused;
-  if (o.format == "ply") {
-    if (int refused = refuseBadOutput(io::labelMapPath(o.output), {o.packet}, {"JSON", "json"})) return refused;
+  if (auto c = io::checkLabelsOutput(o.format, o.output, {o.packet}); !c) {
+    std::fprintf(stderr, "pcannotate: %s\n", c.error().describe().c_str());
+    return c.error().code == core::ErrorCode::InvalidArgument ? 2 : 1;
   }
   auto s = openSaved(o);
   if (!s) return reportError(s.error());

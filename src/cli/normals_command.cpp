@@ -9,7 +9,6 @@
 #include "cli/commands.h"
 #include "cli/number_checks.h"
 #include "cli/number_lists.h"
-#include "cli/output_check.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/dataset_io.h"

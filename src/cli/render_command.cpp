@@ -15,7 +15,6 @@
 #include "cli/annotated_input.h"
 #include "cli/commands.h"
 #include "cli/number_checks.h"
-#include "cli/output_check.h"
 #include "cli/report.h"
 #include "io/image/png_writer.h"
 #include "io/selection/camera_file.h"

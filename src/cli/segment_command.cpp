@@ -16,7 +16,6 @@
 #include "cli/annotated_input.h"
 #include "cli/commands.h"
 #include "cli/number_checks.h"
-#include "cli/output_check.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/common/json_writer.h"

@@ -5,6 +5,7 @@ add_library(pcan_io
   annotation/label_exports.cpp
   annotation/label_list.cpp
   common/atomic_file.cpp
+  common/output_check.cpp
   common/staged_files.cpp
   common/temporary_files.cpp
   common/byte_reader.cpp

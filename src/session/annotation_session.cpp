@@ -127,6 +127,7 @@ core::Status AnnotationSession::import(const std::string& glf, const std::string
 
 core::Status AnnotationSession::exportAs(const std::string& format, const std::string& path,
                                          const annotation::ExportOptions& options) {
+  if (auto s = io::checkLabelsOutput(format, path, {m_paths.pcf}); !s) return s;  // never over the packet
   if (auto s = io::writeLabels(format, path, m_dataset, *m_annotation, options); !s) return s;
   m_lastExport = LastExport{format, path, options};
   return {};

@@ -5,6 +5,7 @@
 
 #include "io/common/atomic_file.h"
 #include "io/common/json_writer.h"
+#include "io/common/output_check.h"
 #include "io/ply/ply_writer.h"
 
 namespace pcan::io {
@@ -140,6 +141,22 @@ core::Status writeSummaryJson(const std::string& path, const annotation::ExportP
   }
   s << "\n]\n";
   return writeText(path, s.str());
+}
+
+core::Status checkLabelsOutput(const std::string& format, const std::string& path,
+                               const std::vector<std::string>& inputs) {
+  const OutputRule rule = format == "ply"           ? OutputRule{"PLY", "ply"}
+                          : format == "kitti"       ? OutputRule{"SemanticKITTI labels", "label"}
+                          : format == "summary-csv" ? OutputRule{"CSV", "csv"}
+                          : format == "summary-json" ? OutputRule{"JSON", "json"}
+                                                     : OutputRule{};
+  if (rule.extension.empty()) {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "unknown export format '" + format + "'; known: ply, kitti, summary-csv, summary-json");
+  }
+  if (auto s = checkOutput(path, inputs, rule); !s) return s;
+  if (format == "ply") return checkOutput(labelMapPath(path), inputs, {"JSON", "json"});
+  return {};
 }
 
 std::string labelMapPath(const std::string& plyPath) {

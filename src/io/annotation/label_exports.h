@@ -9,6 +9,7 @@
 // - a summary table, CSV or JSON: one row per instance (label, points, primitive).
 
 #include <string>
+#include <vector>
 
 #include "annotation/annotation.h"
 #include "annotation/export_plan.h"
@@ -30,6 +31,12 @@ namespace pcan::io {
 // The label map written beside a PLY export: OUT with its extension replaced by ".labels.json"
 // ("room.ply" -> "room.labels.json").
 [[nodiscard]] std::string labelMapPath(const std::string& plyPath);
+
+// Whether `path` may take an export in `format` (io/common/output_check.h): not one of `inputs`
+// or their packets' files, an extension that names that format, a writable folder; for "ply" the
+// label map beside it too. An unknown format is an InvalidArgument listing the known ones.
+[[nodiscard]] core::Status checkLabelsOutput(const std::string& format, const std::string& path,
+                                             const std::vector<std::string>& inputs);
 
 // One of the above by name, as `labels export --format` and an annotate script's `export` line
 // take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "kitti",

@@ -1,5 +1,5 @@
 #pragma once
-// The checks every pcannotate command that writes makes before any long work, so that a forgotten
+// The checks every command and dialog that writes makes before any long work, so that a forgotten
 // or mistyped output never destroys an input and a full disk is found at once, not after minutes:
 //   - the output is not one of the inputs, nor a file of an input's packet (its PCF, PMFs, GLF,
 //     SLF, journal), nor does the output's own packet land on one of them, nor is the output a
@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 
-namespace pcan::cli {
+namespace pcan::io {
 
 struct OutputRule {
   std::string_view format;     // what is written, for messages: "PLY", "PNG", "KITTI labels"
@@ -34,9 +34,4 @@ struct OutputRule {
 [[nodiscard]] core::Status checkOutput(const std::string& output, const std::vector<std::string>& inputs,
                                        const OutputRule& rule);
 
-// checkOutput, reported as pcannotate does: 0 when fine, else the exit status after the message
-// (2 for a refused output, 1 for an unwritable folder).
-[[nodiscard]] int refuseBadOutput(const std::string& output, const std::vector<std::string>& inputs,
-                                  const OutputRule& rule);
-
-}  // namespace pcan::cli
+}  // namespace pcan::io

@@ -1,14 +1,13 @@
-#include "cli/output_check.h"
+#include "io/common/output_check.h"
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 
-namespace pcan::cli {
+namespace pcan::io {
 
 namespace {
 
@@ -130,11 +129,4 @@ core::Status checkOutput(const std::string& output, const std::vector<std::strin
   return {};
 }
 
-int refuseBadOutput(const std::string& output, const std::vector<std::string>& inputs, const OutputRule& rule) {
-  auto s = checkOutput(output, inputs, rule);
-  if (s) return 0;
-  std::fprintf(stderr, "pcannotate: %s\n", s.error().describe().c_str());
-  return s.error().code == core::ErrorCode::InvalidArgument ? 2 : 1;
-}
-
-}  // namespace pcan::cli
+}  // namespace pcan::io

@@ -9,11 +9,12 @@
 // threshold is a binary search and one run of pixels, and each pixel's join threshold (the
 // minimax cost of a path from the seed) is known.
 //
-// Exactness: colour regions equal the thesis's growing at every threshold. Angles are kept in
-// steps of 0.01 degree, rounded up: the region at T lies between the exact one at T - 0.01 and at
-// T. Invalid pixels (no point) join by colour like any other (their colour is the file's, often
-// black); in normal mode they have no normal and never join. A seed on an invalid pixel in normal
-// mode, or outside the map, is an error.
+// Unlike the thesis, a step never crosses a range jump between two valid pixels (two surfaces:
+// region_hierarchy.h), in either mode. Otherwise colour regions equal the thesis's growing at
+// every threshold. Angles are kept in steps of 0.01 degree, rounded up: the region at T lies
+// between the exact one at T - 0.01 and at T. Invalid pixels (no point) join by colour like any
+// other (their colour is the file's, often black); in normal mode they have no normal and never
+// join. A seed on an invalid pixel in normal mode, or outside the map, is an error.
 
 #include <cstdint>
 #include <memory>

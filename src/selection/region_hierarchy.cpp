@@ -6,10 +6,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 
 #include "selection/similarity_keys.h"
+#include "spatial/range_jump.h"
 
 namespace pcan::selection {
 
@@ -24,19 +26,25 @@ core::Error hierarchyError(std::string message) {
   return core::makeError(core::ErrorCode::InvalidArgument, "region growing: " + std::move(message));
 }
 
-// The key of a step between two pixels, kNoPair where they cannot join.
+// The key of a step between two pixels, kNoPair where they cannot join: across a range jump
+// (spatial/range_jump.h: two surfaces, however alike), or in normal mode from an invalid pixel.
 class PairKey {
  public:
   PairKey(const core::Dataset& d, const core::PanoramicMap& map, Similarity s) : m_map(map), m_similarity(s) {
-    if (s != Similarity::Normal) return;
-    // A copy in pixel order: through pointIndex, a step along a row of a PTX scan (whose points
+    // Copies in pixel order: through pointIndex, a step along a row of a PTX scan (whose points
     // come column by column) would jump across the cloud.
-    m_normals.resize(map.pixelCount());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_normals.size(), 1 << 14),
+    const bool normals = s == Similarity::Normal;
+    const Eigen::Vector3f scanner = (map.viewpoint - d.cloud.origin).cast<float>();
+    m_offsets.resize(map.pixelCount());
+    if (normals) m_normals.resize(map.pixelCount());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_offsets.size(), 1 << 14),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t p = r.begin(); p < r.end(); ++p) {
                           const std::int32_t i = map.pointIndex[p];
-                          m_normals[p] = i < 0 ? core::Vec3f{0, 0, 0} : d.cloud.normals[static_cast<std::size_t>(i)];
+                          if (i < 0) continue;  // never read
+                          const core::Vec3f& at = d.cloud.positions[static_cast<std::size_t>(i)];
+                          m_offsets[p] = {at.x - scanner.x(), at.y - scanner.y(), at.z - scanner.z()};
+                          if (normals) m_normals[p] = d.cloud.normals[static_cast<std::size_t>(i)];
                         }
                       });
   }
@@ -44,15 +52,18 @@ class PairKey {
     return m_similarity == Similarity::Colour ? kMaxColourKey : AngleKeys::kMaxKey;
   }
   [[nodiscard]] std::uint32_t operator()(std::uint32_t u, std::uint32_t v) const {
+    const bool valid = m_map.pointIndex[u] >= 0 && m_map.pointIndex[v] >= 0;
+    if (valid && spatial::isRangeJump(m_offsets[u], m_offsets[v])) return kNoPair;
     if (m_similarity == Similarity::Colour) return colourKey(m_map.colours[u], m_map.colours[v]);
-    if (m_map.pointIndex[u] < 0 || m_map.pointIndex[v] < 0) return kNoPair;
+    if (!valid) return kNoPair;
     return m_angles.key(m_normals[u], m_normals[v]);
   }
 
  private:
   const core::PanoramicMap& m_map;
   Similarity m_similarity;
-  core::Array<core::Vec3f> m_normals;
+  core::Array<core::Vec3f> m_offsets;  // from the scanner, metres; valid pixels only
+  core::Array<core::Vec3f> m_normals;  // normal mode, valid pixels only
   AngleKeys m_angles;
 };
 

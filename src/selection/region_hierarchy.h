@@ -14,9 +14,13 @@
 // search. Ouzounis and Soille call this the alpha-tree of the image.
 //
 // Costs are the integer keys of similarity_keys.h: colour regions are exact; normal regions are
-// within 0.01 degree (the angle is rounded up to a hundredth). In normal mode invalid pixels (no
-// point, no normal) join nothing. Neighbours do not wrap around the azimuth seam, as in the
-// thesis. The dataset must outlive the hierarchy; building it does not change it.
+// within 0.01 degree (the angle is rounded up to a hundredth). Two valid pixels whose points are
+// separated by a range jump (spatial/range_jump.h, the test the grid normals use) are no pair in
+// either mode: they show two surfaces, however alike in normal or colour (a table top and the
+// floor past its edge). In normal mode invalid pixels (no point, no normal) join nothing; in colour
+// mode they join by colour, jump or not, having no depth to test. Neighbours do not wrap around
+// the azimuth seam, as in the thesis. The dataset must outlive the hierarchy; building it does
+// not change it.
 
 #include <cstdint>
 #include <span>

@@ -12,6 +12,7 @@
 #include "spatial/neighbourhood_normals.h"
 #include "spatial/parallel_blocks.h"
 #include "spatial/plane_fit.h"
+#include "spatial/range_jump.h"
 
 namespace pcan::spatial::detail {
 
@@ -75,7 +76,7 @@ float axisSpacing(const core::PointCloud& cloud, const core::PanoramicMap& m, in
     const std::int32_t z = m.pointIndex[static_cast<std::uint64_t>(r2) * m.cols + static_cast<std::uint64_t>(c2)];
     if (a == core::kInvalidPoint || z == core::kInvalidPoint) continue;
     const float d = (position(cloud, z) - position(cloud, a)).norm() / static_cast<float>(2 * b);
-    if (d < 20.0f * angularSpacing) return std::max(d, 0.25f * angularSpacing);  // else a depth jump
+    if (!isRangeJump(d, angularSpacing)) return std::max(d, 0.25f * angularSpacing);
   }
   return angularSpacing;
 }

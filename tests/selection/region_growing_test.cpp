@@ -11,16 +11,22 @@
 #include <numbers>
 #include <random>
 #include <set>
+#include <string>
+#include <variant>
 
 #include "selection/similarity_keys.h"
 #include "simulated_room.h"
+#include "spatial/range_jump.h"
 
 namespace pcan::selection {
 namespace {
 
-// A map of rows x cols with blocky colours plus noise, some invalid pixels (which keep a colour),
-// and per-point normals that tilt slowly with a few sharp creases.
-core::Dataset makeMap(std::uint32_t rows, std::uint32_t cols, std::uint32_t seed) {
+// A scan of a plane z = 0 (pixel (r, c) at (c, r, 0)) from a scanner 60 above its middle, with
+// blocky colours plus noise, some invalid pixels (which keep a colour), and per-point normals that
+// tilt slowly with a few sharp creases. With `withStep`, the points of a block of pixels (rows
+// [rows/4, rows/2), columns [cols/3, 2 cols/3)) are pulled halfway to the scanner along their
+// beams: a range jump all round the block, the same colours and normals across it.
+core::Dataset makeMap(std::uint32_t rows, std::uint32_t cols, std::uint32_t seed, bool withStep = true) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> noise(-6, 6);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -28,6 +34,7 @@ core::Dataset makeMap(std::uint32_t rows, std::uint32_t cols, std::uint32_t seed
   core::PanoramicMap m;
   m.rows = rows;
   m.cols = cols;
+  m.viewpoint = Eigen::Vector3d(cols / 2.0, rows / 2.0, -60.0);
   m.allocatePixels();
   for (std::uint32_t r = 0; r < rows; ++r) {
     for (std::uint32_t c = 0; c < cols; ++c) {
@@ -41,13 +48,31 @@ core::Dataset makeMap(std::uint32_t rows, std::uint32_t cols, std::uint32_t seed
         continue;
       }
       m.pointIndex[p] = static_cast<std::int32_t>(d.cloud.positions.size());
-      d.cloud.positions.push_back({static_cast<float>(c), static_cast<float>(r), 0.0f});
+      const bool stepped = withStep && r >= rows / 4 && r < rows / 2 && c >= cols / 3 && c < 2 * cols / 3;
+      const Eigen::Vector3d at = Eigen::Vector3d(c, r, 0.0), pulled = stepped ? (at + m.viewpoint) / 2.0 : at;
+      d.cloud.positions.push_back({static_cast<float>(pulled.x()), static_cast<float>(pulled.y()),
+                                   static_cast<float>(pulled.z())});
       const float tilt = 0.02f * static_cast<float>(c) + (c % 17 == 0 ? 0.6f : 0.0f) + 0.005f * u(rng);
       d.cloud.normals.push_back({std::sin(tilt), 0.0f, std::cos(tilt)});
     }
   }
   d.maps.push_back(std::move(m));
   return d;
+}
+
+// The range-jump rule of spatial/range_jump.h, in double and by atan2: two valid pixels are on
+// different surfaces when their points are kRangeJumpRatio times the nearer one's range times the
+// angle between their beams apart, or more.
+bool acrossRangeJump(const core::Dataset& d, std::uint32_t u, std::uint32_t v) {
+  const core::PanoramicMap& m = d.maps[0];
+  if (m.pointIndex[u] < 0 || m.pointIndex[v] < 0) return false;
+  const auto offset = [&](std::uint32_t p) -> Eigen::Vector3d {
+    const core::Vec3f& q = d.cloud.positions[static_cast<std::size_t>(m.pointIndex[p])];
+    return Eigen::Vector3d(q.x, q.y, q.z) + d.cloud.origin - m.viewpoint;
+  };
+  const Eigen::Vector3d a = offset(u), b = offset(v);
+  const double beams = std::atan2(a.cross(b).norm(), a.dot(b));
+  return (a - b).norm() >= spatial::kRangeJumpRatio * std::min(a.norm(), b.norm()) * beams;
 }
 
 // In double and by atan2, which stays exact for tiny angles and normals a little off unit length
@@ -58,7 +83,8 @@ double angleDegrees(const core::Vec3f& a, const core::Vec3f& b) {
 }
 
 // Listing 3.2 of the thesis, as written: breadth first from the seed, a neighbour joins when its
-// colour distance to (or normal angle from) the pixel it grows from is at most the threshold.
+// colour distance to (or normal angle from) the pixel it grows from is at most the threshold; and
+// (not in the thesis) never across a range jump.
 std::set<std::uint32_t> thesisRegion(const core::Dataset& d, std::uint32_t seed, Similarity s, double threshold) {
   const core::PanoramicMap& m = d.maps[0];
   std::set<std::uint32_t> region{seed};
@@ -74,7 +100,9 @@ std::set<std::uint32_t> thesisRegion(const core::Dataset& d, std::uint32_t seed,
           continue;
         const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
         bool similar;
-        if (s == Similarity::Colour) {
+        if (acrossRangeJump(d, u, v)) {
+          similar = false;
+        } else if (s == Similarity::Colour) {
           const double dr2 = m.colours[u].r - m.colours[v].r, dg = m.colours[u].g - m.colours[v].g,
                        db = m.colours[u].b - m.colours[v].b;
           similar = std::sqrt(dr2 * dr2 + dg * dg + db * db) <= threshold;
@@ -94,6 +122,51 @@ std::set<std::uint32_t> pixelsOf(const RegionGrowth& g, double threshold) {
   return {span.begin(), span.end()};
 }
 
+// The upward faces (true instances) of one simulated object, lowest first: a table's top, a
+// chair's seat then the top edge of its back, a shelf's boards.
+std::vector<std::uint32_t> upwardFaces(const test::SimulatedRoom& room, const std::string& object) {
+  std::vector<std::pair<double, std::uint32_t>> found;
+  for (const auto& surface : room.scene.surfaces()) {
+    const auto* patch = std::get_if<simulation::PlanarPatch>(&surface.shape);
+    if (surface.objectName == object && patch != nullptr && patch->u.cross(patch->v).z() > 0.99) {
+      found.emplace_back(patch->origin.z(), surface.instanceId);
+    }
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::uint32_t> faces;
+  for (const auto& f : found) faces.push_back(f.second);
+  return faces;
+}
+
+// Of a growth on map 0, against the truth: the share of the surface's visible pixels it takes, the
+// same for the surface's interior (pixels whose 7 x 7 window shows only it), and the share of its
+// own points that lie on other surfaces.
+struct SurfaceShare {
+  double ofSurface = 0, ofInterior = 0, others = 0;
+};
+
+SurfaceShare shareOfSurface(const test::SimulatedRoom& room, const RegionGrowth& g, double threshold,
+                            std::uint32_t instance) {
+  const core::PanoramicMap& m = room.dataset.maps[0];
+  std::set<std::uint32_t> grown;
+  for (std::uint32_t p : g.pixels(threshold)) grown.insert(p);
+  std::size_t visible = 0, taken = 0, interior = 0, interiorTaken = 0, wrong = 0;
+  for (std::uint32_t p = 0; p < m.pixelCount(); ++p) {
+    const bool in = grown.count(p) > 0;
+    if (room.instanceOfPixel(0, p) != instance) {
+      wrong += in && m.pointIndex[p] >= 0;
+      continue;
+    }
+    ++visible;
+    taken += in;
+    if (room.instanceWindowCount(0, p, instance) == 49) ++interior, interiorTaken += in;
+  }
+  const auto share = [](std::size_t part, std::size_t whole) {
+    return static_cast<double>(part) / static_cast<double>(std::max<std::size_t>(1, whole));
+  };
+  return {share(taken, visible), share(interiorTaken, interior), share(wrong, taken + wrong)};
+}
+
 TEST(RegionGrowing, ColourRegionEqualsTheThesisAlgorithmAtEveryThreshold) {
   for (std::uint32_t seed : {1u, 2u}) {
     const core::Dataset d = makeMap(40, 70, seed);
@@ -108,9 +181,9 @@ TEST(RegionGrowing, ColourRegionEqualsTheThesisAlgorithmAtEveryThreshold) {
 
 TEST(RegionGrowing, NormalRegionIsWithinAHundredthOfADegreeOfTheThesisAlgorithm) {
   const core::Dataset d = makeMap(40, 70, 3);
-  const std::uint32_t start = 20 * 70 + 30;
+  const std::uint32_t start = 15 * 70 + 30;  // on the step
   ASSERT_GE(d.maps[0].pointIndex[start], 0);
-  auto g = RegionGrowth::grow(d, 0, 20, 30, Similarity::Normal);
+  auto g = RegionGrowth::grow(d, 0, 15, 30, Similarity::Normal);
   ASSERT_TRUE(g.ok());
   for (double t : {0.5, 1.5, 2.0, 3.3, 5.0, 20.0, 40.0}) {
     const auto ours = pixelsOf(g.value(), t);
@@ -142,14 +215,14 @@ TEST(RegionGrowing, AngleKeysRoundTheAngleUpToAHundredth) {
 }
 
 // Every pixel's join threshold is its minimax path cost from the seed (brute force: relax every
-// 8-neighbour step until nothing changes), and one hierarchy serves many seeds, whose runs nest.
+// 8-neighbour step not across a range jump until nothing changes), and one hierarchy serves many seeds, whose runs nest.
 TEST(RegionGrowing, JoinThresholdIsTheMinimaxPathCostForEverySeedOfOneHierarchy) {
   const core::Dataset d = makeMap(25, 31, 8);
   const core::PanoramicMap& m = d.maps[0];
   auto built = RegionHierarchy::build(d, 0, Similarity::Colour);
   ASSERT_TRUE(built.ok());
   const auto hierarchy = std::make_shared<const RegionHierarchy>(std::move(built).value());
-  for (std::uint32_t seed : {0u, 400u, 25u * 31u - 1u}) {
+  for (std::uint32_t seed : {0u, 262u, 400u, 25u * 31u - 1u}) {  // 262: on the step
     std::vector<double> cost(m.pixelCount(), std::numeric_limits<double>::infinity());
     cost[seed] = 0;
     for (bool changed = true; changed;) {
@@ -160,6 +233,7 @@ TEST(RegionGrowing, JoinThresholdIsTheMinimaxPathCostForEverySeedOfOneHierarchy)
             const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
             if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
             const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
+            if (acrossRangeJump(d, static_cast<std::uint32_t>(u), v)) continue;
             const double dR = m.colours[u].r - m.colours[v].r, dG = m.colours[u].g - m.colours[v].g,
                          dB = m.colours[u].b - m.colours[v].b;
             const double through = std::max(cost[u], std::sqrt(dR * dR + dG * dG + dB * dB));
@@ -186,7 +260,7 @@ TEST(RegionGrowing, JoinThresholdIsTheMinimaxPathCostForEverySeedOfOneHierarchy)
 }
 
 TEST(RegionGrowing, SplitsValidPointsFromInvalidPixels) {
-  const core::Dataset d = makeMap(30, 30, 5);
+  const core::Dataset d = makeMap(30, 30, 5, false);
   auto g = RegionGrowth::grow(d, 0, 10, 10, Similarity::Colour);
   ASSERT_TRUE(g.ok());
   const PixelSelection s = g.value().at(1000.0);  // everything
@@ -249,5 +323,39 @@ TEST(RegionGrowing, SelectsExactlyTheTableInASimulatedScan) {
   EXPECT_GT(truth.size(), 200u);
 }
 
+// Neighbouring pixels of two surfaces with the same normal but far apart in depth (the table top
+// and the floor seen past its edge, 0.74 m below) never join (issue 12: from the table top at 3
+// degrees the growth took 26 k points of floor). From the middle of each horizontal surface with a
+// full 7 x 7 window in view (the table top, a chair's seat), a normal growth at 3 to 5 degrees
+// takes less than 1 % of anything else, at least 95 % of the surface's interior, and at least 85 %
+// of all of it: the normals of its outer two rings of pixels bend over the edge (their plane fits
+// reach the side faces) by more than such a threshold per step, before the fix as after.
+TEST(RegionGrowing, NormalGrowthStopsAtDepthJumpsInASimulatedScan) {
+  const test::SimulatedRoom room(1, 300, 600, true);
+  const core::PanoramicMap& m = room.dataset.maps[0];
+  auto built = RegionHierarchy::build(room.dataset, 0, Similarity::Normal);
+  ASSERT_TRUE(built.ok());
+  const auto hierarchy = std::make_shared<const RegionHierarchy>(std::move(built).value());
+  std::vector<std::pair<std::string, std::uint32_t>> surfaces{{"table top", upwardFaces(room, "table 1").front()}};
+  for (const std::string chair : {"chair 1", "chair 2", "chair 3"}) {
+    surfaces.emplace_back(chair + " seat", upwardFaces(room, chair).front());
+  }
+  int judged = 0;
+  for (const auto& [name, instance] : surfaces) {
+    int around = 0;
+    const std::uint32_t seed = room.mostCentralPixelOfInstance(0, instance, around);
+    if (around < 49) continue;  // too little in view to judge
+    auto g = RegionGrowth::grow(hierarchy, seed / m.cols, seed % m.cols);
+    ASSERT_TRUE(g.ok()) << name;
+    ++judged;
+    for (double t : {3.0, 4.0, 5.0}) {
+      const SurfaceShare share = shareOfSurface(room, g.value(), t, instance);
+      EXPECT_LT(share.others, 0.01) << name << " at " << t << " degrees";
+      EXPECT_GE(share.ofInterior, 0.95) << name << " at " << t << " degrees";
+      EXPECT_GE(share.ofSurface, 0.85) << name << " at " << t << " degrees";
+    }
+  }
+  EXPECT_GE(judged, 2);
+}
 }  // namespace
 }  // namespace pcan::selection

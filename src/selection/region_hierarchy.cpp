@@ -35,15 +35,15 @@ class PairKey {
     // come column by column) would jump across the cloud.
     const bool normals = s == Similarity::Normal;
     const Eigen::Vector3f scanner = (map.viewpoint - d.cloud.origin).cast<float>();
-    m_offsets.resize(map.pixelCount());
+    m_beams.resize(map.pixelCount());
     if (normals) m_normals.resize(map.pixelCount());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_offsets.size(), 1 << 14),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_beams.size(), 1 << 14),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t p = r.begin(); p < r.end(); ++p) {
                           const std::int32_t i = map.pointIndex[p];
                           if (i < 0) continue;  // never read
                           const core::Vec3f& at = d.cloud.positions[static_cast<std::size_t>(i)];
-                          m_offsets[p] = {at.x - scanner.x(), at.y - scanner.y(), at.z - scanner.z()};
+                          m_beams[p] = spatial::beamSample({at.x - scanner.x(), at.y - scanner.y(), at.z - scanner.z()});
                           if (normals) m_normals[p] = d.cloud.normals[static_cast<std::size_t>(i)];
                         }
                       });
@@ -53,7 +53,7 @@ class PairKey {
   }
   [[nodiscard]] std::uint32_t operator()(std::uint32_t u, std::uint32_t v) const {
     const bool valid = m_map.pointIndex[u] >= 0 && m_map.pointIndex[v] >= 0;
-    if (valid && spatial::isRangeJump(m_offsets[u], m_offsets[v])) return kNoPair;
+    if (valid && spatial::isRangeJump(m_beams[u], m_beams[v])) return kNoPair;
     if (m_similarity == Similarity::Colour) return colourKey(m_map.colours[u], m_map.colours[v]);
     if (!valid) return kNoPair;
     return m_angles.key(m_normals[u], m_normals[v]);
@@ -62,7 +62,7 @@ class PairKey {
  private:
   const core::PanoramicMap& m_map;
   Similarity m_similarity;
-  core::Array<core::Vec3f> m_offsets;  // from the scanner, metres; valid pixels only
+  core::Array<spatial::BeamSample> m_beams;  // seen from the scanner; valid pixels only
   core::Array<core::Vec3f> m_normals;  // normal mode, valid pixels only
   AngleKeys m_angles;
 };

@@ -22,14 +22,30 @@ inline constexpr float kRangeJumpRatio = 20.0f;
   return !(distance < kRangeJumpRatio * facingSpacing);
 }
 
-// Two samples of one scan as offsets from its scanner (metres): the facing spacing is the nearer
-// one's range times the angle between their beams (as its chord on the unit sphere, the same for
-// neighbouring beams). A sample at the scanner itself counts as a jump.
-[[nodiscard]] inline bool isRangeJump(const core::Vec3f& a, const core::Vec3f& b) {
-  const float ra = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), rb = std::sqrt(b.x * b.x + b.y * b.y + b.z * b.z);
-  const float cx = a.x / ra - b.x / rb, cy = a.y / ra - b.y / rb, cz = a.z / ra - b.z / rb;
-  const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-  return isRangeJump(std::sqrt(dx * dx + dy * dy + dz * dz), std::min(ra, rb) * std::sqrt(cx * cx + cy * cy + cz * cz));
+// A sample of one scan seen from its scanner: its beam's unit direction and its range (metres).
+struct BeamSample {
+  core::Vec3f direction;
+  float range;
+};
+
+// From a sample's offset from its scanner; a sample at the scanner itself gives NaN (a jump).
+[[nodiscard]] inline BeamSample beamSample(const core::Vec3f& offset) {
+  const float range = std::sqrt(offset.x * offset.x + offset.y * offset.y + offset.z * offset.z);
+  return {{offset.x / range, offset.y / range, offset.z / range}, range};
+}
+
+// The test for two samples of one scan: the facing spacing is the nearer one's range times the
+// angle between their beams (as its chord on the unit sphere: the same for neighbouring beams).
+// Squared, so that it takes no square root: region growing asks it of every neighbour pair.
+[[nodiscard]] inline bool isRangeJump(const BeamSample& a, const BeamSample& b) {
+  const float cx = a.direction.x - b.direction.x, cy = a.direction.y - b.direction.y,
+              cz = a.direction.z - b.direction.z;
+  const float dx = a.range * a.direction.x - b.range * b.direction.x,
+              dy = a.range * a.direction.y - b.range * b.direction.y,
+              dz = a.range * a.direction.z - b.range * b.direction.z;
+  const float nearer = std::min(a.range, b.range);
+  return !(dx * dx + dy * dy + dz * dz <
+           kRangeJumpRatio * kRangeJumpRatio * nearer * nearer * (cx * cx + cy * cy + cz * cz));
 }
 
 }  // namespace pcan::spatial

@@ -81,17 +81,27 @@ class Support {
   std::unordered_set<std::uint64_t> m_cells;
 };
 
-// Step 2: coplanar fragments into one, largest first.
-void mergeCoplanar(std::vector<Working>& planes, const std::vector<core::Vec3f>& points) {
+// Whether a point of `b` lies on `a`'s support: within the reach that step 3 gives `a`.
+bool touches(const Support& a, const Working& b, const std::vector<core::Vec3f>& points) {
+  return std::any_of(b.members.begin(), b.members.end(), [&](std::uint32_t i) { return a.near(at(points, i)); });
+}
+
+// Step 2: coplanar fragments that touch into one, largest first. Coplanar surfaces apart (two
+// tables at one height) stay apart; and since step 3 takes a point only onto a plane whose
+// support it touches, it cannot hand one's points to the other either.
+void mergeCoplanar(std::vector<Working>& planes, const std::vector<core::Vec3f>& points, double cell) {
   for (bool merged = true; merged;) {
     merged = false;
     std::sort(planes.begin(), planes.end(), [](const Working& a, const Working& b) { return a.members.size() > b.members.size(); });
     for (std::size_t i = 0; i < planes.size() && !merged; ++i) {
+      std::optional<Support> support;  // built only when a coplanar fragment needs it
       for (std::size_t j = i + 1; j < planes.size() && !merged; ++j) {
         const double c = planes[i].normal.dot(planes[j].normal);
         if (std::abs(c) < kMergeCos) continue;
         const double offsetJ = c > 0 ? planes[j].offset : -planes[j].offset;
         if (std::abs(planes[i].offset - offsetJ) > 2 * std::max(planes[i].noise, planes[j].noise)) continue;
+        if (!support) support.emplace(planes[i], points, cell);
+        if (!touches(*support, planes[j], points)) continue;
         planes[i].members.insert(planes[i].members.end(), planes[j].members.begin(), planes[j].members.end());
         planes.erase(planes.begin() + static_cast<std::ptrdiff_t>(j));
         refit(planes[i], points);
@@ -128,6 +138,19 @@ void reassign(std::vector<Working>& planes, const std::vector<core::Vec3f>& poin
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (best[i] < planes.size()) planes[best[i]].members.push_back(static_cast<std::uint32_t>(i));
   }
+}
+
+// The plane's normal toward the side its points face (their normals face the scanners): the
+// majority of its members' votes, so that the same floor is (0, 0, 1) on every run.
+void orientTowardMembers(Working& w, const std::vector<core::Vec3f>& normals) {
+  std::ptrdiff_t votes = 0;
+  for (std::uint32_t i : w.members) {
+    const double c = w.normal.x() * normals[i].x + w.normal.y() * normals[i].y + w.normal.z() * normals[i].z;
+    votes += c > 0 ? 1 : c < 0 ? -1 : 0;
+  }
+  if (votes >= 0) return;
+  w.normal = -w.normal;
+  w.offset = -w.offset;
 }
 
 core::Error cancelled() { return core::makeError(core::ErrorCode::Cancelled, "plane detection: cancelled"); }
@@ -224,14 +247,15 @@ core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::sp
   if (o.refine) {
     core::reportProgress(progress, 0.8, "plane detection: refining");
     for (Working& w : planes) refit(w, points);
-    mergeCoplanar(planes, points);
+    mergeCoplanar(planes, points, result.clusterEpsilonM);
     if (core::cancelRequested(progress)) return cancelled();
     reassign(planes, points, normals, result.epsilonM, result.clusterEpsilonM, std::min(normalCos, kReassignCos));
     std::erase_if(planes, [&](const Working& w) { return w.members.size() < result.minPoints; });
     for (Working& w : planes) refit(w, points);
   }
   std::sort(planes.begin(), planes.end(), [](const Working& a, const Working& b) { return a.members.size() > b.members.size(); });
-  for (const Working& w : planes) {
+  for (Working& w : planes) {
+    orientTowardMembers(w, normals);
     DetectedPlane d;
     d.normal = w.normal;
     d.offset = w.offset - w.normal.dot(cloud.origin);  // local to global: x_local = x - origin

@@ -2,11 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <numbers>
 
 #include "../selection/simulated_room.h"
 #include "simulation/plane_recovery.h"
+#include "simulation/scene.h"
+#include "spatial/normal_estimation.h"
 
 namespace pcan::segmentation {
 namespace {
@@ -15,6 +21,52 @@ const selection::test::SimulatedRoom& room() {
   static const selection::test::SimulatedRoom r(3, 500, 1000, true);
   return r;
 }
+
+
+// A 7 x 5 x 2.6 m room holding two equal tables 1.4 m apart, their tops at one height; its south
+// wall is two panels on either side of a full-height window slot 6 cm wide (a few point
+// spacings), its north wall has an ordinary window. Scanned from two spots between the tables.
+struct TwoTablesRoom {
+  simulation::Scene scene;
+  core::Dataset dataset;
+  std::vector<std::uint32_t> instanceOfPoint;
+  std::uint32_t tableTop[2] = {0, 0}, southWall = 0;
+
+  TwoTablesRoom() {
+    const simulation::SurfaceLook wall{"walls", "wall", {220, 220, 210}, 0.7f};
+    const auto patch = [](Eigen::Vector3d origin, Eigen::Vector3d u, Eigen::Vector3d v, std::vector<simulation::Rect> areas,
+                          std::vector<simulation::Rect> holes = {}) {
+      return simulation::PlanarPatch{origin, u, v, std::move(areas), std::move(holes)};
+    };
+    const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+    scene.add({"floor", "floor", {150, 110, 80}, 0.45f}, patch({0, 0, 0}, x, y, {{0, 0, 7, 5}}));
+    scene.add({"ceiling", "ceiling", {235, 235, 230}, 0.8f}, patch({0, 0, 2.6}, y, x, {{0, 0, 5, 7}}));
+    // Normals u x v face the interior.
+    southWall = scene.add(wall, patch({7, 0, 0}, -x, z, {{0, 0, 3.47, 2.6}, {3.53, 0, 7, 2.6}}));
+    scene.add(wall, patch({0, 5, 0}, x, z, {{0, 0, 7, 2.6}}, {{2.5, 0.9, 4.5, 2.1}}));
+    scene.add(wall, patch({0, 0, 0}, y, z, {{0, 0, 5, 2.6}}));
+    scene.add(wall, patch({7, 5, 0}, -y, z, {{0, 0, 5, 2.6}}));
+    for (int k = 0; k < 2; ++k) {
+      const simulation::SurfaceLook table{"table " + std::to_string(k + 1), "table", {120, 72, 40}, 0.5f};
+      const Eigen::Vector3d centre(2.0 + 3.0 * k, 2.5, 0.74);
+      scene.addBox(table, centre, {0.8, 0.45, 0.02});
+      tableTop[k] = static_cast<std::uint32_t>(scene.surfaces().size()) - 1;  // the +z face: the fifth of six
+      for (double sx : {-0.72, 0.72}) {
+        for (double sy : {-0.37, 0.37}) {
+          scene.add(table, simulation::CylinderSurface{{centre.x() + sx, centre.y() + sy, 0}, z, 0.03, 0.72});
+        }
+      }
+    }
+    simulation::ScanSettings s;  // up to 30 degrees: the ceiling would hold most of the points
+    s.rows = 300;
+    s.cols = 1000;
+    s.elevationMaxRad = 30.0 * std::numbers::pi / 180.0;
+    auto sim = simulation::simulateScans(scene, {{{3.5, 1.3, 1.5}, 0.3}, {{3.5, 3.7, 1.5}, 2.0}}, s);
+    instanceOfPoint = simulation::pointInstances(sim.value());
+    dataset = std::move(sim.value().dataset);
+    (void)spatial::estimateNormals(dataset, spatial::NormalOptions{});
+  }
+};
 
 std::vector<simulation::PlaneRecovery> score(const PlaneDetection& d) {
   std::vector<simulation::PlaneFound> found;
@@ -46,6 +98,65 @@ TEST(PlaneDetection, RecoversEveryLargePlanarSurfaceOfTheSimulatedRoom) {
   }
   std::printf("%zu planes, coverage %.3f, epsilon %.3f m\n", d.value().planes.size(), d.value().coverage(),
               d.value().epsilonM);
+}
+
+// Issue 12: coplanar surfaces apart stay apart. Two equal tables 1.4 m apart come out as two
+// planes, each holding its own top and no point of the other's; the wall that a window slot of a
+// few point spacings splits into two panels still comes out as one plane.
+TEST(PlaneDetection, KeepsCoplanarSurfacesApartButMergesAcrossANarrowGap) {
+  static const TwoTablesRoom r;
+  auto d = detectPlanes(r.dataset.cloud, {});
+  ASSERT_TRUE(d.ok()) << d.error().describe();
+  std::vector<simulation::PlaneFound> found;
+  for (const DetectedPlane& p : d.value().planes) found.push_back({p.normal, p.inliers});
+  const auto scores = simulation::scorePlanes(r.scene, r.instanceOfPoint, found);
+  for (const auto& s : scores) {
+    std::printf("%3u %-8s %7zu points: precision %.4f recall %.4f\n", s.instance, s.name.c_str(), s.truthPoints,
+                s.precision, s.recall);
+    EXPECT_GE(s.precision, 0.95) << s.instance;
+    EXPECT_GE(s.recall, 0.95) << s.instance;
+  }
+  const auto scored = [&](std::uint32_t instance) {
+    return std::count_if(scores.begin(), scores.end(), [&](const auto& s) { return s.instance == instance; });
+  };
+  ASSERT_EQ(scored(r.tableTop[0]) + scored(r.tableTop[1]) + scored(r.southWall), 3) << "a surface under 1 %";
+  // Per point: the plane holding most of one table's top holds none of the other's.
+  for (int k = 0; k < 2; ++k) {
+    const auto count = [&](const DetectedPlane& p, std::uint32_t instance) {
+      return std::count_if(p.inliers.begin(), p.inliers.end(), [&](std::uint32_t i) { return r.instanceOfPoint[i] == instance; });
+    };
+    const auto best = std::max_element(d.value().planes.begin(), d.value().planes.end(), [&](const auto& a, const auto& b) {
+      return count(a, r.tableTop[k]) < count(b, r.tableTop[k]);
+    });
+    EXPECT_EQ(count(*best, r.tableTop[1 - k]), 0) << "table " << k + 1;
+  }
+}
+
+// Issue 12: every plane's normal faces the scanners, whatever the seed: it agrees with most of
+// its points' oriented normals and with the true outward normal of the surface it mostly holds.
+TEST(PlaneDetection, PlaneNormalsFaceTheScannersOnEverySeed) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+    PlaneDetectionOptions o;
+    o.randomSeed = seed;
+    auto d = detectPlanes(cloud, {}, o);
+    ASSERT_TRUE(d.ok()) << d.error().describe();
+    for (std::size_t k = 0; k < d.value().planes.size(); ++k) {
+      const DetectedPlane& p = d.value().planes[k];
+      std::size_t facing = 0;
+      std::map<std::uint32_t, std::size_t> instances;
+      for (std::uint32_t i : p.inliers) {
+        facing += p.normal.dot(Eigen::Vector3d(cloud.normals[i].x, cloud.normals[i].y, cloud.normals[i].z)) > 0;
+        ++instances[room().instanceOfPoint[i]];
+      }
+      EXPECT_GT(2 * facing, p.inliers.size()) << "seed " << seed << " plane " << k;
+      const auto mostly = std::max_element(instances.begin(), instances.end(),
+                                           [](const auto& a, const auto& b) { return a.second < b.second; });
+      ASSERT_GT(mostly->first, 0u);
+      const auto& patch = std::get<simulation::PlanarPatch>(room().scene.surfaces()[mostly->first - 1].shape);
+      EXPECT_GT(p.normal.dot(patch.u.cross(patch.v)), 0.99) << "seed " << seed << " plane " << k;
+    }
+  }
 }
 
 // The second method, CGAL's region growing, on every 20th point (its regions refit as they grow:

@@ -1,10 +1,13 @@
 #include "segmentation/shape_fitting.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "core/primitive_geometry.h"
 #include "segmentation/efficient_ransac.h"
@@ -31,38 +34,99 @@ core::Primitive toGlobal(core::Primitive p, const Eigen::Vector3d& origin) {
   return p;
 }
 
-// The selection's noise and point spacing: over a sample of points, the plane of each one's 16
-// nearest (median distance to it x 1.4826) and the distance to its nearest other point (median).
+// The residual of p from a quadric height field h = c0 + c1 u + c2 v + c3 u^2 + c4 uv + c5 v^2
+// over its neighbours, in the frame of their plane (normal h), divided by sqrt(1 - leverage): a
+// plane's residual holds the surface's curvature too (on a ring 5 cm thick it is five times the
+// noise), a quadric's does not to second order, and the leverage correction makes it unbiased
+// (the fit passes closer to p than the surface does). Empty where the neighbours do not determine
+// the quadric (all on one or two scan lines).
+std::optional<double> quadricResidual(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& near,
+                                      const Eigen::Vector3d& normal) {
+  if (near.size() < 10) return std::nullopt;
+  const Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
+  double scale = 0;
+  for (const auto& q : near) scale = std::max(scale, (q - p).norm());
+  if (!(scale > 0)) return std::nullopt;
+  const auto row = [&](const Eigen::Vector3d& q) {
+    const double a = (q - p).dot(u) / scale, b = (q - p).dot(v) / scale;
+    return (Eigen::Matrix<double, 1, 6>() << 1, a, b, a * a, a * b, b * b).finished();
+  };
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(near.size()), 6);
+  Eigen::VectorXd height(static_cast<Eigen::Index>(near.size()));
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    design.row(static_cast<Eigen::Index>(k)) = row(near[k]);
+    height[static_cast<Eigen::Index>(k)] = (near[k] - p).dot(normal);
+  }
+  const Eigen::Matrix<double, 6, 6> gram = design.transpose() * design;
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solver(gram);
+  if (solver.info() != Eigen::Success || solver.rcond() < 1e-9) return std::nullopt;
+  const Eigen::Matrix<double, 6, 1> c = solver.solve(design.transpose() * height);
+  const Eigen::Matrix<double, 1, 6> at = row(p);
+  const double leverage = at * solver.solve(at.transpose());
+  if (!(leverage < 0.9)) return std::nullopt;
+  return std::abs(at * c) / std::sqrt(1 - leverage);  // p's height is 0
+}
+
+double median(std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The selection's noise and point spacing over a sample of points. The noise: for 10 and for 16
+// nearest neighbours, the median quadric residual x 1.4826, the smaller of the two (the curvature
+// left over shrinks with the neighbourhood: on a ring 5 cm thick, seen with 2.5 cm between
+// points, 16 neighbours wrap a quarter of the way round it); where too few samples have a
+// quadric, the residual from the plane of the 16 nearest. The spacing: the median distance to
+// the nearest other point.
 void measure(const core::PointCloud& selected, double& noise, double& spacing) {
   const spatial::KdTree tree(selected);
-  std::vector<double> residuals, gaps;
+  constexpr std::array<std::size_t, 2> kScales{10, 16};
+  std::vector<double> planeResiduals, gaps;
+  std::array<std::vector<double>, kScales.size()> quadricResiduals;
   const std::size_t n = selected.pointCount(), step = std::max<std::size_t>(1, n / 2000);
+  const auto at = [&](std::uint32_t i) {
+    const core::Vec3f& q = selected.positions[i];
+    return Eigen::Vector3d(q.x, q.y, q.z);
+  };
+  std::vector<Eigen::Vector3d> around;
   for (std::size_t i = 0; i < n; i += step) {
     const core::Vec3f& p = selected.positions[i];
-    const auto near = tree.knn({p.x, p.y, p.z}, 16);
-    if (near.size() < 5) continue;
-    gaps.push_back(std::sqrt(near[1].squaredDistanceM2));
-    spatial::ScatterAccumulator scatter(p);
-    for (const auto& q : near) scatter.add(selected.positions[q.id]);
-    const spatial::PlaneFit fit = scatter.fit();
-    if (!fit.valid) continue;
-    residuals.push_back(std::abs(fit.normal.cast<double>().dot(Eigen::Vector3d(p.x, p.y, p.z) - scatter.mean())));
+    const Eigen::Vector3d here = at(static_cast<std::uint32_t>(i));
+    for (std::size_t s = kScales.size(); s-- > 0;) {  // 16 first: its plane is the fallback
+      const auto near = tree.knn({p.x, p.y, p.z}, kScales[s]);
+      if (near.size() < 5) break;
+      spatial::ScatterAccumulator scatter(p);
+      for (const auto& q : near) scatter.add(selected.positions[q.id]);
+      const spatial::PlaneFit fit = scatter.fit();
+      if (!fit.valid) continue;
+      const Eigen::Vector3d normal = fit.normal.cast<double>().normalized();
+      if (s + 1 == kScales.size()) {
+        gaps.push_back(std::sqrt(near[1].squaredDistanceM2));
+        planeResiduals.push_back(std::abs(normal.dot(here - scatter.mean())));
+      }
+      around.clear();
+      for (const auto& q : near) around.push_back(at(q.id));
+      if (const auto r = quadricResidual(here, around, normal)) quadricResiduals[s].push_back(*r);
+    }
   }
-  const auto median = [](std::vector<double>& v) {
-    if (v.empty()) return 0.0;
-    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
-  };
-  noise = 1.4826 * median(residuals);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::vector<double>& r : quadricResiduals) {
+    if (r.size() >= 10) smallest = std::min(smallest, median(r));
+  }
+  noise = 1.4826 * (std::isfinite(smallest) ? smallest : median(planeResiduals));
   spacing = median(gaps);
 }
 
 // CGAL's shape from its minimal sample, made a least-squares fit: refitted to its members, which
-// are then chosen again (within epsilon of the surface, normal agreeing), twice. A cone whose axis
-// CGAL points the other way is turned first (the surface of one nappe depends on it).
+// are then chosen again, twice: those within epsilon of the surface, whatever their estimated
+// normals (on a part a few point spacings across, a ring's or a chair leg's, those are smoothed
+// over neighbourhoods wider than its curvature and miss the surface's by 30 degrees or more;
+// RANSAC has already used them). A cone whose axis CGAL points the other way is turned first (the
+// surface of one nappe depends on it).
 void refine(ShapeFit& fit, std::vector<std::uint32_t>& members, const std::vector<Eigen::Vector3d>& points,
-            std::span<const core::Vec3f> normals, double epsilon, double normalCos) {
+            double epsilon) {
   // An even subset of at most 3 000 members: the fit's parameters settle long before, and each
   // Levenberg-Marquardt step costs a distance per parameter per point.
   const auto gather = [&](const std::vector<std::uint32_t>& ids) {
@@ -83,10 +147,9 @@ void refine(ShapeFit& fit, std::vector<std::uint32_t>& members, const std::vecto
     fit.primitive = detail::refitPrimitive(fit.primitive, gather(members));
     std::vector<std::uint32_t> again;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      if (std::abs(core::primitiveSignedDistance(fit.primitive, points[i])) > epsilon) continue;
-      const Eigen::Vector3d n(normals[i].x, normals[i].y, normals[i].z);
-      if (std::abs(core::primitiveNormalAt(fit.primitive, points[i]).dot(n)) < normalCos) continue;
-      again.push_back(static_cast<std::uint32_t>(i));
+      if (std::abs(core::primitiveSignedDistance(fit.primitive, points[i])) <= epsilon) {
+        again.push_back(static_cast<std::uint32_t>(i));
+      }
     }
     if (again.size() < 10) break;
     members.swap(again);
@@ -165,7 +228,7 @@ core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const
       }
     }
     if (fit.found) {
-      refine(fit, bestMembers, global, selected.normals, report.epsilonM, normalCos);
+      refine(fit, bestMembers, global, report.epsilonM);
       fit.coverage = static_cast<double>(bestMembers.size()) / static_cast<double>(n);
       fit.distances.resize(n);
       for (std::size_t i = 0; i < n; ++i) {

@@ -10,10 +10,14 @@
 // can imitate a cylinder, but the cylinder is the answer.
 //
 // Parameters default from the selection itself, not from the whole cloud (thesis 7.1 found CGAL's
-// global defaults poor on a rough selection): the noise is measured (the median distance of
-// points to the plane of their 16 nearest, x 1.4826) and epsilon is 3 noise widths (at least
-// 0.2 % of the selection's size), the cluster epsilon 4 point spacings, the minimum 10 % of the
-// selected points. A general quadric (quadric_fit.h) is fitted to the whole selection as a sixth
+// global defaults poor on a rough selection): the noise is measured (over a sample of points,
+// the residual of each from a quadric fitted to its 10, and its 16, nearest, corrected for the
+// fit's leverage: median x 1.4826, the smaller of the two scales; a plane's residual would hold
+// the curvature of a small part too, 16 mm on a ring 5 cm thick against 3 mm of noise) and
+// epsilon is 3 noise widths (at least 0.2 % of the selection's size), the cluster epsilon 4
+// point spacings, the minimum 10 % of the selected points. After RANSAC each shape is refitted
+// by least squares and its inliers are the points within epsilon of it, whatever their
+// estimated normals (wrong by 30 degrees and more on parts a few point spacings across). A general quadric (quadric_fit.h) is fitted to the whole selection as a sixth
 // option. Needs normals.
 
 #include <cstdint>

@@ -2,11 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
 
 #include "../selection/simulated_room.h"
+#include "core/primitive_geometry.h"
 #include "segmentation/result_groups.h"
 
 namespace pcan::segmentation {
@@ -110,6 +117,160 @@ TEST(ShapeFitting, RecommendsTheRightTypeWithParametersWithinTwoPercent) {
     }
   }
   EXPECT_EQ(tested, 6);  // the ball, the column, the pipe, the lamp shade and both rings
+}
+
+// The room scanned three times at 300 x 600, where ring 2 holds 100 points and the chair legs
+// 60 to 400, as in issue 12's report (97 points on ring 2).
+const selection::test::SimulatedRoom& smallRoom() {
+  static const selection::test::SimulatedRoom r(3, 300, 600, true);
+  return r;
+}
+
+Eigen::Vector3d globalOf(std::uint32_t i) {
+  const auto& c = smallRoom().dataset.cloud;
+  return c.origin + Eigen::Vector3d(c.positions[i].x, c.positions[i].y, c.positions[i].z);
+}
+
+core::PrimitiveType trueType(const simulation::SurfaceShape& shape) {
+  if (std::holds_alternative<simulation::SphereSurface>(shape)) return core::PrimitiveType::Sphere;
+  if (std::holds_alternative<simulation::CylinderSurface>(shape)) return core::PrimitiveType::Cylinder;
+  if (std::holds_alternative<simulation::ConeSurface>(shape)) return core::PrimitiveType::Cone;
+  if (std::holds_alternative<simulation::TorusSurface>(shape)) return core::PrimitiveType::Torus;
+  return core::PrimitiveType::Plane;
+}
+
+// Whether the points can show their surface's type, judged against the truth: not when they lie
+// on a line (one scan column down a board's edge) or span fewer than 4 point spacings across (a
+// chair leg 3 cm thick seen from 3 m, two points wide); not for a curved surface whose true shape
+// under them (each point moved onto it) is within 2 noise widths of a plane (a sliver of its
+// arc); nor for a curved part under 10 cm across whose estimated normals are off by more than
+// 30 degrees (median), since RANSAC draws its shapes from those normals (normal estimation's
+// limit, not the fit's). What is left of the room is tested.
+std::optional<std::string> whyUntestable(const std::vector<std::uint32_t>& ids, const simulation::SurfaceShape& shape,
+                                         double noiseM) {
+  const core::Primitive truth = simulation::primitiveOf(shape);
+  const auto spread = [&](bool ontoTruth) {  // eigenvalues of the points' scatter, ascending
+    std::vector<Eigen::Vector3d> points;
+    for (std::uint32_t i : ids) {
+      const Eigen::Vector3d p = globalOf(i);
+      points.push_back(ontoTruth ? Eigen::Vector3d(p - core::primitiveSignedDistance(truth, p) * core::primitiveNormalAt(truth, p)) : p);
+    }
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : points) mean += p / static_cast<double>(points.size());
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) c += (p - mean) * (p - mean).transpose() / static_cast<double>(points.size());
+    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvalues().cwiseMax(0.0).eval();
+  };
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double across = std::sqrt(12 * spread(false)[1]);  // the width of an even strip
+  if (across < 0.02) return "its points lie on a line";
+  if (ids.size() < 5000) {
+    std::vector<double> nearest;  // by brute force
+    for (std::uint32_t i : ids) {
+      double d = std::numeric_limits<double>::infinity();
+      for (std::uint32_t j : ids) d = i == j ? d : std::min(d, (globalOf(i) - globalOf(j)).norm());
+      nearest.push_back(d);
+    }
+    if (across < 4 * median(nearest)) return "fewer than 4 point spacings across";
+  }
+  if (truth.type == core::PrimitiveType::Plane) return std::nullopt;
+  if (std::sqrt(spread(true)[0]) < 2 * noiseM) return "its true surface there is within 2 noise widths of a plane";
+  std::vector<double> off;
+  for (std::uint32_t i : ids) {
+    const core::Vec3f& n = smallRoom().dataset.cloud.normals[i];
+    const double c = std::abs(core::primitiveNormalAt(truth, globalOf(i)).dot(Eigen::Vector3d(n.x, n.y, n.z)));
+    off.push_back(std::acos(std::min(1.0, c)) * 180 / std::numbers::pi);
+  }
+  if (across < 0.1 && median(off) > 30) return "its estimated normals are off by " + std::to_string(median(off)) + " degrees";
+  return std::nullopt;
+}
+
+// The fitted parameters against the truth: within 2 % or the scanner's noise, whichever is larger
+// (axes within 3 degrees, a cone's angle within 2 degrees).
+void expectNearTruth(const core::Primitive& fit, const simulation::SurfaceShape& shape, const Eigen::Vector3d& centroid,
+                     double noiseM, const std::string& name) {
+  const auto& q = fit.parameters;
+  const Eigen::Vector3d at(q[0], q[1], q[2]), axis(q[3], q[4], q[5]);
+  const double sine = std::sin(3.0 * std::numbers::pi / 180);
+  const auto tolerance = [&](double size) { return std::max(0.02 * size, noiseM); };
+  if (const auto* p = std::get_if<simulation::PlanarPatch>(&shape)) {
+    const Eigen::Vector3d n = p->u.cross(p->v).normalized();
+    EXPECT_LE(axisSine(at, n), sine) << name;
+    const Eigen::Vector3d foot = centroid - (at.dot(centroid) + q[3]) * at;  // on the fitted plane
+    EXPECT_LE(std::abs(n.dot(foot - p->origin)), noiseM) << name;
+  }
+  if (const auto* s = std::get_if<simulation::SphereSurface>(&shape)) {
+    EXPECT_NEAR(q[3], s->radius, tolerance(s->radius)) << name;
+    EXPECT_LE((at - s->centre).norm(), tolerance(s->radius)) << name;
+  }
+  if (const auto* c = std::get_if<simulation::CylinderSurface>(&shape)) {
+    EXPECT_NEAR(q[6], c->radius, tolerance(c->radius)) << name;
+    EXPECT_LE(axisSine(axis, c->axis), sine) << name;
+    const Eigen::Vector3d off = (at - c->base) - (at - c->base).dot(c->axis) * c->axis;
+    EXPECT_LE(off.norm(), tolerance(c->radius)) << name;
+  }
+  if (const auto* c = std::get_if<simulation::ConeSurface>(&shape)) {
+    EXPECT_NEAR(q[6], c->halfAngle, 2.0 * std::numbers::pi / 180) << name;
+    EXPECT_LE(axisSine(axis, c->axis), sine) << name;
+    EXPECT_LE((at - c->apex).norm(), tolerance(c->farS)) << name;
+  }
+  if (const auto* t = std::get_if<simulation::TorusSurface>(&shape)) {
+    EXPECT_NEAR(q[7], t->majorRadius, tolerance(t->majorRadius)) << name;
+    EXPECT_NEAR(q[6], t->minorRadius, tolerance(t->minorRadius)) << name;
+    EXPECT_LE(axisSine(axis, t->axis), sine) << name;
+    EXPECT_LE((at - t->centre).norm(), tolerance(t->majorRadius)) << name;
+  }
+}
+
+// Issue 12: every primitive surface of the room, large and small (an exact selection of its
+// points, an even subset of at most 20 000 of them), is recommended as its true type with its
+// parameters near the truth. At this size ring 2 holds 100 points: its local plane fits put the
+// noise at 16 mm (true 3 mm along the ray), and it was recommended as a cone, table and chair
+// legs as planes.
+TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
+  const auto& r = smallRoom();
+  constexpr double kNoiseM = 0.003;  // the simulator's range noise
+  std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
+  for (std::uint32_t i = 0; i < r.instanceOfPoint.size(); ++i) pointsOf[r.instanceOfPoint[i]].push_back(i);
+  int tested = 0, curved = 0;
+  bool ringTwoTested = false;
+  for (const auto& surface : r.scene.surfaces()) {
+    const std::vector<std::uint32_t>& all = pointsOf[surface.instanceId];
+    const core::PrimitiveType type = trueType(surface.shape);
+    const std::string name = std::to_string(surface.instanceId) + " " + surface.objectName + " " +
+                             std::string(core::primitiveTypeName(type));
+    if (all.size() < 50) continue;
+    if (const auto why = whyUntestable(all, surface.shape, kNoiseM)) {
+      std::printf("%-22s %6zu points: not tested, %s\n", name.c_str(), all.size(), why->c_str());
+      continue;
+    }
+    std::vector<std::uint32_t> selection;
+    const std::size_t step = (all.size() + 19999) / 20000;
+    for (std::size_t k = 0; k < all.size(); k += step) selection.push_back(all[k]);
+    auto report = fitShapes(r.dataset.cloud, selection);
+    ASSERT_TRUE(report.ok()) << report.error().describe();
+    const FitReport& f = report.value();
+    std::printf("%-22s %6zu points, noise %.4f: ", name.c_str(), selection.size(), f.noiseM);
+    for (const ShapeFit& s : f.fits) {
+      std::printf("%c %.2f/%.1f ", core::primitiveTypeName(s.type)[0], s.coverage, 1000 * std::sqrt(s.meanSquaredErrorM2));
+    }
+    std::printf("-> %s\n", f.recommended ? std::string(core::primitiveTypeName(*f.recommended)).c_str() : "none");
+    ++tested;
+    curved += type != core::PrimitiveType::Plane;
+    ringTwoTested = ringTwoTested || surface.objectName == "ring 2";
+    EXPECT_TRUE(f.recommended && *f.recommended == type) << name;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (std::uint32_t i : selection) centroid += globalOf(i) / static_cast<double>(selection.size());
+    if (const ShapeFit* fit = f.fit(type); fit && fit->found) {
+      expectNearTruth(fit->primitive, surface.shape, centroid, kNoiseM, name);
+    }
+  }
+  EXPECT_GE(curved, 7);  // the ball, the column, the pipe, the lamp shade, both rings, a table leg
+  EXPECT_GE(tested, 30);
+  EXPECT_TRUE(ringTwoTested);
 }
 
 // Accepting a fit: a group of its inliers with the primitive; the group it was fitted on keeps

@@ -4,13 +4,16 @@
 // growing, then refined so that each plane holds its surface's points and only them:
 // 1. each plane is refitted to its inliers by least squares, and its noise measured (the median
 //    absolute residual);
-// 2. coplanar fragments (normals within 2 degrees, offsets within their noise) are merged: a wall
-//    that a door splits is one wall;
+// 2. coplanar fragments (normals within 2 degrees, offsets within their noise) that touch (a point
+//    of one on the other's support, as in step 3) are merged: a wall that a door splits is one
+//    wall, two tables at one height stay two planes;
 // 3. every point is given to the nearest plane within 4 noise widths (at most epsilon) whose normal
 //    agrees with its own (within 60 degrees: normals bend near edges; within 1.5 noise widths any
 //    normal), and only where it touches that plane's support (a grid of cluster-epsilon cells over
 //    its points), so that distant coplanar clutter stays out;
 // 4. planes left with fewer than the minimum points go, the rest are refitted.
+// Every plane's normal (refined or not) faces the side most of its points' normals face: toward
+// the scanners, for normals oriented toward them (the floor's is (0, 0, 1) on every run).
 // Since step 3 assigns every point, RANSAC runs on an even subset of at most a million of them.
 // Needs normals. Long: progress and cancel through the sink (cancel is an error).
 
@@ -45,7 +48,7 @@ struct PlaneDetectionOptions {
 };
 
 struct DetectedPlane {
-  Eigen::Vector3d normal;  // unit, global frame
+  Eigen::Vector3d normal;  // unit, global frame, toward the side its inliers' normals face
   double offset = 0;       // normal . x + offset = 0, global frame (metres)
   std::vector<std::uint32_t> inliers;  // sorted point ids
   double noiseM = 0;                   // median absolute distance of the inliers, x 1.4826

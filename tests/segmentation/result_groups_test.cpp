@@ -63,7 +63,9 @@ TEST(ResultGroups, PlanesOfLockedPointsAreNotMadeGroups) {
   EXPECT_EQ(l.a.group(made.value().groups[0])->attributes.name, "Plane_1");
   EXPECT_EQ(l.a.pointsOf(l.locked), range(20, 40));
   for (const auto& [id, g] : l.a.groups()) {
-    if (id != l.loose) EXPECT_GT(g.pointCount, 0u) << g.attributes.name;
+    if (id != l.loose) {
+      EXPECT_GT(g.pointCount, 0u) << g.attributes.name;
+    }
   }
   ASSERT_TRUE(l.a.undo().ok());  // one step
   EXPECT_EQ(l.a.pointsOf(l.loose), range(40, 60));

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace pcan::selection {
 
@@ -20,6 +21,25 @@ bool scannedIndoors(const core::Dataset& d, const Eigen::Vector3d& lo, const Eig
     return v.x() > lo.x() + margin && v.x() < hi.x() - margin && v.y() > lo.y() + margin &&
            v.y() < hi.y() - margin && v.z() > lo.z() && v.z() < hi.z() - margin;
   });
+}
+
+// At most kFramingSample points spread evenly over the cloud, those inside [lo, hi] (below the
+// ceiling cut), and the box's corners when the cloud has no such point.
+std::vector<Eigen::Vector3d> framingSample(const core::PointCloud& cloud, const Eigen::Vector3d& lo,
+                                           const Eigen::Vector3d& hi) {
+  constexpr std::size_t kFramingSample = 100000;
+  std::vector<Eigen::Vector3d> sample;
+  const std::size_t step = std::max<std::size_t>(1, cloud.pointCount() / kFramingSample);
+  for (std::size_t i = 0; i < cloud.pointCount(); i += step) {
+    const Eigen::Vector3d p = cloud.globalPosition(i);
+    if (p.allFinite() && (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) sample.push_back(p);
+  }
+  if (sample.empty()) {
+    for (int corner = 0; corner < 8; ++corner) {
+      sample.emplace_back(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(), corner & 4 ? hi.z() : lo.z());
+    }
+  }
+  return sample;
 }
 
 }  // namespace
@@ -50,21 +70,35 @@ Overview overviewCamera(const core::Dataset& dataset, int width, int height, std
   const double elevation = kElevationDeg * M_PI / 180, azimuth = -100 * M_PI / 180;  // from the south, a little west
   const Eigen::Vector3d toEye(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
                               std::sin(elevation));
-  // The nearest distance at which every corner of the box is inside the view, plus a margin.
   const Eigen::Vector3d forward = -toEye;
   const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d up = right.cross(forward);
   const double tanY = std::tan(kFovYDeg * M_PI / 360);
   const double tanX = tanY * width / std::max(1, height);
+  // Frame the points themselves (an even sample of them), not the box's corners: a slanted cloud
+  // fills the view. Twice: the second pass centres the view on what the first one saw.
+  const std::vector<Eigen::Vector3d> sample = framingSample(cloud, lo, hi);
+  Eigen::Vector3d target = centre;
   double distance = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d c(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(), corner & 4 ? hi.z() : lo.z());
-    const Eigen::Vector3d q = c - centre;
-    distance = std::max({distance, std::abs(q.dot(right)) / tanX + q.dot(toEye), std::abs(q.dot(up)) / tanY + q.dot(toEye)});
+  for (int pass = 0; pass < 2; ++pass) {
+    distance = 0;
+    for (const Eigen::Vector3d& p : sample) {
+      const Eigen::Vector3d q = p - target;
+      distance = std::max({distance, std::abs(q.dot(right)) / tanX + q.dot(toEye), std::abs(q.dot(up)) / tanY + q.dot(toEye)});
+    }
+    double xLo = 1e300, xHi = -1e300, yLo = 1e300, yHi = -1e300;
+    for (const Eigen::Vector3d& p : sample) {
+      const Eigen::Vector3d q = p - target;
+      const double depth = distance - q.dot(toEye);
+      if (depth <= 0) continue;
+      xLo = std::min(xLo, q.dot(right) / depth), xHi = std::max(xHi, q.dot(right) / depth);
+      yLo = std::min(yLo, q.dot(up) / depth), yHi = std::max(yHi, q.dot(up) / depth);
+    }
+    if (pass == 0 && xLo <= xHi) target += distance * (0.5 * (xLo + xHi) * right + 0.5 * (yLo + yHi) * up);
   }
-  distance *= 1.05;
   const double size = (hi - lo).norm();
-  o.camera = Camera::lookingAt(centre + distance * toEye, centre, kFovYDeg, width, height,
+  distance = std::max(1.05 * distance, 0.25 * size / tanY);  // a single point still has a view
+  o.camera = Camera::lookingAt(target + distance * toEye, target, kFovYDeg, width, height,
                                std::max(1e-3, 0.5 * (distance - size / 2)), distance + 2 * size);
   return o;
 }

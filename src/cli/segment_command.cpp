@@ -1,8 +1,9 @@
-// pcannotate segment planes IN... -o OUT.pcf: global plane detection (segmentation/), each plane
-// a group Plane_<k> with its plane primitive, written as the packet OUT.pcf with its annotation
-// (OUT.glf + OUT.slf); an input packet's own annotation is kept and added to. pcannotate segment
-// fit PACKET --ids FILE|--group G [--accept TYPE]: each shape type fitted to a selection, and the
-// accepted one made a group of the packet's annotation.
+// pcannotate segment planes IN... -o OUT.pcf: global plane detection (segmentation/) over the
+// points in scope (by default those nobody labelled), each plane a group Plane_<k> with its plane
+// primitive, written as the packet OUT.pcf with its annotation (OUT.glf + OUT.slf), all replaced
+// together; an input packet's own annotation is kept and added to (OUT may be that packet).
+// pcannotate segment fit PACKET --ids FILE|--group G [--accept TYPE]: each shape type fitted to a
+// selection; the accepted one becomes G's shape in place, or a new group of the inliers (--ids).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <algorithm>

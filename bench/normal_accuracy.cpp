@@ -1,7 +1,7 @@
 // bench_normal_accuracy: normals on a `pcannotate simulate` folder against its analytic truth
 // (docs/performance.md, "Normal accuracy"), for our estimators and for normals other programs wrote.
 //
-//   bench_normal_accuracy DIR [--k K] [--min-radius M] [--normals NAME=FILE]...
+//   bench_normal_accuracy DIR [--k K] [--min-radius M] [--only METHOD] [--surfaces] [--normals NAME=FILE]...
 //
 // Loads DIR's PTX set, then for each of our methods estimates normals and prints, per primitive
 // type, the mean / median / 90th percentile angle to the true normal and the fraction wrongly
@@ -10,11 +10,14 @@
 //   knn-view    k-d tree neighbourhoods of the same points, oriented toward the scanners
 //   knn-prop    k-d tree neighbourhoods, oriented by propagation: the points as an unordered PLY
 //   knn-plain   k nearest only (--min-radius 0), oriented toward the scanners: what peers compute
+// --only runs that one of our methods. --surfaces then prints, per planar surface with over 1 % of the points, the share of its points
+// within 10 degrees and beyond 60 degrees for every method (issue 12's per-surface test).
 // Each --normals FILE holds raw little-endian float32 nx ny nz per point in the PTX set's point
 // order (bench_normals_peers --write-normals writes them).
 #include "simulation/normal_accuracy.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -45,6 +48,44 @@ void printHeader(const NormalAccuracy& a) {
   std::printf("---:|---:|\n");
 }
 
+// "wall 3", or "table 1 #14 +z" for one face of a box (the instance id and the face's normal axis).
+std::string surfaceLabel(const pcan::simulation::Truth& truth, std::uint32_t instance) {
+  const pcan::simulation::TruthInstance* t = truth.find(instance);
+  int faces = 0;
+  for (const auto& other : truth.instances) faces += other.objectName == t->objectName ? 1 : 0;
+  if (faces == 1) return t->objectName;
+  const auto& n = t->primitive.parameters;
+  int axis = 0;
+  for (int a = 1; a < 3; ++a) axis = std::abs(n[a]) > std::abs(n[axis]) ? a : axis;
+  const char sign = n[axis] >= 0 ? '+' : '-';
+  const double height = 0.5 * (t->boundsMin.z() + t->boundsMax.z());
+  char label[160];
+  std::snprintf(label, sizeof label, "%s #%u %c%c, z %.2f m", t->objectName.c_str(), instance, sign, "xyz"[axis],
+                height);
+  return label;
+}
+
+using SurfaceTable = std::vector<std::pair<std::string, std::vector<pcan::simulation::SurfaceNormalStats>>>;
+
+void printSurfaces(const pcan::simulation::Truth& truth, const SurfaceTable& table, std::size_t pointCount) {
+  if (table.empty()) return;
+  std::printf("\nper planar surface with over 1 %% of the points: within 10 ° / beyond 60 ° (%%)\n\n| surface | points |");
+  for (const auto& [name, stats] : table) std::printf(" %s |", name.c_str());
+  std::printf("\n|---|---:|");
+  for (std::size_t i = 0; i < table.size(); ++i) std::printf("---:|");
+  std::printf("\n");
+  const auto& first = table.front().second;
+  for (std::size_t s = 0; s < first.size(); ++s) {
+    const pcan::simulation::TruthInstance* t = truth.find(first[s].instance);
+    if (t->primitive.type != pcan::core::PrimitiveType::Plane || first[s].points * 100 <= pointCount) continue;
+    std::printf("| %s | %zu |", surfaceLabel(truth, first[s].instance).c_str(), first[s].points);
+    for (const auto& [name, stats] : table) {
+      std::printf(" %.2f / %.3f |", 100 * stats[s].within10Deg, 100 * stats[s].beyond60Deg);
+    }
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,9 +97,19 @@ int main(int argc, char** argv) {
   int k = 16;
   std::optional<double> minRadius;
   std::vector<std::pair<std::string, std::string>> external;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
+  bool surfaces = false;
+  std::string only;
+  for (int i = 2; i < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--surfaces") {
+      surfaces = true;
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) break;
+    const std::string value = argv[i + 1];
     if (flag == "--k") k = std::stoi(value);
+    if (flag == "--only") only = value;
     if (flag == "--min-radius") minRadius = std::stod(value);
     if (flag == "--normals") {
       const auto eq = value.find('=');
@@ -87,6 +138,11 @@ int main(int argc, char** argv) {
     return pcan::simulation::evaluateNormals(scans.cloud, normalsOf.normals, truth.value().truth,
                                              truth.value().pixelInstances);
   };
+  auto bySurface = [&](const pcan::core::PointCloud& normalsOf) {
+    return pcan::simulation::evaluateNormalsBySurface(scans.cloud, normalsOf.normals, truth.value().truth,
+                                                      truth.value().pixelInstances);
+  };
+  SurfaceTable surfaceTable;
   bool header = false;
   struct Method {
     const char* name;
@@ -98,6 +154,7 @@ int main(int argc, char** argv) {
                             {"knn-prop", false, false, minRadius},
                             {"knn-plain", false, true, 0.0}};
   for (const Method& m : methods) {
+    if (!only.empty() && only != m.name) continue;
     pcan::core::Dataset d;
     d.cloud.origin = scans.cloud.origin;
     d.cloud.positions = scans.cloud.positions;
@@ -127,6 +184,7 @@ int main(int argc, char** argv) {
     std::snprintf(label, sizeof label, "%s (noise %.2f mm, floor %.1f mm)", m.name, 1000 * r.value().noiseEstimateM,
                   1000 * r.value().minimumRadiusM);
     printRow(label, seconds, a);
+    if (surfaces) surfaceTable.emplace_back(m.name, bySurface(d.cloud));
   }
   for (const auto& [name, file] : external) {
     std::ifstream in(file, std::ios::binary);
@@ -139,6 +197,8 @@ int main(int argc, char** argv) {
     c.normals.resize(scans.cloud.pointCount());
     std::memcpy(c.normals.data(), bytes.data(), bytes.size());
     printRow(name, 0.0, evaluate(c));
+    if (surfaces) surfaceTable.emplace_back(name, bySurface(c));
   }
+  printSurfaces(truth.value().truth, surfaceTable, scans.cloud.pointCount());
   return 0;
 }

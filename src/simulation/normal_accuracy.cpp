@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "core/primitive_geometry.h"
@@ -31,13 +32,19 @@ NormalErrorStats summarise(std::string name, std::vector<float>& degrees, std::s
   return s;
 }
 
-}  // namespace
+// Per point: the angle to the true normal in degrees (-1 where the pixel has no truth), its
+// instance and whether it faces away from its scanner.
+struct PointErrors {
+  std::vector<float> degrees;
+  std::vector<const TruthInstance*> instance;
+  std::vector<std::uint8_t> flipped;
+};
 
-NormalAccuracy evaluateNormals(const core::PointCloud& cloud, std::span<const core::Vec3f> normals, const Truth& truth,
+PointErrors measurePointErrors(const core::PointCloud& cloud, std::span<const core::Vec3f> normals, const Truth& truth,
                                const std::vector<core::Array<std::uint32_t>>& pixelInstances) {
   const std::size_t n = std::min(cloud.pointCount(), normals.size());
-  std::vector<float> degrees(n, -1.0f);
-  std::vector<std::uint8_t> type(n, 0), flipped(n, 0);
+  PointErrors e{std::vector<float>(n, -1.0f), std::vector<const TruthInstance*>(n, nullptr),
+                std::vector<std::uint8_t>(n, 0)};
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     const std::size_t scan = cloud.hasScanGrid() ? cloud.scanIndex[i] : 0;
     if (scan >= truth.scans.size() || scan >= pixelInstances.size()) return;
@@ -49,22 +56,30 @@ NormalAccuracy evaluateNormals(const core::PointCloud& cloud, std::span<const co
     const Eigen::Vector3d p = cloud.globalPosition(i);
     Eigen::Vector3d t = core::primitiveNormalAt(instance->primitive, p);
     if (t.dot(ts.position - p) < 0) t = -t;  // the side the scanner saw
-    const Eigen::Vector3d e(normals[i].x, normals[i].y, normals[i].z);
-    const double cosine = e.normalized().dot(t);
-    degrees[i] = static_cast<float>(std::acos(std::min(1.0, std::abs(cosine))) * 180.0 / std::numbers::pi);
-    type[i] = static_cast<std::uint8_t>(instance->primitive.type);
-    flipped[i] = cosine < 0 ? 1 : 0;
+    const Eigen::Vector3d estimated(normals[i].x, normals[i].y, normals[i].z);
+    const double cosine = estimated.normalized().dot(t);
+    e.degrees[i] = static_cast<float>(std::acos(std::min(1.0, std::abs(cosine))) * 180.0 / std::numbers::pi);
+    e.instance[i] = instance;
+    e.flipped[i] = cosine < 0 ? 1 : 0;
   });
+  return e;
+}
+
+}  // namespace
+
+NormalAccuracy evaluateNormals(const core::PointCloud& cloud, std::span<const core::Vec3f> normals, const Truth& truth,
+                               const std::vector<core::Array<std::uint32_t>>& pixelInstances) {
+  const PointErrors e = measurePointErrors(cloud, normals, truth, pixelInstances);
   NormalAccuracy result;
   std::vector<float> all;
   std::size_t allFlipped = 0;
   for (std::uint8_t code = 1; code <= 5; ++code) {
     std::vector<float> d;
     std::size_t f = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (type[i] != code || degrees[i] < 0) continue;
-      d.push_back(degrees[i]);
-      f += flipped[i];
+    for (std::size_t i = 0; i < e.degrees.size(); ++i) {
+      if (!e.instance[i] || static_cast<std::uint8_t>(e.instance[i]->primitive.type) != code) continue;
+      d.push_back(e.degrees[i]);
+      f += e.flipped[i];
     }
     if (d.empty()) continue;
     all.insert(all.end(), d.begin(), d.end());
@@ -73,6 +88,28 @@ NormalAccuracy evaluateNormals(const core::PointCloud& cloud, std::span<const co
     result.byPrimitive.push_back(summarise(std::string(core::primitiveTypeName(*pt)), d, f));
   }
   result.all = summarise("all", all, allFlipped);
+  return result;
+}
+
+std::vector<SurfaceNormalStats> evaluateNormalsBySurface(const core::PointCloud& cloud,
+                                                         std::span<const core::Vec3f> normals, const Truth& truth,
+                                                         const std::vector<core::Array<std::uint32_t>>& pixelInstances) {
+  const PointErrors e = measurePointErrors(cloud, normals, truth, pixelInstances);
+  std::map<std::uint32_t, std::vector<float>> byInstance;
+  for (std::size_t i = 0; i < e.degrees.size(); ++i) {
+    if (e.instance[i]) byInstance[e.instance[i]->instance].push_back(e.degrees[i]);
+  }
+  std::vector<SurfaceNormalStats> result;
+  for (auto& [instance, degrees] : byInstance) {
+    SurfaceNormalStats s;
+    s.instance = instance;
+    s.points = degrees.size();
+    const auto count = static_cast<double>(degrees.size());
+    s.within10Deg = static_cast<double>(std::count_if(degrees.begin(), degrees.end(), [](float d) { return d <= 10; })) / count;
+    s.beyond60Deg = static_cast<double>(std::count_if(degrees.begin(), degrees.end(), [](float d) { return d > 60; })) / count;
+    s.medianDeg = summarise("", degrees, 0).medianDeg;
+    result.push_back(s);
+  }
   return result;
 }
 

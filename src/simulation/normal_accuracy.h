@@ -2,6 +2,8 @@
 // How far estimated normals are from the simulator's truth (issue 3): per primitive type, the
 // angle between each normal and the analytic surface normal at the point (sign ignored), and the
 // fraction of normals that point away from the scanner which saw the point (wrongly flipped).
+// Per surface (issue 12): the share of each instance's points within 10 degrees and beyond 60,
+// which a per-type median hides (a few thousand wrong normals on one ceiling).
 
 #include <cstdint>
 #include <span>
@@ -31,6 +33,19 @@ struct NormalAccuracy {
 [[nodiscard]] NormalAccuracy evaluateNormals(const core::PointCloud& cloud, std::span<const core::Vec3f> normals,
                                              const Truth& truth,
                                              const std::vector<core::Array<std::uint32_t>>& pixelInstances);
+
+struct SurfaceNormalStats {
+  std::uint32_t instance = 0;  // Truth::find(instance) names it
+  std::size_t points = 0;
+  double medianDeg = 0;
+  double within10Deg = 0;   // fraction in [0, 1] of points within 10 degrees of the truth
+  double beyond60Deg = 0;   // fraction beyond 60 degrees
+};
+
+// One entry per instance that has points, ordered by instance id; inputs as evaluateNormals.
+[[nodiscard]] std::vector<SurfaceNormalStats> evaluateNormalsBySurface(
+    const core::PointCloud& cloud, std::span<const core::Vec3f> normals, const Truth& truth,
+    const std::vector<core::Array<std::uint32_t>>& pixelInstances);
 
 // Loads truth.json and every scan_<k>.truth of a `pcannotate simulate` folder.
 struct TruthSet {

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -80,9 +81,37 @@ float axisSpacing(const core::PointCloud& cloud, const core::PanoramicMap& m, in
   return angularSpacing;
 }
 
+// Doubles `stride` along (dr, dc) until the window's end pixels (half strides away) lie at least
+// kSpanShare x the minimum radius from the point, up to `cap`. Near the poles (elevation near
+// +-90 deg) all columns of a row meet at one spot: a row's pixels are far closer together than the
+// noise, which inflates the measured spacing, so the window would shrink to a sliver of nearly
+// collinear points; there the column stride grows until the window's rows are whole arcs (or
+// rings) around the pole. End pixels beyond twice the radius (a depth jump) or invalid ones stop it.
+constexpr double kSpanShare = 0.75;
+
+int widenToSpan(const core::PointCloud& cloud, const core::PanoramicMap& m, const Eigen::Vector3f& p, int r, int c,
+                int dr, int dc, int half, double minimumRadius, int stride, int cap) {
+  const auto within = static_cast<float>(kSpanShare * minimumRadius);
+  const auto jump = static_cast<float>(2 * minimumRadius);
+  while (stride < cap) {
+    float reach = -1;
+    for (int side : {-1, 1}) {
+      const int rr = r + side * half * stride * dr, cc = c + side * half * stride * dc;
+      if (rr < 0 || cc < 0 || rr >= static_cast<int>(m.rows) || cc >= static_cast<int>(m.cols)) continue;
+      const std::int32_t id = m.pointIndex[static_cast<std::uint64_t>(rr) * m.cols + static_cast<std::uint64_t>(cc)];
+      if (id != core::kInvalidPoint) reach = std::max(reach, (position(cloud, id) - p).norm());
+    }
+    if (reach < 0 || reach >= within) return stride;  // no evidence, or wide enough
+    if (reach > jump) return stride;
+    stride = std::min(cap, 2 * stride);
+  }
+  return stride;
+}
+
 struct WindowFit {
   PlaneFit fit;
   int count = 0;
+  bool isDegenerate = false;  // near a pole, or the columns needed a stride beyond kMaxStride
 };
 
 struct WindowRequest {
@@ -90,9 +119,15 @@ struct WindowRequest {
   std::size_t nearest;   // of which the nearest in 3D are fitted...
   double minimumRadius;  // ...or all within this radius, if that is more; it also sets the stride
   int forcedStride;      // > 0: this stride on both axes
+  bool mayFallBack;      // pixels near the poles are left to refitOverTree (not fitted here)
 };
 
 constexpr int kMaxHalfWindow = 5;
+// Beyond 75.5 deg of elevation (cos < 0.25) a row's pixels lie at under a quarter of their spacing
+// at the horizon: the 7 x 7 window samples a sliver of a cap where the scan is far denser than
+// the window, and its fits are noisy (5 % beyond 10 deg on a ceiling against 0.2 % for the same
+// points over a k-d tree, which takes every point within the floor).
+constexpr float kPoleCos = 0.25f;
 
 // Like k nearest neighbours, but the candidates come from the pixel window instead of a k-d tree:
 // nearest in 3D, so that a surface behind or in front (a depth jump) is left out.
@@ -103,16 +138,22 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   const Eigen::Vector3f p(centre.x, centre.y, centre.z);
   const Eigen::Vector3f beam = p - g.scanner;
   const float range = beam.norm();
-  const float cosElevation = std::sqrt(std::max(0.05f, 1.0f - std::pow((g.toScan * beam).z() / range, 2.0f)));
-  auto stride = [&](int dr, int dc, float angular) {
+  const float trueCosElevation = std::sqrt(std::max(0.0f, 1.0f - std::pow((g.toScan * beam).z() / range, 2.0f)));
+  if (w.mayFallBack && trueCosElevation < kPoleCos) return {PlaneFit{}, 0, true};
+  const float cosElevation = std::max(trueCosElevation, std::sqrt(0.05f));
+  auto stride = [&](int dr, int dc, float angular, int cap) {
     if (w.forcedStride > 0) return w.forcedStride;
     if (w.minimumRadius <= 0) return 1;
     const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
     const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
-    return std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
+    const int s = std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
+    return widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
   };
-  const int rowStride = stride(1, 0, range * g.rowStepRad);
-  const int colStride = stride(0, 1, range * g.colStepRad * cosElevation);
+  // Columns may spread evenly over a whole row (a ring around the pole), rows up to kMaxStride.
+  const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));
+  const int rowStride = stride(1, 0, range * g.rowStepRad, kMaxStride);
+  const int colStride = stride(0, 1, range * g.colStepRad * cosElevation, columnCap);
+  const bool isDegenerate = w.mayFallBack && colStride > kMaxStride;
 
   struct Candidate {
     float squaredDistance;
@@ -145,7 +186,7 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   for (std::size_t j = 0; j < count; ++j) {
     if (candidates[j].squaredDistance <= limit) acc.add(cloud.positions[static_cast<std::size_t>(candidates[j].id)]);
   }
-  return {acc.fit(), acc.count()};
+  return {acc.fit(), acc.count(), isDegenerate};
 }
 
 std::vector<GridView> gridViews(const core::Dataset& dataset) {
@@ -168,7 +209,7 @@ double estimateGridNoise(const core::Dataset& dataset) {
   const std::size_t every = std::max<std::size_t>(1, cloud.pointCount() / 20000);
   for (std::size_t i = 0; i < cloud.pointCount(); i += every) {
     // A 5 x 5 window at stride 2: wide enough that the fit does not absorb the noise.
-    const WindowFit w = fitWindow(cloud, views[cloud.scanIndex[i]], i, {2, 16, 0.0, 2});
+    const WindowFit w = fitWindow(cloud, views[cloud.scanIndex[i]], i, {2, 16, 0.0, 2, false});
     if (w.fit.valid && w.count >= 12) residuals.push_back(w.fit.residualVariance);
   }
   return noiseFromResiduals(residuals);
@@ -182,16 +223,28 @@ bool fitGridNormals(const core::Dataset& dataset, const GridParameters& paramete
   out.normals.resize(n);
   out.curvature.resize(n);
   out.poorFit.resize(n);
-  return forEachBlock(n, 4096, progress, "estimating normals", 0.0, 0.9, [&](std::size_t begin, std::size_t end) {
+  std::vector<std::uint8_t> refit(n, 0);
+  std::atomic<std::size_t> refitCount{0};
+  const bool done = forEachBlock(n, 4096, progress, "estimating normals", 0.0, 0.9, [&](std::size_t begin, std::size_t end) {
+    std::size_t count = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const WindowFit w =
           fitWindow(cloud, views[cloud.scanIndex[i]], i,
-                    {std::min(parameters.halfWindow, kMaxHalfWindow), parameters.nearest, parameters.minimumRadius, 0});
+                    {std::min(parameters.halfWindow, kMaxHalfWindow), parameters.nearest, parameters.minimumRadius, 0,
+                     true});
       out.normals[i] = {w.fit.normal.x(), w.fit.normal.y(), w.fit.normal.z()};
       out.curvature[i] = w.fit.curvature;
       out.poorFit[i] = w.fit.valid ? 0 : 1;
+      refit[i] = w.isDegenerate ? 1 : 0;
+      count += refit[i];
     }
+    refitCount += count;
   });
+  if (!done) return false;
+  if (refitCount == 0) return true;
+  const TreeParameters tree{static_cast<int>(parameters.nearest), 0.0, parameters.minimumRadius, 64};
+  refitOverTree(cloud, refit, tree, 2 * parameters.minimumRadius, out);
+  return true;
 }
 
 }  // namespace pcan::spatial::detail

@@ -4,6 +4,7 @@
 // from a sample of small neighbourhoods (median plane-fit residual).
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "core/array.h"
@@ -39,6 +40,12 @@ struct TreeParameters {
   double minimumRadius = 0;
   int maxNeighbours = 64;
 };
+
+// Refits the points marked in `refit` (1) over a k-d tree of the points near them: those inside
+// the bounding box of each scan's marked points, grown by marginM, from every scan. Used where the
+// scan grid's window degenerates (near the poles). Leaves the other points' entries as they are.
+void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> refit, const TreeParameters& parameters,
+                   double marginM, FittedNormals& out);
 
 [[nodiscard]] double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int neighbourCount);
 [[nodiscard]] bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const TreeParameters& parameters,

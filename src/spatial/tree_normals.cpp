@@ -1,6 +1,7 @@
 // Plane fits over k-d tree neighbourhoods (neighbourhood_normals.h): the k nearest points, or all
 // within a radius (thinned evenly to maxNeighbours); where the k nearest span less than the
 // minimum radius, all within the minimum radius (thinned the same way).
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -89,6 +90,46 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
                                                 [&](std::size_t j) { return positions[j]; }));
                           });
       });
+}
+
+void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> refit, const TreeParameters& parameters,
+                   double marginM, FittedNormals& out) {
+  // One box per scan: the caps of different scans lie far apart, one box around all would hold
+  // most of the cloud.
+  std::vector<Eigen::AlignedBox3f> boxes;
+  for (std::size_t i = 0; i < refit.size(); ++i) {
+    if (!refit[i]) continue;
+    const std::size_t scan = cloud.hasScanGrid() ? cloud.scanIndex[i] : 0;
+    if (scan >= boxes.size()) boxes.resize(scan + 1);
+    const core::Vec3f& p = cloud.positions[i];
+    boxes[scan].extend(Eigen::Vector3f(p.x, p.y, p.z));
+  }
+  const auto margin = Eigen::Vector3f::Constant(static_cast<float>(marginM));
+  for (auto& b : boxes) {
+    if (!b.isEmpty()) b = Eigen::AlignedBox3f(b.min() - margin, b.max() + margin);
+  }
+  core::PointCloud near;
+  std::vector<std::uint32_t> ids;
+  for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
+    const core::Vec3f& p = cloud.positions[i];
+    const Eigen::Vector3f q(p.x, p.y, p.z);
+    for (const auto& b : boxes) {
+      if (b.isEmpty() || !b.contains(q)) continue;
+      near.positions.push_back(p);
+      ids.push_back(static_cast<std::uint32_t>(i));
+      break;
+    }
+  }
+  if (ids.empty()) return;
+  const KdTree tree(near);
+  FittedNormals fitted;
+  if (!fitTreeNormals(near, tree, parameters, fitted, nullptr)) return;
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    if (!refit[ids[j]]) continue;
+    out.normals[ids[j]] = fitted.normals[j];
+    out.curvature[ids[j]] = fitted.curvature[j];
+    out.poorFit[ids[j]] = fitted.poorFit[j];
+  }
 }
 
 }  // namespace pcan::spatial::detail

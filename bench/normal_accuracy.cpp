@@ -1,7 +1,8 @@
 // bench_normal_accuracy: normals on a `pcannotate simulate` folder against its analytic truth
 // (docs/performance.md, "Normal accuracy"), for our estimators and for normals other programs wrote.
 //
-//   bench_normal_accuracy DIR [--k K] [--min-radius M] [--only METHOD] [--surfaces] [--normals NAME=FILE]...
+//   bench_normal_accuracy DIR [--k K] [--min-radius M] [--only METHOD] [--surfaces]
+//                         [--min-share PERCENT] [--normals NAME=FILE]...
 //
 // Loads DIR's PTX set, then for each of our methods estimates normals and prints, per primitive
 // type, the mean / median / 90th percentile angle to the true normal and the fraction wrongly
@@ -10,8 +11,9 @@
 //   knn-view    k-d tree neighbourhoods of the same points, oriented toward the scanners
 //   knn-prop    k-d tree neighbourhoods, oriented by propagation: the points as an unordered PLY
 //   knn-plain   k nearest only (--min-radius 0), oriented toward the scanners: what peers compute
-// --only runs that one of our methods. --surfaces then prints, per planar surface with over 1 % of the points, the share of its points
-// within 10 degrees and beyond 60 degrees for every method (issue 12's per-surface test).
+// --only runs that one of our methods. --surfaces then prints, per planar surface with over 1 % of
+// the points (--min-share PERCENT), the share of its points within 10 degrees and beyond 60
+// degrees for every method and every --normals file (issue 12's per-surface test).
 // Each --normals FILE holds raw little-endian float32 nx ny nz per point in the PTX set's point
 // order (bench_normals_peers --write-normals writes them).
 #include "simulation/normal_accuracy.h"
@@ -67,9 +69,11 @@ std::string surfaceLabel(const pcan::simulation::Truth& truth, std::uint32_t ins
 
 using SurfaceTable = std::vector<std::pair<std::string, std::vector<pcan::simulation::SurfaceNormalStats>>>;
 
-void printSurfaces(const pcan::simulation::Truth& truth, const SurfaceTable& table, std::size_t pointCount) {
+void printSurfaces(const pcan::simulation::Truth& truth, const SurfaceTable& table, std::size_t pointCount,
+                   double minSharePercent) {
   if (table.empty()) return;
-  std::printf("\nper planar surface with over 1 %% of the points: within 10 ° / beyond 60 ° (%%)\n\n| surface | points |");
+  std::printf("\nper planar surface with over %g %% of the points: within 10 ° / beyond 60 ° (%%)\n\n| surface | points |",
+              minSharePercent);
   for (const auto& [name, stats] : table) std::printf(" %s |", name.c_str());
   std::printf("\n|---|---:|");
   for (std::size_t i = 0; i < table.size(); ++i) std::printf("---:|");
@@ -77,7 +81,9 @@ void printSurfaces(const pcan::simulation::Truth& truth, const SurfaceTable& tab
   const auto& first = table.front().second;
   for (std::size_t s = 0; s < first.size(); ++s) {
     const pcan::simulation::TruthInstance* t = truth.find(first[s].instance);
-    if (t->primitive.type != pcan::core::PrimitiveType::Plane || first[s].points * 100 <= pointCount) continue;
+    if (t->primitive.type != pcan::core::PrimitiveType::Plane || 100.0 * static_cast<double>(first[s].points) <= minSharePercent * static_cast<double>(pointCount)) {
+      continue;
+    }
     std::printf("| %s | %zu |", surfaceLabel(truth, first[s].instance).c_str(), first[s].points);
     for (const auto& [name, stats] : table) {
       std::printf(" %.2f / %.3f |", 100 * stats[s].within10Deg, 100 * stats[s].beyond60Deg);
@@ -99,6 +105,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> external;
   bool surfaces = false;
   std::string only;
+  double minSharePercent = 1.0;
   for (int i = 2; i < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--surfaces") {
@@ -110,6 +117,7 @@ int main(int argc, char** argv) {
     const std::string value = argv[i + 1];
     if (flag == "--k") k = std::stoi(value);
     if (flag == "--only") only = value;
+    if (flag == "--min-share") minSharePercent = std::stod(value);
     if (flag == "--min-radius") minRadius = std::stod(value);
     if (flag == "--normals") {
       const auto eq = value.find('=');
@@ -199,6 +207,6 @@ int main(int argc, char** argv) {
     printRow(name, 0.0, evaluate(c));
     if (surfaces) surfaceTable.emplace_back(name, bySurface(c));
   }
-  printSurfaces(truth.value().truth, surfaceTable, scans.cloud.pointCount());
+  printSurfaces(truth.value().truth, surfaceTable, scans.cloud.pointCount(), minSharePercent);
   return 0;
 }

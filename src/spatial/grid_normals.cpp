@@ -111,7 +111,9 @@ int widenToSpan(const core::PointCloud& cloud, const core::PanoramicMap& m, cons
 struct WindowFit {
   PlaneFit fit;
   int count = 0;
-  bool isDegenerate = false;  // near a pole, or the columns needed a stride beyond kMaxStride
+  // 0: fitted here; else refit over a k-d tree (near a pole, or the columns needed a stride beyond
+  // kMaxStride), where every thinning-th column of the row suffices (see thinPoleRows).
+  std::uint8_t thinning = 0;
 };
 
 struct WindowRequest {
@@ -128,6 +130,10 @@ constexpr int kMaxHalfWindow = 5;
 // the window, and its fits are noisy (5 % beyond 10 deg on a ceiling against 0.2 % for the same
 // points over a k-d tree, which takes every point within the floor).
 constexpr float kPoleCos = 0.25f;
+// Refit rows keep every few columns where they lie under an eighth of the minimum radius apart,
+// at most every 4th: the normals CPU time of a 5.8 M-point scan set grows by about 5 % instead of
+// 19 % with all kept, for 0.05 % fewer of the ceiling's normals within 10 deg (0.15 % at 8).
+constexpr float kMaxThinning = 4.0f;
 
 // Like k nearest neighbours, but the candidates come from the pixel window instead of a k-d tree:
 // nearest in 3D, so that a surface behind or in front (a depth jump) is left out.
@@ -139,7 +145,12 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   const Eigen::Vector3f beam = p - g.scanner;
   const float range = beam.norm();
   const float trueCosElevation = std::sqrt(std::max(0.0f, 1.0f - std::pow((g.toScan * beam).z() / range, 2.0f)));
-  if (w.mayFallBack && trueCosElevation < kPoleCos) return {PlaneFit{}, 0, true};
+  if (w.mayFallBack && trueCosElevation < kPoleCos) {
+    // Columns kept at most an eighth of the minimum radius apart.
+    const double spacing = std::max(1e-9, static_cast<double>(range * g.colStepRad * trueCosElevation));
+    const auto thinning = static_cast<float>(std::clamp(w.minimumRadius / (8 * spacing), 1.0, double{kMaxThinning}));
+    return {PlaneFit{}, 0, static_cast<std::uint8_t>(thinning)};
+  }
   const float cosElevation = std::max(trueCosElevation, std::sqrt(0.05f));
   auto stride = [&](int dr, int dc, float angular, int cap) {
     if (w.forcedStride > 0) return w.forcedStride;
@@ -153,7 +164,7 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));
   const int rowStride = stride(1, 0, range * g.rowStepRad, kMaxStride);
   const int colStride = stride(0, 1, range * g.colStepRad * cosElevation, columnCap);
-  const bool isDegenerate = w.mayFallBack && colStride > kMaxStride;
+  const std::uint8_t thinning = w.mayFallBack && colStride > kMaxStride ? 1 : 0;
 
   struct Candidate {
     float squaredDistance;
@@ -186,7 +197,7 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   for (std::size_t j = 0; j < count; ++j) {
     if (candidates[j].squaredDistance <= limit) acc.add(cloud.positions[static_cast<std::size_t>(candidates[j].id)]);
   }
-  return {acc.fit(), acc.count(), isDegenerate};
+  return {acc.fit(), acc.count(), thinning};
 }
 
 std::vector<GridView> gridViews(const core::Dataset& dataset) {
@@ -215,6 +226,36 @@ double estimateGridNoise(const core::Dataset& dataset) {
   return noiseFromResiduals(residuals);
 }
 
+namespace {
+
+// Of the pixels refit near a pole, those between every thinning-th column of their row take the
+// fit of the column before them (within half the minimum radius), so that the k-d tree is not
+// built over a cap many times denser than the rest of the scan. Returns (point, source) pairs;
+// the points marked get refit = 2 (left out of the tree), their sources refit = 1.
+std::vector<std::pair<std::size_t, std::size_t>> thinPoleRows(const core::Dataset& dataset, double minimumRadius,
+                                                              std::vector<std::uint8_t>& refit) {
+  const core::PointCloud& cloud = dataset.cloud;
+  auto isKept = [&](std::size_t i) { return refit[i] != 0 && cloud.col[i] % refit[i] == 0; };
+  std::vector<std::pair<std::size_t, std::size_t>> copies;
+  for (std::size_t i = 0; i < refit.size(); ++i) {
+    if (refit[i] <= 1 || isKept(i)) continue;
+    const core::PanoramicMap& m = dataset.maps[cloud.scanIndex[i]];
+    const std::uint32_t c0 = cloud.col[i] - cloud.col[i] % refit[i];
+    const std::int32_t source = m.pointIndex[std::uint64_t{cloud.row[i]} * m.cols + c0];
+    if (source == core::kInvalidPoint) continue;
+    const auto s = static_cast<std::size_t>(source);
+    if (!isKept(s)) continue;
+    const core::Vec3f& a = cloud.positions[i];
+    const core::Vec3f& b = cloud.positions[s];
+    if (Eigen::Vector3f(a.x - b.x, a.y - b.y, a.z - b.z).norm() <= 0.5 * minimumRadius) copies.emplace_back(i, s);
+  }
+  for (std::uint8_t& r : refit) r = r != 0 ? 1 : 0;
+  for (const auto& [i, source] : copies) refit[i] = 2;
+  return copies;
+}
+
+}  // namespace
+
 bool fitGridNormals(const core::Dataset& dataset, const GridParameters& parameters, FittedNormals& out,
                     core::ProgressSink* progress) {
   const core::PointCloud& cloud = dataset.cloud;
@@ -235,15 +276,21 @@ bool fitGridNormals(const core::Dataset& dataset, const GridParameters& paramete
       out.normals[i] = {w.fit.normal.x(), w.fit.normal.y(), w.fit.normal.z()};
       out.curvature[i] = w.fit.curvature;
       out.poorFit[i] = w.fit.valid ? 0 : 1;
-      refit[i] = w.isDegenerate ? 1 : 0;
-      count += refit[i];
+      refit[i] = w.thinning;
+      count += w.thinning != 0 ? 1 : 0;
     }
     refitCount += count;
   });
   if (!done) return false;
   if (refitCount == 0) return true;
+  const auto copies = thinPoleRows(dataset, parameters.minimumRadius, refit);
   const TreeParameters tree{static_cast<int>(parameters.nearest), 0.0, parameters.minimumRadius, 64};
   refitOverTree(cloud, refit, tree, 2 * parameters.minimumRadius, out);
+  for (const auto& [i, source] : copies) {
+    out.normals[i] = out.normals[source];
+    out.curvature[i] = out.curvature[source];
+    out.poorFit[i] = out.poorFit[source];
+  }
   return true;
 }
 

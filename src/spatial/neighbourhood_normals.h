@@ -41,9 +41,10 @@ struct TreeParameters {
   int maxNeighbours = 64;
 };
 
-// Refits the points marked in `refit` (1) over a k-d tree of the points near them: those inside
-// the bounding box of each scan's marked points, grown by marginM, from every scan. Used where the
-// scan grid's window degenerates (near the poles). Leaves the other points' entries as they are.
+// Refits the points marked 1 in `refit` over a k-d tree of the points near them: those inside the
+// bounding box of each scan's marked points, grown by marginM, from every scan, except those
+// marked 2 (whose fit the caller copies from a nearby point). Used where the scan grid's window
+// degenerates (near the poles). Leaves the other points' entries as they are.
 void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> refit, const TreeParameters& parameters,
                    double marginM, FittedNormals& out);
 

@@ -98,7 +98,7 @@ void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> 
   // most of the cloud.
   std::vector<Eigen::AlignedBox3f> boxes;
   for (std::size_t i = 0; i < refit.size(); ++i) {
-    if (!refit[i]) continue;
+    if (refit[i] != 1) continue;
     const std::size_t scan = cloud.hasScanGrid() ? cloud.scanIndex[i] : 0;
     if (scan >= boxes.size()) boxes.resize(scan + 1);
     const core::Vec3f& p = cloud.positions[i];
@@ -108,24 +108,29 @@ void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> 
   for (auto& b : boxes) {
     if (!b.isEmpty()) b = Eigen::AlignedBox3f(b.min() - margin, b.max() + margin);
   }
+  std::vector<std::uint8_t> isNear(cloud.pointCount(), 0);
+  forEachBlock(cloud.pointCount(), 1 << 16, nullptr, "", 0, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const core::Vec3f& p = cloud.positions[i];
+      const Eigen::Vector3f q(p.x, p.y, p.z);
+      isNear[i] = refit[i] != 2 && std::any_of(boxes.begin(), boxes.end(), [&](const Eigen::AlignedBox3f& b) {
+                    return !b.isEmpty() && b.contains(q);
+                  });
+    }
+  });
   core::PointCloud near;
   std::vector<std::uint32_t> ids;
   for (std::size_t i = 0; i < cloud.pointCount(); ++i) {
-    const core::Vec3f& p = cloud.positions[i];
-    const Eigen::Vector3f q(p.x, p.y, p.z);
-    for (const auto& b : boxes) {
-      if (b.isEmpty() || !b.contains(q)) continue;
-      near.positions.push_back(p);
-      ids.push_back(static_cast<std::uint32_t>(i));
-      break;
-    }
+    if (!isNear[i]) continue;
+    near.positions.push_back(cloud.positions[i]);
+    ids.push_back(static_cast<std::uint32_t>(i));
   }
   if (ids.empty()) return;
   const KdTree tree(near);
   FittedNormals fitted;
   if (!fitTreeNormals(near, tree, parameters, fitted, nullptr)) return;
   for (std::size_t j = 0; j < ids.size(); ++j) {
-    if (!refit[ids[j]]) continue;
+    if (refit[ids[j]] != 1) continue;
     out.normals[ids[j]] = fitted.normals[j];
     out.curvature[ids[j]] = fitted.curvature[j];
     out.poorFit[ids[j]] = fitted.poorFit[j];

@@ -82,12 +82,14 @@ float axisSpacing(const core::PointCloud& cloud, const core::PanoramicMap& m, in
 }
 
 // Doubles `stride` along (dr, dc) until the window's end pixels (half strides away) lie at least
-// kSpanShare x the minimum radius from the point, up to `cap`. Near the poles (elevation near
-// +-90 deg) all columns of a row meet at one spot: a row's pixels are far closer together than the
+// kSpanShare x the minimum radius from the point, up to `cap`. Toward the poles (elevation near
+// +-90 deg) all columns of a row meet at one spot: a row's pixels lie far closer together than the
 // noise, which inflates the measured spacing, so the window would shrink to a sliver of nearly
 // collinear points; there the column stride grows until the window's rows are whole arcs (or
-// rings) around the pole. End pixels beyond twice the radius (a depth jump) or invalid ones stop it.
+// rings) around the pole. Used for columns above kWidenCos only. End pixels beyond twice the
+// radius (a depth jump) or invalid ones stop it.
 constexpr double kSpanShare = 0.75;
+constexpr float kWidenCos = 0.5f;  // only above 60 deg of elevation, where a row's pixels crowd
 
 int widenToSpan(const core::PointCloud& cloud, const core::PanoramicMap& m, const Eigen::Vector3f& p, int r, int c,
                 int dr, int dc, int half, double minimumRadius, int stride, int cap) {
@@ -158,7 +160,7 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
     const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
     const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
     const int s = std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
-    return widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
+    return dc == 0 || trueCosElevation >= kWidenCos ? s : widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
   };
   // Columns may spread evenly over a whole row (a ring around the pole), rows up to kMaxStride.
   const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));

@@ -133,7 +133,7 @@ constexpr int kMaxHalfWindow = 5;
 // points over a k-d tree, which takes every point within the floor).
 constexpr float kPoleCos = 0.25f;
 // Refit rows keep every few columns where they lie under an eighth of the minimum radius apart,
-// at most every 4th: the normals CPU time of a 5.8 M-point scan set grows by about 5 % instead of
+// at most every 4th: the normals CPU time of a 5.8 M-point scan set grows by about 2 % instead of
 // 19 % with all kept, for 0.05 % fewer of the ceiling's normals within 10 deg (0.15 % at 8).
 constexpr float kMaxThinning = 4.0f;
 
@@ -160,7 +160,8 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
     const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
     const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
     const int s = std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
-    return dc == 0 || trueCosElevation >= kWidenCos ? s : widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
+    if (dc == 0 || trueCosElevation >= kWidenCos) return s;
+    return widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
   };
   // Columns may spread evenly over a whole row (a ring around the pole), rows up to kMaxStride.
   const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));

@@ -162,6 +162,7 @@ void printFits(const SegmentOptions& o, const segmentation::FitReport& r) {
     for (std::size_t k = 0; k < 10; ++k) s += (k ? "," : "") + io::jsonNumber(r.quadric.coefficients[k]);
     s += "],\"meanSquaredError\":" + io::jsonNumber(r.quadric.meanSquaredErrorM2) + "},\"recommended\":";
     s += r.recommended ? io::jsonString(core::primitiveTypeName(*r.recommended)) : std::string("null");
+    s += r.whyNoRecommendation ? ",\"whyNoRecommendation\":" + io::jsonString(*r.whyNoRecommendation) : std::string();
     s += "}\n";
     std::fputs(s.c_str(), stdout);
     return;
@@ -185,6 +186,7 @@ void printFits(const SegmentOptions& o, const segmentation::FitReport& r) {
   std::printf("%-9s %9s %14.5f  (Taubin, ten coefficients with --json)\n", "quadric", "all",
               std::sqrt(r.quadric.meanSquaredErrorM2));
   std::printf("%zu points, noise %.4f m, epsilon %.4f m\n", r.selection.size(), r.noiseM, r.epsilonM);
+  if (r.whyNoRecommendation) std::printf("no recommendation: %s\n", r.whyNoRecommendation->c_str());
 }
 
 // A group by id or by name; a name several groups share is refused with their ids.

@@ -1,4 +1,5 @@
 add_library(pcan_segmentation
+  cylinder_seed.cpp
   efficient_ransac.cpp
   plane_detection.cpp
   result_groups.cpp

@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <string>
 
 #include "core/primitive_geometry.h"
+#include "segmentation/cylinder_seed.h"
 #include "segmentation/efficient_ransac.h"
 #include "segmentation/primitive_refit.h"
 #include "spatial/kd_tree.h"
@@ -156,6 +159,64 @@ void refine(ShapeFit& fit, std::vector<std::uint32_t>& members, const std::vecto
   }
 }
 
+// The members a shape ends with: `fit.primitive` refined from `members` (refine()), then its
+// coverage, error, inliers (as point ids) and every selected point's distance.
+void finish(ShapeFit& fit, std::vector<std::uint32_t> members, const std::vector<Eigen::Vector3d>& global,
+            const std::vector<std::uint32_t>& selection, double epsilon) {
+  refine(fit, members, global, epsilon);
+  const std::size_t n = global.size();
+  fit.coverage = static_cast<double>(members.size()) / static_cast<double>(n);
+  fit.distances.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    fit.distances[i] = static_cast<float>(std::abs(core::primitiveSignedDistance(fit.primitive, global[i])));
+  }
+  double sum = 0;
+  fit.inliers.clear();
+  for (std::uint32_t m : members) {
+    sum += double{fit.distances[m]} * fit.distances[m];
+    fit.inliers.push_back(selection[m]);
+  }
+  fit.meanSquaredErrorM2 = members.empty() ? 0 : sum / static_cast<double>(members.size());
+  std::sort(fit.inliers.begin(), fit.inliers.end());
+}
+
+// The cylinder seeded without normals (cylinder_seed.h), where it covers more than RANSAC's, or
+// as much with a smaller error: RANSAC's candidates all miss a part a few point spacings across.
+void tryCylinderSeed(ShapeFit& fit, const std::vector<Eigen::Vector3d>& global,
+                     const std::vector<std::uint32_t>& selection, double epsilon) {
+  const auto seed = detail::seedCylinder(global);
+  if (!seed) return;
+  ShapeFit seeded;
+  seeded.type = core::PrimitiveType::Cylinder;
+  seeded.primitive = *seed;
+  seeded.found = true;
+  std::vector<std::uint32_t> members;
+  for (std::size_t i = 0; i < global.size(); ++i) {
+    if (std::abs(core::primitiveSignedDistance(*seed, global[i])) <= epsilon) members.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (members.size() < 10) return;
+  finish(seeded, std::move(members), global, selection, epsilon);
+  const bool better = seeded.coverage > fit.coverage ||
+                      (seeded.coverage == fit.coverage && seeded.meanSquaredErrorM2 < fit.meanSquaredErrorM2);
+  if (!fit.found || better) fit = std::move(seeded);
+}
+
+// Why the points cannot show which primitive they are, measured from them alone: fewer than 20,
+// or fewer than 2.5 point spacings across (the width of an even strip with the points' variance
+// across their longest direction, over the median distance to the nearest point): a chair leg
+// 3 cm thick seen two points wide fits a plane and cylinders of any radius alike (at 1.6 to 2.1
+// spacings the simulated legs' radii came out 40 % to 100 % off; from 2.6 on within 3 mm).
+std::optional<std::string> whyTooThin(const std::vector<Eigen::Vector3d>& global, double spacing) {
+  if (global.size() < 20) return "fewer than 20 points";
+  const double across = std::sqrt(12 * detail::principalSpread(global).variancesM2[1]);
+  if (across < 2.5 * spacing) {
+    char why[96];
+    std::snprintf(why, sizeof why, "%.1f point spacings across (fewer than 2.5)", across / spacing);
+    return std::string(why);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 const ShapeFit* FitReport::fit(core::PrimitiveType type) const {
@@ -227,24 +288,16 @@ core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const
         fit.found = true;
       }
     }
-    if (fit.found) {
-      refine(fit, bestMembers, global, report.epsilonM);
-      fit.coverage = static_cast<double>(bestMembers.size()) / static_cast<double>(n);
-      fit.distances.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        fit.distances[i] = static_cast<float>(std::abs(core::primitiveSignedDistance(fit.primitive, global[i])));
-      }
-      double sum = 0;
-      for (std::uint32_t m : bestMembers) {
-        sum += double{fit.distances[m]} * fit.distances[m];
-        fit.inliers.push_back(report.selection[m]);
-      }
-      fit.meanSquaredErrorM2 = bestMembers.empty() ? 0 : sum / static_cast<double>(bestMembers.size());
-      std::sort(fit.inliers.begin(), fit.inliers.end());
-    }
+    if (fit.found) finish(fit, std::move(bestMembers), global, report.selection, report.epsilonM);
+    if (fit.type == core::PrimitiveType::Cylinder) tryCylinderSeed(fit, global, report.selection, report.epsilonM);
     report.fits.push_back(std::move(fit));
   }
   report.quadric = fitQuadric(global);
+  report.whyNoRecommendation = whyTooThin(global, spacing);
+  if (report.whyNoRecommendation) {
+    core::reportProgress(progress, 1.0, "fitting shapes: done");
+    return report;
+  }
   double bestCoverage = 0, lowestError = std::numeric_limits<double>::infinity();
   for (const ShapeFit& f : report.fits) bestCoverage = std::max(bestCoverage, f.coverage);
   const auto acceptable = [&](const ShapeFit& f) {

@@ -17,12 +17,18 @@
 // epsilon is 3 noise widths (at least 0.2 % of the selection's size), the cluster epsilon 4
 // point spacings, the minimum 10 % of the selected points. After RANSAC each shape is refitted
 // by least squares and its inliers are the points within epsilon of it, whatever their
-// estimated normals (wrong by 30 degrees and more on parts a few point spacings across). A general quadric (quadric_fit.h) is fitted to the whole selection as a sixth
-// option. Needs normals.
+// estimated normals (wrong by 30 degrees and more on parts a few point spacings across). Those
+// normals also make every RANSAC cylinder miss such a part (a table leg 6 cm thick called a
+// plane), so a cylinder seeded without normals (the points' principal axis and a circle fit,
+// refined: cylinder_seed.h) replaces RANSAC's where it covers more. Nothing is recommended, and
+// `whyNoRecommendation` says why, where the points are too few (under 20) or too thin (under 2.5
+// point spacings across their longest direction) to tell the types apart. A general quadric
+// (quadric_fit.h) is fitted to the whole selection as a sixth option. Needs normals.
 
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -57,6 +63,10 @@ struct FitReport {
   std::vector<std::uint32_t> selection;  // sorted, what `distances` follow
   std::vector<ShapeFit> fits;            // plane, sphere, cylinder, cone, torus
   std::optional<core::PrimitiveType> recommended;
+  // Set where the points are too few or too thin to tell the types apart (then nothing is
+  // recommended, the fits are still reported): "fewer than 20 points", "2.4 point spacings across
+  // (fewer than 3)".
+  std::optional<std::string> whyNoRecommendation;
   QuadricFit quadric;  // the sixth option, over the whole selection (not recommended: it fits clutter too)
   double epsilonM = 0, clusterEpsilonM = 0, noiseM = 0;
   std::size_t minPoints = 0;

@@ -306,8 +306,12 @@ core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const
   for (const ShapeFit& f : report.fits) {
     if (acceptable(f)) lowestError = std::min(lowestError, f.meanSquaredErrorM2);
   }
-  for (const ShapeFit& f : report.fits) {  // the simplest within 10 % of the lowest error
-    if (acceptable(f) && f.meanSquaredErrorM2 <= 1.1 * lowestError) {
+  // The simplest within 10 % of the lowest error, or within two standard deviations of a mean of
+  // n squared Gaussian residuals, 2 sqrt(2 / n), where that is more: on a flat patch of 22 points
+  // a cylinder's extra parameters buy it 20 % less error.
+  const double margin = std::max(0.1, 2 * std::sqrt(2.0 / static_cast<double>(n)));
+  for (const ShapeFit& f : report.fits) {
+    if (acceptable(f) && f.meanSquaredErrorM2 <= (1 + margin) * lowestError) {
       report.recommended = f.type;
       break;
     }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -119,15 +120,17 @@ TEST(ShapeFitting, RecommendsTheRightTypeWithParametersWithinTwoPercent) {
   EXPECT_EQ(tested, 6);  // the ball, the column, the pipe, the lamp shade and both rings
 }
 
-// The room scanned three times at 300 x 600, where ring 2 holds 100 points and the chair legs
-// 60 to 400, as in issue 12's report (97 points on ring 2).
-const selection::test::SimulatedRoom& smallRoom() {
-  static const selection::test::SimulatedRoom r(3, 300, 600, true);
-  return r;
+// The room of simulator seed `seed` scanned three times at 300 x 600, where ring 2 holds 100
+// points, the table legs 50 to 250 and the chair legs 10 to 70, as in issue 12's reports (97
+// points on ring 2 of seed 1; seed 7's table leg 16 and chair leg 31 called planes).
+const selection::test::SimulatedRoom& smallRoom(std::uint64_t seed) {
+  static std::map<std::uint64_t, std::unique_ptr<selection::test::SimulatedRoom>> rooms;
+  auto& r = rooms[seed];
+  if (!r) r = std::make_unique<selection::test::SimulatedRoom>(3, 300, 600, true, seed);
+  return *r;
 }
 
-Eigen::Vector3d globalOf(std::uint32_t i) {
-  const auto& c = smallRoom().dataset.cloud;
+Eigen::Vector3d globalOf(const core::PointCloud& c, std::uint32_t i) {
   return c.origin + Eigen::Vector3d(c.positions[i].x, c.positions[i].y, c.positions[i].z);
 }
 
@@ -139,53 +142,27 @@ core::PrimitiveType trueType(const simulation::SurfaceShape& shape) {
   return core::PrimitiveType::Plane;
 }
 
-// Whether the points can show their surface's type, judged against the truth: not when they lie
-// on a line (one scan column down a board's edge) or span fewer than 4 point spacings across (a
-// chair leg 3 cm thick seen from 3 m, two points wide); not for a curved surface whose true shape
-// under them (each point moved onto it) is within 2 noise widths of a plane (a sliver of its
-// arc); nor for a curved part under 10 cm across whose estimated normals are off by more than
-// 30 degrees (median), since RANSAC draws its shapes from those normals (normal estimation's
-// limit, not the fit's). What is left of the room is tested.
-std::optional<std::string> whyUntestable(const std::vector<std::uint32_t>& ids, const simulation::SurfaceShape& shape,
-                                         double noiseM) {
-  const core::Primitive truth = simulation::primitiveOf(shape);
-  const auto spread = [&](bool ontoTruth) {  // eigenvalues of the points' scatter, ascending
-    std::vector<Eigen::Vector3d> points;
-    for (std::uint32_t i : ids) {
-      const Eigen::Vector3d p = globalOf(i);
-      points.push_back(ontoTruth ? Eigen::Vector3d(p - core::primitiveSignedDistance(truth, p) * core::primitiveNormalAt(truth, p)) : p);
-    }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : points) mean += p / static_cast<double>(points.size());
-    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-    for (const auto& p : points) c += (p - mean) * (p - mean).transpose() / static_cast<double>(points.size());
-    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvalues().cwiseMax(0.0).eval();
-  };
-  const auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  const double across = std::sqrt(12 * spread(false)[1]);  // the width of an even strip
-  if (across < 0.02) return "its points lie on a line";
-  if (ids.size() < 5000) {
-    std::vector<double> nearest;  // by brute force
-    for (std::uint32_t i : ids) {
-      double d = std::numeric_limits<double>::infinity();
-      for (std::uint32_t j : ids) d = i == j ? d : std::min(d, (globalOf(i) - globalOf(j)).norm());
-      nearest.push_back(d);
-    }
-    if (across < 4 * median(nearest)) return "fewer than 4 point spacings across";
-  }
-  if (truth.type == core::PrimitiveType::Plane) return std::nullopt;
-  if (std::sqrt(spread(true)[0]) < 2 * noiseM) return "its true surface there is within 2 noise widths of a plane";
-  std::vector<double> off;
+// The selection's width in point spacings, by brute force from its points alone (fitShapes'
+// rule, shape_fitting.h): the width of an even strip with the points' variance across their
+// longest direction, sqrt(12 x the middle eigenvalue of their scatter), over the median distance
+// from a point to its nearest other.
+double spacingsAcross(const core::PointCloud& c, const std::vector<std::uint32_t>& ids) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : ids) mean += globalOf(c, i) / static_cast<double>(ids.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (std::uint32_t i : ids) {
-    const core::Vec3f& n = smallRoom().dataset.cloud.normals[i];
-    const double c = std::abs(core::primitiveNormalAt(truth, globalOf(i)).dot(Eigen::Vector3d(n.x, n.y, n.z)));
-    off.push_back(std::acos(std::min(1.0, c)) * 180 / std::numbers::pi);
+    const Eigen::Vector3d d = globalOf(c, i) - mean;
+    scatter += d * d.transpose() / static_cast<double>(ids.size());
   }
-  if (across < 0.1 && median(off) > 30) return "its estimated normals are off by " + std::to_string(median(off)) + " degrees";
-  return std::nullopt;
+  const double across = std::sqrt(12 * std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues()[1]));
+  std::vector<double> nearest;
+  for (std::uint32_t i : ids) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::uint32_t j : ids) d = i == j ? d : std::min(d, (globalOf(c, i) - globalOf(c, j)).norm());
+    nearest.push_back(d);
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
+  return across / nearest[nearest.size() / 2];
 }
 
 // The fitted parameters against the truth: within 2 % or the scanner's noise, whichever is larger
@@ -225,52 +202,71 @@ void expectNearTruth(const core::Primitive& fit, const simulation::SurfaceShape&
   }
 }
 
-// Issue 12: every primitive surface of the room, large and small (an exact selection of its
-// points, an even subset of at most 20 000 of them), is recommended as its true type with its
-// parameters near the truth. At this size ring 2 holds 100 points: its local plane fits put the
-// noise at 16 mm (true 3 mm along the ray), and it was recommended as a cone, table and chair
-// legs as planes.
+// Issue 12: every surface of three rooms, large and small, each selected exactly (an even subset
+// of at most 4 000 of its points), is recommended as its true type with its parameters near the
+// truth, or, only where its points are too thin to tell (under 20, or under 2.5 point spacings
+// across, measured here by brute force; a margin of 5 % either side of 2.5 goes both ways), not
+// recommended, with the reason. Never a wrong type. Before: ring 2 was a cone (local plane fits
+// put its noise at 16 mm); table legs 6 cm thick were planes, toruses, cones or cylinders of half
+// their radius, chair legs planes, because every RANSAC cylinder came from normals 30 to 60
+// degrees off.
 TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
-  const auto& r = smallRoom();
   constexpr double kNoiseM = 0.003;  // the simulator's range noise
-  std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
-  for (std::uint32_t i = 0; i < r.instanceOfPoint.size(); ++i) pointsOf[r.instanceOfPoint[i]].push_back(i);
-  int tested = 0, curved = 0;
-  bool ringTwoTested = false;
-  for (const auto& surface : r.scene.surfaces()) {
-    const std::vector<std::uint32_t>& all = pointsOf[surface.instanceId];
-    const core::PrimitiveType type = trueType(surface.shape);
-    const std::string name = std::to_string(surface.instanceId) + " " + surface.objectName + " " +
-                             std::string(core::primitiveTypeName(type));
-    if (all.size() < 50) continue;
-    if (const auto why = whyUntestable(all, surface.shape, kNoiseM)) {
-      std::printf("%-22s %6zu points: not tested, %s\n", name.c_str(), all.size(), why->c_str());
-      continue;
-    }
-    std::vector<std::uint32_t> selection;
-    const std::size_t step = (all.size() + 19999) / 20000;
-    for (std::size_t k = 0; k < all.size(); k += step) selection.push_back(all[k]);
-    auto report = fitShapes(r.dataset.cloud, selection);
-    ASSERT_TRUE(report.ok()) << report.error().describe();
-    const FitReport& f = report.value();
-    std::printf("%-22s %6zu points, noise %.4f: ", name.c_str(), selection.size(), f.noiseM);
-    for (const ShapeFit& s : f.fits) {
-      std::printf("%c %.2f/%.1f ", core::primitiveTypeName(s.type)[0], s.coverage, 1000 * std::sqrt(s.meanSquaredErrorM2));
-    }
-    std::printf("-> %s\n", f.recommended ? std::string(core::primitiveTypeName(*f.recommended)).c_str() : "none");
-    ++tested;
-    curved += type != core::PrimitiveType::Plane;
-    ringTwoTested = ringTwoTested || surface.objectName == "ring 2";
-    EXPECT_TRUE(f.recommended && *f.recommended == type) << name;
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (std::uint32_t i : selection) centroid += globalOf(i) / static_cast<double>(selection.size());
-    if (const ShapeFit* fit = f.fit(type); fit && fit->found) {
-      expectNearTruth(fit->primitive, surface.shape, centroid, kNoiseM, name);
+  int tested = 0, curved = 0, tableLegs = 0, chairLegs = 0, tooThin = 0;
+  for (const std::uint64_t seed : {1, 7, 3}) {
+    const auto& r = smallRoom(seed);
+    const core::PointCloud& cloud = r.dataset.cloud;
+    std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
+    for (std::uint32_t i = 0; i < r.instanceOfPoint.size(); ++i) pointsOf[r.instanceOfPoint[i]].push_back(i);
+    for (const auto& surface : r.scene.surfaces()) {
+      const std::vector<std::uint32_t>& all = pointsOf[surface.instanceId];
+      const core::PrimitiveType type = trueType(surface.shape);
+      const std::string name = "seed " + std::to_string(seed) + " " + std::to_string(surface.instanceId) + " " +
+                               surface.objectName + " " + std::string(core::primitiveTypeName(type));
+      if (all.size() < 10) continue;  // fitShapes refuses
+      std::vector<std::uint32_t> selection;
+      const std::size_t step = (all.size() + 3999) / 4000;
+      for (std::size_t k = 0; k < all.size(); k += step) selection.push_back(all[k]);
+      auto report = fitShapes(cloud, selection);
+      ASSERT_TRUE(report.ok()) << report.error().describe();
+      const FitReport& f = report.value();
+      const double across = spacingsAcross(cloud, selection);
+      std::printf("%-30s %6zu points, %5.1f spacings across, noise %.4f: ", name.c_str(), selection.size(),
+                  std::min(across, 999.0), f.noiseM);
+      for (const ShapeFit& s : f.fits) {
+        std::printf("%c %.2f/%.1f ", core::primitiveTypeName(s.type)[0], s.coverage,
+                    1000 * std::sqrt(s.meanSquaredErrorM2));
+      }
+      std::printf("-> %s\n", f.recommended ? std::string(core::primitiveTypeName(*f.recommended)).c_str()
+                                           : f.whyNoRecommendation.value_or("none").c_str());
+      if (f.recommended) {
+        EXPECT_EQ(*f.recommended, type) << name;  // never a wrong type
+      }
+      const bool thin = selection.size() < 20 || across < 2.5 * 0.95, wide = selection.size() >= 20 && across > 2.5 * 1.05;
+      if (!f.recommended) {
+        EXPECT_TRUE(f.whyNoRecommendation) << name;
+        EXPECT_FALSE(wide) << name << ": " << across << " point spacings across";
+        ++tooThin;
+        continue;
+      }
+      EXPECT_FALSE(thin) << name << ": recommended at " << across << " point spacings across";
+      ++tested;
+      curved += type != core::PrimitiveType::Plane;
+      tableLegs += surface.className == "table" && type == core::PrimitiveType::Cylinder;
+      chairLegs += surface.className == "chair" && type == core::PrimitiveType::Cylinder;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (std::uint32_t i : selection) centroid += globalOf(cloud, i) / static_cast<double>(selection.size());
+      if (const ShapeFit* fit = f.fit(type); fit && fit->found) {
+        expectNearTruth(fit->primitive, surface.shape, centroid, kNoiseM, name);
+      }
     }
   }
-  EXPECT_GE(curved, 7);  // the ball, the column, the pipe, the lamp shade, both rings, a table leg
-  EXPECT_GE(tested, 30);
-  EXPECT_TRUE(ringTwoTested);
+  std::printf("%d recommended (%d curved: %d table legs, %d chair legs), %d too thin\n", tested, curved, tableLegs,
+              chairLegs, tooThin);
+  EXPECT_GE(tableLegs, 8);   // of 12; the rest are 2 point spacings across
+  EXPECT_GE(chairLegs, 5);   // of 36; most are one to two columns of points
+  EXPECT_GE(curved, 18 + 13);  // the ball, column, pipe, lamp shade and both rings of each room, and the legs
+  EXPECT_GE(tested, 3 * 30);
 }
 
 // Accepting a fit: a group of its inliers with the primitive; the group it was fitted on keeps

@@ -21,11 +21,14 @@ struct SimulatedRoom {
   std::vector<std::string> classOfPoint;
   std::vector<std::string> objectOfPoint;  // "chair 2": the piece its surface belongs to
 
-  SimulatedRoom(int scans, std::uint32_t rows, std::uint32_t cols, bool normals) {
+  // seed: as `pcannotate simulate --seed` (furniture jitter, scanner placement and noise).
+  SimulatedRoom(int scans, std::uint32_t rows, std::uint32_t cols, bool normals, std::uint64_t seed = 1)
+      : scene(simulation::makeFurnishedRoom(seed)) {
     simulation::ScanSettings s;
     s.rows = rows;
     s.cols = cols;
-    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, 1), s);
+    s.seed = seed;
+    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, seed), s);
     std::map<std::uint32_t, std::string> classOf, objectOf;
     for (const auto& surface : scene.surfaces()) {
       classOf[surface.instanceId] = surface.className;

@@ -203,7 +203,7 @@ void expectNearTruth(const core::Primitive& fit, const simulation::SurfaceShape&
 }
 
 // Issue 12: every surface of three rooms, large and small, each selected exactly (an even subset
-// of at most 4 000 of its points), is recommended as its true type with its parameters near the
+// of at most 1 500 of its points), is recommended as its true type with its parameters near the
 // truth, or, only where its points are too thin to tell (under 20, or under 2.5 point spacings
 // across, measured here by brute force; a margin of 5 % either side of 2.5 goes both ways), not
 // recommended, with the reason. Never a wrong type. Before: ring 2 was a cone (local plane fits
@@ -225,7 +225,7 @@ TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
                                surface.objectName + " " + std::string(core::primitiveTypeName(type));
       if (all.size() < 10) continue;  // fitShapes refuses
       std::vector<std::uint32_t> selection;
-      const std::size_t step = (all.size() + 3999) / 4000;
+      const std::size_t step = (all.size() + 1499) / 1500;
       for (std::size_t k = 0; k < all.size(); k += step) selection.push_back(all[k]);
       auto report = fitShapes(cloud, selection);
       ASSERT_TRUE(report.ok()) << report.error().describe();
@@ -263,10 +263,10 @@ TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
   }
   std::printf("%d recommended (%d curved: %d table legs, %d chair legs), %d too thin\n", tested, curved, tableLegs,
               chairLegs, tooThin);
-  EXPECT_GE(tableLegs, 8);   // of 12; the rest are 2 point spacings across
-  EXPECT_GE(chairLegs, 5);   // of 36; most are one to two columns of points
-  EXPECT_GE(curved, 18 + 13);  // the ball, column, pipe, lamp shade and both rings of each room, and the legs
-  EXPECT_GE(tested, 3 * 30);
+  EXPECT_GE(tableLegs, 9);     // of 12; the other 3 are 2 point spacings across
+  EXPECT_GE(chairLegs, 6);     // of 48; the others are one or two columns of points, or under 20
+  EXPECT_GE(curved, 18 + 15);  // the ball, column, pipe, lamp shade and both rings of each room, and the legs
+  EXPECT_GE(tested, 120);
 }
 
 // Accepting a fit: a group of its inliers with the primitive; the group it was fitted on keeps

@@ -6,8 +6,9 @@
 // is kept. Each type reports its coverage (inliers / selection), the mean squared distance of its
 // inliers to the surface, its parameters and every selected point's distance (for colouring).
 // Recommended: among the types covering at least minCoverage and at least 60 % of the best
-// coverage, the simplest (in the order above) whose error is within 10 % of the lowest: a torus
-// can imitate a cylinder, but the cylinder is the answer.
+// coverage, the simplest (in the order above) whose error is within 10 % of the lowest, or within
+// 2 sqrt(2 / n) on a selection of n < 800 points (the spread of a mean of n squared residuals): a
+// torus can imitate a cylinder, but the cylinder is the answer.
 //
 // Parameters default from the selection itself, not from the whole cloud (thesis 7.1 found CGAL's
 // global defaults poor on a rough selection): the noise is measured (over a sample of points,

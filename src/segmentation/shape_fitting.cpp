@@ -184,7 +184,10 @@ void finish(ShapeFit& fit, std::vector<std::uint32_t> members, const std::vector
 // as much with a smaller error: RANSAC's candidates all miss a part a few point spacings across.
 void tryCylinderSeed(ShapeFit& fit, const std::vector<Eigen::Vector3d>& global,
                      const std::vector<std::uint32_t>& selection, double epsilon) {
-  const auto seed = detail::seedCylinder(global);
+  std::vector<Eigen::Vector3d> subset;  // an even 3 000 at most, as refine() takes
+  const std::size_t step = std::max<std::size_t>(1, global.size() / 3000);
+  for (std::size_t k = 0; k < global.size(); k += step) subset.push_back(global[k]);
+  const auto seed = detail::seedCylinder(subset);
   if (!seed) return;
   ShapeFit seeded;
   seeded.type = core::PrimitiveType::Cylinder;

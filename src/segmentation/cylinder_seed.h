@@ -16,7 +16,7 @@ namespace pcan::segmentation::detail {
 
 struct PrincipalSpread {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns: the scatter's eigenvectors, ascending
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();     // columns: the scatter's eigenvectors, ascending
   Eigen::Vector3d variancesM2 = Eigen::Vector3d::Zero();  // their eigenvalues, ascending
 };
 

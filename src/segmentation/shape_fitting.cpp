@@ -195,7 +195,9 @@ void tryCylinderSeed(ShapeFit& fit, const std::vector<Eigen::Vector3d>& global,
   seeded.found = true;
   std::vector<std::uint32_t> members;
   for (std::size_t i = 0; i < global.size(); ++i) {
-    if (std::abs(core::primitiveSignedDistance(*seed, global[i])) <= epsilon) members.push_back(static_cast<std::uint32_t>(i));
+    if (std::abs(core::primitiveSignedDistance(*seed, global[i])) <= epsilon) {
+      members.push_back(static_cast<std::uint32_t>(i));
+    }
   }
   if (members.size() < 10) return;
   finish(seeded, std::move(members), global, selection, epsilon);

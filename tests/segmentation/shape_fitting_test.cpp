@@ -154,7 +154,8 @@ double spacingsAcross(const core::PointCloud& c, const std::vector<std::uint32_t
     const Eigen::Vector3d d = globalOf(c, i) - mean;
     scatter += d * d.transpose() / static_cast<double>(ids.size());
   }
-  const double across = std::sqrt(12 * std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues()[1]));
+  const double middle = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues()[1];
+  const double across = std::sqrt(12 * std::max(0.0, middle));
   std::vector<double> nearest;
   for (std::uint32_t i : ids) {
     double d = std::numeric_limits<double>::infinity();
@@ -242,7 +243,8 @@ TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
       if (f.recommended) {
         EXPECT_EQ(*f.recommended, type) << name;  // never a wrong type
       }
-      const bool thin = selection.size() < 20 || across < 2.5 * 0.95, wide = selection.size() >= 20 && across > 2.5 * 1.05;
+      const bool thin = selection.size() < 20 || across < 2.5 * 0.95;
+      const bool wide = selection.size() >= 20 && across > 2.5 * 1.05;
       if (!f.recommended) {
         EXPECT_TRUE(f.whyNoRecommendation) << name;
         EXPECT_FALSE(wide) << name << ": " << across << " point spacings across";
@@ -264,7 +266,7 @@ TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
   std::printf("%d recommended (%d curved: %d table legs, %d chair legs), %d too thin\n", tested, curved, tableLegs,
               chairLegs, tooThin);
   EXPECT_GE(tableLegs, 9);     // of 12; the other 3 are 2 point spacings across
-  EXPECT_GE(chairLegs, 6);     // of 48; the others are one or two columns of points, or under 20
+  EXPECT_GE(chairLegs, 6);     // of 36; the others are one or two columns of points, or under 20
   EXPECT_GE(curved, 18 + 15);  // the ball, column, pipe, lamp shade and both rings of each room, and the legs
   EXPECT_GE(tested, 120);
 }

@@ -65,8 +65,8 @@ struct FitReport {
   std::vector<ShapeFit> fits;            // plane, sphere, cylinder, cone, torus
   std::optional<core::PrimitiveType> recommended;
   // Set where the points are too few or too thin to tell the types apart (then nothing is
-  // recommended, the fits are still reported): "fewer than 20 points", "2.4 point spacings across
-  // (fewer than 3)".
+  // recommended, the fits are still reported): "fewer than 20 points", "1.8 point spacings across
+  // (fewer than 2.5)".
   std::optional<std::string> whyNoRecommendation;
   QuadricFit quadric;  // the sixth option, over the whole selection (not recommended: it fits clutter too)
   double epsilonM = 0, clusterEpsilonM = 0, noiseM = 0;

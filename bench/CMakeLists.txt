@@ -43,3 +43,7 @@ target_link_libraries(bench_annotation PRIVATE pcan_annotation benchmark::benchm
 add_executable(bench_segmentation bench_segmentation.cpp)
 target_link_libraries(bench_segmentation PRIVATE pcan_segmentation pcan_simulation pcan_spatial benchmark::benchmark
                       pcan_build_flags)
+
+# One-click object selection (smooth and cluster modes) on simulated rooms against their truth.
+add_executable(bench_one_click_quality one_click_quality.cpp)
+target_link_libraries(bench_one_click_quality PRIVATE pcan_selection pcan_simulation pcan_spatial pcan_build_flags)

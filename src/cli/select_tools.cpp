@@ -151,7 +151,7 @@ core::Result<ToolSelection> runObject(const SelectOptions& o, const core::Datase
   selection::SmoothGrowth growth;
   growth.maxAngleDeg = o.angle;
   growth.maxColourDistance = o.colourDistance;
-  auto r = selection::selectSmoothRegion(d.cloud, tree, o.point, growth);
+  auto r = selection::selectSmoothRegion(d.cloud, d.maps, tree, o.point, growth);
   if (!r) return r.error();
   return ToolSelection{std::move(r).value(), {}, 0};
 }
@@ -217,7 +217,7 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
       ->check(CLI::Range(0.0, 90.0));
   object->add_option("--colour-distance", o->colourDistance, "smooth: also keep neighbours' colours this close (RGB)")
       ->check(CLI::NonNegativeNumber);
-  object->add_option("--gap", o->gap, "cluster: largest gap inside an object, metres (0.05)")
+  object->add_option("--gap", o->gap, "cluster: largest gap inside an object, metres (0.05, at most 0.25)")
       ->check(CLI::PositiveNumber);
 
   CLI::App* complete = tool("complete", "Add the other scans' points on the same surface as the listed points");

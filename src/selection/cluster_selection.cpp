@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "selection/sort_ids.h"
@@ -22,17 +23,44 @@ core::Status checkInput(const core::PointCloud& cloud, std::size_t indexSize, st
   if (indexSize != n) {
     return core::makeError(core::ErrorCode::InvalidArgument, "the neighbour index was built over another cloud");
   }
-  if (!(o.toleranceM > 0) || !std::isfinite(o.toleranceM) || !(o.planeSearchRadiusM >= 0) ||
-      !std::isfinite(o.planeSearchRadiusM)) {
+  if (!(o.toleranceM > 0) || !(o.planeSearchRadiusM >= 0) || !std::isfinite(o.planeSearchRadiusM)) {
     return core::makeError(core::ErrorCode::InvalidArgument,
                            "cluster selection: the tolerance must be positive and the plane search radius finite");
+  }
+  // Each grown point looks at every point within the gap: beyond these, a click costs minutes.
+  if (o.toleranceM > kMaxToleranceM || o.maxGapM > kMaxGapM) {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "cluster selection: the gap is " + std::to_string(o.toleranceM) + " m and the sparse gap " +
+                               std::to_string(o.maxGapM) + " m; at most " + std::to_string(kMaxToleranceM) +
+                               " and " + std::to_string(kMaxGapM) + " m");
   }
   return {};
 }
 
+constexpr float kSupportAgreement = 0.94f;  // cos 20 degrees, as dominant_planes.h scores
+constexpr int kMaxPlaneSearches = 4;         // beyond the first: an object 4 search radii across
+
 Eigen::Vector3f at(const core::PointCloud& cloud, std::uint32_t i) {
   const core::Vec3f& p = cloud.positions[i];
   return {p.x, p.y, p.z};
+}
+
+Eigen::Vector3f normalOf(const core::PointCloud& cloud, std::uint32_t i) {
+  const core::Vec3f& n = cloud.normals[i];
+  return {n.x, n.y, n.z};
+}
+
+// The planes, among those with points on both sides, that the clicked object stands on: the click
+// lies on the side the plane faces (its normal faces the scanners that saw it), off the plane but
+// within supportHeightM. A ring lying on a table top is then apart from the table.
+std::vector<LocalPlane> supportingPlanes(const std::vector<LocalPlane>& others, const core::Vec3f& click,
+                                         const ClusterGrowth& o) {
+  std::vector<LocalPlane> supports;
+  for (const LocalPlane& p : others) {
+    const float height = p.distance(click);
+    if (height > o.planeSearch.distanceM && height <= o.supportHeightM) supports.push_back(p);
+  }
+  return supports;
 }
 
 // The growth of cluster_selection.h; forEachNeighbour(u, visit) calls visit(v) for u's points
@@ -42,13 +70,37 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
                       const ClusterGrowth& o, const ForEachNeighbour& forEachNeighbour) {
   ClusterSelection result;
   std::vector<spatial::Neighbour> ball;
-  tree.radius(at(cloud, seed), static_cast<float>(o.planeSearchRadiusM), ball, false);
-  std::vector<std::uint32_t> around(ball.size());
-  std::transform(ball.begin(), ball.end(), around.begin(), [](const spatial::Neighbour& n) { return n.id; });
-  const std::vector<LocalPlane> planes = dominantPlanes(cloud, around, cloud.positions[seed], o.planeSearch);
+  const auto planesAround = [&](std::uint32_t centre) {
+    tree.radius(at(cloud, centre), static_cast<float>(o.planeSearchRadiusM), ball, false);
+    std::vector<std::uint32_t> around(ball.size());
+    std::transform(ball.begin(), ball.end(), around.begin(), [](const spatial::Neighbour& n) { return n.id; });
+    return dominantPlanes(cloud, around, seed, o.planeSearch);
+  };
+  PlanesAround found = planesAround(seed);
+  std::vector<LocalPlane> planes = found.bounding;
+  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud.positions[seed], o);
+  // Where the growth leaves the searched ball (a column up to the ceiling 2.8 m above its foot),
+  // the planes there are searched too and the growth starts over: else it runs over a ceiling
+  // it touches out of the first search's sight.
+  std::vector<Eigen::Vector3f> centres{at(cloud, seed)};
+  const auto searched = [&](std::uint32_t i) {
+    const float r = static_cast<float>(o.planeSearchRadiusM);
+    return std::any_of(centres.begin(), centres.end(), [&](const Eigen::Vector3f& c) {
+      return (at(cloud, i) - c).squaredNorm() <= r * r;
+    });
+  };
   const auto onAPlane = [&](std::uint32_t i) {
     for (const LocalPlane& p : planes) {
       if (std::abs(p.distance(cloud.positions[i])) <= o.planeSearch.distanceM) return true;
+    }
+    // On a supporting plane: within half the distance whatever the normal (where the object meets
+    // the plane, normals bend), else within the distance with the plane's normal.
+    for (const LocalPlane& p : supports) {
+      const float d = std::abs(p.distance(cloud.positions[i]));
+      if (d <= 0.5f * o.planeSearch.distanceM ||
+          (d <= o.planeSearch.distanceM && std::abs(p.normal.dot(normalOf(cloud, i))) >= kSupportAgreement)) {
+        return true;
+      }
     }
     return false;
   };
@@ -57,27 +109,39 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
   thread_local std::vector<std::uint8_t> takenOfThisThread;
   std::vector<std::uint8_t>& taken = takenOfThisThread;
   taken.resize(std::max(taken.size(), cloud.pointCount()), 0);
-  std::vector<std::uint32_t> frontier{seed}, onPlanes;
-  result.ids.push_back(seed);
-  taken[seed] = 1;
-  while (!frontier.empty()) {
-    const std::uint32_t u = frontier.back();
-    frontier.pop_back();
-    forEachNeighbour(u, [&](std::uint32_t v) {
-      if (taken[v]) return;
-      taken[v] = 1;  // decided once: on a plane or in the object
-      if (onAPlane(v)) {
-        onPlanes.push_back(v);
-        return;
-      }
-      result.ids.push_back(v);
-      frontier.push_back(v);
-    });
+  std::vector<std::uint32_t> frontier, onPlanes;
+  for (int pass = 0;; ++pass) {
+    frontier = {seed};
+    result.ids = {seed};
+    onPlanes.clear();
+    taken[seed] = 1;
+    std::optional<std::uint32_t> outside;
+    while (!frontier.empty() && !outside) {
+      const std::uint32_t u = frontier.back();
+      frontier.pop_back();
+      forEachNeighbour(u, [&](std::uint32_t v) {
+        if (taken[v]) return;
+        taken[v] = 1;  // decided once: on a plane or in the object
+        if (onAPlane(v)) {
+          onPlanes.push_back(v);
+          return;
+        }
+        result.ids.push_back(v);
+        frontier.push_back(v);
+        if (!outside && pass < kMaxPlaneSearches && !searched(v)) outside = v;
+      });
+    }
+    for (std::uint32_t i : result.ids) taken[i] = 0;
+    for (std::uint32_t i : onPlanes) taken[i] = 0;
+    if (!outside) break;
+    centres.push_back(at(cloud, *outside));
+    const PlanesAround more = planesAround(*outside);
+    planes.insert(planes.end(), more.bounding.begin(), more.bounding.end());
   }
-  for (std::uint32_t i : result.ids) taken[i] = 0;
-  for (std::uint32_t i : onPlanes) taken[i] = 0;
   sortIds(result.ids);
-  for (const LocalPlane& p : planes) {
+  std::vector<LocalPlane> setAside = planes;
+  setAside.insert(setAside.end(), supports.begin(), supports.end());
+  for (const LocalPlane& p : setAside) {
     // n . (x - origin) + offset = 0 in the global frame.
     const Eigen::Vector3d n = p.normal.cast<double>();
     result.removedPlanes.emplace_back(n.x(), n.y(), n.z(), static_cast<double>(p.offset) - n.dot(cloud.origin));

@@ -8,6 +8,12 @@
 //
 // A point is set aside when it lies within planeSearch.distanceM of a dominant plane, anywhere in
 // the cloud (the planes are unbounded, so the growth cannot leave the object along the floor).
+// The plane the clicked point lies on (its normal along the plane's) is never set aside. A large
+// plane with points on both sides (a table top) is set aside, where points' normals agree with it,
+// when the click is on the side it faces within supportHeightM: the object stands on it.
+//
+// Cost: every grown point asks for the points within toleranceM (maxGapM where sparse), so the
+// gaps are bounded: toleranceM at most kMaxToleranceM, maxGapM at most kMaxGapM.
 // Needs normals (estimated on load).
 
 #include <Eigen/Core>
@@ -24,10 +30,14 @@ namespace pcan::selection {
 // Where a scan samples a surface sparsely (far away, at a grazing angle: scan lines far apart,
 // points close along each) its points lie farther apart than toleranceM: a point with fewer than
 // `sparseBelow` others within toleranceM joins those within maxGapM instead.
+inline constexpr double kMaxToleranceM = 0.25;
+inline constexpr double kMaxGapM = 0.5;
+
 struct ClusterGrowth {
-  double toleranceM = 0.05;  // the largest gap inside an object
+  double toleranceM = 0.05;  // the largest gap inside an object, (0, kMaxToleranceM]
   int sparseBelow = 8;
-  double maxGapM = 0.25;
+  double maxGapM = 0.25;             // [0, kMaxGapM]
+  float supportHeightM = 0.3f;       // an object standing on a table top: its click at most this high
   double planeSearchRadiusM = 1.5;   // where dominant planes are looked for around the click
   PlaneSearch planeSearch;
 };

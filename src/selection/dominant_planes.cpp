@@ -44,10 +44,11 @@ bool boundsTheSpace(const LocalPlane& plane, const core::PointCloud& cloud, std:
 
 }  // namespace
 
-std::vector<LocalPlane> dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
-                                       const core::Vec3f& keep, const PlaneSearch& o) {
-  std::vector<LocalPlane> planes;
-  if (!cloud.hasNormals() || neighbourhood.size() < 3 || o.maxPlanes <= 0) return planes;
+PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
+                            std::uint32_t keep, const PlaneSearch& o) {
+  PlanesAround found;
+  std::vector<LocalPlane>& planes = found.bounding;
+  if (!cloud.hasNormals() || neighbourhood.size() < 3 || o.maxPlanes <= 0) return found;
   std::mt19937 rng(o.randomSeed);
   // A fixed sample of the neighbourhood stands for it: shares are measured on the sample.
   std::vector<std::uint32_t> sample(neighbourhood.begin(), neighbourhood.end());
@@ -80,15 +81,17 @@ std::vector<LocalPlane> dominantPlanes(const core::PointCloud& cloud, std::span<
     }
     const LocalPlane fitted = refit(cloud, inliers, best);
     std::erase_if(left, [&](std::uint32_t i) { return agrees(fitted, cloud, i, o.distanceM); });
-    // The clicked surface, and planes with points on both sides (parts of objects), stay.
-    if (std::abs(fitted.distance(keep)) <= o.distanceM ||
-        !boundsTheSpace(fitted, cloud, sample, o.distanceM, o.maxOtherSide)) {
+    // The clicked surface stays: the clicked point on it, its normal along it (a ring 2 cm from a
+    // wall, clicked on its rim, is not on the wall). Planes with points on both sides stay too.
+    if (agrees(fitted, cloud, keep, o.distanceM)) continue;
+    if (!boundsTheSpace(fitted, cloud, sample, o.distanceM, o.maxOtherSide)) {
+      found.others.push_back(fitted);
       continue;
     }
     planes.push_back(fitted);
     if (static_cast<int>(planes.size()) == o.maxPlanes) break;
   }
-  return planes;
+  return found;
 }
 
 }  // namespace pcan::selection

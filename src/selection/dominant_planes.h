@@ -9,9 +9,10 @@
 // the earlier ones left, while one holds at least minShare of the neighbourhood. A plane counts
 // as dominant only when it bounds the space: at most maxOtherSide of the neighbourhood lies on
 // its far side. The floor, the walls and the ceiling do; a shelf's boards, a cabinet's top or a
-// table top beside a chair have points above and below. Nor is a plane through `keep` (the
-// clicked point) reported: the user chose that surface. The points of planes not reported are set
-// aside all the same before the next search.
+// table top beside a chair have points above and below: they are reported apart, as `others`.
+// Nor is the plane of `keep` (the clicked point: on the plane, its normal within 20 degrees of the
+// plane's) reported: the user chose that surface. The points of planes not reported are set aside
+// all the same before the next search.
 // looks at a few thousand points and takes a few milliseconds.
 
 #include <Eigen/Core>
@@ -41,10 +42,14 @@ struct PlaneSearch {
   std::uint32_t randomSeed = 1;
 };
 
-// `neighbourhood`: ids of points of `cloud` (which has normals); `keep`: a position whose plane is
-// not reported.
-[[nodiscard]] std::vector<LocalPlane> dominantPlanes(const core::PointCloud& cloud,
-                                                     std::span<const std::uint32_t> neighbourhood,
-                                                     const core::Vec3f& keep, const PlaneSearch& options);
+struct PlanesAround {
+  std::vector<LocalPlane> bounding;  // the dominant planes, largest first
+  std::vector<LocalPlane> others;    // planes with points on both sides (tables, shelves, boards)
+};
+
+// `neighbourhood`: ids of points of `cloud` (which has normals); `keep`: the id of the point whose
+// plane is not reported.
+[[nodiscard]] PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
+                                          std::uint32_t keep, const PlaneSearch& options);
 
 }  // namespace pcan::selection

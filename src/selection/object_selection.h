@@ -8,11 +8,19 @@
 // maxCurvature grow further, so the growth crosses no crease but takes the crease's own points.
 // Colour mode adds that a neighbour's colour must be within maxColourDistance (RGB units) of the
 // point it is reached from. Needs normals and curvature (estimated on load).
+//
+// Neighbours are the k nearest and, for points of scans when the maps are given, the points of the
+// 8 pixels around the point's pixel that lie within maxOffPlaneM of its tangent plane. The k
+// nearest alone are followed one way only: from a dense patch (where scans overlap, around the
+// scanner's zenith, along one scan line at a grazing angle) none of them leads out to the sparser
+// points beyond, so a click on a wall took a sliver of it (issue 12); the grid's links do.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/error.h"
+#include "core/panoramic_map.h"
 #include "core/point_cloud.h"
 #include "spatial/kd_tree.h"
 #include "spatial/neighbour_graph.h"
@@ -24,6 +32,7 @@ struct SmoothGrowth {
   double maxAngleDeg = 8;
   double maxCurvature = 0.05;
   double maxColourDistance = -1;  // < 0: colour not used
+  double maxOffPlaneM = 0.01;     // a grid neighbour's largest distance from the point's tangent plane
 };
 
 // Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.
@@ -34,6 +43,18 @@ struct SmoothGrowth {
 // The same over a neighbour graph kept for the cloud (its k replaces options.neighbours): each step
 // follows stored edges instead of querying the tree, for a click per mouse move.
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
+                                                                          const spatial::NeighbourGraph& graph,
+                                                                          std::uint32_t seed,
+                                                                          const SmoothGrowth& options = {});
+// The same with the scans' maps (core::Dataset::maps) whose grids the cloud's points came from
+// (scanIndex, row, col); an empty span or a cloud without a scan grid: the k nearest only.
+[[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
+                                                                          std::span<const core::PanoramicMap> maps,
+                                                                          const spatial::KdTree& tree,
+                                                                          std::uint32_t seed,
+                                                                          const SmoothGrowth& options = {});
+[[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
+                                                                          std::span<const core::PanoramicMap> maps,
                                                                           const spatial::NeighbourGraph& graph,
                                                                           std::uint32_t seed,
                                                                           const SmoothGrowth& options = {});

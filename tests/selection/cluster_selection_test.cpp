@@ -140,6 +140,71 @@ TEST(ClusterSelection, TheFloorIsWhatKeepsObjectsApart) {
   EXPECT_EQ(leaked.value().ids.size(), c.pointCount());
 }
 
+// Three rooms scanned from three places (`pcannotate simulate --seed S`, a small grid). Issue 12:
+// a ring hung 2 cm from a wall, clicked, took the room (the wall was kept as the clicked surface,
+// the click being within 2 cm of it), the ring on the table took the table; a click at the
+// column's foot or head kept the floor or the ceiling and flooded the room the same way.
+void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
+  const test::SimulatedRoom r(3, 500, 1000, true, roomSeed);
+  const core::PointCloud& cloud = r.dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  for (const std::string object :
+       {"chair 1", "chair 2", "chair 3", "cabinet 1", "column 1", "ball 1", "ring 1", "ring 2"}) {
+    std::vector<std::uint32_t> truth;
+    for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+      if (r.objectOfPoint[i] == object) truth.push_back(i);
+    }
+    ASSERT_GE(truth.size(), 100u) << object;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    const auto at = [&](std::uint32_t i) {
+      return Eigen::Vector3d(cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z);
+    };
+    for (std::uint32_t i : truth) centroid += at(i);
+    centroid /= static_cast<double>(truth.size());
+    const auto nearestTo = [&](double z) {  // global height, metres
+      return *std::min_element(truth.begin(), truth.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return std::abs(at(a).z() + cloud.origin.z() - z) < std::abs(at(b).z() + cloud.origin.z() - z);
+      });
+    };
+    std::vector<std::uint32_t> clicks{*std::min_element(truth.begin(), truth.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return (at(a) - centroid).squaredNorm() < (at(b) - centroid).squaredNorm();
+    })};
+    if (object == "column 1") {  // near its foot and its head, 5 cm from the floor and the ceiling
+      clicks.push_back(nearestTo(0.05));
+      clicks.push_back(nearestTo(2.75));
+    }
+    for (std::uint32_t click : clicks) {
+      auto selected = selectCluster(cloud, tree, click);
+      ASSERT_TRUE(selected.ok());
+      std::size_t hits = 0;
+      for (std::uint32_t i : selected.value().ids) hits += r.objectOfPoint[i] == object;
+      const double recall = static_cast<double>(hits) / static_cast<double>(truth.size());
+      const double others = 1.0 - static_cast<double>(hits) / static_cast<double>(selected.value().ids.size());
+      EXPECT_GE(recall, 0.9) << object << " in room " << roomSeed << ", click " << click;
+      EXPECT_LT(others, 0.02) << object << " in room " << roomSeed << ", click " << click << ": "
+                              << selected.value().ids.size() - hits << " others";
+    }
+  }
+}
+
+TEST(ClusterSelection, EveryObjectOfRoom1IsTakenAlone) { expectEveryObjectTakenAlone(1); }
+TEST(ClusterSelection, EveryObjectOfRoom7IsTakenAlone) { expectEveryObjectTakenAlone(7); }
+TEST(ClusterSelection, EveryObjectOfRoom3IsTakenAlone) { expectEveryObjectTakenAlone(3); }
+
+// Every grown point asks for the points within the gap: a 2 m gap took minutes (issue 12).
+TEST(ClusterSelection, RefusesGapsThatWouldTakeMinutes) {
+  const core::PointCloud& cloud = room().dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  ClusterGrowth wide;
+  wide.toleranceM = 2;
+  const auto r = selectCluster(cloud, tree, 0, wide);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("at most"), std::string::npos) << r.error().message;
+  ClusterGrowth sparse;
+  sparse.maxGapM = 1;
+  EXPECT_FALSE(selectCluster(cloud, tree, 0, sparse).ok());
+}
+
 TEST(ClusterSelection, RefusesBadInput) {
   const core::PointCloud& cloud = room().dataset.cloud;
   const spatial::KdTree tree(cloud);

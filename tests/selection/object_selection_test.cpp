@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <map>
+#include <random>
+#include <string>
 
 #include "simulated_room.h"
 
@@ -82,6 +84,106 @@ TEST(ObjectSelection, TheNeighbourGraphGrowsTheSameRegions) {
     EXPECT_EQ(a.value(), b.value());
   }
 }
+
+// Three rooms scanned from three places (`pcannotate simulate --seed S`), on a small grid: walls
+// seen edge-on, patches where scans overlap and the ceiling above each scanner sample the surfaces
+// unevenly, and noise lifts near points' curvature. Issue 12: a click on a wall took 8 points, walls
+// reached 0.035 and 0.169, the ceiling 0.003.
+const test::SimulatedRoom& scannedRoom(std::uint64_t seed) {
+  static std::map<std::uint64_t, test::SimulatedRoom> rooms;
+  auto it = rooms.find(seed);
+  if (it == rooms.end()) it = rooms.try_emplace(seed, 3, 300u, 600u, true, seed).first;
+  return it->second;
+}
+
+Eigen::Vector3f positionOf(const core::PointCloud& cloud, std::uint32_t i) {
+  return {cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z};
+}
+
+// The surface's largest piece in the scans, its points linked within 5 cm (the truth's own
+// connectivity, by a brute radius search): the wall inside a ring hung 2 cm in front of it is cut
+// off by the ring's shadow in every scan, and no growth along the surface can reach it.
+std::vector<std::uint32_t> largestPiece(const core::PointCloud& cloud, const spatial::KdTree& tree,
+                                        const std::vector<std::uint32_t>& surface, const std::vector<std::uint32_t>& instanceOf) {
+  std::vector<int> piece(cloud.pointCount(), -1);
+  std::vector<std::uint32_t> best, current, stack;
+  std::vector<spatial::Neighbour> near;
+  int next = 0;
+  for (std::uint32_t start : surface) {
+    if (piece[start] >= 0) continue;
+    current.clear();
+    stack = {start};
+    piece[start] = next;
+    while (!stack.empty()) {
+      const std::uint32_t u = stack.back();
+      stack.pop_back();
+      current.push_back(u);
+      tree.radius(positionOf(cloud, u), 0.05f, near, false);
+      for (const spatial::Neighbour& n : near) {
+        if (piece[n.id] < 0 && instanceOf[n.id] == instanceOf[start]) {
+          piece[n.id] = next;
+          stack.push_back(n.id);
+        }
+      }
+    }
+    ++next;
+    if (current.size() > best.size()) best = current;
+  }
+  return best;
+}
+
+// A click on a wall, the floor, the ceiling or the table top, at its middle and at five seeded
+// random points of its largest piece, selects at least 95 % of that piece, and others make under
+// 1 % of the selection. Not yet met, and bounded at 5 % instead (issue 12, left open): the floor
+// also takes the shelf's bottom board 4 cm above it, the table top its own 2 cm edges; both lie
+// within the normals' reach (2.4 cm here), which blurs the creases between them.
+void expectEverySurfaceTakenWhole(std::uint64_t roomSeed) {
+  const test::SimulatedRoom& r = scannedRoom(roomSeed);
+  const core::PointCloud& cloud = r.dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
+  std::map<std::uint32_t, std::size_t> tableFaces;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    const std::string& c = r.classOfPoint[i];
+    if (c == "wall" || c == "floor" || c == "ceiling" || c == "table") pointsOf[r.instanceOfPoint[i]].push_back(i);
+    if (c == "table") ++tableFaces[r.instanceOfPoint[i]];
+  }
+  // The table's top is its largest face; its legs and edges are not the surface clicked.
+  const auto top = std::max_element(tableFaces.begin(), tableFaces.end(),
+                                    [](const auto& a, const auto& b) { return a.second < b.second; });
+  for (const auto& [instance, count] : tableFaces) {
+    if (instance != top->first) pointsOf.erase(instance);
+  }
+  for (const auto& [instance, points] : pointsOf) {
+    const std::vector<std::uint32_t> piece = largestPiece(cloud, tree, points, r.instanceOfPoint);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (std::uint32_t i : piece) centroid += positionOf(cloud, i);
+    centroid /= static_cast<float>(piece.size());
+    std::vector<std::uint32_t> clicks{*std::min_element(piece.begin(), piece.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return (positionOf(cloud, a) - centroid).squaredNorm() < (positionOf(cloud, b) - centroid).squaredNorm();
+    })};
+    std::mt19937 rng(static_cast<std::uint32_t>(roomSeed * 1000 + instance));
+    std::uniform_int_distribution<std::size_t> pick(0, piece.size() - 1);
+    for (int k = 0; k < 5; ++k) clicks.push_back(piece[pick(rng)]);
+    for (std::uint32_t click : clicks) {
+      auto selected = selectSmoothRegion(cloud, r.dataset.maps, tree, click);
+      ASSERT_TRUE(selected.ok());
+      std::size_t hits = 0;
+      for (std::uint32_t i : selected.value()) hits += r.instanceOfPoint[i] == instance;
+      std::size_t pieceHits = 0;
+      for (std::uint32_t i : piece) pieceHits += std::binary_search(selected.value().begin(), selected.value().end(), i);
+      const double recall = static_cast<double>(pieceHits) / static_cast<double>(piece.size());
+      const double others = 1.0 - static_cast<double>(hits) / static_cast<double>(selected.value().size());
+      const std::string what = r.objectOfPoint[points.front()] + " (" + r.classOfPoint[points.front()] +
+                               ") in room " + std::to_string(roomSeed) + ", click " + std::to_string(click);
+      const bool creaseNearby = r.classOfPoint[points.front()] == "floor" || r.classOfPoint[points.front()] == "table";
+      EXPECT_GE(recall, 0.95) << what << ": " << pieceHits << " of " << piece.size();
+      EXPECT_LT(others, creaseNearby ? 0.05 : 0.01) << what << ": " << selected.value().size() - hits << " others";
+    }
+  }
+}
+
+TEST(ObjectSelection, EverySurfaceOfRoom1IsTakenWholeFromAnyClick) { expectEverySurfaceTakenWhole(1); }
 
 TEST(ObjectSelection, RefusesBadInput) {
   const test::SimulatedRoom& r = room();

@@ -1,6 +1,7 @@
 #pragma once
 // Test helper: the furnished room of the simulator scanned from its first `scans` viewpoints, with
-// every point's true instance and class, so selection tests compare against ground truth.
+// every point's true instance and class, so selection tests compare against ground truth. `seed`
+// is `pcannotate simulate --seed`: furniture jitter, scanner placement and noise.
 
 #include <cstdint>
 #include <map>
@@ -15,17 +16,19 @@
 namespace pcan::selection::test {
 
 struct SimulatedRoom {
-  simulation::Scene scene = simulation::makeFurnishedRoom(1);
+  simulation::Scene scene;
   core::Dataset dataset;
   std::vector<std::uint32_t> instanceOfPoint;
   std::vector<std::string> classOfPoint;
   std::vector<std::string> objectOfPoint;  // "chair 2": the piece its surface belongs to
 
-  SimulatedRoom(int scans, std::uint32_t rows, std::uint32_t cols, bool normals) {
+  SimulatedRoom(int scans, std::uint32_t rows, std::uint32_t cols, bool normals, std::uint64_t seed = 1)
+      : scene(simulation::makeFurnishedRoom(seed)) {
     simulation::ScanSettings s;
     s.rows = rows;
     s.cols = cols;
-    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, 1), s);
+    s.seed = seed;
+    auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, seed), s);
     std::map<std::uint32_t, std::string> classOf, objectOf;
     for (const auto& surface : scene.surfaces()) {
       classOf[surface.instanceId] = surface.className;

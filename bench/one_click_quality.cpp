@@ -1,0 +1,184 @@
+// bench_one_click_quality: one-click object selection against the simulator's truth
+// (docs/performance.md, "One click against truth"), with the time of each click.
+//
+//   bench_one_click_quality [--seeds 1,7,3] [--rows 1000] [--cols 2000] [--scans 3]
+//
+// For each room seed, simulates the furnished room as `pcannotate simulate --seed S` does,
+// estimates normals as a PTX load does, then prints per surface (walls, floor, ceiling, table
+// top; smooth mode, the middle point and five seeded random points of the surface) and per object
+// (chairs, cabinet, column, ball, rings; cluster mode, the middle point) the worst recall, the
+// worst share of others in the selection and the slowest click.
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "selection/cluster_selection.h"
+#include "selection/object_selection.h"
+#include "simulation/plane_recovery.h"
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+#include "spatial/normal_estimation.h"
+
+namespace {
+
+using namespace pcan;
+
+struct Room {
+  core::Dataset dataset;
+  std::vector<std::uint32_t> instanceOfPoint;
+  std::map<std::uint32_t, std::string> nameOfInstance;  // "wall 3", "floor", "table 1 top"
+  std::vector<std::string> objectOfPoint;
+};
+
+Room simulateRoom(std::uint64_t seed, int scans, std::uint32_t rows, std::uint32_t cols) {
+  const simulation::Scene scene = simulation::makeFurnishedRoom(seed);
+  simulation::ScanSettings s;
+  s.rows = rows;
+  s.cols = cols;
+  s.seed = seed;
+  auto sim = simulation::simulateScans(scene, simulation::furnishedRoomScanners(scans, seed), s);
+  Room r;
+  r.instanceOfPoint = simulation::pointInstances(sim.value());
+  std::map<std::uint32_t, std::string> objectOf;
+  for (const auto& surface : scene.surfaces()) {
+    objectOf[surface.instanceId] = surface.objectName;
+    if (surface.className == "wall" || surface.className == "floor" || surface.className == "ceiling") {
+      r.nameOfInstance[surface.instanceId] = surface.objectName;
+    }
+  }
+  r.dataset = std::move(sim.value().dataset);
+  (void)spatial::estimateNormals(r.dataset, spatial::NormalOptions{});
+  r.objectOfPoint.resize(r.instanceOfPoint.size());
+  std::map<std::uint32_t, std::size_t> tableCounts;
+  for (std::size_t i = 0; i < r.instanceOfPoint.size(); ++i) {
+    r.objectOfPoint[i] = objectOf[r.instanceOfPoint[i]];
+    if (r.objectOfPoint[i] == "table 1") ++tableCounts[r.instanceOfPoint[i]];
+  }
+  // The table's largest surface is its top (the underside is hidden from scanners at 1.5 m).
+  const auto top = std::max_element(tableCounts.begin(), tableCounts.end(),
+                                    [](const auto& a, const auto& b) { return a.second < b.second; });
+  if (top != tableCounts.end()) r.nameOfInstance[top->first] = "table top";
+  return r;
+}
+
+std::uint32_t middleOf(const core::PointCloud& cloud, const std::vector<std::uint32_t>& ids) {
+  const auto at = [&](std::uint32_t i) {
+    return Eigen::Vector3d(cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z);
+  };
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : ids) centroid += at(i);
+  centroid /= static_cast<double>(ids.size());
+  return *std::min_element(ids.begin(), ids.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return (at(a) - centroid).squaredNorm() < (at(b) - centroid).squaredNorm();
+  });
+}
+
+struct Worst {
+  double recall = 1, others = 0, ms = 0;
+  std::uint32_t worstSeed = 0;
+  void add(std::size_t hits, std::size_t truth, std::size_t selected, double clickMs, std::uint32_t seed) {
+    const double r = static_cast<double>(hits) / static_cast<double>(truth);
+    if (r < recall) recall = r, worstSeed = seed;
+    others = std::max(others, 1.0 - static_cast<double>(hits) / static_cast<double>(selected));
+    ms = std::max(ms, clickMs);
+  }
+};
+
+template <typename Click>
+Worst clickAll(const std::vector<std::uint32_t>& seeds, std::size_t truth, const Click& click) {
+  Worst w;
+  for (std::uint32_t seed : seeds) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto [hits, selected] = click(seed);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    w.add(hits, truth, selected, ms, seed);
+  }
+  return w;
+}
+
+void printRow(std::uint64_t room, const std::string& name, std::size_t points, const Worst& w) {
+  std::printf("| %llu | %s | %zu | %.3f | %.4f | %.0f | %u |\n", static_cast<unsigned long long>(room), name.c_str(),
+              points, w.recall, w.others, w.ms, w.worstSeed);
+}
+
+void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree) {
+  const core::PointCloud& cloud = r.dataset.cloud;
+  std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    if (r.nameOfInstance.count(r.instanceOfPoint[i])) pointsOf[r.instanceOfPoint[i]].push_back(i);
+  }
+  for (const auto& [instance, points] : pointsOf) {
+    std::vector<std::uint32_t> seeds{middleOf(cloud, points)};
+    std::mt19937 rng(static_cast<std::uint32_t>(roomSeed * 1000 + instance));
+    std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+    for (int k = 0; k < 5; ++k) seeds.push_back(points[pick(rng)]);
+    const std::uint32_t want = instance;
+    const Worst w = clickAll(seeds, points.size(), [&](std::uint32_t seed) {
+      const auto s = selection::selectSmoothRegion(cloud, r.dataset.maps, tree, seed).value();
+      std::size_t hits = 0;
+      for (std::uint32_t i : s) hits += r.instanceOfPoint[i] == want;
+      return std::pair{hits, s.size()};
+    });
+    printRow(roomSeed, r.nameOfInstance.at(instance), points.size(), w);
+  }
+}
+
+void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree) {
+  const core::PointCloud& cloud = r.dataset.cloud;
+  for (const std::string object :
+       {"chair 1", "chair 2", "chair 3", "cabinet 1", "column 1", "ball 1", "ring 1", "ring 2"}) {
+    std::vector<std::uint32_t> points;
+    for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+      if (r.objectOfPoint[i] == object) points.push_back(i);
+    }
+    if (points.empty()) continue;
+    const Worst w = clickAll({middleOf(cloud, points)}, points.size(), [&](std::uint32_t seed) {
+      const auto s = selection::selectCluster(cloud, tree, seed).value().ids;
+      std::size_t hits = 0;
+      for (std::uint32_t i : s) hits += r.objectOfPoint[i] == object;
+      return std::pair{hits, s.size()};
+    });
+    printRow(roomSeed, object, points.size(), w);
+  }
+}
+
+std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) seeds.push_back(std::stoull(item));
+  return seeds;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::uint64_t> rooms{1, 7, 3};
+  std::uint32_t rows = 1000, cols = 2000;
+  int scans = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i], value = argv[i + 1];
+    if (flag == "--seeds") rooms = parseSeeds(value);
+    else if (flag == "--rows") rows = static_cast<std::uint32_t>(std::stoul(value));
+    else if (flag == "--cols") cols = static_cast<std::uint32_t>(std::stoul(value));
+    else if (flag == "--scans") scans = std::stoi(value);
+    else {
+      std::fprintf(stderr, "usage: bench_one_click_quality [--seeds 1,7,3] [--rows R] [--cols C] [--scans N]\n");
+      return 2;
+    }
+  }
+  std::printf("| room | surface or object | points | worst recall | worst others | slowest click ms | worst seed |\n");
+  std::printf("|---:|---|---:|---:|---:|---:|---:|\n");
+  for (std::uint64_t seed : rooms) {
+    const Room r = simulateRoom(seed, scans, rows, cols);
+    const spatial::KdTree tree(r.dataset.cloud);
+    smoothSurfaces(seed, r, tree);
+    clusterObjects(seed, r, tree);
+  }
+  return 0;
+}

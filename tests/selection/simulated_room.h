@@ -1,6 +1,7 @@
 #pragma once
 // Test helper: the furnished room of the simulator scanned from its first `scans` viewpoints, with
-// every point's true instance and class, so selection tests compare against ground truth.
+// every point's true instance and class, so selection tests compare against ground truth. `seed`
+// is `pcannotate simulate --seed`: furniture jitter, scanner placement and noise.
 
 #include <cstdint>
 #include <map>
@@ -15,7 +16,7 @@
 namespace pcan::selection::test {
 
 struct SimulatedRoom {
-  simulation::Scene scene = simulation::makeFurnishedRoom(1);
+  simulation::Scene scene;
   core::Dataset dataset;
   std::vector<std::uint32_t> instanceOfPoint;
   std::vector<std::string> classOfPoint;

@@ -33,6 +33,7 @@ core::Result<AtomicFileWriter> AtomicFileWriter::create(const std::string& targe
   tempName.insert(0, 1, '.');
   tempName.append(".tmp.XXXXXX");
   std::string pattern = (std::filesystem::path(folderOf(targetPath)) / tempName).string();
+  const InterruptHold hold;  // an interrupt between creating the temporary and registering it would leave it
   const int fd = ::mkstemp(pattern.data());
   if (fd < 0) {
     return makeError(ErrorCode::IoFailure,

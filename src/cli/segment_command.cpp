@@ -82,9 +82,9 @@ void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const
   }
   std::printf("%zu planes made groups of %zu of the %zu points in scope (epsilon %.4f m, cluster epsilon %.4f m, at least %zu points)\n",
               made.groups.size(), grouped, d.considered, d.epsilonM, d.clusterEpsilonM, d.minPoints);
-  if (made.refusedLocked > 0) {
-    std::printf("%zu points of the planes stayed in their locked groups; %zu planes had no other point and were left out\n",
-                made.refusedLocked, made.droppedPlanes);
+  if (made.refusedLocked > 0) std::printf("%zu points of the planes stayed in their locked groups\n", made.refusedLocked);
+  if (made.droppedPlanes > 0) {
+    std::printf("%zu planes left out: every point of theirs is locked or in a larger plane\n", made.droppedPlanes);
   }
 }
 

@@ -67,15 +67,18 @@ core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& a, const PlaneD
   for (const auto& [id, g] : a.groups()) k += g.attributes.name.starts_with("Plane_");
   PlaneGroups result;
   std::vector<annotation::NewGroup> groups;
+  std::vector<std::uint8_t> taken(a.pointCount(), 0);  // by an earlier (larger) plane of this batch
   for (std::size_t p = 0; p < detection.planes.size(); ++p) {
     const DetectedPlane& plane = detection.planes[p];
     annotation::NewGroup g;
     g.points = movablePoints(a, plane.inliers);
     result.refusedLocked += plane.inliers.size() - g.points.size();
+    std::erase_if(g.points, [&](std::uint32_t i) { return i >= taken.size() || taken[i] != 0; });
     if (g.points.empty()) {
       ++result.droppedPlanes;
       continue;
     }
+    for (std::uint32_t i : g.points) taken[i] = 1;
     g.attributes.name = "Plane_" + std::to_string(++k);
     g.attributes.colour = annotation::defaultColour(a.nextGroupId() + static_cast<std::uint32_t>(groups.size()));
     core::Primitive primitive;

@@ -23,13 +23,14 @@ enum class SegmentScope {
 
 [[nodiscard]] std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& annotation, SegmentScope scope);
 
-// What a detection became in the annotation. A plane's points in locked groups stay there; a plane
-// left with none is not made a group at all, so no group is ever created empty.
+// What a detection became in the annotation. A plane's points in locked groups stay there, and a
+// point two planes share goes to the larger; a plane left with no point is not made a group at
+// all, so no group is ever created empty.
 struct PlaneGroups {
   std::vector<std::uint32_t> groups;  // the new groups' ids, largest plane first
   std::vector<std::size_t> planes;    // the index in detection.planes of each
   std::size_t refusedLocked = 0;      // planes' points left in locked groups
-  std::size_t droppedPlanes = 0;      // planes whose every point is locked
+  std::size_t droppedPlanes = 0;      // planes whose every point is locked or in a larger plane
 };
 [[nodiscard]] core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& annotation,
                                                        const PlaneDetection& detection);

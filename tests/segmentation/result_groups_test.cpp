@@ -52,10 +52,10 @@ TEST(ResultGroups, TheDefaultScopeIsThePointsNobodyLabelled) {
 TEST(ResultGroups, PlanesOfLockedPointsAreNotMadeGroups) {
   Labelled l;
   PlaneDetection d;
-  d.planes = {plane(range(20, 40)), plane(range(30, 70)), plane(range(70, 80))};
+  d.planes = {plane(range(20, 40)), plane(range(30, 70)), plane(range(70, 80)), plane(range(45, 60))};
   auto made = addPlaneGroups(l.a, d);
   ASSERT_TRUE(made.ok()) << made.error().describe();
-  EXPECT_EQ(made.value().droppedPlanes, 1u);  // the first: all locked
+  EXPECT_EQ(made.value().droppedPlanes, 2u);  // the first: all locked; the last: all in the second
   EXPECT_EQ(made.value().refusedLocked, 20u + 10u);
   ASSERT_EQ(made.value().groups.size(), 2u);
   EXPECT_EQ(made.value().planes, (std::vector<std::size_t>{1, 2}));

@@ -26,6 +26,7 @@ pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io pcan_simulation SO
   spatial/kd_tree_test.cpp
   spatial/normal_estimation_test.cpp
   spatial/octree_test.cpp
+  spatial/range_jump_test.cpp
   spatial/normal_accuracy_test.cpp
   spatial/surface_normal_accuracy_test.cpp
 )
@@ -50,6 +51,7 @@ pcan_add_test(simulation_tests simulation LIBS pcan_simulation pcan_io SOURCES
 pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOURCES
   selection/cluster_selection_test.cpp
   selection/object_selection_test.cpp
+  selection/overview_camera_test.cpp
   selection/region_growing_test.cpp
   selection/scan_completion_test.cpp
   selection/screen_selection_test.cpp
@@ -64,11 +66,15 @@ pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_sess
 pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simulation SOURCES
   segmentation/plane_detection_test.cpp
   segmentation/quadric_fit_test.cpp
+  segmentation/result_groups_test.cpp
   segmentation/shape_fitting_test.cpp
 )
-pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp)
+pcan_add_test(cli_tests cli LIBS pcan_io ZLIB::ZLIB SOURCES cli/pcannotate_test.cpp cli/output_safety_test.cpp cli/messages_test.cpp)
 target_compile_definitions(cli_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
 add_dependencies(cli_tests pcannotate)
+pcan_add_test(cli_script_tests cli LIBS pcan_io SOURCES cli/annotate_script_test.cpp)
+target_compile_definitions(cli_script_tests PRIVATE PCAN_CLI_PATH="$<TARGET_FILE:pcannotate>")
+add_dependencies(cli_script_tests pcannotate)
 
 # The simulation's files read by an independent Python reader written from docs/formats.md.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -36,6 +36,12 @@ int runConvert(const ConvertOptions& o) {
   } else if (auto f = io::formatFromPath(o.output); !f) {
     std::fprintf(stderr, "pcannotate: %s (or give --to)\n", f.error().describe().c_str());
     return 1;
+  } else {
+    save.format = f.value();
+  }
+  const bool packet = save.format == io::FileFormat::Pcf;
+  if (int refused = refuseBadOutput(o.output, o.inputs, packet ? io::OutputRule{"a packet", "pcf"} : io::OutputRule{"PLY", "ply"})) {
+    return refused;
   }
   TerminalProgress progress(o.quiet);
   io::LoadOptions load;

@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cli/cli_support.h"
 #include "io/common/json_value.h"
+#include "io/dataset_io.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
@@ -19,23 +21,8 @@
 namespace pcan::cli {
 namespace {
 
-struct RunResult {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run(const std::string& args) {
-  const std::string command = std::string(PCAN_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
-
 TEST(Pcannotate, InfoJsonReportsScansAndOriginalCoordinates) {
+  PCAN_REQUIRE_SHARED_DATA();
   const auto file = test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx");
   const auto r = run("info --json " + file);
   ASSERT_EQ(r.status, 0) << r.output;
@@ -78,6 +65,7 @@ TEST(Pcannotate, UnknownOutputFormatListsTheKnownOnes) {
 }
 
 TEST(Pcannotate, ConvertsPtxSetToPacketAndPly) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   const auto a = test::sharedData("ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx");
   const auto b = test::sharedData("ptx/pdal-autzen-15x71-rgb.ptx");
@@ -139,6 +127,7 @@ TEST(Pcannotate, Ptx2plyWritesOrientedNormals) {
 }
 
 TEST(Pcannotate, NormalsKeepsExistingNormalsUnlessAskedToRecompute) {
+  PCAN_REQUIRE_SHARED_DATA();
   test::TempDir dir;
   const auto in = test::sharedData("ply/assimp-pond-binary-le-points-normals-colors.ply");
   auto original = io::readPly(in);
@@ -304,34 +293,38 @@ TEST(Pcannotate, SelectObjectByClusterAndBySmoothSurface) {
 }
 
 // Against a brute-force scan of the same file in the global frame.
+// On the bundled sample scan (so a clone without the corpus runs it too).
 TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
-  const auto file = test::sharedData("ply/open3d-frag115-binary-le-mesh-normals-rgb.ply");
-  auto d = io::readPly(file);
+  const std::string file = PCAN_SAMPLE_PTX;
+  io::LoadOptions asIs;
+  asIs.normals = io::NormalsOnLoad::Skip;
+  auto d = io::loadDataset({file}, asIs);
   ASSERT_TRUE(d.ok());
   const auto& c = d.value().cloud;
   const auto [lo, hi] = c.localBounds();
   const Eigen::Vector3d mid = c.origin + (0.5f * (lo + hi)).cast<double>();
+  const double half = 0.2 * static_cast<double>((hi - lo).norm()), radius = 1.3 * half;
   std::string box, sphere;
   for (std::uint32_t i = 0; i < c.pointCount(); ++i) {
     const Eigen::Vector3d p = c.globalPosition(i);
-    if (((p - mid).array().abs() <= 0.3).all()) box += std::to_string(i) + "\n";
-    if ((p - mid).norm() <= 0.4) sphere += std::to_string(i) + "\n";
+    if (((p - mid).array().abs() <= half).all()) box += std::to_string(i) + "\n";
+    if ((p - mid).norm() <= radius) sphere += std::to_string(i) + "\n";
   }
   ASSERT_FALSE(box.empty());
   char args[512];
-  std::snprintf(args, sizeof args, "select box --min %.9g,%.9g,%.9g --max %.9g,%.9g,%.9g -q %s", mid.x() - 0.3,
-                mid.y() - 0.3, mid.z() - 0.3, mid.x() + 0.3, mid.y() + 0.3, mid.z() + 0.3, file.c_str());
+  std::snprintf(args, sizeof args, "select box --min %.17g,%.17g,%.17g --max %.17g,%.17g,%.17g -q %s", mid.x() - half,
+                mid.y() - half, mid.z() - half, mid.x() + half, mid.y() + half, mid.z() + half, file.c_str());
   auto r = run(args);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, box);
-  std::snprintf(args, sizeof args, "select sphere --center %.9g,%.9g,%.9g --radius 0.4 -q %s", mid.x(), mid.y(),
-                mid.z(), file.c_str());
+  std::snprintf(args, sizeof args, "select sphere --center %.17g,%.17g,%.17g --radius %.17g -q %s", mid.x(), mid.y(),
+                mid.z(), radius, file.c_str());
   r = run(args);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, sphere);
   std::snprintf(args, sizeof args,
-                "select obb --center %.9g,%.9g,%.9g --axes 0,1,0,1,0,0,0,0,1 --extents 0.6,0.6,0.6 -q %s", mid.x(),
-                mid.y(), mid.z(), file.c_str());
+                "select obb --center %.17g,%.17g,%.17g --axes 0,1,0,1,0,0,0,0,1 --extents %.17g,%.17g,%.17g -q %s",
+                mid.x(), mid.y(), mid.z(), 2 * half, 2 * half, 2 * half, file.c_str());
   r = run(args);
   EXPECT_EQ(r.output, box);
   EXPECT_EQ(run("select obb --center 0,0,0 --axes 1,0,0,1,0,0,0,0,1 --extents 1,1,1 " + file).status, 2);
@@ -406,43 +399,6 @@ TEST(Pcannotate, SelectCompleteReadsAnIdListAndNamesItsBadLines) {
   const auto bad = run("select complete --ids " + dir.path("bad.txt") + scans);
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.output.find(dir.path("bad.txt") + ":3: 'seven' is not a point id"), std::string::npos) << bad.output;
-}
-
-// The sample scan as a packet, and the ids `select` prints for a tool, as a sorted list.
-struct PacketFixture {
-  test::TempDir dir;
-  std::string pcf = dir.path("room.pcf");
-  PacketFixture() {
-    const auto r = run("convert -q " + std::string(PCAN_SAMPLE_PTX) + " -o " + pcf);
-    EXPECT_EQ(r.status, 0) << r.output;
-  }
-  std::vector<std::uint32_t> select(const std::string& tool) const {
-    std::vector<std::uint32_t> ids;
-    std::istringstream out(run("select " + tool + " -q " + pcf).output);
-    for (std::uint32_t id; out >> id;) ids.push_back(id);
-    return ids;
-  }
-  std::string script(const std::string& name, const std::string& text) const {
-    test::writeBytes(dir.path(name), text);
-    return dir.path(name);
-  }
-  core::Labelling saved() const {
-    auto d = io::readPacket(pcf);
-    EXPECT_TRUE(d.ok());
-    std::vector<std::uint64_t> pixels;
-    for (const auto& m : d.value().maps) pixels.push_back(m.pixelCount());
-    auto l = io::readLabelling(dir.path("room.glf"), dir.path("room.slf"), d.value().cloud.pointCount(), pixels);
-    EXPECT_TRUE(l.ok()) << l.error().describe();
-    return l.ok() ? l.value() : core::Labelling{};
-  }
-};
-
-std::vector<std::uint32_t> membersOf(const core::Labelling& l, std::uint32_t group) {
-  std::vector<std::uint32_t> ids;
-  for (std::uint32_t i = 0; i < l.pointGroup.size(); ++i) {
-    if (l.pointGroup[i] == group) ids.push_back(i);
-  }
-  return ids;
 }
 
 // A script's groups hold what the select command selects, locks hold, and the saved files say so.

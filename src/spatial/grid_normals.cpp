@@ -115,6 +115,7 @@ struct WindowFit {
   // 0: fitted here; else refit over a k-d tree (near a pole, or the columns needed a stride beyond
   // kMaxStride), where every thinning-th column of the row suffices (see thinPoleRows).
   std::uint8_t thinning = 0;
+  double centreOffset = 0;  // the point's distance to the fitted plane, metres
 };
 
 struct WindowRequest {
@@ -123,6 +124,7 @@ struct WindowRequest {
   double minimumRadius;  // ...or all within this radius, if that is more; it also sets the stride
   int forcedStride;      // > 0: this stride on both axes
   bool mayFallBack;      // pixels near the poles are left to refitOverTree (not fitted here)
+  double rangeNoise = 0;  // > 0: a poor centred fit also tries the windows beside the point
 };
 
 constexpr int kMaxHalfWindow = 5;
@@ -135,50 +137,42 @@ constexpr float kPoleCos = 0.25f;
 // at most every 4th: the normals CPU time of a 5.8 M-point scan set grows by about 5 % instead of
 // 19 % with all kept, for 0.05 % fewer of the ceiling's normals within 10 deg (0.15 % at 8).
 constexpr float kMaxThinning = 4.0f;
+// Edge-preserving windows (see fitBesideEdges). A centred fit is poor when its residual exceeds
+// kPoorFitNoise times the range noise seen along its normal (at least kMinFacing of it: the
+// noise a median residual measures is lower, from surfaces seen obliquely, and a table top seen
+// from above would trip it everywhere). A shifted window replaces it when its residual variance
+// is under kShiftGain times the centred one's, its narrower spread at least kMinSpread times the
+// centred one's (no sliver), and the point lies within kCentreResiduals of its residual widths.
+constexpr double kPoorFitNoise = 1.5;
+constexpr double kMinFacing = 0.3;
+constexpr double kShiftGain = 0.5;
+constexpr double kMinSpread = 0.1;
+constexpr double kCentreResiduals = 1.5;
+// Two such windows whose normals lie more than 30 degrees apart: the point sits on the crease.
+constexpr float kAmbiguousCos = 0.866f;
 
-// Like k nearest neighbours, but the candidates come from the pixel window instead of a k-d tree:
-// nearest in 3D, so that a surface behind or in front (a depth jump) is left out.
-WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_t point, const WindowRequest& w) {
-  const core::PanoramicMap& m = *g.map;
-  const int r = static_cast<int>(cloud.row[point]), c = static_cast<int>(cloud.col[point]);
-  const core::Vec3f& centre = cloud.positions[point];
-  const Eigen::Vector3f p(centre.x, centre.y, centre.z);
-  const Eigen::Vector3f beam = p - g.scanner;
-  const float range = beam.norm();
-  const float trueCosElevation = std::sqrt(std::max(0.0f, 1.0f - std::pow((g.toScan * beam).z() / range, 2.0f)));
-  if (w.mayFallBack && trueCosElevation < kPoleCos) {
-    // Columns kept at most an eighth of the minimum radius apart.
-    const double spacing = std::max(1e-9, static_cast<double>(range * g.colStepRad * trueCosElevation));
-    const auto thinning = static_cast<float>(std::clamp(w.minimumRadius / (8 * spacing), 1.0, double{kMaxThinning}));
-    return {PlaneFit{}, 0, static_cast<std::uint8_t>(thinning)};
-  }
-  const float cosElevation = std::max(trueCosElevation, std::sqrt(0.05f));
-  auto stride = [&](int dr, int dc, float angular, int cap) {
-    if (w.forcedStride > 0) return w.forcedStride;
-    if (w.minimumRadius <= 0) return 1;
-    const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
-    const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
-    const int s = std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
-    return widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
-  };
-  // Columns may spread evenly over a whole row (a ring around the pole), rows up to kMaxStride.
-  const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));
-  const int rowStride = stride(1, 0, range * g.rowStepRad, kMaxStride);
-  const int colStride = stride(0, 1, range * g.colStepRad * cosElevation, columnCap);
-  const std::uint8_t thinning = w.mayFallBack && colStride > kMaxStride ? 1 : 0;
+// A pixel's window: its point, pixel and strides.
+struct WindowFrame {
+  core::Vec3f centre;
+  int row, col, rowStride, colStride;
+};
 
+// The nearest (in 3D, to the frame's point) of the window's pixels around (row, col), fitted.
+WindowFit fitAround(const core::PointCloud& cloud, const core::PanoramicMap& m, const WindowFrame& f, int row, int col,
+                    const WindowRequest& w) {
   struct Candidate {
     float squaredDistance;
     std::int32_t id;
   };
+  const core::Vec3f& centre = f.centre;
   std::array<Candidate, (2 * kMaxHalfWindow + 1) * (2 * kMaxHalfWindow + 1)> candidates;
   std::size_t count = 0;
   for (int dr = -w.half; dr <= w.half; ++dr) {
-    const int rr = r + dr * rowStride;
+    const int rr = row + dr * f.rowStride;
     if (rr < 0 || rr >= static_cast<int>(m.rows)) continue;
     const std::uint64_t rowStart = static_cast<std::uint64_t>(rr) * m.cols;
     for (int dc = -w.half; dc <= w.half; ++dc) {
-      const int cc = c + dc * colStride;
+      const int cc = col + dc * f.colStride;
       if (cc < 0 || cc >= static_cast<int>(m.cols)) continue;
       const std::int32_t id = m.pointIndex[rowStart + static_cast<std::uint64_t>(cc)];
       if (id == core::kInvalidPoint) continue;
@@ -198,7 +192,84 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   for (std::size_t j = 0; j < count; ++j) {
     if (candidates[j].squaredDistance <= limit) acc.add(cloud.positions[static_cast<std::size_t>(candidates[j].id)]);
   }
-  return {acc.fit(), acc.count(), thinning};
+  WindowFit out{acc.fit(), acc.count(), 0, 0};
+  const Eigen::Vector3d offset = Eigen::Vector3d(centre.x, centre.y, centre.z) - acc.mean();
+  out.centreOffset = std::abs(offset.dot(out.fit.normal.cast<double>()));
+  return out;
+}
+
+// Beside an edge or crease the centred window also holds the other surface, and its plane bends
+// over the edge. The eight windows shifted by half a window (the point on their edge or at their
+// corner) include windows on the point's own side: the one with the lowest residual that still
+// passes near the point replaces the centred fit, when it fits clearly better.
+WindowFit fitBesideEdges(const core::PointCloud& cloud, const core::PanoramicMap& m, const WindowFrame& f,
+                         const WindowFit& centred, const WindowRequest& w) {
+  WindowFit best = centred;
+  double bestVariance = kShiftGain * centred.fit.residualVariance;
+  std::array<Eigen::Vector3f, 8> passing;
+  std::size_t passingCount = 0;
+  for (int sr = -1; sr <= 1; ++sr) {
+    for (int sc = -1; sc <= 1; ++sc) {
+      if (sr == 0 && sc == 0) continue;
+      const WindowFit s = fitAround(cloud, m, f, f.row + sr * w.half * f.rowStride, f.col + sc * w.half * f.colStride, w);
+      // A sliver (the shifted window mostly invalid or beyond a jump) fits any plane through its line.
+      if (!s.fit.valid || s.count < 6 || s.fit.narrowVariance < kMinSpread * centred.fit.narrowVariance) continue;
+      if (s.centreOffset > kCentreResiduals * std::sqrt(s.fit.residualVariance)) continue;
+      if (s.fit.residualVariance >= kShiftGain * centred.fit.residualVariance) continue;
+      passing[passingCount++] = s.fit.normal;
+      if (s.fit.residualVariance < bestVariance) {
+        best = s;
+        bestVariance = s.fit.residualVariance;
+      }
+    }
+  }
+  // On the crease itself the point lies on both surfaces' planes: which one is its own is a guess,
+  // so it keeps the fit across both (half-way, never the other surface's normal).
+  for (std::size_t j = 0; j < passingCount; ++j) {
+    if (std::abs(passing[j].dot(best.fit.normal)) < kAmbiguousCos) return centred;
+  }
+  return best;
+}
+
+// Like k nearest neighbours, but the candidates come from the pixel window instead of a k-d tree:
+// nearest in 3D, so that a surface behind or in front (a depth jump) is left out.
+WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_t point, const WindowRequest& w) {
+  const core::PanoramicMap& m = *g.map;
+  const int r = static_cast<int>(cloud.row[point]), c = static_cast<int>(cloud.col[point]);
+  const core::Vec3f& centre = cloud.positions[point];
+  const Eigen::Vector3f p(centre.x, centre.y, centre.z);
+  const Eigen::Vector3f beam = p - g.scanner;
+  const float range = beam.norm();
+  const float trueCosElevation = std::sqrt(std::max(0.0f, 1.0f - std::pow((g.toScan * beam).z() / range, 2.0f)));
+  if (w.mayFallBack && trueCosElevation < kPoleCos) {
+    // Columns kept at most an eighth of the minimum radius apart.
+    const double spacing = std::max(1e-9, static_cast<double>(range * g.colStepRad * trueCosElevation));
+    const auto thinning = static_cast<float>(std::clamp(w.minimumRadius / (8 * spacing), 1.0, double{kMaxThinning}));
+    return {PlaneFit{}, 0, static_cast<std::uint8_t>(thinning), 0};
+  }
+  const float cosElevation = std::max(trueCosElevation, std::sqrt(0.05f));
+  auto stride = [&](int dr, int dc, float angular, int cap) {
+    if (w.forcedStride > 0) return w.forcedStride;
+    if (w.minimumRadius <= 0) return 1;
+    const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
+    const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
+    const int s = std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
+    return widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
+  };
+  // Columns may spread evenly over a whole row (a ring around the pole), rows up to kMaxStride.
+  const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));
+  const WindowFrame frame{centre, r, c, stride(1, 0, range * g.rowStepRad, kMaxStride),
+                          stride(0, 1, range * g.colStepRad * cosElevation, columnCap)};
+  const std::uint8_t thinning = w.mayFallBack && frame.colStride > kMaxStride ? 1 : 0;
+  WindowFit fit = fitAround(cloud, m, frame, r, c, w);
+  fit.thinning = thinning;
+  // Range noise seen along the normal: a surface facing the beam shows all of it.
+  const float facing = std::abs(fit.fit.normal.dot(beam)) / range;
+  const double poor = kPoorFitNoise * w.rangeNoise * std::max(static_cast<double>(facing), kMinFacing);
+  if (thinning == 0 && w.rangeNoise > 0 && fit.fit.valid && fit.fit.residualVariance > poor * poor) {
+    fit = fitBesideEdges(cloud, m, frame, fit, w);
+  }
+  return fit;
 }
 
 std::vector<GridView> gridViews(const core::Dataset& dataset) {
@@ -214,16 +285,39 @@ std::vector<GridView> gridViews(const core::Dataset& dataset) {
 
 }  // namespace
 
-double estimateGridNoise(const core::Dataset& dataset) {
+namespace {
+
+// Plane-fit residual variances of a sample of 20 000 points: a 5 x 5 window at stride 2, wide
+// enough that the fit does not absorb the noise. perBeam: divided by the squared cosine between
+// normal and beam (the range noise along the beam), from fits facing the beam within 60 deg.
+std::vector<double> sampleGridResiduals(const core::Dataset& dataset, bool perBeam) {
   const core::PointCloud& cloud = dataset.cloud;
   const std::vector<GridView> views = gridViews(dataset);
   std::vector<double> residuals;
   const std::size_t every = std::max<std::size_t>(1, cloud.pointCount() / 20000);
   for (std::size_t i = 0; i < cloud.pointCount(); i += every) {
-    // A 5 x 5 window at stride 2: wide enough that the fit does not absorb the noise.
-    const WindowFit w = fitWindow(cloud, views[cloud.scanIndex[i]], i, {2, 16, 0.0, 2, false});
-    if (w.fit.valid && w.count >= 12) residuals.push_back(w.fit.residualVariance);
+    const GridView& g = views[cloud.scanIndex[i]];
+    const WindowFit w = fitWindow(cloud, g, i, {2, 16, 0.0, 2, false});
+    if (!w.fit.valid || w.count < 12) continue;
+    if (!perBeam) {
+      residuals.push_back(w.fit.residualVariance);
+      continue;
+    }
+    const double facing = std::abs(w.fit.normal.dot((position(cloud, static_cast<std::int32_t>(i)) - g.scanner).normalized()));
+    if (facing >= 0.5) residuals.push_back(w.fit.residualVariance / (facing * facing));
   }
+  return residuals;
+}
+
+}  // namespace
+
+double estimateGridNoise(const core::Dataset& dataset) {
+  std::vector<double> residuals = sampleGridResiduals(dataset, false);
+  return noiseFromResiduals(residuals);
+}
+
+double estimateGridRangeNoise(const core::Dataset& dataset) {
+  std::vector<double> residuals = sampleGridResiduals(dataset, true);
   return noiseFromResiduals(residuals);
 }
 
@@ -273,7 +367,7 @@ bool fitGridNormals(const core::Dataset& dataset, const GridParameters& paramete
       const WindowFit w =
           fitWindow(cloud, views[cloud.scanIndex[i]], i,
                     {std::min(parameters.halfWindow, kMaxHalfWindow), parameters.nearest, parameters.minimumRadius, 0,
-                     true});
+                     true, parameters.rangeNoiseM});
       out.normals[i] = {w.fit.normal.x(), w.fit.normal.y(), w.fit.normal.z()};
       out.curvature[i] = w.fit.curvature;
       out.poorFit[i] = w.fit.valid ? 0 : 1;

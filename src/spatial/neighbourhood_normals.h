@@ -24,12 +24,15 @@ struct GridParameters {
   int halfWindow = 3;        // (2h + 1)^2 candidate pixels, at most 5
   std::size_t nearest = 16;  // the nearest candidates fitted (all within minimumRadius if more)
   double minimumRadius = 0;
+  double rangeNoiseM = 0;  // > 0: edge-preserving windows where the centred fit is poor (grid_normals.cpp)
 };
 
 // The noise level from sampled plane-fit residual variances: the square root of their median.
 [[nodiscard]] double noiseFromResiduals(std::vector<double>& residualVariances);
 
 [[nodiscard]] double estimateGridNoise(const core::Dataset& dataset);
+// The noise along the beams: the same residuals of fits facing their beam, divided by the cosine.
+[[nodiscard]] double estimateGridRangeNoise(const core::Dataset& dataset);
 // false when cancelled.
 [[nodiscard]] bool fitGridNormals(const core::Dataset& dataset, const GridParameters& parameters, FittedNormals& out,
                                   core::ProgressSink* progress);

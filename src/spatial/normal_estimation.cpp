@@ -135,7 +135,8 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
     report.minimumRadiusM = o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * report.noiseEstimateM;
     if (!detail::fitGridNormals(
             dataset,
-            {halfWindowFor(o.neighbourCount), static_cast<std::size_t>(o.neighbourCount), report.minimumRadiusM},
+            {halfWindowFor(o.neighbourCount), static_cast<std::size_t>(o.neighbourCount), report.minimumRadiusM,
+             detail::estimateGridRangeNoise(dataset)},
             fitted, o.progress)) {
       return cancelled().error();
     }

@@ -17,6 +17,7 @@ struct PlaneFit {
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
   float curvature = 0;
   double residualVariance = 0;  // lambda0 / (n - 3), m^2; 0 for n <= 3
+  double narrowVariance = 0;    // lambda1 / n, m^2: the spread across the points' narrower extent
   bool valid = false;           // at least 3 points and not all on a line
 };
 
@@ -53,6 +54,7 @@ class ScatterAccumulator {
     f.normal = solver.eigenvectors().col(0).cast<float>().normalized();
     f.curvature = sum > 0 ? static_cast<float>(lambda[0] / sum) : 0.0f;
     f.residualVariance = m_count > 3 ? lambda[0] / (m_count - 3) : 0.0;
+    f.narrowVariance = lambda[1] / m_count;
     // Collinear points (the second eigenvalue is tiny too) leave the normal undetermined.
     f.valid = lambda[1] > 1e-6 * sum && std::isfinite(f.normal.x());
     return f;

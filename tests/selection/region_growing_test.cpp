@@ -323,13 +323,38 @@ TEST(RegionGrowing, SelectsExactlyTheTableInASimulatedScan) {
   EXPECT_GT(truth.size(), 200u);
 }
 
+// The share of the visible pixels of `instance` on map 0 that are 8-connected to `seed` through
+// pixels of it: 1 when the surface is seen in one piece (nothing in front of it splits it).
+double shareConnectedToSeed(const test::SimulatedRoom& room, std::uint32_t seed, std::uint32_t instance) {
+  const core::PanoramicMap& m = room.dataset.maps[0];
+  std::set<std::uint32_t> reached{seed};
+  std::deque<std::uint32_t> queue{seed};
+  while (!queue.empty()) {
+    const std::uint32_t u = queue.front();
+    queue.pop_front();
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
+        if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
+        const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
+        if (room.instanceOfPixel(0, v) == instance && reached.insert(v).second) queue.push_back(v);
+      }
+    }
+  }
+  std::size_t visible = 0;
+  for (std::uint32_t p = 0; p < m.pixelCount(); ++p) visible += room.instanceOfPixel(0, p) == instance;
+  return static_cast<double>(reached.size()) / static_cast<double>(std::max<std::size_t>(1, visible));
+}
+
 // Neighbouring pixels of two surfaces with the same normal but far apart in depth (the table top
 // and the floor seen past its edge, 0.74 m below) never join (issue 12: from the table top at 3
-// degrees the growth took 26 k points of floor). From the middle of each horizontal surface with a
-// full 7 x 7 window in view (the table top, a chair's seat), a normal growth at 3 to 5 degrees
-// takes less than 1 % of anything else, at least 95 % of the surface's interior, and at least 85 %
-// of all of it: the normals of its outer two rings of pixels bend over the edge (their plane fits
-// reach the side faces) by more than such a threshold per step, before the fix as after.
+// degrees the growth took 26 k points of floor). From the middle of each horizontal surface seen
+// in one piece with a full 7 x 7 window in view (the table top, a chair's seat), a normal growth
+// at 3 to 5 degrees takes less than 1 % of anything else and at least 95 % of the surface's
+// visible pixels (a seat at 3 degrees: 90 %): its outer rings too, whose plane fits would reach the
+// side faces and bend over the edge by more than such a threshold per step without the
+// edge-preserving windows (issue 12, before them: table top 87.6 / 90.5 / 91.9 %, chair 1's seat
+// 86.3 / 91.5 / 92.2 % at 3 / 4 / 5 degrees).
 TEST(RegionGrowing, NormalGrowthStopsAtDepthJumpsInASimulatedScan) {
   const test::SimulatedRoom room(1, 300, 600, true);
   const core::PanoramicMap& m = room.dataset.maps[0];
@@ -344,7 +369,7 @@ TEST(RegionGrowing, NormalGrowthStopsAtDepthJumpsInASimulatedScan) {
   for (const auto& [name, instance] : surfaces) {
     int around = 0;
     const std::uint32_t seed = room.mostCentralPixelOfInstance(0, instance, around);
-    if (around < 49) continue;  // too little in view to judge
+    if (around < 49 || shareConnectedToSeed(room, seed, instance) < 0.99) continue;  // not fully in view
     auto g = RegionGrowth::grow(hierarchy, seed / m.cols, seed % m.cols);
     ASSERT_TRUE(g.ok()) << name;
     ++judged;
@@ -352,7 +377,10 @@ TEST(RegionGrowing, NormalGrowthStopsAtDepthJumpsInASimulatedScan) {
       const SurfaceShare share = shareOfSurface(room, g.value(), t, instance);
       EXPECT_LT(share.others, 0.01) << name << " at " << t << " degrees";
       EXPECT_GE(share.ofInterior, 0.95) << name << " at " << t << " degrees";
-      EXPECT_GE(share.ofSurface, 0.85) << name << " at " << t << " degrees";
+      // A seat at 3 degrees: the noise of its normals (2 to 4 degrees apart between neighbours
+      // at this resolution) leaves 4.5 % of its interior out, edges or not.
+      const bool isNoiseBound = t == 3.0 && name != "table top";
+      EXPECT_GE(share.ofSurface, isNoiseBound ? 0.90 : 0.95) << name << " at " << t << " degrees";
     }
   }
   EXPECT_GE(judged, 2);

@@ -145,7 +145,7 @@ constexpr float kMaxThinning = 4.0f;
 // centred one's (no sliver), and the point lies within kCentreResiduals of its residual widths.
 constexpr double kPoorFitNoise = 1.5;
 constexpr double kMinFacing = 0.3;
-constexpr double kShiftGain = 0.5;
+constexpr double kShiftGain = 0.25;
 constexpr double kMinSpread = 0.1;
 constexpr double kCentreResiduals = 1.5;
 // Two such windows whose normals lie more than 30 degrees apart: the point sits on the crease.
@@ -203,9 +203,12 @@ WindowFit fitAround(const core::PointCloud& cloud, const core::PanoramicMap& m, 
 // corner) include windows on the point's own side: the one with the lowest residual that still
 // passes near the point replaces the centred fit, when it fits clearly better.
 WindowFit fitBesideEdges(const core::PointCloud& cloud, const core::PanoramicMap& m, const WindowFrame& f,
-                         const WindowFit& centred, const WindowRequest& w) {
+                         const WindowFit& centred, const WindowRequest& w, double poorVariance) {
   WindowFit best = centred;
-  double bestVariance = kShiftGain * centred.fit.residualVariance;
+  // Only a clean plane qualifies: on a thin curved part (a leg) a one-sided window is no cleaner
+  // than the centred one, only biased to one side.
+  const double qualifying = std::min(kShiftGain * centred.fit.residualVariance, poorVariance);
+  double bestVariance = qualifying;
   std::array<Eigen::Vector3f, 8> passing;
   std::size_t passingCount = 0;
   for (int sr = -1; sr <= 1; ++sr) {
@@ -215,7 +218,7 @@ WindowFit fitBesideEdges(const core::PointCloud& cloud, const core::PanoramicMap
       // A sliver (the shifted window mostly invalid or beyond a jump) fits any plane through its line.
       if (!s.fit.valid || s.count < 6 || s.fit.narrowVariance < kMinSpread * centred.fit.narrowVariance) continue;
       if (s.centreOffset > kCentreResiduals * std::sqrt(s.fit.residualVariance)) continue;
-      if (s.fit.residualVariance >= kShiftGain * centred.fit.residualVariance) continue;
+      if (s.fit.residualVariance >= qualifying) continue;
       passing[passingCount++] = s.fit.normal;
       if (s.fit.residualVariance < bestVariance) {
         best = s;
@@ -267,7 +270,7 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
   const float facing = std::abs(fit.fit.normal.dot(beam)) / range;
   const double poor = kPoorFitNoise * w.rangeNoise * std::max(static_cast<double>(facing), kMinFacing);
   if (thinning == 0 && w.rangeNoise > 0 && fit.fit.valid && fit.fit.residualVariance > poor * poor) {
-    fit = fitBesideEdges(cloud, m, frame, fit, w);
+    fit = fitBesideEdges(cloud, m, frame, fit, w, poor * poor);
   }
   return fit;
 }

@@ -140,9 +140,10 @@ constexpr float kMaxThinning = 4.0f;
 // Edge-preserving windows (see fitBesideEdges). A centred fit is poor when its residual exceeds
 // kPoorFitNoise times the range noise seen along its normal (at least kMinFacing of it: the
 // noise a median residual measures is lower, from surfaces seen obliquely, and a table top seen
-// from above would trip it everywhere). A shifted window replaces it when its residual variance
-// is under kShiftGain times the centred one's, its narrower spread at least kMinSpread times the
-// centred one's (no sliver), and the point lies within kCentreResiduals of its residual widths.
+// from above would trip it everywhere). A shifted window replaces it when it is a clean plane
+// (residual under that poor-fit level and its variance under kShiftGain times the centred one's),
+// its narrower spread is at least kMinSpread times the centred one's (no sliver), and the point
+// lies within kCentreResiduals of its residual widths of its plane.
 constexpr double kPoorFitNoise = 1.5;
 constexpr double kMinFacing = 0.3;
 constexpr double kShiftGain = 0.25;

@@ -16,6 +16,7 @@
 #include "segmentation/efficient_ransac.h"
 #include "segmentation/primitive_refit.h"
 #include "spatial/kd_tree.h"
+#include "spatial/normal_estimation.h"
 #include "spatial/plane_fit.h"
 
 namespace pcan::segmentation {
@@ -231,6 +232,26 @@ const ShapeFit* FitReport::fit(core::PrimitiveType type) const {
   return nullptr;
 }
 
+// The selection's normals estimated again from its own points (k nearest among them, turned to
+// agree with the cloud's): a neighbourhood of the whole cloud takes in the floor under a leg or the
+// table under a ring, and how an estimator treats such edges must not decide the shape.
+void useOwnNormals(core::PointCloud& selected) {
+  const std::vector<core::Vec3f> given(selected.normals.begin(), selected.normals.end());
+  core::Dataset own;
+  own.cloud.origin = selected.origin;
+  own.cloud.positions = selected.positions;
+  spatial::NormalOptions options;
+  options.neighbourCount = 10;
+  options.minimumRadius = 0;
+  options.propagateOrientation = false;
+  if (!spatial::estimateNormals(own, options)) return;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    core::Vec3f n = own.cloud.normals[i];
+    if (n.x * given[i].x + n.y * given[i].y + n.z * given[i].z < 0) n = {-n.x, -n.y, -n.z};
+    selected.normals[i] = n;
+  }
+}
+
 core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const std::uint32_t> selection,
                                   const FitOptions& o, core::ProgressSink* progress) {
   if (!cloud.hasNormals()) return core::makeError(core::ErrorCode::InvalidArgument, "shape fitting needs normals");
@@ -256,6 +277,7 @@ core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const
     hi = hi.cwiseMax(p);
   }
   const double size = (hi - lo).norm();
+  useOwnNormals(selected);
   double spacing = 0;
   measure(selected, report.noiseM, spacing);
   report.epsilonM = o.epsilonM.value_or(std::max(3 * report.noiseM, 0.002 * size));

@@ -57,7 +57,9 @@ void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const
     std::string s = "{\"coverage\":" + io::jsonNumber(d.coverage()) + ",\"epsilon\":" + io::jsonNumber(d.epsilonM) +
                     ",\"clusterEpsilon\":" + io::jsonNumber(d.clusterEpsilonM) +
                     ",\"refusedLocked\":" + std::to_string(made.refusedLocked) +
-                    ",\"droppedPlanes\":" + std::to_string(made.droppedPlanes) + ",\"planes\":[";
+                    ",\"droppedPlanes\":" + std::to_string(made.droppedPlanes) + ",\"emptiedGroups\":[";
+    for (std::size_t k = 0; k < made.emptied.size(); ++k) s += (k ? "," : "") + std::to_string(made.emptied[k]);
+    s += "],\"planes\":[";
     for (std::size_t k = 0; k < made.groups.size(); ++k) {
       const segmentation::DetectedPlane& p = d.planes[made.planes[k]];
       const annotation::Group* g = a.group(made.groups[k]);
@@ -85,6 +87,12 @@ void print(const SegmentOptions& o, const segmentation::PlaneDetection& d, const
   if (made.refusedLocked > 0) std::printf("%zu points of the planes stayed in their locked groups\n", made.refusedLocked);
   if (made.droppedPlanes > 0) {
     std::printf("%zu planes left out: every point of theirs is locked or in a larger plane\n", made.droppedPlanes);
+  }
+  if (!made.emptied.empty()) {
+    std::string names;
+    for (std::uint32_t id : made.emptied) names += (names.empty() ? "" : ", ") + a.group(id)->attributes.name;
+    std::printf("%zu earlier groups gave every point to the planes and are empty now: %s\n", made.emptied.size(),
+                names.c_str());
   }
 }
 

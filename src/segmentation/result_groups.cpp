@@ -89,9 +89,16 @@ core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& a, const PlaneD
     result.planes.push_back(p);
   }
   if (groups.empty()) return result;
+  std::vector<std::uint32_t> heldPoints;
+  for (const auto& [id, g] : a.groups()) {
+    if (g.pointCount > 0) heldPoints.push_back(id);
+  }
   auto ids = a.createGroups(groups, "segment " + std::to_string(groups.size()) + " planes");
   if (!ids) return ids.error();
   result.groups = std::move(ids).value();
+  for (std::uint32_t id : heldPoints) {
+    if (a.group(id)->pointCount == 0) result.emptied.push_back(id);
+  }
   return result;
 }
 

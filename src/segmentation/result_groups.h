@@ -31,6 +31,7 @@ struct PlaneGroups {
   std::vector<std::size_t> planes;    // the index in detection.planes of each
   std::size_t refusedLocked = 0;      // planes' points left in locked groups
   std::size_t droppedPlanes = 0;      // planes whose every point is locked or in a larger plane
+  std::vector<std::uint32_t> emptied; // groups that held points before and gave all of them to the planes
 };
 [[nodiscard]] core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& annotation,
                                                        const PlaneDetection& detection);

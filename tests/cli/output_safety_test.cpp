@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "cli/cli_support.h"
@@ -151,12 +152,21 @@ TEST(OutputSafety, SegmentPlanesLeavesLabelledWorkAlone) {
   ASSERT_EQ(r.status, 0) << r.output;
   l = f.saved("all");
   EXPECT_EQ(membersOf(l, 2), locked);
-  for (const auto& g : l.groups) EXPECT_GT(membersOf(l, g.id).size(), 0u) << g.name << " is empty";
   json = io::parseJson(r.output, "stdout");
   ASSERT_TRUE(json.ok()) << r.output;
+  // No group is empty unless it held points before and the planes, with --scope all, took them; the
+  // output names those.
+  std::set<std::uint32_t> emptied;
+  for (const auto& id : *json.value().find("emptiedGroups")->asArray()) emptied.insert(static_cast<std::uint32_t>(*id.asNumber()));
+  for (const auto& g : l.groups) {
+    if (!emptied.contains(g.id)) {
+      EXPECT_GT(membersOf(l, g.id).size(), 0u) << g.name << " is empty";
+    }
+  }
   EXPECT_GT(*json.value().find("refusedLocked")->asNumber(), 0.0);
   for (const auto& p : *json.value().find("planes")->asArray()) {
     const auto id = static_cast<std::uint32_t>(*p.find("group")->asNumber());
+    EXPECT_GT(membersOf(l, id).size(), 0u);  // no result is made empty
     EXPECT_EQ(membersOf(l, id).size(), static_cast<std::size_t>(*p.find("points")->asNumber()));
   }
 }

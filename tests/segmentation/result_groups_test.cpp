@@ -62,6 +62,7 @@ TEST(ResultGroups, PlanesOfLockedPointsAreNotMadeGroups) {
   EXPECT_EQ(l.a.pointsOf(made.value().groups[0]), range(40, 70));
   EXPECT_EQ(l.a.group(made.value().groups[0])->attributes.name, "Plane_1");
   EXPECT_EQ(l.a.pointsOf(l.locked), range(20, 40));
+  EXPECT_EQ(made.value().emptied, std::vector<std::uint32_t>{l.loose});  // said, not hidden
   for (const auto& [id, g] : l.a.groups()) {
     if (id != l.loose) {
       EXPECT_GT(g.pointCount, 0u) << g.attributes.name;

@@ -30,7 +30,7 @@ namespace pcan::selection {
 struct SmoothGrowth {
   int neighbours = 16;
   double maxAngleDeg = 8;
-  double maxCurvature = 0.05;
+  double maxCurvature = 0.07;
   double maxColourDistance = -1;  // < 0: colour not used
   double maxOffPlaneM = 0.01;     // a grid neighbour's largest distance from the point's tangent plane
 };

@@ -75,26 +75,30 @@ Overview overviewCamera(const core::Dataset& dataset, int width, int height, std
   const Eigen::Vector3d up = right.cross(forward);
   const double tanY = std::tan(kFovYDeg * M_PI / 360);
   const double tanX = tanY * width / std::max(1, height);
-  // Frame the points themselves (an even sample of them), not the box's corners: a slanted cloud
-  // fills the view. Twice: the second pass centres the view on what the first one saw.
+  // Frame the points themselves (an even sample of them), not the box's corners, so a slanted cloud
+  // fills the view; then centre the view on what that saw and frame again.
   const std::vector<Eigen::Vector3d> sample = framingSample(cloud, lo, hi);
+  const auto framingDistance = [&](const Eigen::Vector3d& target) {
+    double d = 0;
+    for (const Eigen::Vector3d& p : sample) {
+      const Eigen::Vector3d q = p - target;
+      d = std::max({d, std::abs(q.dot(right)) / tanX + q.dot(toEye), std::abs(q.dot(up)) / tanY + q.dot(toEye)});
+    }
+    return d;
+  };
   Eigen::Vector3d target = centre;
-  double distance = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-    distance = 0;
-    for (const Eigen::Vector3d& p : sample) {
-      const Eigen::Vector3d q = p - target;
-      distance = std::max({distance, std::abs(q.dot(right)) / tanX + q.dot(toEye), std::abs(q.dot(up)) / tanY + q.dot(toEye)});
-    }
-    double xLo = 1e300, xHi = -1e300, yLo = 1e300, yHi = -1e300;
-    for (const Eigen::Vector3d& p : sample) {
-      const Eigen::Vector3d q = p - target;
-      const double depth = distance - q.dot(toEye);
-      if (depth <= 0) continue;
-      xLo = std::min(xLo, q.dot(right) / depth), xHi = std::max(xHi, q.dot(right) / depth);
-      yLo = std::min(yLo, q.dot(up) / depth), yHi = std::max(yHi, q.dot(up) / depth);
-    }
-    if (pass == 0 && xLo <= xHi) target += distance * (0.5 * (xLo + xHi) * right + 0.5 * (yLo + yHi) * up);
+  double distance = framingDistance(target);
+  double xLo = 1e300, xHi = -1e300, yLo = 1e300, yHi = -1e300;  // tangents of the view's angles
+  for (const Eigen::Vector3d& p : sample) {
+    const Eigen::Vector3d q = p - target;
+    const double depth = distance - q.dot(toEye);
+    if (depth <= 0) continue;
+    xLo = std::min(xLo, q.dot(right) / depth), xHi = std::max(xHi, q.dot(right) / depth);
+    yLo = std::min(yLo, q.dot(up) / depth), yHi = std::max(yHi, q.dot(up) / depth);
+  }
+  if (xLo <= xHi) {
+    target += distance * (0.5 * (xLo + xHi) * right + 0.5 * (yLo + yHi) * up);
+    distance = framingDistance(target);
   }
   const double size = (hi - lo).norm();
   distance = std::max(1.05 * distance, 0.25 * size / tanY);  // a single point still has a view

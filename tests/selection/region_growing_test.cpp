@@ -291,6 +291,26 @@ TEST(RegionGrowing, DragMapsTheMouseDistanceOntoTheRange) {
   EXPECT_DOUBLE_EQ(thresholdForDrag(10, 0, 5, 90), 5);
 }
 
+// The pixels of `m` 8-connected to `seed` through pixels for which `inside` holds (the seed included).
+template <typename Inside>
+std::set<std::uint32_t> floodOf(const core::PanoramicMap& m, std::uint32_t seed, const Inside& inside) {
+  std::set<std::uint32_t> reached{seed};
+  std::deque<std::uint32_t> queue{seed};
+  while (!queue.empty()) {
+    const std::uint32_t u = queue.front();
+    queue.pop_front();
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
+        if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
+        const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
+        if (inside(v) && reached.insert(v).second) queue.push_back(v);
+      }
+    }
+  }
+  return reached;
+}
+
 // The simulated room: from a seed on the table top, a threshold between the table's own colour
 // steps and the step to anything around it selects exactly the table's pixels that touch the seed
 // (top and legs share a colour), measured against the simulator's per-pixel truth.
@@ -303,20 +323,7 @@ TEST(RegionGrowing, SelectsExactlyTheTableInASimulatedScan) {
   const std::uint32_t seed = room.mostCentralPixel(0, "table", best);
   ASSERT_EQ(best, 49) << "no table pixel with a full 7x7 table window";
   // Truth: the table pixels 8-connected to the seed through table pixels.
-  std::set<std::uint32_t> truth{seed};
-  std::deque<std::uint32_t> queue{seed};
-  while (!queue.empty()) {
-    const std::uint32_t u = queue.front();
-    queue.pop_front();
-    for (int dr = -1; dr <= 1; ++dr) {
-      for (int dc = -1; dc <= 1; ++dc) {
-        const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
-        if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
-        const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
-        if (classOf(v) == "table" && truth.insert(v).second) queue.push_back(v);
-      }
-    }
-  }
+  const std::set<std::uint32_t> truth = floodOf(m, seed, [&](std::uint32_t v) { return classOf(v) == "table"; });
   auto g = RegionGrowth::grow(d, 0, seed / m.cols, seed % m.cols, Similarity::Colour);
   ASSERT_TRUE(g.ok());
   EXPECT_EQ(pixelsOf(g.value(), 25.0), truth);
@@ -327,20 +334,8 @@ TEST(RegionGrowing, SelectsExactlyTheTableInASimulatedScan) {
 // pixels of it: 1 when the surface is seen in one piece (nothing in front of it splits it).
 double shareConnectedToSeed(const test::SimulatedRoom& room, std::uint32_t seed, std::uint32_t instance) {
   const core::PanoramicMap& m = room.dataset.maps[0];
-  std::set<std::uint32_t> reached{seed};
-  std::deque<std::uint32_t> queue{seed};
-  while (!queue.empty()) {
-    const std::uint32_t u = queue.front();
-    queue.pop_front();
-    for (int dr = -1; dr <= 1; ++dr) {
-      for (int dc = -1; dc <= 1; ++dc) {
-        const int r = static_cast<int>(u / m.cols) + dr, c = static_cast<int>(u % m.cols) + dc;
-        if (r < 0 || c < 0 || r >= static_cast<int>(m.rows) || c >= static_cast<int>(m.cols)) continue;
-        const std::uint32_t v = static_cast<std::uint32_t>(r) * m.cols + static_cast<std::uint32_t>(c);
-        if (room.instanceOfPixel(0, v) == instance && reached.insert(v).second) queue.push_back(v);
-      }
-    }
-  }
+  const std::set<std::uint32_t> reached =
+      floodOf(m, seed, [&](std::uint32_t v) { return room.instanceOfPixel(0, v) == instance; });
   std::size_t visible = 0;
   for (std::uint32_t p = 0; p < m.pixelCount(); ++p) visible += room.instanceOfPixel(0, p) == instance;
   return static_cast<double>(reached.size()) / static_cast<double>(std::max<std::size_t>(1, visible));

@@ -44,10 +44,7 @@ int runExport(const LabelsOptions& o) {
     std::fprintf(stderr, "pcannotate: --format must be ply, kitti, summary-csv or summary-json\n");
     return 2;
   }
-  if (auto c = io::checkLabelsOutput(o.format, o.output, {o.packet}); !c) {
-    std::fprintf(stderr, "pcannotate: %s\n", c.error().describe().c_str());
-    return c.error().code == core::ErrorCode::InvalidArgument ? 2 : 1;
-  }
+  if (int refused = reportOutputCheck(io::checkLabelsOutput(o.format, o.output, {o.packet}))) return refused;
   auto s = openSaved(o);
   if (!s) return reportError(s.error());
   annotation::ExportOptions e;

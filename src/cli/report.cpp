@@ -10,11 +10,10 @@ int reportError(const core::Error& error, TerminalProgress* progress) {
   return 1;
 }
 
-int refuseBadOutput(const std::string& output, const std::vector<std::string>& inputs, const io::OutputRule& rule) {
-  auto s = io::checkOutput(output, inputs, rule);
-  if (s) return 0;
-  std::fprintf(stderr, "pcannotate: %s\n", s.error().describe().c_str());
-  return s.error().code == core::ErrorCode::InvalidArgument ? 2 : 1;
+int reportOutputCheck(const core::Status& check) {
+  if (check) return 0;
+  std::fprintf(stderr, "pcannotate: %s\n", check.error().describe().c_str());
+  return check.error().code == core::ErrorCode::InvalidArgument ? 2 : 1;
 }
 
 }  // namespace pcan::cli

@@ -15,9 +15,12 @@ namespace pcan::cli {
 // failed write.
 int reportError(const core::Error& error, TerminalProgress* progress = nullptr);
 
-// io::checkOutput, reported the same way: 0 when the output is fine, else the exit status after
-// the message (2 for a refused output, 1 for a folder that cannot be written).
-[[nodiscard]] int refuseBadOutput(const std::string& output, const std::vector<std::string>& inputs,
-                                  const io::OutputRule& rule);
+// An output check (io/common/output_check.h) reported the same way: 0 when the output is fine, else
+// the exit status after the message (2 for a refused output, 1 for a folder that cannot be written).
+[[nodiscard]] int reportOutputCheck(const core::Status& check);
+[[nodiscard]] inline int refuseBadOutput(const std::string& output, const std::vector<std::string>& inputs,
+                                         const io::OutputRule& rule) {
+  return reportOutputCheck(io::checkOutput(output, inputs, rule));
+}
 
 }  // namespace pcan::cli

@@ -2,16 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include <numeric>
+
+#include "support/test_support.h"
 
 namespace pcan::annotation {
 namespace {
 
-std::vector<std::uint32_t> range(std::uint32_t begin, std::uint32_t end) {
-  std::vector<std::uint32_t> ids(end - begin);
-  std::iota(ids.begin(), ids.end(), begin);
-  return ids;
-}
+std::vector<std::uint32_t> range(std::uint32_t from, std::uint32_t to) { return test::idRange(from, to); }
 
 TEST(Annotation, APointBelongsToOneGroupAndMovesWhenAddedElsewhere) {
   Annotation a(100, {});

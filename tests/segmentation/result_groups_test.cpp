@@ -4,16 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include <numeric>
+#include "support/test_support.h"
 
 namespace pcan::segmentation {
 namespace {
 
-std::vector<std::uint32_t> range(std::uint32_t from, std::uint32_t to) {
-  std::vector<std::uint32_t> ids(to - from);
-  std::iota(ids.begin(), ids.end(), from);
-  return ids;
-}
+std::vector<std::uint32_t> range(std::uint32_t from, std::uint32_t to) { return test::idRange(from, to); }
 
 DetectedPlane plane(std::vector<std::uint32_t> inliers) {
   DetectedPlane p;

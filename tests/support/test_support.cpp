@@ -6,10 +6,17 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
 namespace pcan::test {
+
+std::vector<std::uint32_t> idRange(std::uint32_t from, std::uint32_t to) {
+  std::vector<std::uint32_t> ids(to - from);
+  std::iota(ids.begin(), ids.end(), from);
+  return ids;
+}
 
 std::string sharedDataDir() {
   const char* set = std::getenv("PCAN_SHARED_DATA");

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "core/dataset.h"
 
@@ -41,6 +42,9 @@ class TempDir {
 
 std::string readBytes(const std::string& path);
 void writeBytes(const std::string& path, const std::string& bytes);
+
+// The ids from, from + 1, ..., to - 1.
+std::vector<std::uint32_t> idRange(std::uint32_t from, std::uint32_t to);
 
 // A file name made into a GoogleTest parameter name ("a-b.ply" -> "a_b_ply").
 std::string safeTestName(const std::string& text);

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include "support/test_support.h"
 
 namespace pcan::annotation {

@@ -84,8 +84,8 @@ double median(std::vector<double>& v) {
 // points, 16 neighbours wrap a quarter of the way round it); where too few samples have a
 // quadric, the residual from the plane of the 16 nearest. The spacing: the median distance to
 // the nearest other point.
-void measure(const core::PointCloud& selected, double& noise, double& spacing) {
-  const spatial::KdTree tree(selected);
+// `tree` is built over the same positions as `selected`.
+void measure(const core::PointCloud& selected, const spatial::KdTree& tree, double& noise, double& spacing) {
   constexpr std::array<std::size_t, 2> kScales{10, 16};
   std::vector<double> planeResiduals, gaps;
   std::array<std::vector<double>, kScales.size()> quadricResiduals;
@@ -235,16 +235,14 @@ const ShapeFit* FitReport::fit(core::PrimitiveType type) const {
 // The selection's normals estimated again from its own points (k nearest among them, turned to
 // agree with the cloud's): a neighbourhood of the whole cloud takes in the floor under a leg or the
 // table under a ring, and how an estimator treats such edges must not decide the shape.
-void useOwnNormals(core::PointCloud& selected) {
+// `own` holds the selection's positions alone, `tree` is built over them.
+void useOwnNormals(core::PointCloud& selected, core::Dataset& own, const spatial::KdTree& tree) {
   const std::vector<core::Vec3f> given(selected.normals.begin(), selected.normals.end());
-  core::Dataset own;
-  own.cloud.origin = selected.origin;
-  own.cloud.positions = selected.positions;
   spatial::NormalOptions options;
   options.neighbourCount = 10;
   options.minimumRadius = 0;
   options.propagateOrientation = false;
-  if (!spatial::estimateNormals(own, options)) return;
+  if (!spatial::estimateNormals(own, tree, options)) return;
   for (std::size_t i = 0; i < given.size(); ++i) {
     core::Vec3f n = own.cloud.normals[i];
     if (n.x * given[i].x + n.y * given[i].y + n.z * given[i].z < 0) n = {-n.x, -n.y, -n.z};
@@ -277,9 +275,14 @@ core::Result<FitReport> fitShapes(const core::PointCloud& cloud, std::span<const
     hi = hi.cwiseMax(p);
   }
   const double size = (hi - lo).norm();
-  useOwnNormals(selected);
+  // The selection's own neighbours, one tree for its normals and its noise.
+  core::Dataset own;
+  own.cloud.origin = selected.origin;
+  own.cloud.positions = selected.positions;
+  const spatial::KdTree tree(own.cloud);
+  useOwnNormals(selected, own, tree);
   double spacing = 0;
-  measure(selected, report.noiseM, spacing);
+  measure(selected, tree, report.noiseM, spacing);
   report.epsilonM = o.epsilonM.value_or(std::max(3 * report.noiseM, 0.002 * size));
   report.clusterEpsilonM = o.clusterEpsilonM.value_or(std::max(4 * spacing, 0.01 * size));
   report.minPoints = o.minPoints.value_or(std::max<std::size_t>(10, report.selection.size() / 10));

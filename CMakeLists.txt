@@ -24,7 +24,7 @@ add_subdirectory(src/selection)
 add_subdirectory(src/annotation)
 add_subdirectory(src/segmentation)
 add_subdirectory(src/io)
-add_subdirectory(src/session)
+add_subdirectory(src/document)
 add_subdirectory(src/simulation)
 add_subdirectory(src/cli)
 

@@ -21,6 +21,7 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
   core/labelling_test.cpp
   core/dataset_summary_test.cpp
   core/primitive_geometry_test.cpp
+  core/listener_list_test.cpp
 )
 pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io pcan_simulation SOURCES
   spatial/kd_tree_test.cpp
@@ -57,11 +58,14 @@ pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOUR
   selection/screen_selection_test.cpp
   selection/shape_selection_test.cpp
 )
-pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_session SOURCES
+pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_document SOURCES
   annotation/annotation_test.cpp
   annotation/annotation_property_test.cpp
   annotation/export_test.cpp
   annotation/journal_test.cpp
+)
+pcan_add_test(document_tests document LIBS pcan_document SOURCES
+  document/document_test.cpp
 )
 pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simulation SOURCES
   segmentation/plane_detection_test.cpp

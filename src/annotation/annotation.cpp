@@ -40,6 +40,13 @@ std::size_t Change::bytes() const {
   return b;
 }
 
+bool sameExceptView(const GroupAttributes& a, const GroupAttributes& b) {
+  GroupAttributes viewOf = b;
+  viewOf.visible = a.visible;
+  viewOf.selected = a.selected;
+  return a == viewOf;
+}
+
 core::Rgb8 defaultColour(std::uint32_t id) {
   // Hue by the golden angle, full saturation at 85 % value: neighbours in id look apart.
   const double h = std::fmod(static_cast<double>(id) * 137.50776405, 360.0) / 60.0;
@@ -62,8 +69,10 @@ core::Result<Annotation> Annotation::fromLabelling(core::Labelling labelling, st
                                                    std::vector<std::uint64_t> mapPixelCounts) {
   Annotation a(pointCount, std::move(mapPixelCounts));
   if (auto s = a.replaceAll(std::move(labelling)); !s) return s.error();
-  a.m_undo.clear();  // the loaded state is where the history starts
+  a.m_undo.clear();  // the loaded state is where the history starts, clean
   a.m_historyBytes = 0;
+  a.m_dropped = 0;
+  a.m_cleanAt = 0;
   return a;
 }
 
@@ -168,19 +177,28 @@ core::Result<std::uint32_t> Annotation::createGroup(std::optional<GroupAttribute
 
 core::Status Annotation::deleteGroup(std::uint32_t id) {
   const std::array<std::uint32_t, 1> one{id};
-  if (auto s = checkGroups(one, true); !s) return s;
-  const Group& g = m_groups.at(id);
+  return deleteGroups(one);
+}
+
+core::Status Annotation::deleteGroups(std::span<const std::uint32_t> ids) {
+  if (auto s = checkGroups(ids, true); !s) return s;
+  const std::set<std::uint32_t> doomed(ids.begin(), ids.end());
+  if (doomed.empty()) return {};
   Change c;
-  c.description = "delete " + g.attributes.name;
+  c.description = doomed.size() == 1 ? "delete " + m_groups.at(*doomed.begin()).attributes.name
+                                     : "delete " + std::to_string(doomed.size()) + " groups";
   c.nextIdBefore = c.nextIdAfter = m_nextId;
   for (std::size_t i = 0; i < m_pointGroup.size(); ++i) {
-    if (m_pointGroup[i] != id) continue;
+    if (!doomed.contains(m_pointGroup[i])) continue;
     c.points.push_back(static_cast<std::uint32_t>(i));
-    c.before.push_back(id);
+    c.before.push_back(m_pointGroup[i]);
     c.after.push_back(core::kNoGroup);
   }
-  if (!g.invalidPixels.empty()) c.pixels.push_back({id, false, g.invalidPixels});
-  c.groups.push_back({id, g.attributes, std::nullopt});
+  for (std::uint32_t id : doomed) {
+    const Group& g = m_groups.at(id);
+    if (!g.invalidPixels.empty()) c.pixels.push_back({id, false, g.invalidPixels});
+    c.groups.push_back({id, g.attributes, std::nullopt});
+  }
   commit(std::move(c));
   return {};
 }
@@ -210,7 +228,7 @@ core::Result<std::size_t> Annotation::clearAll() {
 }
 
 core::Status Annotation::editAttributes(std::span<const std::uint32_t> ids, std::string description,
-                                        const std::function<void(GroupAttributes&)>& edit) {
+                                        const std::function<void(GroupAttributes&)>& edit, EditKind kind) {
   if (auto s = checkGroups(ids, false); !s) return s;
   Change c;
   c.description = std::move(description);
@@ -221,7 +239,14 @@ core::Status Annotation::editAttributes(std::span<const std::uint32_t> ids, std:
     edit(after);
     if (after != before) c.groups.push_back({id, before, std::move(after)});
   }
-  if (!c.empty()) commit(std::move(c));
+  if (c.empty()) return {};
+  if (kind == EditKind::Undoable) {
+    commit(std::move(c));
+  } else {
+    ChangeNotice notice = apply(c, true, false);
+    notice.viewOnly = true;
+    notify(std::move(notice), c, true);
+  }
   return {};
 }
 
@@ -236,9 +261,8 @@ core::Status Annotation::setLabel(std::span<const std::uint32_t> ids, std::strin
                         [&](GroupAttributes& a) { a.label = label; });
 }
 
-core::Status Annotation::setColour(std::uint32_t id, core::Rgb8 colour) {
-  const std::array<std::uint32_t, 1> one{id};
-  return editAttributes(one, "recolour", [&](GroupAttributes& a) { a.colour = colour; });
+core::Status Annotation::setColour(std::span<const std::uint32_t> ids, core::Rgb8 colour) {
+  return editAttributes(ids, "recolour", [&](GroupAttributes& a) { a.colour = colour; });
 }
 
 core::Status Annotation::setLocked(std::span<const std::uint32_t> ids, bool locked) {
@@ -246,12 +270,15 @@ core::Status Annotation::setLocked(std::span<const std::uint32_t> ids, bool lock
 }
 
 core::Status Annotation::setSelected(std::span<const std::uint32_t> ids, bool selected) {
-  return editAttributes(ids, selected ? "select groups" : "deselect groups",
-                        [&](GroupAttributes& a) { a.selected = selected; });
+  return editAttributes(
+      ids, selected ? "select groups" : "deselect groups", [&](GroupAttributes& a) { a.selected = selected; },
+      EditKind::ViewOnly);
 }
 
 core::Status Annotation::setVisible(std::span<const std::uint32_t> ids, bool visible) {
-  return editAttributes(ids, visible ? "show groups" : "hide groups", [&](GroupAttributes& a) { a.visible = visible; });
+  return editAttributes(
+      ids, visible ? "show groups" : "hide groups", [&](GroupAttributes& a) { a.visible = visible; },
+      EditKind::ViewOnly);
 }
 
 core::Status Annotation::setPrimitive(std::uint32_t id, std::optional<core::Primitive> primitive) {
@@ -311,6 +338,7 @@ core::Result<std::vector<std::uint32_t>> Annotation::createGroups(std::span<cons
                                                                 std::string description, std::size_t* refusedLocked) {
   for (const NewGroup& g : groups) {
     if (auto s = checkPoints(g.points); !s) return s.error();
+    if (auto s = checkPixels(g.pixels); !s) return s.error();
   }
   if (groups.size() >= core::kNoGroup - m_nextId) return refused("no group ids left");
   Change c;
@@ -346,6 +374,9 @@ core::Result<std::vector<std::uint32_t>> Annotation::createGroups(std::span<cons
       c.after.push_back(id);
     }
   }
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    if (!groups[k].pixels.empty()) c.pixels.push_back({ids[k], true, sortedUnique(groups[k].pixels)});
+  }
   if (refusedLocked) *refusedLocked = refusedCount;
   if (!groups.empty()) commit(std::move(c));
   return ids;
@@ -373,6 +404,41 @@ core::Result<std::size_t> Annotation::remove(std::uint32_t id, std::span<const s
   const std::size_t removed = c.points.size() + gone.pixels.size();
   if (!gone.pixels.empty()) c.pixels.push_back(std::move(gone));
   c.description = "remove " + std::to_string(removed) + " from " + g.attributes.name;
+  if (!c.empty()) commit(std::move(c));
+  return removed;
+}
+
+core::Result<std::size_t> Annotation::removeFromGroups(std::span<const std::uint32_t> points,
+                                                       std::span<const core::InvalidPixelRef> pixels,
+                                                       std::size_t* refusedLocked) {
+  if (auto s = checkPoints(points); !s) return s.error();
+  if (auto s = checkPixels(pixels); !s) return s.error();
+  Change c;
+  c.nextIdBefore = c.nextIdAfter = m_nextId;
+  std::size_t refusedCount = 0;
+  for (std::uint32_t p : sortedUnique(points)) {
+    const std::uint32_t owner = m_pointGroup[p];
+    if (owner == core::kNoGroup) continue;
+    if (m_groups.at(owner).attributes.locked) {
+      ++refusedCount;
+      continue;
+    }
+    c.points.push_back(p);
+    c.before.push_back(owner);
+    c.after.push_back(core::kNoGroup);
+  }
+  std::size_t removed = c.points.size();
+  const std::vector<core::InvalidPixelRef> wanted = sortedUnique(pixels);
+  for (const auto& [id, g] : m_groups) {
+    if (g.attributes.locked || g.invalidPixels.empty()) continue;
+    PixelEdit gone{id, false, {}};
+    std::set_intersection(g.invalidPixels.begin(), g.invalidPixels.end(), wanted.begin(), wanted.end(),
+                          std::back_inserter(gone.pixels), pixelBefore);
+    removed += gone.pixels.size();
+    if (!gone.pixels.empty()) c.pixels.push_back(std::move(gone));
+  }
+  if (refusedLocked) *refusedLocked = refusedCount;
+  c.description = "remove " + std::to_string(removed) + " from their groups";
   if (!c.empty()) commit(std::move(c));
   return removed;
 }

@@ -7,10 +7,17 @@
 //   unlocked groups; points of a locked group are never moved (the add reports how many it
 //   refused); a locked group itself accepts no points and loses none, and cannot be deleted;
 // - invalid pixels are exempt (thesis): a pixel may be in several groups.
-// Every operation is one Change (change.h) on the undo stack; undo and redo apply it backward and
-// forward, any number of steps, the oldest dropped once the history outgrows its memory limit.
-// Listeners hear of every change of the state. Not thread-safe: the GUI changes it on one thread
-// and gives workers a toLabelling() copy (or reads between changes).
+// Every operation is one Change (change.h) on the undo stack, however many groups it touches;
+// undo and redo apply it backward and forward, any number of steps, the oldest dropped once the
+// history outgrows its memory limit.
+// - View state (which groups are shown, and checked in the group list) is not an edit: setVisible
+//   and setSelected change it at once, are heard and journaled like any change and are saved
+//   (GLF has the flags), but make no undo step, do not end the redo branch and leave isClean()
+//   as it was; undo and redo of edits keep the view state as it is now.
+// - isClean(): the state is the one last marked clean (saved), by the position in the history, so
+//   undoing back to the saved state is clean and redoing again is not.
+// Listeners (any number) hear every change of the state, with the Change itself. Not
+// thread-safe: the document changes it on one thread and gives workers a toLabelling() copy.
 
 #include <cstdint>
 #include <deque>
@@ -26,6 +33,7 @@
 #include "core/array.h"
 #include "core/error.h"
 #include "core/labelling.h"
+#include "core/listener_list.h"
 
 namespace pcan::annotation {
 
@@ -33,6 +41,7 @@ namespace pcan::annotation {
 struct NewGroup {
   GroupAttributes attributes;  // an empty name becomes "Group_<id>"
   std::vector<std::uint32_t> points;
+  std::vector<core::InvalidPixelRef> pixels;  // invalid pixels (any order)
 };
 
 struct AddReport {
@@ -42,11 +51,22 @@ struct AddReport {
   std::size_t pixelsAdded = 0;
 };
 
-// What a listener hears after each operation, undo or redo.
+// What a listener hears after each operation, undo or redo: enough for a view to re-upload only
+// the points that changed, and for a journal to record the step.
 struct ChangeNotice {
   bool membership = false;                 // some point changed group
   std::vector<std::uint32_t> groups;       // groups created, deleted or edited (attributes, pixels, counts)
   bool undo = false, redo = false;
+  bool viewOnly = false;                   // visibility or group-list checks only: no undo step
+  // The step as applied: forward (an operation, a redo) or backward (an undo). Valid during the
+  // notification only.
+  const Change* change = nullptr;
+  bool forward = true;
+  // The points whose group changed, each once, in no particular order.
+  [[nodiscard]] std::span<const std::uint32_t> points() const {
+    return change ? std::span<const std::uint32_t>(change->points.data(), change->points.size())
+                  : std::span<const std::uint32_t>();
+  }
 };
 
 class Annotation {
@@ -73,12 +93,15 @@ class Annotation {
   // --- operations (each one undo step; an error changes nothing)
   [[nodiscard]] core::Result<std::uint32_t> createGroup(std::optional<GroupAttributes> attributes = {});
   [[nodiscard]] core::Status deleteGroup(std::uint32_t id);
+  // Several at once, one step; none is deleted when one is locked or missing.
+  [[nodiscard]] core::Status deleteGroups(std::span<const std::uint32_t> ids);
   // Deletes every unlocked group; returns how many locked ones stayed.
   [[nodiscard]] core::Result<std::size_t> clearAll();
   [[nodiscard]] core::Status rename(std::uint32_t id, std::string name);
   [[nodiscard]] core::Status setLabel(std::span<const std::uint32_t> ids, std::string label);
-  [[nodiscard]] core::Status setColour(std::uint32_t id, core::Rgb8 colour);
+  [[nodiscard]] core::Status setColour(std::span<const std::uint32_t> ids, core::Rgb8 colour);
   [[nodiscard]] core::Status setLocked(std::span<const std::uint32_t> ids, bool locked);
+  // View state: no undo step (see above).
   [[nodiscard]] core::Status setSelected(std::span<const std::uint32_t> ids, bool selected);
   [[nodiscard]] core::Status setVisible(std::span<const std::uint32_t> ids, bool visible);
   [[nodiscard]] core::Status setPrimitive(std::uint32_t id, std::optional<core::Primitive> primitive);
@@ -95,6 +118,11 @@ class Annotation {
   // Out of group `id` into no group (those not in it are ignored); returns points + pixels removed.
   [[nodiscard]] core::Result<std::size_t> remove(std::uint32_t id, std::span<const std::uint32_t> points,
                                                  std::span<const core::InvalidPixelRef> pixels = {});
+  // Out of every unlocked group that holds them, one step (points of locked groups stay, counted
+  // in *refusedLocked); returns points + pixels removed.
+  [[nodiscard]] core::Result<std::size_t> removeFromGroups(std::span<const std::uint32_t> points,
+                                                           std::span<const core::InvalidPixelRef> pixels = {},
+                                                           std::size_t* refusedLocked = nullptr);
   // A new group holding the points and pixels of `ids` (at least two, none locked), which are
   // deleted; its label names the sources' labels ("chair + table"), no primitive.
   [[nodiscard]] core::Result<std::uint32_t> unite(std::span<const std::uint32_t> ids);
@@ -110,14 +138,16 @@ class Annotation {
   core::Status undo();
   core::Status redo();
   void setHistoryLimit(std::size_t bytes) { m_historyLimit = bytes; }
+  // The saved state is here; isClean() until the next edit, undo or redo moves away from it.
+  void markClean() { m_cleanAt = historyPosition(); }
+  [[nodiscard]] bool isClean() const { return m_cleanAt == historyPosition(); }
 
-  // --- notifications: every change (operation, undo, redo) after it is made; and each Change as
-  // it is applied, forward or backward, for a journal.
+  // --- notifications: every change (operation, undo, redo, view state) after it is made. A
+  // listener may unsubscribe itself or another while it is called (core/listener_list.h).
   using Listener = std::function<void(const ChangeNotice&)>;
-  using ChangeSink = std::function<void(const Change&, bool forward)>;
-  std::size_t subscribe(Listener listener);
-  void unsubscribe(std::size_t token);
-  void setChangeSink(ChangeSink sink) { m_sink = std::move(sink); }
+  // A listener must not edit the annotation from inside its call.
+  std::size_t subscribe(Listener listener) { return m_listeners.subscribe(std::move(listener)); }
+  void unsubscribe(std::size_t token) { m_listeners.unsubscribe(token); }
 
   friend bool operator==(const Annotation& a, const Annotation& b) { return a.toLabelling() == b.toLabelling(); }
 
@@ -126,13 +156,17 @@ class Annotation {
   [[nodiscard]] core::Status checkPoints(std::span<const std::uint32_t> points) const;
   [[nodiscard]] core::Status checkPixels(std::span<const core::InvalidPixelRef> pixels) const;
   [[nodiscard]] core::Status checkChange(const Change& change) const;
+  enum class EditKind { Undoable, ViewOnly };
   core::Status editAttributes(std::span<const std::uint32_t> ids, std::string description,
-                              const std::function<void(GroupAttributes&)>& edit);
-  // Applies `change` (forward: to its after state) and returns what listeners hear.
-  ChangeNotice apply(const Change& change, bool forward);
-  void commit(Change change);  // applied already: onto the undo stack, redo cleared, heard
-  void notify(const ChangeNotice& notice);
+                              const std::function<void(GroupAttributes&)>& edit, EditKind kind = EditKind::Undoable);
+  // Applies `change` (forward: to its after state) and returns what listeners hear. keepView:
+  // groups that exist before and after keep their current view flags.
+  ChangeNotice apply(const Change& change, bool forward, bool keepView);
+  void commit(Change change);  // applies it, onto the undo stack, redo cleared, heard
+  void notify(ChangeNotice notice, const Change& change, bool forward);
   void trimHistory();
+  // Steps done since the history began, dropped ones included: where isClean() is measured.
+  [[nodiscard]] std::size_t historyPosition() const { return m_dropped + m_undo.size(); }
 
   core::Array<std::uint32_t> m_pointGroup;
   std::vector<std::uint64_t> m_mapPixelCounts;
@@ -140,10 +174,13 @@ class Annotation {
   std::uint32_t m_nextId = 1;
   std::deque<Change> m_undo, m_redo;
   std::size_t m_historyBytes = 0, m_historyLimit = std::size_t{1} << 30;
-  std::map<std::size_t, Listener> m_listeners;
-  std::size_t m_nextToken = 1;
-  ChangeSink m_sink;
+  std::size_t m_dropped = 0;                        // steps trimmed off the oldest end
+  std::optional<std::size_t> m_cleanAt = 0;         // nullopt: the saved state cannot be reached
+  core::ListenerList<const ChangeNotice&> m_listeners;
 };
+
+// Whether two attribute sets agree but for the view flags (visible, selected).
+[[nodiscard]] bool sameExceptView(const GroupAttributes& a, const GroupAttributes& b);
 
 // A distinct colour for group `id` (hues spaced by the golden angle).
 [[nodiscard]] core::Rgb8 defaultColour(std::uint32_t id);

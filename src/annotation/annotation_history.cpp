@@ -25,13 +25,20 @@ Change inverted(Change c) {
   return c;
 }
 
-ChangeNotice Annotation::apply(const Change& c, bool forward) {
+ChangeNotice Annotation::apply(const Change& c, bool forward, bool keepView) {
   ChangeNotice notice;
   // 1. The groups of the target state get its attributes (created first where they are new), so
-  //    that points and pixels can move into them.
+  //    that points and pixels can move into them. A group that stays keeps its view flags: view
+  //    state is not undone.
   for (const GroupEdit& e : c.groups) {
     if (const auto& target = forward ? e.after : e.before) {
-      m_groups[e.id].attributes = *target;
+      const auto it = m_groups.find(e.id);
+      GroupAttributes next = *target;
+      if (keepView && it != m_groups.end() && (forward ? e.before : e.after)) {
+        next.visible = it->second.attributes.visible;
+        next.selected = it->second.attributes.selected;
+      }
+      m_groups[e.id].attributes = std::move(next);
       notice.groups.push_back(e.id);
     }
   }
@@ -97,44 +104,42 @@ ChangeNotice Annotation::apply(const Change& c, bool forward) {
 }
 
 void Annotation::commit(Change change) {
-  const ChangeNotice notice = apply(change, true);
-  if (m_sink) m_sink(change, true);
+  ChangeNotice notice = apply(change, true, true);
   for (const Change& dropped : m_redo) m_historyBytes -= dropped.bytes();
   m_redo.clear();
+  // The redo branch held the saved state: it cannot be reached any more.
+  if (m_cleanAt && *m_cleanAt > historyPosition()) m_cleanAt.reset();
   m_historyBytes += change.bytes();
   m_undo.push_back(std::move(change));
   trimHistory();
-  notify(notice);
+  notify(std::move(notice), m_undo.back(), true);
 }
 
 void Annotation::trimHistory() {
   while (m_historyBytes > m_historyLimit && m_undo.size() > 1) {
     m_historyBytes -= m_undo.front().bytes();
     m_undo.pop_front();
+    ++m_dropped;
   }
 }
 
 core::Status Annotation::undo() {
   if (m_undo.empty()) return refused("nothing to undo");
-  Change c = std::move(m_undo.back());
+  m_redo.push_back(std::move(m_undo.back()));
   m_undo.pop_back();
-  ChangeNotice notice = apply(c, false);
-  if (m_sink) m_sink(c, false);
-  m_redo.push_back(std::move(c));
+  ChangeNotice notice = apply(m_redo.back(), false, true);
   notice.undo = true;
-  notify(notice);
+  notify(std::move(notice), m_redo.back(), false);
   return {};
 }
 
 core::Status Annotation::redo() {
   if (m_redo.empty()) return refused("nothing to redo");
-  Change c = std::move(m_redo.back());
+  m_undo.push_back(std::move(m_redo.back()));
   m_redo.pop_back();
-  ChangeNotice notice = apply(c, true);
-  if (m_sink) m_sink(c, true);
-  m_undo.push_back(std::move(c));
+  ChangeNotice notice = apply(m_undo.back(), true, true);
   notice.redo = true;
-  notify(notice);
+  notify(std::move(notice), m_undo.back(), true);
   return {};
 }
 
@@ -147,7 +152,8 @@ core::Status Annotation::checkChange(const Change& c) const {
   std::map<std::uint32_t, bool> exists;  // at the end of the change
   for (const GroupEdit& e : c.groups) {
     const Group* g = group(e.id);
-    if ((g != nullptr) != e.before.has_value() || (g && g->attributes != *e.before)) {
+    // View flags aside: an undo journaled as its inverse names the view state of its time.
+    if ((g != nullptr) != e.before.has_value() || (g && !sameExceptView(g->attributes, *e.before))) {
       return refused("the change does not fit group " + std::to_string(e.id));
     }
     if (e.id == core::kNoGroup) return refused("a group id must not be 0xFFFFFFFF");
@@ -184,19 +190,24 @@ core::Status Annotation::checkChange(const Change& c) const {
 
 core::Status Annotation::applyChange(Change change) {
   if (auto s = checkChange(change); !s) return s;
-  commit(std::move(change));
+  const bool viewOnly = change.points.empty() && change.pixels.empty() && !change.groups.empty() &&
+                        std::all_of(change.groups.begin(), change.groups.end(), [](const GroupEdit& e) {
+                          return e.before && e.after && sameExceptView(*e.before, *e.after);
+                        });
+  if (!viewOnly) {
+    commit(std::move(change));
+    return {};
+  }
+  ChangeNotice notice = apply(change, true, false);  // as setVisible did it: no undo step
+  notice.viewOnly = true;
+  notify(std::move(notice), change, true);
   return {};
 }
 
-std::size_t Annotation::subscribe(Listener listener) {
-  m_listeners.emplace(m_nextToken, std::move(listener));
-  return m_nextToken++;
-}
-
-void Annotation::unsubscribe(std::size_t token) { m_listeners.erase(token); }
-
-void Annotation::notify(const ChangeNotice& notice) {
-  for (const auto& [token, listener] : m_listeners) listener(notice);
+void Annotation::notify(ChangeNotice notice, const Change& change, bool forward) {
+  notice.change = &change;
+  notice.forward = forward;
+  m_listeners.notify(notice);
 }
 
 }  // namespace pcan::annotation

@@ -23,17 +23,15 @@ class Fnv1a {
   std::uint64_t m_hash = 14695981039346656037ull;
 };
 
-}  // namespace
-
-std::uint64_t fingerprint(const Annotation& a) {
+std::uint64_t fingerprintOf(const Annotation& a, bool withView) {
   Fnv1a h;
   for (const auto& [id, g] : a.groups()) {
     const GroupAttributes& t = g.attributes;
     const std::array<std::uint32_t, 6> fields{id,
                                               t.colour.r + 256u * t.colour.g + 65536u * t.colour.b,
                                               t.locked,
-                                              t.visible,
-                                              t.selected,
+                                              withView && t.visible,
+                                              withView && t.selected,
                                               t.primitive ? 1u + static_cast<unsigned>(t.primitive->type) : 0u};
     h.mix(fields.data(), sizeof fields);
     h.mix(t.name);
@@ -49,5 +47,10 @@ std::uint64_t fingerprint(const Annotation& a) {
   h.mix(a.pointGroups().data(), a.pointGroups().size_bytes());
   return h.value();
 }
+
+}  // namespace
+
+std::uint64_t fingerprint(const Annotation& a) { return fingerprintOf(a, true); }
+std::uint64_t editFingerprint(const Annotation& a) { return fingerprintOf(a, false); }
 
 }  // namespace pcan::annotation

@@ -10,5 +10,7 @@
 namespace pcan::annotation {
 
 [[nodiscard]] std::uint64_t fingerprint(const Annotation& annotation);
+// The same without the view flags (visible, selected): what undo and redo restore.
+[[nodiscard]] std::uint64_t editFingerprint(const Annotation& annotation);
 
 }  // namespace pcan::annotation

@@ -18,4 +18,4 @@ add_executable(pcannotate
   simulate_command.cpp
   terminal_progress.cpp
 )
-target_link_libraries(pcannotate PRIVATE pcan_session pcan_segmentation pcan_io pcan_spatial pcan_selection pcan_simulation CLI11::CLI11 pcan_build_flags)
+target_link_libraries(pcannotate PRIVATE pcan_document pcan_segmentation pcan_io pcan_spatial pcan_selection pcan_simulation CLI11::CLI11 pcan_build_flags)

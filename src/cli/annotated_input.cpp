@@ -1,24 +1,23 @@
 #include "cli/annotated_input.h"
 
-#include <filesystem>
-
 namespace pcan::cli {
 
-core::Result<AnnotatedInput> AnnotatedInput::open(const std::vector<std::string>& inputs, const io::LoadOptions& load) {
-  AnnotatedInput in;
-  if (inputs.size() == 1 && std::filesystem::path(inputs[0]).extension() == ".pcf") {
-    auto s = session::AnnotationSession::open(inputs[0], load);
-    if (!s) return s.error();
-    in.m_session.emplace(std::move(s).value());
-    return in;
+core::Result<std::unique_ptr<document::Document>> openAnnotated(const std::vector<std::string>& inputs,
+                                                                const io::LoadOptions& load) {
+  document::OpenOptions options;
+  options.load = load;
+  return document::Document::open(inputs, options);
+}
+
+core::Result<std::unique_ptr<document::Document>> openPacket(const std::string& path, const io::LoadOptions& load) {
+  // Only a packet carries an annotation; another file is not silently swapped for a .pcf beside it.
+  if (!document::packetOf({path})) {
+    return core::makeError(core::ErrorCode::InvalidArgument,
+                           "this needs a packet's .pcf (with its .glf + .slf annotation); make one with "
+                           "`pcannotate convert " + path + " -o NAME.pcf`",
+                           path);
   }
-  auto d = io::loadDataset(inputs, load);
-  if (!d) return d.error();
-  in.m_dataset = std::move(d).value();
-  std::vector<std::uint64_t> pixels;
-  for (const core::PanoramicMap& m : in.m_dataset.maps) pixels.push_back(m.pixelCount());
-  in.m_annotation.emplace(in.m_dataset.cloud.pointCount(), pixels);
-  return in;
+  return openAnnotated({path}, load);
 }
 
 }  // namespace pcan::cli

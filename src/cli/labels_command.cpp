@@ -10,7 +10,7 @@
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "io/annotation/label_exports.h"
-#include "session/annotation_session.h"
+#include "cli/annotated_input.h"
 
 namespace pcan::cli {
 
@@ -21,18 +21,18 @@ struct LabelsOptions {
   bool ascii = false, keepInstances = false, emptyGroups = false;
 };
 
-core::Result<session::AnnotationSession> openSaved(const LabelsOptions& o) {
+core::Result<std::unique_ptr<document::Document>> openSaved(const LabelsOptions& o) {
   io::LoadOptions load;
   load.normals = io::NormalsOnLoad::Skip;  // exported as the packet holds it
-  auto s = session::AnnotationSession::open(o.packet, load);
-  if (s && s.value().recoverable() > 0) {
+  auto s = openPacket(o.packet, load);
+  if (s && s.value()->recoverable() > 0) {
     std::fprintf(stderr, "pcannotate: note: %s holds %zu unsaved operations, not in this export (annotate --recover)\n",
-                 s.value().paths().journal.c_str(), s.value().recoverable());
+                 s.value()->journalPath().c_str(), s.value()->recoverable());
   }
   return s;
 }
 
-annotation::ExportPlan plan(const session::AnnotationSession& s, const LabelsOptions& o) {
+annotation::ExportPlan plan(const document::Document& s, const LabelsOptions& o) {
   annotation::ExportOptions e;
   e.keepInstances = o.keepInstances;
   e.recordEmptyGroups = o.emptyGroups;
@@ -50,7 +50,7 @@ int runExport(const LabelsOptions& o) {
   annotation::ExportOptions e;
   e.keepInstances = o.keepInstances;
   e.recordEmptyGroups = o.emptyGroups;
-  if (auto w = io::writeLabels(o.format, o.output, s.value().dataset(), s.value().annotation(), e, o.ascii); !w) {
+  if (auto w = io::writeLabels(o.format, o.output, s.value()->dataset(), s.value()->annotation(), e, o.ascii); !w) {
     return reportError(w.error());
   }
   return 0;
@@ -59,7 +59,7 @@ int runExport(const LabelsOptions& o) {
 int runStats(const LabelsOptions& o) {
   auto s = openSaved(o);
   if (!s) return reportError(s.error());
-  const annotation::ExportPlan p = plan(s.value(), o);
+  const annotation::ExportPlan p = plan(*s.value(), o);
   std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> byLabel;  // instances, points
   std::size_t labelled = 0;
   for (const annotation::ExportedInstance& e : p.instances) {
@@ -71,7 +71,7 @@ int runStats(const LabelsOptions& o) {
   for (const auto& [label, counts] : byLabel) {
     std::printf("%-24s %10zu %12zu\n", p.labels[label - 1].name.c_str(), counts.first, counts.second);
   }
-  std::printf("%-24s %10s %12zu\n", "(in no group)", "", s.value().dataset().cloud.pointCount() - labelled);
+  std::printf("%-24s %10s %12zu\n", "(in no group)", "", s.value()->dataset().cloud.pointCount() - labelled);
   return 0;
 }
 

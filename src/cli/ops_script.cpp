@@ -28,35 +28,9 @@ bool isAllDigits(const std::string& s) {
 
 constexpr std::uint64_t kMaxHistorySteps = 1000000;  // more than any history holds: undo stops where it ends
 
-// The temporary selection: points, and invalid pixels of any map.
-struct Temporary {
-  std::vector<std::uint32_t> points;
-  std::vector<core::InvalidPixelRef> pixels;
-};
-
-std::vector<core::InvalidPixelRef> combinePixels(const std::vector<core::InvalidPixelRef>& a,
-                                                 const std::vector<core::InvalidPixelRef>& b,
-                                                 selection::CombineMode mode) {
-  std::vector<core::InvalidPixelRef> out;
-  switch (mode) {
-    case selection::CombineMode::Replace:
-      return b;
-    case selection::CombineMode::Add:
-      std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out), annotation::pixelBefore);
-      break;
-    case selection::CombineMode::Subtract:
-      std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out), annotation::pixelBefore);
-      break;
-    case selection::CombineMode::Intersect:
-      std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out), annotation::pixelBefore);
-      break;
-  }
-  return out;
-}
-
 class Interpreter {
  public:
-  Interpreter(session::AnnotationSession& s, bool quiet) : m_session(s), m_quiet(quiet) {}
+  Interpreter(document::Document& d, bool quiet) : m_doc(d), m_quiet(quiet) {}
 
   // One line's words; an error message (no position) when it fails.
   core::Status run(const std::vector<ScriptWord>& line) {
@@ -80,7 +54,7 @@ class Interpreter {
     if (op == "primitive") return primitive(w);
     if (op == "select") return select(w);
     if (op == "clear-selection") {
-      m_temporary = {};
+      m_doc.clearSelection();
       return say("temporary selection cleared");
     }
     if (op == "add" || op == "remove") return move(w);
@@ -88,16 +62,24 @@ class Interpreter {
     if (op == "undo" || op == "redo") return history(w);
     if (op == "export") return exportAs(w);
     if (op == "save") {
-      if (auto s = m_session.save(); !s) return s;
-      return say("saved " + m_session.paths().glf + " and " + m_session.paths().slf);
+      if (w.size() != 1) return wrong("save takes nothing (save-as FILE.pcf names a new packet)");
+      if (auto s = m_doc.save(); !s) return s;
+      return say("saved " + m_doc.packet()->glf + " and " + m_doc.packet()->slf);
+    }
+    if (op == "save-as") {
+      if (w.size() != 2) return wrong("save-as FILE.pcf");
+      if (auto s = m_doc.saveAs(w[1]); !s) return s;
+      return say("saved the packet " + m_doc.packet()->pcf + " with " + m_doc.packet()->glf + " and " +
+                 m_doc.packet()->slf);
     }
     return wrong("unknown operation " + op +
                  "; known: create delete clear rename label unlabel recolour lock unlock select-group "
-                 "deselect-group show hide primitive select clear-selection add remove union undo redo export save");
+                 "deselect-group show hide primitive select clear-selection add remove union undo redo export save "
+                 "save-as");
   }
 
  private:
-  annotation::Annotation& model() { return m_session.annotation(); }
+  annotation::Annotation& model() { return m_doc.annotation(); }
 
   core::Status say(const std::string& what) {
     if (!m_quiet) std::printf("%s\n", what.c_str());
@@ -216,7 +198,7 @@ class Interpreter {
     auto ids = groups(1);
     if (!ids) return ids.error();
     const std::string what = describe(ids.value());
-    if (auto s = each(ids.value(), [&](auto id) { return model().deleteGroup(id); }); !s) return s;
+    if (auto s = model().deleteGroups(ids.value()); !s) return s;
     return say("deleted " + what);
   }
   core::Status clear() {
@@ -249,7 +231,7 @@ class Interpreter {
     if (!colour) return colour.error();
     auto ids = groups(1, 1);
     if (!ids) return ids.error();
-    if (auto s = each(ids.value(), [&](auto id) { return model().setColour(id, colour.value()); }); !s) return s;
+    if (auto s = model().setColour(ids.value(), colour.value()); !s) return s;
     return say("recoloured " + describe(ids.value()) + " to " + w[2]);
   }
   // lock/unlock, select-group/deselect-group, show/hide: one flag of the groups named.
@@ -279,19 +261,38 @@ class Interpreter {
     if (!p) return say("removed the primitive of " + describe(ids.value()));
     return say("gave " + describe(ids.value()) + " the " + w[2] + " " + formatParameters(*p));
   }
+  // add GROUP | add new [LABEL] | remove GROUP | remove all: the temporary selection into a group,
+  // into a new one, out of one, out of every group it touches.
   core::Status move(const std::vector<std::string>& w) {
+    const std::vector<ScriptWord>& words = *m_line;
+    if (w[0] == "add" && words.size() >= 2 && !words[1].quoted && w[1] == "new") {
+      std::size_t refused = 0;
+      auto id = m_doc.addSelectionToNewGroup({}, joined(w, 2), &refused);
+      if (!id) return id.error();
+      m_current = id.value();
+      return say("added " + std::to_string(model().group(id.value())->pointCount) + " points to a new " +
+                 describe(id.value()) + (w.size() > 2 ? ", labelled " + joined(w, 2) : "") + "; " +
+                 std::to_string(refused) + " refused (locked)");
+    }
+    if (w[0] == "remove" && words.size() == 2 && !words[1].quoted && w[1] == "all") {
+      std::size_t refused = 0;
+      auto n = m_doc.removeSelectionFromGroups(&refused);
+      if (!n) return n.error();
+      return say("removed " + std::to_string(n.value()) + " from their groups; " + std::to_string(refused) +
+                 " refused (locked)");
+    }
     auto ids = groups(1);
     if (!ids) return ids.error();
     if (ids.value().size() != 1) return wrong(w[0] + " takes one group");
     const std::uint32_t id = ids.value()[0];
     if (w[0] == "add") {
-      auto r = model().add(id, m_temporary.points, m_temporary.pixels);
+      auto r = m_doc.addSelectionTo(id);
       if (!r) return r.error();
       return say("added " + std::to_string(r.value().added) + " points and " + std::to_string(r.value().pixelsAdded) +
                  " invalid pixels to group " + std::to_string(id) + "; " + std::to_string(r.value().refusedLocked) +
                  " refused (locked), " + std::to_string(r.value().alreadyInGroup) + " already in it");
     }
-    auto r = model().remove(id, m_temporary.points, m_temporary.pixels);
+    auto r = model().remove(id, m_doc.selection().points, m_doc.selection().pixels);
     if (!r) return r.error();
     return say("removed " + std::to_string(r.value()) + " from group " + std::to_string(id));
   }
@@ -345,7 +346,7 @@ class Interpreter {
       }
     }
     if (files.size() != 2) return wrong("export FORMAT PATH [--keep-instances] [--empty-groups]");
-    if (auto s = m_session.exportAs(files[0], files[1], options); !s) return s;
+    if (auto s = m_doc.exportAs(files[0], files[1], options); !s) return s;
     return say("exported " + files[0] + " to " + files[1]);
   }
   // select [add|subtract|intersect] TOOL OPTIONS...: the select command's tools and options.
@@ -371,29 +372,28 @@ class Interpreter {
     } catch (const CLI::ParseError& e) {
       return wrong("select: " + std::string(e.what()));
     }
-    auto s = runTool(tool, *options, m_session.dataset());
+    auto s = runTool(tool, *options, m_doc.indexes());
     if (!s) return s.error();
-    std::vector<core::InvalidPixelRef> pixels;
-    for (std::uint32_t p : s.value().invalidPixels) pixels.push_back({static_cast<std::uint16_t>(s.value().map), p});
-    m_temporary.points = selection::combine(m_temporary.points, s.value().points, mode);
-    m_temporary.pixels = combinePixels(m_temporary.pixels, pixels, mode);
-    return say("selected " + std::to_string(m_temporary.points.size()) + " points and " +
-               std::to_string(m_temporary.pixels.size()) + " invalid pixels");
+    document::TemporarySelection picked;
+    picked.points = std::move(s.value().points);
+    for (std::uint32_t p : s.value().invalidPixels) picked.pixels.push_back({static_cast<std::uint16_t>(s.value().map), p});
+    m_doc.select(picked, mode);
+    return say("selected " + std::to_string(m_doc.selection().points.size()) + " points and " +
+               std::to_string(m_doc.selection().pixels.size()) + " invalid pixels");
   }
 
-  session::AnnotationSession& m_session;
+  document::Document& m_doc;
   bool m_quiet;
   const std::vector<ScriptWord>* m_line = nullptr;  // the line being run
   std::optional<std::uint32_t> m_current;
-  Temporary m_temporary;
 };
 
 }  // namespace
 
-core::Status runOpsScript(session::AnnotationSession& session, const std::string& path, bool quiet) {
+core::Status runOpsScript(document::Document& document, const std::string& path, bool quiet) {
   std::ifstream in(path);
   if (!in) return core::makeError(core::ErrorCode::IoFailure, "cannot open the script", path);
-  Interpreter interpreter(session, quiet);
+  Interpreter interpreter(document, quiet);
   std::string line;
   for (std::uint64_t number = 1; std::getline(in, line); ++number) {
     auto w = splitScriptLine(line);

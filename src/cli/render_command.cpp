@@ -52,11 +52,11 @@ int runRender(const RenderOptions& o) {
   if (int refused = refuseBadOutput(o.output, {o.input}, {"PNG", "png"})) return refused;
   io::LoadOptions load;
   load.normals = io::NormalsOnLoad::WhenMissing;  // for the shading
-  auto input = AnnotatedInput::open({o.input}, load);
+  auto input = openAnnotated({o.input}, load);
   if (!input) return reportError(input.error());
-  const core::Dataset& dataset = input.value().dataset();
+  const core::Dataset& dataset = input.value()->dataset();
   // Only a packet's points are coloured by group: others are in none.
-  const annotation::Annotation* groups = input.value().isPacket() ? &input.value().annotation() : nullptr;
+  const annotation::Annotation* groups = input.value()->packet() ? &input.value()->annotation() : nullptr;
   const core::PointCloud& cloud = dataset.cloud;
   selection::Camera camera;
   const selection::Overview overview = selection::overviewCamera(

@@ -26,7 +26,6 @@
 #include "io/selection/id_list.h"
 #include "segmentation/result_groups.h"
 #include "segmentation/shape_fitting.h"
-#include "session/annotation_session.h"
 
 namespace pcan::cli {
 
@@ -109,9 +108,9 @@ int runPlanes(const SegmentOptions& o) {
   const segmentation::SegmentScope scope = scopes.at(o.scope);
   if (int refused = refuseBadOutput(o.output, o.inputs, {"a packet", "pcf", true})) return refused;
   TerminalProgress progress(o.quiet);
-  auto loaded = AnnotatedInput::open(o.inputs, loadWithNormals(progress));
+  auto loaded = openAnnotated(o.inputs, loadWithNormals(progress));
   if (!loaded) return reportError(loaded.error(), &progress);
-  AnnotatedInput& l = loaded.value();
+  document::Document& l = *loaded.value();
   segmentation::PlaneDetectionOptions options;
   if (o.epsilon > 0) options.epsilonM = o.epsilon;
   if (o.clusterEpsilon > 0) options.clusterEpsilonM = o.clusterEpsilon;
@@ -136,7 +135,7 @@ int runPlanes(const SegmentOptions& o) {
   auto made = segmentation::addPlaneGroups(l.annotation(), detected.value());
   if (!made) return reportError(made.error(), &progress);
   progress.report(1.0, "writing");
-  const session::AnnotationPaths out = session::AnnotationPaths::of(o.output);
+  const document::PacketPaths out = document::PacketPaths::of(o.output);
   io::StagedFileSet files;  // the packet and its annotation replace the old ones together
   if (auto s = io::stagePacket(out.pcf, l.dataset(), files); !s) return reportError(s.error(), &progress);
   if (auto s = io::stageLabelling(out.glf, out.slf, l.annotation().toLabelling(), files); !s) {
@@ -228,9 +227,9 @@ int runFit(const SegmentOptions& o) {
     return 2;
   }
   TerminalProgress progress(o.quiet);
-  auto s = session::AnnotationSession::open(o.inputs[0], loadWithNormals(progress));
+  auto s = openPacket(o.inputs[0], loadWithNormals(progress));
   if (!s) return reportError(s.error(), &progress);
-  session::AnnotationSession& session = s.value();
+  document::Document& doc = *s.value();
   std::vector<std::uint32_t> selection;
   std::optional<std::uint32_t> source;  // --group: the group fitted, which an accepted fit gets in place
   if (!o.ids.empty()) {
@@ -238,12 +237,12 @@ int runFit(const SegmentOptions& o) {
     if (!ids) return reportError(ids.error(), &progress);
     selection = std::move(ids).value();
   } else {
-    auto g = findGroup(session.annotation(), o.group, session.paths().glf);
+    auto g = findGroup(doc.annotation(), o.group, doc.packet()->glf);
     if (!g) return reportError(g.error(), &progress);
     source = g.value();
-    selection = session.annotation().pointsOf(*source);
+    selection = doc.annotation().pointsOf(*source);
   }
-  auto report = segmentation::fitShapes(session.dataset().cloud, selection, {}, &progress);
+  auto report = segmentation::fitShapes(doc.dataset().cloud, selection, {}, &progress);
   if (!report) return reportError(report.error(), &progress);
   progress.finish();
   printFits(o, report.value());
@@ -253,26 +252,26 @@ int runFit(const SegmentOptions& o) {
     std::fprintf(stderr, "pcannotate: no type to recommend, nothing accepted\n");
     return 1;
   }
-  if (auto j = session.startJournal(); !j) return reportError(j.error());
+  if (auto j = doc.startJournal(); !j) return reportError(j.error());
   std::uint32_t id = 0;
   if (source) {
-    if (auto a = segmentation::acceptFitInPlace(session.annotation(), *source, report.value(), *type); !a) {
+    if (auto a = segmentation::acceptFitInPlace(doc.annotation(), *source, report.value(), *type); !a) {
       return reportError(a.error());
     }
     id = *source;
   } else {
     std::size_t refused = 0;
-    auto made = segmentation::acceptFit(session.annotation(), report.value(), *type, &refused);
+    auto made = segmentation::acceptFit(doc.annotation(), report.value(), *type, &refused);
     if (!made) return reportError(made.error());
     id = made.value();
     if (refused > 0) std::fprintf(stderr, "pcannotate: note: %zu inliers stayed in their locked groups\n", refused);
   }
-  if (auto saved = session.save(); !saved) return reportError(saved.error());
+  if (auto saved = doc.save(); !saved) return reportError(saved.error());
   if (!o.json) {
-    const annotation::Group* g = session.annotation().group(id);
+    const annotation::Group* g = doc.annotation().group(id);
     std::printf("accepted: group %u (%s%s%s) is a %s of %zu points, saved %s\n", id, g->attributes.name.c_str(),
                 g->attributes.label.empty() ? "" : ", label ", g->attributes.label.c_str(),
-                std::string(core::primitiveTypeName(*type)).c_str(), g->pointCount, session.paths().glf.c_str());
+                std::string(core::primitiveTypeName(*type)).c_str(), g->pointCount, doc.packet()->glf.c_str());
   }
   return 0;
 }

@@ -61,7 +61,9 @@ int run(const SelectOptions& o, const std::string& tool) {
     d = load(o, io::NormalsOnLoad::Recompute);  // the file's normals came without curvature
     if (!d) return reportError(d.error());
   }
-  auto s = runTool(tool, o, d.value());
+  const auto dataset = std::make_shared<const core::Dataset>(std::move(d).value());
+  document::IndexCache indexes(dataset);
+  auto s = runTool(tool, o, indexes);
   if (!s) {
     if (s.error().message.starts_with("usage: ")) {
       std::fprintf(stderr, "pcannotate: %s\n", s.error().message.substr(7).c_str());
@@ -70,7 +72,7 @@ int run(const SelectOptions& o, const std::string& tool) {
     return reportError(s.error());
   }
   const bool panorama = tool == "region" || tool == "pixel";
-  print(o, s.value(), panorama ? &d.value().maps[s.value().map] : nullptr);
+  print(o, s.value(), panorama ? &dataset->maps[s.value().map] : nullptr);
   return 0;
 }
 

@@ -50,7 +50,12 @@ bool parsePairs(const std::string& text, std::vector<Eigen::Vector2d>& out, std:
   return true;
 }
 
-core::Result<ToolSelection> runShape(const SelectOptions& o, const std::string& tool, const core::Dataset& d) {
+core::Error unbuilt(const char* index) {
+  return core::makeError(core::ErrorCode::IoFailure, std::string("the ") + index + " could not be built (out of memory?)");
+}
+
+core::Result<ToolSelection> runShape(const SelectOptions& o, const std::string& tool, document::IndexCache& indexes) {
+  const core::Dataset& d = indexes.dataset();
   Eigen::Vector3d centre, min, max, extents;
   Eigen::Matrix3d axes;
   if (tool == "sphere" && !parsePoint(o.centre, centre)) return usage("--center must be X,Y,Z");
@@ -65,7 +70,9 @@ core::Result<ToolSelection> runShape(const SelectOptions& o, const std::string& 
     for (int c = 0; c < 3; ++c) axes.col(c) = Eigen::Vector3d(a[3 * c], a[3 * c + 1], a[3 * c + 2]);
     if (!(axes.transpose() * axes).isIdentity(1e-6)) return usage("--axes must be three orthogonal unit vectors");
   }
-  const spatial::Octree tree(d.cloud);
+  const auto octree = indexes.octree();
+  if (!octree) return unbuilt("octree");
+  const spatial::Octree& tree = *octree;
   ToolSelection s;
   if (tool == "sphere") s.points = selection::selectSphere(tree, d.cloud, centre, o.radius);
   if (tool == "box") s.points = selection::selectBox(tree, d.cloud, min, max);
@@ -73,18 +80,20 @@ core::Result<ToolSelection> runShape(const SelectOptions& o, const std::string& 
   return s;
 }
 
-core::Result<ToolSelection> runRegion(const SelectOptions& o, const core::Dataset& d) {
+core::Result<ToolSelection> runRegion(const SelectOptions& o, document::IndexCache& indexes) {
   std::uint32_t row = 0, col = 0;
   if (!parsePixel(o.seed, row, col)) return usage("--seed must be ROW,COL (whole numbers)");
   if (o.mode != "colour" && o.mode != "normal") return usage("--mode must be colour or normal");
   const auto similarity = o.mode == "colour" ? selection::Similarity::Colour : selection::Similarity::Normal;
-  auto g = selection::RegionGrowth::grow(d, o.scan, row, col, similarity);
+  auto hierarchy = indexes.regionHierarchy(o.scan, similarity);
+  if (!hierarchy) return hierarchy.error();
+  auto g = selection::RegionGrowth::grow(hierarchy.value(), row, col);
   if (!g) return g.error();
   selection::PixelSelection p = g.value().at(o.threshold);
   return ToolSelection{std::move(p.points), std::move(p.invalidPixels), o.scan};
 }
 
-core::Result<ToolSelection> runPixel(const SelectOptions& o, const core::Dataset& d) {
+core::Result<ToolSelection> runPixel(const SelectOptions& o, const core::Dataset& d) {  // needs no index
   std::uint32_t row = 0, col = 0;
   if (!parsePixel(o.pixel, row, col)) return usage("--pixel must be ROW,COL (whole numbers)");
   auto p = selection::pixelSelection(d, o.scan, row, col);
@@ -92,7 +101,8 @@ core::Result<ToolSelection> runPixel(const SelectOptions& o, const core::Dataset
   return ToolSelection{std::move(p.value().points), std::move(p.value().invalidPixels), o.scan};
 }
 
-core::Result<ToolSelection> runScreen(const SelectOptions& o, const std::string& tool, const core::Dataset& d) {
+core::Result<ToolSelection> runScreen(const SelectOptions& o, const std::string& tool, document::IndexCache& indexes) {
+  const core::Dataset& d = indexes.dataset();
   std::vector<Eigen::Vector2d> points;
   if (tool == "frustum" && (!parsePairs(o.rect, points, 2) || points.size() != 2)) {
     return usage("--rect must be X0,Y0,X1,Y1 (pixels)");
@@ -113,7 +123,9 @@ core::Result<ToolSelection> runScreen(const SelectOptions& o, const std::string&
   }
   auto camera = io::readCameraFile(o.camera);
   if (!camera) return camera.error();
-  const spatial::Octree tree(d.cloud);
+  const auto octree = indexes.octree();
+  if (!octree) return unbuilt("octree");
+  const spatial::Octree& tree = *octree;
   ToolSelection s;
   if (tool == "point") {
     auto picked = selection::pickPoint(camera.value(), d.cloud, tree, points[0].x(), points[0].y(), o.tolerance);
@@ -130,18 +142,22 @@ core::Result<ToolSelection> runScreen(const SelectOptions& o, const std::string&
   return s;
 }
 
-core::Result<ToolSelection> runComplete(const SelectOptions& o, const core::Dataset& d) {
+core::Result<ToolSelection> runComplete(const SelectOptions& o, document::IndexCache& indexes) {
   auto ids = io::readIdList(o.ids);
   if (!ids) return ids.error();
-  const spatial::KdTree tree(d.cloud);
-  auto completed = selection::completeAcrossScans(d.cloud, tree, ids.value());
+  const auto tree = indexes.kdTree();
+  if (!tree) return unbuilt("k-d tree");
+  auto completed = selection::completeAcrossScans(indexes.dataset().cloud, *tree, ids.value());
   if (!completed) return completed.error();
   return ToolSelection{std::move(completed).value(), {}, 0};
 }
 
-core::Result<ToolSelection> runObject(const SelectOptions& o, const core::Dataset& d) {
+core::Result<ToolSelection> runObject(const SelectOptions& o, document::IndexCache& indexes) {
   if (o.objectMode != "smooth" && o.objectMode != "cluster") return usage("--mode must be smooth or cluster");
-  const spatial::KdTree tree(d.cloud);
+  const core::Dataset& d = indexes.dataset();
+  const auto kdTree = indexes.kdTree();
+  if (!kdTree) return unbuilt("k-d tree");
+  const spatial::KdTree& tree = *kdTree;
   if (o.objectMode == "cluster") {
     selection::ClusterGrowth growth;
     growth.toleranceM = o.gap;
@@ -163,13 +179,13 @@ bool toolNeedsNormals(const std::string& tool, const SelectOptions& o) {
   return tool == "object" || tool == "complete" || (tool == "region" && o.mode == "normal");
 }
 
-core::Result<ToolSelection> runTool(const std::string& tool, const SelectOptions& o, const core::Dataset& d) {
-  if (tool == "sphere" || tool == "box" || tool == "obb") return runShape(o, tool, d);
-  if (tool == "region") return runRegion(o, d);
-  if (tool == "pixel") return runPixel(o, d);
-  if (tool == "object") return runObject(o, d);
-  if (tool == "complete") return runComplete(o, d);
-  if (tool == "frustum" || tool == "lasso" || tool == "brush" || tool == "point") return runScreen(o, tool, d);
+core::Result<ToolSelection> runTool(const std::string& tool, const SelectOptions& o, document::IndexCache& indexes) {
+  if (tool == "sphere" || tool == "box" || tool == "obb") return runShape(o, tool, indexes);
+  if (tool == "region") return runRegion(o, indexes);
+  if (tool == "pixel") return runPixel(o, indexes.dataset());
+  if (tool == "object") return runObject(o, indexes);
+  if (tool == "complete") return runComplete(o, indexes);
+  if (tool == "frustum" || tool == "lasso" || tool == "brush" || tool == "point") return runScreen(o, tool, indexes);
   return usage("no selection tool " + tool);
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/dataset.h"
 #include "core/error.h"
+#include "document/index_cache.h"
 
 namespace CLI {
 class App;
@@ -55,9 +56,11 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
 // What the tool needs loaded: normals (and curvature) or not.
 [[nodiscard]] bool toolNeedsNormals(const std::string& tool, const SelectOptions& options);
 
-// Runs `tool` on `dataset`. A malformed option value is a usage error (code InvalidArgument,
-// message starting "usage: "); bad input files and bad seeds are errors as usual.
+// Runs `tool` on the indexes' dataset, with the indexes it needs (built on first use, then kept:
+// a script's hundredth `select region` reuses the first one's hierarchy). A malformed option
+// value is a usage error (code InvalidArgument, message starting "usage: "); bad input files and
+// bad seeds are errors as usual.
 [[nodiscard]] core::Result<ToolSelection> runTool(const std::string& tool, const SelectOptions& options,
-                                                  const core::Dataset& dataset);
+                                                  document::IndexCache& indexes);
 
 }  // namespace pcan::cli

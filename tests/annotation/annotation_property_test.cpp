@@ -43,14 +43,20 @@ TEST(AnnotationProperty, TenThousandRandomOperationsUndoAndRedoExactly) {
   Annotation a(kPoints, kMaps);
   const core::Labelling initial = a.toLabelling();
   std::vector<Change> journal;  // what a journal would write: forward changes only
-  a.setChangeSink([&](const Change& c, bool forward) { journal.push_back(forward ? c : inverted(c)); });
+  bool viewOnly = false;        // the last change heard made no undo step
+  a.subscribe([&](const ChangeNotice& n) {
+    journal.push_back(n.forward ? *n.change : inverted(*n.change));
+    viewOnly = n.viewOnly;
+  });
   Session session(20261215);
   int refused = 0;
-  // The state before each step of the undo stack, kept in step with it.
+  // The state before each step of the undo stack, kept in step with it, without the view flags
+  // (undo keeps the groups shown and checked as they are).
   std::vector<std::uint64_t> beforeStep;
+  std::size_t viewChanges = 0;
   for (int i = 0; i < 10000; ++i) {
     const core::Labelling before = a.toLabelling();
-    const std::uint64_t print = fingerprint(a);
+    const std::uint64_t print = editFingerprint(a);
     const std::size_t steps = a.undoSteps().size(), recorded = journal.size();
     const bool edit = session.step(a);
     expectInvariants(a, i);
@@ -60,8 +66,14 @@ TEST(AnnotationProperty, TenThousandRandomOperationsUndoAndRedoExactly) {
       ++refused;
       continue;
     }
+    if (viewOnly) {  // shown or checked: the same edits, the same history
+      ASSERT_EQ(editFingerprint(a), print) << "step " << i;
+      ASSERT_EQ(a.undoSteps().size(), steps) << "step " << i;
+      ++viewChanges;
+      continue;
+    }
     if (a.undoSteps().size() < steps) {
-      ASSERT_EQ(fingerprint(a), beforeStep.back()) << "step " << i << ": an undo";
+      ASSERT_EQ(editFingerprint(a), beforeStep.back()) << "step " << i << ": an undo";
       beforeStep.pop_back();
     } else {
       beforeStep.push_back(print);
@@ -77,7 +89,9 @@ TEST(AnnotationProperty, TenThousandRandomOperationsUndoAndRedoExactly) {
     if (::testing::Test::HasFatalFailure()) return;
   }
   EXPECT_GT(refused, 100);  // the session did try bad and locked operations
+  EXPECT_GT(viewChanges, 50u);
   const core::Labelling final = a.toLabelling();
+  const std::uint64_t finalEdits = editFingerprint(a);
   EXPECT_GT(final.groups.size(), 0u);
   Annotation replayed(kPoints, kMaps);
   for (const Change& c : journal) ASSERT_TRUE(replayed.applyChange(c).ok());
@@ -87,18 +101,18 @@ TEST(AnnotationProperty, TenThousandRandomOperationsUndoAndRedoExactly) {
   ASSERT_EQ(beforeStep.size(), a.undoSteps().size());
   std::vector<std::uint64_t> afterStep;
   while (a.canUndo()) {
-    afterStep.push_back(fingerprint(a));
+    afterStep.push_back(editFingerprint(a));
     ASSERT_TRUE(a.undo().ok());
-    ASSERT_EQ(fingerprint(a), beforeStep.back()) << beforeStep.size() << " steps from the start";
+    ASSERT_EQ(editFingerprint(a), beforeStep.back()) << beforeStep.size() << " steps from the start";
     beforeStep.pop_back();
   }
   EXPECT_TRUE(a.toLabelling() == initial);
   while (a.canRedo()) {
     ASSERT_TRUE(a.redo().ok());
-    ASSERT_EQ(fingerprint(a), afterStep.back());
+    ASSERT_EQ(editFingerprint(a), afterStep.back());
     afterStep.pop_back();
   }
-  EXPECT_TRUE(a.toLabelling() == final);
+  EXPECT_EQ(editFingerprint(a), finalEdits);
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "annotation/annotation.h"
+#include "annotation/fingerprint.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "support/test_support.h"
 
@@ -133,6 +136,94 @@ TEST(Annotation, UndoRedoAndListeners) {
   EXPECT_EQ(heard.size(), 6u);  // nothing after unsubscribing
 }
 
+// What a view needs to re-upload only what changed: the points whose group changed, for every
+// edit, undo and redo (issue 13).
+TEST(Annotation, NoticesNameThePointsThatChangedGroup) {
+  Annotation a(100, {});
+  std::vector<std::uint32_t> changed;
+  std::vector<bool> forward;
+  a.subscribe([&](const ChangeNotice& n) {
+    changed.assign(n.points().begin(), n.points().end());
+    std::sort(changed.begin(), changed.end());
+    forward.push_back(n.forward);
+  });
+  const std::uint32_t g = a.createGroup().value();
+  EXPECT_TRUE(changed.empty());
+  ASSERT_TRUE(a.add(g, range(10, 20)).ok());
+  EXPECT_EQ(changed, range(10, 20));
+  ASSERT_TRUE(a.add(g, range(15, 30)).ok());
+  EXPECT_EQ(changed, range(20, 30)) << "only those that were not in it";
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_EQ(changed, range(20, 30));
+  EXPECT_FALSE(forward.back());
+  ASSERT_TRUE(a.redo().ok());
+  EXPECT_EQ(changed, range(20, 30));
+  EXPECT_TRUE(forward.back());
+  ASSERT_TRUE(a.deleteGroup(g).ok());
+  EXPECT_EQ(changed, range(10, 30));
+}
+
+// One action of a person, one undo step, however many groups it touches (issue 13).
+TEST(Annotation, EditingSeveralGroupsAtOnceIsOneStep) {
+  Annotation a(30, {});
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    ids.push_back(a.createGroup().value());
+    ASSERT_TRUE(a.add(ids.back(), range(10 * k, 10 * k + 10)).ok());
+  }
+  const std::uint64_t start = editFingerprint(a);
+  const std::size_t steps = a.undoSteps().size();
+  ASSERT_TRUE(a.setLabel(ids, "chair").ok());
+  ASSERT_TRUE(a.setColour(ids, core::Rgb8{1, 2, 3}).ok());
+  ASSERT_TRUE(a.setLocked(ids, true).ok());
+  ASSERT_TRUE(a.setLocked(ids, false).ok());
+  EXPECT_EQ(a.undoSteps().size(), steps + 4);
+  // A delete with a locked or missing group among them deletes none.
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{ids[1]}, true).ok());
+  EXPECT_FALSE(a.deleteGroups(ids).ok());
+  EXPECT_FALSE(a.deleteGroups(std::vector<std::uint32_t>{ids[0], 999}).ok());
+  EXPECT_EQ(a.groups().size(), 3u);
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{ids[1]}, false).ok());
+  ASSERT_TRUE(a.deleteGroups(ids).ok());
+  EXPECT_TRUE(a.groups().empty());
+  EXPECT_EQ(a.undoSteps().size(), steps + 7);
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_EQ(a.groups().size(), 3u) << "one undo brings all three back";
+  for (int i = 0; i < 6; ++i) ASSERT_TRUE(a.undo().ok());
+  EXPECT_EQ(editFingerprint(a), start);
+}
+
+// Showing, hiding and checking groups is view state: no undo step, and an undo of an edit keeps
+// the groups shown as they are now.
+TEST(Annotation, ViewStateIsNotUndoneAndMakesNoStep) {
+  Annotation a(10, {});
+  const std::uint32_t g = a.createGroup().value();
+  ASSERT_TRUE(a.setLabel(std::vector<std::uint32_t>{g}, "wall").ok());
+  const std::size_t steps = a.undoSteps().size();
+  ASSERT_TRUE(a.setVisible(std::vector<std::uint32_t>{g}, false).ok());
+  ASSERT_TRUE(a.setSelected(std::vector<std::uint32_t>{g}, true).ok());
+  EXPECT_EQ(a.undoSteps().size(), steps);
+  ASSERT_TRUE(a.undo().ok());  // the label
+  EXPECT_EQ(a.group(g)->attributes.label, "");
+  EXPECT_FALSE(a.group(g)->attributes.visible);
+  EXPECT_TRUE(a.group(g)->attributes.selected);
+  ASSERT_TRUE(a.redo().ok());
+  EXPECT_EQ(a.group(g)->attributes.label, "wall");
+  EXPECT_FALSE(a.group(g)->attributes.visible);
+}
+
+// Defect 4: a copy of an annotation carried the original's listeners (and its journal sink).
+TEST(Annotation, ACopyHearsNothingOfTheOriginalsListeners) {
+  Annotation a(10, {});
+  int heard = 0;
+  a.subscribe([&](const ChangeNotice&) { ++heard; });
+  Annotation copy = a;
+  ASSERT_TRUE(copy.createGroup().ok());
+  EXPECT_EQ(heard, 0);
+  ASSERT_TRUE(a.createGroup().ok());
+  EXPECT_EQ(heard, 1);
+}
+
 TEST(Annotation, LabellingRoundTripAndIdsAreNotReused) {
   Annotation a(50, {8});
   const std::uint32_t g1 = a.createGroup().value();
@@ -164,7 +255,9 @@ TEST(Annotation, ForeignChangesMustFitTheState) {
   Annotation a(10, {});
   Annotation b(10, {});
   std::vector<Change> recorded;
-  a.setChangeSink([&](const Change& c, bool forward) {
+  a.subscribe([&](const ChangeNotice& n) {
+    const Change& c = *n.change;
+    const bool forward = n.forward;
     ASSERT_TRUE(forward);
     recorded.push_back(c);
   });

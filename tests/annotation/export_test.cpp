@@ -10,7 +10,7 @@
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
 #include "random_session.h"
-#include "session/annotation_session.h"
+#include "document/document.h"
 #include "support/test_support.h"
 
 namespace pcan::annotation {
@@ -132,14 +132,16 @@ TEST(AnnotationFiles, RoundTripExactlyAndMismatchedFilesAreRefused) {
   ASSERT_TRUE(io::writePacket(dir.path("small.pcf"), small).ok());
   io::LoadOptions load;
   load.normals = io::NormalsOnLoad::Skip;
-  auto s = session::AnnotationSession::open(dir.path("small.pcf"), load);
+  document::OpenOptions options;
+  options.load = load;
+  auto s = document::Document::open({dir.path("small.pcf")}, options);
   ASSERT_TRUE(s.ok()) << s.error().describe();
-  ASSERT_TRUE(s.value().annotation().createGroup().ok());
-  const std::uint64_t before = fingerprint(s.value().annotation());
-  const auto refused = s.value().import(dir.path("a.glf"), dir.path("a.slf"));
+  ASSERT_TRUE(s.value()->annotation().createGroup().ok());
+  const std::uint64_t before = fingerprint(s.value()->annotation());
+  const auto refused = s.value()->importLabelling(dir.path("a.glf"), dir.path("a.slf"));
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().describe().find("a.glf"), std::string::npos) << refused.error().describe();
-  EXPECT_EQ(fingerprint(s.value().annotation()), before);
+  EXPECT_EQ(fingerprint(s.value()->annotation()), before);
   // A damaged file is refused the same way; a pair that fits replaces the annotation, one undo step.
   Annotation fits(10, {});
   const std::uint32_t g = fits.createGroup().value();
@@ -147,17 +149,17 @@ TEST(AnnotationFiles, RoundTripExactlyAndMismatchedFilesAreRefused) {
   ASSERT_TRUE(io::writeLabelling(dir.path("s.glf"), dir.path("s.slf"), fits.toLabelling()).ok());
   std::string glf = pcan::test::readBytes(dir.path("s.glf"));
   pcan::test::writeBytes(dir.path("bad.glf"), glf.substr(0, glf.size() - 5));
-  EXPECT_FALSE(s.value().import(dir.path("bad.glf"), dir.path("s.slf")).ok());
-  EXPECT_EQ(fingerprint(s.value().annotation()), before);
-  ASSERT_TRUE(s.value().import(dir.path("s.glf"), dir.path("s.slf")).ok());
-  EXPECT_EQ(fingerprint(s.value().annotation()), fingerprint(fits));
-  ASSERT_TRUE(s.value().annotation().undo().ok());
-  EXPECT_EQ(fingerprint(s.value().annotation()), before);
+  EXPECT_FALSE(s.value()->importLabelling(dir.path("bad.glf"), dir.path("s.slf")).ok());
+  EXPECT_EQ(fingerprint(s.value()->annotation()), before);
+  ASSERT_TRUE(s.value()->importLabelling(dir.path("s.glf"), dir.path("s.slf")).ok());
+  EXPECT_EQ(fingerprint(s.value()->annotation()), fingerprint(fits));
+  ASSERT_TRUE(s.value()->annotation().undo().ok());
+  EXPECT_EQ(fingerprint(s.value()->annotation()), before);
   // Export needs an Export As first, then writes the same place again.
-  EXPECT_FALSE(s.value().exportAgain().ok());
-  ASSERT_TRUE(s.value().exportAs("summary-csv", dir.path("e.csv")).ok());
-  ASSERT_TRUE(s.value().annotation().add(1, std::vector<std::uint32_t>{4}).ok());
-  ASSERT_TRUE(s.value().exportAgain().ok());
+  EXPECT_FALSE(s.value()->exportAgain().ok());
+  ASSERT_TRUE(s.value()->exportAs("summary-csv", dir.path("e.csv")).ok());
+  ASSERT_TRUE(s.value()->annotation().add(1, std::vector<std::uint32_t>{4}).ok());
+  ASSERT_TRUE(s.value()->exportAgain().ok());
   EXPECT_NE(pcan::test::readBytes(dir.path("e.csv")).find(",1,0,,"), std::string::npos)
       << pcan::test::readBytes(dir.path("e.csv"));
 }

@@ -18,6 +18,7 @@ namespace {
 
 using annotation::Annotation;
 using annotation::Change;
+using annotation::ChangeNotice;
 using annotation::test::kMaps;
 using annotation::test::kPoints;
 using annotation::test::Session;
@@ -35,7 +36,9 @@ Recorded journaledSession(const std::string& path, int steps, std::uint32_t seed
   auto writer = JournalWriter::begin(path, journalBaseOf(a));
   EXPECT_TRUE(writer.ok());
   r.stateAfter.push_back(annotation::fingerprint(a));
-  a.setChangeSink([&](const Change& c, bool forward) {
+  a.subscribe([&](const ChangeNotice& n) {
+    const Change& c = *n.change;
+    const bool forward = n.forward;
     EXPECT_TRUE(writer.value().append(c, forward).ok());
     r.changes.push_back(forward ? c : annotation::inverted(c));
   });
@@ -139,7 +142,9 @@ TEST(Journal, AKilledSessionIsRecoveredUpToItsLastOperation) {
     Annotation a(kPoints, kMaps);
     auto writer = JournalWriter::begin(path, journalBaseOf(a));
     if (!writer) ::_exit(3);
-    a.setChangeSink([&](const Change& c, bool forward) {
+    a.subscribe([&](const ChangeNotice& n) {
+    const Change& c = *n.change;
+    const bool forward = n.forward;
       if (!writer.value().append(c, forward)) ::_exit(4);
     });
     Session session(kSeed);
@@ -163,7 +168,7 @@ TEST(Journal, AKilledSessionIsRecoveredUpToItsLastOperation) {
   ASSERT_GT(n.value(), 100u);
   Annotation again(kPoints, kMaps);
   std::size_t changes = 0;
-  again.setChangeSink([&](const Change&, bool) { ++changes; });
+  again.subscribe([&](const ChangeNotice&) { ++changes; });
   Session session(kSeed);
   while (changes < n.value()) session.step(again);
   EXPECT_EQ(changes, n.value());

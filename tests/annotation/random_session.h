@@ -26,11 +26,12 @@ class Session {
     std::vector<std::uint32_t> ids = someGroups(a);
     const std::uint32_t any = anyGroup(a);
     if (kind < 8) return (void)a.createGroup(), false;
-    if (kind < 12) return (void)a.deleteGroup(any), true;
+    if (kind < 10) return (void)a.deleteGroup(any), true;
+    if (kind < 12) return (void)a.deleteGroups(ids), true;
     if (kind < 13) return (void)a.clearAll(), true;
     if (kind < 16) return (void)a.rename(any, pick(0, 9) ? "name " + std::to_string(pick(0, 99)) : ""), false;
     if (kind < 20) return (void)a.setLabel(ids, pick(0, 4) ? "label " + std::to_string(pick(0, 5)) : ""), false;
-    if (kind < 22) return (void)a.setColour(any, core::Rgb8{static_cast<std::uint8_t>(pick(0, 255)), 1, 2}), false;
+    if (kind < 22) return (void)a.setColour(ids, core::Rgb8{static_cast<std::uint8_t>(pick(0, 255)), 1, 2}), false;
     if (kind < 27) return (void)a.setLocked(ids, pick(0, 2) == 0), false;
     if (kind < 29) return (void)a.setSelected(ids, pick(0, 1) == 0), false;
     if (kind < 30) return (void)a.setVisible(ids, pick(0, 1) == 0), false;
@@ -41,11 +42,15 @@ class Session {
       return (void)a.setPrimitive(any, pick(0, 3) ? std::optional(p) : std::nullopt), false;
     }
     if (kind < 55) return (void)a.add(any, somePoints(), somePixels()), true;
-    if (kind < 65) return (void)a.remove(any, somePoints(), somePixels()), true;
+    if (kind < 62) return (void)a.remove(any, somePoints(), somePixels()), true;
+    if (kind < 65) return (void)a.removeFromGroups(somePoints(), somePixels()), true;
     if (kind < 68) return (void)a.unite(ids), true;
     if (kind < 69) {
       std::vector<NewGroup> made(static_cast<std::size_t>(pick(1, 3)));
-      for (NewGroup& g : made) g.points = somePoints();
+      for (NewGroup& g : made) {
+        g.points = somePoints();
+        g.pixels = somePixels();
+      }
       return (void)a.createGroups(made, "segment"), true;
     }
     if (kind < 70) return (void)a.replaceAll(randomLabelling(a)), false;

@@ -24,8 +24,7 @@ TEST(Messages, LoadingTwoFilesThatAreNotPtxNamesTheOneAtFault) {
 TEST(Messages, ACommandThatNeedsAPacketSaysSoInsteadOfSwappingTheExtension) {
   test::TempDir dir;
   const std::string ply = test::testData("valid/ply_ascii_crlf.ply");
-  for (const std::string& args : {"labels stats " + ply, "segment fit " + ply + " --group 1",
-                                  "annotate " + ply + " --ops " + ply}) {
+  for (const std::string& args : {"labels stats " + ply, "segment fit " + ply + " --group 1"}) {
     const auto r = run(args);
     EXPECT_EQ(r.status, 1) << args;
     EXPECT_TRUE(has(r, ply + ": this needs a packet's .pcf")) << args << "\n" << r.output;

@@ -195,8 +195,9 @@ core::Result<JournalContents> readJournal(const std::string& path) {
   return parseJournal(file.value().data(), file.value().size(), path);
 }
 
-core::Result<std::size_t> replayJournal(annotation::Annotation& annotation, const JournalContents& journal) {
-  const JournalBase here = journalBaseOf(annotation);
+core::Result<std::size_t> replayJournal(annotation::Annotation& annotation, const JournalContents& journal,
+                                        const std::optional<JournalBase>& expected) {
+  const JournalBase here = expected ? *expected : journalBaseOf(annotation);
   if (here.pointCount != journal.base.pointCount || here.mapCount != journal.base.mapCount) {
     return core::makeError(core::ErrorCode::CountMismatch,
                            "the journal is for " + std::to_string(journal.base.pointCount) + " points and " +

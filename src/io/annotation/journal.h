@@ -11,6 +11,7 @@
 // has passed since the last fsync; sync() fsyncs now (on idle, on close).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,9 +71,11 @@ class JournalWriter {
 [[nodiscard]] core::Result<JournalContents> parseJournal(const char* data, std::size_t size, const std::string& name);
 
 // Applies the journal's changes to `annotation`, which must be the state it starts from (same
-// point and map counts, same fingerprint). Returns how many were applied; on an error the
-// annotation keeps the changes applied before it.
+// point and map counts, same fingerprint: journalBaseOf(annotation), or `expected` where the
+// journal's base names more than the annotation, such as the input it annotates). Returns how many
+// were applied; on an error the annotation keeps the changes applied before it.
 [[nodiscard]] core::Result<std::size_t> replayJournal(annotation::Annotation& annotation,
-                                                      const JournalContents& journal);
+                                                      const JournalContents& journal,
+                                                      const std::optional<JournalBase>& expected = std::nullopt);
 
 }  // namespace pcan::io

@@ -1,0 +1,283 @@
+#include "document/document.h"
+
+#include <filesystem>
+#include <new>
+
+#include "annotation/fingerprint.h"
+#include "io/annotation/label_exports.h"
+#include "io/common/output_check.h"
+#include "io/common/staged_files.h"
+#include "io/packet/labelling_files.h"
+#include "io/packet/pcf.h"
+
+namespace pcan::document {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+core::Error refused(std::string message, std::string path = {}) {
+  return core::makeError(core::ErrorCode::InvalidArgument, std::move(message), std::move(path));
+}
+
+std::vector<std::uint64_t> mapPixelCounts(const core::Dataset& d) {
+  std::vector<std::uint64_t> counts;
+  for (const core::PanoramicMap& m : d.maps) counts.push_back(m.pixelCount());
+  return counts;
+}
+
+// Exceptions (an allocation that fails, a filesystem error) end as an error naming the operation,
+// never through the caller.
+template <typename Body>
+auto guarded(const std::string& operation, const std::string& path, Body&& body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    return core::makeError(core::ErrorCode::IoFailure, operation + ": out of memory", path);
+  } catch (const std::exception& e) {
+    return core::makeError(core::ErrorCode::IoFailure, operation + ": " + e.what(), path);
+  }
+}
+
+bool existsQuietly(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
+}  // namespace
+
+Document::Document(std::vector<std::string> inputs, std::shared_ptr<const core::Dataset> dataset,
+                   annotation::Annotation annotation)
+    : m_inputs(std::move(inputs)),
+      m_dataset(std::move(dataset)),
+      m_indexes(std::make_unique<IndexCache>(m_dataset)),
+      m_annotation(std::move(annotation)) {}
+
+Document::~Document() {
+  if (m_journal) (void)m_journal->sync();
+}
+
+core::Result<std::unique_ptr<Document>> Document::open(const std::vector<std::string>& inputs,
+                                                       const OpenOptions& options) {
+  const std::string first = inputs.empty() ? std::string() : inputs.front();
+  return guarded("opening", first, [&]() -> core::Result<std::unique_ptr<Document>> {
+    if (inputs.empty()) return refused("nothing to open");
+    if (options.glf.empty() != options.slf.empty()) {
+      return refused("an annotation is a GLF and an SLF: give both", options.glf.empty() ? options.slf : options.glf);
+    }
+    const std::optional<PacketPaths> packet = packetOf(inputs);
+    if (packet && !options.glf.empty()) {
+      return refused("a packet opens with its own annotation (" + packet->glf + "); import the other one instead",
+                     options.glf);
+    }
+    const std::vector<std::string> loaded = packet ? std::vector<std::string>{packet->pcf} : inputs;
+    auto d = io::loadDataset(loaded, options.load);
+    if (!d) return d.error();
+    auto dataset = std::make_shared<const core::Dataset>(std::move(d).value());
+    const std::size_t points = dataset->cloud.pointCount();
+    const std::vector<std::uint64_t> pixels = mapPixelCounts(*dataset);
+    std::string glf = options.glf, slf = options.slf;
+    if (packet && (existsQuietly(packet->glf) || existsQuietly(packet->slf))) {
+      glf = packet->glf;
+      slf = packet->slf;
+    }
+    std::optional<annotation::Annotation> a;
+    if (!glf.empty()) {
+      auto l = io::readLabelling(glf, slf, points, pixels);
+      if (!l) return l.error();
+      auto fromFiles = annotation::Annotation::fromLabelling(std::move(l).value(), points, pixels);
+      if (!fromFiles) return fromFiles.error();
+      a.emplace(std::move(fromFiles).value());
+    } else {
+      a.emplace(points, pixels);
+    }
+    std::unique_ptr<Document> doc(new Document(loaded, std::move(dataset), std::move(*a)));
+    doc->m_packet = packet;
+    if (packet) {
+      doc->m_journalPath = packet->journal;
+    } else {
+      doc->m_inputKey = inputKey(inputs);
+      doc->m_journalPath =
+          journalPathFor(inputs, options.stateFolder.empty() ? defaultStateFolder() : options.stateFolder,
+                         options.journalPlace);
+    }
+    doc->readJournalFound();
+    return doc;
+  });
+}
+
+// ---------------------------------------------------------------- journal
+
+io::JournalBase Document::journalBase() const {
+  io::JournalBase base = io::journalBaseOf(m_annotation);
+  if (m_inputKey != 0) base.fingerprint ^= m_inputKey * 0x9E3779B97F4A7C15ull;  // the input's identity too
+  return base;
+}
+
+void Document::readJournalFound() {
+  if (!existsQuietly(m_journalPath)) return;
+  auto j = io::readJournal(m_journalPath);
+  if (!j) {
+    m_journalProblem = j.error().describe();
+  } else if (j.value().base != journalBase()) {
+    m_journalProblem = m_journalPath + ": starts from another state than the one opened" +
+                       (m_packet ? " (" + m_packet->glf + ")" : std::string(" (the input changed since)"));
+  } else if (!j.value().changes.empty()) {
+    m_pending = std::move(j).value();
+  }
+}
+
+core::Result<std::size_t> Document::recover() {
+  if (!m_pending) return std::size_t{0};
+  auto n = io::replayJournal(m_annotation, *m_pending, journalBase());
+  if (!n) return n.error();
+  auto w = io::JournalWriter::resume(m_journalPath, *m_pending);
+  if (!w) return w.error();
+  m_journal = std::move(w).value();
+  m_pending.reset();
+  if (m_journalToken == 0) {
+    m_journalToken = m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
+  }
+  return n;
+}
+
+core::Status Document::startJournal(bool discardUnsaved) {
+  if (m_journal) return {};
+  if (m_pending && !discardUnsaved) {
+    return refused(std::to_string(m_pending->changes.size()) +
+                       " unsaved operations of an earlier session are in the journal: recover them first",
+                   m_journalPath);
+  }
+  m_pending.reset();
+  return beginJournal();
+}
+
+core::Status Document::beginJournal() {
+  m_journal.reset();  // the old one is closed before it is replaced
+  std::error_code ec;
+  fs::create_directories(fs::path(m_journalPath).parent_path(), ec);  // the state folder; a failure shows below
+  auto w = io::JournalWriter::begin(m_journalPath, journalBase());
+  if (!w) return w.error();
+  m_journal = std::move(w).value();
+  m_journalWarning.clear();
+  m_journalProblem.clear();
+  if (m_journalToken == 0) {
+    m_journalToken = m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
+  }
+  return {};
+}
+
+void Document::journalChange(const annotation::ChangeNotice& notice) {
+  if (!m_journal) return;
+  if (auto s = m_journal->append(*notice.change, notice.forward); !s) {
+    // The records before this one are whole and recoverable; this and later ones are not in it.
+    m_journalWarning = "the journal stopped at \"" + notice.change->description + "\" (" + s.error().describe() +
+                       "): the work since is only in memory until it is saved";
+    m_journal.reset();
+  }
+}
+
+core::Status Document::syncJournal() { return m_journal ? m_journal->sync() : core::Status{}; }
+
+// ---------------------------------------------------------------- files
+
+core::Status Document::writePacket(const PacketPaths& to, bool withGeometry) {
+  io::StagedFileSet set;  // geometry and annotation replace the old files together
+  if (withGeometry) {
+    if (auto s = io::stagePacket(to.pcf, *m_dataset, set); !s) return s;
+  }
+  if (auto s = io::stageLabelling(to.glf, to.slf, m_annotation.toLabelling(), set); !s) return s;
+  return set.commit();
+}
+
+core::Status Document::save() {
+  return guarded("saving", m_packet ? m_packet->glf : std::string(), [&]() -> core::Status {
+    if (!m_packet) return refused("this is not a packet yet: Save As a .pcf first", m_inputs.front());
+    if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
+    if (auto s = writePacket(*m_packet, false); !s) return s;
+    m_annotation.markClean();
+    return beginJournal();  // a new journal from the saved state
+  });
+}
+
+core::Status Document::saveAs(const std::string& pcf) {
+  return guarded("saving", pcf, [&]() -> core::Status {
+    const PacketPaths to = PacketPaths::of(pcf);
+    if (m_packet && fs::path(to.pcf).lexically_normal() == fs::path(m_packet->pcf).lexically_normal()) return save();
+    if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
+    if (auto s = io::checkOutput(pcf, m_inputs, {"packet", "pcf", true}); !s) return s;
+    if (auto s = writePacket(to, true); !s) return s;
+    const std::string oldJournal = m_journalPath;
+    m_journal.reset();
+    std::remove(oldJournal.c_str());  // its work is saved in the new packet
+    m_packet = to;
+    m_inputKey = 0;
+    m_journalPath = to.journal;
+    m_annotation.markClean();
+    return beginJournal();
+  });
+}
+
+core::Status Document::importLabelling(const std::string& glf, const std::string& slf) {
+  return guarded("importing", glf, [&]() -> core::Status {
+    auto l = io::readLabelling(glf, slf, m_dataset->cloud.pointCount(), mapPixelCounts(*m_dataset));
+    if (!l) return l.error();
+    return m_annotation.replaceAll(std::move(l).value());
+  });
+}
+
+core::Status Document::exportAs(const std::string& format, const std::string& path,
+                                const annotation::ExportOptions& options) {
+  return guarded("exporting", path, [&]() -> core::Status {
+    std::vector<std::string> protectedFiles = m_inputs;
+    if (m_packet) protectedFiles.push_back(m_packet->pcf);
+    if (auto s = io::checkLabelsOutput(format, path, protectedFiles); !s) return s;  // never over the work
+    if (auto s = io::writeLabels(format, path, *m_dataset, m_annotation, options); !s) return s;
+    m_lastExport = LastExport{format, path, options};
+    return core::Status{};
+  });
+}
+
+core::Status Document::exportAgain() {
+  if (!m_lastExport) return refused("nothing exported yet: export as first");
+  return exportAs(m_lastExport->format, m_lastExport->path, m_lastExport->options);
+}
+
+// ---------------------------------------------------------------- the temporary selection
+
+void Document::select(const TemporarySelection& result, selection::CombineMode mode) {
+  m_selection = combine(m_selection, result, mode);
+  m_selectionListeners.notify(m_selection);
+}
+
+void Document::clearSelection() {
+  if (m_selection.empty()) return;
+  m_selection = {};
+  m_selectionListeners.notify(m_selection);
+}
+
+core::Result<annotation::AddReport> Document::addSelectionTo(std::uint32_t id) {
+  return m_annotation.add(id, m_selection.points, m_selection.pixels);
+}
+
+core::Result<std::uint32_t> Document::addSelectionToNewGroup(std::string name, std::string label,
+                                                             std::size_t* refusedLocked) {
+  annotation::NewGroup g;
+  g.attributes.name = std::move(name);
+  g.attributes.label = std::move(label);
+  g.attributes.colour = annotation::defaultColour(m_annotation.nextGroupId());
+  g.points = m_selection.points;
+  g.pixels = m_selection.pixels;
+  const std::string what = "new group" + (g.attributes.label.empty() ? "" : " " + g.attributes.label);
+  auto ids = m_annotation.createGroups(std::span<const annotation::NewGroup>(&g, 1),
+                                       "add " + std::to_string(g.points.size() + g.pixels.size()) + " to a " + what,
+                                       refusedLocked);
+  if (!ids) return ids.error();
+  return ids.value().front();
+}
+
+core::Result<std::size_t> Document::removeSelectionFromGroups(std::size_t* refusedLocked) {
+  return m_annotation.removeFromGroups(m_selection.points, m_selection.pixels, refusedLocked);
+}
+
+}  // namespace pcan::document

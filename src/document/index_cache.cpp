@@ -1,0 +1,112 @@
+#include "document/index_cache.h"
+
+#include <new>
+
+namespace pcan::document {
+
+namespace {
+
+// An index that keeps the dataset it points into alive as long as itself.
+template <typename T>
+std::shared_ptr<const T> holding(std::shared_ptr<const core::Dataset> dataset, T* index) {
+  return std::shared_ptr<const T>(index, [keep = std::move(dataset)](const T* p) { delete p; });
+}
+
+}  // namespace
+
+IndexCache::IndexCache(std::shared_ptr<const core::Dataset> dataset) : m_dataset(std::move(dataset)) {}
+
+IndexCache::~IndexCache() {
+  for (std::future<void>& w : m_workers) w.wait();
+}
+
+template <typename T>
+core::Result<std::shared_ptr<const T>> IndexCache::get(
+    Slot<T>& slot, IndexKind kind, const std::function<core::Result<std::shared_ptr<const T>>()>& build) {
+  std::promise<core::Result<std::shared_ptr<const T>>> promise;
+  std::shared_future<core::Result<std::shared_ptr<const T>>> pending;
+  bool mine = false;
+  {
+    const std::lock_guard lock(m_mutex);
+    if (!slot.result.valid()) {
+      slot.result = promise.get_future().share();
+      mine = true;
+    }
+    pending = slot.result;
+  }
+  if (!mine) return pending.get();  // built, or being built by another thread: wait for it
+  core::Result<std::shared_ptr<const T>> built = core::makeError(core::ErrorCode::IoFailure, "not built");
+  try {
+    built = build();
+  } catch (const std::bad_alloc&) {
+    built = core::makeError(core::ErrorCode::IoFailure, "out of memory building an index of " +
+                                                            std::to_string(m_dataset->cloud.pointCount()) + " points");
+  }
+  {
+    const std::lock_guard lock(m_mutex);
+    if (built) {
+      ++m_builds[kind];
+    } else {
+      slot.result = {};  // not kept: the next query tries again
+    }
+  }
+  promise.set_value(built);
+  return built;
+}
+
+std::shared_ptr<const spatial::Octree> IndexCache::octree() {
+  auto r = get<spatial::Octree>(m_octree, IndexKind::Octree, [&]() -> core::Result<std::shared_ptr<const spatial::Octree>> {
+    return holding(m_dataset, new spatial::Octree(m_dataset->cloud));
+  });
+  return r ? r.value() : nullptr;
+}
+
+std::shared_ptr<const spatial::KdTree> IndexCache::kdTree() {
+  auto r = get<spatial::KdTree>(m_kdTree, IndexKind::KdTree, [&]() -> core::Result<std::shared_ptr<const spatial::KdTree>> {
+    return holding(m_dataset, new spatial::KdTree(m_dataset->cloud));
+  });
+  return r ? r.value() : nullptr;
+}
+
+core::Result<std::shared_ptr<const spatial::NeighbourGraph>> IndexCache::neighbourGraph(core::ProgressSink* progress) {
+  return get<spatial::NeighbourGraph>(
+      m_graph, IndexKind::NeighbourGraph, [&]() -> core::Result<std::shared_ptr<const spatial::NeighbourGraph>> {
+        const std::shared_ptr<const spatial::KdTree> tree = kdTree();
+        if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the k-d tree could not be built");
+        auto graph = std::make_unique<spatial::NeighbourGraph>(*tree, 16, progress);
+        if (graph->empty() && m_dataset->cloud.pointCount() > 0) {
+          return core::makeError(core::ErrorCode::Cancelled, "building the neighbour graph was cancelled");
+        }
+        return holding(m_dataset, graph.release());
+      });
+}
+
+core::Result<std::shared_ptr<const selection::RegionHierarchy>> IndexCache::regionHierarchy(
+    std::size_t map, selection::Similarity similarity, core::ProgressSink* progress) {
+  Slot<selection::RegionHierarchy>* slot = nullptr;
+  {
+    const std::lock_guard lock(m_mutex);
+    slot = &m_hierarchies[{map, similarity}];  // map nodes do not move
+  }
+  return get<selection::RegionHierarchy>(
+      *slot, IndexKind::RegionHierarchy, [&]() -> core::Result<std::shared_ptr<const selection::RegionHierarchy>> {
+        auto h = selection::RegionHierarchy::build(*m_dataset, map, similarity, progress);
+        if (!h) return h.error();
+        return holding(m_dataset, new selection::RegionHierarchy(std::move(h).value()));
+      });
+}
+
+void IndexCache::prepare() {
+  m_workers.push_back(std::async(std::launch::async, [this] {
+    (void)kdTree();
+    (void)octree();
+  }));
+}
+
+std::size_t IndexCache::builds(IndexKind kind) const {
+  const std::lock_guard lock(m_mutex);
+  const auto it = m_builds.find(kind);
+  return it == m_builds.end() ? 0 : it->second;
+}
+
+}  // namespace pcan::document

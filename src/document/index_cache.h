@@ -1,0 +1,77 @@
+#pragma once
+// IndexCache: the spatial indexes of one dataset, built once and shared by every later query
+// (issue 13): the octree (screen tools, shapes), the k-d tree (object and completion tools), each
+// panoramic map's region hierarchy per similarity mode (region growing), and the neighbour graph.
+//
+// Lifetimes cannot dangle: the cache holds the dataset by shared_ptr (it never moves), and hands
+// out indexes by shared_ptr, so an index outlives neither its data nor a caller still using it.
+// Each index is built on first use, on the caller's thread, or ahead of use by prepare() on a
+// worker; a query for one that is being built waits for that build and never starts another.
+// A failed or cancelled build is not kept: the next query builds again.
+//
+// Thread-safe: any thread may query; builds read only the immutable dataset.
+
+#include <cstddef>
+#include <functional>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "core/dataset.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "selection/region_hierarchy.h"
+#include "spatial/kd_tree.h"
+#include "spatial/neighbour_graph.h"
+#include "spatial/octree.h"
+
+namespace pcan::document {
+
+enum class IndexKind { Octree, KdTree, NeighbourGraph, RegionHierarchy };
+
+class IndexCache {
+ public:
+  explicit IndexCache(std::shared_ptr<const core::Dataset> dataset);
+  IndexCache(const IndexCache&) = delete;
+  IndexCache& operator=(const IndexCache&) = delete;
+  ~IndexCache();  // waits for the builds prepare() started
+
+  [[nodiscard]] const core::Dataset& dataset() const { return *m_dataset; }
+
+  [[nodiscard]] std::shared_ptr<const spatial::Octree> octree();
+  [[nodiscard]] std::shared_ptr<const spatial::KdTree> kdTree();
+  // Every point's 16 nearest (spatial/neighbour_graph.h); cancelled through `progress`.
+  [[nodiscard]] core::Result<std::shared_ptr<const spatial::NeighbourGraph>> neighbourGraph(
+      core::ProgressSink* progress = nullptr);
+  [[nodiscard]] core::Result<std::shared_ptr<const selection::RegionHierarchy>> regionHierarchy(
+      std::size_t map, selection::Similarity similarity, core::ProgressSink* progress = nullptr);
+
+  // Builds the k-d tree and the octree on a worker now, so that the first tool does not wait.
+  void prepare();
+  // How many builds of a kind have finished (tests: a hundred queries, one build).
+  [[nodiscard]] std::size_t builds(IndexKind kind) const;
+
+ private:
+  // One index: empty, being built (the future not ready), or built.
+  template <typename T>
+  struct Slot {
+    std::shared_future<core::Result<std::shared_ptr<const T>>> result;
+  };
+  template <typename T>
+  core::Result<std::shared_ptr<const T>> get(Slot<T>& slot, IndexKind kind,
+                                             const std::function<core::Result<std::shared_ptr<const T>>()>& build);
+
+  std::shared_ptr<const core::Dataset> m_dataset;
+  mutable std::mutex m_mutex;
+  Slot<spatial::Octree> m_octree;
+  Slot<spatial::KdTree> m_kdTree;
+  Slot<spatial::NeighbourGraph> m_graph;
+  std::map<std::pair<std::size_t, selection::Similarity>, Slot<selection::RegionHierarchy>> m_hierarchies;
+  std::map<IndexKind, std::size_t> m_builds;
+  std::vector<std::future<void>> m_workers;
+};
+
+}  // namespace pcan::document

@@ -1,0 +1,311 @@
+// The document (issue 13): opening any input, saving, the journal of every input kind, modified()
+// through undo and redo, the temporary selection, and the defects a review found in the session
+// it replaces.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <atomic>
+#include <thread>
+#include <type_traits>
+
+#include "annotation/fingerprint.h"
+#include "document/document.h"
+#include "io/dataset_io.h"
+#include "io/packet/labelling_files.h"
+#include "support/test_support.h"
+
+namespace pcan::document {
+namespace {
+
+namespace fs = std::filesystem;
+using pcan::test::idRange;
+using pcan::test::TempDir;
+
+// A small PLY written by us, with normals (no estimation needed): 2 000 random points.
+std::string writeCloud(const TempDir& dir, const std::string& name = "scan.ply") {
+  core::Dataset d;
+  d.cloud = pcan::test::makeRandomCloud(2000, 7);
+  const std::string path = dir.path(name);
+  EXPECT_TRUE(io::saveDataset(path, d).ok());
+  return path;
+}
+
+OpenOptions quietOptions(const TempDir& dir) {
+  OpenOptions o;
+  o.stateFolder = dir.path("state");
+  o.load.normals = io::NormalsOnLoad::Skip;
+  return o;
+}
+
+std::unique_ptr<Document> openOrFail(const std::vector<std::string>& inputs, const OpenOptions& o) {
+  auto d = Document::open(inputs, o);
+  EXPECT_TRUE(d.ok()) << d.error().describe();
+  return d ? std::move(d).value() : nullptr;
+}
+
+TemporarySelection points(std::uint32_t from, std::uint32_t to) { return {idRange(from, to), {}}; }
+
+TEST(Document, IsNeitherCopiedNorMovedSoItsListenersNeverDangle) {
+  // Defect 1: a journaling session moved left its journal writing into the dead object. The
+  // document is held by unique_ptr and cannot move at all.
+  static_assert(!std::is_move_constructible_v<Document> && !std::is_copy_constructible_v<Document>);
+  static_assert(!std::is_move_assignable_v<Document> && !std::is_copy_assignable_v<Document>);
+}
+
+TEST(Document, APlyKilledBeforeItsFirstSaveIsRecoveredAndSavedAsAPacket) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // a session that dies without saving
+    auto d = Document::open({ply}, quietOptions(dir));
+    if (!d || !d.value()->startJournal()) ::_exit(3);
+    Document& doc = *d.value();
+    doc.select(points(0, 500), selection::CombineMode::Replace);
+    if (!doc.addSelectionToNewGroup("chair", "chair")) ::_exit(4);
+    doc.select(points(400, 900), selection::CombineMode::Replace);
+    if (!doc.addSelectionToNewGroup({}, "table")) ::_exit(5);
+    ::kill(::getpid(), SIGKILL);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit " << WEXITSTATUS(status);
+  EXPECT_TRUE(fs::exists(ply + ".journal")) << "journaled beside the PLY";
+
+  auto doc = openOrFail({ply}, quietOptions(dir));
+  ASSERT_TRUE(doc);
+  EXPECT_TRUE(doc->journalProblem().empty()) << doc->journalProblem();
+  ASSERT_EQ(doc->recoverable(), 2u);
+  EXPECT_FALSE(doc->packet());
+  auto n = doc->recover();
+  ASSERT_TRUE(n.ok()) << n.error().describe();
+  EXPECT_TRUE(doc->modified());
+  const auto& groups = doc->annotation().groups();
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups.begin()->second.attributes.label, "chair");
+  EXPECT_EQ(groups.begin()->second.pointCount, 400u);  // 400-499 went to the table
+  EXPECT_EQ(std::next(groups.begin())->second.pointCount, 500u);
+
+  // Save refuses (no packet yet) and names Save As; Save As writes the packet.
+  const auto refused = doc->save();
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("Save As"), std::string::npos) << refused.error().describe();
+  ASSERT_TRUE(doc->saveAs(dir.path("room.pcf")).ok());
+  EXPECT_FALSE(doc->modified());
+  EXPECT_FALSE(fs::exists(ply + ".journal")) << "its work is in the packet";
+  ASSERT_TRUE(doc->packet());
+  EXPECT_EQ(doc->journalPath(), dir.path("room.journal"));
+  const std::uint64_t saved = annotation::fingerprint(doc->annotation());
+  doc.reset();
+  auto packet = openOrFail({dir.path("room.pcf")}, quietOptions(dir));
+  ASSERT_TRUE(packet);
+  EXPECT_EQ(annotation::fingerprint(packet->annotation()), saved);
+  EXPECT_EQ(packet->recoverable(), 0u);
+}
+
+TEST(Document, AJournalInTheStateFolderIsFoundAgainAndAChangedInputIsNotReplayed) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  OpenOptions o = quietOptions(dir);
+  o.journalPlace = JournalPlace::StateFolder;
+  {
+    auto doc = openOrFail({ply}, o);
+    ASSERT_TRUE(doc && doc->startJournal().ok());
+    EXPECT_EQ(fs::path(doc->journalPath()).parent_path(), fs::path(dir.path("state")));
+    doc->select(points(10, 20), selection::CombineMode::Replace);
+    ASSERT_TRUE(doc->addSelectionToNewGroup().ok());
+  }
+  EXPECT_FALSE(fs::exists(ply + ".journal"));
+  {
+    auto doc = openOrFail({ply}, o);
+    ASSERT_TRUE(doc);
+    EXPECT_EQ(doc->recoverable(), 1u) << doc->journalProblem();
+  }
+  // The same path with other content (rewritten later): the journal names another input.
+  fs::last_write_time(ply, fs::last_write_time(ply) + std::chrono::seconds(5));
+  auto doc = openOrFail({ply}, o);
+  ASSERT_TRUE(doc);
+  EXPECT_EQ(doc->recoverable(), 0u);
+  EXPECT_NE(doc->journalProblem().find("input changed"), std::string::npos) << doc->journalProblem();
+}
+
+TEST(Document, ModifiedFollowsTheHistoryNotAFlag) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  auto doc = openOrFail({ply}, quietOptions(dir));
+  ASSERT_TRUE(doc && doc->startJournal().ok());
+  annotation::Annotation& a = doc->annotation();
+  EXPECT_FALSE(doc->modified());
+  const std::uint32_t g = a.createGroup().value();
+  EXPECT_TRUE(doc->modified());
+  ASSERT_TRUE(doc->saveAs(dir.path("room.pcf")).ok());
+  EXPECT_FALSE(doc->modified());
+  ASSERT_TRUE(a.setLabel(std::vector<std::uint32_t>{g}, "wall").ok());
+  EXPECT_TRUE(doc->modified());
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_FALSE(doc->modified()) << "undone back to the saved state";
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_TRUE(doc->modified()) << "before the saved state";
+  ASSERT_TRUE(a.redo().ok());
+  EXPECT_FALSE(doc->modified());
+  ASSERT_TRUE(a.redo().ok());
+  EXPECT_TRUE(doc->modified()) << "redone past it";
+  ASSERT_TRUE(a.undo().ok());
+  // Showing and hiding is view state: no undo step, not a modification.
+  ASSERT_TRUE(a.setVisible(std::vector<std::uint32_t>{g}, false).ok());
+  EXPECT_FALSE(doc->modified());
+  EXPECT_TRUE(a.canRedo()) << "the redo branch survives a hide";
+  // A new edit after undoing below the saved state: the saved state cannot come back.
+  ASSERT_TRUE(a.undo().ok());
+  ASSERT_TRUE(a.createGroup().ok());
+  ASSERT_TRUE(a.undo().ok());
+  EXPECT_TRUE(doc->modified());
+}
+
+TEST(Document, AFailedJournalAppendIsReportedAndSavingStillWorks) {
+  // Defect 2: the first append error was latched and refused every later save.
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  auto doc = openOrFail({ply}, quietOptions(dir));
+  ASSERT_TRUE(doc && doc->startJournal().ok());
+  ASSERT_TRUE(doc->saveAs(dir.path("room.pcf")).ok());
+  // A disk that fills up: no file may grow past 64 KiB from now on (and the signal is ignored, so
+  // the write fails with EFBIG as on a full disk).
+  std::signal(SIGXFSZ, SIG_IGN);
+  rlimit old{};
+  ::getrlimit(RLIMIT_FSIZE, &old);
+  rlimit small = old;
+  small.rlim_cur = 64 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  // 40 000 points... the cloud has 2 000: many adds, each journaled, until one no longer fits.
+  const std::uint32_t g = doc->annotation().createGroup().value();
+  for (int i = 0; i < 200 && doc->journalWarning().empty(); ++i) {
+    doc->select(points(0, 2000), selection::CombineMode::Replace);
+    ASSERT_TRUE(doc->addSelectionTo(g).ok());
+    ASSERT_TRUE(doc->annotation().undo().ok());
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
+  std::signal(SIGXFSZ, SIG_DFL);
+  ASSERT_FALSE(doc->journalWarning().empty()) << "the journal never filled up";
+  EXPECT_NE(doc->journalWarning().find("only in memory"), std::string::npos) << doc->journalWarning();
+  EXPECT_FALSE(doc->journaling());
+  ASSERT_TRUE(doc->annotation().redo().ok());
+  const auto saved = doc->save();
+  ASSERT_TRUE(saved.ok()) << saved.error().describe();
+  EXPECT_TRUE(doc->journalWarning().empty());
+  EXPECT_TRUE(doc->journaling()) << "a new journal from the saved state";
+  EXPECT_FALSE(doc->modified());
+  auto l = io::readLabelling(dir.path("room.glf"), dir.path("room.slf"), 2000, {});
+  ASSERT_TRUE(l.ok()) << l.error().describe();
+  EXPECT_EQ(l.value().pointGroup[1999], g);
+}
+
+TEST(Document, SaveAsRefusesToWriteOverItsInputAndSaveWritesThePacketInPlace) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  auto doc = openOrFail({ply}, quietOptions(dir));
+  ASSERT_TRUE(doc);
+  const std::string before = pcan::test::readBytes(ply);
+  EXPECT_FALSE(doc->saveAs(ply).ok());
+  EXPECT_FALSE(doc->saveAs(dir.path("room.ply")).ok()) << "not a .pcf";
+  EXPECT_EQ(pcan::test::readBytes(ply), before);
+  ASSERT_TRUE(doc->saveAs(dir.path("room.pcf")).ok());
+  ASSERT_TRUE(doc->annotation().createGroup().ok());
+  ASSERT_TRUE(doc->save().ok());
+  auto again = openOrFail({dir.path("room.glf")}, quietOptions(dir));  // a packet opens by its GLF too
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->annotation().groups().size(), 1u);
+  EXPECT_EQ(again->packet()->pcf, dir.path("room.pcf"));
+}
+
+TEST(Document, OpensAPlyWithAGlfAndSlfPairAndRefusesHalfAPair) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  annotation::Annotation a(2000, {});
+  const std::uint32_t g = a.createGroup().value();
+  ASSERT_TRUE(a.add(g, idRange(5, 50)).ok());
+  ASSERT_TRUE(io::writeLabelling(dir.path("l.glf"), dir.path("l.slf"), a.toLabelling()).ok());
+  OpenOptions o = quietOptions(dir);
+  o.glf = dir.path("l.glf");
+  auto half = Document::open({ply}, o);
+  ASSERT_FALSE(half.ok());
+  o.slf = dir.path("l.slf");
+  auto doc = openOrFail({ply}, o);
+  ASSERT_TRUE(doc);
+  EXPECT_EQ(annotation::fingerprint(doc->annotation()), annotation::fingerprint(a));
+  EXPECT_FALSE(doc->modified());
+}
+
+TEST(Document, TheTemporarySelectionGoesIntoOutOfAndIntoNewGroupsOneStepEach) {
+  TempDir dir;
+  auto doc = openOrFail({writeCloud(dir)}, quietOptions(dir));
+  ASSERT_TRUE(doc);
+  annotation::Annotation& a = doc->annotation();
+  int heard = 0;
+  doc->subscribeSelection([&](const TemporarySelection&) { ++heard; });
+  doc->select(points(0, 100), selection::CombineMode::Replace);
+  doc->select(points(50, 150), selection::CombineMode::Add);
+  doc->select(points(0, 10), selection::CombineMode::Subtract);
+  EXPECT_EQ(doc->selection().points, idRange(10, 150));
+  doc->select(points(100, 400), selection::CombineMode::Intersect);
+  EXPECT_EQ(doc->selection().points, idRange(100, 150));
+  EXPECT_EQ(heard, 4);
+  doc->select(points(0, 300), selection::CombineMode::Replace);
+  const std::size_t steps = a.undoSteps().size();
+  const auto floor = doc->addSelectionToNewGroup("floor", "floor");
+  ASSERT_TRUE(floor.ok());
+  EXPECT_EQ(a.undoSteps().size(), steps + 1);
+  EXPECT_EQ(a.group(floor.value())->attributes.label, "floor");
+  EXPECT_EQ(a.group(floor.value())->pointCount, 300u);
+  // A locked group keeps its points when the selection leaves every group it touches.
+  doc->select(points(200, 260), selection::CombineMode::Replace);
+  const auto locked = doc->addSelectionToNewGroup("locked");
+  ASSERT_TRUE(locked.ok());
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{locked.value()}, true).ok());
+  doc->select(points(150, 400), selection::CombineMode::Replace);
+  std::size_t refused = 0;
+  const auto removed = doc->removeSelectionFromGroups(&refused);
+  ASSERT_TRUE(removed.ok());
+  EXPECT_EQ(removed.value(), 90u);  // 150-199 and 260-299 of the floor
+  EXPECT_EQ(refused, 60u);
+  EXPECT_EQ(a.group(floor.value())->pointCount, 150u);
+  EXPECT_EQ(a.group(locked.value())->pointCount, 60u);
+  doc->clearSelection();
+  EXPECT_TRUE(doc->selection().empty());
+}
+
+TEST(Document, TheRegionHierarchyIsBuiltOnceForAHundredQueriesFromAnyThread) {
+  TempDir dir;
+  OpenOptions o = quietOptions(dir);
+  auto doc = openOrFail({PCAN_SAMPLE_PTX}, o);
+  ASSERT_TRUE(doc);
+  IndexCache& indexes = doc->indexes();
+  std::vector<std::thread> threads;
+  std::atomic<int> built{0};
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < 25; ++i) {
+        auto h = indexes.regionHierarchy(0, selection::Similarity::Colour);
+        if (h && h.value()) ++built;
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(built.load(), 100);
+  EXPECT_EQ(indexes.builds(IndexKind::RegionHierarchy), 1u);
+  EXPECT_FALSE(indexes.regionHierarchy(7, selection::Similarity::Colour).ok()) << "no map 7";
+  // An index outlives the document that built it, and its data with it.
+  const std::shared_ptr<const spatial::KdTree> tree = indexes.kdTree();
+  ASSERT_TRUE(tree);
+  const std::size_t count = doc->dataset().cloud.pointCount();
+  doc.reset();
+  EXPECT_EQ(tree->pointCount(), count);
+  EXPECT_EQ(tree->knn(Eigen::Vector3f(0, 0, 0), 3).size(), 3u);
+}
+
+}  // namespace
+}  // namespace pcan::document

@@ -47,3 +47,9 @@ target_link_libraries(bench_segmentation PRIVATE pcan_segmentation pcan_simulati
 # One-click object selection (smooth and cluster modes) on simulated rooms against their truth.
 add_executable(bench_one_click_quality one_click_quality.cpp)
 target_link_libraries(bench_one_click_quality PRIVATE pcan_selection pcan_simulation pcan_spatial pcan_build_flags)
+
+# The document's kept indexes: 100 region-growing lines of a script, the hierarchy rebuilt for
+# each (before) and built once (now).
+add_executable(bench_document bench_document.cpp)
+target_link_libraries(bench_document PRIVATE pcan_document benchmark::benchmark pcan_build_flags)
+target_compile_definitions(bench_document PRIVATE PCAN_SAMPLE_PTX="${PROJECT_SOURCE_DIR}/samples/two-scan-room.ptx")

@@ -16,6 +16,11 @@ std::string Error::describe() const {
   return out + message;
 }
 
+const Error& noError() {
+  static const Error none{ErrorCode::InvalidArgument, "no error: the operation succeeded", {}, {}, {}};
+  return none;
+}
+
 Error makeError(ErrorCode code, std::string message, std::string path) {
   Error e;
   e.code = code;

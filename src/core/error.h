@@ -40,7 +40,11 @@ struct Error {
 [[nodiscard]] Error makeLineError(ErrorCode code, std::string message, std::string path, std::uint64_t line);
 [[nodiscard]] Error makeByteError(ErrorCode code, std::string message, std::string path, std::uint64_t byteOffset);
 
+// What error() gives on success (a caller's mistake, but never undefined behaviour).
+[[nodiscard]] const Error& noError();
+
 // Either a value or an Error. Deliberately small: ok(), value(), error(), and moving out.
+// value() on an error throws std::bad_variant_access; error() on success gives noError().
 template <typename T>
 class [[nodiscard]] Result {
  public:
@@ -53,7 +57,10 @@ class [[nodiscard]] Result {
   T& value() & { return std::get<0>(m_state); }
   const T& value() const& { return std::get<0>(m_state); }
   T&& value() && { return std::get<0>(std::move(m_state)); }
-  const Error& error() const { return std::get<1>(m_state); }
+  const Error& error() const {
+    const Error* e = std::get_if<1>(&m_state);
+    return e ? *e : noError();
+  }
 
  private:
   std::variant<T, Error> m_state;
@@ -68,7 +75,7 @@ class [[nodiscard]] Result<void> {
 
   [[nodiscard]] bool ok() const { return !m_error.has_value(); }
   explicit operator bool() const { return ok(); }
-  const Error& error() const { return *m_error; }
+  const Error& error() const { return m_error ? *m_error : noError(); }
 
  private:
   std::optional<Error> m_error;

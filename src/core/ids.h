@@ -23,4 +23,8 @@ using PixelIndex = StrongId<struct PixelIndexTag, std::uint32_t>;  // row * cols
 // A panoramic map's pixel -> point link for a pixel that saw nothing.
 inline constexpr std::int32_t kInvalidPoint = -1;
 
+// The most points a dataset may hold: point ids are 32-bit everywhere, and a map's pixel -> point
+// link is a signed 32-bit index. Readers refuse a count beyond it with an error, never wrap.
+inline constexpr std::uint64_t kMaxPoints = 0x7fffffffu;
+
 }  // namespace pcan::core

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <new>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -163,8 +164,10 @@ double PlaneDetection::coverage() const {
   return considered == 0 ? 0.0 : static_cast<double>(on) / static_cast<double>(considered);
 }
 
+// A function-try-block: CGAL's failed preconditions and a failed allocation end as an error
+// naming the operation, never through the caller (issue 13).
 core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> subset,
-                                          const PlaneDetectionOptions& o, core::ProgressSink* progress) {
+                                          const PlaneDetectionOptions& o, core::ProgressSink* progress) try {
   if (!cloud.hasNormals()) {
     return core::makeError(core::ErrorCode::InvalidArgument, "plane detection needs normals");
   }
@@ -266,6 +269,10 @@ core::Result<PlaneDetection> detectPlanes(const core::PointCloud& cloud, std::sp
   }
   core::reportProgress(progress, 1.0, "plane detection: done");
   return result;
+} catch (const std::bad_alloc&) {
+  return core::makeError(core::ErrorCode::IoFailure, "plane detection: out of memory");
+} catch (const std::exception& e) {
+  return core::makeError(core::ErrorCode::InvalidArgument, std::string("plane detection failed: ") + e.what());
 }
 
 }  // namespace pcan::segmentation

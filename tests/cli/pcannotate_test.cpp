@@ -481,6 +481,40 @@ TEST(Pcannotate, UnsavedWorkIsRecoveredFromTheJournal) {
   EXPECT_NE(r.output.find("replayed 4 operations; dropped"), std::string::npos) << r.output;
 }
 
+// Any input, not only a packet (issue 13): a PTX set annotated, killed before its first save (the
+// script ends unsaved), recovered from the journal beside it, and saved as a new packet; the
+// same script through a packet selects the same points.
+TEST(Pcannotate, APtxAnnotatedAndNeverSavedIsRecoveredAndSavedAsAPacket) {
+  const PacketFixture f;
+  const std::string ptx = f.dir.path("scan.ptx");
+  test::writeBytes(ptx, test::readBytes(PCAN_SAMPLE_PTX));
+  const std::string ops = f.script("ops.txt",
+                                   "select region --seed 5,5 --threshold 25\nadd new wall\n"
+                                   "select add pixel --scan 1 --pixel 3,4\nselect subtract region --seed 5,5 "
+                                   "--threshold 25\nadd new\n");
+  auto r = run("annotate " + ptx + " --ops " + ops);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("not saved: the changes are in " + ptx + ".journal"), std::string::npos) << r.output;
+  r = run("annotate -q " + ptx + " --ops " + ops + " --save");
+  EXPECT_EQ(r.status, 2) << "a PTX is not a packet: --save-as";
+  EXPECT_NE(r.output.find("--save-as"), std::string::npos) << r.output;
+  r = run("annotate " + ptx + " --recover --save-as " + f.dir.path("saved.pcf"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("recovered 2 operations"), std::string::npos) << r.output;
+  const core::Labelling l = f.saved("saved");
+  ASSERT_EQ(l.groups.size(), 2u);
+  EXPECT_EQ(l.groups[0].label, "wall");
+  EXPECT_EQ(membersOf(l, 1), f.select("region --seed 5,5 --threshold 25"));
+  EXPECT_EQ(membersOf(l, 2).size(), 1u);  // the one pixel's point
+  EXPECT_FALSE(std::ifstream(ptx + ".journal").good()) << "the work is in the packet now";
+  r = run("annotate " + ptx + " --recover");
+  EXPECT_NE(r.output.find("nothing to recover"), std::string::npos) << r.output;
+  // --save-as never over an input.
+  r = run("annotate -q " + ptx + " --ops " + ops + " --save-as " + ptx);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(test::readBytes(ptx), test::readBytes(PCAN_SAMPLE_PTX));
+}
+
 TEST(Pcannotate, AnnotateScriptErrorsNameTheLine) {
   const PacketFixture f;
   auto r = run("annotate -q " + f.pcf + " --ops " + f.script("a.txt", "create\n\nfrobnicate 3\n"));

@@ -30,7 +30,7 @@ std::int64_t nowNs() {
 
 // CRC-32 (IEEE 802.3), zlib's.
 std::uint32_t crc32(const void* data, std::size_t size) {
-  return static_cast<std::uint32_t>(::crc32(0, static_cast<const Bytef*>(data), static_cast<uInt>(size)));
+  return static_cast<std::uint32_t>(::crc32_z(0, static_cast<const Bytef*>(data), size));  // z: any size
 }
 
 core::Error ioError(const std::string& path, const std::string& what) {

@@ -44,7 +44,9 @@ bool isPacketFile(const fs::path& p) {
 fs::path canonicalish(const fs::path& p) {
   std::error_code ec;
   fs::path c = fs::weakly_canonical(p, ec);
-  return ec ? fs::absolute(p).lexically_normal() : c;
+  if (!ec) return c;
+  fs::path a = fs::absolute(p, ec);  // the non-throwing form: a vanished working folder is no crash
+  return (ec ? p : a).lexically_normal();
 }
 
 bool sameFile(const fs::path& a, const fs::path& b) {

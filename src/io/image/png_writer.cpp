@@ -20,7 +20,7 @@ void chunk(std::vector<unsigned char>& out, const char* type, const std::vector<
   const std::size_t start = out.size();
   out.insert(out.end(), type, type + 4);
   out.insert(out.end(), data.begin(), data.end());
-  putBigEndian(out, static_cast<std::uint32_t>(::crc32(0, out.data() + start, static_cast<uInt>(out.size() - start))));
+  putBigEndian(out, static_cast<std::uint32_t>(::crc32_z(0, out.data() + start, out.size() - start)));
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 // of arrays) so loading is a bounds check and a memcpy per attribute.
 #include "io/packet/pcf.h"
 
+
 #include <filesystem>
 
+#include "core/ids.h"
 #include "io/common/atomic_file.h"
 #include "io/common/byte_reader.h"
 #include "io/common/mapped_file.h"
@@ -140,6 +142,10 @@ core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size,
   std::uint64_t count = 0;
   std::uint32_t mapCount = 0, flags = 0, extraCount = 0;
   core::Status s = in.read(count, "point count");
+  if (s && count > core::kMaxPoints) {
+    s = in.error(ErrorCode::InvalidValue, "point count " + std::to_string(count) + " exceeds the " +
+                                              std::to_string(core::kMaxPoints) + " points a dataset can hold");
+  }
   if (s) s = in.read(mapCount, "map count");
   if (s) s = in.read(flags, "attribute flags");
   if (s && (flags & ~kKnownPcfFlags))

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string_view>
 
+#include "core/ids.h"
 #include "io/common/text_scan.h"
 
 namespace pcan::io::ply {
@@ -125,6 +126,10 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
       if (ec != std::errc() || next != countText.data() + countText.size()) {
         return err(ErrorCode::Malformed,
                    "element '" + element.name + "' count '" + std::string(countText) + "' is not a number");
+      }
+      if (element.name == "vertex" && element.count > core::kMaxPoints) {
+        return err(ErrorCode::InvalidValue, "element 'vertex' count " + std::string(countText) + " exceeds the " +
+                                                std::to_string(core::kMaxPoints) + " points a dataset can hold");
       }
       header.elements.push_back(std::move(element));
     } else if (keyword == "property") {

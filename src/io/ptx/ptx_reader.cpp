@@ -304,8 +304,10 @@ core::Status Reader::parsePoints(const ScanHeader& h, const Eigen::Vector3d& ori
 }
 
 // Moves the valid points of one scan (file order) into the cloud and links pixels to them.
-void appendValidPoints(const ScanHeader& h, const ScanPixels& pixels, core::PanoramicMap& map, std::uint16_t mapId,
-                       bool hasIntensity, bool hasColour, core::PointCloud& cloud) {
+// More points than the 32-bit ids hold are refused (kMaxPoints), naming the file and the scan.
+core::Status appendValidPoints(const ScanHeader& h, const ScanPixels& pixels, core::PanoramicMap& map,
+                               std::uint16_t mapId, bool hasIntensity, bool hasColour, core::PointCloud& cloud,
+                               const std::string& path) {
   const std::uint64_t points = std::uint64_t{h.cols} * h.rows;
   constexpr std::uint64_t kBlock = 1 << 16;
   const std::size_t blocks = static_cast<std::size_t>((points + kBlock - 1) / kBlock);
@@ -318,6 +320,12 @@ void appendValidPoints(const ScanHeader& h, const ScanPixels& pixels, core::Pano
   for (std::size_t b = 0; b < blocks; ++b) offsets[b + 1] += offsets[b];
   const std::size_t base = cloud.pointCount();
   const std::size_t total = base + offsets[blocks];
+  if (total > core::kMaxPoints) {
+    return core::makeError(ErrorCode::InvalidValue,
+                           "scan " + std::to_string(mapId) + " brings the points to " + std::to_string(total) +
+                               ", more than the " + std::to_string(core::kMaxPoints) + " a dataset can hold",
+                           path);
+  }
   // Explicit: an attribute of a still empty cloud counts as absent, so resize() would skip it.
   cloud.positions.resize(total);
   if (hasIntensity) cloud.intensity.resize(total);
@@ -345,6 +353,7 @@ void appendValidPoints(const ScanHeader& h, const ScanPixels& pixels, core::Pano
       ++id;
     }
   });
+  return {};
 }
 
 core::Status Reader::read(core::Dataset& dataset, bool& originSet) {
@@ -405,7 +414,11 @@ core::Status Reader::read(core::Dataset& dataset, bool& originSet) {
     map.hasColour = h.valuesPerLine >= 6;
     map.allocatePixels();
     if (auto st = parsePoints(h, cloud.origin, map, pixels, s, headers.size()); !st) return st;
-    appendValidPoints(h, pixels, map, static_cast<std::uint16_t>(m_firstMap + s), anyIntensity, anyColour, cloud);
+    if (auto st = appendValidPoints(h, pixels, map, static_cast<std::uint16_t>(m_firstMap + s), anyIntensity,
+                                    anyColour, cloud, m_path);
+        !st) {
+      return st;
+    }
     dataset.maps.push_back(std::move(map));
   }
   return {};

@@ -47,3 +47,7 @@ target_link_libraries(bench_segmentation PRIVATE pcan_segmentation pcan_simulati
 # One-click object selection (smooth and cluster modes) on simulated rooms against their truth.
 add_executable(bench_one_click_quality one_click_quality.cpp)
 target_link_libraries(bench_one_click_quality PRIVATE pcan_selection pcan_simulation pcan_spatial pcan_build_flags)
+
+# Where the grid normals of a simulated room miss the truth: by edge distance, range and facing.
+add_executable(bench_normal_misses normal_misses.cpp)
+target_link_libraries(bench_normal_misses PRIVATE pcan_spatial pcan_simulation pcan_build_flags)

@@ -6,7 +6,8 @@
 //
 // Loads DIR's PTX set, then for each of our methods estimates normals and prints, per primitive
 // type, the mean / median / 90th percentile angle to the true normal and the fraction wrongly
-// flipped (pointing away from the scanner that saw the point):
+// flipped (pointing away from the scanner that saw the point), with the wall-clock and the CPU
+// time (all threads) of estimateNormals:
 //   grid        scan-grid neighbourhoods, oriented toward the scanners (what a PTX load does)
 //   knn-view    k-d tree neighbourhoods of the same points, oriented toward the scanners
 //   knn-prop    k-d tree neighbourhoods, oriented by propagation: the points as an unordered PLY
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -177,7 +179,9 @@ int main(int argc, char** argv) {
     o.useScanGrid = m.grid;
     o.minimumRadius = m.minimumRadius;
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpuStart = std::clock();  // the process's CPU time, all threads
     auto r = pcan::spatial::estimateNormals(d, o);
+    const double cpuSeconds = static_cast<double>(std::clock() - cpuStart) / CLOCKS_PER_SEC;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!r) {
       std::fprintf(stderr, "%s: %s\n", m.name, r.error().describe().c_str());
@@ -189,8 +193,8 @@ int main(int argc, char** argv) {
       header = true;
     }
     char label[160];
-    std::snprintf(label, sizeof label, "%s (noise %.2f mm, floor %.1f mm)", m.name, 1000 * r.value().noiseEstimateM,
-                  1000 * r.value().minimumRadiusM);
+    std::snprintf(label, sizeof label, "%s (noise %.2f mm, floor %.1f mm, CPU %.2f s)", m.name,
+                  1000 * r.value().noiseEstimateM, 1000 * r.value().minimumRadiusM, cpuSeconds);
     printRow(label, seconds, a);
     if (surfaces) surfaceTable.emplace_back(m.name, bySurface(d.cloud));
   }

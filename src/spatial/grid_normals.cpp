@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "spatial/neighbourhood_normals.h"
@@ -66,20 +67,26 @@ void measureAngularSteps(const core::PointCloud& cloud, GridView& g) {
   g.colStepRad = median(colSteps);
 }
 
-// Surface spacing between adjacent pixels along one axis at (r, c): measured between the pixels
-// kSpacingBaseline away on both sides when they lie on the same surface, else from the angle.
-float axisSpacing(const core::PointCloud& cloud, const core::PanoramicMap& m, int r, int c, int dr, int dc,
-                  float angularSpacing) {
+// The surface step between adjacent pixels along one axis at (r, c): the vector between the
+// pixels kSpacingBaseline away on both sides when they lie on the same surface, divided by their
+// pixel distance; none when no such pair is valid.
+std::optional<Eigen::Vector3f> axisStep(const core::PointCloud& cloud, const core::PanoramicMap& m, int r, int c,
+                                        int dr, int dc, float angularSpacing) {
   for (int b = kSpacingBaseline; b >= 1; b /= 2) {
     const int r1 = r - b * dr, c1 = c - b * dc, r2 = r + b * dr, c2 = c + b * dc;
     if (r1 < 0 || c1 < 0 || r2 >= static_cast<int>(m.rows) || c2 >= static_cast<int>(m.cols)) continue;
     const std::int32_t a = m.pointIndex[static_cast<std::uint64_t>(r1) * m.cols + static_cast<std::uint64_t>(c1)];
     const std::int32_t z = m.pointIndex[static_cast<std::uint64_t>(r2) * m.cols + static_cast<std::uint64_t>(c2)];
     if (a == core::kInvalidPoint || z == core::kInvalidPoint) continue;
-    const float d = (position(cloud, z) - position(cloud, a)).norm() / static_cast<float>(2 * b);
-    if (!isRangeJump(d, angularSpacing)) return std::max(d, 0.25f * angularSpacing);
+    const Eigen::Vector3f step = (position(cloud, z) - position(cloud, a)) / static_cast<float>(2 * b);
+    if (!isRangeJump(step.norm(), angularSpacing)) return step;
   }
-  return angularSpacing;
+  return std::nullopt;
+}
+
+// Surface spacing between adjacent pixels along one axis: the step's length, else from the angle.
+float axisSpacing(const std::optional<Eigen::Vector3f>& step, float angularSpacing) {
+  return step ? std::max(step->norm(), 0.25f * angularSpacing) : angularSpacing;
 }
 
 // Doubles `stride` along (dr, dc) until the window's end pixels (half strides away) lie at least
@@ -127,6 +134,7 @@ struct WindowRequest {
   int forcedStride;      // > 0: this stride on both axes
   bool mayFallBack;      // pixels near the poles are left to refitOverTree (not fitted here)
   double rangeNoise = 0;  // > 0: a poor centred fit also tries the windows beside the point
+  double radiusPerRangeNoise = 0;  // > 0: the local floor (withLocalFloor)
 };
 
 constexpr int kMaxHalfWindow = 5;
@@ -237,6 +245,27 @@ WindowFit fitBesideEdges(const core::PointCloud& cloud, const core::PanoramicMap
   return best;
 }
 
+// The floor of a pixel's window: the request's, or radiusPerRangeNoise times the range noise seen
+// along the surface's normal where that is more. The request's floor comes from the median noise
+// of the whole scan set, much of it seen obliquely; a surface facing the beam shows all of the
+// range noise along its normal, and a window of 16 to 40 pixels within that floor left its normals
+// a noise tail (issue 12: 5 % of a wall 2 m from the scanner more than 10 degrees off, far from
+// any edge). The normal here is the cross product of the pixel's row and column steps (pixels
+// 8 apart): a few degrees off at most, enough for the facing. Above kWidenCos of elevation a row's
+// step is mostly noise, and the request's floor stays.
+WindowRequest withLocalFloor(const WindowRequest& w, const Eigen::Vector3f& beamDirection,
+                             const std::optional<Eigen::Vector3f>& rowStep,
+                             const std::optional<Eigen::Vector3f>& colStep, float cosElevation) {
+  if (w.radiusPerRangeNoise <= 0 || cosElevation < kWidenCos || !rowStep || !colStep) return w;
+  const Eigen::Vector3f across = rowStep->cross(*colStep);
+  const float area = across.norm();
+  if (!(area > 0)) return w;
+  const double facing = std::abs(across.dot(beamDirection)) / area;
+  WindowRequest local = w;
+  local.minimumRadius = std::max(w.minimumRadius, w.radiusPerRangeNoise * w.rangeNoise * facing);
+  return local;
+}
+
 // Like k nearest neighbours, but the candidates come from the pixel window instead of a k-d tree:
 // nearest in 3D, so that a surface behind or in front (a depth jump) is left out.
 WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_t point, const WindowRequest& w) {
@@ -254,27 +283,34 @@ WindowFit fitWindow(const core::PointCloud& cloud, const GridView& g, std::size_
     return {PlaneFit{}, 0, static_cast<std::uint8_t>(thinning), 0};
   }
   const float cosElevation = std::max(trueCosElevation, std::sqrt(0.05f));
-  auto stride = [&](int dr, int dc, float angular, int cap) {
-    if (w.forcedStride > 0) return w.forcedStride;
-    if (w.minimumRadius <= 0) return 1;
-    const float spacing = axisSpacing(cloud, m, r, c, dr, dc, angular);
-    const double wanted = w.minimumRadius / (static_cast<double>(w.half) * spacing);
+  const float rowAngular = range * g.rowStepRad, colAngular = range * g.colStepRad * cosElevation;
+  const bool adaptive = w.forcedStride == 0 && w.minimumRadius > 0;
+  std::optional<Eigen::Vector3f> rowStep, colStep;
+  if (adaptive) {
+    rowStep = axisStep(cloud, m, r, c, 1, 0, rowAngular);
+    colStep = axisStep(cloud, m, r, c, 0, 1, colAngular);
+  }
+  const WindowRequest local = withLocalFloor(w, beam / range, rowStep, colStep, trueCosElevation);
+  auto stride = [&](int dc, const std::optional<Eigen::Vector3f>& step, float angular, int cap) {
+    if (local.forcedStride > 0) return local.forcedStride;
+    if (!adaptive) return 1;
+    const double wanted = local.minimumRadius / (static_cast<double>(local.half) * axisSpacing(step, angular));
     const int s = std::clamp(static_cast<int>(std::lround(wanted)), 1, kMaxStride);
     if (dc == 0 || trueCosElevation >= kWidenCos) return s;
-    return widenToSpan(cloud, m, p, r, c, dr, dc, w.half, w.minimumRadius, s, cap);
+    return widenToSpan(cloud, m, p, r, c, 0, dc, local.half, local.minimumRadius, s, cap);
   };
   // Columns may spread evenly over a whole row (a ring around the pole), rows up to kMaxStride.
-  const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * w.half + 1));
-  const WindowFrame frame{centre, r, c, stride(1, 0, range * g.rowStepRad, kMaxStride),
-                          stride(0, 1, range * g.colStepRad * cosElevation, columnCap)};
+  const int columnCap = std::max(kMaxStride, static_cast<int>(m.cols) / (2 * local.half + 1));
+  const WindowFrame frame{centre, r, c, stride(0, rowStep, rowAngular, kMaxStride),
+                          stride(1, colStep, colAngular, columnCap)};
   const std::uint8_t thinning = w.mayFallBack && frame.colStride > kMaxStride ? 1 : 0;
-  WindowFit fit = fitAround(cloud, m, frame, r, c, w);
+  WindowFit fit = fitAround(cloud, m, frame, r, c, local);
   fit.thinning = thinning;
   // Range noise seen along the normal: a surface facing the beam shows all of it.
   const float facing = std::abs(fit.fit.normal.dot(beam)) / range;
   const double poor = kPoorFitNoise * w.rangeNoise * std::max(static_cast<double>(facing), kMinFacing);
   if (thinning == 0 && w.rangeNoise > 0 && fit.fit.valid && fit.fit.residualVariance > poor * poor) {
-    fit = fitBesideEdges(cloud, m, frame, fit, w, poor * poor);
+    fit = fitBesideEdges(cloud, m, frame, fit, local, poor * poor);
   }
   return fit;
 }
@@ -374,7 +410,7 @@ bool fitGridNormals(const core::Dataset& dataset, const GridParameters& paramete
       const WindowFit w =
           fitWindow(cloud, views[cloud.scanIndex[i]], i,
                     {std::min(parameters.halfWindow, kMaxHalfWindow), parameters.nearest, parameters.minimumRadius, 0,
-                     true, parameters.rangeNoiseM});
+                     true, parameters.rangeNoiseM, parameters.radiusPerRangeNoise});
       out.normals[i] = {w.fit.normal.x(), w.fit.normal.y(), w.fit.normal.z()};
       out.curvature[i] = w.fit.curvature;
       out.poorFit[i] = w.fit.valid ? 0 : 1;

@@ -25,6 +25,8 @@ struct GridParameters {
   std::size_t nearest = 16;  // the nearest candidates fitted (all within minimumRadius if more)
   double minimumRadius = 0;
   double rangeNoiseM = 0;  // > 0: edge-preserving windows where the centred fit is poor (grid_normals.cpp)
+  // > 0: a pixel's floor is at least this times the range noise seen along its surface's normal.
+  double radiusPerRangeNoise = 0;
 };
 
 // The noise level from sampled plane-fit residual variances: the square root of their median.

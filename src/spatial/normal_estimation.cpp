@@ -136,7 +136,7 @@ core::Result<NormalReport> estimateWith(core::Dataset& dataset, const KdTree* tr
     if (!detail::fitGridNormals(
             dataset,
             {halfWindowFor(o.neighbourCount), static_cast<std::size_t>(o.neighbourCount), report.minimumRadiusM,
-             detail::estimateGridRangeNoise(dataset)},
+             detail::estimateGridRangeNoise(dataset), o.minimumRadius ? 0.0 : kAutoRadiusPerNoise},
             fitted, o.progress)) {
       return cancelled().error();
     }

@@ -27,37 +27,8 @@ std::string caseName(const SurfaceCase& c) {
 struct Evaluated {
   simulation::Truth truth;
   std::size_t pointCount = 0;
-  std::vector<simulation::SurfaceNormalStats> all, interior;
+  std::vector<simulation::SurfaceNormalStats> surfaces;
 };
-
-// Points none of whose pixels within `reach` in its scan's truth image belong to another surface
-// or none: the edges, where every plane fit bends whatever its neighbourhood, left out.
-core::PointCloud interiorPoints(const simulation::SimulatedScans& s, const simulation::Truth& truth, int reach) {
-  const core::PointCloud& c = s.dataset.cloud;
-  core::PointCloud out;
-  out.origin = c.origin;
-  for (std::size_t i = 0; i < c.pointCount(); ++i) {
-    const simulation::TruthScan& ts = truth.scans[c.scanIndex[i]];
-    const auto& ids = s.pixelInstances[c.scanIndex[i]];
-    const auto r = static_cast<int>(c.row[i]), col = static_cast<int>(c.col[i]);
-    const std::uint32_t own = ids[std::uint64_t(col) * ts.rows + static_cast<std::uint64_t>(r)];
-    bool isInterior = true;
-    for (int dc = -reach; dc <= reach && isInterior; ++dc) {
-      for (int dr = -reach; dr <= reach && isInterior; ++dr) {
-        const int rr = r + dr, cc = col + dc;
-        if (rr < 0 || cc < 0 || rr >= static_cast<int>(ts.rows) || cc >= static_cast<int>(ts.cols)) continue;
-        isInterior = ids[std::uint64_t(cc) * ts.rows + static_cast<std::uint64_t>(rr)] == own;
-      }
-    }
-    if (!isInterior) continue;
-    out.positions.push_back(c.positions[i]);
-    out.normals.push_back(c.normals[i]);
-    out.scanIndex.push_back(c.scanIndex[i]);
-    out.row.push_back(c.row[i]);
-    out.col.push_back(c.col[i]);
-  }
-  return out;
-}
 
 Evaluated simulateAndEvaluate(const SurfaceCase& c) {
   simulation::ScanSettings settings;
@@ -69,38 +40,32 @@ Evaluated simulateAndEvaluate(const SurfaceCase& c) {
   auto scans = simulation::simulateScans(scene, poses, settings);
   EXPECT_TRUE(scans.ok());
   std::vector<simulation::TruthScan> files(poses.size());
-  Evaluated e{simulation::describeTruth(scene, poses, settings, files), 0, {}, {}};
+  Evaluated e{simulation::describeTruth(scene, poses, settings, files), 0, {}};
   simulation::SimulatedScans& s = scans.value();
   auto r = estimateNormals(s.dataset);
   EXPECT_TRUE(r.ok());
   EXPECT_EQ(r.value().neighbourhood, NeighbourhoodKind::ScanGrid);
   const core::PointCloud& cloud = s.dataset.cloud;
   e.pointCount = cloud.pointCount();
-  e.all = simulation::evaluateNormalsBySurface(cloud, cloud.normals, e.truth, s.pixelInstances);
-  const core::PointCloud inner = interiorPoints(s, e.truth, 3);
-  e.interior = simulation::evaluateNormalsBySurface(inner, inner.normals, e.truth, s.pixelInstances);
+  e.surfaces = simulation::evaluateNormalsBySurface(cloud, cloud.normals, e.truth, s.pixelInstances);
   return e;
 }
 
 class SurfaceNormals : public testing::TestWithParam<SurfaceCase> {};
 
+// Issue 12's bound on all of each surface's points, its edges included: the wall corners, the
+// floor and ceiling, windows, the door and the furniture in front.
 TEST_P(SurfaceNormals, EveryLargePlaneHasFewWrongNormalsTheCeilingAboveTheScannersIncluded) {
   const Evaluated e = simulateAndEvaluate(GetParam());
   std::size_t checked = 0;
-  for (const simulation::SurfaceNormalStats& s : e.all) {
+  for (const simulation::SurfaceNormalStats& s : e.surfaces) {
     const simulation::TruthInstance* t = e.truth.find(s.instance);
     if (t->primitive.type != core::PrimitiveType::Plane || s.points * 100 <= e.pointCount) continue;
     ++checked;
-    const std::string what = t->objectName + " (instance " + std::to_string(s.instance) + "), " + caseName(GetParam());
-    EXPECT_LT(s.beyond60Deg, 0.005) << what << ": " << s.points << " points";
-    for (const simulation::SurfaceNormalStats& in : e.interior) {
-      if (in.instance != s.instance) continue;
-      EXPECT_GE(in.within10Deg, 0.97) << what << ", away from its edges: " << in.points << " points";
-    }
-    // Floor and ceiling: all their points, edges included (the ceiling holds the poles).
-    if (t->className == "ceiling" || t->className == "floor") {
-      EXPECT_GE(s.within10Deg, 0.97) << what;
-    }
+    const std::string what = t->objectName + " (instance " + std::to_string(s.instance) + "), " +
+                             caseName(GetParam()) + ": " + std::to_string(s.points) + " points";
+    EXPECT_GE(s.within10Deg, 0.97) << what;
+    EXPECT_LT(s.beyond60Deg, 0.005) << what;
   }
   EXPECT_GE(checked, 8u);  // floor, ceiling, six walls
 }

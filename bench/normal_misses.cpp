@@ -2,7 +2,8 @@
 // room in memory (as `pcannotate simulate`), estimates normals, and for every planar surface with
 // over 1 % of the points tells its share within 10 degrees of the truth, then splits its points
 // and its misses (over 10 degrees) by their distance in pixels to another surface or an invalid
-// pixel in the truth image, by range and by the cosine between beam and normal.
+// pixel in the truth image (and, within 1 pixel of one, by what lies beside), by range and by the
+// cosine between beam and normal (docs/performance.md, "After the local floor").
 //
 //   bench_normal_misses [--seed S] [--rows R] [--cols C] [--k K] [--min-radius M] [--surface NAME]
 #include <Eigen/Geometry>
@@ -155,11 +156,11 @@ int main(int argc, char** argv) {
       byScan.add(static_cast<int>(scan), deg);
       if (edge <= 1) {
         const std::uint32_t other = nearestOther(ids, ts.rows, ts.cols, row, col);
-        const simulation::TruthInstance* o = truth.find(other);
-        Bins::Count& n = byNeighbour[o ? o->objectName + " #" + std::to_string(other) : "invalid"];
-        ++n.points;
-        n.misses += deg > 10 ? 1 : 0;
-        n.wrong += deg > 60 ? 1 : 0;
+        const simulation::TruthInstance* beside = truth.find(other);
+        Bins::Count& c = byNeighbour[beside ? beside->objectName + " #" + std::to_string(other) : "invalid"];
+        ++c.points;
+        c.misses += deg > 10 ? 1 : 0;
+        c.wrong += deg > 60 ? 1 : 0;
       }
       if (edge >= 4) {
         interiorByRange.add(rangeBin, deg);

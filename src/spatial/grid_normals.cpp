@@ -1,6 +1,7 @@
 // Plane fits over the panoramic grid of scans (neighbourhood_normals.h): a point's neighbours are
 // the nearest (in 3D) of the valid pixels of a (2h + 1)^2 window around its pixel, whose stride per
-// axis makes the window span the minimum radius on the surface.
+// axis makes the window span the minimum radius on the surface (or, where more, the pixel's local
+// floor: withLocalFloor).
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>

@@ -11,7 +11,8 @@
 // In both, the neighbourhood never spans less than `minimumRadius`: without a floor, k neighbours
 // of a dense cloud span less than its noise and the error grows with density (issue 3: 9.8 deg
 // median at 5 M points for k = 16). By default the floor is 8x the noise level estimated from the
-// data, so noise-free data keeps plain k-nearest neighbourhoods; where the k nearest span less,
+// data (on scans, per pixel, at least 8x the range noise seen along its surface's normal), so
+// noise-free data keeps plain k-nearest neighbourhoods; where the k nearest span less,
 // the neighbourhood is every point within the floor. Those balls and radius neighbourhoods are
 // thinned evenly to at most `maxNeighbours` points, which keeps the cost bounded.
 //

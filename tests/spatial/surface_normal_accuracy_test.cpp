@@ -1,6 +1,8 @@
 // Normals per planar surface against the simulator's truth (issue 12): every plane with over 1 %
-// of the points, the ceiling straight above the scanners included, where a row's pixels meet at
-// one spot and a fixed pixel window used to hold a sliver of nearly collinear points.
+// of the points, all of its points, edges included. That holds the ceiling straight above the
+// scanners, where a row's pixels meet at one spot and a fixed pixel window used to hold a sliver of
+// nearly collinear points, and walls facing a scanner, whose windows spanned too little for the
+// range noise along their normal (wall 5 at 500 x 1000: 96.6-96.9 % within 10 degrees).
 #include <gtest/gtest.h>
 
 #include <string>

@@ -53,3 +53,7 @@ target_link_libraries(bench_one_click_quality PRIVATE pcan_selection pcan_simula
 add_executable(bench_document bench_document.cpp)
 target_link_libraries(bench_document PRIVATE pcan_document benchmark::benchmark pcan_build_flags)
 target_compile_definitions(bench_document PRIVATE PCAN_SAMPLE_PTX="${PROJECT_SOURCE_DIR}/samples/two-scan-room.ptx")
+
+# Where the grid normals of a simulated room miss the truth: by edge distance, range and facing.
+add_executable(bench_normal_misses normal_misses.cpp)
+target_link_libraries(bench_normal_misses PRIVATE pcan_spatial pcan_simulation pcan_build_flags)

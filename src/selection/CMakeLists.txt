@@ -6,6 +6,7 @@ add_library(pcan_selection
   object_selection.cpp
   overview_camera.cpp
   pixel_selection.cpp
+  plane_continuation.cpp
   region_growing.cpp
   region_hierarchy.cpp
   scan_completion.cpp

@@ -35,27 +35,69 @@ Eigen::Vector3f at(const core::PointCloud& cloud, std::uint32_t i) {
 }
 
 // Calls visit(v) for the points of the 8 pixels around u's pixel in its scan (none for points
-// without a scan grid) that lie within maxOffPlaneM of u's tangent plane: the grid links scan lines
-// that k nearest neighbours leave apart (all of them on one line at grazing angles, all in one
-// dense patch where scans overlap or at the zenith), and the plane test keeps it from stepping
-// over a depth jump onto a parallel surface in front or behind.
+// without a scan grid): the grid links scan lines that k nearest neighbours leave apart (all of
+// them on one line at grazing angles, all in one dense patch where scans overlap or at the zenith).
 template <typename Visit>
 void forEachGridNeighbour(const core::PointCloud& cloud, std::span<const core::PanoramicMap> maps, std::uint32_t u,
-                          double maxOffPlaneM, const Visit& visit) {
+                          const Visit& visit) {
   if (maps.empty() || !cloud.hasScanGrid() || cloud.scanIndex[u] >= maps.size()) return;
   const core::PanoramicMap& m = maps[cloud.scanIndex[u]];
   const std::int64_t row = cloud.row[u], col = cloud.col[u];
-  const Eigen::Vector3f p = at(cloud, u);
-  const core::Vec3f& n = cloud.normals[u];
   for (std::int64_t r = row - 1; r <= row + 1; ++r) {
     for (std::int64_t c = col - 1; c <= col + 1; ++c) {
       if (r < 0 || c < 0 || r >= m.rows || c >= m.cols || (r == row && c == col)) continue;
       const std::int32_t v = m.pointIndex[static_cast<std::size_t>(r * m.cols + c)];
-      if (v == core::kInvalidPoint) continue;
-      const Eigen::Vector3f d = at(cloud, static_cast<std::uint32_t>(v)) - p;
-      if (std::abs(n.x * d.x() + n.y * d.y() + n.z * d.z()) <= maxOffPlaneM) visit(static_cast<std::uint32_t>(v));
+      if (v != core::kInvalidPoint) visit(static_cast<std::uint32_t>(v));
     }
   }
+}
+
+bool agree(const core::PointCloud& cloud, std::uint32_t a, std::uint32_t b, double minCos) {
+  const core::Vec3f& na = cloud.normals[a];
+  const core::Vec3f& nb = cloud.normals[b];
+  return std::abs(double{na.x} * nb.x + double{na.y} * nb.y + double{na.z} * nb.z) >= minCos;
+}
+
+// Where the growth starts. From the smoothest of the clicked point's neighbours as well as the
+// point: the user chose the surface, not that point's fit, which noise may have tilted or made
+// rough. Where their normals disagree the click is on a crease, its fit between two surfaces (a
+// floor point 8 mm from a wall's foot, its normal 78 degrees off the floor's), and the growth from
+// both took both (issue 12: 22 % others): it starts from one surface's smoothest point only, that
+// of the neighbours (the smoothest overall, or the smoothest of those whose normals disagree with
+// it) whose tangent planes pass nearer the clicked point on average.
+template <typename ForEachNeighbour>
+std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::uint32_t seed, double minCos,
+                                    const ForEachNeighbour& forEachNeighbour) {
+  std::vector<std::uint32_t> near;
+  forEachNeighbour(seed, [&](std::uint32_t v) {
+    if (v != seed) near.push_back(v);
+  });
+  const auto smoothestWhere = [&](const auto& keep) {
+    std::uint32_t best = seed;
+    for (std::uint32_t v : near) {
+      if (keep(v) && (best == seed || cloud.curvature[v] < cloud.curvature[best])) best = v;
+    }
+    return best;
+  };
+  std::uint32_t smoothest = smoothestWhere([](std::uint32_t) { return true; });
+  if (cloud.curvature[seed] <= cloud.curvature[smoothest]) smoothest = seed;
+  if (smoothest == seed || agree(cloud, seed, smoothest, minCos)) return {seed, smoothest};
+  const std::uint32_t other = smoothestWhere([&](std::uint32_t v) { return !agree(cloud, v, smoothest, minCos); });
+  if (other == seed) return {smoothest};
+  const Eigen::Vector3f p = at(cloud, seed);
+  const auto meanOffPlane = [&](std::uint32_t anchor) {
+    double sum = 0;
+    int count = 0;
+    for (std::uint32_t v : near) {
+      if (!agree(cloud, v, anchor, minCos)) continue;
+      const core::Vec3f& n = cloud.normals[v];
+      const Eigen::Vector3f d = p - at(cloud, v);
+      sum += std::abs(n.x * d.x() + n.y * d.y() + n.z * d.z());
+      ++count;
+    }
+    return sum / count;  // the anchor itself agrees
+  };
+  return {meanOffPlane(smoothest) <= meanOffPlane(other) ? smoothest : other};
 }
 
 // The growth of object_selection.h; forEachNeighbour(u, visit) calls visit(v) for u's neighbours.
@@ -66,29 +108,31 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
   const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
   const double maxColourSquared = o.maxColourDistance * o.maxColourDistance;
   std::vector<std::uint8_t> taken(cloud.pointCount(), 0);
-  std::vector<std::uint32_t> region{seed}, frontier{seed};
-  taken[seed] = 1;
-  // The growth starts from the smoothest of the clicked point's neighbours as well: the user chose
-  // the surface, not that point's fit, which noise may have tilted or made rough.
-  {
-    std::uint32_t smoothest = seed;
-    forEachNeighbour(seed, [&](std::uint32_t v) {
-      if (cloud.curvature[v] < cloud.curvature[smoothest]) smoothest = v;
-    });
-    if (!taken[smoothest]) {
-      taken[smoothest] = 1;
-      region.push_back(smoothest);
-      frontier.push_back(smoothest);
-    }
+  std::vector<std::uint32_t> region, frontier;
+  for (std::uint32_t start : startsOf(cloud, seed, minCos, forEachNeighbour)) {
+    if (taken[start]) continue;
+    taken[start] = 1;
+    region.push_back(start);
+    frontier.push_back(start);
+  }
+  if (!taken[seed]) {  // a click on a crease: the point itself is in, whichever side it lies
+    taken[seed] = 1;
+    region.push_back(seed);
   }
   while (!frontier.empty()) {
     const std::uint32_t u = frontier.back();
     frontier.pop_back();
     const core::Vec3f& nu = cloud.normals[u];
+    const Eigen::Vector3f pu = at(cloud, u);
     const auto visit = [&](std::uint32_t v) {
       if (taken[v]) return;
       const core::Vec3f& nv = cloud.normals[v];
       if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos) return;
+      // Off u's tangent plane is a parallel surface in front or behind, not this one: across a grid
+      // neighbour's depth jump, or among the k nearest of a sparsely seen floor under the shelf's
+      // bottom board, whose top lies 6 cm above (issue 12: 2.3 % of a floor click).
+      const Eigen::Vector3f d = at(cloud, v) - pu;
+      if (std::abs(nu.x * d.x() + nu.y * d.y() + nu.z * d.z()) > o.maxOffPlaneM) return;
       if (byColour) {
         const core::Rgb8 a = cloud.colours[u], b = cloud.colours[v];
         const double dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
@@ -99,9 +143,14 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
       if (cloud.curvature[v] <= o.maxCurvature) frontier.push_back(v);
     };
     forEachNeighbour(u, visit);
-    forEachGridNeighbour(cloud, maps, u, o.maxOffPlaneM, visit);
+    forEachGridNeighbour(cloud, maps, u, visit);
   }
   sortIds(region);
+  // Colour mode asks for a patch of one colour, which a plane's continuation would not keep to.
+  if (byColour) return region;
+  region = continueAcrossGaps(cloud, std::move(region), o.acrossGaps);
+  const auto place = std::lower_bound(region.begin(), region.end(), seed);
+  if (place == region.end() || *place != seed) region.insert(place, seed);  // off its plane, but clicked
   return region;
 }
 

@@ -10,10 +10,14 @@
 // point it is reached from. Needs normals and curvature (estimated on load).
 //
 // Neighbours are the k nearest and, for points of scans when the maps are given, the points of the
-// 8 pixels around the point's pixel that lie within maxOffPlaneM of its tangent plane. The k
-// nearest alone are followed one way only: from a dense patch (where scans overlap, around the
-// scanner's zenith, along one scan line at a grazing angle) none of them leads out to the sparser
-// points beyond, so a click on a wall took a sliver of it (issue 12); the grid's links do.
+// 8 pixels around the point's pixel; either kind joins only within maxOffPlaneM of the tangent
+// plane of the point it is reached from (the floor seen under a shelf's bottom board has the
+// board's top 6 cm above among its k nearest). The k nearest alone are followed one way only: from
+// a dense patch (where scans overlap, around the scanner's zenith, along one scan line at a grazing
+// angle) none of them leads out to the sparser points beyond, so a click on a wall took a sliver of
+// it (issue 12); the grid's links do. A click on a crease starts on one side only (object_selection.cpp).
+// Then, outside colour mode, a region that is a plane continues across the shadows that cut it to
+// the rest of that plane, and keeps only the points of that plane (plane_continuation.h).
 
 #include <cstdint>
 #include <span>
@@ -22,6 +26,7 @@
 #include "core/error.h"
 #include "core/panoramic_map.h"
 #include "core/point_cloud.h"
+#include "selection/plane_continuation.h"
 #include "spatial/kd_tree.h"
 #include "spatial/neighbour_graph.h"
 
@@ -32,7 +37,8 @@ struct SmoothGrowth {
   double maxAngleDeg = 8;
   double maxCurvature = 0.07;
   double maxColourDistance = -1;  // < 0: colour not used
-  double maxOffPlaneM = 0.01;     // a grid neighbour's largest distance from the point's tangent plane
+  double maxOffPlaneM = 0.01;     // a neighbour's largest distance from the point's tangent plane
+  PlaneContinuation acrossGaps;   // the second phase, when the region is a plane (plane_continuation.h)
 };
 
 // Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.

@@ -134,10 +134,9 @@ std::vector<std::uint32_t> largestPiece(const core::PointCloud& cloud, const spa
 
 // A click on a wall, the floor, the ceiling or the table top, at its middle and at five seeded
 // random points of its largest piece, selects at least 95 % of that piece, and others make under
-// 1 % of the selection. Not yet met, and bounded at 5 % instead (issue 12, left open): the floor
-// also takes the shelf's bottom board 4 cm above it, the table top its own 2 cm edges; both lie
-// within the normals' reach (2.4 cm here), which blurs the creases between them. Room 7 is left
-// out for now: two clicks on wall 5 take 27 % of it (the part beside the shelf; issue 12, open).
+// 1 % of the selection. Issue 12: the floor took the shelf's bottom board 6 cm above it (2.3 %
+// others), and in room 7 clicks on wall 5 beside the shelf took 27 % of it (the rest lies beyond
+// the shadows of the shelf and the pipe, which the plane's continuation now crosses).
 void expectEverySurfaceTakenWhole(std::uint64_t roomSeed) {
   const test::SimulatedRoom& r = scannedRoom(roomSeed);
   const core::PointCloud& cloud = r.dataset.cloud;
@@ -188,15 +187,61 @@ void expectEverySurfaceTakenWhole(std::uint64_t roomSeed) {
       const double others = 1.0 - static_cast<double>(hits) / static_cast<double>(selected.value().size());
       const std::string what = r.objectOfPoint[points.front()] + " (" + r.classOfPoint[points.front()] +
                                ") in room " + std::to_string(roomSeed) + ", click " + std::to_string(click);
-      const bool creaseNearby = r.classOfPoint[points.front()] == "floor" || r.classOfPoint[points.front()] == "table";
       EXPECT_GE(recall, 0.95) << what << ": " << pieceHits << " of " << piece.size();
-      EXPECT_LT(others, creaseNearby ? 0.05 : 0.01) << what << ": " << selected.value().size() - hits << " others";
+      EXPECT_LT(others, 0.01) << what << ": " << selected.value().size() - hits << " others";
     }
   }
 }
 
 TEST(ObjectSelection, EverySurfaceOfRoom1IsTakenWholeFromAnyClick) { expectEverySurfaceTakenWhole(1); }
 TEST(ObjectSelection, EverySurfaceOfRoom3IsTakenWholeFromAnyClick) { expectEverySurfaceTakenWhole(3); }
+TEST(ObjectSelection, EverySurfaceOfRoom7IsTakenWholeFromAnyClick) { expectEverySurfaceTakenWhole(7); }
+
+// Two equal tables 1.4 m apart, their tops at one height, on the floor of a 7 x 5 m room scanned
+// from between them: a click on one top takes that top, and the plane's continuation across gaps
+// (object_selection.h) does not carry it over to the other's.
+TEST(ObjectSelection, OneClickKeepsTwoCoplanarTablesApart) {
+  simulation::Scene scene;
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
+  scene.add({"floor", "floor", {150, 110, 80}, 0.45f}, simulation::PlanarPatch{{0, 0, 0}, x, y, {{0, 0, 7, 5}}, {}});
+  std::uint32_t tableTop[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const simulation::SurfaceLook table{"table " + std::to_string(k + 1), "table", {120, 72, 40}, 0.5f};
+    scene.addBox(table, {2.0 + 3.0 * k, 2.5, 0.74}, {0.8, 0.45, 0.02});
+    tableTop[k] = static_cast<std::uint32_t>(scene.surfaces().size()) - 1;  // the +z face: the fifth of six
+  }
+  simulation::ScanSettings s;
+  s.rows = 300;
+  s.cols = 1000;
+  auto sim = simulation::simulateScans(scene, {{{3.5, 1.3, 1.5}, 0.3}, {{3.5, 3.7, 1.5}, 2.0}}, s);
+  ASSERT_TRUE(sim.ok());
+  const std::vector<std::uint32_t> instanceOf = simulation::pointInstances(sim.value());
+  core::Dataset dataset = std::move(sim.value().dataset);
+  ASSERT_TRUE(spatial::estimateNormals(dataset, spatial::NormalOptions{}).ok());
+  const spatial::KdTree tree(dataset.cloud);
+  for (int k = 0; k < 2; ++k) {
+    std::vector<std::uint32_t> top;
+    for (std::uint32_t i = 0; i < dataset.cloud.pointCount(); ++i) {
+      if (instanceOf[i] == tableTop[k]) top.push_back(i);
+    }
+    ASSERT_GT(top.size(), 1000u);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (std::uint32_t i : top) centroid += positionOf(dataset.cloud, i);
+    centroid /= static_cast<float>(top.size());
+    const std::uint32_t click = *std::min_element(top.begin(), top.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return (positionOf(dataset.cloud, a) - centroid).squaredNorm() < (positionOf(dataset.cloud, b) - centroid).squaredNorm();
+    });
+    auto selected = selectSmoothRegion(dataset.cloud, dataset.maps, tree, click);
+    ASSERT_TRUE(selected.ok());
+    std::size_t own = 0, other = 0;
+    for (std::uint32_t i : selected.value()) {
+      own += instanceOf[i] == tableTop[k];
+      other += instanceOf[i] == tableTop[1 - k];
+    }
+    EXPECT_GE(static_cast<double>(own) / static_cast<double>(top.size()), 0.95) << "table " << k + 1;
+    EXPECT_EQ(other, 0u) << "table " << k + 1;
+  }
+}
 
 TEST(ObjectSelection, RefusesBadInput) {
   const test::SimulatedRoom& r = room();

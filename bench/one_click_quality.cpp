@@ -2,11 +2,14 @@
 // (docs/performance.md, "One click against truth"), with the time of each click.
 //
 //   bench_one_click_quality [--seeds 1,7,3] [--rows 1000] [--cols 2000] [--scans 3]
+//                           [--mode smooth|cluster|both] [--object "ring 2"] [--verbose 1]
+//
+// --object: that object alone, cluster mode; --verbose 1: each cluster click's recall and others.
 //
 // For each room seed, simulates the furnished room as `pcannotate simulate --seed S` does,
 // estimates normals as a PTX load does, then prints per surface (walls, floor, ceiling, table
 // top; smooth mode, the middle point and five seeded random points of the surface) and per object
-// (chairs, cabinet, column, ball, rings; cluster mode, the middle point) the worst recall, the
+// (chairs, cabinet, column, ball, rings; cluster mode, the same six clicks) the worst recall, the
 // worst share of others in the selection and the slowest click.
 #include <Eigen/Core>
 #include <algorithm>
@@ -79,6 +82,16 @@ std::uint32_t middleOf(const core::PointCloud& cloud, const std::vector<std::uin
   });
 }
 
+// Where a test clicks an object or a surface: its middle point and five seeded random points of it.
+std::vector<std::uint32_t> clicksOn(const core::PointCloud& cloud, const std::vector<std::uint32_t>& points,
+                                    std::uint32_t randomSeed) {
+  std::vector<std::uint32_t> clicks{middleOf(cloud, points)};
+  std::mt19937 rng(randomSeed);
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  for (int k = 0; k < 5; ++k) clicks.push_back(points[pick(rng)]);
+  return clicks;
+}
+
 struct Worst {
   double recall = 1, others = 0, ms = 0;
   std::uint32_t worstSeed = 0;
@@ -114,10 +127,7 @@ void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
     if (r.nameOfInstance.count(r.instanceOfPoint[i])) pointsOf[r.instanceOfPoint[i]].push_back(i);
   }
   for (const auto& [instance, points] : pointsOf) {
-    std::vector<std::uint32_t> seeds{middleOf(cloud, points)};
-    std::mt19937 rng(static_cast<std::uint32_t>(roomSeed * 1000 + instance));
-    std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
-    for (int k = 0; k < 5; ++k) seeds.push_back(points[pick(rng)]);
+    const std::vector<std::uint32_t> seeds = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + instance));
     const std::uint32_t want = instance;
     const Worst w = clickAll(seeds, points.size(), [&](std::uint32_t seed) {
       const auto s = selection::selectSmoothRegion(cloud, r.dataset.maps, tree, seed).value();
@@ -129,19 +139,28 @@ void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
   }
 }
 
-void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree) {
+void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree, const std::string& only,
+                    bool verbose) {
   const core::PointCloud& cloud = r.dataset.cloud;
-  for (const std::string object :
-       {"chair 1", "chair 2", "chair 3", "cabinet 1", "column 1", "ball 1", "ring 1", "ring 2"}) {
+  const std::vector<std::string> objects{"chair 1", "chair 2", "chair 3", "cabinet 1",
+                                         "column 1", "ball 1",  "ring 1",  "ring 2"};
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const std::string& object = objects[k];
+    if (!only.empty() && object != only) continue;
     std::vector<std::uint32_t> points;
     for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
       if (r.objectOfPoint[i] == object) points.push_back(i);
     }
     if (points.empty()) continue;
-    const Worst w = clickAll({middleOf(cloud, points)}, points.size(), [&](std::uint32_t seed) {
+    const auto clicks = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + 900 + k));
+    const Worst w = clickAll(clicks, points.size(), [&](std::uint32_t seed) {
       const auto s = selection::selectCluster(cloud, tree, seed).value().ids;
       std::size_t hits = 0;
       for (std::uint32_t i : s) hits += r.objectOfPoint[i] == object;
+      if (verbose) {
+        std::fprintf(stderr, "%s click %u: recall %.3f, %zu others\n", object.c_str(), seed,
+                     static_cast<double>(hits) / static_cast<double>(points.size()), s.size() - hits);
+      }
       return std::pair{hits, s.size()};
     });
     printRow(roomSeed, object, points.size(), w);
@@ -161,14 +180,21 @@ int main(int argc, char** argv) {
   std::vector<std::uint64_t> rooms{1, 7, 3};
   std::uint32_t rows = 1000, cols = 2000;
   int scans = 3;
+  std::string only;     // one object, cluster mode alone
+  std::string mode = "both";
+  bool verbose = false;  // every cluster click to stderr
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--seeds") rooms = parseSeeds(value);
     else if (flag == "--rows") rows = static_cast<std::uint32_t>(std::stoul(value));
     else if (flag == "--cols") cols = static_cast<std::uint32_t>(std::stoul(value));
     else if (flag == "--scans") scans = std::stoi(value);
+    else if (flag == "--object") only = value;
+    else if (flag == "--mode") mode = value;
+    else if (flag == "--verbose") verbose = value == "1";
     else {
-      std::fprintf(stderr, "usage: bench_one_click_quality [--seeds 1,7,3] [--rows R] [--cols C] [--scans N]\n");
+      std::fprintf(stderr, "usage: bench_one_click_quality [--seeds 1,7,3] [--rows R] [--cols C] [--scans N] [--mode smooth|cluster|both]\n"
+                           "       [--object NAME] [--verbose 1]\n");
       return 2;
     }
   }
@@ -177,8 +203,8 @@ int main(int argc, char** argv) {
   for (std::uint64_t seed : rooms) {
     const Room r = simulateRoom(seed, scans, rows, cols);
     const spatial::KdTree tree(r.dataset.cloud);
-    smoothSurfaces(seed, r, tree);
-    clusterObjects(seed, r, tree);
+    if (only.empty() && mode != "cluster") smoothSurfaces(seed, r, tree);
+    if (mode != "smooth") clusterObjects(seed, r, tree, only, verbose);
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "selection/sort_ids.h"
@@ -39,6 +40,7 @@ core::Status checkInput(const core::PointCloud& cloud, std::size_t indexSize, st
 
 constexpr float kSupportAgreement = 0.94f;  // cos 20 degrees, as dominant_planes.h scores
 constexpr int kMaxPlaneSearches = 4;         // beyond the first: an object 4 search radii across
+constexpr std::size_t kClickNeighbours = 8;  // what the click is beside: onThePlane()
 
 Eigen::Vector3f at(const core::PointCloud& cloud, std::uint32_t i) {
   const core::Vec3f& p = cloud.positions[i];
@@ -51,14 +53,21 @@ Eigen::Vector3f normalOf(const core::PointCloud& cloud, std::uint32_t i) {
 }
 
 // The planes, among those with points on both sides, that the clicked object stands on: the click
-// lies on the side the plane faces (its normal faces the scanners that saw it), off the plane but
-// within supportHeightM. A ring lying on a table top is then apart from the table.
-std::vector<LocalPlane> supportingPlanes(const std::vector<LocalPlane>& others, const core::Vec3f& click,
-                                         const ClusterGrowth& o) {
+// lies on the side the plane faces (its normal faces the scanners that saw it), within
+// supportHeightM, and either off the plane by more than the plane distance or beside points
+// standing on it (dominant_planes.h: somethingStandsOn). A ring 2.5 cm thick lying on a table top
+// shows its flank 0 to 2 cm above the top, normals bent to the top's at its foot, and a click
+// there took the table when only clicks beyond 2 cm counted.
+std::vector<LocalPlane> supportingPlanes(const std::vector<LocalPlane>& others, const core::PointCloud& cloud,
+                                         std::span<const std::uint32_t> clicked, const ClusterGrowth& o) {
   std::vector<LocalPlane> supports;
+  const float distance = o.planeSearch.distanceM;
   for (const LocalPlane& p : others) {
-    const float height = p.distance(click);
-    if (height > o.planeSearch.distanceM && height <= o.supportHeightM) supports.push_back(p);
+    const float height = p.distance(cloud.positions[clicked.front()]);
+    if (height > o.supportHeightM) continue;
+    if (height > distance || (height > -distance && somethingStandsOn(p, cloud, clicked, distance))) {
+      supports.push_back(p);
+    }
   }
   return supports;
 }
@@ -69,16 +78,21 @@ template <typename ForEachNeighbour>
 ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree, std::uint32_t seed,
                       const ClusterGrowth& o, const ForEachNeighbour& forEachNeighbour) {
   ClusterSelection result;
+  // What the click is on is judged from its nearest points, itself included (dominant_planes.h).
+  std::vector<std::uint32_t> clicked{seed};
+  for (const spatial::Neighbour& n : tree.knn(at(cloud, seed), kClickNeighbours)) {
+    if (n.id != seed) clicked.push_back(n.id);
+  }
   std::vector<spatial::Neighbour> ball;
   const auto planesAround = [&](std::uint32_t centre) {
     tree.radius(at(cloud, centre), static_cast<float>(o.planeSearchRadiusM), ball, false);
     std::vector<std::uint32_t> around(ball.size());
     std::transform(ball.begin(), ball.end(), around.begin(), [](const spatial::Neighbour& n) { return n.id; });
-    return dominantPlanes(cloud, around, seed, o.planeSearch);
+    return dominantPlanes(cloud, around, clicked, o.planeSearch);
   };
   PlanesAround found = planesAround(seed);
   std::vector<LocalPlane> planes = found.bounding;
-  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud.positions[seed], o);
+  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud, clicked, o);
   // Where the growth leaves the searched ball (a column up to the ceiling 2.8 m above its foot),
   // the planes there are searched too and the growth starts over: else it runs over a ceiling
   // it touches out of the first search's sight.

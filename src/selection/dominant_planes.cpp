@@ -30,6 +30,24 @@ LocalPlane refit(const core::PointCloud& cloud, std::span<const std::uint32_t> i
   return {normal, -normal.dot(scatter.mean().cast<float>())};
 }
 
+}  // namespace
+
+bool somethingStandsOn(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> around,
+                       float distanceM) {
+  return std::any_of(around.begin(), around.end(), [&](std::uint32_t i) {
+    return plane.distance(cloud.positions[i]) > 0.25f * distanceM &&
+           std::abs(plane.normal.dot(vec(cloud.normals[i]))) < kNormalAgreement;
+  });
+}
+
+bool onThePlane(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> clicked,
+                float distanceM) {
+  return !clicked.empty() && agrees(plane, cloud, clicked.front(), distanceM) &&
+         !somethingStandsOn(plane, cloud, clicked, distanceM);
+}
+
+namespace {
+
 // Whether at most `share` of the points lie beyond `margin` on the plane's less populated side.
 bool boundsTheSpace(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> ids,
                     float margin, double share) {
@@ -45,7 +63,7 @@ bool boundsTheSpace(const LocalPlane& plane, const core::PointCloud& cloud, std:
 }  // namespace
 
 PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
-                            std::uint32_t keep, const PlaneSearch& o) {
+                            std::span<const std::uint32_t> clicked, const PlaneSearch& o) {
   PlanesAround found;
   std::vector<LocalPlane>& planes = found.bounding;
   if (!cloud.hasNormals() || neighbourhood.size() < 3 || o.maxPlanes <= 0) return found;
@@ -81,9 +99,9 @@ PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::
     }
     const LocalPlane fitted = refit(cloud, inliers, best);
     std::erase_if(left, [&](std::uint32_t i) { return agrees(fitted, cloud, i, o.distanceM); });
-    // The clicked surface stays: the clicked point on it, its normal along it (a ring 2 cm from a
-    // wall, clicked on its rim, is not on the wall). Planes with points on both sides stay too.
-    if (agrees(fitted, cloud, keep, o.distanceM)) continue;
+    // The clicked surface stays: the click's neighbours on it, their normals along it (a ring 2 cm
+    // from a wall, clicked on its rim, is not on the wall). Planes with points on both sides stay too.
+    if (onThePlane(fitted, cloud, clicked, o.distanceM)) continue;
     if (!boundsTheSpace(fitted, cloud, sample, o.distanceM, o.maxOtherSide)) {
       found.others.push_back(fitted);
       continue;

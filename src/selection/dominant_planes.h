@@ -10,8 +10,8 @@
 // as dominant only when it bounds the space: at most maxOtherSide of the neighbourhood lies on
 // its far side. The floor, the walls and the ceiling do; a shelf's boards, a cabinet's top or a
 // table top beside a chair have points above and below: they are reported apart, as `others`.
-// Nor is the plane of `keep` (the clicked point: on the plane, its normal within 20 degrees of the
-// plane's) reported: the user chose that surface. The points of planes not reported are set aside
+// Nor is the plane of the click reported (onThePlane: the click on the plane, its normal within
+// 20 degrees of the plane's, and nothing standing on the plane beside it): the user chose that surface. The points of planes not reported are set aside
 // all the same before the next search.
 // looks at a few thousand points and takes a few milliseconds.
 
@@ -47,9 +47,22 @@ struct PlanesAround {
   std::vector<LocalPlane> others;    // planes with points on both sides (tables, shelves, boards)
 };
 
-// `neighbourhood`: ids of points of `cloud` (which has normals); `keep`: the id of the point whose
-// plane is not reported.
+// `neighbourhood`: ids of points of `cloud` (which has normals); `clicked`: the clicked point,
+// then its nearest points.
 [[nodiscard]] PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
-                                          std::uint32_t keep, const PlaneSearch& options);
+                                          std::span<const std::uint32_t> clicked, const PlaneSearch& options);
+
+// Whether one of the points `around` stands on the plane: on the side it faces, more than a
+// quarter of distanceM off it (above the noise), its normal more than 20 degrees from the plane's.
+// Where an object meets a plane (a cabinet's foot on the floor, a ring's underside on a table top)
+// the object's lowest points lie within the noise of the plane, their estimated normals bent to
+// it: the click alone looks like the plane's, its neighbours rising from it do not.
+[[nodiscard]] bool somethingStandsOn(const LocalPlane& plane, const core::PointCloud& cloud,
+                                     std::span<const std::uint32_t> around, float distanceM);
+
+// Whether the plane is the clicked surface: the click (clicked.front()) within distanceM of it,
+// its normal within 20 degrees of the plane's, and nothing among `clicked` standing on it.
+[[nodiscard]] bool onThePlane(const LocalPlane& plane, const core::PointCloud& cloud,
+                              std::span<const std::uint32_t> clicked, float distanceM);
 
 }  // namespace pcan::selection

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "simulated_room.h"
 
@@ -140,14 +141,47 @@ TEST(ClusterSelection, TheFloorIsWhatKeepsObjectsApart) {
   EXPECT_EQ(leaked.value().ids.size(), c.pointCount());
 }
 
-// Three rooms scanned from three places (`pcannotate simulate --seed S`, a small grid). Issue 12:
-// a ring hung 2 cm from a wall, clicked, took the room (the wall was kept as the clicked surface,
-// the click being within 2 cm of it), the ring on the table took the table; a click at the
-// column's foot or head kept the floor or the ceiling and flooded the room the same way.
+// The points of the object linked to the click, from point to point within the sparse gap (a
+// ClusterGrowth's maxGapM), leaving out those within the plane distance of the floor or the
+// ceiling (2.8 m): the pieces a cluster selection could reach off those planes; sorted. Brute force.
+std::vector<std::uint32_t> pieceOf(const core::PointCloud& cloud, const std::vector<std::uint32_t>& object,
+                                   std::uint32_t click) {
+  const ClusterGrowth growth;
+  const auto at = [&](std::uint32_t i) -> Eigen::Vector3d {
+    return cloud.origin + Eigen::Vector3d(cloud.positions[i].x, cloud.positions[i].y, cloud.positions[i].z);
+  };
+  const double apart = growth.planeSearch.distanceM;
+  std::vector<std::uint32_t> left;
+  for (std::uint32_t i : object) {
+    if (i != click && at(i).z() > apart && at(i).z() < 2.8 - apart) left.push_back(i);
+  }
+  std::vector<std::uint32_t> piece{click}, frontier{click};
+  while (!frontier.empty()) {
+    const Eigen::Vector3d p = at(frontier.back());
+    frontier.pop_back();
+    const auto near = std::partition(left.begin(), left.end(),
+                                     [&](std::uint32_t i) { return (at(i) - p).norm() > growth.maxGapM; });
+    piece.insert(piece.end(), near, left.end());
+    frontier.insert(frontier.end(), near, left.end());
+    left.erase(near, left.end());
+  }
+  std::sort(piece.begin(), piece.end());
+  return piece;
+}
+
+// Three rooms scanned from three places (`pcannotate simulate --seed S`, a small grid), every
+// object clicked at its middle and at five seeded random points: each click takes at least 90 %
+// of the object (of its piece, where the scans cut the click's piece off the rest) with under 2 %
+// others. Issue 12: a ring hung 2 cm from a wall, clicked, took the
+// room (the wall was kept as the clicked surface, the click being within 2 cm of it), the ring on
+// the table took the table, and later still did where the click lay on its lower flank, under
+// 2 cm above the top; a click at the column's foot or head kept the floor or the ceiling and
+// flooded the room the same way.
 void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
   const test::SimulatedRoom r(3, 500, 1000, true, roomSeed);
   const core::PointCloud& cloud = r.dataset.cloud;
   const spatial::KdTree tree(cloud);
+  std::uint32_t clicked = 0;
   for (const std::string object :
        {"chair 1", "chair 2", "chair 3", "cabinet 1", "column 1", "ball 1", "ring 1", "ring 2"}) {
     std::vector<std::uint32_t> truth;
@@ -169,6 +203,11 @@ void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
     std::vector<std::uint32_t> clicks{*std::min_element(truth.begin(), truth.end(), [&](std::uint32_t a, std::uint32_t b) {
       return (at(a) - centroid).squaredNorm() < (at(b) - centroid).squaredNorm();
     })};
+    // And five seeded random points of it: where a click lies on the object decides what the
+    // rules see (ring 2's lower flank lies within 2 cm of the table top it rests on).
+    std::mt19937 rng(static_cast<std::uint32_t>(roomSeed * 1000 + clicked++));
+    std::uniform_int_distribution<std::size_t> pick(0, truth.size() - 1);
+    for (int k = 0; k < 5; ++k) clicks.push_back(truth[pick(rng)]);
     if (object == "column 1") {  // near its foot and its head, 5 cm from the floor and the ceiling
       clicks.push_back(nearestTo(0.05));
       clicks.push_back(nearestTo(2.75));
@@ -178,9 +217,17 @@ void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
       ASSERT_TRUE(selected.ok());
       std::size_t hits = 0;
       for (std::uint32_t i : selected.value().ids) hits += r.objectOfPoint[i] == object;
-      const double recall = static_cast<double>(hits) / static_cast<double>(truth.size());
+      // A piece the scans cut off from the rest (room 7: a leg of chair 3 whose seat no scan sees
+      // within 30 cm of it) is what a click on it can take.
+      const std::vector<std::uint32_t> piece = pieceOf(cloud, truth, click);
+      const bool cutOff = 2 * piece.size() < truth.size();
+      if (cutOff) {
+        hits = 0;
+        for (std::uint32_t i : selected.value().ids) hits += std::binary_search(piece.begin(), piece.end(), i);
+      }
+      const double recall = static_cast<double>(hits) / static_cast<double>(cutOff ? piece.size() : truth.size());
       const double others = 1.0 - static_cast<double>(hits) / static_cast<double>(selected.value().ids.size());
-      EXPECT_GE(recall, 0.9) << object << " in room " << roomSeed << ", click " << click;
+      EXPECT_GE(recall, 0.9) << object << " in room " << roomSeed << ", click " << click << " (piece " << piece.size() << " of " << truth.size() << ")";
       EXPECT_LT(others, 0.02) << object << " in room " << roomSeed << ", click " << click << ": "
                               << selected.value().ids.size() - hits << " others";
     }

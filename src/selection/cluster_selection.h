@@ -8,9 +8,13 @@
 //
 // A point is set aside when it lies within planeSearch.distanceM of a dominant plane, anywhere in
 // the cloud (the planes are unbounded, so the growth cannot leave the object along the floor).
-// The plane the clicked point lies on (its normal along the plane's) is never set aside. A large
-// plane with points on both sides (a table top) is set aside, where points' normals agree with it,
-// when the click is on the side it faces within supportHeightM: the object stands on it.
+// The plane the clicked point lies on (its normal along the plane's) is never set aside, unless
+// one of the click's 8 nearest points stands on it (dominant_planes.h: where a cabinet meets the
+// floor or a ring a table top, the object's lowest points lie within the noise of the plane with
+// normals bent to it). A large plane with points on both sides (a table top) is set aside, where
+// points' normals agree with it, when the object stands on it: the click on the side it faces
+// within supportHeightM, and off it by more than the plane distance or beside a point standing
+// on it.
 //
 // Cost: every grown point asks for the points within toleranceM (maxGapM where sparse), so the
 // gaps are bounded: toleranceM at most kMaxToleranceM, maxGapM at most kMaxGapM.

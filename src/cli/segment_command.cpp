@@ -137,6 +137,7 @@ int runPlanes(const SegmentOptions& o) {
   progress.report(1.0, "writing");
   const document::PacketPaths out = document::PacketPaths::of(o.output);
   io::StagedFileSet files;  // the packet and its annotation replace the old ones together
+  files.nameRecordAfter(out.pcf);  // a crash between the renames is finished when it is next opened
   if (auto s = io::stagePacket(out.pcf, l.dataset(), files); !s) return reportError(s.error(), &progress);
   if (auto s = io::stageLabelling(out.glf, out.slf, l.annotation().toLabelling(), files); !s) {
     return reportError(s.error(), &progress);

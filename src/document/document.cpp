@@ -70,6 +70,9 @@ core::Result<std::unique_ptr<Document>> Document::open(const std::vector<std::st
       return refused("a packet opens with its own annotation (" + packet->glf + "); import the other one instead",
                      options.glf);
     }
+    if (packet) {  // a save that crashed between its renames is finished first
+      if (auto f = io::StagedFileSet::finishCommit(packet->pcf); !f) return f.error();
+    }
     const std::vector<std::string> loaded = packet ? std::vector<std::string>{packet->pcf} : inputs;
     auto d = io::loadDataset(loaded, options.load);
     if (!d) return d.error();
@@ -181,22 +184,40 @@ core::Status Document::syncJournal() { return m_journal ? m_journal->sync() : co
 
 // ---------------------------------------------------------------- files
 
+// Geometry (Save As), annotation and a new, empty journal from the saved state replace the old
+// files together (io/common/staged_files.h): a crash at any point of the save leaves the old set
+// or, finished on the next open, the new one; never a GLF of one save with an SLF or a journal of
+// another. Then the journal goes on in the new file.
 core::Status Document::writePacket(const PacketPaths& to, bool withGeometry) {
-  io::StagedFileSet set;  // geometry and annotation replace the old files together
+  io::StagedFileSet set;
+  set.nameRecordAfter(to.pcf);
   if (withGeometry) {
     if (auto s = io::stagePacket(to.pcf, *m_dataset, set); !s) return s;
   }
   if (auto s = io::stageLabelling(to.glf, to.slf, m_annotation.toLabelling(), set); !s) return s;
-  return set.commit();
+  if (auto j = io::JournalWriter::begin(set.stage(to.journal), io::journalBaseOf(m_annotation)); !j) return j.error();
+  if (auto s = set.commit(); !s) return s;
+  m_journal.reset();
+  m_journalPath = to.journal;
+  m_inputKey = 0;  // a packet's journal starts from its saved annotation alone
+  m_annotation.markClean();
+  m_journalWarning.clear();
+  auto written = io::readJournal(to.journal);
+  if (!written) return written.error();
+  auto resumed = io::JournalWriter::resume(to.journal, written.value());
+  if (!resumed) return resumed.error();
+  m_journal = std::move(resumed).value();
+  if (m_journalToken == 0) {
+    m_journalToken = m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
+  }
+  return {};
 }
 
 core::Status Document::save() {
   return guarded("saving", m_packet ? m_packet->glf : std::string(), [&]() -> core::Status {
     if (!m_packet) return refused("this is not a packet yet: Save As a .pcf first", m_inputs.front());
     if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
-    if (auto s = writePacket(*m_packet, false); !s) return s;
-    m_annotation.markClean();
-    return beginJournal();  // a new journal from the saved state
+    return writePacket(*m_packet, false);
   });
 }
 
@@ -206,15 +227,11 @@ core::Status Document::saveAs(const std::string& pcf) {
     if (m_packet && fs::path(to.pcf).lexically_normal() == fs::path(m_packet->pcf).lexically_normal()) return save();
     if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
     if (auto s = io::checkOutput(pcf, m_inputs, {"packet", "pcf", true}); !s) return s;
-    if (auto s = writePacket(to, true); !s) return s;
     const std::string oldJournal = m_journalPath;
-    m_journal.reset();
-    std::remove(oldJournal.c_str());  // its work is saved in the new packet
+    if (auto s = writePacket(to, true); !s) return s;
     m_packet = to;
-    m_inputKey = 0;
-    m_journalPath = to.journal;
-    m_annotation.markClean();
-    return beginJournal();
+    std::remove(oldJournal.c_str());  // its work is saved in the new packet
+    return core::Status{};
   });
 }
 

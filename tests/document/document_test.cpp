@@ -9,12 +9,14 @@
 #include <csignal>
 #include <filesystem>
 #include <atomic>
+#include <tuple>
 #include <thread>
 #include <type_traits>
 
 #include "annotation/fingerprint.h"
 #include "document/document.h"
 #include "io/dataset_io.h"
+#include "io/common/staged_files.h"
 #include "io/packet/labelling_files.h"
 #include "support/test_support.h"
 
@@ -203,6 +205,74 @@ TEST(Document, AFailedJournalAppendIsReportedAndSavingStillWorks) {
   ASSERT_TRUE(l.ok()) << l.error().describe();
   EXPECT_EQ(l.value().pointGroup[1999], g);
 }
+
+// Defect 3: a save renamed its files one by one, so a crash between two renames left a GLF of
+// one save beside an SLF (or a journal) of another. Killed after each of its renames, a save (in
+// place: GLF, SLF, journal; and Save As: PMFs, PCF, GLF, SLF, journal) is finished on the next
+// open: the new state, a journal that fits it, no record left.
+void crashAfterRenames(std::size_t renamed);
+std::size_t g_crashAt = 0;
+void crashAfterRenames(std::size_t renamed) {
+  if (renamed == g_crashAt) ::kill(::getpid(), SIGKILL);
+}
+
+class SaveCrash : public testing::TestWithParam<std::tuple<bool, std::size_t>> {};
+
+TEST_P(SaveCrash, IsFinishedOnTheNextOpen) {
+  const auto [saveAs, crashAt] = GetParam();
+  TempDir dir;
+  const std::string ptx = dir.path("scan.ptx");
+  pcan::test::writeBytes(ptx, pcan::test::readBytes(PCAN_SAMPLE_PTX));  // two maps: two PMFs
+  std::uint64_t savedBefore = 0;
+  {
+    auto doc = openOrFail({ptx}, quietOptions(dir));
+    ASSERT_TRUE(doc && doc->saveAs(dir.path("room.pcf")).ok());
+    savedBefore = annotation::fingerprint(doc->annotation());
+  }
+  const std::string target = saveAs ? dir.path("copy.pcf") : dir.path("room.pcf");
+  int pipe[2];
+  ASSERT_EQ(::pipe(pipe), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(pipe[0]);
+    auto d = Document::open({dir.path("room.pcf")}, quietOptions(dir));
+    if (!d || !d.value()->startJournal()) ::_exit(3);
+    Document& doc = *d.value();
+    doc.select(points(0, 700), selection::CombineMode::Replace);
+    if (!doc.addSelectionToNewGroup("wall", "wall")) ::_exit(4);
+    const std::uint64_t print = annotation::fingerprint(doc.annotation());
+    if (::write(pipe[1], &print, sizeof print) != sizeof print) ::_exit(5);
+    g_crashAt = crashAt;
+    io::StagedFileSet::setRenameObserverForTests(crashAfterRenames);
+    (void)(saveAs ? doc.saveAs(target) : doc.save());
+    ::_exit(0);  // the save had fewer renames than crashAt
+  }
+  ::close(pipe[1]);
+  std::uint64_t savedAfter = 0;
+  const bool got = ::read(pipe[0], &savedAfter, sizeof savedAfter) == sizeof savedAfter;
+  ::close(pipe[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(got) << "the child failed before its save: " << status;
+  const bool crashed = WIFSIGNALED(status);
+  auto doc = openOrFail({target}, quietOptions(dir));
+  ASSERT_TRUE(doc) << "crash after " << crashAt << " renames";
+  EXPECT_EQ(annotation::fingerprint(doc->annotation()), savedAfter) << "crash after " << crashAt << " renames";
+  EXPECT_NE(savedAfter, savedBefore);
+  EXPECT_TRUE(doc->journalProblem().empty()) << doc->journalProblem();
+  EXPECT_EQ(doc->recoverable(), 0u);
+  for (const auto& entry : fs::directory_iterator(dir.root())) {
+    EXPECT_EQ(entry.path().string().find(".commit"), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().string().find(".staged."), std::string::npos) << entry.path();
+  }
+  if (!crashed) EXPECT_GT(crashAt, saveAs ? 5u : 3u) << "every crash point of the save was reached";
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryRename, SaveCrash,
+                         testing::Combine(testing::Bool(), testing::Values(std::size_t{0}, std::size_t{1},
+                                                                          std::size_t{2}, std::size_t{3},
+                                                                          std::size_t{4}, std::size_t{5})));
 
 TEST(Document, SaveAsRefusesToWriteOverItsInputAndSaveWritesThePacketInPlace) {
   TempDir dir;

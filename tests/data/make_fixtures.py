@@ -66,6 +66,7 @@ w("invalid/ply_nan_coordinate_ascii.ply", ply_header("ascii", 3, XYZ) + "1 2 3\n
 w("invalid/ply_inf_coordinate_binary.ply", ply_header("binary_little_endian", 2, XYZ).encode() + struct.pack("<6f", 1, 2, 3, float("inf"), 5, 6))
 w("invalid/ply_missing_z.ply", ply_header("ascii", 1, XYZ[:2]) + "1 2\n")
 w("invalid/ply_absurd_vertex_count.ply", ply_header("binary_little_endian", 99999999999999, XYZ).encode() + struct.pack("<3f", 1, 2, 3))
+w("invalid/ply_lying_vertex_count.ply", ply_header("binary_little_endian", 1000000000, XYZ).encode() + struct.pack("<3f", 1, 2, 3))
 w("invalid/ply_list_overruns_file.ply",
   ("ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
    "element face 1\nproperty list uchar int vertex_indices\nend_header\n").encode() + struct.pack("<3fB2i", 0, 0, 0, 200, 1, 2))

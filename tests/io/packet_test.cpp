@@ -141,9 +141,18 @@ TEST_F(CorruptPacket, RejectsNewerVersion) {
 
 TEST_F(CorruptPacket, RejectsLyingPointCountBeforeAllocating) {
   std::string bytes = m_pcf;
+  const std::uint64_t lying = 1ull << 30;
+  std::memcpy(bytes.data() + 16, &lying, 8);
+  EXPECT_EQ(pcfError(bytes).substr(0, 42), "c.pcf@byte 84: point arrays: 1073741824 en");
+}
+
+// Point ids are 32-bit: a count beyond them is refused as such, not wrapped.
+TEST_F(CorruptPacket, RejectsAPointCountBeyondThe32BitIds) {
+  std::string bytes = m_pcf;
   const std::uint64_t huge = 1ull << 40;
   std::memcpy(bytes.data() + 16, &huge, 8);
-  EXPECT_EQ(pcfError(bytes).substr(0, 45), "c.pcf@byte 84: point arrays: 1099511627776 en");
+  EXPECT_EQ(pcfError(bytes),
+            "c.pcf@byte 24: point count 1099511627776 exceeds the 2147483647 points a dataset can hold");
 }
 
 TEST_F(CorruptPacket, RejectsLyingPixelCount) {

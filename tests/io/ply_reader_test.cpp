@@ -129,8 +129,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "@byte 127: vertex 1 has a non-finite coordinate (use --drop-invalid to drop such points)"},
         BadFile{"ply_missing_z.ply", ":3: element 'vertex' has no scalar property 'z' (it has: x, y)"},
         BadFile{"ply_absurd_vertex_count.ply",
-                "@byte 128: element 'vertex' declares 99999999999999 rows of 12 bytes (1199999999999988) but only 12 "
-                "bytes remain"},
+                ":3: element 'vertex' count 99999999999999 exceeds the 2147483647 points a dataset can hold"},
+        BadFile{"ply_lying_vertex_count.ply",
+                "@byte 124: element 'vertex' declares 1000000000 rows of 12 bytes (12000000000) but only 12 bytes "
+                "remain"},
         BadFile{"ply_list_overruns_file.ply", "@byte 190: file ends inside row 0 of element 'face' (declared 1 rows)"},
         BadFile{"ply_uchar_out_of_range_ascii.ply", ":9: property 'red' value '300' is not a valid uchar"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.file); });

@@ -5,6 +5,7 @@ option(PCAN_BUILD_TESTS "Build the test suite" ON)
 option(PCAN_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(PCAN_BUILD_PEER_BENCH "Build the side-by-side benchmark against PCL and Open3D (needs scripts/setup-peers)" OFF)
 option(PCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCAN_TSAN "Build with ThreadSanitizer (scripts/test builds the document's tests so)" OFF)
 option(PCAN_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -6,6 +6,10 @@ if(PCAN_SANITIZE)
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(pcan_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
+if(PCAN_TSAN)
+  target_compile_options(pcan_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(pcan_sanitizers INTERFACE -fsanitize=thread)
+endif()
 
 # Fuzz builds (clang): coverage instrumentation everywhere plus ASan+UBSan; the fuzz targets
 # themselves add -fsanitize=fuzzer for libFuzzer's main().

@@ -2,6 +2,7 @@ add_library(pcan_document
   document.cpp
   document_paths.cpp
   index_cache.cpp
+  plane_detection_job.cpp
   temporary_selection.cpp
 )
-target_link_libraries(pcan_document PUBLIC pcan_io pcan_annotation pcan_selection pcan_spatial PRIVATE pcan_build_flags)
+target_link_libraries(pcan_document PUBLIC pcan_io pcan_annotation pcan_selection pcan_segmentation pcan_spatial PRIVATE pcan_build_flags)

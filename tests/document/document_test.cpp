@@ -15,6 +15,7 @@
 
 #include "annotation/fingerprint.h"
 #include "document/document.h"
+#include "document/plane_detection_job.h"
 #include "io/dataset_io.h"
 #include "io/common/staged_files.h"
 #include "io/packet/labelling_files.h"
@@ -375,6 +376,49 @@ TEST(Document, TheRegionHierarchyIsBuiltOnceForAHundredQueriesFromAnyThread) {
   doc.reset();
   EXPECT_EQ(tree->pointCount(), count);
   EXPECT_EQ(tree->knn(Eigen::Vector3f(0, 0, 0), 3).size(), 3u);
+}
+
+
+// Threads: a plane detection runs on a worker while the person goes on editing; its planes then
+// come back as one step over the annotation as it is, and a group locked meanwhile keeps its
+// points. Run under ThreadSanitizer too (scripts/test).
+TEST(Document, APlaneDetectionRunsWhileEditsAreAppliedAndComesBackAsOneStep) {
+  TempDir dir;
+  OpenOptions o = quietOptions(dir);
+  o.load.normals = io::NormalsOnLoad::WhenMissing;  // detection needs them
+  auto doc = openOrFail({PCAN_SAMPLE_PTX}, o);
+  ASSERT_TRUE(doc);
+  doc->indexes().prepare();  // index builds on a worker as well
+  annotation::Annotation& a = doc->annotation();
+  const auto n = static_cast<std::uint32_t>(doc->dataset().cloud.pointCount());
+  segmentation::PlaneDetectionOptions options;
+  PlaneDetectionJob job(*doc, segmentation::SegmentScope::Unlabelled, options);
+  // Edits while it runs: a locked group of the first tenth of the points, and more undone and redone.
+  doc->select(points(0, n / 10), selection::CombineMode::Replace);
+  const std::uint32_t kept = doc->addSelectionToNewGroup("kept").value();
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{kept}, true).ok());
+  int edits = 0;
+  do {
+    doc->select(points(n / 2, n / 2 + 100), selection::CombineMode::Replace);
+    ASSERT_TRUE(doc->addSelectionToNewGroup().ok());
+    ASSERT_TRUE(a.undo().ok());
+    ASSERT_TRUE(a.redo().ok());
+    ++edits;
+  } while (!job.ready() && edits < 100000);
+  const std::size_t steps = a.undoSteps().size();
+  auto planes = job.apply(*doc);
+  ASSERT_TRUE(planes.ok()) << planes.error().describe();
+  EXPECT_GT(planes.value().groups.size(), 0u);
+  EXPECT_EQ(a.undoSteps().size(), steps + 1) << "one step";
+  EXPECT_EQ(a.group(kept)->pointCount, n / 10) << "the locked group kept its points";
+  EXPECT_GT(planes.value().refusedLocked, 0u) << "the detection started before the lock saw those points";
+  EXPECT_FALSE(job.apply(*doc).ok()) << "a result is applied once";
+  // And a job cancelled at once changes nothing.
+  PlaneDetectionJob cancelled(*doc, segmentation::SegmentScope::All, options);
+  cancelled.cancel();
+  const std::uint64_t before = annotation::fingerprint(a);
+  auto none = cancelled.apply(*doc);
+  if (!none.ok()) EXPECT_EQ(annotation::fingerprint(a), before);
 }
 
 }  // namespace

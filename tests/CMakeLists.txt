@@ -22,6 +22,7 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
   core/dataset_summary_test.cpp
   core/primitive_geometry_test.cpp
   core/listener_list_test.cpp
+  core/error_test.cpp
 )
 pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io pcan_simulation SOURCES
   spatial/kd_tree_test.cpp

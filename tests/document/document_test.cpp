@@ -293,6 +293,33 @@ TEST(Document, SaveAsRefusesToWriteOverItsInputAndSaveWritesThePacketInPlace) {
   EXPECT_EQ(again->packet()->pcf, dir.path("room.pcf"));
 }
 
+// A failed save (the GLF's name taken by a folder) says so, replaces nothing, and leaves the work
+// modified and journaled; once the cause is gone, Save works.
+TEST(Document, AFailedSaveLeavesThePreviousFilesAndTheWork) {
+  TempDir dir;
+  auto doc = openOrFail({writeCloud(dir)}, quietOptions(dir));
+  ASSERT_TRUE(doc && doc->startJournal().ok());
+  EXPECT_FALSE(doc->saveAs(dir.path("missing/room.pcf")).ok()) << "no such folder";
+  ASSERT_TRUE(doc->saveAs(dir.path("room.pcf")).ok());
+  const std::string slf = pcan::test::readBytes(dir.path("room.slf"));
+  doc->select(points(0, 10), selection::CombineMode::Replace);
+  ASSERT_TRUE(doc->addSelectionToNewGroup({}, "wall").ok());
+  fs::remove(dir.path("room.glf"));
+  fs::create_directory(dir.path("room.glf"));
+  const auto failed = doc->save();
+  ASSERT_FALSE(failed.ok());
+  EXPECT_NE(failed.error().describe().find("room.glf"), std::string::npos) << failed.error().describe();
+  EXPECT_EQ(pcan::test::readBytes(dir.path("room.slf")), slf) << "the SLF of the set stayed as it was";
+  EXPECT_TRUE(doc->modified());
+  EXPECT_TRUE(doc->journaling());
+  fs::remove(dir.path("room.glf"));
+  ASSERT_TRUE(doc->save().ok());
+  EXPECT_FALSE(doc->modified());
+  auto again = openOrFail({dir.path("room.pcf")}, quietOptions(dir));
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->annotation().groups().size(), 1u);
+}
+
 TEST(Document, OpensAPlyWithAGlfAndSlfPairAndRefusesHalfAPair) {
   TempDir dir;
   const std::string ply = writeCloud(dir);

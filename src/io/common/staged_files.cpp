@@ -92,6 +92,7 @@ core::Status StagedFileSet::commit() {
       if (std::rename(e.staged.c_str(), e.final.c_str()) != 0) {
         const std::string why = std::strerror(errno);
         m_entries.erase(m_entries.begin(), m_entries.begin() + static_cast<std::ptrdiff_t>(k));
+        if (k == 0) std::remove(record.c_str());  // nothing replaced: the old set stands, nothing to finish
         return core::makeError(core::ErrorCode::IoFailure,
                                "cannot rename " + e.staged + " over it: " + why + " (" + std::to_string(k) +
                                    " files of the set were replaced)",

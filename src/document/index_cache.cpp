@@ -96,6 +96,27 @@ core::Result<std::shared_ptr<const selection::RegionHierarchy>> IndexCache::regi
       });
 }
 
+core::Result<std::shared_ptr<const selection::ScreenIndex>> IndexCache::screenIndex(
+    const selection::Camera& camera, const selection::ViewOptions& options) {
+  const std::lock_guard lock(m_screenMutex);
+  const auto same = [](const selection::Camera& a, const selection::Camera& b) {
+    return a.view == b.view && a.projection == b.projection && a.width == b.width && a.height == b.height;
+  };
+  const selection::ViewOptions& o = m_screen.options;
+  if (m_screen.index && same(m_screen.camera, camera) && o.visibleOnly == options.visibleOnly &&
+      o.pointSizePx == options.pointSizePx && o.depthToleranceM == options.depthToleranceM) {
+    return m_screen.index;
+  }
+  const std::shared_ptr<const spatial::Octree> tree = octree();
+  if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  auto index = std::make_unique<selection::ScreenIndex>();
+  if (auto s = index->build(camera, m_dataset->cloud, *tree, options); !s) return s.error();
+  m_screen = {camera, options, holding(m_dataset, index.release())};
+  const std::lock_guard counting(m_mutex);
+  ++m_builds[IndexKind::ScreenIndex];
+  return m_screen.index;
+}
+
 void IndexCache::prepare() {
   m_workers.push_back(std::async(std::launch::async, [this] {
     (void)kdTree();

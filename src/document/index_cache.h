@@ -24,13 +24,14 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "selection/region_hierarchy.h"
+#include "selection/screen_index.h"
 #include "spatial/kd_tree.h"
 #include "spatial/neighbour_graph.h"
 #include "spatial/octree.h"
 
 namespace pcan::document {
 
-enum class IndexKind { Octree, KdTree, NeighbourGraph, RegionHierarchy };
+enum class IndexKind { Octree, KdTree, NeighbourGraph, RegionHierarchy, ScreenIndex };
 
 class IndexCache {
  public:
@@ -48,6 +49,11 @@ class IndexCache {
       core::ProgressSink* progress = nullptr);
   [[nodiscard]] core::Result<std::shared_ptr<const selection::RegionHierarchy>> regionHierarchy(
       std::size_t map, selection::Similarity similarity, core::ProgressSink* progress = nullptr);
+
+  // The screen index of the current camera (the last one asked for, with its view options):
+  // kept while the camera stays, built again when it moves (the screen tools of one view share it).
+  [[nodiscard]] core::Result<std::shared_ptr<const selection::ScreenIndex>> screenIndex(
+      const selection::Camera& camera, const selection::ViewOptions& options);
 
   // Builds the k-d tree and the octree on a worker now, so that the first tool does not wait.
   void prepare();
@@ -71,6 +77,13 @@ class IndexCache {
   Slot<spatial::NeighbourGraph> m_graph;
   std::map<std::pair<std::size_t, selection::Similarity>, Slot<selection::RegionHierarchy>> m_hierarchies;
   std::map<IndexKind, std::size_t> m_builds;
+  struct CurrentScreen {
+    selection::Camera camera;
+    selection::ViewOptions options;
+    std::shared_ptr<const selection::ScreenIndex> index;
+  };
+  std::mutex m_screenMutex;  // one screen index built at a time
+  CurrentScreen m_screen;
   std::vector<std::future<void>> m_workers;
 };
 

@@ -17,6 +17,7 @@
 #include "document/document.h"
 #include "document/plane_detection_job.h"
 #include "io/dataset_io.h"
+#include "selection/screen_selection.h"
 #include "io/common/staged_files.h"
 #include "io/packet/labelling_files.h"
 #include "support/test_support.h"
@@ -396,6 +397,21 @@ TEST(Document, TheRegionHierarchyIsBuiltOnceForAHundredQueriesFromAnyThread) {
   EXPECT_EQ(built.load(), 100);
   EXPECT_EQ(indexes.builds(IndexKind::RegionHierarchy), 1u);
   EXPECT_FALSE(indexes.regionHierarchy(7, selection::Similarity::Colour).ok()) << "no map 7";
+  // The screen index of the current camera: kept while it stays, built again when it moves, and
+  // the same selection as the one-shot tool.
+  const auto& cloud = doc->dataset().cloud;
+  const selection::Camera camera = selection::Camera::lookingAt({4, 3, 2}, {0, 0, 1}, 60, 320, 240);
+  auto screen = indexes.screenIndex(camera, {});
+  ASSERT_TRUE(screen.ok()) << screen.error().describe();
+  EXPECT_EQ(indexes.screenIndex(camera, {}).value(), screen.value());
+  const auto picked = screen.value()->rectangle(40, 30, 280, 200);
+  auto oneShot = selection::selectRectangle(camera, cloud, *indexes.octree(), 40, 30, 280, 200, {});
+  ASSERT_TRUE(oneShot.ok());
+  EXPECT_EQ(picked.ids, oneShot.value().ids);
+  EXPECT_GT(picked.ids.size(), 100u);
+  const selection::Camera moved = selection::Camera::lookingAt({4, 3.1, 2}, {0, 0, 1}, 60, 320, 240);
+  ASSERT_TRUE(indexes.screenIndex(moved, {}).ok());
+  EXPECT_EQ(indexes.builds(IndexKind::ScreenIndex), 2u);
   // An index outlives the document that built it, and its data with it.
   const std::shared_ptr<const spatial::KdTree> tree = indexes.kdTree();
   ASSERT_TRUE(tree);

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "document/document.h"
+#include "document/dataset_loading.h"
 #include "selection/region_growing.h"
 
 namespace {
@@ -19,7 +20,7 @@ constexpr int kLines = 100;
 document::Document& sampleRoom() {
   static const std::unique_ptr<document::Document> doc = [] {
     document::OpenOptions o;
-    o.load.normals = io::NormalsOnLoad::Skip;  // colour growing needs none
+    o.load.normals = document::NormalsOnLoad::Skip;  // colour growing needs none
     return std::move(document::Document::open({PCAN_SAMPLE_PTX}, o)).value();
   }();
   return *doc;

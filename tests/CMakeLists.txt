@@ -32,7 +32,7 @@ pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io pcan_simulation SO
   spatial/normal_accuracy_test.cpp
   spatial/surface_normal_accuracy_test.cpp
 )
-pcan_add_test(io_tests io LIBS pcan_io TBB::tbb SOURCES
+pcan_add_test(io_tests io LIBS pcan_io pcan_document TBB::tbb SOURCES
   io/atomic_file_test.cpp
   io/text_scan_test.cpp
   io/ply_reader_test.cpp

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/annotated_input.h"
+#include "document/dataset_loading.h"
 #include "cli/commands.h"
 #include "cli/ops_script.h"
 #include "cli/report.h"
@@ -23,8 +24,8 @@ struct AnnotateOptions {
 };
 
 core::Result<std::unique_ptr<document::Document>> openDocument(const std::vector<std::string>& inputs) {
-  io::LoadOptions load;
-  load.normals = io::NormalsOnLoad::WhenMissing;  // the object and normal-growing tools need them
+  document::LoadOptions load;
+  load.normals = document::NormalsOnLoad::WhenMissing;  // the object and normal-growing tools need them
   return openAnnotated(inputs, load);
 }
 
@@ -90,8 +91,8 @@ int runAnnotate(const AnnotateOptions& o) {
 }
 
 int runReplay(const AnnotateOptions& o) {
-  io::LoadOptions load;
-  load.normals = io::NormalsOnLoad::Skip;  // a replay needs no normals
+  document::LoadOptions load;
+  load.normals = document::NormalsOnLoad::Skip;  // a replay needs no normals
   auto opened = openPacket(o.packet, load);
   if (!opened) return reportError(opened.error());
   document::Document& doc = *opened.value();

@@ -8,16 +8,16 @@
 #include <vector>
 
 #include "core/error.h"
+#include "document/dataset_loading.h"
 #include "document/document.h"
-#include "io/dataset_io.h"
 
 namespace pcan::cli {
 
 [[nodiscard]] core::Result<std::unique_ptr<document::Document>> openAnnotated(const std::vector<std::string>& inputs,
-                                                                            const io::LoadOptions& load);
+                                                                            const document::LoadOptions& load);
 // Only a packet, for commands whose point is its saved annotation (labels, segment fit): another
 // input is refused with how to make a packet of it.
 [[nodiscard]] core::Result<std::unique_ptr<document::Document>> openPacket(const std::string& path,
-                                                                         const io::LoadOptions& load);
+                                                                         const document::LoadOptions& load);
 
 }  // namespace pcan::cli

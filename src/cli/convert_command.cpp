@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 
 namespace pcan::cli {
@@ -44,12 +45,12 @@ int runConvert(const ConvertOptions& o) {
     return refused;
   }
   TerminalProgress progress(o.quiet);
-  io::LoadOptions load;
+  document::LoadOptions load;
   load.dropNonFinite = o.dropInvalid;
   load.progress = &progress;
   // A conversion keeps what the file holds unless asked to add normals.
-  load.normals = o.normals ? io::NormalsOnLoad::WhenMissing : io::NormalsOnLoad::Skip;
-  auto dataset = io::loadDataset(o.inputs, load);
+  load.normals = o.normals ? document::NormalsOnLoad::WhenMissing : document::NormalsOnLoad::Skip;
+  auto dataset = document::loadDataset(o.inputs, load);
   if (!dataset) {
     return reportError(dataset.error(), &progress);
   }

@@ -10,6 +10,7 @@
 #include "cli/terminal_progress.h"
 #include "core/dataset_summary.h"
 #include "io/common/json_writer.h"
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 
 namespace pcan::cli {
@@ -75,11 +76,11 @@ int runInfo(const InfoOptions& o) {
   // Consecutive PTX files are one dataset only for convert; info describes each file on its own.
   for (const auto& file : o.files) {
     TerminalProgress progress(o.quiet);
-    io::LoadOptions load;
+    document::LoadOptions load;
     load.dropNonFinite = o.dropInvalid;
     load.progress = &progress;
-    load.normals = io::NormalsOnLoad::Skip;  // report the file as it is
-    auto dataset = io::loadDataset({file}, load);
+    load.normals = document::NormalsOnLoad::Skip;  // report the file as it is
+    auto dataset = document::loadDataset({file}, load);
     progress.finish();
     if (!dataset) {
       status = reportError(dataset.error());

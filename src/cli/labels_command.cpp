@@ -7,6 +7,7 @@
 #include <string>
 
 #include "annotation/export_plan.h"
+#include "document/dataset_loading.h"
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "io/annotation/label_exports.h"
@@ -22,8 +23,8 @@ struct LabelsOptions {
 };
 
 core::Result<std::unique_ptr<document::Document>> openSaved(const LabelsOptions& o) {
-  io::LoadOptions load;
-  load.normals = io::NormalsOnLoad::Skip;  // exported as the packet holds it
+  document::LoadOptions load;
+  load.normals = document::NormalsOnLoad::Skip;  // exported as the packet holds it
   auto s = openPacket(o.packet, load);
   if (s && s.value()->recoverable() > 0) {
     std::fprintf(stderr, "pcannotate: note: %s holds %zu unsaved operations, not in this export (annotate --recover)\n",

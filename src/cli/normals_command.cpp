@@ -11,6 +11,7 @@
 #include "cli/number_lists.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 #include "spatial/normal_estimation.h"
 
@@ -32,8 +33,8 @@ struct NormalsCommandOptions {
 
 int runNormals(const NormalsCommandOptions& o) {
   if (int refused = refuseBadOutput(o.output, o.inputs, {"PLY", "ply"})) return refused;
-  io::LoadOptions load;
-  load.normals = o.recompute ? io::NormalsOnLoad::Recompute : io::NormalsOnLoad::WhenMissing;
+  document::LoadOptions load;
+  load.normals = o.recompute ? document::NormalsOnLoad::Recompute : document::NormalsOnLoad::WhenMissing;
   spatial::NormalOptions& normals = load.normalOptions;
   normals.neighbourCount = o.k;
   if (o.radius > 0) normals.radius = o.radius;
@@ -48,7 +49,7 @@ int runNormals(const NormalsCommandOptions& o) {
   }
   TerminalProgress progress(o.quiet);
   load.progress = &progress;
-  auto dataset = io::loadDataset(o.inputs, load);
+  auto dataset = document::loadDataset(o.inputs, load);
   if (!dataset) {
     return reportError(dataset.error(), &progress);
   }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "cli/annotated_input.h"
+#include "document/dataset_loading.h"
 #include "cli/commands.h"
 #include "cli/number_checks.h"
 #include "cli/report.h"
@@ -50,8 +51,8 @@ int runRender(const RenderOptions& o) {
     return 2;
   }
   if (int refused = refuseBadOutput(o.output, {o.input}, {"PNG", "png"})) return refused;
-  io::LoadOptions load;
-  load.normals = io::NormalsOnLoad::WhenMissing;  // for the shading
+  document::LoadOptions load;
+  load.normals = document::NormalsOnLoad::WhenMissing;  // for the shading
   auto input = openAnnotated({o.input}, load);
   if (!input) return reportError(input.error());
   const core::Dataset& dataset = input.value()->dataset();

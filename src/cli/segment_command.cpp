@@ -20,6 +20,7 @@
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "io/common/json_writer.h"
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
@@ -42,10 +43,10 @@ struct SegmentOptions {
 };
 
 // Both commands need normals (estimated when the input has none), with progress on stderr.
-io::LoadOptions loadWithNormals(TerminalProgress& progress) {
-  io::LoadOptions load;
+document::LoadOptions loadWithNormals(TerminalProgress& progress) {
+  document::LoadOptions load;
   load.progress = &progress;
-  load.normals = io::NormalsOnLoad::WhenMissing;
+  load.normals = document::NormalsOnLoad::WhenMissing;
   return load;
 }
 

@@ -12,6 +12,7 @@
 #include "cli/report.h"
 #include "cli/select_tools.h"
 #include "cli/terminal_progress.h"
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 
 namespace pcan::cli {
@@ -43,22 +44,22 @@ void print(const SelectOptions& o, const ToolSelection& s, const core::Panoramic
   std::fputs(out.c_str(), stdout);
 }
 
-core::Result<core::Dataset> load(const SelectOptions& o, io::NormalsOnLoad normals) {
+core::Result<core::Dataset> load(const SelectOptions& o, document::NormalsOnLoad normals) {
   TerminalProgress progress(o.quiet);
-  io::LoadOptions load;
+  document::LoadOptions load;
   load.normals = normals;
   load.progress = &progress;
-  auto d = io::loadDataset(o.inputs, load);
+  auto d = document::loadDataset(o.inputs, load);
   progress.finish();
   return d;
 }
 
 int run(const SelectOptions& o, const std::string& tool) {
   const bool normals = toolNeedsNormals(tool, o);
-  auto d = load(o, normals ? io::NormalsOnLoad::WhenMissing : io::NormalsOnLoad::Skip);
+  auto d = load(o, normals ? document::NormalsOnLoad::WhenMissing : document::NormalsOnLoad::Skip);
   if (!d) return reportError(d.error());
   if (tool == "object" && o.objectMode == "smooth" && d.value().cloud.curvature.size() != d.value().cloud.pointCount()) {
-    d = load(o, io::NormalsOnLoad::Recompute);  // the file's normals came without curvature
+    d = load(o, document::NormalsOnLoad::Recompute);  // the file's normals came without curvature
     if (!d) return reportError(d.error());
   }
   const auto dataset = std::make_shared<const core::Dataset>(std::move(d).value());

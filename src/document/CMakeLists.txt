@@ -1,6 +1,7 @@
 add_library(pcan_document
   document.cpp
   document_paths.cpp
+  dataset_loading.cpp
   index_cache.cpp
   plane_detection_job.cpp
   temporary_selection.cpp

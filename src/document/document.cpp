@@ -74,7 +74,7 @@ core::Result<std::unique_ptr<Document>> Document::open(const std::vector<std::st
       if (auto f = io::StagedFileSet::finishCommit(packet->pcf); !f) return f.error();
     }
     const std::vector<std::string> loaded = packet ? std::vector<std::string>{packet->pcf} : inputs;
-    auto d = io::loadDataset(loaded, options.load);
+    auto d = loadDataset(loaded, options.load);
     if (!d) return d.error();
     auto dataset = std::make_shared<const core::Dataset>(std::move(d).value());
     const std::size_t points = dataset->cloud.pointCount();

@@ -30,16 +30,16 @@
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/listener_list.h"
+#include "document/dataset_loading.h"
 #include "document/document_paths.h"
 #include "document/index_cache.h"
 #include "document/temporary_selection.h"
 #include "io/annotation/journal.h"
-#include "io/dataset_io.h"
 
 namespace pcan::document {
 
 struct OpenOptions {
-  io::LoadOptions load;       // progress and cancel; normals when missing by default
+  LoadOptions load;       // progress and cancel; normals when missing by default
   std::string glf, slf;       // an annotation to load onto an input that is not a packet (both or neither)
   std::string stateFolder;    // journals of inputs in folders we cannot write; empty: defaultStateFolder()
   JournalPlace journalPlace = JournalPlace::BesideWhenWritable;  // for inputs that are not a packet

@@ -1,6 +1,7 @@
 #pragma once
-// One entry point for loading and saving whole datasets, by file extension or explicit format: what
-// pcannotate and the GUI both call. Unknown formats get an error listing the known ones.
+// One entry point for reading and saving whole datasets, by file extension or explicit format.
+// Unknown formats get an error listing the known ones. Reading only: the pipeline that makes a
+// dataset ready to annotate (normals where missing) is document/dataset_loading.h.
 
 #include <optional>
 #include <string>
@@ -9,7 +10,6 @@
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/progress.h"
-#include "spatial/normal_estimation.h"
 
 namespace pcan::io {
 
@@ -21,28 +21,14 @@ enum class FileFormat { Ply, Ptx, Pcf };
 [[nodiscard]] core::Result<FileFormat> formatFromName(const std::string& name);
 [[nodiscard]] const char* formatName(FileFormat format);
 
-// Normals on load (issue 3): every dataset can be annotated, so a cloud without normals gets them.
-enum class NormalsOnLoad {
-  Skip,         // leave the file's attributes as they are (inspection, conversion without --normals)
-  WhenMissing,  // estimate them when the file has none; keep a file's own normals
-  Recompute,    // estimate them even when the file has some
-};
-
-struct LoadOptions {
+struct ReadOptions {
   bool dropNonFinite = false;
   core::ProgressSink* progress = nullptr;
-  NormalsOnLoad normals = NormalsOnLoad::WhenMissing;
-  spatial::NormalOptions normalOptions;           // its progress sink is ignored: `progress` above is used
-  spatial::NormalReport* normalReport = nullptr;  // filled when normals were estimated
 };
 
-// Several PTX files load into one dataset (one map per scan); PLY and PCF take one path each.
-// Estimated normals are noted in dataset.notes ("estimated normals: ...").
-[[nodiscard]] core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths,
-                                                      const LoadOptions& options = {});
-
-// The normals step of loadDataset on its own, for a dataset already in memory.
-[[nodiscard]] core::Status estimateNormalsOnLoad(core::Dataset& dataset, const LoadOptions& options);
+// Several PTX files read into one dataset (one map per scan); PLY and PCF take one path each.
+[[nodiscard]] core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths,
+                                                      const ReadOptions& options = {});
 
 struct SaveOptions {
   std::optional<FileFormat> format;  // from the extension when empty

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "annotation/export_plan.h"
+#include "document/dataset_loading.h"
 #include "annotation/fingerprint.h"
 #include "io/annotation/label_exports.h"
 #include "io/common/json_value.h"
@@ -130,8 +131,8 @@ TEST(AnnotationFiles, RoundTripExactlyAndMismatchedFilesAreRefused) {
   core::Dataset small;
   for (int i = 0; i < 10; ++i) small.cloud.positions.push_back({static_cast<float>(i), 1, 2});
   ASSERT_TRUE(io::writePacket(dir.path("small.pcf"), small).ok());
-  io::LoadOptions load;
-  load.normals = io::NormalsOnLoad::Skip;
+  document::LoadOptions load;
+  load.normals = document::NormalsOnLoad::Skip;
   document::OpenOptions options;
   options.load = load;
   auto s = document::Document::open({dir.path("small.pcf")}, options);

@@ -296,9 +296,7 @@ TEST(Pcannotate, SelectObjectByClusterAndBySmoothSurface) {
 // On the bundled sample scan (so a clone without the corpus runs it too).
 TEST(Pcannotate, SelectBoxAndSphereMatchBruteForce) {
   const std::string file = PCAN_SAMPLE_PTX;
-  io::LoadOptions asIs;
-  asIs.normals = io::NormalsOnLoad::Skip;
-  auto d = io::loadDataset({file}, asIs);
+  auto d = io::readDataset({file});
   ASSERT_TRUE(d.ok());
   const auto& c = d.value().cloud;
   const auto [lo, hi] = c.localBounds();

@@ -16,6 +16,7 @@
 #include "annotation/fingerprint.h"
 #include "document/document.h"
 #include "document/plane_detection_job.h"
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 #include "selection/screen_selection.h"
 #include "io/common/staged_files.h"
@@ -41,7 +42,7 @@ std::string writeCloud(const TempDir& dir, const std::string& name = "scan.ply")
 OpenOptions quietOptions(const TempDir& dir) {
   OpenOptions o;
   o.stateFolder = dir.path("state");
-  o.load.normals = io::NormalsOnLoad::Skip;
+  o.load.normals = document::NormalsOnLoad::Skip;
   return o;
 }
 
@@ -428,7 +429,7 @@ TEST(Document, TheRegionHierarchyIsBuiltOnceForAHundredQueriesFromAnyThread) {
 TEST(Document, APlaneDetectionRunsWhileEditsAreAppliedAndComesBackAsOneStep) {
   TempDir dir;
   OpenOptions o = quietOptions(dir);
-  o.load.normals = io::NormalsOnLoad::WhenMissing;  // detection needs them
+  o.load.normals = document::NormalsOnLoad::WhenMissing;  // detection needs them
   auto doc = openOrFail({PCAN_SAMPLE_PTX}, o);
   ASSERT_TRUE(doc);
   doc->indexes().prepare();  // index builds on a worker as well

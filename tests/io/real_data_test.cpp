@@ -5,12 +5,17 @@
 
 #include <cstring>
 
+#include "document/dataset_loading.h"
 #include "io/dataset_io.h"
 #include "io/ply/ply_reader.h"
 #include "support/test_support.h"
 
 namespace pcan::io {
 namespace {
+
+using document::loadDataset;
+using document::LoadOptions;
+using document::NormalsOnLoad;
 
 struct RealFile {
   const char* path;

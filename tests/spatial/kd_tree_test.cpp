@@ -89,7 +89,7 @@ TEST(KdTree, MatchesBruteForceOnARealScan) {
 // The same on the scan that ships with the repository, so a clone without the corpus still checks
 // a real scan's structure: two panoramas of a furnished room.
 TEST(KdTree, MatchesBruteForceOnTheBundledSampleScan) {
-  auto d = io::loadDataset({PCAN_SAMPLE_PTX});
+  auto d = io::readDataset({PCAN_SAMPLE_PTX});
   ASSERT_TRUE(d.ok()) << d.error().describe();
   checkAgainstBruteForce(d.value().cloud, 7, 0.1f);
 }

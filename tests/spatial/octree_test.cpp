@@ -400,7 +400,7 @@ TEST(Octree, MatchesBruteForceOnARealScan) {
 // The same on the scan that ships with the repository, so a clone without the corpus still checks
 // a real scan's structure.
 TEST(Octree, MatchesBruteForceOnTheBundledSampleScan) {
-  auto d = io::loadDataset({PCAN_SAMPLE_PTX});
+  auto d = io::readDataset({PCAN_SAMPLE_PTX});
   ASSERT_TRUE(d.ok()) << d.error().describe();
   const core::PointCloud& cloud = d.value().cloud;
   const Octree tree(cloud);

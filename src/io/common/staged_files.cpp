@@ -70,40 +70,39 @@ std::string StagedFileSet::stage(const std::string& finalPath) {
 }
 
 core::Status StagedFileSet::commit() {
-  std::set<std::string> folders;
   if (m_entries.empty()) return {};
   const std::string record = commitRecordOf(m_recordKey.empty() ? m_entries.front().final : m_recordKey);
   const std::string recordFolder = folderOf(record);
+  // An interrupt waits from the record's first byte to its removal: the set changes all or, before
+  // an interrupt, none, and leaves no record behind.
+  const InterruptHold held;
   if (m_entries.size() > 1) {  // one rename is atomic by itself
     auto w = AtomicFileWriter::create(record);
     if (!w) return w.error();
     for (const Entry& e : m_entries) {
-      if (auto s = w.value().write(relativeTo(recordFolder, e.staged) + "\t" + relativeTo(recordFolder, e.final) + "\n"); !s) {
-        return s;
-      }
+      const std::string line = relativeTo(recordFolder, e.staged) + "\t" + relativeTo(recordFolder, e.final) + "\n";
+      if (auto s = w.value().write(line); !s) return s;
     }
     if (auto s = w.value().commit(); !s) return s;
   }
   if (g_renameObserver) g_renameObserver(0);
-  {
-    const InterruptHold held;  // the renames happen all or, before an interrupt, none
-    for (std::size_t k = 0; k < m_entries.size(); ++k) {
-      const Entry e = m_entries[k];
-      if (std::rename(e.staged.c_str(), e.final.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        m_entries.erase(m_entries.begin(), m_entries.begin() + static_cast<std::ptrdiff_t>(k));
-        if (k == 0) std::remove(record.c_str());  // nothing replaced: the old set stands, nothing to finish
-        return core::makeError(core::ErrorCode::IoFailure,
-                               "cannot rename " + e.staged + " over it: " + why + " (" + std::to_string(k) +
-                                   " files of the set were replaced)",
-                               e.final);
-      }
-      forgetTemporary(e.token);
-      folders.insert(folderOf(e.final));
-      if (g_renameObserver) g_renameObserver(k + 1);
+  std::set<std::string> folders;
+  for (std::size_t k = 0; k < m_entries.size(); ++k) {
+    const Entry e = m_entries[k];
+    if (std::rename(e.staged.c_str(), e.final.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      m_entries.erase(m_entries.begin(), m_entries.begin() + static_cast<std::ptrdiff_t>(k));
+      if (k == 0) std::remove(record.c_str());  // nothing replaced: the old set stands, nothing to finish
+      return core::makeError(core::ErrorCode::IoFailure,
+                             "cannot rename " + e.staged + " over it: " + why + " (" + std::to_string(k) +
+                                 " files of the set were replaced)",
+                             e.final);
     }
-    m_entries.clear();
+    forgetTemporary(e.token);
+    folders.insert(folderOf(e.final));
+    if (g_renameObserver) g_renameObserver(k + 1);
   }
+  m_entries.clear();
   for (const std::string& f : folders) syncFolder(f);  // make the renames durable
   std::remove(record.c_str());  // the set is whole: nothing left to finish
   syncFolder(recordFolder);

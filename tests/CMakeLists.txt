@@ -65,7 +65,7 @@ pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_docu
   annotation/export_test.cpp
   annotation/journal_test.cpp
 )
-pcan_add_test(document_tests document LIBS pcan_document SOURCES
+pcan_add_test(document_tests document LIBS pcan_document TBB::tbb SOURCES
   document/document_test.cpp
 )
 pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simulation SOURCES

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <oneapi/tbb/global_control.h>
+
 #include <csignal>
 #include <filesystem>
 #include <atomic>
@@ -27,6 +29,24 @@ namespace pcan::document {
 namespace {
 
 namespace fs = std::filesystem;
+
+#if defined(__SANITIZE_THREAD__)
+// libtbb is not built with ThreadSanitizer, so the hand-over of a parallel loop's pieces to its
+// workers is invisible to it and every loop reads as a race. Under TSan the loops run on the
+// calling thread; the threads under test (the document's workers, index builds, a detection
+// beside edits) are our own std::thread and std::async, which it sees whole.
+class OneTbbThread : public testing::Environment {
+ public:
+  void SetUp() override {
+    m_control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
+  }
+  void TearDown() override { m_control.reset(); }
+
+ private:
+  std::unique_ptr<tbb::global_control> m_control;
+};
+const testing::Environment* const kOneTbbThread = testing::AddGlobalTestEnvironment(new OneTbbThread);
+#endif
 using pcan::test::idRange;
 using pcan::test::TempDir;
 
@@ -269,7 +289,9 @@ TEST_P(SaveCrash, IsFinishedOnTheNextOpen) {
     EXPECT_EQ(entry.path().string().find(".commit"), std::string::npos) << entry.path();
     EXPECT_EQ(entry.path().string().find(".staged."), std::string::npos) << entry.path();
   }
-  if (!crashed) EXPECT_GT(crashAt, saveAs ? 5u : 3u) << "every crash point of the save was reached";
+  if (!crashed) {
+    EXPECT_GT(crashAt, saveAs ? 5u : 3u) << "every crash point of the save was reached";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRename, SaveCrash,
@@ -462,7 +484,9 @@ TEST(Document, APlaneDetectionRunsWhileEditsAreAppliedAndComesBackAsOneStep) {
   cancelled.cancel();
   const std::uint64_t before = annotation::fingerprint(a);
   auto none = cancelled.apply(*doc);
-  if (!none.ok()) EXPECT_EQ(annotation::fingerprint(a), before);
+  if (!none.ok()) {
+    EXPECT_EQ(annotation::fingerprint(a), before);
+  }
 }
 
 }  // namespace

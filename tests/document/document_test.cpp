@@ -10,6 +10,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <atomic>
 #include <tuple>
 #include <thread>
@@ -487,6 +488,53 @@ TEST(Document, APlaneDetectionRunsWhileEditsAreAppliedAndComesBackAsOneStep) {
   if (!none.ok()) {
     EXPECT_EQ(annotation::fingerprint(a), before);
   }
+}
+
+
+// Defect 6: exceptions escaped through Result APIs. Memory that runs out (an address-space limit
+// in a child process) while an index is built, a plane detection runs or a packet is saved ends as
+// an error naming the operation, never as an exception through the caller or a crash.
+TEST(Document, RunningOutOfMemoryIsAnErrorNotACrash) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizers reserve more address space than the limit this test sets";
+#else
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto d = Document::open({ply}, quietOptions(dir));
+    if (!d) ::_exit(3);
+    Document& doc = *d.value();
+    rlimit limit{};
+    ::getrlimit(RLIMIT_AS, &limit);
+    std::ifstream status("/proc/self/statm");
+    std::size_t pages = 0;
+    status >> pages;
+    limit.rlim_cur = pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) + (64u << 10);  // 64 KiB to spare
+    if (::setrlimit(RLIMIT_AS, &limit) != 0) ::_exit(4);
+    // 16 neighbours of 2 000 points (128 KiB) do not fit in 64 KiB; a graph of a cloud 100 times larger would not,
+    // so the selection grows first: one big allocation that fails.
+    std::vector<std::uint32_t>* big = nullptr;
+    try {
+      big = new std::vector<std::uint32_t>(std::size_t{1} << 28);
+    } catch (const std::bad_alloc&) {
+    }
+    if (big) ::_exit(5);  // the limit did not hold: nothing to test
+    auto graph = doc.indexes().neighbourGraph();
+    auto saved = doc.saveAs(dir.path("room.pcf"));
+    // The graph cannot fit; the save may or may not: an error either way, never a throw.
+    const bool named = !graph.ok() && graph.error().message.find("out of memory") != std::string::npos &&
+                       (saved.ok() || saved.error().message.find("saving: out of memory") != std::string::npos);
+    std::fprintf(stderr, "graph: %s; save: %s\n", graph.ok() ? "built" : graph.error().describe().c_str(),
+                 saved.ok() ? "saved" : saved.error().describe().c_str());
+    ::_exit(named ? 0 : 6);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+#endif
 }
 
 }  // namespace

@@ -61,19 +61,23 @@ std::shared_ptr<const spatial::Octree> IndexCache::octree() {
   return r ? r.value() : nullptr;
 }
 
-std::shared_ptr<const spatial::KdTree> IndexCache::kdTree() {
-  auto r = get<spatial::KdTree>(m_kdTree, IndexKind::KdTree, [&]() -> core::Result<std::shared_ptr<const spatial::KdTree>> {
+core::Result<std::shared_ptr<const spatial::KdTree>> IndexCache::kdTreeOrError() {
+  return get<spatial::KdTree>(m_kdTree, IndexKind::KdTree, [&]() -> core::Result<std::shared_ptr<const spatial::KdTree>> {
     return holding(m_dataset, new spatial::KdTree(m_dataset->cloud));
   });
+}
+
+std::shared_ptr<const spatial::KdTree> IndexCache::kdTree() {
+  auto r = kdTreeOrError();
   return r ? r.value() : nullptr;
 }
 
 core::Result<std::shared_ptr<const spatial::NeighbourGraph>> IndexCache::neighbourGraph(core::ProgressSink* progress) {
   return get<spatial::NeighbourGraph>(
       m_graph, IndexKind::NeighbourGraph, [&]() -> core::Result<std::shared_ptr<const spatial::NeighbourGraph>> {
-        const std::shared_ptr<const spatial::KdTree> tree = kdTree();
-        if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the k-d tree could not be built");
-        auto graph = std::make_unique<spatial::NeighbourGraph>(*tree, 16, progress);
+        auto tree = kdTreeOrError();
+        if (!tree) return tree.error();
+        auto graph = std::make_unique<spatial::NeighbourGraph>(*tree.value(), 16, progress);
         if (graph->empty() && m_dataset->cloud.pointCount() > 0) {
           return core::makeError(core::ErrorCode::Cancelled, "building the neighbour graph was cancelled");
         }

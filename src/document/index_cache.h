@@ -43,7 +43,8 @@ class IndexCache {
   [[nodiscard]] const core::Dataset& dataset() const { return *m_dataset; }
 
   [[nodiscard]] std::shared_ptr<const spatial::Octree> octree();
-  [[nodiscard]] std::shared_ptr<const spatial::KdTree> kdTree();
+  [[nodiscard]] std::shared_ptr<const spatial::KdTree> kdTree();  // null when it could not be built
+  [[nodiscard]] core::Result<std::shared_ptr<const spatial::KdTree>> kdTreeOrError();
   // Every point's 16 nearest (spatial/neighbour_graph.h); cancelled through `progress`.
   [[nodiscard]] core::Result<std::shared_ptr<const spatial::NeighbourGraph>> neighbourGraph(
       core::ProgressSink* progress = nullptr);

@@ -511,16 +511,18 @@ TEST(Document, RunningOutOfMemoryIsAnErrorNotACrash) {
     std::ifstream status("/proc/self/statm");
     std::size_t pages = 0;
     status >> pages;
-    limit.rlim_cur = pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) + (64u << 10);  // 64 KiB to spare
+    limit.rlim_cur = pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) + (8u << 20);  // the hoard's index
+    // Whatever the heap still holds free (earlier tests gave memory back) is taken too, in 4 KiB
+    // pieces, and 16 KiB of it given back: room for small things, not for the 128 KiB of 16
+    // neighbours of 2 000 points.
+    std::vector<std::unique_ptr<char[]>> hoard;
+    hoard.reserve(1u << 20);
     if (::setrlimit(RLIMIT_AS, &limit) != 0) ::_exit(4);
-    // 16 neighbours of 2 000 points (128 KiB) do not fit in 64 KiB; a graph of a cloud 100 times larger would not,
-    // so the selection grows first: one big allocation that fails.
-    std::vector<std::uint32_t>* big = nullptr;
     try {
-      big = new std::vector<std::uint32_t>(std::size_t{1} << 28);
+      while (hoard.size() < hoard.capacity()) hoard.push_back(std::make_unique<char[]>(4096));
     } catch (const std::bad_alloc&) {
     }
-    if (big) ::_exit(5);  // the limit did not hold: nothing to test
+    for (int k = 0; k < 4 && !hoard.empty(); ++k) hoard.pop_back();
     auto graph = doc.indexes().neighbourGraph();
     auto saved = doc.saveAs(dir.path("room.pcf"));
     // The graph cannot fit; the save may or may not: an error either way, never a throw.

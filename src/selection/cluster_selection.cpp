@@ -58,16 +58,41 @@ Eigen::Vector3f normalOf(const core::PointCloud& cloud, std::uint32_t i) {
 // standing on it (dominant_planes.h: somethingStandsOn). A ring 2.5 cm thick lying on a table top
 // shows its flank 0 to 2 cm above the top, normals bent to the top's at its foot, and a click
 // there took the table when only clicks beyond 2 cm counted.
+//
+// A plane through the click (within the plane distance) is one the object stands on only where
+// nothing around the click goes through it: fewer than kThroughPoints of the points within the
+// tolerance lie more than half the plane distance behind it. An object's own face is such a plane
+// too (RANSAC finds a chair's back, 44 x 50 cm, among the planes within 1.5 m), and a click at
+// the face's edge has neighbours on the next face "standing on" it; set aside, it took a chair's
+// back and left 40 % of the chair (room 7, chair 2). Behind a table top no scanner sees anything.
+constexpr std::size_t kThroughPoints = 3;
+
+bool somethingGoesThrough(const LocalPlane& p, const core::PointCloud& cloud, std::span<const spatial::Neighbour> near,
+                          float depth) {
+  std::size_t behind = 0;
+  for (const spatial::Neighbour& n : near) {
+    behind += p.distance(cloud.positions[n.id]) < -depth;
+    if (behind >= kThroughPoints) return true;
+  }
+  return false;
+}
+
 std::vector<LocalPlane> supportingPlanes(const std::vector<LocalPlane>& others, const core::PointCloud& cloud,
-                                         std::span<const std::uint32_t> clicked, const ClusterGrowth& o) {
+                                         const spatial::KdTree& tree, std::span<const std::uint32_t> clicked,
+                                         const ClusterGrowth& o) {
   std::vector<LocalPlane> supports;
   const float distance = o.planeSearch.distanceM;
+  std::vector<spatial::Neighbour> near;
   for (const LocalPlane& p : others) {
     const float height = p.distance(cloud.positions[clicked.front()]);
     if (height > o.supportHeightM) continue;
-    if (height > distance || (height > -distance && somethingStandsOn(p, cloud, clicked, distance))) {
+    if (height > distance) {
       supports.push_back(p);
+      continue;
     }
+    if (height <= -distance || !somethingStandsOn(p, cloud, clicked, distance)) continue;
+    if (near.empty()) tree.radius(at(cloud, clicked.front()), static_cast<float>(o.toleranceM), near, false);
+    if (!somethingGoesThrough(p, cloud, near, 0.5f * distance)) supports.push_back(p);
   }
   return supports;
 }
@@ -92,7 +117,7 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
   };
   PlanesAround found = planesAround(seed);
   std::vector<LocalPlane> planes = found.bounding;
-  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud, clicked, o);
+  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud, tree, clicked, o);
   // Where the growth leaves the searched ball (a column up to the ceiling 2.8 m above its foot),
   // the planes there are searched too and the growth starts over: else it runs over a ceiling
   // it touches out of the first search's sight.

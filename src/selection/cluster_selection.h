@@ -14,7 +14,7 @@
 // normals bent to it). A large plane with points on both sides (a table top) is set aside, where
 // points' normals agree with it, when the object stands on it: the click on the side it faces
 // within supportHeightM, and off it by more than the plane distance or beside a point standing
-// on it.
+// on it with nothing around the click going through it (an object's own face is no support).
 //
 // Cost: every grown point asks for the points within toleranceM (maxGapM where sparse), so the
 // gaps are bounded: toleranceM at most kMaxToleranceM, maxGapM at most kMaxGapM.

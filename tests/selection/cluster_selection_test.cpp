@@ -267,5 +267,28 @@ TEST(ClusterSelection, RefusesBadInput) {
   EXPECT_NE(r.error().message.find("normals"), std::string::npos);
 }
 
+// Issue 12: RANSAC over the 1.5 m around a click finds a chair's back face among its planes; a
+// click at the face's edge had neighbours on the next face "standing on" it, the face was set aside
+// as the chair's support and the click took 30-40 % of the chair (6 of the clicks below did).
+TEST(ClusterSelection, EveryThirdPointOfAChairTakesTheChair) {
+  const test::SimulatedRoom r(3, 500, 1000, true, 1);
+  const core::PointCloud& cloud = r.dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  std::vector<std::uint32_t> truth;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    if (r.objectOfPoint[i] == "chair 2") truth.push_back(i);
+  }
+  ASSERT_GE(truth.size(), 900u);
+  for (std::size_t k = 0; k < truth.size(); k += 3) {
+    auto selected = selectCluster(cloud, tree, truth[k]);
+    ASSERT_TRUE(selected.ok());
+    std::size_t hits = 0;
+    for (std::uint32_t i : selected.value().ids) hits += r.objectOfPoint[i] == "chair 2";
+    EXPECT_GE(static_cast<double>(hits) / static_cast<double>(truth.size()), 0.9) << "click " << truth[k];
+    EXPECT_LT(1.0 - static_cast<double>(hits) / static_cast<double>(selected.value().ids.size()), 0.02)
+        << "click " << truth[k];
+  }
+}
+
 }  // namespace
 }  // namespace pcan::selection

@@ -109,11 +109,16 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
     if (n.id != seed) clicked.push_back(n.id);
   }
   std::vector<spatial::Neighbour> ball;
+  const auto idsOf = [](const std::vector<spatial::Neighbour>& near) {
+    std::vector<std::uint32_t> ids(near.size());
+    std::transform(near.begin(), near.end(), ids.begin(), [](const spatial::Neighbour& n) { return n.id; });
+    return ids;
+  };
+  std::vector<std::uint32_t> reached;  // the growth's first step: forEachNeighbour(seed)
+  forEachNeighbour(seed, [&](std::uint32_t v) { reached.push_back(v); });
   const auto planesAround = [&](std::uint32_t centre) {
     tree.radius(at(cloud, centre), static_cast<float>(o.planeSearchRadiusM), ball, false);
-    std::vector<std::uint32_t> around(ball.size());
-    std::transform(ball.begin(), ball.end(), around.begin(), [](const spatial::Neighbour& n) { return n.id; });
-    return dominantPlanes(cloud, around, clicked, o.planeSearch);
+    return dominantPlanes(cloud, idsOf(ball), clicked, reached, o.planeSearch);
   };
   PlanesAround found = planesAround(seed);
   std::vector<LocalPlane> planes = found.bounding;

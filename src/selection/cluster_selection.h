@@ -11,7 +11,9 @@
 // The plane the clicked point lies on (its normal along the plane's) is never set aside, unless
 // one of the click's 8 nearest points stands on it (dominant_planes.h: where a cabinet meets the
 // floor or a ring a table top, the object's lowest points lie within the noise of the plane with
-// normals bent to it). A large plane with points on both sides (a table top) is set aside, where
+// normals bent to it), or, where it bounds the space (a floor, a wall: kept, it floods the room),
+// unless a point the growth's first step reaches stands on it (a click at a chair leg's foot,
+// its 8 nearest all floor, the leg's next row 2.1 cm up). A large plane with points on both sides (a table top) is set aside, where
 // points' normals agree with it, when the object stands on it: the click on the side it faces
 // within supportHeightM, and off it by more than the plane distance or beside a point standing
 // on it with nothing around the click going through it (an object's own face is no support).

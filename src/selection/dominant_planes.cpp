@@ -63,7 +63,8 @@ bool boundsTheSpace(const LocalPlane& plane, const core::PointCloud& cloud, std:
 }  // namespace
 
 PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
-                            std::span<const std::uint32_t> clicked, const PlaneSearch& o) {
+                            std::span<const std::uint32_t> clicked, std::span<const std::uint32_t> reached,
+                            const PlaneSearch& o) {
   PlanesAround found;
   std::vector<LocalPlane>& planes = found.bounding;
   if (!cloud.hasNormals() || neighbourhood.size() < 3 || o.maxPlanes <= 0) return found;
@@ -101,8 +102,14 @@ PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::
     std::erase_if(left, [&](std::uint32_t i) { return agrees(fitted, cloud, i, o.distanceM); });
     // The clicked surface stays: the click's neighbours on it, their normals along it (a ring 2 cm
     // from a wall, clicked on its rim, is not on the wall). Planes with points on both sides stay too.
-    if (onThePlane(fitted, cloud, clicked, o.distanceM)) continue;
-    if (!boundsTheSpace(fitted, cloud, sample, o.distanceM, o.maxOtherSide)) {
+    // A floor or a wall kept floods the room: it stays only with nothing standing on it within
+    // the growth's first step (dominantPlanes in the header).
+    const bool bounds = boundsTheSpace(fitted, cloud, sample, o.distanceM, o.maxOtherSide);
+    if (onThePlane(fitted, cloud, clicked, o.distanceM) &&
+        !(bounds && somethingStandsOn(fitted, cloud, reached, o.distanceM))) {
+      continue;
+    }
+    if (!bounds) {
       found.others.push_back(fitted);
       continue;
     }

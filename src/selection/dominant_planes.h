@@ -48,9 +48,14 @@ struct PlanesAround {
 };
 
 // `neighbourhood`: ids of points of `cloud` (which has normals); `clicked`: the clicked point,
-// then its nearest points.
+// then its nearest points; `reached`: the points the growth's first step reaches from the click
+// (within its tolerance). A dominant plane through the click is not the clicked surface where one
+// of those stands on it: the click lies at the foot of an object (a chair's leg scanned from the
+// floor up at 2 cm a row has its lowest point on the floor, its 8 nearest all floor, the next
+// point up the leg 2.1 cm away), and kept, the floor took the room.
 [[nodiscard]] PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::uint32_t> neighbourhood,
-                                          std::span<const std::uint32_t> clicked, const PlaneSearch& options);
+                                          std::span<const std::uint32_t> clicked,
+                                          std::span<const std::uint32_t> reached, const PlaneSearch& options);
 
 // Whether one of the points `around` stands on the plane: on the side it faces, more than a
 // quarter of distanceM off it (above the noise), its normal more than 20 degrees from the plane's.

@@ -176,7 +176,7 @@ std::vector<std::uint32_t> pieceOf(const core::PointCloud& cloud, const std::vec
 // room (the wall was kept as the clicked surface, the click being within 2 cm of it), the ring on
 // the table took the table, and later still did where the click lay on its lower flank, under
 // 2 cm above the top; a click at the column's foot or head kept the floor or the ceiling and
-// flooded the room the same way.
+// flooded the room the same way, and so did a click on a chair's leg at the floor.
 void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
   const test::SimulatedRoom r(3, 500, 1000, true, roomSeed);
   const core::PointCloud& cloud = r.dataset.cloud;
@@ -211,6 +211,14 @@ void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
     if (object == "column 1") {  // near its foot and its head, 5 cm from the floor and the ceiling
       clicks.push_back(nearestTo(0.05));
       clicks.push_back(nearestTo(2.75));
+    }
+    // And every point of a chair within 1 cm of the floor, at the foot of a leg: its nearest
+    // points are the floor's, the leg's next row 2.1 cm up (room 7's chair 1 click 1319415 and
+    // room 3's chair 1 click 681372 took the room, the floor kept as the clicked surface).
+    if (object.starts_with("chair")) {
+      for (std::uint32_t i : truth) {
+        if (at(i).z() + cloud.origin.z() < 0.01) clicks.push_back(i);
+      }
     }
     for (std::uint32_t click : clicks) {
       auto selected = selectCluster(cloud, tree, click);

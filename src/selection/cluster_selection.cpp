@@ -77,15 +77,32 @@ bool somethingGoesThrough(const LocalPlane& p, const core::PointCloud& cloud, st
   return false;
 }
 
+// Whether most of the plane's points among `around` (within distanceM, normals along its own)
+// face the side its normal does: normals point to the scanners that saw them, so an object on
+// that side stands where the scanners looked from. A chair back's rear face is seen from behind:
+// clicked on the board's front face, 2.7 cm off it, it was set aside as the chair's support and
+// the click took 31 % of the chair (room 3, chair 2, click 367234, 500 x 1000).
+bool facesTheClick(const LocalPlane& p, const core::PointCloud& cloud, std::span<const std::uint32_t> around,
+                   float distanceM) {
+  std::size_t facing = 0, away = 0;
+  for (std::uint32_t i : around) {
+    if (std::abs(p.distance(cloud.positions[i])) > distanceM) continue;
+    const float along = p.normal.dot(normalOf(cloud, i));
+    facing += along >= kSupportAgreement;
+    away += along <= -kSupportAgreement;
+  }
+  return facing > away;
+}
+
 std::vector<LocalPlane> supportingPlanes(const std::vector<LocalPlane>& others, const core::PointCloud& cloud,
                                          const spatial::KdTree& tree, std::span<const std::uint32_t> clicked,
-                                         const ClusterGrowth& o) {
+                                         std::span<const std::uint32_t> around, const ClusterGrowth& o) {
   std::vector<LocalPlane> supports;
   const float distance = o.planeSearch.distanceM;
   std::vector<spatial::Neighbour> near;
   for (const LocalPlane& p : others) {
     const float height = p.distance(cloud.positions[clicked.front()]);
-    if (height > o.supportHeightM) continue;
+    if (height > o.supportHeightM || !facesTheClick(p, cloud, around, distance)) continue;
     if (height > distance) {
       supports.push_back(p);
       continue;
@@ -116,13 +133,15 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
   };
   std::vector<std::uint32_t> reached;  // the growth's first step: forEachNeighbour(seed)
   forEachNeighbour(seed, [&](std::uint32_t v) { reached.push_back(v); });
+  std::vector<std::uint32_t> around;  // the points of the last plane search
   const auto planesAround = [&](std::uint32_t centre) {
     tree.radius(at(cloud, centre), static_cast<float>(o.planeSearchRadiusM), ball, false);
-    return dominantPlanes(cloud, idsOf(ball), clicked, reached, o.planeSearch);
+    around = idsOf(ball);
+    return dominantPlanes(cloud, around, clicked, reached, o.planeSearch);
   };
   PlanesAround found = planesAround(seed);
   std::vector<LocalPlane> planes = found.bounding;
-  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud, tree, clicked, o);
+  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud, tree, clicked, around, o);
   // Where the growth leaves the searched ball (a column up to the ceiling 2.8 m above its foot),
   // the planes there are searched too and the growth starts over: else it runs over a ceiling
   // it touches out of the first search's sight.

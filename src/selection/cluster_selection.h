@@ -13,9 +13,10 @@
 // floor or a ring a table top, the object's lowest points lie within the noise of the plane with
 // normals bent to it), or, where it bounds the space (a floor, a wall: kept, it floods the room),
 // unless a point the growth's first step reaches stands on it (a click at a chair leg's foot,
-// its 8 nearest all floor, the leg's next row 2.1 cm up). A large plane with points on both sides (a table top) is set aside, where
-// points' normals agree with it, when the object stands on it: the click on the side it faces
-// within supportHeightM, and off it by more than the plane distance or beside a point standing
+// its 8 nearest all floor, the leg's next row 2.1 cm up). A large plane with points on both sides
+// (a table top) is set aside, where points' normals agree with it, when the object stands on it:
+// the click on the side it faces (the side most of its points' normals, oriented to their
+// scanners, point to: a chair back's rear face is seen from behind) within supportHeightM, and off it by more than the plane distance or beside a point standing
 // on it with nothing around the click going through it (an object's own face is no support).
 //
 // Cost: every grown point asks for the points within toleranceM (maxGapM where sparse), so the

@@ -16,6 +16,7 @@
 #include "../selection/simulated_room.h"
 #include "core/primitive_geometry.h"
 #include "segmentation/result_groups.h"
+#include "support/test_support.h"
 
 namespace pcan::segmentation {
 namespace {
@@ -212,6 +213,7 @@ void expectNearTruth(const core::Primitive& fit, const simulation::SurfaceShape&
 // their radius, chair legs planes, because every RANSAC cylinder came from normals 30 to 60
 // degrees off.
 TEST(ShapeFitting, RecommendsEveryPrimitiveOfTheRoomAsItsTrueType) {
+  PCAN_RELEASE_ONLY_AT_ROOM_SCALE();
   constexpr double kNoiseM = 0.003;  // the simulator's range noise
   int tested = 0, curved = 0, tableLegs = 0, chairLegs = 0, tooThin = 0;
   for (const std::uint64_t seed : {1, 7, 3}) {

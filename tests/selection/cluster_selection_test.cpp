@@ -8,6 +8,7 @@
 #include <random>
 
 #include "simulated_room.h"
+#include "support/test_support.h"
 
 namespace pcan::selection {
 namespace {
@@ -279,6 +280,7 @@ TEST(ClusterSelection, RefusesBadInput) {
 // click at the face's edge had neighbours on the next face "standing on" it, the face was set aside
 // as the chair's support and the click took 30-40 % of the chair (6 of the clicks below did).
 TEST(ClusterSelection, EveryThirdPointOfAChairTakesTheChair) {
+  PCAN_RELEASE_ONLY_AT_ROOM_SCALE();
   const test::SimulatedRoom r(3, 500, 1000, true, 1);
   const core::PointCloud& cloud = r.dataset.cloud;
   const spatial::KdTree tree(cloud);

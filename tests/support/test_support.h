@@ -23,6 +23,16 @@ bool hasSharedData();
   if (!::pcan::test::hasSharedData())                                                                    \
   GTEST_SKIP() << "needs the shared real-data corpus, not found at " << ::pcan::test::sharedDataDir() \
                << " (set PCAN_SHARED_DATA to a copy of it)"
+// First line of a quality test at room scale (hundreds of full-size clicks or fits): under ASan
+// it would take minutes of CI for no more memory checking than the smaller tests of the same code
+// give, so it runs in the Release pass only, and says so.
+#if defined(__SANITIZE_ADDRESS__)
+#define PCAN_RELEASE_ONLY_AT_ROOM_SCALE() \
+  GTEST_SKIP() << "room-scale quality test: runs in the Release pass (the same code is checked under ASan by smaller tests)"
+#else
+#define PCAN_RELEASE_ONLY_AT_ROOM_SCALE() static_cast<void>(0)
+#endif
+
 // tests/data/<relative>: small fixtures made by us.
 std::string testData(const std::string& relative);
 

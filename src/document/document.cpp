@@ -51,7 +51,10 @@ Document::Document(std::vector<std::string> inputs, std::shared_ptr<const core::
     : m_inputs(std::move(inputs)),
       m_dataset(std::move(dataset)),
       m_indexes(std::make_unique<IndexCache>(m_dataset)),
-      m_annotation(std::move(annotation)) {}
+      m_annotation(std::move(annotation)) {
+  // The journal is one listener, from the start: it records only while a journal is open.
+  m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
+}
 
 Document::~Document() {
   if (m_journal) (void)m_journal->sync();
@@ -138,9 +141,6 @@ core::Result<std::size_t> Document::recover() {
   if (!w) return w.error();
   m_journal = std::move(w).value();
   m_pending.reset();
-  if (m_journalToken == 0) {
-    m_journalToken = m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
-  }
   return n;
 }
 
@@ -164,9 +164,6 @@ core::Status Document::beginJournal() {
   m_journal = std::move(w).value();
   m_journalWarning.clear();
   m_journalProblem.clear();
-  if (m_journalToken == 0) {
-    m_journalToken = m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
-  }
   return {};
 }
 
@@ -207,9 +204,6 @@ core::Status Document::writePacket(const PacketPaths& to, bool withGeometry) {
   auto resumed = io::JournalWriter::resume(to.journal, written.value());
   if (!resumed) return resumed.error();
   m_journal = std::move(resumed).value();
-  if (m_journalToken == 0) {
-    m_journalToken = m_annotation.subscribe([this](const annotation::ChangeNotice& notice) { journalChange(notice); });
-  }
   return {};
 }
 

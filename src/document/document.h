@@ -134,7 +134,6 @@ class Document {
   std::string m_journalPath, m_journalProblem, m_journalWarning;
   std::optional<io::JournalContents> m_pending;
   std::optional<io::JournalWriter> m_journal;
-  std::size_t m_journalToken = 0;
 
   struct LastExport {
     std::string format, path;

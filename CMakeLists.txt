@@ -7,6 +7,7 @@ option(PCAN_BUILD_PEER_BENCH "Build the side-by-side benchmark against PCL and O
 option(PCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PCAN_TSAN "Build with ThreadSanitizer (scripts/test builds the document's tests so)" OFF)
 option(PCAN_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+option(PCAN_BUILD_GUI "Build the window, pointcloudannotator (Qt 6); the sanitizer and fuzz builds leave it out" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +29,9 @@ add_subdirectory(src/io)
 add_subdirectory(src/document)
 add_subdirectory(src/simulation)
 add_subdirectory(src/cli)
+if(PCAN_BUILD_GUI)
+  add_subdirectory(src/gui)
+endif()
 
 if(PCAN_BUILD_TESTS)
   enable_testing()

@@ -13,3 +13,7 @@ endif()
 if(PCAN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+if(PCAN_BUILD_GUI)
+  # Only pcan_gui and the application link Qt (Debian's qt6-base-dev holds all four).
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Test)
+endif()

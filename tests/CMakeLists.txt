@@ -92,3 +92,14 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/check_truth)
 if(PCAN_FUZZ)
   message(STATUS "fuzz targets are built from tests/fuzz")
 endif()
+
+if(PCAN_BUILD_GUI)
+  # The window's tests (label gui): Qt Test, under Xvfb with Mesa's software OpenGL
+  # (tests/gui/under-x runs them on the display there is, or a fresh Xvfb).
+  add_executable(gui_tests gui/main_window_test.cpp)
+  set_target_properties(gui_tests PROPERTIES AUTOMOC ON)
+  target_compile_definitions(gui_tests PRIVATE PCAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_link_libraries(gui_tests PRIVATE pcan_gui pcan_simulation pcan_io Qt6::Test pcan_build_flags)
+  add_test(NAME gui_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gui/under-x $<TARGET_FILE:gui_tests>)
+  set_tests_properties(gui_tests PROPERTIES LABELS gui TIMEOUT 600)
+endif()

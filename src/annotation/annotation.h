@@ -135,6 +135,7 @@ class Annotation {
   [[nodiscard]] bool canUndo() const { return !m_undo.empty(); }
   [[nodiscard]] bool canRedo() const { return !m_redo.empty(); }
   [[nodiscard]] const std::deque<Change>& undoSteps() const { return m_undo; }  // oldest first
+  [[nodiscard]] const std::deque<Change>& redoSteps() const { return m_redo; }  // the next redo last
   core::Status undo();
   core::Status redo();
   void setHistoryLimit(std::size_t bytes) { m_historyLimit = bytes; }

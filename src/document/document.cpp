@@ -179,6 +179,14 @@ void Document::journalChange(const annotation::ChangeNotice& notice) {
 
 core::Status Document::syncJournal() { return m_journal ? m_journal->sync() : core::Status{}; }
 
+core::Status Document::discardJournal() {
+  m_journal.reset();
+  m_pending.reset();
+  std::error_code ec;
+  if (!fs::remove(m_journalPath, ec) && ec) return refused("cannot remove the journal: " + ec.message(), m_journalPath);
+  return {};
+}
+
 // ---------------------------------------------------------------- files
 
 // Geometry (Save As), annotation and a new, empty journal from the saved state replace the old

@@ -98,6 +98,9 @@ class Document {
   // itself is in memory and saves as usual; the next save starts a new journal).
   [[nodiscard]] const std::string& journalWarning() const { return m_journalWarning; }
   core::Status syncJournal();  // fsync now (on idle)
+  // The person discards the unsaved work (closing without saving): the journal goes, so that no
+  // later open offers it back. The document is not journaled after this.
+  core::Status discardJournal();
 
   // --- files
   // In place: an error naming Save As when the input is not a packet yet.

@@ -1,0 +1,617 @@
+#include "gui/app/main_window.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDialog>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLocale>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QRegularExpression>
+#include <QSettings>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "gui/panels/groups_panel.h"
+#include "gui/panorama/panorama_view.h"
+#include "gui/viewer3d/point_view.h"
+
+namespace pcan::gui {
+
+namespace {
+
+constexpr int kMaxRecent = 8;
+
+std::vector<std::string> stdPaths(const QStringList& paths) {
+  std::vector<std::string> out;
+  for (const QString& p : paths) out.push_back(QFileInfo(p).absoluteFilePath().toStdString());
+  return out;
+}
+
+QString secondsText(double s) {
+  if (s < 0) return {};
+  if (s < 60) return QObject::tr("%1 s left").arg(std::max(1, static_cast<int>(s + 0.5)));
+  return QObject::tr("%1 min left").arg(static_cast<int>(s / 60 + 0.5));
+}
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), m_tasks(this) {
+  setObjectName("MainWindow");
+  setAcceptDrops(true);
+  m_pointView = new PointView(m_session);
+  m_pointView->setObjectName("PointView");
+  m_panoramas = new QTabWidget;
+  m_panoramas->setObjectName("Panoramas");
+  m_panoramas->setDocumentMode(true);
+  m_splitter = new QSplitter(Qt::Horizontal);
+  m_splitter->setObjectName("ViewSplitter");
+  m_splitter->addWidget(m_pointView);
+  m_splitter->addWidget(m_panoramas);
+  m_splitter->setStretchFactor(0, 1);
+  m_splitter->setStretchFactor(1, 1);
+  m_splitter->setChildrenCollapsible(false);
+  setCentralWidget(m_splitter);
+
+  m_groupsPanel = new GroupsPanel(m_session);
+  m_groupsDock = new QDockWidget(tr("Groups"), this);
+  m_groupsDock->setObjectName("GroupsDock");
+  m_groupsDock->setWidget(m_groupsPanel);
+  addDockWidget(Qt::RightDockWidgetArea, m_groupsDock);
+  connect(m_groupsPanel, &GroupsPanel::failed, this, &MainWindow::showError);
+
+  buildActions();
+  buildMenus();
+  buildStatusBar();
+  connect(&m_session, &Session::documentReplaced, this, &MainWindow::documentReplaced);
+  connect(&m_session, &Session::annotationChanged, this, &MainWindow::annotationChanged);
+  connect(&m_session, &Session::modifiedChanged, this, &MainWindow::updateTitle);
+  restoreSettings();
+  documentReplaced();
+}
+
+MainWindow::~MainWindow() {
+  m_tasks.cancel();
+  m_tasks.wait();
+}
+
+QAction* MainWindow::action(const QString& objectName) const { return findChild<QAction*>(objectName); }
+
+PanoramaView* MainWindow::panorama(int index) const { return qobject_cast<PanoramaView*>(m_panoramas->widget(index)); }
+
+void MainWindow::buildActions() {
+  auto make = [this](const char* name, const QString& text, const QKeySequence& key, auto slot) {
+    auto* a = new QAction(text, this);
+    a->setObjectName(name);
+    if (!key.isEmpty()) a->setShortcut(key);
+    a->setShortcutContext(Qt::WindowShortcut);
+    connect(a, &QAction::triggered, this, slot);
+    addAction(a);
+    return a;
+  };
+  make("open", tr("&Open..."), QKeySequence::Open, [this] {
+    const QStringList paths = QFileDialog::getOpenFileNames(
+        this, tr("Open a scan or a packet"), m_lastFolder,
+        tr("Scans and packets (*.ply *.ptx *.pcf *.glf);;PLY (*.ply);;PTX scans (*.ptx);;Packets (*.pcf *.glf);;All files (*)"));
+    if (!paths.isEmpty()) openFiles(paths);
+  });
+  make("openWithAnnotation", tr("Open with &annotation..."), QKeySequence(), [this] {
+    const QStringList scans = QFileDialog::getOpenFileNames(this, tr("Open a scan"), m_lastFolder,
+                                                            tr("Scans (*.ply *.ptx);;All files (*)"));
+    if (scans.isEmpty()) return;
+    const QString glf = QFileDialog::getOpenFileName(this, tr("Its geometric labels"), QFileInfo(scans[0]).path(),
+                                                     tr("GLF (*.glf)"));
+    if (glf.isEmpty()) return;
+    QString slf = glf;
+    slf.replace(QRegularExpression("\\.glf$"), ".slf");
+    if (!QFileInfo::exists(slf)) {
+      slf = QFileDialog::getOpenFileName(this, tr("Its semantic labels"), QFileInfo(glf).path(), tr("SLF (*.slf)"));
+    }
+    if (!slf.isEmpty()) openFiles(scans, glf, slf);
+  });
+  make("save", tr("&Save"), QKeySequence::Save, [this] { save(); });
+  make("saveAs", tr("Save &As..."), QKeySequence("Ctrl+Shift+S"), [this] { saveAs(); });
+  make("exportAgain", tr("&Export"), QKeySequence("Ctrl+E"), [this] {
+    document::Document* doc = m_session.document();
+    if (!doc) return;
+    if (auto s = doc->exportAgain(); !s) showError(tr("Export"), QString::fromStdString(s.error().describe()));
+  });
+  make("exportAs", tr("Export &As..."), QKeySequence("Ctrl+Shift+E"), [this] { exportAs(); });
+  make("quit", tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+
+  make("undo", tr("&Undo"), QKeySequence::Undo, [this] {
+    if (document::Document* doc = m_session.document(); doc && doc->annotation().canUndo()) {
+      if (auto s = doc->annotation().undo(); !s) showError(tr("Undo"), QString::fromStdString(s.error().describe()));
+    }
+  });
+  make("redo", tr("&Redo"), QKeySequence("Ctrl+Shift+Z"), [this] {
+    if (document::Document* doc = m_session.document(); doc && doc->annotation().canRedo()) {
+      if (auto s = doc->annotation().redo(); !s) showError(tr("Redo"), QString::fromStdString(s.error().describe()));
+    }
+  });
+  make("addGroup", tr("Selection into a &new group"), QKeySequence("Ctrl+G"), [this] { m_groupsPanel->addGroupFromSelection(); });
+  make("removeFromGroups", tr("Selection &out of every group"), QKeySequence("Ctrl+Shift+G"), [this] {
+    document::Document* doc = m_session.document();
+    if (!doc || doc->selection().empty()) return;
+    if (auto r = doc->removeSelectionFromGroups(); !r) {
+      showError(tr("Out of groups"), QString::fromStdString(r.error().describe()));
+    } else {
+      doc->clearSelection();
+    }
+  });
+  make("clearSelection", tr("&Clear the selection"), QKeySequence(Qt::Key_Escape), [this] {
+    if (document::Document* doc = m_session.document()) doc->clearSelection();
+  });
+  make("unite", tr("&Union of the checked groups"), QKeySequence("Ctrl+U"), [this] {
+    document::Document* doc = m_session.document();
+    if (!doc) return;
+    const std::vector<std::uint32_t> ids = doc->annotation().selectedGroups();
+    if (ids.size() < 2) {
+      showError(tr("Union"), tr("Check two or more groups in the groups panel first."));
+      return;
+    }
+    if (auto r = doc->annotation().unite(ids); !r) showError(tr("Union"), QString::fromStdString(r.error().describe()));
+  });
+  make("deleteChecked", tr("&Delete the checked groups"), QKeySequence("Ctrl+Shift+Del"), [this] {
+    document::Document* doc = m_session.document();
+    if (!doc) return;
+    const std::vector<std::uint32_t> ids = doc->annotation().selectedGroups();
+    if (!ids.empty()) {
+      if (auto r = doc->annotation().deleteGroups(ids); !r) showError(tr("Delete"), QString::fromStdString(r.error().describe()));
+    }
+  });
+
+  auto* show3d = make("show3d", tr("&3D view"), QKeySequence("Ctrl+1"), [this] { updateViewToggles(action("show3d")); });
+  auto* showPanoramas = make("showPanoramas", tr("&Panoramas"), QKeySequence("Ctrl+2"), [this] { updateViewToggles(action("showPanoramas")); });
+  QAction* showGroups = m_groupsDock->toggleViewAction();
+  showGroups->setObjectName("showGroups");
+  showGroups->setShortcut(QKeySequence("Ctrl+3"));
+  showGroups->setText(tr("&Groups panel"));
+  for (QAction* a : {show3d, showPanoramas}) a->setCheckable(true), a->setChecked(true);
+  auto* hideCloud = make("hideCloud", tr("&Hide the cloud (groups only)"), QKeySequence("H"), [this] {
+    m_pointView->setShowCloud(!action("hideCloud")->isChecked());
+  });
+  hideCloud->setCheckable(true);
+  auto* cut = make("cutCeiling", tr("Cut away the &ceiling"), QKeySequence("K"), [this] {
+    m_pointView->setCutCeiling(action("cutCeiling")->isChecked());
+  });
+  cut->setCheckable(true);
+  cut->setChecked(true);
+  make("fitView", tr("&Fit view"), QKeySequence("F"), [this] { m_pointView->fitView(); });
+  make("resetView", tr("&First view"), QKeySequence("0"), [this] { m_pointView->resetView(); });
+  make("topView", tr("&Top view"), QKeySequence("7"), [this] { m_pointView->setStandardView(StandardView::Top); });
+  make("frontView", tr("F&ront view"), QKeySequence("1"), [this] { m_pointView->setStandardView(StandardView::Front); });
+  make("sideView", tr("&Side view"), QKeySequence("3"), [this] { m_pointView->setStandardView(StandardView::Side); });
+  make("biggerPoints", tr("&Bigger points"), QKeySequence("+"), [this] {
+    DrawSettings s = m_pointView->settings();
+    s.pointSizePx = std::min(10.0f, s.pointSizePx + 1);
+    m_pointView->setSettings(s);
+  });
+  make("smallerPoints", tr("S&maller points"), QKeySequence("-"), [this] {
+    DrawSettings s = m_pointView->settings();
+    s.pointSizePx = std::max(1.0f, s.pointSizePx - 1);
+    m_pointView->setSettings(s);
+  });
+  m_colourModes = new QActionGroup(this);
+  for (ColourMode mode : {ColourMode::Own, ColourMode::Intensity, ColourMode::Normal, ColourMode::Height, ColourMode::Curvature}) {
+    auto* a = new QAction(QString::fromStdString(nameOf(mode)), m_colourModes);
+    a->setObjectName(QStringLiteral("colour%1").arg(static_cast<int>(mode)));
+    a->setCheckable(true);
+    a->setData(static_cast<int>(mode));
+    connect(a, &QAction::triggered, this, [this, mode] { m_pointView->setColourMode(mode); });
+  }
+  make("shortcuts", tr("&Keyboard shortcuts"), QKeySequence::HelpContents, [this] { showShortcuts(); });
+  make("about", tr("&About PointCloudAnnotator"), QKeySequence(), [this] {
+    QMessageBox::about(this, tr("About PointCloudAnnotator"),
+                       tr("<b>PointCloudAnnotator</b> %1<br>Geometric and semantic annotation of 3D point clouds.")
+                           .arg(QApplication::applicationVersion()));
+  });
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(action("open"));
+  file->addAction(action("openWithAnnotation"));
+  m_recentMenu = file->addMenu(tr("Open &recent"));
+  file->addSeparator();
+  file->addAction(action("save"));
+  file->addAction(action("saveAs"));
+  file->addSeparator();
+  file->addAction(action("exportAgain"));
+  file->addAction(action("exportAs"));
+  file->addSeparator();
+  file->addAction(action("quit"));
+  rebuildRecentMenu();
+
+  QMenu* edit = menuBar()->addMenu(tr("&Operations"));
+  edit->addAction(action("undo"));
+  edit->addAction(action("redo"));
+  edit->addSeparator();
+  edit->addAction(action("addGroup"));
+  edit->addAction(action("removeFromGroups"));
+  edit->addAction(action("clearSelection"));
+  edit->addSeparator();
+  edit->addAction(action("unite"));
+  edit->addAction(action("deleteChecked"));
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->addAction(action("show3d"));
+  view->addAction(action("showPanoramas"));
+  view->addAction(action("showGroups"));
+  view->addSeparator();
+  QMenu* colours = view->addMenu(tr("&Colour points by"));
+  colours->addActions(m_colourModes->actions());
+  view->addAction(action("hideCloud"));
+  view->addAction(action("cutCeiling"));
+  view->addAction(action("biggerPoints"));
+  view->addAction(action("smallerPoints"));
+  view->addSeparator();
+  view->addAction(action("fitView"));
+  view->addAction(action("resetView"));
+  view->addAction(action("topView"));
+  view->addAction(action("frontView"));
+  view->addAction(action("sideView"));
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(action("shortcuts"));
+  help->addAction(action("about"));
+}
+
+void MainWindow::buildStatusBar() {
+  m_cloudLabel = new QLabel;
+  m_taskLabel = new QLabel;
+  m_taskProgress = new QProgressBar;
+  m_taskProgress->setRange(0, 1000);
+  m_taskProgress->setMaximumWidth(220);
+  m_taskCancel = new QToolButton;
+  m_taskCancel->setText(tr("Cancel"));
+  statusBar()->addWidget(m_cloudLabel, 1);
+  statusBar()->addPermanentWidget(m_taskLabel);
+  statusBar()->addPermanentWidget(m_taskProgress);
+  statusBar()->addPermanentWidget(m_taskCancel);
+  for (QWidget* w : {static_cast<QWidget*>(m_taskLabel), static_cast<QWidget*>(m_taskProgress), static_cast<QWidget*>(m_taskCancel)}) w->hide();
+  connect(m_taskCancel, &QToolButton::clicked, &m_tasks, &TaskRunner::cancel);
+  connect(&m_tasks, &TaskRunner::started, this, [this](const QString& title) {
+    m_taskLabel->setText(title);
+    m_taskProgress->setValue(0);
+    for (QWidget* w : {static_cast<QWidget*>(m_taskLabel), static_cast<QWidget*>(m_taskProgress), static_cast<QWidget*>(m_taskCancel)}) w->show();
+  });
+  connect(&m_tasks, &TaskRunner::progressed, this, [this](double f, const QString& message, double left) {
+    m_taskProgress->setValue(static_cast<int>(f * 1000));
+    m_taskProgress->setFormat(message.isEmpty() ? QStringLiteral("%p%") : message + QStringLiteral(" %p%"));
+    m_taskLabel->setText(m_taskLabel->text().section(" \u2014 ", 0, 0) + (left >= 0 ? " \u2014 " + secondsText(left) : QString()));
+  });
+  connect(&m_tasks, &TaskRunner::finished, this, [this] {
+    for (QWidget* w : {static_cast<QWidget*>(m_taskLabel), static_cast<QWidget*>(m_taskProgress), static_cast<QWidget*>(m_taskCancel)}) w->hide();
+  });
+}
+
+void MainWindow::openFiles(const QStringList& paths, const QString& glf, const QString& slf) {
+  if (paths.isEmpty()) return;
+  if (m_tasks.busy()) {
+    showError(tr("Open"), tr("Wait for the running task to finish (or cancel it) first."));
+    return;
+  }
+  if (!maybeSaveFirst(tr("opening %1").arg(QFileInfo(paths[0]).fileName()))) return;
+  m_lastFolder = QFileInfo(paths[0]).absolutePath();
+  document::OpenOptions options;
+  options.glf = glf.isEmpty() ? std::string() : QFileInfo(glf).absoluteFilePath().toStdString();
+  options.slf = slf.isEmpty() ? std::string() : QFileInfo(slf).absoluteFilePath().toStdString();
+  const std::vector<std::string> inputs = stdPaths(paths);
+  using OpenResult = core::Result<std::unique_ptr<document::Document>>;
+  m_tasks.start<OpenResult>(
+      tr("Opening %1").arg(QFileInfo(paths[0]).fileName()),
+      [inputs, options](core::ProgressSink& progress) mutable {
+        options.load.progress = &progress;
+        OpenResult r = document::Document::open(inputs, options);
+        if (r) r.value()->indexes().prepare();  // the k-d tree and octree, before the first tool needs them
+        return r;
+      },
+      [this, paths](OpenResult r) { opened(std::move(r), paths); });
+}
+
+void MainWindow::opened(core::Result<std::unique_ptr<document::Document>> result, const QStringList& paths) {
+  if (!result) {
+    if (result.error().code != core::ErrorCode::Cancelled) {
+      showError(tr("Cannot open %1").arg(QFileInfo(paths[0]).fileName()), QString::fromStdString(result.error().describe()));
+    }
+    return;
+  }
+  std::unique_ptr<document::Document> doc = std::move(result).value();
+  if (doc->recoverable() > 0) {
+    const auto answer = QMessageBox::question(
+        this, tr("Recover unsaved work?"),
+        tr("The journal %1 holds %2 operations on %3 that were never saved (the program ended without saving).\n\n"
+           "Recover them? (No discards them.)")
+            .arg(QString::fromStdString(doc->journalPath()))
+            .arg(doc->recoverable())
+            .arg(QFileInfo(paths[0]).fileName()),
+        QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
+    if (answer == QMessageBox::Yes) {
+      if (auto n = doc->recover(); !n) showError(tr("Recovery failed"), QString::fromStdString(n.error().describe()));
+    } else {
+      (void)doc->startJournal(true);
+    }
+  } else {
+    if (!doc->journalProblem().empty()) {
+      showError(tr("The journal found cannot be recovered"),
+                QString::fromStdString(doc->journalProblem()) + tr("\n\nA new journal starts over it."));
+    }
+    if (auto s = doc->startJournal(true); !s) {
+      showError(tr("No journal"), QString::fromStdString(s.error().describe()) +
+                                      tr("\n\nYou can work, but a crash would lose what is not saved."));
+    }
+  }
+  addRecentFile(paths);
+  m_session.replace(std::move(doc));
+  m_session.refreshModified();
+}
+
+void MainWindow::documentReplaced() {
+  while (m_panoramas->count() > 0) {
+    QWidget* w = m_panoramas->widget(0);
+    m_panoramas->removeTab(0);
+    delete w;
+  }
+  const document::Document* doc = m_session.document();
+  if (doc) {
+    const core::Dataset& d = doc->dataset();
+    for (std::size_t m = 0; m < d.maps.size(); ++m) {
+      auto* view = new PanoramaView(m_session, m);
+      view->setObjectName(QStringLiteral("Panorama%1").arg(m));
+      const QString name = QFileInfo(QString::fromStdString(d.maps[m].name)).fileName();
+      m_panoramas->addTab(view, name.isEmpty() ? tr("Scan %1").arg(m + 1) : name);
+    }
+    m_cloudLabel->setText(tr("%1 points, %2 panoramic maps (%3)")
+                              .arg(QLocale().toString(static_cast<qulonglong>(d.cloud.pointCount())))
+                              .arg(d.maps.size())
+                              .arg(QString::fromStdString(d.sourceFormat)));
+    for (QAction* a : m_colourModes->actions()) {
+      a->setEnabled(available(static_cast<ColourMode>(a->data().toInt()), d.cloud));
+      a->setChecked(a->data().toInt() == static_cast<int>(m_pointView->colourMode()));
+    }
+  } else {
+    m_cloudLabel->setText(tr("Nothing open: File > Open, or drop a scan here"));
+  }
+  // A PLY has no panoramas: the 3D view alone (at least one of the two stays shown).
+  m_panoramas->setVisible(doc && !doc->dataset().maps.empty() && action("showPanoramas")->isChecked());
+  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked"}) {
+    action(name)->setEnabled(doc != nullptr);
+  }
+  updateTitle();
+  updateUndoActions();
+}
+
+void MainWindow::annotationChanged() { updateUndoActions(); }
+
+void MainWindow::updateUndoActions() {
+  const document::Document* doc = m_session.document();
+  const bool canUndo = doc && doc->annotation().canUndo(), canRedo = doc && doc->annotation().canRedo();
+  action("undo")->setEnabled(canUndo);
+  action("redo")->setEnabled(canRedo);
+  action("undo")->setText(canUndo ? tr("&Undo %1").arg(QString::fromStdString(doc->annotation().undoSteps().back().description)) : tr("&Undo"));
+  action("redo")->setText(canRedo ? tr("&Redo %1").arg(QString::fromStdString(doc->annotation().redoSteps().back().description)) : tr("&Redo"));
+}
+
+void MainWindow::updateTitle() {
+  const document::Document* doc = m_session.document();
+  QString name = tr("PointCloudAnnotator");
+  if (doc) {
+    const std::string shown = doc->packet() ? doc->packet()->pcf : doc->inputs().front();
+    name = QFileInfo(QString::fromStdString(shown)).fileName() + (doc->inputs().size() > 1 && !doc->packet() ? tr(" and %1 more").arg(doc->inputs().size() - 1) : QString());
+    name += QStringLiteral("[*] \u2014 PointCloudAnnotator");
+  }
+  setWindowTitle(name);
+  setWindowModified(doc && doc->modified());
+}
+
+void MainWindow::updateViewToggles(QAction* changed) {
+  QAction* show3d = action("show3d");
+  QAction* showPanoramas = action("showPanoramas");
+  const bool hasMaps = m_session.document() && !m_session.document()->dataset().maps.empty();
+  // At least one of the 3D view and the panoramas stays shown (thesis).
+  if (!show3d->isChecked() && (!showPanoramas->isChecked() || !hasMaps)) {
+    (changed == show3d ? show3d : showPanoramas)->setChecked(true);
+    if (!hasMaps) show3d->setChecked(true);
+  }
+  m_pointView->setVisible(show3d->isChecked());
+  m_panoramas->setVisible(showPanoramas->isChecked() && hasMaps);
+}
+
+bool MainWindow::save() {
+  document::Document* doc = m_session.document();
+  if (!doc) return false;
+  if (!doc->packet()) return saveAs();
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  const core::Status s = doc->save();
+  QApplication::restoreOverrideCursor();
+  if (!s) {
+    showError(tr("Save failed: the files on disk are as they were"), QString::fromStdString(s.error().describe()));
+    return false;
+  }
+  m_session.refreshModified();
+  updateTitle();
+  statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(doc->packet()->glf)), 4000);
+  return true;
+}
+
+bool MainWindow::saveAs(const QString& given) {
+  document::Document* doc = m_session.document();
+  if (!doc) return false;
+  QString pcf = given;
+  if (pcf.isEmpty()) {
+    const QFileInfo first(QString::fromStdString(doc->inputs().front()));
+    pcf = QFileDialog::getSaveFileName(this, tr("Save as a packet"), first.absolutePath() + "/" + first.completeBaseName() + ".pcf",
+                                       tr("Packets (*.pcf)"));
+    if (pcf.isEmpty()) return false;
+  }
+  if (!pcf.endsWith(".pcf", Qt::CaseInsensitive)) pcf += ".pcf";
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  const core::Status s = doc->saveAs(QFileInfo(pcf).absoluteFilePath().toStdString());
+  QApplication::restoreOverrideCursor();
+  if (!s) {
+    showError(tr("Save As failed: nothing was replaced"), QString::fromStdString(s.error().describe()));
+    return false;
+  }
+  m_session.refreshModified();
+  updateTitle();
+  addRecentFile({pcf});
+  return true;
+}
+
+void MainWindow::exportAs() {
+  document::Document* doc = m_session.document();
+  if (!doc) return;
+  QString filter;
+  const QFileInfo first(QString::fromStdString(doc->inputs().front()));
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export the labels"), first.absolutePath() + "/" + first.completeBaseName() + "-labels.ply",
+      tr("PLY with a label per point (*.ply);;KITTI labels (*.label);;Summary, CSV (*.csv);;Summary, JSON (*.json)"), &filter);
+  if (path.isEmpty()) return;
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  const std::string format = suffix == "label" ? "kitti" : suffix == "csv" ? "summary-csv" : suffix == "json" ? "summary-json" : "ply";
+  if (auto s = doc->exportAs(format, QFileInfo(path).absoluteFilePath().toStdString()); !s) {
+    showError(tr("Export failed"), QString::fromStdString(s.error().describe()));
+  } else {
+    statusBar()->showMessage(tr("Exported %1").arg(path), 4000);
+  }
+}
+
+bool MainWindow::maybeSaveFirst(const QString& what) {
+  document::Document* doc = m_session.document();
+  if (!doc || !doc->modified()) return true;
+  const auto answer = QMessageBox::warning(this, tr("Unsaved changes"),
+                                           tr("The annotation has changes that are not saved. Save them before %1?").arg(what),
+                                           QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) return save();
+  (void)doc->discardJournal();  // discarded on purpose: never offered back
+  return true;
+}
+
+void MainWindow::showError(const QString& what, const QString& why) {
+  QMessageBox box(QMessageBox::Critical, what, what, QMessageBox::Ok, this);
+  box.setObjectName("ErrorDialog");
+  box.setInformativeText(why);
+  box.exec();
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybeSaveFirst(tr("closing"))) {
+    e->ignore();
+    return;
+  }
+  m_tasks.cancel();
+  m_tasks.wait();
+  saveSettings();
+  e->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+  if (e->mimeData()->hasUrls()) e->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+  QStringList paths;
+  for (const QUrl& url : e->mimeData()->urls()) {
+    if (url.isLocalFile()) paths << url.toLocalFile();
+  }
+  if (!paths.isEmpty()) openFiles(paths);
+}
+
+void MainWindow::addRecentFile(const QStringList& paths) {
+  QSettings settings;
+  QList<QVariant> recent = settings.value("recentFiles").toList();
+  const QStringList absolute = [&] {
+    QStringList a;
+    for (const QString& p : paths) a << QFileInfo(p).absoluteFilePath();
+    return a;
+  }();
+  recent.removeAll(QVariant(absolute));
+  recent.prepend(QVariant(absolute));
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  settings.setValue("recentFiles", recent);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  m_recentMenu->clear();
+  const QList<QVariant> recent = QSettings().value("recentFiles").toList();
+  for (const QVariant& entry : recent) {
+    const QStringList paths = entry.toStringList();
+    if (paths.isEmpty()) continue;
+    QString text = QFileInfo(paths[0]).fileName();
+    if (paths.size() > 1) text += tr(" and %1 more").arg(paths.size() - 1);
+    QAction* a = m_recentMenu->addAction(text, this, [this, paths] { openFiles(paths); });
+    a->setToolTip(paths.join('\n'));
+  }
+  m_recentMenu->setEnabled(!m_recentMenu->isEmpty());
+}
+
+void MainWindow::showShortcuts() {
+  // Every action with a shortcut, as the menus show them (F1).
+  QDialog dialog(this);
+  dialog.setObjectName("ShortcutsDialog");
+  dialog.setWindowTitle(tr("Keyboard shortcuts"));
+  auto* table = new QTableWidget(0, 2, &dialog);
+  table->setHorizontalHeaderLabels({tr("Action"), tr("Shortcut")});
+  table->verticalHeader()->hide();
+  table->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  QList<QAction*> actions = findChildren<QAction*>();
+  for (QAction* a : actions) {
+    if (a->shortcut().isEmpty()) continue;
+    const int row = table->rowCount();
+    table->insertRow(row);
+    table->setItem(row, 0, new QTableWidgetItem(a->text().remove('&').section(' ', 0, 5)));
+    table->setItem(row, 1, new QTableWidgetItem(a->shortcut().toString(QKeySequence::NativeText)));
+  }
+  table->sortItems(0);
+  auto* layout = new QVBoxLayout(&dialog);
+  layout->addWidget(table);
+  dialog.resize(460, 520);
+  dialog.exec();
+}
+
+void MainWindow::restoreSettings() {
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  m_splitter->restoreState(settings.value("window/splitter").toByteArray());
+  m_lastFolder = settings.value("lastFolder").toString();
+  DrawSettings draw = m_pointView->settings();
+  draw.pointSizePx = settings.value("view/pointSize", draw.pointSizePx).toFloat();
+  draw.initialBudget = settings.value("view/pointBudget", static_cast<qulonglong>(draw.initialBudget)).toULongLong();
+  draw.frameTargetMs = settings.value("view/frameTargetMs", draw.frameTargetMs).toDouble();
+  m_pointView->setSettings(draw);
+  if (settings.value("window/geometry").isNull()) {
+    resize(1600, 900);
+    resizeDocks({m_groupsDock}, {430}, Qt::Horizontal);
+  }
+}
+
+void MainWindow::saveSettings() {
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  settings.setValue("window/splitter", m_splitter->saveState());
+  settings.setValue("lastFolder", m_lastFolder);
+  settings.setValue("view/pointSize", m_pointView->settings().pointSizePx);
+  settings.setValue("view/pointBudget", static_cast<qulonglong>(m_pointView->settings().initialBudget));
+  settings.setValue("view/frameTargetMs", m_pointView->settings().frameTargetMs);
+}
+
+}  // namespace pcan::gui

@@ -1,0 +1,93 @@
+#pragma once
+// MainWindow: PointCloudAnnotator's one window (thesis 5.6, figure 5.9): the 3D view on the left,
+// a tab per panoramic map beside it, the groups panel docked on the right; menus as thesis figure
+// 5.10, each frequent action with its shortcut shown; undo and redo with the step's name; long
+// work on a worker with progress and Cancel in the status bar; a question before unsaved work is
+// discarded and an offer to recover what the journal kept after a crash.
+//
+// It turns input into calls on the document (through Session) and shows the answers; every rule
+// lives in the core.
+
+#include <QMainWindow>
+#include <QStringList>
+
+#include "gui/app/session.h"
+#include "gui/tasks/task_runner.h"
+
+class QAction;
+class QActionGroup;
+class QLabel;
+class QMenu;
+class QProgressBar;
+class QSplitter;
+class QTabWidget;
+class QToolButton;
+
+namespace pcan::gui {
+
+class GroupsPanel;
+class PointView;
+class PanoramaView;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // Opens these inputs (a PLY, PTX files, a packet's PCF or GLF) after asking about unsaved work;
+  // the loading runs on a worker. glf/slf: an annotation pair to load onto them.
+  void openFiles(const QStringList& paths, const QString& glf = {}, const QString& slf = {});
+
+  [[nodiscard]] Session& session() { return m_session; }
+  [[nodiscard]] TaskRunner& tasks() { return m_tasks; }
+  [[nodiscard]] PointView& pointView() { return *m_pointView; }
+  [[nodiscard]] QTabWidget& panoramaTabs() { return *m_panoramas; }
+  [[nodiscard]] PanoramaView* panorama(int index) const;
+  [[nodiscard]] GroupsPanel& groupsPanel() { return *m_groupsPanel; }
+  [[nodiscard]] QAction* action(const QString& objectName) const;
+
+  bool save();
+  bool saveAs(const QString& pcf = {});
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+  void dragEnterEvent(QDragEnterEvent* e) override;
+  void dropEvent(QDropEvent* e) override;
+
+ private:
+  void buildActions();
+  void buildMenus();
+  void buildStatusBar();
+  void documentReplaced();
+  void annotationChanged();
+  void updateTitle();
+  void updateUndoActions();
+  void updateViewToggles(QAction* changed);
+  void opened(core::Result<std::unique_ptr<document::Document>> result, const QStringList& paths);
+  bool maybeSaveFirst(const QString& what);
+  void showError(const QString& what, const QString& why);
+  void addRecentFile(const QStringList& paths);
+  void rebuildRecentMenu();
+  void exportAs();
+  void showShortcuts();
+  void restoreSettings();
+  void saveSettings();
+
+  Session m_session;
+  TaskRunner m_tasks;
+  PointView* m_pointView = nullptr;
+  QTabWidget* m_panoramas = nullptr;
+  QSplitter* m_splitter = nullptr;
+  GroupsPanel* m_groupsPanel = nullptr;
+  QDockWidget* m_groupsDock = nullptr;
+  QMenu* m_recentMenu = nullptr;
+  QActionGroup* m_colourModes = nullptr;
+  QLabel* m_taskLabel = nullptr;
+  QProgressBar* m_taskProgress = nullptr;
+  QToolButton* m_taskCancel = nullptr;
+  QLabel* m_cloudLabel = nullptr;
+  QString m_lastFolder;
+};
+
+}  // namespace pcan::gui

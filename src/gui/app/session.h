@@ -1,0 +1,42 @@
+#pragma once
+// Session: the window's hold on the open document, or on none. It turns the document's plain
+// callbacks into Qt signals (no Qt type enters the core), and every view and panel listens to
+// the same signals, delivered directly in the same event: a change shows in the 3D view, every
+// panorama and the groups panel in one frame.
+
+#include <QObject>
+#include <memory>
+
+#include "document/document.h"
+
+namespace pcan::gui {
+
+class Session : public QObject {
+  Q_OBJECT
+ public:
+  explicit Session(QObject* parent = nullptr);
+  ~Session() override;
+
+  [[nodiscard]] document::Document* document() const { return m_document.get(); }
+  // The selection as it was before the last selectionChanged (views redraw only the difference).
+  [[nodiscard]] const document::TemporarySelection& previousSelection() const { return m_previousSelection; }
+  // Takes the new document (or none) and says so; the old one is closed after the views let go.
+  void replace(std::unique_ptr<document::Document> document);
+  // After a save (which marks the annotation clean without an edit): says modifiedChanged if it did.
+  void refreshModified();
+
+ signals:
+  void documentReplaced();
+  // During the signal only: the notice's change pointer is valid then.
+  void annotationChanged(const pcan::annotation::ChangeNotice& notice);
+  void selectionChanged();
+  void modifiedChanged(bool modified);
+
+ private:
+  std::unique_ptr<document::Document> m_document;
+  std::size_t m_annotationToken = 0, m_selectionToken = 0;
+  document::TemporarySelection m_previousSelection, m_currentSelection;
+  bool m_modified = false;
+};
+
+}  // namespace pcan::gui

@@ -1,0 +1,94 @@
+#include "gui/panorama/panorama_view.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+#include "gui/app/session.h"
+
+namespace pcan::gui {
+
+PanoramaView::PanoramaView(Session& session, std::size_t map, QWidget* parent)
+    : QWidget(parent), m_session(session), m_map(map) {
+  const document::Document& doc = *session.document();
+  m_picture = std::make_unique<PanoramaPicture>(doc.dataset(), map);
+  m_picture->redrawAll(doc.annotation(), doc.selection());
+  setMinimumSize(200, 100);
+  setFocusPolicy(Qt::StrongFocus);
+  connect(&session, &Session::annotationChanged, this, &PanoramaView::annotationChanged);
+  connect(&session, &Session::selectionChanged, this, &PanoramaView::selectionChanged);
+}
+
+QImage PanoramaView::image() const {
+  return QImage(reinterpret_cast<const uchar*>(m_picture->pixels()), static_cast<int>(m_picture->width()),
+                static_cast<int>(m_picture->height()), static_cast<qsizetype>(m_picture->width()) * 4,
+                QImage::Format_RGB32);
+}
+
+void PanoramaView::annotationChanged(const annotation::ChangeNotice& notice) {
+  m_picture->redrawChange(notice, m_session.document()->annotation());
+  update();
+}
+
+void PanoramaView::selectionChanged() {
+  const document::Document& doc = *m_session.document();
+  m_picture->redrawSelection(m_session.previousSelection(), doc.selection(), doc.annotation());
+  update();
+}
+
+void PanoramaView::fit() {
+  const double w = m_picture->width(), h = m_picture->height();
+  m_scale = std::min(width() / w, height() / h);
+  m_offset = QPointF((width() - w * m_scale) / 2, (height() - h * m_scale) / 2);
+  m_fitted = true;
+  update();
+}
+
+QPointF PanoramaView::widgetPositionOf(std::uint32_t mapPixel) const {
+  const auto [x, y] = m_picture->pictureOf(mapPixel);
+  return m_offset + QPointF((x + 0.5) * m_scale, (y + 0.5) * m_scale);
+}
+
+std::optional<std::uint32_t> PanoramaView::mapPixelAt(QPointF p) const {
+  const QPointF q = (p - m_offset) / m_scale;
+  if (q.x() < 0 || q.y() < 0 || q.x() >= m_picture->width() || q.y() >= m_picture->height()) return std::nullopt;
+  return m_picture->mapPixelAt(static_cast<std::uint32_t>(q.x()), static_cast<std::uint32_t>(q.y()));
+}
+
+void PanoramaView::paintEvent(QPaintEvent*) {
+  QPainter painter(this);
+  painter.fillRect(rect(), QColor(38, 40, 46));
+  // Nearest-neighbour when zoomed in (each scan pixel a square), smooth when shrunk.
+  painter.setRenderHint(QPainter::SmoothPixmapTransform, m_scale < 1);
+  painter.drawImage(QRectF(m_offset, QSizeF(m_picture->width() * m_scale, m_picture->height() * m_scale)), image());
+}
+
+void PanoramaView::resizeEvent(QResizeEvent*) {
+  if (m_fitted) fit();
+}
+
+void PanoramaView::wheelEvent(QWheelEvent* e) {
+  const double factor = std::pow(1.2, e->angleDelta().y() / 120.0);
+  const double scale = std::clamp(m_scale * factor, 0.05, 64.0);
+  const QPointF at = e->position();
+  m_offset = at - (at - m_offset) * (scale / m_scale);  // the pixel under the cursor stays there
+  m_scale = scale;
+  m_fitted = false;
+  update();
+}
+
+void PanoramaView::mousePressEvent(QMouseEvent* e) { m_lastMouse = e->position(); }
+
+void PanoramaView::mouseMoveEvent(QMouseEvent* e) {
+  if (!(e->buttons() & (Qt::LeftButton | Qt::MiddleButton | Qt::RightButton))) return;
+  m_offset += e->position() - m_lastMouse;
+  m_lastMouse = e->position();
+  m_fitted = false;
+  update();
+}
+
+void PanoramaView::mouseDoubleClickEvent(QMouseEvent*) { fit(); }
+
+}  // namespace pcan::gui

@@ -1,0 +1,51 @@
+#pragma once
+// PanoramaView: one panoramic map as a zoomable, pannable picture (thesis 5.6.2), upright, its
+// groups and the temporary selection over it (panorama_picture.h). Wheel zooms about the cursor,
+// a drag pans, a double click fits it to the tab.
+
+#include <QImage>
+#include <QWidget>
+#include <memory>
+
+#include "gui/panorama/panorama_picture.h"
+
+namespace pcan::gui {
+
+class Session;
+
+class PanoramaView : public QWidget {
+  Q_OBJECT
+ public:
+  PanoramaView(Session& session, std::size_t map, QWidget* parent = nullptr);
+
+  [[nodiscard]] std::size_t map() const { return m_map; }
+  [[nodiscard]] const PanoramaPicture& picture() const { return *m_picture; }
+  // Widget coordinates of a map pixel's centre, and the map pixel under a widget position (none
+  // outside the picture).
+  [[nodiscard]] QPointF widgetPositionOf(std::uint32_t mapPixel) const;
+  [[nodiscard]] std::optional<std::uint32_t> mapPixelAt(QPointF widgetPosition) const;
+  void fit();
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+  void resizeEvent(QResizeEvent*) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseDoubleClickEvent(QMouseEvent* e) override;
+
+ private:
+  void annotationChanged(const annotation::ChangeNotice& notice);
+  void selectionChanged();
+  [[nodiscard]] QImage image() const;
+
+  Session& m_session;
+  std::size_t m_map;
+  std::unique_ptr<PanoramaPicture> m_picture;
+  double m_scale = 1;     // widget pixels per picture pixel
+  QPointF m_offset;       // widget position of the picture's top-left corner
+  bool m_fitted = true;   // follows the widget's size until the person zooms or pans
+  QPointF m_lastMouse;
+};
+
+}  // namespace pcan::gui

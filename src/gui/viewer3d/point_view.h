@@ -1,0 +1,118 @@
+#pragma once
+// PointView: the 3D view (thesis 5.6.1; issue 14). Points are drawn from GPU buffers uploaded once
+// per document: positions, the base colour of the chosen mode, each point's group id (its colour
+// and visibility come from a small texture indexed by id, so recolouring a group rewrites the
+// texture, not the points) and a selection flag. Membership and selection changes upload only
+// the range of points the document's notice names.
+//
+// Level of detail: points are drawn in levelOfDetailOrder (draw_order.h). While the camera moves,
+// a frame draws as many as its point budget allows (the budget adapts to the measured frame time,
+// toward frameTargetMs); once it has stopped, each frame adds the next budget's worth over the
+// last frame (the widget keeps its framebuffer), until every point is drawn.
+
+#include <QElapsedTimer>
+#include <QOpenGLBuffer>
+#include <QOpenGLFunctions_3_3_Core>
+#include <QOpenGLShaderProgram>
+#include <QOpenGLTexture>
+#include <QOpenGLVertexArrayObject>
+#include <QOpenGLWidget>
+#include <QTimer>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "annotation/annotation.h"
+#include "gui/viewer3d/orbit_camera.h"
+#include "gui/viewer3d/point_colouring.h"
+
+namespace pcan::gui {
+
+class Session;
+
+struct DrawSettings {
+  float pointSizePx = 2;          // 1 to 10 (thesis)
+  std::size_t initialBudget = 150000;  // points in a moving frame, before the first measurement
+  double frameTargetMs = 40;      // a moving frame's goal; the budget follows it
+  int stillAfterMs = 150;         // the camera counts as stopped this long after the last move
+};
+
+class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
+  Q_OBJECT
+ public:
+  explicit PointView(Session& session, QWidget* parent = nullptr);
+  ~PointView() override;
+
+  [[nodiscard]] OrbitCamera& orbitCamera() { return m_camera; }
+  [[nodiscard]] selection::Camera camera() const { return m_camera.camera(width(), height()); }
+  [[nodiscard]] const DrawSettings& settings() const { return m_settings; }
+  void setSettings(const DrawSettings& settings);
+  void setColourMode(ColourMode mode);
+  [[nodiscard]] ColourMode colourMode() const { return m_mode; }
+  void setShowCloud(bool show);      // false: only the points of visible groups
+  void setCutCeiling(bool cut);      // leave out the points above the overview's ceiling cut
+  [[nodiscard]] bool cutCeiling() const { return m_cutCeiling; }
+  void setStandardView(StandardView view);
+  void fitView();
+  void resetView();  // the first view again (selection::overviewCamera)
+
+  // The next frame draws every point (screenshots and tests, which then grab it).
+  void drawEverythingNextFrame();
+  [[nodiscard]] bool complete() const { return m_drawn >= m_pointCount; }
+  [[nodiscard]] double lastFrameMs() const { return m_lastFrameMs; }
+  [[nodiscard]] std::size_t budget() const { return m_budget; }
+
+ signals:
+  void cameraChanged();
+  void frameDrawn(double milliseconds, std::size_t points, bool complete);
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+
+ private:
+  void documentReplaced();
+  void annotationChanged(const annotation::ChangeNotice& notice);
+  void selectionChanged();
+  void uploadAll();
+  void uploadColours();
+  void uploadGroupTexture();
+  void uploadGroupRange(std::uint32_t first, std::uint32_t last);
+  void uploadSelectionRange(std::uint32_t first, std::uint32_t last);
+  void restart();        // the picture changed: draw it again from its first points
+  void cameraMoved();
+  void drawOverlay();
+
+  Session& m_session;
+  OrbitCamera m_camera;
+  DrawSettings m_settings;
+  ColourMode m_mode = ColourMode::Own;
+  RampRange m_ramp;
+  bool m_showCloud = true, m_cutCeiling = true;
+  std::optional<double> m_ceilingZ;  // global
+
+  bool m_glReady = false, m_needUpload = false;
+  QOpenGLShaderProgram m_program;
+  QOpenGLVertexArrayObject m_vao;
+  QOpenGLBuffer m_positions{QOpenGLBuffer::VertexBuffer}, m_colours{QOpenGLBuffer::VertexBuffer},
+      m_groups{QOpenGLBuffer::VertexBuffer}, m_selected{QOpenGLBuffer::VertexBuffer},
+      m_order{QOpenGLBuffer::IndexBuffer};
+  std::unique_ptr<QOpenGLTexture> m_groupTexture;
+  std::vector<std::uint8_t> m_selectedFlags;
+  std::uint32_t m_pointCount = 0;
+
+  std::size_t m_drawn = 0;  // of the order, drawn since the last restart
+  std::size_t m_budget;
+  bool m_moving = false, m_everything = false;
+  double m_lastFrameMs = 0;
+  QTimer m_still;
+  QPoint m_lastMouse;
+  Qt::MouseButtons m_dragButtons;
+};
+
+}  // namespace pcan::gui

@@ -1,0 +1,383 @@
+// The window as a person uses it (issue 14), under Xvfb with Mesa's software OpenGL: real mouse
+// and key events (QTest), asserted on the document's state and on pixels of grabbed frames.
+// The room is simulated (3 scans of 120 x 240) into a fresh folder; QSettings and journals go to
+// test locations, never the user's.
+
+#include <QAbstractItemView>
+#include <QCompleter>
+#include <QDir>
+#include <QFile>
+#include <QApplication>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QStandardPaths>
+#include <QTabWidget>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+#include <functional>
+#include <memory>
+
+#include "gui/app/application.h"
+#include "gui/app/main_window.h"
+#include "gui/panels/group_list_model.h"
+#include "gui/panels/groups_panel.h"
+#include "gui/panorama/panorama_view.h"
+#include "gui/viewer3d/point_view.h"
+#include "io/ptx/ptx_writer.h"
+#include "selection/camera.h"
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+
+using namespace pcan;
+
+namespace {
+
+constexpr core::Rgb8 kMagenta{255, 0, 255};
+
+// Answers the next modal dialog (a message box) with `button`, and keeps its text.
+struct DialogAnswer {
+  QString text;
+  bool seen = false;
+  void arm(QMessageBox::StandardButton button) {
+    QTimer::singleShot(50, [this, button] { answer(button, 0); });
+  }
+  void answer(QMessageBox::StandardButton button, int tries) {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box) {
+      if (tries < 200) QTimer::singleShot(50, [this, button, tries] { answer(button, tries + 1); });
+      return;
+    }
+    seen = true;
+    text = box->text() + "\n" + box->informativeText();
+    if (QAbstractButton* b = box->button(button)) {
+      QTest::mouseClick(b, Qt::LeftButton);
+    } else {
+      box->reject();
+    }
+  }
+};
+
+}  // namespace
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private:
+  QTemporaryDir m_dir;
+  QString m_room;  // one PTX holding the three scans
+  std::uint32_t m_rows = 120, m_cols = 240;
+
+  // A copy of the room of its own for each test, so that no test finds another's journal.
+  QString freshRoom() {
+    static int copies = 0;
+    const QString path = m_dir.path() + QStringLiteral("/room-%1.ptx").arg(++copies);
+    return QFile::copy(m_room, path) ? path : QString();
+  }
+
+  std::unique_ptr<gui::MainWindow> openWindow(const QStringList& paths) {
+    auto w = std::make_unique<gui::MainWindow>();
+    w->show();
+    w->activateWindow();  // window shortcuts need the active window
+    if (!QTest::qWaitForWindowActive(w.get())) return nullptr;
+    w->openFiles(paths);
+    if (!QTest::qWaitFor([&] { return w->session().document() != nullptr; }, 60000)) return nullptr;
+    return w;
+  }
+
+  // The points of scan 0 in a patch of rows and columns: a piece of one wall or the floor.
+  static std::vector<std::uint32_t> patchOfScan0(const core::PointCloud& cloud, std::uint32_t row0, std::uint32_t row1,
+                                                 std::uint32_t col0, std::uint32_t col1) {
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+      if (cloud.scanIndex[i] == 0 && cloud.row[i] >= row0 && cloud.row[i] < row1 && cloud.col[i] >= col0 &&
+          cloud.col[i] < col1) {
+        ids.push_back(i);
+      }
+    }
+    return ids;
+  }
+
+  static bool isMagenta(QRgb c) { return qRed(c) > 200 && qGreen(c) < 60 && qBlue(c) > 200; }
+
+  // A group of a patch of scan 0, coloured magenta, made as a person does: the selection, then
+  // the panel's "Add group" button.
+  std::uint32_t makeMagentaGroup(gui::MainWindow& w) {
+    document::Document& doc = *w.session().document();
+    document::TemporarySelection s;
+    s.points = patchOfScan0(doc.dataset().cloud, 20, 60, 60, 110);
+    doc.select(s, selection::CombineMode::Replace);
+    auto* add = w.groupsPanel().findChild<QPushButton*>("addGroup");
+    if (!add) return 0;
+    QTest::mouseClick(add, Qt::LeftButton);
+    if (doc.annotation().groups().size() != 1) return 0;
+    const std::uint32_t id = doc.annotation().groups().begin()->first;
+    const std::uint32_t ids[1] = {id};
+    if (!doc.annotation().setColour(ids, kMagenta)) return 0;
+    return id;
+  }
+
+ private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QVERIFY(m_dir.isValid());
+    qputenv("XDG_STATE_HOME", (m_dir.path() + "/state").toUtf8());  // journals of inputs we cannot write beside
+    simulation::ScanSettings settings;
+    settings.rows = m_rows;
+    settings.cols = m_cols;
+    auto scans = simulation::simulateScans(simulation::makeFurnishedRoom(7), simulation::furnishedRoomScanners(3, 7), settings);
+    QVERIFY(scans.ok());
+    m_room = m_dir.path() + "/room.ptx";
+    QVERIFY(io::writePtx(m_room.toStdString(), scans.value().dataset).ok());
+  }
+
+  void opensTheRoomWithATabPerScanUpright() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    QCOMPARE(w->panoramaTabs().count(), 3);
+    for (int i = 0; i < 3; ++i) {
+      const gui::PanoramaView* p = w->panorama(i);
+      QVERIFY(p);
+      QCOMPARE(p->picture().width(), m_cols);
+      QCOMPARE(p->picture().height(), m_rows);
+      // Upright: the picture's top row shows the ceiling's pixels, above the scanner (the
+      // simulator writes elevation rising with the row).
+      QVERIFY(p->picture().layout().flipRows);
+    }
+    QCOMPARE(w->session().document()->dataset().cloud.pointCount(), w->session().document()->annotation().pointCount());
+    QVERIFY(!w->isWindowModified());
+  }
+
+  void aGroupShowsInItsColourIn3DAndInThePanorama() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    const std::uint32_t id = makeMagentaGroup(*w);
+    QVERIFY(id != 0);
+    document::Document& doc = *w->session().document();
+    QVERIFY(doc.selection().empty());  // taken into the group
+    const std::vector<std::uint32_t> points = doc.annotation().pointsOf(id);
+    QVERIFY(points.size() > 500);
+    QVERIFY(w->isWindowModified());
+
+    // 3D, the cloud hidden (View > Hide the cloud, key H): only the group is drawn, so every one
+    // of its points on screen is magenta, and nothing else is.
+    QTest::keyClick(w.get(), Qt::Key_H);
+    QVERIFY(w->action("hideCloud")->isChecked());
+    gui::PointView& view = w->pointView();
+    view.drawEverythingNextFrame();
+    const QImage frame = view.grabFramebuffer();
+    const selection::Camera camera = view.camera();
+    const selection::Projector projector(camera, doc.dataset().cloud);
+    const double ratio = view.devicePixelRatioF();
+    std::size_t onScreen = 0, magenta = 0;
+    for (std::size_t k = 0; k < points.size(); k += 7) {
+      const auto sp = projector.project(doc.dataset().cloud.positions[points[k]]);
+      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= camera.width - 1 || sp->y >= camera.height - 1) continue;
+      ++onScreen;
+      magenta += isMagenta(frame.pixel(static_cast<int>(sp->x * ratio), static_cast<int>(sp->y * ratio)));
+    }
+    QVERIFY2(onScreen > 50, qPrintable(QString("%1 of the group's points on screen").arg(onScreen)));
+    QVERIFY2(magenta >= onScreen * 95 / 100, qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
+    std::size_t magentaPixels = 0;
+    for (int y = 0; y < frame.height(); ++y) {
+      for (int x = 0; x < frame.width(); ++x) magentaPixels += isMagenta(frame.pixel(x, y));
+    }
+    QVERIFY(magentaPixels > onScreen / 2);
+
+    // Undo (Ctrl+Z) takes the colour back: the same pixels are no longer magenta.
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    view.drawEverythingNextFrame();
+    const QImage undone = view.grabFramebuffer();
+    std::size_t stillMagenta = 0;
+    for (int y = 0; y < undone.height(); ++y) {
+      for (int x = 0; x < undone.width(); ++x) stillMagenta += isMagenta(undone.pixel(x, y));
+    }
+    QCOMPARE(stillMagenta, std::size_t{0});
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo: magenta again
+    QCOMPARE(doc.annotation().group(id)->attributes.colour, kMagenta);
+
+    // The panorama of scan 0: the group's pixels are blended with magenta, on screen too.
+    w->panoramaTabs().setCurrentIndex(0);
+    gui::PanoramaView* pano = w->panorama(0);
+    QVERIFY(QTest::qWaitForWindowExposed(pano));
+    const QImage shown = pano->grab().toImage();
+    const core::PointCloud& cloud = doc.dataset().cloud;
+    std::size_t tinted = 0, checked = 0;
+    for (std::size_t k = 0; k < points.size(); k += 11) {
+      const std::uint32_t pixel = cloud.row[points[k]] * m_cols + cloud.col[points[k]];
+      const QPointF at = pano->widgetPositionOf(pixel) * pano->devicePixelRatioF();
+      const QRgb c = shown.pixel(at.toPoint());
+      ++checked;
+      tinted += qRed(c) > qGreen(c) + 60 && qBlue(c) > qGreen(c) + 60;
+    }
+    QVERIFY2(tinted >= checked * 95 / 100, qPrintable(QString("%1 of %2 tinted").arg(tinted).arg(checked)));
+    // A pixel of no group (scan 0's far corner of the picture) keeps the scan's own colour.
+    const auto [x, y] = pano->picture().pictureOf(5 * m_cols + 5);
+    const QRgb plain = pano->picture().pixels()[y * m_cols + x];
+    QVERIFY(!(qRed(plain) > qGreen(plain) + 60 && qBlue(plain) > qGreen(plain) + 60));
+  }
+
+  void renameLabelLockHideDeleteEachUndoneAndRedone() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    const std::uint32_t id = makeMagentaGroup(*w);
+    QVERIFY(id != 0);
+    document::Document& doc = *w->session().document();
+    QTableView& table = w->groupsPanel().view();
+    QAbstractItemModel* model = table.model();
+    auto cell = [&](int column) { return model->index(0, column); };
+
+    // Rename: click the name, F2 (the editing key), type, Enter.
+    const auto startEditing = [&](int column) {
+      QTest::mouseClick(table.viewport(), Qt::LeftButton, {}, table.visualRect(cell(column)).center());
+      QTest::keyClick(&table, Qt::Key_F2);
+    };
+    startEditing(gui::GroupListModel::Name);
+    auto* editor = table.findChild<QLineEdit*>();
+
+    QVERIFY(editor);
+    editor->selectAll();
+    QTest::keyClicks(editor, "north wall");
+    QCOMPARE(editor->text(), QString("north wall"));
+    QTest::keyClick(editor, Qt::Key_Return);
+    // The delegate commits on the next turn of the event loop, as it does for a person.
+    QTRY_VERIFY2(doc.annotation().group(id)->attributes.name == "north wall", doc.annotation().group(id)->attributes.name.c_str());
+
+    // Label, with completion from the labels in use: a second group labelled "wall" first.
+    document::TemporarySelection s;
+    s.points = patchOfScan0(doc.dataset().cloud, 70, 90, 150, 170);
+    doc.select(s, selection::CombineMode::Replace);
+    QTest::keyClick(w.get(), Qt::Key_G, Qt::ControlModifier);  // Selection into a new group
+    QCOMPARE(doc.annotation().groups().size(), std::size_t{2});
+    const std::uint32_t second = doc.annotation().groups().rbegin()->first;
+    const std::uint32_t secondIds[1] = {second};
+    QVERIFY(doc.annotation().setLabel(secondIds, "wall").ok());
+    QVERIFY(w->groupsPanel().completions().contains("wall"));
+    startEditing(gui::GroupListModel::Label);
+    editor = table.findChild<QLineEdit*>();
+    QVERIFY(editor && editor->completer());
+    QTest::keyClicks(editor, "wa");
+    QTRY_VERIFY(editor->completer()->completionCount() >= 1);
+    QCOMPARE(editor->completer()->currentCompletion(), QString("wall"));
+    editor->completer()->popup()->hide();
+    editor->setText(editor->completer()->currentCompletion());
+    QTest::keyClick(editor, Qt::Key_Return);
+    QTRY_VERIFY(doc.annotation().group(id)->attributes.label == "wall");
+
+    // Lock and hide by their check boxes (a click on the cell's box toggles it).
+    auto toggle = [&](int column) {
+      const QRect r = table.visualRect(cell(column));
+      QTest::mouseClick(table.viewport(), Qt::LeftButton, {}, QPoint(r.left() + 10, r.center().y()));
+    };
+    toggle(gui::GroupListModel::Locked);
+    QVERIFY(doc.annotation().group(id)->attributes.locked);
+    toggle(gui::GroupListModel::Shown);
+    QVERIFY(!doc.annotation().group(id)->attributes.visible);
+
+    // Undo (Ctrl+Z), step by step from the last: the lock (hiding is view state, not a step),
+    // this label, the second group's label, the second group, the name.
+    const auto ctrlZ = [&] { QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier); };
+    QVERIFY2(w->action("undo")->text().contains("lock"), qPrintable(w->action("undo")->text()));
+    ctrlZ();
+    QVERIFY(!doc.annotation().group(id)->attributes.locked);
+    QVERIFY(!doc.annotation().group(id)->attributes.visible);  // kept across undo
+    ctrlZ();
+    QCOMPARE(doc.annotation().group(id)->attributes.label, std::string());
+    ctrlZ();
+    ctrlZ();
+    QCOMPARE(doc.annotation().groups().size(), std::size_t{1});
+    ctrlZ();
+    QCOMPARE(doc.annotation().group(id)->attributes.name, std::string("Group_") + std::to_string(id));
+    // Redo (Ctrl+Shift+Z) all but the lock.
+    for (int i = 0; i < 4; ++i) QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(doc.annotation().group(id)->attributes.name, std::string("north wall"));
+    QCOMPARE(doc.annotation().group(id)->attributes.label, std::string("wall"));
+    QCOMPARE(doc.annotation().groups().size(), std::size_t{2});
+
+    // Delete with the row's button; undo brings it back whole.
+    const std::size_t before = doc.annotation().group(id)->pointCount;
+    QTest::mouseClick(table.viewport(), Qt::LeftButton, {}, table.visualRect(cell(gui::GroupListModel::Delete)).center());
+    QVERIFY(!doc.annotation().group(id));
+    QCOMPARE(model->rowCount(), 1);
+    ctrlZ();
+    QVERIFY(doc.annotation().group(id));
+    QCOMPARE(doc.annotation().group(id)->pointCount, before);
+    QCOMPARE(model->rowCount(), 2);
+    // Closing with unsaved work asks; Discard closes.
+    DialogAnswer answer;
+    answer.arm(QMessageBox::Discard);
+    QVERIFY(w->close());
+    QVERIFY(answer.seen);
+    QVERIFY(answer.text.contains("not saved"));
+  }
+
+  void savedCloseReopenedIsTheSameAnnotation() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    QVERIFY(makeMagentaGroup(*w) != 0);
+    document::Document& doc = *w->session().document();
+    const std::uint32_t ids[1] = {doc.annotation().groups().begin()->first};
+    QVERIFY(doc.annotation().setLabel(ids, "floor").ok());
+    const core::Labelling saved = doc.annotation().toLabelling();
+    const QString pcf = m_dir.path() + "/saved/room.pcf";
+    QVERIFY(QDir().mkpath(m_dir.path() + "/saved"));
+    QVERIFY(w->saveAs(pcf));
+    QVERIFY(!w->isWindowModified());
+    QVERIFY(w->windowTitle().startsWith("room.pcf"));
+    QVERIFY(w->close());  // nothing unsaved: no question
+    w.reset();
+
+    auto again = openWindow({pcf});
+    QVERIFY(again);
+    QVERIFY(again->session().document()->annotation().toLabelling() == saved);
+    QCOMPARE(again->groupsPanel().model().rowCount(), 1);
+    QCOMPARE(again->panoramaTabs().count(), 3);
+  }
+
+  void workLeftUnsavedIsOfferedBackOnTheNextOpen() {
+    const QString room = freshRoom();
+    core::Labelling unsaved;
+    {
+      auto w = openWindow({room});
+      QVERIFY(w);
+      QVERIFY(makeMagentaGroup(*w) != 0);
+      unsaved = w->session().document()->annotation().toLabelling();
+      // The window goes without closing (as when the program is killed): the journal stays.
+    }
+    DialogAnswer answer;
+    answer.arm(QMessageBox::Yes);
+    auto w = openWindow({room});
+    QVERIFY(w);
+    QVERIFY(answer.seen);
+    QVERIFY2(answer.text.contains("2 operations"), qPrintable(answer.text));
+    QVERIFY(w->session().document()->annotation().toLabelling() == unsaved);
+    QVERIFY(w->isWindowModified());
+  }
+
+  void aCorruptFileShowsAnErrorNamingItAndChangesNothing() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    const document::Document* before = w->session().document();
+    const QString bad = QString(PCAN_TEST_DATA_DIR "/invalid/ply_missing_z.ply");
+    QVERIFY(!bad.isEmpty());
+    DialogAnswer answer;
+    answer.arm(QMessageBox::Ok);
+    w->openFiles({bad});
+    QVERIFY(QTest::qWaitFor([&] { return answer.seen; }, 30000));
+    QVERIFY2(answer.text.contains("ply_missing_z.ply"), qPrintable(answer.text));
+    QCOMPARE(w->session().document(), before);  // the room is still open, untouched
+    QCOMPARE(w->panoramaTabs().count(), 3);
+  }
+};
+
+int main(int argc, char** argv) {
+  gui::prepareApplication();
+  QApplication app(argc, argv);
+  gui::nameApplication();
+  MainWindowTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "main_window_test.moc"

@@ -159,6 +159,33 @@ TEST(Document, AJournalInTheStateFolderIsFoundAgainAndAChangedInputIsNotReplayed
   EXPECT_NE(doc->journalProblem().find("input changed"), std::string::npos) << doc->journalProblem();
 }
 
+TEST(Document, WorkDiscardedOnPurposeIsNotOfferedBackButACrashedSessionsIs) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  {
+    auto doc = openOrFail({ply}, quietOptions(dir));
+    ASSERT_TRUE(doc && doc->startJournal().ok());
+    doc->select(points(0, 100), selection::CombineMode::Replace);
+    ASSERT_TRUE(doc->addSelectionToNewGroup().ok());
+    // Destroyed without a save, as a killed window: the journal stays.
+  }
+  {
+    auto doc = openOrFail({ply}, quietOptions(dir));
+    ASSERT_TRUE(doc);
+    EXPECT_EQ(doc->recoverable(), 1u);
+    ASSERT_TRUE(doc->recover().ok());
+    // The person closes and answers "Discard".
+    ASSERT_TRUE(doc->discardJournal().ok());
+    EXPECT_FALSE(doc->journaling());
+    EXPECT_FALSE(fs::exists(doc->journalPath()));
+  }
+  auto doc = openOrFail({ply}, quietOptions(dir));
+  ASSERT_TRUE(doc);
+  EXPECT_EQ(doc->recoverable(), 0u);
+  EXPECT_TRUE(doc->journalProblem().empty()) << doc->journalProblem();
+  EXPECT_TRUE(doc->discardJournal().ok()) << "no journal to remove is not an error";
+}
+
 TEST(Document, ModifiedFollowsTheHistoryNotAFlag) {
   TempDir dir;
   const std::string ply = writeCloud(dir);

@@ -57,3 +57,10 @@ target_compile_definitions(bench_document PRIVATE PCAN_SAMPLE_PTX="${PROJECT_SOU
 # Where the grid normals of a simulated room miss the truth: by edge distance, range and facing.
 add_executable(bench_normal_misses normal_misses.cpp)
 target_link_libraries(bench_normal_misses PRIVATE pcan_spatial pcan_simulation pcan_build_flags)
+
+# The window under Xvfb (issue 14): first frame, UI stalls while loading and detecting planes,
+# moving and still frames, memory. Run through tests/gui/under-x.
+if(PCAN_BUILD_GUI)
+  add_executable(bench_window bench_window.cpp)
+  target_link_libraries(bench_window PRIVATE pcan_gui benchmark::benchmark pcan_build_flags)
+endif()

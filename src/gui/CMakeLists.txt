@@ -13,6 +13,7 @@ add_library(pcan_gui STATIC
   viewer3d/orbit_camera.cpp
   viewer3d/point_colouring.cpp
   viewer3d/point_view.cpp
+  viewer3d/prepared_cloud.cpp
 )
 set_target_properties(pcan_gui PROPERTIES AUTOMOC ON)
 target_include_directories(pcan_gui PUBLIC ${PROJECT_SOURCE_DIR}/src)

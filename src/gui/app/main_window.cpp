@@ -25,9 +25,11 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "document/plane_detection_job.h"
 #include "gui/panels/groups_panel.h"
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/point_view.h"
+#include "gui/viewer3d/prepared_cloud.h"
 
 namespace pcan::gui {
 
@@ -165,6 +167,7 @@ void MainWindow::buildActions() {
     }
     if (auto r = doc->annotation().unite(ids); !r) showError(tr("Union"), QString::fromStdString(r.error().describe()));
   });
+  make("detectPlanes", tr("Detect &planes"), QKeySequence("Ctrl+P"), [this] { detectPlanes(); });
   make("deleteChecked", tr("&Delete the checked groups"), QKeySequence("Ctrl+Shift+Del"), [this] {
     document::Document* doc = m_session.document();
     if (!doc) return;
@@ -181,6 +184,10 @@ void MainWindow::buildActions() {
   showGroups->setShortcut(QKeySequence("Ctrl+3"));
   showGroups->setText(tr("&Groups panel"));
   for (QAction* a : {show3d, showPanoramas}) a->setCheckable(true), a->setChecked(true);
+  auto* below = make("panoramasBelow", tr("Panoramas &below the 3D view"), QKeySequence(), [this] {
+    m_splitter->setOrientation(action("panoramasBelow")->isChecked() ? Qt::Vertical : Qt::Horizontal);
+  });
+  below->setCheckable(true);
   auto* hideCloud = make("hideCloud", tr("&Hide the cloud (groups only)"), QKeySequence("H"), [this] {
     m_pointView->setShowCloud(!action("hideCloud")->isChecked());
   });
@@ -246,11 +253,14 @@ void MainWindow::buildMenus() {
   edit->addSeparator();
   edit->addAction(action("unite"));
   edit->addAction(action("deleteChecked"));
+  edit->addSeparator();
+  edit->addAction(action("detectPlanes"));
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(action("show3d"));
   view->addAction(action("showPanoramas"));
   view->addAction(action("showGroups"));
+  view->addAction(action("panoramasBelow"));
   view->addSeparator();
   QMenu* colours = view->addMenu(tr("&Colour points by"));
   colours->addActions(m_colourModes->actions());
@@ -311,19 +321,30 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
   options.glf = glf.isEmpty() ? std::string() : QFileInfo(glf).absoluteFilePath().toStdString();
   options.slf = slf.isEmpty() ? std::string() : QFileInfo(slf).absoluteFilePath().toStdString();
   const std::vector<std::string> inputs = stdPaths(paths);
-  using OpenResult = core::Result<std::unique_ptr<document::Document>>;
-  m_tasks.start<OpenResult>(
+  m_tasks.start<OpenedDocument>(
       tr("Opening %1").arg(QFileInfo(paths[0]).fileName()),
       [inputs, options](core::ProgressSink& progress) mutable {
-        options.load.progress = &progress;
-        OpenResult r = document::Document::open(inputs, options);
-        if (r) r.value()->indexes().prepare();  // the k-d tree and octree, before the first tool needs them
-        return r;
+        core::ProgressRange reading(&progress, 0, 0.9);
+        options.load.progress = &reading;
+        OpenedDocument o{document::Document::open(inputs, options), nullptr, {}};
+        if (!o.document) return o;
+        document::Document& doc = *o.document.value();
+        doc.indexes().prepare();  // the k-d tree and octree, on their own workers, before the first tool needs them
+        progress.report(0.9, "preparing the views");
+        const core::Dataset& d = doc.dataset();
+        o.cloud = std::make_unique<PreparedCloud>(prepareCloud(d.cloud, doc.annotation(), firstColourMode(d.cloud)));
+        for (std::size_t m = 0; m < d.maps.size(); ++m) {
+          auto picture = std::make_unique<PanoramaPicture>(d, m);
+          picture->redrawAll(doc.annotation(), doc.selection());
+          o.pictures.push_back(std::move(picture));
+        }
+        return o;
       },
-      [this, paths](OpenResult r) { opened(std::move(r), paths); });
+      [this, paths](OpenedDocument o) { opened(std::move(o), paths); });
 }
 
-void MainWindow::opened(core::Result<std::unique_ptr<document::Document>> result, const QStringList& paths) {
+void MainWindow::opened(OpenedDocument prepared, const QStringList& paths) {
+  core::Result<std::unique_ptr<document::Document>>& result = prepared.document;
   if (!result) {
     if (result.error().code != core::ErrorCode::Cancelled) {
       showError(tr("Cannot open %1").arg(QFileInfo(paths[0]).fileName()), QString::fromStdString(result.error().describe()));
@@ -356,7 +377,12 @@ void MainWindow::opened(core::Result<std::unique_ptr<document::Document>> result
     }
   }
   addRecentFile(paths);
+  // Recovery replayed edits the prepared views do not show: those are made again here.
+  const bool stillAsPrepared = !doc->modified();
+  if (stillAsPrepared) m_preparedPictures = std::move(prepared.pictures);
   m_session.replace(std::move(doc));
+  m_preparedPictures.clear();
+  if (stillAsPrepared && prepared.cloud) m_pointView->adopt(std::move(*prepared.cloud));
   m_session.refreshModified();
 }
 
@@ -370,7 +396,9 @@ void MainWindow::documentReplaced() {
   if (doc) {
     const core::Dataset& d = doc->dataset();
     for (std::size_t m = 0; m < d.maps.size(); ++m) {
-      auto* view = new PanoramaView(m_session, m);
+      std::unique_ptr<PanoramaPicture> picture;
+      if (m < m_preparedPictures.size()) picture = std::move(m_preparedPictures[m]);
+      auto* view = new PanoramaView(m_session, m, std::move(picture));
       view->setObjectName(QStringLiteral("Panorama%1").arg(m));
       const QString name = QFileInfo(QString::fromStdString(d.maps[m].name)).fileName();
       m_panoramas->addTab(view, name.isEmpty() ? tr("Scan %1").arg(m + 1) : name);
@@ -388,7 +416,7 @@ void MainWindow::documentReplaced() {
   }
   // A PLY has no panoramas: the 3D view alone (at least one of the two stays shown).
   m_panoramas->setVisible(doc && !doc->dataset().maps.empty() && action("showPanoramas")->isChecked());
-  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked"}) {
+  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes"}) {
     action(name)->setEnabled(doc != nullptr);
   }
   updateTitle();
@@ -429,6 +457,41 @@ void MainWindow::updateViewToggles(QAction* changed) {
   }
   m_pointView->setVisible(show3d->isChecked());
   m_panoramas->setVisible(showPanoramas->isChecked() && hasMaps);
+}
+
+void MainWindow::detectPlanes() {
+  document::Document* doc = m_session.document();
+  if (!doc) return;
+  if (m_tasks.busy()) {
+    showError(tr("Detect planes"), tr("Wait for the running task to finish (or cancel it) first."));
+    return;
+  }
+  auto job = std::make_shared<document::PlaneDetectionJob>(*doc, segmentation::SegmentScope::Unlabelled,
+                                                           segmentation::PlaneDetectionOptions{});
+  const document::Document* started = doc;
+  m_tasks.start<bool>(
+      tr("Detecting planes"),
+      [job](core::ProgressSink& progress) {
+        // The job runs on its own worker; this one relays its progress and the Cancel.
+        while (!job->ready()) {
+          progress.report(job->progress(), "detecting planes");
+          if (progress.isCancelRequested()) job->cancel();
+          QThread::msleep(50);
+        }
+        return true;
+      },
+      [this, job, started](bool) {
+        document::Document* now = m_session.document();
+        if (now != started) return;  // another file was opened meanwhile: nothing to apply to
+        auto planes = job->apply(*now);
+        if (!planes) {
+          if (planes.error().code != core::ErrorCode::Cancelled) {
+            showError(tr("Plane detection failed"), QString::fromStdString(planes.error().describe()));
+          }
+          return;
+        }
+        statusBar()->showMessage(tr("%1 planes detected").arg(planes.value().groups.size()), 5000);
+      });
 }
 
 bool MainWindow::save() {
@@ -591,6 +654,7 @@ void MainWindow::restoreSettings() {
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
   m_splitter->restoreState(settings.value("window/splitter").toByteArray());
+  action("panoramasBelow")->setChecked(m_splitter->orientation() == Qt::Vertical);
   m_lastFolder = settings.value("lastFolder").toString();
   DrawSettings draw = m_pointView->settings();
   draw.pointSizePx = settings.value("view/pointSize", draw.pointSizePx).toFloat();
@@ -599,7 +663,7 @@ void MainWindow::restoreSettings() {
   m_pointView->setSettings(draw);
   if (settings.value("window/geometry").isNull()) {
     resize(1600, 900);
-    resizeDocks({m_groupsDock}, {430}, Qt::Horizontal);
+    resizeDocks({m_groupsDock}, {520}, Qt::Horizontal);
   }
 }
 

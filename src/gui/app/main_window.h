@@ -12,7 +12,9 @@
 #include <QStringList>
 
 #include "gui/app/session.h"
+#include "gui/panorama/panorama_picture.h"
 #include "gui/tasks/task_runner.h"
+#include "gui/viewer3d/prepared_cloud.h"
 
 class QAction;
 class QActionGroup;
@@ -27,7 +29,17 @@ namespace pcan::gui {
 
 class GroupsPanel;
 class PointView;
+class PanoramaPicture;
 class PanoramaView;
+struct PreparedCloud;
+
+// What the worker that opens a document makes for the views beside it, so that the window's
+// thread only shows it.
+struct OpenedDocument {
+  core::Result<std::unique_ptr<document::Document>> document;
+  std::unique_ptr<PreparedCloud> cloud;
+  std::vector<std::unique_ptr<PanoramaPicture>> pictures;
+};
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -49,6 +61,9 @@ class MainWindow : public QMainWindow {
 
   bool save();
   bool saveAs(const QString& pcf = {});
+  // Global plane detection over the points nobody has labelled yet, on a worker (edits go on
+  // meanwhile); the planes come back as groups, one undo step.
+  void detectPlanes();
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -64,7 +79,7 @@ class MainWindow : public QMainWindow {
   void updateTitle();
   void updateUndoActions();
   void updateViewToggles(QAction* changed);
-  void opened(core::Result<std::unique_ptr<document::Document>> result, const QStringList& paths);
+  void opened(OpenedDocument opened, const QStringList& paths);
   bool maybeSaveFirst(const QString& what);
   void showError(const QString& what, const QString& why);
   void addRecentFile(const QStringList& paths);
@@ -88,6 +103,7 @@ class MainWindow : public QMainWindow {
   QToolButton* m_taskCancel = nullptr;
   QLabel* m_cloudLabel = nullptr;
   QString m_lastFolder;
+  std::vector<std::unique_ptr<PanoramaPicture>> m_preparedPictures;  // for the tabs documentReplaced makes
 };
 
 }  // namespace pcan::gui

@@ -10,11 +10,14 @@
 
 namespace pcan::gui {
 
-PanoramaView::PanoramaView(Session& session, std::size_t map, QWidget* parent)
-    : QWidget(parent), m_session(session), m_map(map) {
+PanoramaView::PanoramaView(Session& session, std::size_t map, std::unique_ptr<PanoramaPicture> picture,
+                           QWidget* parent)
+    : QWidget(parent), m_session(session), m_map(map), m_picture(std::move(picture)) {
   const document::Document& doc = *session.document();
-  m_picture = std::make_unique<PanoramaPicture>(doc.dataset(), map);
-  m_picture->redrawAll(doc.annotation(), doc.selection());
+  if (!m_picture) {
+    m_picture = std::make_unique<PanoramaPicture>(doc.dataset(), map);
+    m_picture->redrawAll(doc.annotation(), doc.selection());
+  }
   setMinimumSize(200, 100);
   setFocusPolicy(Qt::StrongFocus);
   connect(&session, &Session::annotationChanged, this, &PanoramaView::annotationChanged);

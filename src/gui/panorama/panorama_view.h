@@ -16,7 +16,9 @@ class Session;
 class PanoramaView : public QWidget {
   Q_OBJECT
  public:
-  PanoramaView(Session& session, std::size_t map, QWidget* parent = nullptr);
+  // `picture`: made on the worker that opened the document (null: made here).
+  PanoramaView(Session& session, std::size_t map, std::unique_ptr<PanoramaPicture> picture = nullptr,
+               QWidget* parent = nullptr);
 
   [[nodiscard]] std::size_t map() const { return m_map; }
   [[nodiscard]] const PanoramaPicture& picture() const { return *m_picture; }

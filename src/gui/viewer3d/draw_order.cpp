@@ -1,32 +1,27 @@
 #include "gui/viewer3d/draw_order.h"
 
+#include <algorithm>
+
 namespace pcan::gui {
 
-namespace {
-
-constexpr unsigned kBlockBits = 10;
-constexpr std::uint32_t kBlock = 1u << kBlockBits;
-
-std::uint32_t reversedBits(std::uint32_t v) {
-  std::uint32_t r = 0;
-  for (unsigned b = 0; b < kBlockBits; ++b, v >>= 1) r = (r << 1) | (v & 1);
-  return r;
+LevelOfDetailOrder::LevelOfDetailOrder(std::uint32_t pointCount) : m_count(pointCount) {
+  const std::uint32_t fullBlocks = pointCount / kBlock, rest = pointCount % kBlock;
+  m_firstSlot[0] = 0;
+  for (std::uint32_t k = 0; k < kBlock; ++k) {
+    // Every full block has offset reversed(k); the last, partial block only if it reaches it.
+    const std::uint32_t blocksWithIt = fullBlocks + (reversed(k) < rest ? 1 : 0);
+    m_firstSlot[k + 1] = m_firstSlot[k] + blocksWithIt;
+  }
 }
 
-}  // namespace
+std::uint32_t LevelOfDetailOrder::slotOf(std::uint32_t point) const {
+  return m_firstSlot[reversed(point & (kBlock - 1))] + (point >> kBlockBits);
+}
 
-std::vector<std::uint32_t> levelOfDetailOrder(std::uint32_t pointCount) {
-  std::vector<std::uint32_t> order;
-  order.reserve(pointCount);
-  const std::uint64_t blocks = (std::uint64_t{pointCount} + kBlock - 1) / kBlock;
-  for (std::uint32_t k = 0; k < kBlock; ++k) {
-    const std::uint32_t offset = reversedBits(k);
-    for (std::uint64_t b = 0; b < blocks; ++b) {
-      const std::uint64_t i = b * kBlock + offset;
-      if (i < pointCount) order.push_back(static_cast<std::uint32_t>(i));
-    }
-  }
-  return order;
+std::uint32_t LevelOfDetailOrder::pointAt(std::uint32_t slot) const {
+  const auto k = static_cast<std::uint32_t>(std::upper_bound(m_firstSlot.begin(), m_firstSlot.end(), slot) -
+                                            m_firstSlot.begin() - 1);
+  return (slot - m_firstSlot[k]) * kBlock + reversed(k);
 }
 
 }  // namespace pcan::gui

@@ -9,7 +9,6 @@
 
 #include "core/labelling.h"
 #include "gui/app/session.h"
-#include "gui/viewer3d/draw_order.h"
 #include "selection/overview_camera.h"
 
 namespace pcan::gui {
@@ -54,6 +53,7 @@ void main() { fragColour = vec4(vColour, 1.0); }
 )";
 
 constexpr int kGroupColumns = 1024;
+constexpr std::uint32_t kUploadChunk = 1000000;  // points a frame: about 20 MB, a few ms to copy
 constexpr QColor kBackground(38, 40, 46);
 
 }  // namespace
@@ -81,7 +81,6 @@ PointView::~PointView() {
   m_colours.destroy();
   m_groups.destroy();
   m_selected.destroy();
-  m_order.destroy();
   m_vao.destroy();
   doneCurrent();
 }
@@ -92,12 +91,33 @@ void PointView::setSettings(const DrawSettings& settings) {
   restart();
 }
 
+void PointView::adopt(PreparedCloud prepared) {
+  const document::Document* doc = m_session.document();
+  m_mode = prepared.mode;
+  m_ramp = prepared.ramp;
+  m_order = prepared.order;
+  // The mirrors follow every edit from now on, uploaded or not.
+  m_slotGroups = std::move(prepared.groups);
+  m_slotSelected.assign(m_order.size(), 0);
+  if (doc) {
+    for (std::uint32_t p : doc->selection().points) m_slotSelected[m_order.slotOf(p)] = 1;
+  }
+  m_prepared = std::move(prepared);
+  m_needUpload = true;
+  restart();
+}
+
 void PointView::setColourMode(ColourMode mode) {
+  const document::Document* doc = m_session.document();
   m_mode = mode;
-  if (!m_glReady || !m_session.document()) return;
-  makeCurrent();
-  uploadColours();
-  doneCurrent();
+  if (!doc) return;
+  std::vector<core::Rgb8> colours = m_order.permuted<core::Rgb8>(pointColours(doc->dataset().cloud, mode, &m_ramp));
+  if (m_glReady && m_uploaded > 0) {
+    makeCurrent();
+    uploadSlots(m_colours, colours.data(), sizeof(core::Rgb8), 0, m_uploaded - 1);
+    doneCurrent();
+  }
+  if (m_prepared) m_prepared->colours = std::move(colours);  // for the slots not uploaded yet
   restart();
 }
 
@@ -113,6 +133,11 @@ void PointView::setCutCeiling(bool cut) {
 
 void PointView::setStandardView(StandardView view) {
   m_camera.setStandardView(view);
+  cameraMoved();
+}
+
+void PointView::orbit(double dxPx, double dyPx) {
+  m_camera.orbit(dxPx, dyPx);
   cameraMoved();
 }
 
@@ -145,27 +170,37 @@ void PointView::drawEverythingNextFrame() {
 }
 
 void PointView::documentReplaced() {
-  m_pointCount = 0;
-  m_selectedFlags.clear();
+  m_pointCount = m_uploaded = 0;
+  m_prepared.reset();
+  m_slotGroups.clear();
+  m_slotSelected.clear();
   m_needUpload = true;
-  m_mode = ColourMode::Own;
-  if (const document::Document* doc = m_session.document(); doc && !available(m_mode, doc->dataset().cloud)) {
-    m_mode = ColourMode::Height;
-  }
+  if (const document::Document* doc = m_session.document()) m_mode = firstColourMode(doc->dataset().cloud);
   resetView();
   update();
 }
 
 void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
-  if (!m_glReady || m_needUpload) return;
+  if (m_slotGroups.empty()) return;  // not prepared yet: it will be from the annotation as it is then
+  if (notice.membership && (!m_glReady || m_uploaded == 0)) {
+    const auto groups = m_session.document()->annotation().pointGroups();
+    for (std::uint32_t p : notice.points()) m_slotGroups[m_order.slotOf(p)] = groups[p];
+    return restart();
+  }
+  if (!m_glReady) return;
   makeCurrent();
   if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
   if (notice.membership) {
-    const auto points = notice.points();
-    if (!points.empty()) {
-      const auto [lo, hi] = std::minmax_element(points.begin(), points.end());
-      uploadGroupRange(*lo, *hi);
+    const auto groups = m_session.document()->annotation().pointGroups();
+    std::uint32_t lo = UINT32_MAX, hi = 0;
+    for (std::uint32_t p : notice.points()) {
+      const std::uint32_t slot = m_order.slotOf(p);
+      m_slotGroups[slot] = groups[p];
+      lo = std::min(lo, slot), hi = std::max(hi, slot);
     }
+    // Slots not on the GPU yet go up with their chunk, from the mirror just written.
+    hi = std::min(hi, m_uploaded > 0 ? m_uploaded - 1 : 0);
+    if (lo <= hi && m_uploaded > 0) uploadSlots(m_groups, m_slotGroups.data(), sizeof(std::uint32_t), lo, hi);
   }
   doneCurrent();
   restart();
@@ -173,19 +208,21 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
 
 void PointView::selectionChanged() {
   const document::Document* doc = m_session.document();
-  if (!m_glReady || m_needUpload || !doc) return;
+  if (!doc || m_slotSelected.empty()) return;
   std::uint32_t lo = UINT32_MAX, hi = 0;
   auto mark = [&](const std::vector<std::uint32_t>& points, std::uint8_t flag) {
     for (std::uint32_t p : points) {
-      m_selectedFlags[p] = flag;
-      lo = std::min(lo, p), hi = std::max(hi, p);
+      const std::uint32_t slot = m_order.slotOf(p);
+      m_slotSelected[slot] = flag;
+      lo = std::min(lo, slot), hi = std::max(hi, slot);
     }
   };
   mark(m_session.previousSelection().points, 0);
   mark(doc->selection().points, 1);
-  if (lo > hi) return;
+  hi = std::min(hi, m_uploaded > 0 ? m_uploaded - 1 : 0);
+  if (lo > hi || m_uploaded == 0 || !m_glReady) return restart();
   makeCurrent();
-  uploadSelectionRange(lo, hi);
+  uploadSlots(m_selected, m_slotSelected.data(), 1, lo, hi);
   doneCurrent();
   restart();
 }
@@ -200,49 +237,55 @@ void PointView::initializeGL() {
   m_needUpload = true;
 }
 
-void PointView::uploadAll() {
+void PointView::beginUpload() {
   m_needUpload = false;
   const document::Document* doc = m_session.document();
   m_pointCount = doc ? static_cast<std::uint32_t>(doc->dataset().cloud.pointCount()) : 0;
+  m_uploaded = 0;
   if (!doc) return;
-  const core::PointCloud& cloud = doc->dataset().cloud;
-  uploadColours();  // binds and releases the vertex array itself
+  if (!m_prepared || m_prepared->order.size() != m_pointCount) {
+    adopt(prepareCloud(doc->dataset().cloud, doc->annotation(), m_mode));  // nobody prepared it
+    m_needUpload = false;
+  }
   m_vao.bind();
-  auto make = [](QOpenGLBuffer& b, const void* bytesFrom, std::size_t bytes) {
+  auto allocate = [](QOpenGLBuffer& b, std::size_t bytes) {
     if (!b.isCreated()) b.create();
     b.bind();
     b.setUsagePattern(QOpenGLBuffer::StaticDraw);
-    b.allocate(bytesFrom, static_cast<int>(bytes));
+    b.allocate(static_cast<int>(bytes));
   };
-  make(m_positions, cloud.positions.data(), cloud.pointCount() * sizeof(core::Vec3f));
+  allocate(m_positions, std::size_t{m_pointCount} * sizeof(core::Vec3f));
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  const auto groups = doc->annotation().pointGroups();
-  make(m_groups, groups.data(), groups.size() * sizeof(std::uint32_t));
+  allocate(m_colours, std::size_t{m_pointCount} * sizeof(core::Rgb8));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
+  allocate(m_groups, std::size_t{m_pointCount} * sizeof(std::uint32_t));
   glEnableVertexAttribArray(2);
   glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, 0, nullptr);
-  m_selectedFlags.assign(m_pointCount, 0);
-  for (std::uint32_t p : doc->selection().points) m_selectedFlags[p] = 1;
-  make(m_selected, m_selectedFlags.data(), m_selectedFlags.size());
+  allocate(m_selected, m_pointCount);
   glEnableVertexAttribArray(3);
   glVertexAttribIPointer(3, 1, GL_UNSIGNED_BYTE, 0, nullptr);
-  const std::vector<std::uint32_t> order = levelOfDetailOrder(m_pointCount);
-  make(m_order, order.data(), order.size() * sizeof(std::uint32_t));
   m_vao.release();
   uploadGroupTexture();
 }
 
-void PointView::uploadColours() {
-  const document::Document* doc = m_session.document();
-  if (!doc) return;
-  const std::vector<core::Rgb8> colours = pointColours(doc->dataset().cloud, m_mode, &m_ramp);
-  m_vao.bind();
-  if (!m_colours.isCreated()) m_colours.create();
-  m_colours.bind();
-  m_colours.allocate(colours.data(), static_cast<int>(colours.size() * sizeof(core::Rgb8)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
-  m_vao.release();
+void PointView::uploadChunk() {
+  const std::uint32_t first = m_uploaded;
+  const std::uint32_t last = std::min(m_pointCount, first + kUploadChunk) - 1;
+  uploadSlots(m_positions, m_prepared->positions.data(), sizeof(core::Vec3f), first, last);
+  uploadSlots(m_colours, m_prepared->colours.data(), sizeof(core::Rgb8), first, last);
+  uploadSlots(m_groups, m_slotGroups.data(), sizeof(std::uint32_t), first, last);
+  uploadSlots(m_selected, m_slotSelected.data(), 1, first, last);
+  m_uploaded = last + 1;
+  if (m_uploaded == m_pointCount) m_prepared.reset();  // all on the GPU: the CPU copies go
+}
+
+void PointView::uploadSlots(QOpenGLBuffer& buffer, const void* values, std::size_t elementBytes, std::uint32_t first,
+                            std::uint32_t last) {
+  buffer.bind();
+  buffer.write(static_cast<int>(first * elementBytes), static_cast<const char*>(values) + first * elementBytes,
+               static_cast<int>((std::size_t{last} - first + 1) * elementBytes));
 }
 
 void PointView::uploadGroupTexture() {
@@ -268,18 +311,6 @@ void PointView::uploadGroupTexture() {
   m_groupTexture->setData(QOpenGLTexture::RGBA, QOpenGLTexture::UInt8, texels.data());
 }
 
-void PointView::uploadGroupRange(std::uint32_t first, std::uint32_t last) {
-  const auto groups = m_session.document()->annotation().pointGroups();
-  m_groups.bind();
-  m_groups.write(static_cast<int>(first * sizeof(std::uint32_t)), groups.data() + first,
-                 static_cast<int>((last - first + 1) * sizeof(std::uint32_t)));
-}
-
-void PointView::uploadSelectionRange(std::uint32_t first, std::uint32_t last) {
-  m_selected.bind();
-  m_selected.write(static_cast<int>(first), m_selectedFlags.data() + first, static_cast<int>(last - first + 1));
-}
-
 void PointView::resizeGL(int, int) { restart(); }
 
 void PointView::restart() {
@@ -297,19 +328,24 @@ void PointView::cameraMoved() {
 void PointView::paintGL() {
   QElapsedTimer clock;
   clock.start();
-  if (m_needUpload && m_glReady) uploadAll();
+  if (m_needUpload && m_glReady) beginUpload();
+  // A chunk a frame; all of it when the frame must show everything (a screenshot, a test).
+  while (m_glReady && m_uploaded < m_pointCount) {
+    uploadChunk();
+    if (!m_everything) break;
+  }
   const bool fresh = m_drawn == 0;
   if (fresh) {
     glClearColor(kBackground.redF(), kBackground.greenF(), kBackground.blueF(), 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
   std::size_t count = 0;
-  if (m_glReady && m_pointCount > 0 && m_drawn < m_pointCount) {
+  if (m_glReady && m_pointCount > 0 && m_drawn < m_uploaded) {
     const document::Document* doc = m_session.document();
     const core::PointCloud& cloud = doc->dataset().cloud;
     // A moving camera's frame draws one budget from the start; a still one adds the next budget.
     const std::size_t first = m_moving ? 0 : m_drawn;
-    count = m_everything ? m_pointCount - first : std::min<std::size_t>(m_budget, m_pointCount - first);
+    count = m_everything ? m_uploaded - first : std::min<std::size_t>(m_budget, m_uploaded - first);
     const selection::Camera c = camera();
     Eigen::Matrix4d toOrigin = Eigen::Matrix4d::Identity();
     toOrigin.block<3, 1>(0, 3) = cloud.origin;
@@ -328,9 +364,7 @@ void PointView::paintGL() {
     glActiveTexture(GL_TEXTURE0);
     if (m_groupTexture) m_groupTexture->bind();
     m_vao.bind();
-    m_order.bind();
-    glDrawElements(GL_POINTS, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(first * sizeof(std::uint32_t)));
+    glDrawArrays(GL_POINTS, static_cast<GLint>(first), static_cast<GLsizei>(count));
     m_vao.release();
     m_program.release();
     glDisable(GL_DEPTH_TEST);
@@ -345,9 +379,10 @@ void PointView::paintGL() {
     m_budget = std::clamp<std::size_t>(static_cast<std::size_t>(static_cast<double>(m_budget) * scale), 20000,
                                        50000000);
   }
-  m_everything = false;
+  // Drawing everything waits for the upload: the frames that upload keep the request.
+  if (m_uploaded >= m_pointCount) m_everything = false;
   emit frameDrawn(m_lastFrameMs, count, complete());
-  if (!m_moving && !complete()) QTimer::singleShot(0, this, [this] { update(); });
+  if ((!m_moving || m_uploaded < m_pointCount) && !complete()) QTimer::singleShot(0, this, [this] { update(); });
 }
 
 void PointView::drawOverlay() {
@@ -396,7 +431,8 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = p - m_lastMouse;
   m_lastMouse = p;
   if (e->buttons() & Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) {
-    m_camera.orbit(d.x(), d.y());
+    orbit(d.x(), d.y());
+    return;
   } else if (e->buttons() & (Qt::RightButton | Qt::MiddleButton | Qt::LeftButton)) {
     m_camera.pan(d.x(), d.y(), height());
   } else {

@@ -1,11 +1,13 @@
 #pragma once
 // PointView: the 3D view (thesis 5.6.1; issue 14). Points are drawn from GPU buffers uploaded once
-// per document: positions, the base colour of the chosen mode, each point's group id (its colour
-// and visibility come from a small texture indexed by id, so recolouring a group rewrites the
-// texture, not the points) and a selection flag. Membership and selection changes upload only
-// the range of points the document's notice names.
+// per document, in draw order (draw_order.h): positions, the base colour of the chosen mode, each
+// point's group id (its colour and visibility come from a small texture indexed by id, so
+// recolouring a group rewrites the texture, not the points) and a selection flag. The buffers are
+// filled a chunk a frame from a PreparedCloud made on the worker that opened the document, so
+// the window never waits for the whole upload; membership and selection changes upload only the
+// range of slots the document's notice touches.
 //
-// Level of detail: points are drawn in levelOfDetailOrder (draw_order.h). While the camera moves,
+// Level of detail: a prefix of the order is an even subset of the cloud. While the camera moves,
 // a frame draws as many as its point budget allows (the budget adapts to the measured frame time,
 // toward frameTargetMs); once it has stopped, each frame adds the next budget's worth over the
 // last frame (the widget keeps its framebuffer), until every point is drawn.
@@ -25,6 +27,7 @@
 #include "annotation/annotation.h"
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
+#include "gui/viewer3d/prepared_cloud.h"
 
 namespace pcan::gui {
 
@@ -47,18 +50,23 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   [[nodiscard]] selection::Camera camera() const { return m_camera.camera(width(), height()); }
   [[nodiscard]] const DrawSettings& settings() const { return m_settings; }
   void setSettings(const DrawSettings& settings);
+  // The document's buffers, prepared off the window's thread (after the session's
+  // documentReplaced); without it the view prepares them itself at its first frame.
+  void adopt(PreparedCloud prepared);
   void setColourMode(ColourMode mode);
   [[nodiscard]] ColourMode colourMode() const { return m_mode; }
   void setShowCloud(bool show);      // false: only the points of visible groups
   void setCutCeiling(bool cut);      // leave out the points above the overview's ceiling cut
   [[nodiscard]] bool cutCeiling() const { return m_cutCeiling; }
   void setStandardView(StandardView view);
+  // As a drag of (dx, dy) pixels with the left button does (benchmarks drive the view so).
+  void orbit(double dxPx, double dyPx);
   void fitView();
   void resetView();  // the first view again (selection::overviewCamera)
 
   // The next frame draws every point (screenshots and tests, which then grab it).
   void drawEverythingNextFrame();
-  [[nodiscard]] bool complete() const { return m_drawn >= m_pointCount; }
+  [[nodiscard]] bool complete() const { return m_uploaded >= m_pointCount && m_drawn >= m_pointCount; }
   [[nodiscard]] double lastFrameMs() const { return m_lastFrameMs; }
   [[nodiscard]] std::size_t budget() const { return m_budget; }
 
@@ -79,11 +87,11 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void documentReplaced();
   void annotationChanged(const annotation::ChangeNotice& notice);
   void selectionChanged();
-  void uploadAll();
-  void uploadColours();
+  void beginUpload();
+  void uploadChunk();
   void uploadGroupTexture();
-  void uploadGroupRange(std::uint32_t first, std::uint32_t last);
-  void uploadSelectionRange(std::uint32_t first, std::uint32_t last);
+  void uploadSlots(QOpenGLBuffer& buffer, const void* values, std::size_t elementBytes, std::uint32_t first,
+                   std::uint32_t last);
   void restart();        // the picture changed: draw it again from its first points
   void cameraMoved();
   void drawOverlay();
@@ -100,11 +108,13 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   QOpenGLShaderProgram m_program;
   QOpenGLVertexArrayObject m_vao;
   QOpenGLBuffer m_positions{QOpenGLBuffer::VertexBuffer}, m_colours{QOpenGLBuffer::VertexBuffer},
-      m_groups{QOpenGLBuffer::VertexBuffer}, m_selected{QOpenGLBuffer::VertexBuffer},
-      m_order{QOpenGLBuffer::IndexBuffer};
+      m_groups{QOpenGLBuffer::VertexBuffer}, m_selected{QOpenGLBuffer::VertexBuffer};
   std::unique_ptr<QOpenGLTexture> m_groupTexture;
-  std::vector<std::uint8_t> m_selectedFlags;
-  std::uint32_t m_pointCount = 0;
+  std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU
+  LevelOfDetailOrder m_order;
+  std::vector<std::uint32_t> m_slotGroups;    // what the group buffer holds, kept for partial uploads
+  std::vector<std::uint8_t> m_slotSelected;   // likewise the selection flags
+  std::uint32_t m_pointCount = 0, m_uploaded = 0;
 
   std::size_t m_drawn = 0;  // of the order, drawn since the last restart
   std::size_t m_budget;

@@ -1,0 +1,204 @@
+// The window's speed (issue 14), under Xvfb with Mesa's software OpenGL (llvmpipe): the time from
+// opening a scan to the first drawn frame, the longest stall of the window's thread while it loads
+// and while planes are detected (a 5 ms timer records the gaps between its ticks), a moving frame
+// and its point budget, the time a still camera takes to draw every point, one frame of every
+// point, and the process's peak memory against the dataset's own bytes.
+//
+//   tests/gui/under-x build/bin/bench_window [--benchmark_...]
+// PCAN_WINDOW_FILES: the files to open, space-separated (default: the sample room's three PTX
+// scans in build/sample-room/, which scripts/run writes).
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QStringList>
+#include <QTimer>
+#include <QDir>
+#include <QStandardPaths>
+#include <algorithm>
+#include <cstdlib>
+#include <memory>
+
+#include "gui/app/application.h"
+#include "gui/app/main_window.h"
+#include "gui/viewer3d/point_view.h"
+
+using namespace pcan;
+
+namespace {
+
+QStringList inputFiles() {
+  if (const char* env = std::getenv("PCAN_WINDOW_FILES")) return QString(env).split(' ', Qt::SkipEmptyParts);
+  QStringList files;
+  for (const QString& f : QDir("build/sample-room").entryList({"scan_*.ptx"}, QDir::Files, QDir::Name)) {
+    files << "build/sample-room/" + f;
+  }
+  return files;
+}
+
+// The longest gap between ticks of a 5 ms timer on the window's thread, while it runs.
+class StallMeter {
+ public:
+  StallMeter() {
+    m_timer.setInterval(5);
+    QObject::connect(&m_timer, &QTimer::timeout, [this] {
+      const qint64 now = m_clock.nsecsElapsed();
+      m_worst = std::max(m_worst, static_cast<double>(now - m_last) / 1e6);
+      m_last = now;
+    });
+  }
+  void start() {
+    m_worst = 0;
+    m_clock.start();
+    m_last = 0;
+    m_timer.start();
+  }
+  double stopMs() {
+    m_timer.stop();
+    return m_worst;
+  }
+
+ private:
+  QTimer m_timer;
+  QElapsedTimer m_clock;
+  qint64 m_last = 0;
+  double m_worst = 0;
+};
+
+double peakRssGiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / (1024.0 * 1024.0);
+}
+
+std::unique_ptr<gui::MainWindow> g_window;
+
+void waitUntil(const std::function<bool()>& done) {
+  while (!done()) QApplication::processEvents(QEventLoop::AllEvents, 5);
+}
+
+void BM_OpenToFirstFrame(benchmark::State& state) {
+  const QStringList files = inputFiles();
+  if (files.isEmpty()) {
+    state.SkipWithError("no input: run scripts/run once (it writes build/sample-room) or set PCAN_WINDOW_FILES");
+    return;
+  }
+  for (auto _ : state) {
+    g_window = std::make_unique<gui::MainWindow>();
+    g_window->resize(1600, 900);
+    g_window->show();
+    waitUntil([] { return g_window->isVisible(); });
+    StallMeter stalls;
+    bool drawn = false;
+    QObject::connect(&g_window->pointView(), &gui::PointView::frameDrawn, [&](double, std::size_t points, bool) {
+      drawn |= points > 0;
+    });
+    QElapsedTimer clock;
+    clock.start();
+    stalls.start();
+    g_window->openFiles(files);
+    waitUntil([&] { return g_window->session().document() && drawn; });
+    state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
+    state.counters["load_stall_ms"] = stalls.stopMs();
+  }
+  const core::PointCloud& cloud = g_window->session().document()->dataset().cloud;
+  state.counters["points"] = static_cast<double>(cloud.pointCount());
+  state.counters["dataset_GiB"] = static_cast<double>(cloud.memoryBytes()) / (1024.0 * 1024.0 * 1024.0);
+  state.counters["peak_rss_GiB"] = peakRssGiB();
+}
+BENCHMARK(BM_OpenToFirstFrame)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+void BM_DetectPlanesStall(benchmark::State& state) {
+  if (!g_window || !g_window->session().document()) {
+    state.SkipWithError("nothing open");
+    return;
+  }
+  for (auto _ : state) {
+    StallMeter stalls;
+    bool finished = false;
+    auto connection = QObject::connect(&g_window->tasks(), &gui::TaskRunner::finished, [&] { finished = true; });
+    QElapsedTimer clock;
+    clock.start();
+    stalls.start();
+    g_window->detectPlanes();
+    waitUntil([&] { return finished; });
+    QApplication::processEvents();  // the planes applied as groups, and drawn
+    state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
+    state.counters["stall_ms"] = stalls.stopMs();
+    QObject::disconnect(connection);
+  }
+  state.counters["groups"] = static_cast<double>(g_window->session().document()->annotation().groups().size());
+}
+BENCHMARK(BM_DetectPlanesStall)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// A frame while the camera orbits: the budget follows the frame time toward its target.
+void BM_MovingFrame(benchmark::State& state) {
+  if (!g_window || !g_window->session().document()) {
+    state.SkipWithError("nothing open");
+    return;
+  }
+  gui::PointView& view = g_window->pointView();
+  for (int warm = 0; warm < 20; ++warm) {  // the budget settles
+    view.orbit(4, 0);
+    view.repaint();
+  }
+  for (auto _ : state) {
+    view.orbit(4, 0);
+    view.repaint();
+    state.SetIterationTime(view.lastFrameMs() / 1e3);
+  }
+  state.counters["budget_points"] = static_cast<double>(view.budget());
+}
+BENCHMARK(BM_MovingFrame)->Iterations(60)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// From the camera's stop to every point drawn (the still frames add a budget each).
+void BM_StillToComplete(benchmark::State& state) {
+  if (!g_window || !g_window->session().document()) {
+    state.SkipWithError("nothing open");
+    return;
+  }
+  gui::PointView& view = g_window->pointView();
+  for (auto _ : state) {
+    view.orbit(4, 0);
+    view.repaint();
+    QElapsedTimer clock;
+    clock.start();
+    waitUntil([&] { return view.complete(); });
+    state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
+  }
+}
+BENCHMARK(BM_StillToComplete)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// One frame of every point (what a view without a level of detail draws every frame).
+void BM_FrameOfEveryPoint(benchmark::State& state) {
+  if (!g_window || !g_window->session().document()) {
+    state.SkipWithError("nothing open");
+    return;
+  }
+  gui::PointView& view = g_window->pointView();
+  for (auto _ : state) {
+    view.drawEverythingNextFrame();
+    view.repaint();
+    state.SetIterationTime(view.lastFrameMs() / 1e3);
+  }
+  state.counters["peak_rss_GiB"] = peakRssGiB();
+}
+BENCHMARK(BM_FrameOfEveryPoint)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gui::prepareApplication();
+  QStandardPaths::setTestModeEnabled(true);  // the window's settings of a benchmark, not the user's
+  QApplication app(argc, argv);
+  gui::nameApplication();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  // The planes detected are not kept: no journal is left to offer them back next time.
+  if (g_window && g_window->session().document()) (void)g_window->session().document()->discardJournal();
+  g_window.reset();
+  return 0;
+}

@@ -88,6 +88,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
 MainWindow::~MainWindow() {
   m_tasks.cancel();
   m_tasks.wait();
+  // The views let go of the document while they all still exist; this window no longer listens.
+  disconnect(&m_session, nullptr, this, nullptr);
+  m_session.replace(nullptr);
 }
 
 QAction* MainWindow::action(const QString& objectName) const { return findChild<QAction*>(objectName); }
@@ -329,6 +332,9 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
         OpenedDocument o{document::Document::open(inputs, options), nullptr, {}};
         if (!o.document) return o;
         document::Document& doc = *o.document.value();
+        // The journal starts here too (its header hashes the whole annotation) unless the window
+        // must ask first: work of a crashed session to recover, or a journal it cannot read.
+        if (doc.recoverable() == 0 && doc.journalProblem().empty()) (void)doc.startJournal();
         doc.indexes().prepare();  // the k-d tree and octree, on their own workers, before the first tool needs them
         progress.report(0.9, "preparing the views");
         const core::Dataset& d = doc.dataset();
@@ -371,7 +377,7 @@ void MainWindow::opened(OpenedDocument prepared, const QStringList& paths) {
       showError(tr("The journal found cannot be recovered"),
                 QString::fromStdString(doc->journalProblem()) + tr("\n\nA new journal starts over it."));
     }
-    if (auto s = doc->startJournal(true); !s) {
+    if (auto s = doc->journaling() ? core::Status{} : doc->startJournal(true); !s) {
       showError(tr("No journal"), QString::fromStdString(s.error().describe()) +
                                       tr("\n\nYou can work, but a crash would lose what is not saved."));
     }

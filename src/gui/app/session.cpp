@@ -4,7 +4,13 @@ namespace pcan::gui {
 
 Session::Session(QObject* parent) : QObject(parent) {}
 
-Session::~Session() { replace(nullptr); }
+Session::~Session() {
+  // No signals from here: whoever listened may be half destroyed by now.
+  if (m_document) {
+    m_document->annotation().unsubscribe(m_annotationToken);
+    m_document->unsubscribeSelection(m_selectionToken);
+  }
+}
 
 void Session::replace(std::unique_ptr<document::Document> document) {
   if (m_document) {

@@ -31,14 +31,29 @@ QImage PanoramaView::image() const {
 }
 
 void PanoramaView::annotationChanged(const annotation::ChangeNotice& notice) {
+  if (!isVisible()) {
+    m_stale = true;  // a tab not shown is drawn again when it is
+    return;
+  }
   m_picture->redrawChange(notice, m_session.document()->annotation());
   update();
 }
 
 void PanoramaView::selectionChanged() {
+  if (!isVisible()) {
+    m_stale = true;
+    return;
+  }
   const document::Document& doc = *m_session.document();
   m_picture->redrawSelection(m_session.previousSelection(), doc.selection(), doc.annotation());
   update();
+}
+
+void PanoramaView::showEvent(QShowEvent*) {
+  if (!m_stale) return;
+  m_stale = false;
+  const document::Document& doc = *m_session.document();
+  m_picture->redrawAll(doc.annotation(), doc.selection());
 }
 
 void PanoramaView::fit() {

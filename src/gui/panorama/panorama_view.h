@@ -1,7 +1,8 @@
 #pragma once
 // PanoramaView: one panoramic map as a zoomable, pannable picture (thesis 5.6.2), upright, its
 // groups and the temporary selection over it (panorama_picture.h). Wheel zooms about the cursor,
-// a drag pans, a double click fits it to the tab.
+// a drag pans, a double click fits it to the tab. A tab not shown skips edits and is drawn again
+// whole when it is shown (an edit of millions of points redraws the one picture in view).
 
 #include <QImage>
 #include <QWidget>
@@ -30,6 +31,7 @@ class PanoramaView : public QWidget {
 
  protected:
   void paintEvent(QPaintEvent*) override;
+  void showEvent(QShowEvent*) override;
   void resizeEvent(QResizeEvent*) override;
   void wheelEvent(QWheelEvent* e) override;
   void mousePressEvent(QMouseEvent* e) override;
@@ -47,6 +49,7 @@ class PanoramaView : public QWidget {
   double m_scale = 1;     // widget pixels per picture pixel
   QPointF m_offset;       // widget position of the picture's top-left corner
   bool m_fitted = true;   // follows the widget's size until the person zooms or pans
+  bool m_stale = false;   // edits came while it was not shown
   QPointF m_lastMouse;
 };
 

@@ -17,7 +17,9 @@ std::string TaskProgress::message() const {
 }
 
 TaskRunner::TaskRunner(QObject* parent) : QObject(parent) {
-  m_poll.setInterval(100);
+  // Four times a second: each report repaints the status bar, which in a window holding an OpenGL
+  // view means composing the window again (tens of milliseconds with software OpenGL).
+  m_poll.setInterval(250);
   connect(&m_poll, &QTimer::timeout, this, &TaskRunner::poll);
 }
 

@@ -20,8 +20,8 @@
 
 namespace pcan::gui {
 
-// What a worker reports, read by the window's timer (never a signal per report: a loader reports
-// thousands of times a second).
+// What a worker reports, read by the window's timer four times a second (never a signal per
+// report: a loader reports thousands of times a second).
 class TaskProgress final : public core::ProgressSink {
  public:
   void report(double fraction, std::string_view message) override;

@@ -53,7 +53,7 @@ void main() { fragColour = vec4(vColour, 1.0); }
 )";
 
 constexpr int kGroupColumns = 1024;
-constexpr std::uint32_t kUploadChunk = 1000000;  // points a frame: about 20 MB, a few ms to copy
+constexpr std::uint32_t kChunkPoints = 1u << 20;  // uploaded a frame: 21 MB of new driver memory
 constexpr QColor kBackground(38, 40, 46);
 
 }  // namespace
@@ -77,11 +77,7 @@ PointView::PointView(Session& session, QWidget* parent)
 PointView::~PointView() {
   makeCurrent();
   m_groupTexture.reset();
-  m_positions.destroy();
-  m_colours.destroy();
-  m_groups.destroy();
-  m_selected.destroy();
-  m_vao.destroy();
+  releaseChunks();
   doneCurrent();
 }
 
@@ -114,7 +110,7 @@ void PointView::setColourMode(ColourMode mode) {
   std::vector<core::Rgb8> colours = m_order.permuted<core::Rgb8>(pointColours(doc->dataset().cloud, mode, &m_ramp));
   if (m_glReady && m_uploaded > 0) {
     makeCurrent();
-    uploadSlots(m_colours, colours.data(), sizeof(core::Rgb8), 0, m_uploaded - 1);
+    uploadSlots(Attribute::Colours, colours.data(), 0, m_uploaded - 1);
     doneCurrent();
   }
   if (m_prepared) m_prepared->colours = std::move(colours);  // for the slots not uploaded yet
@@ -200,7 +196,7 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
     }
     // Slots not on the GPU yet go up with their chunk, from the mirror just written.
     hi = std::min(hi, m_uploaded > 0 ? m_uploaded - 1 : 0);
-    if (lo <= hi && m_uploaded > 0) uploadSlots(m_groups, m_slotGroups.data(), sizeof(std::uint32_t), lo, hi);
+    if (lo <= hi && m_uploaded > 0) uploadSlots(Attribute::Groups, m_slotGroups.data(), lo, hi);
   }
   doneCurrent();
   restart();
@@ -222,7 +218,7 @@ void PointView::selectionChanged() {
   hi = std::min(hi, m_uploaded > 0 ? m_uploaded - 1 : 0);
   if (lo > hi || m_uploaded == 0 || !m_glReady) return restart();
   makeCurrent();
-  uploadSlots(m_selected, m_slotSelected.data(), 1, lo, hi);
+  uploadSlots(Attribute::Selected, m_slotSelected.data(), lo, hi);
   doneCurrent();
   restart();
 }
@@ -232,7 +228,6 @@ void PointView::initializeGL() {
   m_program.addShaderFromSourceCode(QOpenGLShader::Vertex, kVertexShader);
   m_program.addShaderFromSourceCode(QOpenGLShader::Fragment, kFragmentShader);
   m_program.link();
-  m_vao.create();
   m_glReady = m_program.isLinked();
   m_needUpload = true;
 }
@@ -247,45 +242,70 @@ void PointView::beginUpload() {
     adopt(prepareCloud(doc->dataset().cloud, doc->annotation(), m_mode));  // nobody prepared it
     m_needUpload = false;
   }
-  m_vao.bind();
-  auto allocate = [](QOpenGLBuffer& b, std::size_t bytes) {
-    if (!b.isCreated()) b.create();
-    b.bind();
-    b.setUsagePattern(QOpenGLBuffer::StaticDraw);
-    b.allocate(static_cast<int>(bytes));
-  };
-  allocate(m_positions, std::size_t{m_pointCount} * sizeof(core::Vec3f));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  allocate(m_colours, std::size_t{m_pointCount} * sizeof(core::Rgb8));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
-  allocate(m_groups, std::size_t{m_pointCount} * sizeof(std::uint32_t));
-  glEnableVertexAttribArray(2);
-  glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, 0, nullptr);
-  allocate(m_selected, m_pointCount);
-  glEnableVertexAttribArray(3);
-  glVertexAttribIPointer(3, 1, GL_UNSIGNED_BYTE, 0, nullptr);
-  m_vao.release();
+  releaseChunks();
   uploadGroupTexture();
+}
+
+void PointView::releaseChunks() {
+  for (auto& c : m_chunks) {
+    c->positions.destroy(), c->colours.destroy(), c->groups.destroy(), c->selected.destroy();
+    c->vao.destroy();
+  }
+  m_chunks.clear();
 }
 
 void PointView::uploadChunk() {
   const std::uint32_t first = m_uploaded;
-  const std::uint32_t last = std::min(m_pointCount, first + kUploadChunk) - 1;
-  uploadSlots(m_positions, m_prepared->positions.data(), sizeof(core::Vec3f), first, last);
-  uploadSlots(m_colours, m_prepared->colours.data(), sizeof(core::Rgb8), first, last);
-  uploadSlots(m_groups, m_slotGroups.data(), sizeof(std::uint32_t), first, last);
-  uploadSlots(m_selected, m_slotSelected.data(), 1, first, last);
-  m_uploaded = last + 1;
+  const std::uint32_t count = std::min(m_pointCount - first, kChunkPoints);
+  auto& c = m_chunks.emplace_back(std::make_unique<Chunk>());
+  c->vao.create();
+  c->vao.bind();
+  auto fill = [](QOpenGLBuffer& b, const void* values, std::size_t bytes) {
+    b.create();
+    b.bind();
+    b.setUsagePattern(QOpenGLBuffer::StaticDraw);
+    b.allocate(values, static_cast<int>(bytes));
+  };
+  fill(c->positions, m_prepared->positions.data() + first, std::size_t{count} * sizeof(core::Vec3f));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  fill(c->colours, m_prepared->colours.data() + first, std::size_t{count} * sizeof(core::Rgb8));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
+  fill(c->groups, m_slotGroups.data() + first, std::size_t{count} * sizeof(std::uint32_t));
+  glEnableVertexAttribArray(2);
+  glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, 0, nullptr);
+  fill(c->selected, m_slotSelected.data() + first, count);
+  glEnableVertexAttribArray(3);
+  glVertexAttribIPointer(3, 1, GL_UNSIGNED_BYTE, 0, nullptr);
+  c->vao.release();
+  m_uploaded = first + count;
   if (m_uploaded == m_pointCount) m_prepared.reset();  // all on the GPU: the CPU copies go
 }
 
-void PointView::uploadSlots(QOpenGLBuffer& buffer, const void* values, std::size_t elementBytes, std::uint32_t first,
-                            std::uint32_t last) {
-  buffer.bind();
-  buffer.write(static_cast<int>(first * elementBytes), static_cast<const char*>(values) + first * elementBytes,
-               static_cast<int>((std::size_t{last} - first + 1) * elementBytes));
+void PointView::uploadSlots(Attribute attribute, const void* values, std::uint32_t first, std::uint32_t last) {
+  const std::size_t bytes = attribute == Attribute::Colours ? sizeof(core::Rgb8)
+                            : attribute == Attribute::Groups ? sizeof(std::uint32_t)
+                                                             : 1;
+  last = std::min(last, m_uploaded - 1);
+  for (std::uint32_t k = first / kChunkPoints; k < m_chunks.size() && k * kChunkPoints <= last; ++k) {
+    const std::uint32_t begin = std::max(first, k * kChunkPoints), end = std::min(last, (k + 1) * kChunkPoints - 1);
+    Chunk& c = *m_chunks[k];
+    QOpenGLBuffer& b = attribute == Attribute::Colours ? c.colours : attribute == Attribute::Groups ? c.groups : c.selected;
+    b.bind();
+    b.write(static_cast<int>((begin - k * kChunkPoints) * bytes), static_cast<const char*>(values) + begin * bytes,
+            static_cast<int>((std::size_t{end} - begin + 1) * bytes));
+  }
+}
+
+void PointView::drawSlots(std::size_t first, std::size_t count) {
+  const std::size_t end = first + count;
+  for (std::size_t k = first / kChunkPoints; k < m_chunks.size() && k * kChunkPoints < end; ++k) {
+    const std::size_t begin = std::max(first, k * kChunkPoints), stop = std::min(end, (k + 1) * kChunkPoints);
+    m_chunks[k]->vao.bind();
+    glDrawArrays(GL_POINTS, static_cast<GLint>(begin - k * kChunkPoints), static_cast<GLsizei>(stop - begin));
+    m_chunks[k]->vao.release();
+  }
 }
 
 void PointView::uploadGroupTexture() {
@@ -363,9 +383,7 @@ void PointView::paintGL() {
     m_program.setUniformValue("groupColours", 0);
     glActiveTexture(GL_TEXTURE0);
     if (m_groupTexture) m_groupTexture->bind();
-    m_vao.bind();
-    glDrawArrays(GL_POINTS, static_cast<GLint>(first), static_cast<GLsizei>(count));
-    m_vao.release();
+    drawSlots(first, count);
     m_program.release();
     glDisable(GL_DEPTH_TEST);
     m_drawn = first + count;

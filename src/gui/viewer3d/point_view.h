@@ -90,8 +90,19 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void beginUpload();
   void uploadChunk();
   void uploadGroupTexture();
-  void uploadSlots(QOpenGLBuffer& buffer, const void* values, std::size_t elementBytes, std::uint32_t first,
-                   std::uint32_t last);
+  // The four vertex buffers of a run of slots. Several small ones rather than one of the whole
+  // cloud: the driver's memory is new pages (about 15 us each to touch here), so a chunk a frame
+  // keeps each frame's share of that cost small, and no single buffer needs a gigabyte.
+  struct Chunk {
+    QOpenGLVertexArrayObject vao;
+    QOpenGLBuffer positions{QOpenGLBuffer::VertexBuffer}, colours{QOpenGLBuffer::VertexBuffer},
+        groups{QOpenGLBuffer::VertexBuffer}, selected{QOpenGLBuffer::VertexBuffer};
+  };
+  enum class Attribute { Colours, Groups, Selected };
+  // Slots [first, last] of an attribute, from its slot-ordered values, into the chunks uploaded.
+  void uploadSlots(Attribute attribute, const void* values, std::uint32_t first, std::uint32_t last);
+  void drawSlots(std::size_t first, std::size_t count);
+  void releaseChunks();
   void restart();        // the picture changed: draw it again from its first points
   void cameraMoved();
   void drawOverlay();
@@ -106,9 +117,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
 
   bool m_glReady = false, m_needUpload = false;
   QOpenGLShaderProgram m_program;
-  QOpenGLVertexArrayObject m_vao;
-  QOpenGLBuffer m_positions{QOpenGLBuffer::VertexBuffer}, m_colours{QOpenGLBuffer::VertexBuffer},
-      m_groups{QOpenGLBuffer::VertexBuffer}, m_selected{QOpenGLBuffer::VertexBuffer};
+  std::vector<std::unique_ptr<Chunk>> m_chunks;  // the uploaded ones
   std::unique_ptr<QOpenGLTexture> m_groupTexture;
   std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU
   LevelOfDetailOrder m_order;

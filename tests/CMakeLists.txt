@@ -102,4 +102,6 @@ if(PCAN_BUILD_GUI)
   target_link_libraries(gui_tests PRIVATE pcan_gui pcan_simulation pcan_io Qt6::Test pcan_build_flags)
   add_test(NAME gui_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gui/under-x $<TARGET_FILE:gui_tests>)
   set_tests_properties(gui_tests PROPERTIES LABELS gui TIMEOUT 600)
+  # The window's arithmetic, no display needed.
+  pcan_add_test(gui_parts_tests gui LIBS pcan_gui SOURCES gui/view_parts_test.cpp)
 endif()

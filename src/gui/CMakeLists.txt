@@ -2,6 +2,7 @@
 # lives in the core libraries below them.
 add_library(pcan_gui STATIC
   app/application.cpp
+  app/group_colours.cpp
   app/main_window.cpp
   app/session.cpp
   panels/group_list_model.cpp

@@ -198,6 +198,18 @@ class MainWindowTest : public QObject {
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo: magenta again
     QCOMPARE(doc.annotation().group(id)->attributes.colour, kMagenta);
 
+    // Hidden (its Show box in the panel unchecked), the group is drawn as the cloud is: not at all.
+    const std::uint32_t ids[1] = {id};
+    QVERIFY(doc.annotation().setVisible(ids, false).ok());
+    view.drawEverythingNextFrame();
+    const QImage hidden = view.grabFramebuffer();
+    std::size_t hiddenMagenta = 0;
+    for (int y = 0; y < hidden.height(); ++y) {
+      for (int x = 0; x < hidden.width(); ++x) hiddenMagenta += isMagenta(hidden.pixel(x, y));
+    }
+    QCOMPARE(hiddenMagenta, std::size_t{0});
+    QVERIFY(doc.annotation().setVisible(ids, true).ok());
+
     // The panorama of scan 0: the group's pixels are blended with magenta, on screen too.
     w->panoramaTabs().setCurrentIndex(0);
     gui::PanoramaView* pano = w->panorama(0);

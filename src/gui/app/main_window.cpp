@@ -5,6 +5,11 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDialog>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QSpinBox>
+#include <QTimer>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QFileDialog>
@@ -26,6 +31,7 @@
 #include <QVBoxLayout>
 
 #include "document/plane_detection_job.h"
+#include "io/annotation/label_list.h"
 #include "gui/panels/groups_panel.h"
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/point_view.h"
@@ -129,6 +135,11 @@ void MainWindow::buildActions() {
   });
   make("save", tr("&Save"), QKeySequence::Save, [this] { save(); });
   make("saveAs", tr("Save &As..."), QKeySequence("Ctrl+Shift+S"), [this] { saveAs(); });
+  make("loadLabels", tr("Load a &label list..."), QKeySequence(), [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Load a label list"), m_lastFolder,
+                                                      tr("Label lists (*.txt *.json);;All files (*)"));
+    if (!path.isEmpty()) loadLabelList(path);
+  });
   make("exportAgain", tr("&Export"), QKeySequence("Ctrl+E"), [this] {
     document::Document* doc = m_session.document();
     if (!doc) return;
@@ -195,6 +206,17 @@ void MainWindow::buildActions() {
     m_pointView->setShowCloud(!action("hideCloud")->isChecked());
   });
   hideCloud->setCheckable(true);
+  auto* byLabel = make("colourByLabel", tr("Colour groups by &label"), QKeySequence("L"), [this] {
+    GroupColours c = m_session.groupColours();
+    c.byLabel = action("colourByLabel")->isChecked();
+    m_session.setGroupColours(std::move(c));
+  });
+  byLabel->setCheckable(true);
+  auto* fly = make("flyCamera", tr("F&ly camera"), QKeySequence("Ctrl+C"), [this] {
+    m_pointView->setFlying(action("flyCamera")->isChecked());
+  });
+  fly->setCheckable(true);
+  make("viewSettings", tr("&View settings..."), QKeySequence(), [this] { editViewSettings(); });
   auto* cut = make("cutCeiling", tr("Cut away the &ceiling"), QKeySequence("K"), [this] {
     m_pointView->setCutCeiling(action("cutCeiling")->isChecked());
   });
@@ -235,6 +257,7 @@ void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(action("open"));
   file->addAction(action("openWithAnnotation"));
+  file->addAction(action("loadLabels"));
   m_recentMenu = file->addMenu(tr("Open &recent"));
   file->addSeparator();
   file->addAction(action("save"));
@@ -267,6 +290,7 @@ void MainWindow::buildMenus() {
   view->addSeparator();
   QMenu* colours = view->addMenu(tr("&Colour points by"));
   colours->addActions(m_colourModes->actions());
+  view->addAction(action("colourByLabel"));
   view->addAction(action("hideCloud"));
   view->addAction(action("cutCeiling"));
   view->addAction(action("biggerPoints"));
@@ -277,6 +301,22 @@ void MainWindow::buildMenus() {
   view->addAction(action("topView"));
   view->addAction(action("frontView"));
   view->addAction(action("sideView"));
+  view->addAction(action("flyCamera"));
+  QMenu* up = view->addMenu(tr("&Up axis (transform the 3D model)"));
+  auto* ups = new QActionGroup(this);
+  const std::pair<QString, Eigen::Vector3d> axes[] = {{"+Z", Eigen::Vector3d::UnitZ()}, {"-Z", -Eigen::Vector3d::UnitZ()},
+                                                      {"+Y", Eigen::Vector3d::UnitY()}, {"-Y", -Eigen::Vector3d::UnitY()},
+                                                      {"+X", Eigen::Vector3d::UnitX()}, {"-X", -Eigen::Vector3d::UnitX()}};
+  for (const auto& [name, axis] : axes) {
+    QAction* a = up->addAction(name, this, [this, axis = axis] { m_pointView->setUpAxis(axis); });
+    a->setObjectName("up" + name);
+    a->setCheckable(true);
+    a->setChecked(name == "+Z");
+    ups->addAction(a);
+  }
+
+  QMenu* settingsMenu = menuBar()->addMenu(tr("&Settings"));
+  settingsMenu->addAction(action("viewSettings"));
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(action("shortcuts"));
@@ -324,9 +364,10 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
   options.glf = glf.isEmpty() ? std::string() : QFileInfo(glf).absoluteFilePath().toStdString();
   options.slf = slf.isEmpty() ? std::string() : QFileInfo(slf).absoluteFilePath().toStdString();
   const std::vector<std::string> inputs = stdPaths(paths);
+  const GroupColours colours = m_session.groupColours();
   m_tasks.start<OpenedDocument>(
       tr("Opening %1").arg(QFileInfo(paths[0]).fileName()),
-      [inputs, options](core::ProgressSink& progress) mutable {
+      [inputs, options, colours](core::ProgressSink& progress) mutable {
         core::ProgressRange reading(&progress, 0, 0.9);
         options.load.progress = &reading;
         OpenedDocument o{document::Document::open(inputs, options), nullptr, {}};
@@ -341,6 +382,7 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
         o.cloud = std::make_unique<PreparedCloud>(prepareCloud(d.cloud, doc.annotation(), firstColourMode(d.cloud)));
         for (std::size_t m = 0; m < d.maps.size(); ++m) {
           auto picture = std::make_unique<PanoramaPicture>(d, m);
+          picture->setGroupColours(colours);
           picture->redrawAll(doc.annotation(), doc.selection());
           o.pictures.push_back(std::move(picture));
         }
@@ -541,6 +583,65 @@ bool MainWindow::saveAs(const QString& given) {
   return true;
 }
 
+void MainWindow::loadLabelList(const QString& path) {
+  auto list = io::readLabelList(QFileInfo(path).absoluteFilePath().toStdString());
+  if (!list) {
+    showError(tr("Cannot load the label list"), QString::fromStdString(list.error().describe()));
+    return;
+  }
+  QStringList names;
+  GroupColours colours = m_session.groupColours();
+  for (const io::LabelEntry& e : list.value()) {
+    names << QString::fromStdString(e.name);
+    if (e.colour) colours.labelColours[e.name] = *e.colour;
+  }
+  m_groupsPanel->setKnownLabels(names);
+  m_session.setGroupColours(std::move(colours));
+  QSettings().setValue("labelList", QFileInfo(path).absoluteFilePath());
+  statusBar()->showMessage(tr("%1 labels from %2").arg(names.size()).arg(QFileInfo(path).fileName()), 4000);
+}
+
+void MainWindow::editViewSettings() {
+  QDialog dialog(this);
+  dialog.setObjectName("ViewSettingsDialog");
+  dialog.setWindowTitle(tr("View settings"));
+  DrawSettings d = m_pointView->settings();
+  auto* size = new QDoubleSpinBox;
+  size->setRange(1, 10);
+  size->setValue(d.pointSizePx);
+  size->setSuffix(" px");
+  auto* budget = new QSpinBox;
+  budget->setRange(20000, 50000000);
+  budget->setSingleStep(50000);
+  budget->setValue(static_cast<int>(d.initialBudget));
+  budget->setToolTip(tr("Points in a moving frame before the first one is measured; then it follows the frame target"));
+  auto* target = new QSpinBox;
+  target->setRange(10, 500);
+  target->setValue(static_cast<int>(d.frameTargetMs));
+  target->setSuffix(" ms");
+  auto* still = new QSpinBox;
+  still->setRange(20, 2000);
+  still->setValue(d.stillAfterMs);
+  still->setSuffix(" ms");
+  still->setToolTip(tr("How long after the last move the view starts drawing every point"));
+  auto* form = new QFormLayout(&dialog);
+  form->addRow(tr("Point size"), size);
+  form->addRow(tr("Point budget of a moving frame"), budget);
+  form->addRow(tr("Frame time target"), target);
+  form->addRow(tr("Refine after the camera stops for"), still);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  form->addRow(buttons);
+  if (dialog.exec() != QDialog::Accepted) return;
+  d.pointSizePx = static_cast<float>(size->value());
+  d.initialBudget = static_cast<std::size_t>(budget->value());
+  d.frameTargetMs = target->value();
+  d.stillAfterMs = still->value();
+  m_pointView->setSettings(d);
+  saveSettings();
+}
+
 void MainWindow::exportAs() {
   document::Document* doc = m_session.document();
   if (!doc) return;
@@ -666,7 +767,11 @@ void MainWindow::restoreSettings() {
   draw.pointSizePx = settings.value("view/pointSize", draw.pointSizePx).toFloat();
   draw.initialBudget = settings.value("view/pointBudget", static_cast<qulonglong>(draw.initialBudget)).toULongLong();
   draw.frameTargetMs = settings.value("view/frameTargetMs", draw.frameTargetMs).toDouble();
+  draw.stillAfterMs = settings.value("view/stillAfterMs", draw.stillAfterMs).toInt();
   m_pointView->setSettings(draw);
+  if (const QString labels = settings.value("labelList").toString(); !labels.isEmpty() && QFileInfo::exists(labels)) {
+    QTimer::singleShot(0, this, [this, labels] { loadLabelList(labels); });
+  }
   if (settings.value("window/geometry").isNull()) {
     resize(1600, 900);
     resizeDocks({m_groupsDock}, {520}, Qt::Horizontal);
@@ -682,6 +787,7 @@ void MainWindow::saveSettings() {
   settings.setValue("view/pointSize", m_pointView->settings().pointSizePx);
   settings.setValue("view/pointBudget", static_cast<qulonglong>(m_pointView->settings().initialBudget));
   settings.setValue("view/frameTargetMs", m_pointView->settings().frameTargetMs);
+  settings.setValue("view/stillAfterMs", m_pointView->settings().stillAfterMs);
 }
 
 }  // namespace pcan::gui

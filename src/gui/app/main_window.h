@@ -85,6 +85,8 @@ class MainWindow : public QMainWindow {
   void addRecentFile(const QStringList& paths);
   void rebuildRecentMenu();
   void exportAs();
+  void loadLabelList(const QString& path);
+  void editViewSettings();
   void showShortcuts();
   void restoreSettings();
   void saveSettings();

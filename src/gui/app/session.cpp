@@ -38,6 +38,11 @@ void Session::replace(std::unique_ptr<document::Document> document) {
   // `old` closes here, after every view has dropped its pointers into it.
 }
 
+void Session::setGroupColours(GroupColours colours) {
+  m_groupColours = std::move(colours);
+  emit groupColoursChanged();
+}
+
 void Session::refreshModified() {
   const bool now = m_document && m_document->modified();
   if (now == m_modified) return;

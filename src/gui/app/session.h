@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "document/document.h"
+#include "gui/app/group_colours.h"
 
 namespace pcan::gui {
 
@@ -22,6 +23,8 @@ class Session : public QObject {
   [[nodiscard]] const document::TemporarySelection& previousSelection() const { return m_previousSelection; }
   // Takes the new document (or none) and says so; the old one is closed after the views let go.
   void replace(std::unique_ptr<document::Document> document);
+  [[nodiscard]] const GroupColours& groupColours() const { return m_groupColours; }
+  void setGroupColours(GroupColours colours);
   // After a save (which marks the annotation clean without an edit): says modifiedChanged if it did.
   void refreshModified();
 
@@ -31,12 +34,14 @@ class Session : public QObject {
   void annotationChanged(const pcan::annotation::ChangeNotice& notice);
   void selectionChanged();
   void modifiedChanged(bool modified);
+  void groupColoursChanged();
 
  private:
   std::unique_ptr<document::Document> m_document;
   std::size_t m_annotationToken = 0, m_selectionToken = 0;
   document::TemporarySelection m_previousSelection, m_currentSelection;
   bool m_modified = false;
+  GroupColours m_groupColours;
 };
 
 }  // namespace pcan::gui

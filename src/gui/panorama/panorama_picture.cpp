@@ -128,7 +128,7 @@ void PanoramaPicture::collectGroups(const annotation::Annotation& annotation) {
   m_groupColour.assign(annotation.nextGroupId(), 0);
   std::fill(m_invalidPixelGroup.begin(), m_invalidPixelGroup.end(), core::kNoGroup);
   for (const auto& [id, g] : annotation.groups()) {
-    const core::Rgb8 c = g.attributes.colour;
+    const core::Rgb8 c = m_colours.colourOf(g.attributes);
     if (id < m_groupColour.size() && g.attributes.visible) m_groupColour[id] = rgb(c.r, c.g, c.b);
     for (const core::InvalidPixelRef& p : g.invalidPixels) {
       if (p.map == m_mapIndex && p.pixel < m_invalidPixelGroup.size()) m_invalidPixelGroup[p.pixel] = id;
@@ -175,7 +175,8 @@ void PanoramaPicture::redrawChange(const annotation::ChangeNotice& notice, const
   if (notice.change) {
     for (const annotation::GroupEdit& e : notice.change->groups) {
       looksChanged |= e.before && e.after &&
-                      (e.before->colour != e.after->colour || e.before->visible != e.after->visible);
+                      (e.before->colour != e.after->colour || e.before->visible != e.after->visible ||
+                       (m_colours.byLabel && e.before->label != e.after->label));
     }
   } else {
     looksChanged = !notice.groups.empty();  // a view-state notice carries no change: assume the worst

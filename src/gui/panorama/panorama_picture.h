@@ -16,6 +16,7 @@
 #include "annotation/annotation.h"
 #include "core/dataset.h"
 #include "document/temporary_selection.h"
+#include "gui/app/group_colours.h"
 
 namespace pcan::gui {
 
@@ -38,6 +39,9 @@ class PanoramaPicture {
   [[nodiscard]] std::uint32_t mapPixelAt(std::uint32_t x, std::uint32_t y) const;
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> pictureOf(std::uint32_t mapPixel) const;
 
+  // How groups are coloured (by group or by label); redrawAll shows it.
+  void setGroupColours(const GroupColours& colours) { m_colours = colours; }
+  [[nodiscard]] const GroupColours& groupColours() const { return m_colours; }
   // Everything again: groups, their colours and visibility, the selection.
   void redrawAll(const annotation::Annotation& annotation, const document::TemporarySelection& selection);
   // After an edit, undo or redo: the pixels of the points it moved and the groups' invalid pixels,
@@ -61,6 +65,7 @@ class PanoramaPicture {
   std::vector<std::uint8_t> m_selected;           // per map pixel
   std::vector<std::uint32_t> m_invalidPixelGroup;  // per map pixel: a group holding it when invalid
   std::vector<std::uint32_t> m_groupColour;        // per group id: 0xFFRRGGBB when shown, 0 when not
+  GroupColours m_colours;
 };
 
 }  // namespace pcan::gui

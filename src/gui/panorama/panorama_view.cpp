@@ -14,14 +14,20 @@ PanoramaView::PanoramaView(Session& session, std::size_t map, std::unique_ptr<Pa
                            QWidget* parent)
     : QWidget(parent), m_session(session), m_map(map), m_picture(std::move(picture)) {
   const document::Document& doc = *session.document();
-  if (!m_picture) {
+  if (!m_picture || m_picture->groupColours().byLabel != session.groupColours().byLabel) {
     m_picture = std::make_unique<PanoramaPicture>(doc.dataset(), map);
+    m_picture->setGroupColours(session.groupColours());
     m_picture->redrawAll(doc.annotation(), doc.selection());
   }
   setMinimumSize(200, 100);
   setFocusPolicy(Qt::StrongFocus);
   connect(&session, &Session::annotationChanged, this, &PanoramaView::annotationChanged);
   connect(&session, &Session::selectionChanged, this, &PanoramaView::selectionChanged);
+  connect(&session, &Session::groupColoursChanged, this, [this] {
+    m_picture->setGroupColours(m_session.groupColours());
+    m_stale = true;
+    if (isVisible()) showEvent(nullptr), update();
+  });
 }
 
 QImage PanoramaView::image() const {

@@ -1,6 +1,7 @@
 #include "gui/viewer3d/point_view.h"
 
 #include <Eigen/LU>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -72,6 +73,13 @@ PointView::PointView(Session& session, QWidget* parent)
   connect(&session, &Session::documentReplaced, this, &PointView::documentReplaced);
   connect(&session, &Session::annotationChanged, this, &PointView::annotationChanged);
   connect(&session, &Session::selectionChanged, this, &PointView::selectionChanged);
+  connect(&session, &Session::groupColoursChanged, this, [this] {
+    if (!m_glReady || !m_session.document()) return;
+    makeCurrent();
+    uploadGroupTexture();
+    doneCurrent();
+    restart();
+  });
 }
 
 PointView::~PointView() {
@@ -134,6 +142,12 @@ void PointView::setStandardView(StandardView view) {
 
 void PointView::orbit(double dxPx, double dyPx) {
   m_camera.orbit(dxPx, dyPx);
+  cameraMoved();
+}
+
+void PointView::setUpAxis(const Eigen::Vector3d& up) {
+  m_camera.setUpAxis(up);
+  m_camera.fit();
   cameraMoved();
 }
 
@@ -317,7 +331,8 @@ void PointView::uploadGroupTexture() {
   for (const auto& [id, g] : doc->annotation().groups()) {
     if (id >= count) continue;
     std::uint8_t* t = &texels[std::size_t{id} * 4];
-    t[0] = g.attributes.colour.r, t[1] = g.attributes.colour.g, t[2] = g.attributes.colour.b;
+    const core::Rgb8 c = m_session.groupColours().colourOf(g.attributes);
+    t[0] = c.r, t[1] = c.g, t[2] = c.b;
     t[3] = g.attributes.visible ? 255 : 0;
   }
   if (!m_groupTexture || m_groupTexture->height() != rows) {
@@ -449,7 +464,12 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = p - m_lastMouse;
   m_lastMouse = p;
   if (e->buttons() & Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) {
-    orbit(d.x(), d.y());
+    if (m_flying) {
+      m_camera.look(d.x(), d.y());
+      cameraMoved();
+    } else {
+      orbit(d.x(), d.y());
+    }
     return;
   } else if (e->buttons() & (Qt::RightButton | Qt::MiddleButton | Qt::LeftButton)) {
     m_camera.pan(d.x(), d.y(), height());
@@ -460,6 +480,21 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void PointView::mouseReleaseEvent(QMouseEvent*) { m_dragButtons = {}; }
+
+void PointView::keyPressEvent(QKeyEvent* e) {
+  if (!m_flying) return QOpenGLWidget::keyPressEvent(e);
+  const double step = 0.02 * m_camera.sceneRadius() * (e->modifiers() & Qt::ShiftModifier ? 5 : 1);
+  switch (e->key()) {
+    case Qt::Key_W: m_camera.move(step, 0, 0); break;
+    case Qt::Key_S: m_camera.move(-step, 0, 0); break;
+    case Qt::Key_D: m_camera.move(0, step, 0); break;
+    case Qt::Key_A: m_camera.move(0, -step, 0); break;
+    case Qt::Key_E: m_camera.move(0, 0, step); break;
+    case Qt::Key_Q: m_camera.move(0, 0, -step); break;
+    default: return QOpenGLWidget::keyPressEvent(e);
+  }
+  cameraMoved();
+}
 
 void PointView::wheelEvent(QWheelEvent* e) {
   m_camera.zoom(e->angleDelta().y() / 120.0);

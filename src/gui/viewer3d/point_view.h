@@ -59,6 +59,11 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void setCutCeiling(bool cut);      // leave out the points above the overview's ceiling cut
   [[nodiscard]] bool cutCeiling() const { return m_cutCeiling; }
   void setStandardView(StandardView view);
+  // Fly camera (thesis: Ctrl+C): a drag turns the view about the eye, W/A/S/D/Q/E move it.
+  void setFlying(bool flying) { m_flying = flying; }
+  [[nodiscard]] bool flying() const { return m_flying; }
+  // "Transform 3D model": which global direction is up on screen.
+  void setUpAxis(const Eigen::Vector3d& up);
   // As a drag of (dx, dy) pixels with the left button does (benchmarks drive the view so).
   void orbit(double dxPx, double dyPx);
   void fitView();
@@ -82,6 +87,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
 
  private:
   void documentReplaced();
@@ -112,7 +118,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   DrawSettings m_settings;
   ColourMode m_mode = ColourMode::Own;
   RampRange m_ramp;
-  bool m_showCloud = true, m_cutCeiling = true;
+  bool m_showCloud = true, m_cutCeiling = true, m_flying = false;
   std::optional<double> m_ceilingZ;  // global
 
   bool m_glReady = false, m_needUpload = false;

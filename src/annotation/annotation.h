@@ -142,6 +142,9 @@ class Annotation {
   // The saved state is here; isClean() until the next edit, undo or redo moves away from it.
   void markClean() { m_cleanAt = historyPosition(); }
   [[nodiscard]] bool isClean() const { return m_cleanAt == historyPosition(); }
+  // How many edits, undos and redos were applied so far (view state aside): unchanged means
+  // the annotation is as it was (a save on a worker checks it before marking the work saved).
+  [[nodiscard]] std::uint64_t changeCount() const { return m_changes; }
 
   // --- notifications: every change (operation, undo, redo, view state) after it is made. A
   // listener may unsubscribe itself or another while it is called (core/listener_list.h).
@@ -176,6 +179,7 @@ class Annotation {
   std::deque<Change> m_undo, m_redo;
   std::size_t m_historyBytes = 0, m_historyLimit = std::size_t{1} << 30;
   std::size_t m_dropped = 0;                        // steps trimmed off the oldest end
+  std::uint64_t m_changes = 0;
   std::optional<std::size_t> m_cleanAt = 0;         // nullopt: the saved state cannot be reached
   core::ListenerList<const ChangeNotice&> m_listeners;
 };

@@ -207,6 +207,7 @@ core::Status Annotation::applyChange(Change change) {
 void Annotation::notify(ChangeNotice notice, const Change& change, bool forward) {
   notice.change = &change;
   notice.forward = forward;
+  if (!notice.viewOnly) ++m_changes;
   m_listeners.notify(notice);
 }
 

@@ -168,6 +168,7 @@ core::Status Document::beginJournal() {
 }
 
 void Document::journalChange(const annotation::ChangeNotice& notice) {
+  if (auto saving = m_saving.lock()) saving->editedSince.emplace_back(*notice.change, notice.forward);
   if (!m_journal) return;
   if (auto s = m_journal->append(*notice.change, notice.forward); !s) {
     // The records before this one are whole and recoverable; this and later ones are not in it.
@@ -193,19 +194,73 @@ core::Status Document::discardJournal() {
 // files together (io/common/staged_files.h): a crash at any point of the save leaves the old set
 // or, finished on the next open, the new one; never a GLF of one save with an SLF or a journal of
 // another. Then the journal goes on in the new file.
-core::Status Document::writePacket(const PacketPaths& to, bool withGeometry) {
-  io::StagedFileSet set;
-  set.nameRecordAfter(to.pcf);
-  if (withGeometry) {
-    if (auto s = io::stagePacket(to.pcf, *m_dataset, set); !s) return s;
+core::Result<std::shared_ptr<Document::PendingSave>> Document::prepareSave(const std::string& saveAsPcf) {
+  const std::string target = !saveAsPcf.empty() ? saveAsPcf : m_packet ? m_packet->glf : std::string();
+  return guarded("saving", target, [&]() -> core::Result<std::shared_ptr<PendingSave>> {
+    auto p = std::make_shared<PendingSave>();
+    if (!saveAsPcf.empty()) {
+      p->to = PacketPaths::of(saveAsPcf);
+      p->saveAs = !(m_packet && fs::path(p->to.pcf).lexically_normal() == fs::path(m_packet->pcf).lexically_normal());
+    } else if (m_packet) {
+      p->to = *m_packet;
+    } else {
+      return refused("this is not a packet yet: Save As a .pcf first", m_inputs.front());
+    }
+    if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
+    if (p->saveAs) {
+      if (auto s = io::checkOutput(saveAsPcf, m_inputs, {"packet", "pcf", true}); !s) return s.error();
+    }
+    p->dataset = m_dataset;
+    p->labelling = m_annotation.toLabelling();
+    p->base = io::journalBaseOf(m_annotation);
+    p->changeCount = m_annotation.changeCount();
+    p->inputs = m_inputs;
+    m_saving = p;
+    return p;
+  });
+}
+
+core::Status Document::writeSave(PendingSave& p) {
+  return guarded("saving", p.saveAs ? p.to.pcf : p.to.glf, [&]() -> core::Status {
+    io::StagedFileSet set;
+    set.nameRecordAfter(p.to.pcf);
+    if (p.saveAs) {
+      if (auto s = io::stagePacket(p.to.pcf, *p.dataset, set); !s) return s;
+    }
+    if (auto s = io::stageLabelling(p.to.glf, p.to.slf, p.labelling, set); !s) return s;
+    if (auto j = io::JournalWriter::begin(set.stage(p.to.journal), p.base); !j) return j.error();
+    if (auto s = set.commit(); !s) return s;
+    p.written = true;
+    return core::Status{};
+  });
+}
+
+core::Status Document::finishSave(PendingSave& p) {
+  m_saving.reset();
+  if (!p.written) return refused("the save was not written", p.to.glf);
+  const bool editedMeanwhile = m_annotation.changeCount() != p.changeCount;
+  const std::string oldJournal = m_journalPath;
+  // The files hold the state taken; the new journal starts from it (a failed journal resumes).
+  if (!editedMeanwhile) m_annotation.markClean();
+  if (auto s = moveJournalTo(p.to); !s) return s;
+  for (const auto& [change, forward] : p.editedSince) {
+    if (auto s = m_journal->append(change, forward); !s) return s;  // the edits since, recoverable
   }
-  if (auto s = io::stageLabelling(to.glf, to.slf, m_annotation.toLabelling(), set); !s) return s;
-  if (auto j = io::JournalWriter::begin(set.stage(to.journal), io::journalBaseOf(m_annotation)); !j) return j.error();
-  if (auto s = set.commit(); !s) return s;
+  if (p.saveAs) {
+    m_packet = p.to;
+    if (oldJournal != m_journalPath) std::remove(oldJournal.c_str());  // its work is in the new packet and journal
+  }
+  if (editedMeanwhile) {
+    return refused("the annotation was edited while it was being saved: the files hold it as it was, save again",
+                   p.to.glf);
+  }
+  return core::Status{};
+}
+
+core::Status Document::moveJournalTo(const PacketPaths& to) {
   m_journal.reset();
   m_journalPath = to.journal;
   m_inputKey = 0;  // a packet's journal starts from its saved annotation alone
-  m_annotation.markClean();
   m_journalWarning.clear();
   auto written = io::readJournal(to.journal);
   if (!written) return written.error();
@@ -216,25 +271,17 @@ core::Status Document::writePacket(const PacketPaths& to, bool withGeometry) {
 }
 
 core::Status Document::save() {
-  return guarded("saving", m_packet ? m_packet->glf : std::string(), [&]() -> core::Status {
-    if (!m_packet) return refused("this is not a packet yet: Save As a .pcf first", m_inputs.front());
-    if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
-    return writePacket(*m_packet, false);
-  });
+  auto p = prepareSave();
+  if (!p) return p.error();
+  if (auto s = writeSave(*p.value()); !s) return s;
+  return finishSave(*p.value());
 }
 
 core::Status Document::saveAs(const std::string& pcf) {
-  return guarded("saving", pcf, [&]() -> core::Status {
-    const PacketPaths to = PacketPaths::of(pcf);
-    if (m_packet && fs::path(to.pcf).lexically_normal() == fs::path(m_packet->pcf).lexically_normal()) return save();
-    if (m_pending) return refused("the journal holds unsaved operations of an earlier session: recover them first", m_journalPath);
-    if (auto s = io::checkOutput(pcf, m_inputs, {"packet", "pcf", true}); !s) return s;
-    const std::string oldJournal = m_journalPath;
-    if (auto s = writePacket(to, true); !s) return s;
-    m_packet = to;
-    std::remove(oldJournal.c_str());  // its work is saved in the new packet
-    return core::Status{};
-  });
+  auto p = prepareSave(pcf);
+  if (!p) return p.error();
+  if (auto s = writeSave(*p.value()); !s) return s;
+  return finishSave(*p.value());
 }
 
 core::Status Document::importLabelling(const std::string& glf, const std::string& slf) {

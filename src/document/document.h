@@ -47,6 +47,20 @@ struct OpenOptions {
 
 class Document {
  public:
+  struct PendingSave {
+    PacketPaths to;
+    bool saveAs = false;                       // with the geometry (PCF, PMFs), and Save goes there after
+    std::shared_ptr<const core::Dataset> dataset;
+    core::Labelling labelling;                 // the annotation as it was taken
+    io::JournalBase base;                      // the empty journal the saved state starts
+    std::uint64_t changeCount = 0;             // the annotation's, when taken
+    std::vector<std::string> inputs;           // a Save As never writes over these
+    bool written = false;
+    // Steps applied after it was taken (none, when the window blocked edits as it should): the
+    // new journal gets them if finishSave finds any, so they stay recoverable.
+    std::vector<std::pair<annotation::Change, bool>> editedSince;
+  };
+
   [[nodiscard]] static core::Result<std::unique_ptr<Document>> open(const std::vector<std::string>& inputs,
                                                                     const OpenOptions& options = {});
   Document(const Document&) = delete;
@@ -107,6 +121,16 @@ class Document {
   [[nodiscard]] core::Status save();
   // A packet at `pcf` (with PMFs, GLF and SLF) that Save writes to from now on. Refused over an input.
   [[nodiscard]] core::Status saveAs(const std::string& pcf);
+  // Saving on a worker (the window): prepareSave() on the document's thread takes what is saved
+  // (Save when `saveAsPcf` is empty, else Save As there); writeSave() writes and commits the files
+  // on any thread, reading only what was taken; finishSave() on the document's thread marks the
+  // work saved and moves the journal to the saved state. The document must not be edited in
+  // between (the window blocks edits meanwhile); if it was, finishSave() says so: the files are
+  // whole, and the work stays modified. save() and saveAs() are the three in a row.
+  struct PendingSave;
+  [[nodiscard]] core::Result<std::shared_ptr<PendingSave>> prepareSave(const std::string& saveAsPcf = {});
+  [[nodiscard]] static core::Status writeSave(PendingSave& save);
+  [[nodiscard]] core::Status finishSave(PendingSave& save);
   // Replaces the annotation by a GLF + SLF pair, one undo step; a pair that does not fit is refused.
   [[nodiscard]] core::Status importLabelling(const std::string& glf, const std::string& slf);
   // Export As: the annotation in `format` (io/annotation/label_exports.h) at `path`, remembered;
@@ -122,7 +146,7 @@ class Document {
   void readJournalFound();
   [[nodiscard]] core::Status beginJournal();
   void journalChange(const annotation::ChangeNotice& notice);
-  [[nodiscard]] core::Status writePacket(const PacketPaths& to, bool withGeometry);
+  [[nodiscard]] core::Status moveJournalTo(const PacketPaths& to);
 
   std::vector<std::string> m_inputs;
   std::shared_ptr<const core::Dataset> m_dataset;
@@ -137,6 +161,7 @@ class Document {
   std::string m_journalPath, m_journalProblem, m_journalWarning;
   std::optional<io::JournalContents> m_pending;
   std::optional<io::JournalWriter> m_journal;
+  std::weak_ptr<PendingSave> m_saving;
 
   struct LastExport {
     std::string format, path;

@@ -186,6 +186,46 @@ TEST(Document, WorkDiscardedOnPurposeIsNotOfferedBackButACrashedSessionsIs) {
   EXPECT_TRUE(doc->discardJournal().ok()) << "no journal to remove is not an error";
 }
 
+TEST(Document, ASaveWrittenOnAWorkerIsMarkedSavedOnlyIfNothingWasEditedMeanwhile) {
+  TempDir dir;
+  const std::string ply = writeCloud(dir);
+  auto doc = openOrFail({ply}, quietOptions(dir));
+  ASSERT_TRUE(doc && doc->startJournal().ok());
+  doc->select(points(0, 300), selection::CombineMode::Replace);
+  ASSERT_TRUE(doc->addSelectionToNewGroup("chair", "chair").ok());
+  const std::uint64_t taken = annotation::fingerprint(doc->annotation());
+
+  // Save As on a worker thread, the document untouched meanwhile.
+  auto p = doc->prepareSave(dir.path("room.pcf"));
+  ASSERT_TRUE(p.ok()) << p.error().describe();
+  core::Status written;
+  std::thread worker([&] { written = Document::writeSave(*p.value()); });
+  worker.join();
+  ASSERT_TRUE(written.ok()) << written.error().describe();
+  EXPECT_TRUE(doc->modified()) << "not saved until finished";
+  ASSERT_TRUE(doc->finishSave(*p.value()).ok());
+  EXPECT_FALSE(doc->modified());
+  ASSERT_TRUE(doc->packet());
+  EXPECT_EQ(doc->journalPath(), dir.path("room.journal"));
+
+  // A Save whose annotation changes before it finishes: the files hold the state taken, and the
+  // work stays modified (and journaled).
+  auto q = doc->prepareSave();
+  ASSERT_TRUE(q.ok());
+  ASSERT_TRUE(Document::writeSave(*q.value()).ok());
+  doc->select(points(500, 600), selection::CombineMode::Replace);
+  ASSERT_TRUE(doc->addSelectionToNewGroup().ok());
+  const auto refused = doc->finishSave(*q.value());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("edited while it was being saved"), std::string::npos);
+  EXPECT_TRUE(doc->modified());
+  doc.reset();
+  auto reopened = openOrFail({dir.path("room.pcf")}, quietOptions(dir));
+  ASSERT_TRUE(reopened);
+  EXPECT_EQ(annotation::fingerprint(reopened->annotation()), taken);
+  EXPECT_EQ(reopened->recoverable(), 1u) << "the edit after the save is in the journal";
+}
+
 TEST(Document, ModifiedFollowsTheHistoryNotAFlag) {
   TempDir dir;
   const std::string ply = writeCloud(dir);

@@ -10,6 +10,7 @@
 #include <QApplication>
 #include <QLineEdit>
 #include <QMessageBox>
+#include <QProcess>
 #include <QPushButton>
 #include <QStandardPaths>
 #include <QTabWidget>
@@ -17,6 +18,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <csignal>
 #include <functional>
 #include <memory>
 
@@ -335,7 +337,7 @@ class MainWindowTest : public QObject {
     const core::Labelling saved = doc.annotation().toLabelling();
     const QString pcf = m_dir.path() + "/saved/room.pcf";
     QVERIFY(QDir().mkpath(m_dir.path() + "/saved"));
-    QVERIFY(w->saveAs(pcf));
+    QVERIFY(w->saveAs(pcf, true));
     QVERIFY(!w->isWindowModified());
     QVERIFY(w->windowTitle().startsWith("room.pcf"));
     QVERIFY(w->close());  // nothing unsaved: no question
@@ -368,6 +370,27 @@ class MainWindowTest : public QObject {
     QVERIFY(w->isWindowModified());
   }
 
+  void aKilledWindowsWorkIsOfferedBackInTheNext() {
+    // A child process (this program, told to) opens the room, makes two groups in its window and
+    // is killed with SIGKILL: no destructor, no save.
+    const QString room = freshRoom();
+    QProcess child;
+    child.setProcessChannelMode(QProcess::ForwardedChannels);
+    child.start(QCoreApplication::applicationFilePath(), {"--edit-and-die", room});
+    QVERIFY(child.waitForFinished(120000));
+    QCOMPARE(child.exitStatus(), QProcess::CrashExit);
+    DialogAnswer answer;
+    answer.arm(QMessageBox::Yes);
+    auto w = openWindow({room});
+    QVERIFY(w);
+    QVERIFY(answer.seen);
+    QVERIFY2(answer.text.contains("operations"), qPrintable(answer.text));
+    const annotation::Annotation& a = w->session().document()->annotation();
+    QCOMPARE(a.groups().size(), std::size_t{2});
+    QCOMPARE(a.groups().begin()->second.attributes.label, std::string("wall"));
+    QCOMPARE(a.groups().begin()->second.pointCount, patchOfScan0(w->session().document()->dataset().cloud, 20, 60, 60, 110).size());
+  }
+
   void aCorruptFileShowsAnErrorNamingItAndChangesNothing() {
     auto w = openWindow({freshRoom()});
     QVERIFY(w);
@@ -384,10 +407,40 @@ class MainWindowTest : public QObject {
   }
 };
 
+// The child of aKilledWindowsWorkIsOfferedBackInTheNext: edits in a window, then dies by SIGKILL.
+int editAndDie(const QString& room) {
+  gui::MainWindow w;
+  w.show();
+  w.openFiles({room});
+  if (!QTest::qWaitFor([&] { return w.session().document() != nullptr; }, 60000)) return 3;
+  document::Document& doc = *w.session().document();
+  document::TemporarySelection s;
+  const core::PointCloud& cloud = doc.dataset().cloud;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    if (cloud.scanIndex[i] == 0 && cloud.row[i] >= 20 && cloud.row[i] < 60 && cloud.col[i] >= 60 && cloud.col[i] < 110) {
+      s.points.push_back(i);
+    }
+  }
+  doc.select(s, selection::CombineMode::Replace);
+  w.groupsPanel().addGroupFromSelection();
+  const std::uint32_t ids[1] = {doc.annotation().groups().begin()->first};
+  if (!doc.annotation().setLabel(ids, "wall")) return 4;
+  s.points = {0, 1, 2};
+  doc.select(s, selection::CombineMode::Replace);
+  w.groupsPanel().addGroupFromSelection();
+  QTest::qWait(100);  // the window draws meanwhile, as it would
+  ::kill(::getpid(), SIGKILL);
+  return 5;
+}
+
 int main(int argc, char** argv) {
   gui::prepareApplication();
   QApplication app(argc, argv);
   gui::nameApplication();
+  if (argc == 3 && QString(argv[1]) == "--edit-and-die") {
+    QStandardPaths::setTestModeEnabled(true);
+    return editAndDie(argv[2]);
+  }
   MainWindowTest test;
   return QTest::qExec(&test, argc, argv);
 }

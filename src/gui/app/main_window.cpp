@@ -133,7 +133,7 @@ void MainWindow::buildActions() {
     }
     if (!slf.isEmpty()) openFiles(scans, glf, slf);
   });
-  make("save", tr("&Save"), QKeySequence::Save, [this] { save(); });
+  make("save", tr("&Save"), QKeySequence::Save, [this] { save(); });  // on a worker
   make("saveAs", tr("Save &As..."), QKeySequence("Ctrl+Shift+S"), [this] { saveAs(); });
   make("loadLabels", tr("Load a &label list..."), QKeySequence(), [this] {
     const QString path = QFileDialog::getOpenFileName(this, tr("Load a label list"), m_lastFolder,
@@ -542,24 +542,14 @@ void MainWindow::detectPlanes() {
       });
 }
 
-bool MainWindow::save() {
+bool MainWindow::save(bool waitUntilWritten) {
   document::Document* doc = m_session.document();
   if (!doc) return false;
-  if (!doc->packet()) return saveAs();
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  const core::Status s = doc->save();
-  QApplication::restoreOverrideCursor();
-  if (!s) {
-    showError(tr("Save failed: the files on disk are as they were"), QString::fromStdString(s.error().describe()));
-    return false;
-  }
-  m_session.refreshModified();
-  updateTitle();
-  statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(doc->packet()->glf)), 4000);
-  return true;
+  if (!doc->packet()) return saveAs({}, waitUntilWritten);
+  return startSave({}, waitUntilWritten);
 }
 
-bool MainWindow::saveAs(const QString& given) {
+bool MainWindow::saveAs(const QString& given, bool waitUntilWritten) {
   document::Document* doc = m_session.document();
   if (!doc) return false;
   QString pcf = given;
@@ -570,17 +560,55 @@ bool MainWindow::saveAs(const QString& given) {
     if (pcf.isEmpty()) return false;
   }
   if (!pcf.endsWith(".pcf", Qt::CaseInsensitive)) pcf += ".pcf";
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  const core::Status s = doc->saveAs(QFileInfo(pcf).absoluteFilePath().toStdString());
-  QApplication::restoreOverrideCursor();
-  if (!s) {
-    showError(tr("Save As failed: nothing was replaced"), QString::fromStdString(s.error().describe()));
+  return startSave(QFileInfo(pcf).absoluteFilePath(), waitUntilWritten);
+}
+
+bool MainWindow::startSave(const QString& saveAsPcf, bool waitUntilWritten) {
+  document::Document* doc = m_session.document();
+  if (m_tasks.busy()) {
+    showError(tr("Save"), tr("Wait for the running task to finish (or cancel it) first."));
     return false;
   }
-  m_session.refreshModified();
-  updateTitle();
-  addRecentFile({pcf});
-  return true;
+  const QString failed = saveAsPcf.isEmpty() ? tr("Save failed: the files on disk are as they were")
+                                             : tr("Save As failed: nothing was replaced");
+  auto pending = doc->prepareSave(saveAsPcf.toStdString());
+  if (!pending) {
+    showError(failed, QString::fromStdString(pending.error().describe()));
+    return false;
+  }
+  std::shared_ptr<document::Document::PendingSave> p = std::move(pending).value();
+  // The files are written on a worker from what was taken; no edit may come in between.
+  setEditsBlocked(true);
+  auto succeeded = std::make_shared<bool>(false);
+  const QString shown = QFileInfo(QString::fromStdString(p->saveAs ? p->to.pcf : p->to.glf)).fileName();
+  m_tasks.start<core::Status>(
+      tr("Saving %1").arg(shown), [p](core::ProgressSink&) { return document::Document::writeSave(*p); },
+      [this, p, doc, failed, succeeded](core::Status written) {
+        setEditsBlocked(false);
+        if (m_session.document() != doc) return;
+        core::Status s = written ? doc->finishSave(*p) : written;
+        if (!s) {
+          showError(failed, QString::fromStdString(s.error().describe()));
+          return;
+        }
+        *succeeded = true;
+        m_session.refreshModified();
+        updateTitle();
+        if (p->saveAs) addRecentFile({QString::fromStdString(p->to.pcf)});
+        statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(p->to.glf)), 4000);
+      });
+  if (!waitUntilWritten) return true;
+  m_tasks.wait();
+  return *succeeded;
+}
+
+void MainWindow::setEditsBlocked(bool blocked) {
+  m_groupsDock->widget()->setEnabled(!blocked);
+  for (const char* name : {"save", "saveAs", "undo", "redo", "addGroup", "removeFromGroups", "clearSelection", "unite",
+                           "deleteChecked", "detectPlanes", "exportAs", "exportAgain", "open", "openWithAnnotation"}) {
+    action(name)->setEnabled(!blocked && (m_session.document() != nullptr || QString(name).startsWith("open")));
+  }
+  if (!blocked) updateUndoActions();
 }
 
 void MainWindow::loadLabelList(const QString& path) {
@@ -667,7 +695,7 @@ bool MainWindow::maybeSaveFirst(const QString& what) {
                                            tr("The annotation has changes that are not saved. Save them before %1?").arg(what),
                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
   if (answer == QMessageBox::Cancel) return false;
-  if (answer == QMessageBox::Save) return save();
+  if (answer == QMessageBox::Save) return save(true);
   (void)doc->discardJournal();  // discarded on purpose: never offered back
   return true;
 }

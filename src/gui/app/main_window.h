@@ -59,8 +59,11 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] GroupsPanel& groupsPanel() { return *m_groupsPanel; }
   [[nodiscard]] QAction* action(const QString& objectName) const;
 
-  bool save();
-  bool saveAs(const QString& pcf = {});
+  // Saving runs on a worker while edits wait (the views keep drawing); `waitUntilWritten` returns
+  // when it is done, with whether it worked (closing with unsaved work, tests). Otherwise the
+  // answer is whether it started.
+  bool save(bool waitUntilWritten = false);
+  bool saveAs(const QString& pcf = {}, bool waitUntilWritten = false);
   // Global plane detection over the points nobody has labelled yet, on a worker (edits go on
   // meanwhile); the planes come back as groups, one undo step.
   void detectPlanes();
@@ -84,6 +87,8 @@ class MainWindow : public QMainWindow {
   void showError(const QString& what, const QString& why);
   void addRecentFile(const QStringList& paths);
   void rebuildRecentMenu();
+  bool startSave(const QString& saveAsPcf, bool waitUntilWritten);
+  void setEditsBlocked(bool blocked);
   void exportAs();
   void loadLabelList(const QString& path);
   void editViewSettings();

@@ -3,8 +3,14 @@
 //
 //   bench_one_click_quality [--seeds 1,7,3] [--rows 1000] [--cols 2000] [--scans 3]
 //                           [--mode smooth|cluster|both] [--object "ring 2"] [--verbose 1]
+//                           [--every N] [--below Z] [--click ID]
 //
 // --object: that object alone, cluster mode; --verbose 1: each cluster click's recall and others.
+// Cluster mode, instead of the six clicks: --every N clicks every Nth point of each object,
+// --below Z every point of it under global height Z metres (the foot of a leg: --below 0.01),
+// --click ID that point alone; each of these also prints how many clicks took under 90 % of
+// the object or 2 % others or more ("bad", of which under 10 % recall: a piece occlusion cuts
+// off), and with --verbose 1 each bad click.
 //
 // For each room seed, simulates the furnished room as `pcannotate simulate --seed S` does,
 // estimates normals as a PTX load does, then prints per surface (walls, floor, ceiling, table
@@ -139,8 +145,17 @@ void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
   }
 }
 
+// Which points of an object cluster mode clicks, when not the six of clicksOn.
+struct ClickChoice {
+  std::size_t every = 0;     // every Nth point; 0: not
+  double below = -1e9;       // every point under this global height, when set
+  bool byHeight = false;
+  std::int64_t click = -1;   // that point alone
+  [[nodiscard]] bool exhaustive() const { return every > 0 || byHeight || click >= 0; }
+};
+
 void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree, const std::string& only,
-                    bool verbose) {
+                    bool verbose, const ClickChoice& choice) {
   const core::PointCloud& cloud = r.dataset.cloud;
   const std::vector<std::string> objects{"chair 1", "chair 2", "chair 3", "cabinet 1",
                                          "column 1", "ball 1",  "ring 1",  "ring 2"};
@@ -152,18 +167,40 @@ void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
       if (r.objectOfPoint[i] == object) points.push_back(i);
     }
     if (points.empty()) continue;
-    const auto clicks = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + 900 + k));
+    std::vector<std::uint32_t> clicks;
+    if (!choice.exhaustive()) {
+      clicks = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + 900 + k));
+    } else if (choice.click >= 0) {
+      clicks = {static_cast<std::uint32_t>(choice.click)};
+    } else {
+      for (std::size_t j = 0; j < points.size(); j += std::max<std::size_t>(choice.every, 1)) {
+        if (!choice.byHeight || cloud.globalPosition(points[j]).z() < choice.below) clicks.push_back(points[j]);
+      }
+    }
+    std::size_t bad = 0, lost = 0;
     const Worst w = clickAll(clicks, points.size(), [&](std::uint32_t seed) {
       const auto s = selection::selectCluster(cloud, tree, seed).value().ids;
       std::size_t hits = 0;
       for (std::uint32_t i : s) hits += r.objectOfPoint[i] == object;
-      if (verbose) {
+      const double recall = static_cast<double>(hits) / static_cast<double>(points.size());
+      const bool isBad = recall < 0.9 || static_cast<double>(s.size() - hits) >= 0.02 * static_cast<double>(s.size());
+      bad += isBad;
+      lost += recall < 0.1;
+      if (choice.exhaustive()) {
+        if (verbose && isBad) {
+          std::fprintf(stderr, "room %llu %s click %u: recall %.3f, %zu others\n",
+                       static_cast<unsigned long long>(roomSeed), object.c_str(), seed, recall, s.size() - hits);
+        }
+      } else if (verbose) {
         std::fprintf(stderr, "%s click %u: recall %.3f, %zu others\n", object.c_str(), seed,
                      static_cast<double>(hits) / static_cast<double>(points.size()), s.size() - hits);
       }
       return std::pair{hits, s.size()};
     });
     printRow(roomSeed, object, points.size(), w);
+    if (choice.exhaustive()) {
+      std::printf("|   | %s: %zu clicks, %zu bad (%zu under 0.1) |\n", object.c_str(), clicks.size(), bad, lost);
+    }
   }
 }
 
@@ -183,6 +220,7 @@ int main(int argc, char** argv) {
   std::string only;     // one object, cluster mode alone
   std::string mode = "both";
   bool verbose = false;  // every cluster click to stderr
+  ClickChoice choice;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--seeds") rooms = parseSeeds(value);
@@ -192,9 +230,12 @@ int main(int argc, char** argv) {
     else if (flag == "--object") only = value;
     else if (flag == "--mode") mode = value;
     else if (flag == "--verbose") verbose = value == "1";
+    else if (flag == "--every") choice.every = std::stoul(value);
+    else if (flag == "--below") choice.below = std::stod(value), choice.byHeight = true, choice.every = 1;
+    else if (flag == "--click") choice.click = std::stoll(value);
     else {
       std::fprintf(stderr, "usage: bench_one_click_quality [--seeds 1,7,3] [--rows R] [--cols C] [--scans N] [--mode smooth|cluster|both]\n"
-                           "       [--object NAME] [--verbose 1]\n");
+                           "       [--object NAME] [--verbose 1] [--every N] [--below Z] [--click ID]\n");
       return 2;
     }
   }
@@ -203,8 +244,8 @@ int main(int argc, char** argv) {
   for (std::uint64_t seed : rooms) {
     const Room r = simulateRoom(seed, scans, rows, cols);
     const spatial::KdTree tree(r.dataset.cloud);
-    if (only.empty() && mode != "cluster") smoothSurfaces(seed, r, tree);
-    if (mode != "smooth") clusterObjects(seed, r, tree, only, verbose);
+    if (only.empty() && !choice.exhaustive() && mode != "cluster") smoothSurfaces(seed, r, tree);
+    if (mode != "smooth") clusterObjects(seed, r, tree, only, verbose, choice);
   }
   return 0;
 }

@@ -179,13 +179,57 @@ void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
     }
     std::size_t bad = 0, lost = 0;
     const Worst w = clickAll(clicks, points.size(), [&](std::uint32_t seed) {
-      const auto s = selection::selectCluster(cloud, tree, seed).value().ids;
+      const selection::ClusterSelection found = selection::selectCluster(cloud, tree, seed).value();
+      const std::vector<std::uint32_t>& s = found.ids;
       std::size_t hits = 0;
       for (std::uint32_t i : s) hits += r.objectOfPoint[i] == object;
       const double recall = static_cast<double>(hits) / static_cast<double>(points.size());
       const bool isBad = recall < 0.9 || static_cast<double>(s.size() - hits) >= 0.02 * static_cast<double>(s.size());
       bad += isBad;
       lost += recall < 0.1;
+      if (choice.click >= 0) {  // which of the object's surfaces the click took, of how many points
+        std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> bySurface;
+        for (std::uint32_t i : points) ++bySurface[r.instanceOfPoint[i]].second;
+        for (std::uint32_t i : s) {
+          if (r.objectOfPoint[i] == object) ++bySurface[r.instanceOfPoint[i]].first;
+        }
+        const Eigen::Vector3d p = cloud.globalPosition(seed);
+        std::fprintf(stderr, "click %u at (%.3f %.3f %.3f) on surface %u\n", seed, p.x(), p.y(), p.z(),
+                     r.instanceOfPoint[seed]);
+        for (const auto& [surface, count] : bySurface) {
+          std::fprintf(stderr, "  surface %u: %zu of %zu\n", surface, count.first, count.second);
+        }
+        // How far the object's nearest point left out lies from the selection: a piece the scans
+        // cut off lies beyond the growth's gaps (5 cm, 25 cm where sparse). Of those off the floor
+        // and the ceiling (2.8 m) by more than the plane distance, which the growth sets aside.
+        std::vector<char> in(cloud.pointCount(), 0);
+        for (std::uint32_t i : s) in[i] = 1;
+        double gap = 1e9;
+        std::uint32_t nearest = 0;
+        for (std::uint32_t i : points) {
+          const double z = cloud.globalPosition(i).z();
+          if (in[i] || z <= 0.02 || z >= 2.78) continue;
+          for (std::uint32_t j : s) {
+            const double d = (cloud.globalPosition(i) - cloud.globalPosition(j)).norm();
+            if (d < gap) gap = d, nearest = i;
+          }
+        }
+        const Eigen::Vector3d q = cloud.globalPosition(nearest);
+        std::fprintf(stderr, "  nearest point left out: %u at (%.3f %.3f %.3f) on surface %u, %.3f m away\n", nearest,
+                     q.x(), q.y(), q.z(), r.instanceOfPoint[nearest], gap);
+        // Each plane set aside, the click's height over it and the object's points within 2 cm.
+        for (const Eigen::Vector4d& plane : found.removedPlanes) {
+          const auto height = [&](std::uint32_t i) { return plane.head<3>().dot(cloud.globalPosition(i)) + plane.w(); };
+          std::map<std::uint32_t, std::size_t> within;
+          for (std::uint32_t i : points) {
+            if (std::abs(height(i)) <= 0.02) ++within[r.instanceOfPoint[i]];
+          }
+          std::fprintf(stderr, "  plane (%.3f %.3f %.3f %.3f), the click %.4f over it; the object's points within 2 cm:",
+                       plane.x(), plane.y(), plane.z(), plane.w(), height(seed));
+          for (const auto& [surface, count] : within) std::fprintf(stderr, " %u: %zu", surface, count);
+          std::fprintf(stderr, "\n");
+        }
+      }
       if (choice.exhaustive()) {
         if (verbose && isBad) {
           std::fprintf(stderr, "room %llu %s click %u: recall %.3f, %zu others\n",

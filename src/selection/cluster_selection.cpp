@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <optional>
 #include <span>
 #include <string>
@@ -65,6 +66,12 @@ Eigen::Vector3f normalOf(const core::PointCloud& cloud, std::uint32_t i) {
 // too (RANSAC finds a chair's back, 44 x 50 cm, among the planes within 1.5 m), and a click at
 // the face's edge has neighbours on the next face "standing on" it; set aside, it took a chair's
 // back and left 40 % of the chair (room 7, chair 2). Behind a table top no scanner sees anything.
+//
+// What stands on such a plane is the object only off the bounding planes, which the growth sets
+// aside: a click at a cabinet's foot lies on its front face (found with points on both sides: the
+// cabinet behind, the room in front) and among its 8 nearest are floor points in front of the
+// face, "standing on" it; set aside as the cabinet's support, the face left the click alone
+// (36 / 42 / 46 of the cabinet's points within 1 cm of the floor, rooms 1 / 7 / 3, 500 x 1000).
 constexpr std::size_t kThroughPoints = 3;
 
 bool somethingGoesThrough(const LocalPlane& p, const core::PointCloud& cloud, std::span<const spatial::Neighbour> near,
@@ -94,20 +101,25 @@ bool facesTheClick(const LocalPlane& p, const core::PointCloud& cloud, std::span
   return facing > away;
 }
 
-std::vector<LocalPlane> supportingPlanes(const std::vector<LocalPlane>& others, const core::PointCloud& cloud,
+std::vector<LocalPlane> supportingPlanes(const PlanesAround& found, const core::PointCloud& cloud,
                                          const spatial::KdTree& tree, std::span<const std::uint32_t> clicked,
                                          std::span<const std::uint32_t> around, const ClusterGrowth& o) {
   std::vector<LocalPlane> supports;
   const float distance = o.planeSearch.distanceM;
+  std::vector<std::uint32_t> offBounding;  // of the click and its nearest, those the growth may take
+  std::copy_if(clicked.begin(), clicked.end(), std::back_inserter(offBounding), [&](std::uint32_t i) {
+    return std::none_of(found.bounding.begin(), found.bounding.end(),
+                        [&](const LocalPlane& b) { return std::abs(b.distance(cloud.positions[i])) <= distance; });
+  });
   std::vector<spatial::Neighbour> near;
-  for (const LocalPlane& p : others) {
+  for (const LocalPlane& p : found.others) {
     const float height = p.distance(cloud.positions[clicked.front()]);
     if (height > o.supportHeightM || !facesTheClick(p, cloud, around, distance)) continue;
     if (height > distance) {
       supports.push_back(p);
       continue;
     }
-    if (height <= -distance || !somethingStandsOn(p, cloud, clicked, distance)) continue;
+    if (height <= -distance || !somethingStandsOn(p, cloud, offBounding, distance)) continue;
     if (near.empty()) tree.radius(at(cloud, clicked.front()), static_cast<float>(o.toleranceM), near, false);
     if (!somethingGoesThrough(p, cloud, near, 0.5f * distance)) supports.push_back(p);
   }
@@ -141,7 +153,7 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
   };
   PlanesAround found = planesAround(seed);
   std::vector<LocalPlane> planes = found.bounding;
-  const std::vector<LocalPlane> supports = supportingPlanes(found.others, cloud, tree, clicked, around, o);
+  const std::vector<LocalPlane> supports = supportingPlanes(found, cloud, tree, clicked, around, o);
   // Where the growth leaves the searched ball (a column up to the ceiling 2.8 m above its foot),
   // the planes there are searched too and the growth starts over: else it runs over a ceiling
   // it touches out of the first search's sight.

@@ -30,6 +30,18 @@ LocalPlane refit(const core::PointCloud& cloud, std::span<const std::uint32_t> i
   return {normal, -normal.dot(scatter.mean().cast<float>())};
 }
 
+// Whether the point's normal points the way the plane's does (normals are oriented to the
+// scanners that saw them).
+bool faces(const LocalPlane& plane, const core::PointCloud& cloud, std::uint32_t id) {
+  return plane.normal.dot(vec(cloud.normals[id])) > 0;
+}
+
+// The plane turned the way most of its inliers face.
+LocalPlane turnedToMost(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> inliers) {
+  const auto along = std::count_if(inliers.begin(), inliers.end(), [&](std::uint32_t i) { return faces(plane, cloud, i); });
+  return 2 * static_cast<std::size_t>(along) < inliers.size() ? LocalPlane{-plane.normal, -plane.offset} : plane;
+}
+
 }  // namespace
 
 bool somethingStandsOn(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> around,
@@ -98,7 +110,14 @@ PlanesAround dominantPlanes(const core::PointCloud& cloud, std::span<const std::
     for (std::uint32_t i : left) {
       if (agrees(best, cloud, i, o.distanceM)) inliers.push_back(i);
     }
-    const LocalPlane fitted = refit(cloud, inliers, best);
+    // Fitted to the face most inliers show: a board seen from both sides shows two faces whose
+    // normals agree, sign ignored. A chair's back 3 cm thick, fitted to both faces' points within
+    // the plane distance, lay between them tilted 2-4 cm over its height, clicks on the rear face
+    // near its top 2-3 cm off it, on its side: the back set aside as the chair's support, 10-40 %
+    // of the chair taken (chair 3 on rooms 1 / 7 / 3, 500 x 1000, 2 / 7 / 11 of every third point).
+    const LocalPlane turned = turnedToMost(best, cloud, inliers);
+    std::erase_if(inliers, [&](std::uint32_t i) { return !faces(turned, cloud, i); });
+    const LocalPlane fitted = refit(cloud, inliers, turned);
     std::erase_if(left, [&](std::uint32_t i) { return agrees(fitted, cloud, i, o.distanceM); });
     // The clicked surface stays: the click's neighbours on it, their normals along it (a ring 2 cm
     // from a wall, clicked on its rim, is not on the wall). Planes with points on both sides stay too.

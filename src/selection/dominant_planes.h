@@ -5,7 +5,8 @@
 //
 // A hypothesis is one sampled point and its normal; it scores the sampled points within
 // distanceM of its plane whose normals agree (within 20 degrees, sign ignored), and the best is
-// refitted to its inliers by least squares. Planes are taken largest first, each from the points
+// refitted by least squares to those of its inliers that face the way most do (normals are
+// oriented to their scanners: the two faces of a board seen from both sides are two planes). Planes are taken largest first, each from the points
 // the earlier ones left, while one holds at least minShare of the neighbourhood. A plane counts
 // as dominant only when it bounds the space: at most maxOtherSide of the neighbourhood lies on
 // its far side. The floor, the walls and the ceiling do; a shelf's boards, a cabinet's top or a

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "simulated_room.h"
 #include "support/test_support.h"
@@ -178,6 +181,13 @@ std::vector<std::uint32_t> pieceOf(const core::PointCloud& cloud, const std::vec
 // the table took the table, and later still did where the click lay on its lower flank, under
 // 2 cm above the top; a click at the column's foot or head kept the floor or the ceiling and
 // flooded the room the same way, and so did a click on a chair's leg at the floor.
+const std::map<std::pair<std::uint64_t, std::string>, std::vector<std::uint32_t>> kPartialChairClicks = {
+    {{1, "chair 3"}, {563442, 565936}},
+    {{7, "chair 3"}, {638346, 638844, 640843, 641340, 642844, 648337, 653344}},
+    {{3, "chair 3"}, {656882, 657888, 660388, 661372, 661878, 664384, 664387, 664887, 665385, 665880, 668387}},
+    {{3, "chair 2"}, {971766, 972230}},
+};
+
 void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
   const test::SimulatedRoom r(3, 500, 1000, true, roomSeed);
   const core::PointCloud& cloud = r.dataset.cloud;
@@ -215,10 +225,22 @@ void expectEveryObjectTakenAlone(std::uint64_t roomSeed) {
     }
     // And every point of a chair within 1 cm of the floor, at the foot of a leg: its nearest
     // points are the floor's, the leg's next row 2.1 cm up (room 7's chair 1 click 1319415 and
-    // room 3's chair 1 click 681372 took the room, the floor kept as the clicked surface).
-    if (object.starts_with("chair")) {
+    // room 3's chair 1 click 681372 took the room, the floor kept as the clicked surface). And
+    // every point of the cabinet within 1 cm of the floor: on the cabinet's front face too, which
+    // the plane search finds with points on both sides, and the floor in front "stood on" it (36 /
+    // 42 / 46 of them, rooms 1 / 7 / 3, took the click alone, the face set aside as a support).
+    if (object.starts_with("chair") || object == "cabinet 1") {
       for (std::uint32_t i : truth) {
         if (at(i).z() + cloud.origin.z() < 0.01) clicks.push_back(i);
+      }
+    }
+    // And the clicks that took 10-40 % of a chair when every third point of the chairs was
+    // clicked: the back fitted as one plane between its two faces, tilted, the click on the rear
+    // face 2-3 cm off it and the back set aside as the chair's support.
+    if (const auto found = kPartialChairClicks.find({roomSeed, object}); found != kPartialChairClicks.end()) {
+      for (std::uint32_t i : found->second) {
+        ASSERT_EQ(r.objectOfPoint.at(i), object) << "click " << i << " in room " << roomSeed;  // the simulator changed
+        clicks.push_back(i);
       }
     }
     for (std::uint32_t click : clicks) {

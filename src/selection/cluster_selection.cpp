@@ -72,6 +72,15 @@ Eigen::Vector3f normalOf(const core::PointCloud& cloud, std::uint32_t i) {
 // cabinet behind, the room in front) and among its 8 nearest are floor points in front of the
 // face, "standing on" it; set aside as the cabinet's support, the face left the click alone
 // (36 / 42 / 46 of the cabinet's points within 1 cm of the floor, rooms 1 / 7 / 3, 500 x 1000).
+//
+// And a plane through the click is a support only where it is level (its normal within 20 degrees
+// of the z axis, up in a scan's frame): objects stand on level surfaces, and a vertical plane
+// through the click is the object's own face as well as a wall it touches (a wall that bounds the
+// space is no support but a dominant plane). A column 40 cm across shows a vertical strip whose
+// normals agree within 20 degrees, found as a plane with points on both sides; the click on it, a
+// neighbour "standing on" it and nothing 1 cm behind within 5 cm (the column curves away 6 mm),
+// it was set aside and left the click alone (room 1, click 533601, 500 x 1000). A ring hung 2 cm
+// from a wall is clicked off the wall, beyond the plane distance.
 constexpr std::size_t kThroughPoints = 3;
 
 bool somethingGoesThrough(const LocalPlane& p, const core::PointCloud& cloud, std::span<const spatial::Neighbour> near,
@@ -119,7 +128,10 @@ std::vector<LocalPlane> supportingPlanes(const PlanesAround& found, const core::
       supports.push_back(p);
       continue;
     }
-    if (height <= -distance || !somethingStandsOn(p, cloud, offBounding, distance)) continue;
+    if (height <= -distance || std::abs(p.normal.z()) < kSupportAgreement ||
+        !somethingStandsOn(p, cloud, offBounding, distance)) {
+      continue;
+    }
     if (near.empty()) tree.radius(at(cloud, clicked.front()), static_cast<float>(o.toleranceM), near, false);
     if (!somethingGoesThrough(p, cloud, near, 0.5f * distance)) supports.push_back(p);
   }

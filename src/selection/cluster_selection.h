@@ -17,9 +17,9 @@
 // (a table top) is set aside, where points' normals agree with it, when the object stands on it:
 // the click on the side it faces (the side most of its points' normals, oriented to their
 // scanners, point to: a chair back's rear face is seen from behind) within supportHeightM, and off it by more than the plane distance or beside a point standing
-// on it with nothing around the click going through it (an object's own face is no support); the
-// points standing on it count only off the dominant planes (at a cabinet's foot, the floor in
-// front of the cabinet's face does not stand on the face).
+// on it, the plane level, with nothing around the click going through it (an object's own face is
+// no support); the points standing on it count only off the dominant planes (at a cabinet's foot,
+// the floor in front of the cabinet's face does not stand on the face).
 //
 // Cost: every grown point asks for the points within toleranceM (maxGapM where sparse), so the
 // gaps are bounded: toleranceM at most kMaxToleranceM, maxGapM at most kMaxGapM.

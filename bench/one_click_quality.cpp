@@ -7,10 +7,10 @@
 //
 // --object: that object alone, cluster mode; --verbose 1: each cluster click's recall and others.
 // Cluster mode, instead of the six clicks: --every N clicks every Nth point of each object,
-// --below Z every point of it under global height Z metres (the foot of a leg: --below 0.01),
-// --click ID that point alone; each of these also prints how many clicks took under 90 % of
-// the object or 2 % others or more ("bad", of which under 10 % recall: a piece occlusion cuts
-// off), and with --verbose 1 each bad click.
+// --below Z every point of it under global height Z metres (the foot of a leg: --below 0.01; with
+// --every N, those of every Nth point), --click ID that point alone; each also prints how many
+// clicks took under 90 % of the object or 2 % others or more ("bad", of which under 10 % recall:
+// a piece occlusion cuts off), and with --verbose 1 each bad click.
 //
 // For each room seed, simulates the furnished room as `pcannotate simulate --seed S` does,
 // estimates normals as a PTX load does, then prints per surface (walls, floor, ceiling, table
@@ -147,10 +147,10 @@ void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
 
 // Which points of an object cluster mode clicks, when not the six of clicksOn.
 struct ClickChoice {
-  std::size_t every = 0;     // every Nth point; 0: not
-  double below = -1e9;       // every point under this global height, when set
+  std::size_t every = 0;  // every Nth point; 0: not
+  double below = -1e9;    // every point under this global height, when set
   bool byHeight = false;
-  std::int64_t click = -1;   // that point alone
+  std::int64_t click = -1;  // that point alone
   [[nodiscard]] bool exhaustive() const { return every > 0 || byHeight || click >= 0; }
 };
 
@@ -224,7 +224,8 @@ void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
           for (std::uint32_t i : points) {
             if (std::abs(height(i)) <= 0.02) ++within[r.instanceOfPoint[i]];
           }
-          std::fprintf(stderr, "  plane (%.3f %.3f %.3f %.3f), the click %.4f over it; the object's points within 2 cm:",
+          std::fprintf(stderr,
+                       "  plane (%.3f %.3f %.3f %.3f), the click %.4f over it; the object's points within 2 cm:",
                        plane.x(), plane.y(), plane.z(), plane.w(), height(seed));
           for (const auto& [surface, count] : within) std::fprintf(stderr, " %u: %zu", surface, count);
           std::fprintf(stderr, "\n");
@@ -275,7 +276,7 @@ int main(int argc, char** argv) {
     else if (flag == "--mode") mode = value;
     else if (flag == "--verbose") verbose = value == "1";
     else if (flag == "--every") choice.every = std::stoul(value);
-    else if (flag == "--below") choice.below = std::stod(value), choice.byHeight = true, choice.every = 1;
+    else if (flag == "--below") choice.below = std::stod(value), choice.byHeight = true;
     else if (flag == "--click") choice.click = std::stoll(value);
     else {
       std::fprintf(stderr, "usage: bench_one_click_quality [--seeds 1,7,3] [--rows R] [--cols C] [--scans N] [--mode smooth|cluster|both]\n"

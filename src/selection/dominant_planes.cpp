@@ -37,8 +37,10 @@ bool faces(const LocalPlane& plane, const core::PointCloud& cloud, std::uint32_t
 }
 
 // The plane turned the way most of its inliers face.
-LocalPlane turnedToMost(const LocalPlane& plane, const core::PointCloud& cloud, std::span<const std::uint32_t> inliers) {
-  const auto along = std::count_if(inliers.begin(), inliers.end(), [&](std::uint32_t i) { return faces(plane, cloud, i); });
+LocalPlane turnedToMost(const LocalPlane& plane, const core::PointCloud& cloud,
+                        std::span<const std::uint32_t> inliers) {
+  const auto along =
+      std::count_if(inliers.begin(), inliers.end(), [&](std::uint32_t i) { return faces(plane, cloud, i); });
   return 2 * static_cast<std::size_t>(along) < inliers.size() ? LocalPlane{-plane.normal, -plane.offset} : plane;
 }
 

@@ -3,8 +3,14 @@
 //
 //   bench_one_click_quality [--seeds 1,7,3] [--rows 1000] [--cols 2000] [--scans 3]
 //                           [--mode smooth|cluster|both] [--object "ring 2"] [--verbose 1]
+//                           [--every N] [--below Z] [--click ID]
 //
 // --object: that object alone, cluster mode; --verbose 1: each cluster click's recall and others.
+// Cluster mode, instead of the six clicks: --every N clicks every Nth point of each object,
+// --below Z every point of it under global height Z metres (the foot of a leg: --below 0.01; with
+// --every N, those of every Nth point), --click ID that point alone; each also prints how many
+// clicks took under 90 % of the object or 2 % others or more ("bad", of which under 10 % recall:
+// a piece occlusion cuts off), and with --verbose 1 each bad click.
 //
 // For each room seed, simulates the furnished room as `pcannotate simulate --seed S` does,
 // estimates normals as a PTX load does, then prints per surface (walls, floor, ceiling, table
@@ -139,8 +145,17 @@ void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
   }
 }
 
+// Which points of an object cluster mode clicks, when not the six of clicksOn.
+struct ClickChoice {
+  std::size_t every = 0;  // every Nth point; 0: not
+  double below = -1e9;    // every point under this global height, when set
+  bool byHeight = false;
+  std::int64_t click = -1;  // that point alone
+  [[nodiscard]] bool exhaustive() const { return every > 0 || byHeight || click >= 0; }
+};
+
 void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree, const std::string& only,
-                    bool verbose) {
+                    bool verbose, const ClickChoice& choice) {
   const core::PointCloud& cloud = r.dataset.cloud;
   const std::vector<std::string> objects{"chair 1", "chair 2", "chair 3", "cabinet 1",
                                          "column 1", "ball 1",  "ring 1",  "ring 2"};
@@ -152,18 +167,85 @@ void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
       if (r.objectOfPoint[i] == object) points.push_back(i);
     }
     if (points.empty()) continue;
-    const auto clicks = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + 900 + k));
+    std::vector<std::uint32_t> clicks;
+    if (!choice.exhaustive()) {
+      clicks = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + 900 + k));
+    } else if (choice.click >= 0) {
+      clicks = {static_cast<std::uint32_t>(choice.click)};
+    } else {
+      for (std::size_t j = 0; j < points.size(); j += std::max<std::size_t>(choice.every, 1)) {
+        if (!choice.byHeight || cloud.globalPosition(points[j]).z() < choice.below) clicks.push_back(points[j]);
+      }
+    }
+    std::size_t bad = 0, lost = 0;
     const Worst w = clickAll(clicks, points.size(), [&](std::uint32_t seed) {
-      const auto s = selection::selectCluster(cloud, tree, seed).value().ids;
+      const selection::ClusterSelection found = selection::selectCluster(cloud, tree, seed).value();
+      const std::vector<std::uint32_t>& s = found.ids;
       std::size_t hits = 0;
       for (std::uint32_t i : s) hits += r.objectOfPoint[i] == object;
-      if (verbose) {
+      const double recall = static_cast<double>(hits) / static_cast<double>(points.size());
+      const bool isBad = recall < 0.9 || static_cast<double>(s.size() - hits) >= 0.02 * static_cast<double>(s.size());
+      bad += isBad;
+      lost += recall < 0.1;
+      if (choice.click >= 0) {  // which of the object's surfaces the click took, of how many points
+        std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> bySurface;
+        for (std::uint32_t i : points) ++bySurface[r.instanceOfPoint[i]].second;
+        for (std::uint32_t i : s) {
+          if (r.objectOfPoint[i] == object) ++bySurface[r.instanceOfPoint[i]].first;
+        }
+        const Eigen::Vector3d p = cloud.globalPosition(seed);
+        std::fprintf(stderr, "click %u at (%.3f %.3f %.3f) on surface %u\n", seed, p.x(), p.y(), p.z(),
+                     r.instanceOfPoint[seed]);
+        for (const auto& [surface, count] : bySurface) {
+          std::fprintf(stderr, "  surface %u: %zu of %zu\n", surface, count.first, count.second);
+        }
+        // How far the object's nearest point left out lies from the selection: a piece the scans
+        // cut off lies beyond the growth's gaps (5 cm, 25 cm where sparse). Of those off the floor
+        // and the ceiling (2.8 m) by more than the plane distance, which the growth sets aside.
+        std::vector<char> in(cloud.pointCount(), 0);
+        for (std::uint32_t i : s) in[i] = 1;
+        double gap = 1e9;
+        std::uint32_t nearest = 0;
+        for (std::uint32_t i : points) {
+          const double z = cloud.globalPosition(i).z();
+          if (in[i] || z <= 0.02 || z >= 2.78) continue;
+          for (std::uint32_t j : s) {
+            const double d = (cloud.globalPosition(i) - cloud.globalPosition(j)).norm();
+            if (d < gap) gap = d, nearest = i;
+          }
+        }
+        const Eigen::Vector3d q = cloud.globalPosition(nearest);
+        std::fprintf(stderr, "  nearest point left out: %u at (%.3f %.3f %.3f) on surface %u, %.3f m away\n", nearest,
+                     q.x(), q.y(), q.z(), r.instanceOfPoint[nearest], gap);
+        // Each plane set aside, the click's height over it and the object's points within 2 cm.
+        for (const Eigen::Vector4d& plane : found.removedPlanes) {
+          const auto height = [&](std::uint32_t i) { return plane.head<3>().dot(cloud.globalPosition(i)) + plane.w(); };
+          std::map<std::uint32_t, std::size_t> within;
+          for (std::uint32_t i : points) {
+            if (std::abs(height(i)) <= 0.02) ++within[r.instanceOfPoint[i]];
+          }
+          std::fprintf(stderr,
+                       "  plane (%.3f %.3f %.3f %.3f), the click %.4f over it; the object's points within 2 cm:",
+                       plane.x(), plane.y(), plane.z(), plane.w(), height(seed));
+          for (const auto& [surface, count] : within) std::fprintf(stderr, " %u: %zu", surface, count);
+          std::fprintf(stderr, "\n");
+        }
+      }
+      if (choice.exhaustive()) {
+        if (verbose && isBad) {
+          std::fprintf(stderr, "room %llu %s click %u: recall %.3f, %zu others\n",
+                       static_cast<unsigned long long>(roomSeed), object.c_str(), seed, recall, s.size() - hits);
+        }
+      } else if (verbose) {
         std::fprintf(stderr, "%s click %u: recall %.3f, %zu others\n", object.c_str(), seed,
                      static_cast<double>(hits) / static_cast<double>(points.size()), s.size() - hits);
       }
       return std::pair{hits, s.size()};
     });
     printRow(roomSeed, object, points.size(), w);
+    if (choice.exhaustive()) {
+      std::printf("|   | %s: %zu clicks, %zu bad (%zu under 0.1) |\n", object.c_str(), clicks.size(), bad, lost);
+    }
   }
 }
 
@@ -183,6 +265,7 @@ int main(int argc, char** argv) {
   std::string only;     // one object, cluster mode alone
   std::string mode = "both";
   bool verbose = false;  // every cluster click to stderr
+  ClickChoice choice;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--seeds") rooms = parseSeeds(value);
@@ -192,9 +275,12 @@ int main(int argc, char** argv) {
     else if (flag == "--object") only = value;
     else if (flag == "--mode") mode = value;
     else if (flag == "--verbose") verbose = value == "1";
+    else if (flag == "--every") choice.every = std::stoul(value);
+    else if (flag == "--below") choice.below = std::stod(value), choice.byHeight = true;
+    else if (flag == "--click") choice.click = std::stoll(value);
     else {
       std::fprintf(stderr, "usage: bench_one_click_quality [--seeds 1,7,3] [--rows R] [--cols C] [--scans N] [--mode smooth|cluster|both]\n"
-                           "       [--object NAME] [--verbose 1]\n");
+                           "       [--object NAME] [--verbose 1] [--every N] [--below Z] [--click ID]\n");
       return 2;
     }
   }
@@ -203,8 +289,8 @@ int main(int argc, char** argv) {
   for (std::uint64_t seed : rooms) {
     const Room r = simulateRoom(seed, scans, rows, cols);
     const spatial::KdTree tree(r.dataset.cloud);
-    if (only.empty() && mode != "cluster") smoothSurfaces(seed, r, tree);
-    if (mode != "smooth") clusterObjects(seed, r, tree, only, verbose);
+    if (only.empty() && !choice.exhaustive() && mode != "cluster") smoothSurfaces(seed, r, tree);
+    if (mode != "smooth") clusterObjects(seed, r, tree, only, verbose, choice);
   }
   return 0;
 }

@@ -17,6 +17,7 @@
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QThread>
 #include <QTimer>
 #include <csignal>
 #include <functional>
@@ -26,6 +27,7 @@
 #include "gui/app/main_window.h"
 #include "gui/panels/group_list_model.h"
 #include "gui/panels/groups_panel.h"
+#include "gui/tasks/task_runner.h"
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/point_view.h"
 #include "io/ptx/ptx_writer.h"
@@ -389,6 +391,40 @@ class MainWindowTest : public QObject {
     QCOMPARE(a.groups().size(), std::size_t{2});
     QCOMPARE(a.groups().begin()->second.attributes.label, std::string("wall"));
     QCOMPARE(a.groups().begin()->second.pointCount, patchOfScan0(w->session().document()->dataset().cloud, 20, 60, 60, 110).size());
+  }
+
+  void aTaskReportsProgressAndStopsWhenCancelledWhileTheWindowAnswers() {
+    gui::TaskRunner tasks;
+    double lastFraction = -1;
+    QString lastMessage;
+    bool finished = false, cancelledSeen = false;
+    QObject::connect(&tasks, &gui::TaskRunner::progressed, [&](double f, const QString& m, double) {
+      lastFraction = f, lastMessage = m;
+    });
+    QVERIFY(tasks.start<bool>(
+        "work",
+        [](core::ProgressSink& progress) {
+          for (int i = 0; !progress.isCancelRequested(); ++i) {
+            progress.report(std::min(0.5, i / 1000.0), "counting");
+            QThread::msleep(2);
+          }
+          return true;
+        },
+        [&](bool cancelled) { finished = true, cancelledSeen = cancelled; }));
+    QVERIFY(tasks.busy());
+    QVERIFY(!tasks.start<bool>("another", [](core::ProgressSink&) { return false; }, [](bool) {}));  // one at a time
+    // The event loop goes on meanwhile: a timer on this thread keeps firing.
+    int ticks = 0;
+    QTimer timer;
+    QObject::connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    timer.start(10);
+    QTRY_VERIFY(lastFraction > 0);
+    QCOMPARE(lastMessage, QString("counting"));
+    QVERIFY(ticks > 5);
+    tasks.cancel();
+    QTRY_VERIFY(finished);
+    QVERIFY(cancelledSeen);
+    QVERIFY(!tasks.busy());
   }
 
   void aCorruptFileShowsAnErrorNamingItAndChangesNothing() {

@@ -105,6 +105,17 @@ class MainWindowTest : public QObject {
   }
 
   static bool isMagenta(QRgb c) { return qRed(c) > 200 && qGreen(c) < 60 && qBlue(c) > 200; }
+  static std::size_t magentaPixels(const QImage& frame) {
+    std::size_t n = 0;
+    for (int y = 0; y < frame.height(); ++y) {
+      for (int x = 0; x < frame.width(); ++x) n += isMagenta(frame.pixel(x, y));
+    }
+    return n;
+  }
+  static QImage everythingDrawn(gui::PointView& view) {
+    view.drawEverythingNextFrame();
+    return view.grabFramebuffer();
+  }
 
   // A group of a patch of scan 0, coloured magenta, made as a person does: the selection, then
   // the panel's "Add group" button.
@@ -170,8 +181,7 @@ class MainWindowTest : public QObject {
     QTest::keyClick(w.get(), Qt::Key_H);
     QVERIFY(w->action("hideCloud")->isChecked());
     gui::PointView& view = w->pointView();
-    view.drawEverythingNextFrame();
-    const QImage frame = view.grabFramebuffer();
+    const QImage frame = everythingDrawn(view);
     const selection::Camera camera = view.camera();
     const selection::Projector projector(camera, doc.dataset().cloud);
     const double ratio = view.devicePixelRatioF();
@@ -184,34 +194,18 @@ class MainWindowTest : public QObject {
     }
     QVERIFY2(onScreen > 50, qPrintable(QString("%1 of the group's points on screen").arg(onScreen)));
     QVERIFY2(magenta >= onScreen * 95 / 100, qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
-    std::size_t magentaPixels = 0;
-    for (int y = 0; y < frame.height(); ++y) {
-      for (int x = 0; x < frame.width(); ++x) magentaPixels += isMagenta(frame.pixel(x, y));
-    }
-    QVERIFY(magentaPixels > onScreen / 2);
+    QVERIFY(magentaPixels(frame) > onScreen / 2);
 
     // Undo (Ctrl+Z) takes the colour back: the same pixels are no longer magenta.
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
-    view.drawEverythingNextFrame();
-    const QImage undone = view.grabFramebuffer();
-    std::size_t stillMagenta = 0;
-    for (int y = 0; y < undone.height(); ++y) {
-      for (int x = 0; x < undone.width(); ++x) stillMagenta += isMagenta(undone.pixel(x, y));
-    }
-    QCOMPARE(stillMagenta, std::size_t{0});
+    QCOMPARE(magentaPixels(everythingDrawn(view)), std::size_t{0});
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo: magenta again
     QCOMPARE(doc.annotation().group(id)->attributes.colour, kMagenta);
 
     // Hidden (its Show box in the panel unchecked), the group is drawn as the cloud is: not at all.
     const std::uint32_t ids[1] = {id};
     QVERIFY(doc.annotation().setVisible(ids, false).ok());
-    view.drawEverythingNextFrame();
-    const QImage hidden = view.grabFramebuffer();
-    std::size_t hiddenMagenta = 0;
-    for (int y = 0; y < hidden.height(); ++y) {
-      for (int x = 0; x < hidden.width(); ++x) hiddenMagenta += isMagenta(hidden.pixel(x, y));
-    }
-    QCOMPARE(hiddenMagenta, std::size_t{0});
+    QCOMPARE(magentaPixels(everythingDrawn(view)), std::size_t{0});
     QVERIFY(doc.annotation().setVisible(ids, true).ok());
 
     // The panorama of scan 0: the group's pixels are blended with magenta, on screen too.

@@ -92,6 +92,7 @@ PointView::~PointView() {
 void PointView::setSettings(const DrawSettings& settings) {
   m_settings = settings;
   m_settings.pointSizePx = std::clamp(m_settings.pointSizePx, 1.0f, 10.0f);
+  m_budget = m_settings.initialBudget;
   restart();
 }
 
@@ -454,10 +455,7 @@ void PointView::drawOverlay() {
   }
 }
 
-void PointView::mousePressEvent(QMouseEvent* e) {
-  m_lastMouse = e->position().toPoint();
-  m_dragButtons = e->buttons();
-}
+void PointView::mousePressEvent(QMouseEvent* e) { m_lastMouse = e->position().toPoint(); }
 
 void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint p = e->position().toPoint();
@@ -478,8 +476,6 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
   }
   cameraMoved();
 }
-
-void PointView::mouseReleaseEvent(QMouseEvent*) { m_dragButtons = {}; }
 
 void PointView::keyPressEvent(QKeyEvent* e) {
   if (!m_flying) return QOpenGLWidget::keyPressEvent(e);

@@ -85,7 +85,6 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void paintGL() override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
-  void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
 
@@ -137,7 +136,6 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   double m_lastFrameMs = 0;
   QTimer m_still;
   QPoint m_lastMouse;
-  Qt::MouseButtons m_dragButtons;
 };
 
 }  // namespace pcan::gui

@@ -336,6 +336,20 @@ class MainWindowTest : public QObject {
     QVERIFY(w->saveAs(pcf, true));
     QVERIFY(!w->isWindowModified());
     QVERIFY(w->windowTitle().startsWith("room.pcf"));
+    // Export As KITTI labels, on a worker: one 32-bit label a point, the group's points labelled.
+    const QString kitti = m_dir.path() + "/saved/room.label";
+    QVERIFY(w->exportTo(kitti, true));
+    QFile labels(kitti);
+    QVERIFY(labels.open(QIODevice::ReadOnly));
+    const QByteArray bytes = labels.readAll();
+    const std::size_t pointCount = doc.dataset().cloud.pointCount();
+    QCOMPARE(static_cast<std::size_t>(bytes.size()), pointCount * 4);
+    const auto* perPoint = reinterpret_cast<const std::uint32_t*>(bytes.constData());
+    const std::vector<std::uint32_t> members = doc.annotation().pointsOf(ids[0]);
+    for (std::uint32_t p : members) QVERIFY(perPoint[p] != 0);
+    std::size_t labelled = 0;
+    for (std::size_t p = 0; p < pointCount; ++p) labelled += perPoint[p] != 0;
+    QCOMPARE(labelled, members.size());
     QVERIFY(w->close());  // nothing unsaved: no question
     w.reset();
 

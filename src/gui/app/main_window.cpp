@@ -141,9 +141,7 @@ void MainWindow::buildActions() {
     if (!path.isEmpty()) loadLabelList(path);
   });
   make("exportAgain", tr("&Export"), QKeySequence("Ctrl+E"), [this] {
-    document::Document* doc = m_session.document();
-    if (!doc) return;
-    if (auto s = doc->exportAgain(); !s) showError(tr("Export"), QString::fromStdString(s.error().describe()));
+    runExport(tr("Exporting again"), [](document::Document& d) { return d.exportAgain(); });
   });
   make("exportAs", tr("Export &As..."), QKeySequence("Ctrl+Shift+E"), [this] { exportAs(); });
   make("quit", tr("&Quit"), QKeySequence::Quit, [this] { close(); });
@@ -678,14 +676,42 @@ void MainWindow::exportAs() {
   const QString path = QFileDialog::getSaveFileName(
       this, tr("Export the labels"), first.absolutePath() + "/" + first.completeBaseName() + "-labels.ply",
       tr("PLY with a label per point (*.ply);;KITTI labels (*.label);;Summary, CSV (*.csv);;Summary, JSON (*.json)"), &filter);
-  if (path.isEmpty()) return;
+  if (!path.isEmpty()) exportTo(path);
+}
+
+bool MainWindow::exportTo(const QString& path, bool waitUntilWritten) {
   const QString suffix = QFileInfo(path).suffix().toLower();
   const std::string format = suffix == "label" ? "kitti" : suffix == "csv" ? "summary-csv" : suffix == "json" ? "summary-json" : "ply";
-  if (auto s = doc->exportAs(format, QFileInfo(path).absoluteFilePath().toStdString()); !s) {
-    showError(tr("Export failed"), QString::fromStdString(s.error().describe()));
-  } else {
-    statusBar()->showMessage(tr("Exported %1").arg(path), 4000);
+  const std::string target = QFileInfo(path).absoluteFilePath().toStdString();
+  return runExport(tr("Exporting %1").arg(QFileInfo(path).fileName()),
+                   [format, target](document::Document& d) { return d.exportAs(format, target); }, waitUntilWritten);
+}
+
+bool MainWindow::runExport(const QString& title, std::function<core::Status(document::Document&)> exportIt,
+                           bool waitUntilWritten) {
+  document::Document* doc = m_session.document();
+  if (!doc) return false;
+  if (m_tasks.busy()) {
+    showError(tr("Export"), tr("Wait for the running task to finish (or cancel it) first."));
+    return false;
   }
+  auto succeeded = std::make_shared<bool>(false);
+  // An export only reads the document (and notes where it went): on a worker, with edits blocked,
+  // nothing else touches it meanwhile; the views go on reading and drawing it.
+  setEditsBlocked(true);
+  m_tasks.start<core::Status>(
+      title, [doc, exportIt](core::ProgressSink&) { return exportIt(*doc); },
+      [this, succeeded](core::Status s) {
+        setEditsBlocked(false);
+        if (!s) {
+          showError(tr("Export failed"), QString::fromStdString(s.error().describe()));
+        } else {
+          *succeeded = true;
+          statusBar()->showMessage(tr("Exported"), 4000);
+        }
+      });
+  if (waitUntilWritten) m_tasks.wait();
+  return !waitUntilWritten || *succeeded;
 }
 
 bool MainWindow::maybeSaveFirst(const QString& what) {

@@ -64,6 +64,9 @@ class MainWindow : public QMainWindow {
   // answer is whether it started.
   bool save(bool waitUntilWritten = false);
   bool saveAs(const QString& pcf = {}, bool waitUntilWritten = false);
+  // The labels exported to `path` in the format its extension names (.ply, .label, .csv, .json),
+  // on a worker while edits wait.
+  bool exportTo(const QString& path, bool waitUntilWritten = false);
   // Global plane detection over the points nobody has labelled yet, on a worker (edits go on
   // meanwhile); the planes come back as groups, one undo step.
   void detectPlanes();
@@ -90,6 +93,8 @@ class MainWindow : public QMainWindow {
   bool startSave(const QString& saveAsPcf, bool waitUntilWritten);
   void setEditsBlocked(bool blocked);
   void exportAs();
+  bool runExport(const QString& title, std::function<core::Status(document::Document&)> exportIt,
+                 bool waitUntilWritten = false);
   void loadLabelList(const QString& path);
   void editViewSettings();
   void showShortcuts();

@@ -23,6 +23,30 @@ bool scannedIndoors(const core::Dataset& d, const Eigen::Vector3d& lo, const Eig
   });
 }
 
+// A cloud without scanner positions (a PLY) is a room when its top slab, like its bottom one,
+// covers most of its footprint: a ceiling over a floor. An aerial or outdoor cloud's top slab is
+// tree crowns and roofs over part of the ground, and is kept.
+bool enclosedFromAbove(const core::PointCloud& cloud, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  constexpr int kCells = 48;
+  constexpr double kCovered = 0.6;
+  const Eigen::Vector3d size = hi - lo;
+  if (!(size.x() > 0 && size.y() > 0 && size.z() > 0) || cloud.pointCount() < 100) return false;
+  std::vector<std::uint8_t> seen(kCells * kCells, 0);  // bit 0: any point, 1: top slab, 2: bottom slab
+  const std::size_t step = std::max<std::size_t>(1, cloud.pointCount() / 400000);
+  for (std::size_t i = 0; i < cloud.pointCount(); i += step) {
+    const Eigen::Vector3d p = cloud.globalPosition(i);
+    if (!p.allFinite()) continue;
+    const int cx = std::clamp(static_cast<int>((p.x() - lo.x()) / size.x() * kCells), 0, kCells - 1);
+    const int cy = std::clamp(static_cast<int>((p.y() - lo.y()) / size.y() * kCells), 0, kCells - 1);
+    const double t = (p.z() - lo.z()) / size.z();
+    seen[cy * kCells + cx] |= 1 | (t > 1 - kCeilingFraction ? 2 : 0) | (t < kCeilingFraction ? 4 : 0);
+  }
+  std::size_t any = 0, top = 0, bottom = 0;
+  for (std::uint8_t c : seen) any += (c & 1) != 0, top += (c & 2) != 0, bottom += (c & 4) != 0;
+  const auto share = [&](std::size_t n) { return static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(any, 1)); };
+  return any > 0 && share(top) >= kCovered && share(bottom) >= kCovered;
+}
+
 // At most kFramingSample points spread evenly over the cloud, those inside [lo, hi] (below the
 // ceiling cut), and the box's corners when the cloud has no such point.
 std::vector<Eigen::Vector3d> framingSample(const core::PointCloud& cloud, const Eigen::Vector3d& lo,
@@ -55,7 +79,8 @@ Overview overviewCamera(const core::Dataset& dataset, int width, int height, std
     }
   }
   Overview o;
-  if (!maxZ && scannedIndoors(dataset, lo, hi)) maxZ = hi.z() - kCeilingFraction * (hi.z() - lo.z());
+  const bool indoors = dataset.maps.empty() ? enclosedFromAbove(cloud, lo, hi) : scannedIndoors(dataset, lo, hi);
+  if (!maxZ && indoors) maxZ = hi.z() - kCeilingFraction * (hi.z() - lo.z());
   o.maxZ = maxZ;
   if (maxZ) hi.z() = std::max(lo.z(), std::min(hi.z(), *maxZ));
   // Pad a degenerate box so the view has a size.

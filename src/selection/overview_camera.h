@@ -1,8 +1,9 @@
 #pragma once
 // The first view of a cloud, for `pcannotate render` and the window's first frame: the whole cloud
 // framed from above at an angle, so a room shows its inside. A scan taken indoors (some scanner
-// stands inside the cloud's bounding box, below its top) has its ceiling cut away; an aerial or
-// outdoor cloud is shown whole.
+// stands inside the cloud's bounding box, below its top; or, for a cloud without scanners such as
+// a PLY, its top tenth covers most of its footprint as its bottom tenth does: a ceiling over a
+// floor) has its ceiling cut away; an aerial or outdoor cloud is shown whole.
 //
 // Example: the simulated room (floor at z = 0, ceiling at 2.8 m, scanners at 1.5 m) gives a
 // camera south of the room looking down at 50 degrees, and maxZ 2.52 (the top 10 % left out).

@@ -829,6 +829,7 @@ void MainWindow::restoreSettings() {
   if (settings.value("window/geometry").isNull()) {
     resize(1600, 900);
     resizeDocks({m_groupsDock}, {520}, Qt::Horizontal);
+    m_splitter->setSizes({540, 540});  // the 3D view and the panoramas alike
   }
 }
 

@@ -137,6 +137,7 @@ void PointView::setCutCeiling(bool cut) {
 }
 
 void PointView::setStandardView(StandardView view) {
+  touchedCamera();
   m_camera.setStandardView(view);
   cameraMoved();
 }
@@ -146,13 +147,17 @@ void PointView::orbit(double dxPx, double dyPx) {
   cameraMoved();
 }
 
+void PointView::touchedCamera() { m_cameraTouched = true; }
+
 void PointView::setUpAxis(const Eigen::Vector3d& up) {
+  touchedCamera();
   m_camera.setUpAxis(up);
   m_camera.fit();
   cameraMoved();
 }
 
 void PointView::fitView() {
+  touchedCamera();
   m_camera.fit();
   cameraMoved();
 }
@@ -172,6 +177,7 @@ void PointView::resetView() {
   m_camera.setScene(centre, std::max(0.5 * (hi - lo).cast<double>().norm(), 1e-3));
   m_camera.lookAt(eye, eye + forward * forward.dot(centre - eye));
   cameraMoved();
+  m_cameraTouched = false;
 }
 
 void PointView::drawEverythingNextFrame() {
@@ -347,7 +353,15 @@ void PointView::uploadGroupTexture() {
   m_groupTexture->setData(QOpenGLTexture::RGBA, QOpenGLTexture::UInt8, texels.data());
 }
 
-void PointView::resizeGL(int, int) { restart(); }
+void PointView::resizeGL(int, int) {
+  // The first view frames the cloud for the view's shape: it follows the shape until the person
+  // moves the camera.
+  if (!m_cameraTouched) {
+    resetView();
+  } else {
+    restart();
+  }
+}
 
 void PointView::restart() {
   m_drawn = 0;
@@ -455,7 +469,10 @@ void PointView::drawOverlay() {
   }
 }
 
-void PointView::mousePressEvent(QMouseEvent* e) { m_lastMouse = e->position().toPoint(); }
+void PointView::mousePressEvent(QMouseEvent* e) {
+  m_lastMouse = e->position().toPoint();
+  touchedCamera();
+}
 
 void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint p = e->position().toPoint();
@@ -479,6 +496,7 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
 
 void PointView::keyPressEvent(QKeyEvent* e) {
   if (!m_flying) return QOpenGLWidget::keyPressEvent(e);
+  touchedCamera();
   const double step = 0.02 * m_camera.sceneRadius() * (e->modifiers() & Qt::ShiftModifier ? 5 : 1);
   switch (e->key()) {
     case Qt::Key_W: m_camera.move(step, 0, 0); break;
@@ -493,6 +511,7 @@ void PointView::keyPressEvent(QKeyEvent* e) {
 }
 
 void PointView::wheelEvent(QWheelEvent* e) {
+  touchedCamera();
   m_camera.zoom(e->angleDelta().y() / 120.0);
   cameraMoved();
 }

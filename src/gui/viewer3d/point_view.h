@@ -110,6 +110,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void releaseChunks();
   void restart();        // the picture changed: draw it again from its first points
   void cameraMoved();
+  void touchedCamera();  // the person moved it: a resize keeps it
   void drawOverlay();
 
   Session& m_session;
@@ -117,7 +118,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   DrawSettings m_settings;
   ColourMode m_mode = ColourMode::Own;
   RampRange m_ramp;
-  bool m_showCloud = true, m_cutCeiling = true, m_flying = false;
+  bool m_showCloud = true, m_cutCeiling = true, m_flying = false, m_cameraTouched = false;
   std::optional<double> m_ceilingZ;  // global
 
   bool m_glReady = false, m_needUpload = false;

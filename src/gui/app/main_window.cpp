@@ -135,6 +135,21 @@ void MainWindow::buildActions() {
   });
   make("save", tr("&Save"), QKeySequence::Save, [this] { save(); });  // on a worker
   make("saveAs", tr("Save &As..."), QKeySequence("Ctrl+Shift+S"), [this] { saveAs(); });
+  make("importAnnotation", tr("&Import an annotation..."), QKeySequence(), [this] {
+    document::Document* doc = m_session.document();
+    if (!doc) return;
+    const QString glf = QFileDialog::getOpenFileName(this, tr("Import geometric labels (its SLF beside it)"), m_lastFolder,
+                                                     tr("GLF (*.glf)"));
+    if (glf.isEmpty()) return;
+    QString slf = glf;
+    slf.replace(QRegularExpression("\\.glf$"), ".slf");
+    // One undo step replacing the whole annotation; a pair that does not fit the scan is refused.
+    if (auto s = doc->importLabelling(QFileInfo(glf).absoluteFilePath().toStdString(),
+                                      QFileInfo(slf).absoluteFilePath().toStdString());
+        !s) {
+      showError(tr("Cannot import %1").arg(QFileInfo(glf).fileName()), QString::fromStdString(s.error().describe()));
+    }
+  });
   make("loadLabels", tr("Load a &label list..."), QKeySequence(), [this] {
     const QString path = QFileDialog::getOpenFileName(this, tr("Load a label list"), m_lastFolder,
                                                       tr("Label lists (*.txt *.json);;All files (*)"));
@@ -255,6 +270,7 @@ void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(action("open"));
   file->addAction(action("openWithAnnotation"));
+  file->addAction(action("importAnnotation"));
   file->addAction(action("loadLabels"));
   m_recentMenu = file->addMenu(tr("Open &recent"));
   file->addSeparator();
@@ -462,7 +478,7 @@ void MainWindow::documentReplaced() {
   }
   // A PLY has no panoramas: the 3D view alone (at least one of the two stays shown).
   m_panoramas->setVisible(doc && !doc->dataset().maps.empty() && action("showPanoramas")->isChecked());
-  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes"}) {
+  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes", "importAnnotation"}) {
     action(name)->setEnabled(doc != nullptr);
   }
   updateTitle();
@@ -603,7 +619,7 @@ bool MainWindow::startSave(const QString& saveAsPcf, bool waitUntilWritten) {
 void MainWindow::setEditsBlocked(bool blocked) {
   m_groupsDock->widget()->setEnabled(!blocked);
   for (const char* name : {"save", "saveAs", "undo", "redo", "addGroup", "removeFromGroups", "clearSelection", "unite",
-                           "deleteChecked", "detectPlanes", "exportAs", "exportAgain", "open", "openWithAnnotation"}) {
+                           "deleteChecked", "detectPlanes", "exportAs", "exportAgain", "open", "openWithAnnotation", "importAnnotation"}) {
     action(name)->setEnabled(!blocked && (m_session.document() != nullptr || QString(name).startsWith("open")));
   }
   if (!blocked) updateUndoActions();

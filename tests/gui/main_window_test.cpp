@@ -9,7 +9,10 @@
 #include <QFile>
 #include <QApplication>
 #include <QLineEdit>
+#include <QMenu>
 #include <QMessageBox>
+#include <QMimeData>
+#include <QUrl>
 #include <QProcess>
 #include <QPushButton>
 #include <QStandardPaths>
@@ -433,6 +436,33 @@ class MainWindowTest : public QObject {
     QTRY_VERIFY(finished);
     QVERIFY(cancelledSeen);
     QVERIFY(!tasks.busy());
+  }
+
+  void aDroppedFileOpensAndIsAmongTheRecentOnes() {
+    const QString room = freshRoom();
+    auto w = std::make_unique<gui::MainWindow>();
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    // A file dropped on the window, as a file manager drops it.
+    auto* data = new QMimeData;
+    data->setUrls({QUrl::fromLocalFile(room)});
+    QDragEnterEvent enter(QPoint(100, 100), Qt::CopyAction, data, Qt::LeftButton, {});
+    QApplication::sendEvent(w.get(), &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(100, 100), Qt::CopyAction, data, Qt::LeftButton, {});
+    QApplication::sendEvent(w.get(), &drop);
+    QVERIFY(QTest::qWaitFor([&] { return w->session().document() != nullptr; }, 60000));
+    QCOMPARE(QString::fromStdString(w->session().document()->inputs().front()), QFileInfo(room).absoluteFilePath());
+    delete data;
+    // File > Open recent names it first; choosing it opens it again (nothing unsaved: no question).
+    QMenu* recent = w->findChild<QMenu*>("recentMenu");
+    QVERIFY(recent && !recent->actions().isEmpty());
+    QAction* first = recent->actions().front();
+    QCOMPARE(first->text(), QFileInfo(room).fileName());
+    const document::Document* before = w->session().document();
+    first->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return w->session().document() != before && w->session().document(); }, 60000));
+    QCOMPARE(QString::fromStdString(w->session().document()->inputs().front()), QFileInfo(room).absoluteFilePath());
   }
 
   void aCorruptFileShowsAnErrorNamingItAndChangesNothing() {

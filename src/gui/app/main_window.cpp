@@ -273,6 +273,7 @@ void MainWindow::buildMenus() {
   file->addAction(action("importAnnotation"));
   file->addAction(action("loadLabels"));
   m_recentMenu = file->addMenu(tr("Open &recent"));
+  m_recentMenu->setObjectName("recentMenu");
   file->addSeparator();
   file->addAction(action("save"));
   file->addAction(action("saveAs"));

@@ -42,6 +42,7 @@ void PanoramaView::annotationChanged(const annotation::ChangeNotice& notice) {
     return;
   }
   m_picture->redrawChange(notice, m_session.document()->annotation());
+  m_scaled = {};
   update();
 }
 
@@ -52,6 +53,7 @@ void PanoramaView::selectionChanged() {
   }
   const document::Document& doc = *m_session.document();
   m_picture->redrawSelection(m_session.previousSelection(), doc.selection(), doc.annotation());
+  m_scaled = {};
   update();
 }
 
@@ -60,6 +62,7 @@ void PanoramaView::showEvent(QShowEvent*) {
   m_stale = false;
   const document::Document& doc = *m_session.document();
   m_picture->redrawAll(doc.annotation(), doc.selection());
+  m_scaled = {};
 }
 
 void PanoramaView::fit() {
@@ -84,9 +87,18 @@ std::optional<std::uint32_t> PanoramaView::mapPixelAt(QPointF p) const {
 void PanoramaView::paintEvent(QPaintEvent*) {
   QPainter painter(this);
   painter.fillRect(rect(), QColor(38, 40, 46));
-  // Nearest-neighbour when zoomed in (each scan pixel a square), smooth when shrunk.
-  painter.setRenderHint(QPainter::SmoothPixmapTransform, m_scale < 1);
-  painter.drawImage(QRectF(m_offset, QSizeF(m_picture->width() * m_scale, m_picture->height() * m_scale)), image());
+  const QSizeF size(m_picture->width() * m_scale, m_picture->height() * m_scale);
+  if (m_scale < 1) {
+    // Shrunk: smoothed once per zoom and per change of the picture, not at every paint (a pan or
+    // a repaint of the window reuses it).
+    const QSize target = size.toSize();
+    if (m_scaled.size() != target) {
+      m_scaled = QPixmap::fromImage(image().scaled(target, Qt::IgnoreAspectRatio, Qt::SmoothTransformation));
+    }
+    painter.drawPixmap(m_offset, m_scaled);
+  } else {
+    painter.drawImage(QRectF(m_offset, size), image());  // nearest: each scan pixel a square
+  }
 }
 
 void PanoramaView::resizeEvent(QResizeEvent*) {

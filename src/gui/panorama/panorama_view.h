@@ -5,6 +5,7 @@
 // whole when it is shown (an edit of millions of points redraws the one picture in view).
 
 #include <QImage>
+#include <QPixmap>
 #include <QWidget>
 #include <memory>
 
@@ -50,6 +51,7 @@ class PanoramaView : public QWidget {
   QPointF m_offset;       // widget position of the picture's top-left corner
   bool m_fitted = true;   // follows the widget's size until the person zooms or pans
   bool m_stale = false;   // edits came while it was not shown
+  QPixmap m_scaled;       // the picture shrunk to the present zoom, until it or the zoom changes
   QPointF m_lastMouse;
 };
 

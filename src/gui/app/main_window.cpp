@@ -466,10 +466,9 @@ void MainWindow::documentReplaced() {
       const QString name = QFileInfo(QString::fromStdString(d.maps[m].name)).fileName();
       m_panoramas->addTab(view, name.isEmpty() ? tr("Scan %1").arg(m + 1) : name);
     }
-    m_cloudLabel->setText(tr("%1 points, %2 panoramic maps (%3)")
-                              .arg(QLocale().toString(static_cast<qulonglong>(d.cloud.pointCount())))
-                              .arg(d.maps.size())
-                              .arg(QString::fromStdString(d.sourceFormat)));
+    const QString points = QLocale().toString(static_cast<qulonglong>(d.cloud.pointCount()));
+    const QString maps = d.maps.empty() ? QString() : d.maps.size() == 1 ? tr(", 1 panoramic map") : tr(", %1 panoramic maps").arg(d.maps.size());
+    m_cloudLabel->setText(tr("%1 points%2 (%3)").arg(points, maps, QString::fromStdString(d.sourceFormat)));
     for (QAction* a : m_colourModes->actions()) {
       a->setEnabled(available(static_cast<ColourMode>(a->data().toInt()), d.cloud));
       a->setChecked(a->data().toInt() == static_cast<int>(m_pointView->colourMode()));

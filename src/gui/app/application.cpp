@@ -1,6 +1,7 @@
 #include "gui/app/application.h"
 
 #include <QApplication>
+#include <QScreen>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -36,7 +37,11 @@ void screenshotWhenDrawn(MainWindow& window, const QString& png) {
       }
       QApplication::processEvents();  // the layout of the panoramas' tabs, the first frames
       window.pointView().drawEverythingNextFrame();
-      const QPixmap picture = window.grab();
+      window.pointView().repaint();
+      QApplication::processEvents();
+      // What the screen shows (the X server's picture of the window), overlays included.
+      QPixmap picture = window.screen()->grabWindow(window.winId());
+      if (picture.isNull()) picture = window.grab();
       const bool ok = picture.save(png);
       if (!ok) std::fprintf(stderr, "pointcloudannotator: %s: cannot write the screenshot\n", qPrintable(png));
       QApplication::exit(ok ? 0 : 1);

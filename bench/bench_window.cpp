@@ -79,6 +79,16 @@ void waitUntil(const std::function<bool()>& done) {
   while (!done()) QApplication::processEvents(QEventLoop::AllEvents, 5);
 }
 
+// Asks the view for a frame and waits until it has drawn one (QWidget::repaint does not paint a
+// QOpenGLWidget at once in every window state, so the frame is awaited, not assumed).
+void drawOneFrame(gui::PointView& view) {
+  int frames = 0;
+  auto c = QObject::connect(&view, &gui::PointView::frameDrawn, [&](double, std::size_t, bool) { ++frames; });
+  view.update();
+  waitUntil([&] { return frames > 0; });
+  QObject::disconnect(c);
+}
+
 void BM_OpenToFirstFrame(benchmark::State& state) {
   const QStringList files = inputFiles();
   if (files.isEmpty()) {
@@ -142,11 +152,11 @@ void BM_MovingFrame(benchmark::State& state) {
   gui::PointView& view = g_window->pointView();
   for (int warm = 0; warm < 20; ++warm) {  // the budget settles
     view.orbit(4, 0);
-    view.repaint();
+    drawOneFrame(view);
   }
   for (auto _ : state) {
     view.orbit(4, 0);
-    view.repaint();
+    drawOneFrame(view);
     state.SetIterationTime(view.lastFrameMs() / 1e3);
   }
   state.counters["budget_points"] = static_cast<double>(view.budget());
@@ -162,7 +172,7 @@ void BM_StillToComplete(benchmark::State& state) {
   gui::PointView& view = g_window->pointView();
   for (auto _ : state) {
     view.orbit(4, 0);
-    view.repaint();
+    drawOneFrame(view);
     QElapsedTimer clock;
     clock.start();
     waitUntil([&] { return view.complete(); });
@@ -180,7 +190,7 @@ void BM_FrameOfEveryPoint(benchmark::State& state) {
   gui::PointView& view = g_window->pointView();
   for (auto _ : state) {
     view.drawEverythingNextFrame();
-    view.repaint();
+    drawOneFrame(view);
     state.SetIterationTime(view.lastFrameMs() / 1e3);
   }
   state.counters["peak_rss_GiB"] = peakRssGiB();

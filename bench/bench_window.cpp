@@ -89,6 +89,13 @@ void drawOneFrame(gui::PointView& view) {
   QObject::disconnect(c);
 }
 
+// The benchmarks after the first run on the window it opened.
+bool skippedWithNothingOpen(benchmark::State& state) {
+  if (g_window && g_window->session().document()) return false;
+  state.SkipWithError("nothing open");
+  return true;
+}
+
 void BM_OpenToFirstFrame(benchmark::State& state) {
   const QStringList files = inputFiles();
   if (files.isEmpty()) {
@@ -121,10 +128,7 @@ void BM_OpenToFirstFrame(benchmark::State& state) {
 BENCHMARK(BM_OpenToFirstFrame)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 void BM_DetectPlanesStall(benchmark::State& state) {
-  if (!g_window || !g_window->session().document()) {
-    state.SkipWithError("nothing open");
-    return;
-  }
+  if (skippedWithNothingOpen(state)) return;
   for (auto _ : state) {
     StallMeter stalls;
     bool finished = false;
@@ -145,10 +149,7 @@ BENCHMARK(BM_DetectPlanesStall)->Iterations(1)->UseManualTime()->Unit(benchmark:
 
 // A frame while the camera orbits: the budget follows the frame time toward its target.
 void BM_MovingFrame(benchmark::State& state) {
-  if (!g_window || !g_window->session().document()) {
-    state.SkipWithError("nothing open");
-    return;
-  }
+  if (skippedWithNothingOpen(state)) return;
   gui::PointView& view = g_window->pointView();
   for (int warm = 0; warm < 20; ++warm) {  // the budget settles
     view.orbit(4, 0);
@@ -165,10 +166,7 @@ BENCHMARK(BM_MovingFrame)->Iterations(60)->UseManualTime()->Unit(benchmark::kMil
 
 // From the camera's stop to every point drawn (the still frames add a budget each).
 void BM_StillToComplete(benchmark::State& state) {
-  if (!g_window || !g_window->session().document()) {
-    state.SkipWithError("nothing open");
-    return;
-  }
+  if (skippedWithNothingOpen(state)) return;
   gui::PointView& view = g_window->pointView();
   for (auto _ : state) {
     view.orbit(4, 0);
@@ -183,10 +181,7 @@ BENCHMARK(BM_StillToComplete)->Iterations(3)->UseManualTime()->Unit(benchmark::k
 
 // One frame of every point (what a view without a level of detail draws every frame).
 void BM_FrameOfEveryPoint(benchmark::State& state) {
-  if (!g_window || !g_window->session().document()) {
-    state.SkipWithError("nothing open");
-    return;
-  }
+  if (skippedWithNothingOpen(state)) return;
   gui::PointView& view = g_window->pointView();
   for (auto _ : state) {
     view.drawEverythingNextFrame();

@@ -270,18 +270,18 @@ core::Status Document::moveJournalTo(const PacketPaths& to) {
   return {};
 }
 
-core::Status Document::save() {
-  auto p = prepareSave();
+core::Status Document::saveNow(const std::string& saveAsPcf) {
+  auto p = prepareSave(saveAsPcf);
   if (!p) return p.error();
   if (auto s = writeSave(*p.value()); !s) return s;
   return finishSave(*p.value());
 }
 
+core::Status Document::save() { return saveNow({}); }
+
 core::Status Document::saveAs(const std::string& pcf) {
-  auto p = prepareSave(pcf);
-  if (!p) return p.error();
-  if (auto s = writeSave(*p.value()); !s) return s;
-  return finishSave(*p.value());
+  if (pcf.empty()) return refused("Save As needs the packet's .pcf path");
+  return saveNow(pcf);
 }
 
 core::Status Document::importLabelling(const std::string& glf, const std::string& slf) {

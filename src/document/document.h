@@ -147,6 +147,7 @@ class Document {
   [[nodiscard]] core::Status beginJournal();
   void journalChange(const annotation::ChangeNotice& notice);
   [[nodiscard]] core::Status moveJournalTo(const PacketPaths& to);
+  [[nodiscard]] core::Status saveNow(const std::string& saveAsPcf);  // prepare, write, finish
 
   std::vector<std::string> m_inputs;
   std::shared_ptr<const core::Dataset> m_dataset;

@@ -44,6 +44,19 @@ namespace {
 
 constexpr core::Rgb8 kMagenta{255, 0, 255};
 
+// The points of scan 0 in a patch of rows and columns: a piece of one wall or the floor.
+std::vector<std::uint32_t> patchOfScan0(const core::PointCloud& cloud, std::uint32_t row0, std::uint32_t row1,
+                                        std::uint32_t col0, std::uint32_t col1) {
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    if (cloud.scanIndex[i] == 0 && cloud.row[i] >= row0 && cloud.row[i] < row1 && cloud.col[i] >= col0 &&
+        cloud.col[i] < col1) {
+      ids.push_back(i);
+    }
+  }
+  return ids;
+}
+
 // Answers the next modal dialog (a message box) with `button`, and keeps its text.
 struct DialogAnswer {
   QString text;
@@ -92,19 +105,6 @@ class MainWindowTest : public QObject {
     w->openFiles(paths);
     if (!QTest::qWaitFor([&] { return w->session().document() != nullptr; }, 60000)) return nullptr;
     return w;
-  }
-
-  // The points of scan 0 in a patch of rows and columns: a piece of one wall or the floor.
-  static std::vector<std::uint32_t> patchOfScan0(const core::PointCloud& cloud, std::uint32_t row0, std::uint32_t row1,
-                                                 std::uint32_t col0, std::uint32_t col1) {
-    std::vector<std::uint32_t> ids;
-    for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
-      if (cloud.scanIndex[i] == 0 && cloud.row[i] >= row0 && cloud.row[i] < row1 && cloud.col[i] >= col0 &&
-          cloud.col[i] < col1) {
-        ids.push_back(i);
-      }
-    }
-    return ids;
   }
 
   static bool isMagenta(QRgb c) { return qRed(c) > 200 && qGreen(c) < 60 && qBlue(c) > 200; }
@@ -489,12 +489,7 @@ int editAndDie(const QString& room) {
   if (!QTest::qWaitFor([&] { return w.session().document() != nullptr; }, 60000)) return 3;
   document::Document& doc = *w.session().document();
   document::TemporarySelection s;
-  const core::PointCloud& cloud = doc.dataset().cloud;
-  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
-    if (cloud.scanIndex[i] == 0 && cloud.row[i] >= 20 && cloud.row[i] < 60 && cloud.col[i] >= 60 && cloud.col[i] < 110) {
-      s.points.push_back(i);
-    }
-  }
+  s.points = patchOfScan0(doc.dataset().cloud, 20, 60, 60, 110);  // the patch makeMagentaGroup takes
   doc.select(s, selection::CombineMode::Replace);
   w.groupsPanel().addGroupFromSelection();
   const std::uint32_t ids[1] = {doc.annotation().groups().begin()->first};

@@ -28,8 +28,10 @@ void nameApplication() {
 
 void screenshotWhenDrawn(MainWindow& window, const QString& png) {
   QObject::connect(&window.tasks(), &TaskRunner::finished, &window, [&window, png] {
-    // After the open's result is applied (queued behind this signal), draw everything, then grab.
-    QTimer::singleShot(0, &window, [&window, png] {
+    // After the open's result is applied (queued behind this signal) and the first view is framed
+    // for the window's final shape (the view does so 100 ms after its last resize), draw
+    // everything, then grab.
+    QTimer::singleShot(300, &window, [&window, png] {
       if (!window.session().document()) {
         std::fprintf(stderr, "pointcloudannotator: nothing opened, no screenshot\n");
         QApplication::exit(1);

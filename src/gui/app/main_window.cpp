@@ -267,56 +267,31 @@ void MainWindow::buildActions() {
 }
 
 void MainWindow::buildMenus() {
+  // The menus as lists of actions by name; an empty name is a separator.
+  auto fill = [this](QMenu* menu, std::initializer_list<const char*> names) {
+    for (const char* name : names) {
+      if (*name) {
+        menu->addAction(action(name));
+      } else {
+        menu->addSeparator();
+      }
+    }
+  };
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(action("open"));
-  file->addAction(action("openWithAnnotation"));
-  file->addAction(action("importAnnotation"));
-  file->addAction(action("loadLabels"));
+  fill(file, {"open", "openWithAnnotation", "importAnnotation", "loadLabels"});
   m_recentMenu = file->addMenu(tr("Open &recent"));
   m_recentMenu->setObjectName("recentMenu");
-  file->addSeparator();
-  file->addAction(action("save"));
-  file->addAction(action("saveAs"));
-  file->addSeparator();
-  file->addAction(action("exportAgain"));
-  file->addAction(action("exportAs"));
-  file->addSeparator();
-  file->addAction(action("quit"));
+  fill(file, {"", "save", "saveAs", "", "exportAgain", "exportAs", "", "quit"});
   rebuildRecentMenu();
 
-  QMenu* edit = menuBar()->addMenu(tr("&Operations"));
-  edit->addAction(action("undo"));
-  edit->addAction(action("redo"));
-  edit->addSeparator();
-  edit->addAction(action("addGroup"));
-  edit->addAction(action("removeFromGroups"));
-  edit->addAction(action("clearSelection"));
-  edit->addSeparator();
-  edit->addAction(action("unite"));
-  edit->addAction(action("deleteChecked"));
-  edit->addSeparator();
-  edit->addAction(action("detectPlanes"));
+  fill(menuBar()->addMenu(tr("&Operations")), {"undo", "redo", "", "addGroup", "removeFromGroups", "clearSelection", "",
+                                                "unite", "deleteChecked", "", "detectPlanes"});
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
-  view->addAction(action("show3d"));
-  view->addAction(action("showPanoramas"));
-  view->addAction(action("showGroups"));
-  view->addAction(action("panoramasBelow"));
-  view->addSeparator();
-  QMenu* colours = view->addMenu(tr("&Colour points by"));
-  colours->addActions(m_colourModes->actions());
-  view->addAction(action("colourByLabel"));
-  view->addAction(action("hideCloud"));
-  view->addAction(action("cutCeiling"));
-  view->addAction(action("biggerPoints"));
-  view->addAction(action("smallerPoints"));
-  view->addSeparator();
-  view->addAction(action("fitView"));
-  view->addAction(action("resetView"));
-  view->addAction(action("topView"));
-  view->addAction(action("frontView"));
-  view->addAction(action("sideView"));
-  view->addAction(action("flyCamera"));
+  fill(view, {"show3d", "showPanoramas", "showGroups", "panoramasBelow", ""});
+  view->addMenu(tr("&Colour points by"))->addActions(m_colourModes->actions());
+  fill(view, {"colourByLabel", "hideCloud", "cutCeiling", "biggerPoints", "smallerPoints", "", "fitView", "resetView",
+              "topView", "frontView", "sideView", "flyCamera"});
   QMenu* up = view->addMenu(tr("&Up axis (transform the 3D model)"));
   auto* ups = new QActionGroup(this);
   const std::pair<QString, Eigen::Vector3d> axes[] = {{"+Z", Eigen::Vector3d::UnitZ()}, {"-Z", -Eigen::Vector3d::UnitZ()},
@@ -330,12 +305,8 @@ void MainWindow::buildMenus() {
     ups->addAction(a);
   }
 
-  QMenu* settingsMenu = menuBar()->addMenu(tr("&Settings"));
-  settingsMenu->addAction(action("viewSettings"));
-
-  QMenu* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(action("shortcuts"));
-  help->addAction(action("about"));
+  fill(menuBar()->addMenu(tr("&Settings")), {"viewSettings"});
+  fill(menuBar()->addMenu(tr("&Help")), {"shortcuts", "about"});
 }
 
 void MainWindow::buildStatusBar() {
@@ -369,10 +340,7 @@ void MainWindow::buildStatusBar() {
 
 void MainWindow::openFiles(const QStringList& paths, const QString& glf, const QString& slf) {
   if (paths.isEmpty()) return;
-  if (m_tasks.busy()) {
-    showError(tr("Open"), tr("Wait for the running task to finish (or cancel it) first."));
-    return;
-  }
+  if (refusedWhileBusy(tr("Open"))) return;
   if (!maybeSaveFirst(tr("opening %1").arg(QFileInfo(paths[0]).fileName()))) return;
   m_lastFolder = QFileInfo(paths[0]).absolutePath();
   document::OpenOptions options;
@@ -524,10 +492,7 @@ void MainWindow::updateViewToggles(QAction* changed) {
 void MainWindow::detectPlanes() {
   document::Document* doc = m_session.document();
   if (!doc) return;
-  if (m_tasks.busy()) {
-    showError(tr("Detect planes"), tr("Wait for the running task to finish (or cancel it) first."));
-    return;
-  }
+  if (refusedWhileBusy(tr("Detect planes"))) return;
   auto job = std::make_shared<document::PlaneDetectionJob>(*doc, segmentation::SegmentScope::Unlabelled,
                                                            segmentation::PlaneDetectionOptions{});
   const document::Document* started = doc;
@@ -579,10 +544,7 @@ bool MainWindow::saveAs(const QString& given, bool waitUntilWritten) {
 
 bool MainWindow::startSave(const QString& saveAsPcf, bool waitUntilWritten) {
   document::Document* doc = m_session.document();
-  if (m_tasks.busy()) {
-    showError(tr("Save"), tr("Wait for the running task to finish (or cancel it) first."));
-    return false;
-  }
+  if (refusedWhileBusy(tr("Save"))) return false;
   const QString failed = saveAsPcf.isEmpty() ? tr("Save failed: the files on disk are as they were")
                                              : tr("Save As failed: nothing was replaced");
   auto pending = doc->prepareSave(saveAsPcf.toStdString());
@@ -707,10 +669,7 @@ bool MainWindow::runExport(const QString& title, std::function<core::Status(docu
                            bool waitUntilWritten) {
   document::Document* doc = m_session.document();
   if (!doc) return false;
-  if (m_tasks.busy()) {
-    showError(tr("Export"), tr("Wait for the running task to finish (or cancel it) first."));
-    return false;
-  }
+  if (refusedWhileBusy(tr("Export"))) return false;
   auto succeeded = std::make_shared<bool>(false);
   // An export only reads the document (and notes where it went): on a worker, with edits blocked,
   // nothing else touches it meanwhile; the views go on reading and drawing it.
@@ -728,6 +687,12 @@ bool MainWindow::runExport(const QString& title, std::function<core::Status(docu
       });
   if (waitUntilWritten) m_tasks.wait();
   return !waitUntilWritten || *succeeded;
+}
+
+bool MainWindow::refusedWhileBusy(const QString& what) {
+  if (!m_tasks.busy()) return false;
+  showError(what, tr("Wait for the running task to finish (or cancel it) first."));
+  return true;
 }
 
 bool MainWindow::maybeSaveFirst(const QString& what) {

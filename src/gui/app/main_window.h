@@ -87,6 +87,8 @@ class MainWindow : public QMainWindow {
   void updateViewToggles(QAction* changed);
   void opened(OpenedDocument opened, const QStringList& paths);
   bool maybeSaveFirst(const QString& what);
+  // One task at a time: says so (as `what`) and answers true while one runs.
+  bool refusedWhileBusy(const QString& what);
   void showError(const QString& what, const QString& why);
   void addRecentFile(const QStringList& paths);
   void rebuildRecentMenu();

@@ -126,12 +126,16 @@ void PanoramaPicture::drawPixel(std::uint32_t mapPixel, const annotation::Annota
 
 void PanoramaPicture::collectGroups(const annotation::Annotation& annotation) {
   m_groupColour.assign(annotation.nextGroupId(), 0);
-  std::fill(m_invalidPixelGroup.begin(), m_invalidPixelGroup.end(), core::kNoGroup);
+  for (std::uint32_t px : m_groupedInvalidPixels) m_invalidPixelGroup[px] = core::kNoGroup;
+  m_groupedInvalidPixels.clear();
   for (const auto& [id, g] : annotation.groups()) {
     const core::Rgb8 c = m_colours.colourOf(g.attributes);
     if (id < m_groupColour.size() && g.attributes.visible) m_groupColour[id] = rgb(c.r, c.g, c.b);
     for (const core::InvalidPixelRef& p : g.invalidPixels) {
-      if (p.map == m_mapIndex && p.pixel < m_invalidPixelGroup.size()) m_invalidPixelGroup[p.pixel] = id;
+      if (p.map == m_mapIndex && p.pixel < m_invalidPixelGroup.size()) {
+        m_invalidPixelGroup[p.pixel] = id;
+        m_groupedInvalidPixels.push_back(p.pixel);
+      }
     }
   }
 }
@@ -151,11 +155,9 @@ void PanoramaPicture::redrawAll(const annotation::Annotation& annotation, const 
 
 void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const annotation::Annotation& annotation) {
   const core::PointCloud& cloud = m_dataset->cloud;
-  // Invalid pixels change with group edits that the point list does not carry; they are few.
-  std::vector<std::uint32_t> before;
-  for (std::uint32_t px = 0; px < m_invalidPixelGroup.size(); ++px) {
-    if (m_invalidPixelGroup[px] != core::kNoGroup) before.push_back(px);
-  }
+  // Invalid pixels change with group edits that the point list does not carry; they are few:
+  // those grouped before and those grouped now are drawn again.
+  const std::vector<std::uint32_t> before = m_groupedInvalidPixels;
   collectGroups(annotation);
   if (cloud.hasScanGrid()) {
     for (std::uint32_t p : points) {
@@ -163,11 +165,7 @@ void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const 
     }
   }
   for (std::uint32_t px : before) drawPixel(px, annotation);
-  for (const auto& [id, g] : annotation.groups()) {
-    for (const core::InvalidPixelRef& p : g.invalidPixels) {
-      if (p.map == m_mapIndex && p.pixel < m_pixels.size()) drawPixel(p.pixel, annotation);
-    }
-  }
+  for (std::uint32_t px : m_groupedInvalidPixels) drawPixel(px, annotation);
 }
 
 void PanoramaPicture::redrawChange(const annotation::ChangeNotice& notice, const annotation::Annotation& annotation) {

@@ -64,6 +64,7 @@ class PanoramaPicture {
   std::vector<std::uint32_t> m_pixels;
   std::vector<std::uint8_t> m_selected;           // per map pixel
   std::vector<std::uint32_t> m_invalidPixelGroup;  // per map pixel: a group holding it when invalid
+  std::vector<std::uint32_t> m_groupedInvalidPixels;  // the pixels set there, to clear them again
   std::vector<std::uint32_t> m_groupColour;        // per group id: 0xFFRRGGBB when shown, 0 when not
   GroupColours m_colours;
 };

@@ -65,6 +65,11 @@ PointView::PointView(Session& session, QWidget* parent)
   setUpdateBehavior(QOpenGLWidget::PartialUpdate);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(200, 150);
+  m_reframe.setSingleShot(true);
+  m_reframe.setInterval(100);
+  connect(&m_reframe, &QTimer::timeout, this, [this] {
+    if (!m_cameraTouched) resetView();
+  });
   m_still.setSingleShot(true);
   connect(&m_still, &QTimer::timeout, this, [this] {
     m_moving = false;
@@ -199,27 +204,22 @@ void PointView::documentReplaced() {
 
 void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
   if (m_slotGroups.empty()) return;  // not prepared yet: it will be from the annotation as it is then
-  if (notice.membership && (!m_glReady || m_uploaded == 0)) {
-    const auto groups = m_session.document()->annotation().pointGroups();
-    for (std::uint32_t p : notice.points()) m_slotGroups[m_order.slotOf(p)] = groups[p];
-    return restart();
-  }
-  if (!m_glReady) return;
-  makeCurrent();
-  if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
+  // The mirror follows every membership change; slots not on the GPU yet go up with their chunk.
+  std::uint32_t lo = UINT32_MAX, hi = 0;
   if (notice.membership) {
     const auto groups = m_session.document()->annotation().pointGroups();
-    std::uint32_t lo = UINT32_MAX, hi = 0;
     for (std::uint32_t p : notice.points()) {
       const std::uint32_t slot = m_order.slotOf(p);
       m_slotGroups[slot] = groups[p];
       lo = std::min(lo, slot), hi = std::max(hi, slot);
     }
-    // Slots not on the GPU yet go up with their chunk, from the mirror just written.
-    hi = std::min(hi, m_uploaded > 0 ? m_uploaded - 1 : 0);
-    if (lo <= hi && m_uploaded > 0) uploadSlots(Attribute::Groups, m_slotGroups.data(), lo, hi);
   }
-  doneCurrent();
+  if (m_glReady) {
+    makeCurrent();
+    if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
+    if (lo <= hi) uploadSlots(Attribute::Groups, m_slotGroups.data(), lo, hi);
+    doneCurrent();
+  }
   restart();
 }
 
@@ -236,11 +236,11 @@ void PointView::selectionChanged() {
   };
   mark(m_session.previousSelection().points, 0);
   mark(doc->selection().points, 1);
-  hi = std::min(hi, m_uploaded > 0 ? m_uploaded - 1 : 0);
-  if (lo > hi || m_uploaded == 0 || !m_glReady) return restart();
-  makeCurrent();
-  uploadSlots(Attribute::Selected, m_slotSelected.data(), lo, hi);
-  doneCurrent();
+  if (m_glReady && lo <= hi) {
+    makeCurrent();
+    uploadSlots(Attribute::Selected, m_slotSelected.data(), lo, hi);
+    doneCurrent();
+  }
   restart();
 }
 
@@ -308,7 +308,10 @@ void PointView::uploadSlots(Attribute attribute, const void* values, std::uint32
   const std::size_t bytes = attribute == Attribute::Colours ? sizeof(core::Rgb8)
                             : attribute == Attribute::Groups ? sizeof(std::uint32_t)
                                                              : 1;
+  // Only the chunks on the GPU: the rest go up from the mirrors with their chunk.
+  if (m_uploaded == 0) return;
   last = std::min(last, m_uploaded - 1);
+  if (first > last) return;
   for (std::uint32_t k = first / kChunkPoints; k < m_chunks.size() && k * kChunkPoints <= last; ++k) {
     const std::uint32_t begin = std::max(first, k * kChunkPoints), end = std::min(last, (k + 1) * kChunkPoints - 1);
     Chunk& c = *m_chunks[k];
@@ -356,11 +359,9 @@ void PointView::uploadGroupTexture() {
 void PointView::resizeGL(int, int) {
   // The first view frames the cloud for the view's shape: it follows the shape until the person
   // moves the camera.
-  if (!m_cameraTouched) {
-    resetView();
-  } else {
-    restart();
-  }
+  // (once the resizing settles: the overview samples the cloud, tens of milliseconds at millions)
+  if (!m_cameraTouched) m_reframe.start();
+  restart();
 }
 
 void PointView::restart() {

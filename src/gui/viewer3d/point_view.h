@@ -136,6 +136,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   bool m_moving = false, m_everything = false;
   double m_lastFrameMs = 0;
   QTimer m_still;
+  QTimer m_reframe;  // the first view framed again for a new shape
   QPoint m_lastMouse;
 };
 

@@ -18,6 +18,7 @@
 #include <QDir>
 #include <QStandardPaths>
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 
@@ -137,8 +138,9 @@ void BM_DetectPlanesStall(benchmark::State& state) {
     clock.start();
     stalls.start();
     g_window->detectPlanes();
-    waitUntil([&] { return finished; });
-    QApplication::processEvents();  // the planes applied as groups, and drawn
+    // Detected, then applied by a second job that the first one's end starts.
+    waitUntil([&] { return finished && !g_window->tasks().busy(); });
+    QApplication::processEvents();  // the planes drawn
     state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
     state.counters["stall_ms"] = stalls.stopMs();
     QObject::disconnect(connection);
@@ -192,12 +194,40 @@ void BM_FrameOfEveryPoint(benchmark::State& state) {
 }
 BENCHMARK(BM_FrameOfEveryPoint)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 
+// With PCAN_SLOW_EVENTS_MS set, every event the window's thread took longer than that over is
+// written to stderr with its receiver: where a stall comes from.
+class TimedApplication : public QApplication {
+ public:
+  TimedApplication(int& argc, char** argv) : QApplication(argc, argv) {
+    if (const char* env = std::getenv("PCAN_SLOW_EVENTS_MS")) m_slowMs = std::atof(env);
+  }
+  bool notify(QObject* receiver, QEvent* event) override {
+    if (m_slowMs <= 0) return QApplication::notify(receiver, event);
+    QElapsedTimer clock;
+    clock.start();
+    const int type = event->type();
+    ++m_depth;
+    const bool handled = QApplication::notify(receiver, event);
+    --m_depth;
+    const double ms = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+    if (ms >= m_slowMs) {
+      std::fprintf(stderr, "slow event: %7.1f ms depth %d type %d %s '%s'\n", ms, m_depth, type,
+                   receiver->metaObject()->className(), qPrintable(receiver->objectName()));
+    }
+    return handled;
+  }
+
+ private:
+  double m_slowMs = 0;
+  int m_depth = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   gui::prepareApplication();
   QStandardPaths::setTestModeEnabled(true);  // the window's settings of a benchmark, not the user's
-  QApplication app(argc, argv);
+  TimedApplication app(argc, argv);
   gui::nameApplication();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

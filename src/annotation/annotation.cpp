@@ -336,6 +336,15 @@ core::Result<AddReport> Annotation::add(std::uint32_t id, std::span<const std::u
 
 core::Result<std::vector<std::uint32_t>> Annotation::createGroups(std::span<const NewGroup> groups,
                                                                 std::string description, std::size_t* refusedLocked) {
+  auto planned = planCreateGroups(groups, std::move(description), refusedLocked);
+  if (!planned) return planned.error();
+  std::vector<std::uint32_t> ids = createdBy(planned.value());
+  if (!groups.empty()) commit(std::move(planned).value());
+  return ids;
+}
+
+core::Result<Change> Annotation::planCreateGroups(std::span<const NewGroup> groups, std::string description,
+                                                  std::size_t* refusedLocked) const {
   for (const NewGroup& g : groups) {
     if (auto s = checkPoints(g.points); !s) return s.error();
     if (auto s = checkPixels(g.pixels); !s) return s.error();
@@ -345,13 +354,16 @@ core::Result<std::vector<std::uint32_t>> Annotation::createGroups(std::span<cons
   c.description = std::move(description);
   c.nextIdBefore = m_nextId;
   c.nextIdAfter = m_nextId + static_cast<std::uint32_t>(groups.size());
-  std::vector<std::uint32_t> ids;
+  std::size_t moving = 0;
+  for (const NewGroup& g : groups) moving += g.points.size();
+  c.points.reserve(moving);
+  c.before.reserve(moving);
+  c.after.reserve(moving);
   // Which points a new group has claimed already: the first claim wins.
   std::vector<std::uint8_t> claimed(m_pointGroup.size(), 0);
   std::size_t refusedCount = 0;
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const auto id = static_cast<std::uint32_t>(m_nextId + k);
-    ids.push_back(id);
     GroupAttributes a = groups[k].attributes;
     if (a.name.empty()) a.name = groupName(id);
     c.groups.push_back({id, std::nullopt, std::move(a)});
@@ -375,10 +387,17 @@ core::Result<std::vector<std::uint32_t>> Annotation::createGroups(std::span<cons
     }
   }
   for (std::size_t k = 0; k < groups.size(); ++k) {
-    if (!groups[k].pixels.empty()) c.pixels.push_back({ids[k], true, sortedUnique(groups[k].pixels)});
+    if (!groups[k].pixels.empty()) c.pixels.push_back({c.groups[k].id, true, sortedUnique(groups[k].pixels)});
   }
   if (refusedLocked) *refusedLocked = refusedCount;
-  if (!groups.empty()) commit(std::move(c));
+  return c;
+}
+
+std::vector<std::uint32_t> createdBy(const Change& change) {
+  std::vector<std::uint32_t> ids;
+  for (const GroupEdit& e : change.groups) {
+    if (!e.before && e.after) ids.push_back(e.id);
+  }
   return ids;
 }
 

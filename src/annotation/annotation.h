@@ -115,6 +115,10 @@ class Annotation {
   [[nodiscard]] core::Result<std::vector<std::uint32_t>> createGroups(std::span<const NewGroup> groups,
                                                                       std::string description,
                                                                       std::size_t* refusedLocked = nullptr);
+  // The step createGroups would make, not made: it only reads, so it may run on a worker while
+  // nothing edits the annotation; commitPlanned then makes it (one undo step).
+  [[nodiscard]] core::Result<Change> planCreateGroups(std::span<const NewGroup> groups, std::string description,
+                                                      std::size_t* refusedLocked = nullptr) const;
   // Out of group `id` into no group (those not in it are ignored); returns points + pixels removed.
   [[nodiscard]] core::Result<std::size_t> remove(std::uint32_t id, std::span<const std::uint32_t> points,
                                                  std::span<const core::InvalidPixelRef> pixels = {});
@@ -130,6 +134,10 @@ class Annotation {
   [[nodiscard]] core::Status replaceAll(core::Labelling labelling);
   // A change made elsewhere (a journal's record, a segmentation's result), checked first.
   [[nodiscard]] core::Status applyChange(Change change);
+  // A change a plan of this annotation made (planCreateGroups) when changeCount() was
+  // `plannedAt`: made as it is when nothing changed since (it fits: no check over its millions of
+  // points), refused otherwise.
+  [[nodiscard]] core::Status commitPlanned(Change change, std::uint64_t plannedAt);
 
   // --- history
   [[nodiscard]] bool canUndo() const { return !m_undo.empty(); }
@@ -183,6 +191,9 @@ class Annotation {
   std::optional<std::size_t> m_cleanAt = 0;         // nullopt: the saved state cannot be reached
   core::ListenerList<const ChangeNotice&> m_listeners;
 };
+
+// The ids of the groups `change` creates, in order.
+[[nodiscard]] std::vector<std::uint32_t> createdBy(const Change& change);
 
 // Whether two attribute sets agree but for the view flags (visible, selected).
 [[nodiscard]] bool sameExceptView(const GroupAttributes& a, const GroupAttributes& b);

@@ -159,9 +159,15 @@ core::Status Annotation::checkChange(const Change& c) const {
     if (e.id == core::kNoGroup) return refused("a group id must not be 0xFFFFFFFF");
     exists[e.id] = e.after.has_value();
   }
+  // Remembered for the last id asked: a change's points come in runs of one group.
+  std::uint32_t lastAsked = core::kNoGroup;
+  bool lastExists = false;
   const auto existsAfter = [&](std::uint32_t id) {
+    if (id == lastAsked) return lastExists;
     const auto it = exists.find(id);
-    return it != exists.end() ? it->second : group(id) != nullptr;
+    lastAsked = id;
+    lastExists = it != exists.end() ? it->second : group(id) != nullptr;
+    return lastExists;
   };
   if (auto s = checkPoints(c.points); !s) return s;
   for (std::size_t i = 0; i < c.points.size(); ++i) {
@@ -201,6 +207,12 @@ core::Status Annotation::applyChange(Change change) {
   ChangeNotice notice = apply(change, true, false);  // as setVisible did it: no undo step
   notice.viewOnly = true;
   notify(std::move(notice), change, true);
+  return {};
+}
+
+core::Status Annotation::commitPlanned(Change change, std::uint64_t plannedAt) {
+  if (plannedAt != m_changes) return refused("the annotation changed after \"" + change.description + "\" was planned");
+  if (!change.empty()) commit(std::move(change));
   return {};
 }
 

@@ -169,14 +169,23 @@ core::Status Document::beginJournal() {
 
 void Document::journalChange(const annotation::ChangeNotice& notice) {
   if (auto saving = m_saving.lock()) saving->editedSince.emplace_back(*notice.change, notice.forward);
+  std::optional<PreparedRecord> prepared = std::exchange(m_nextRecord, std::nullopt);
   if (!m_journal) return;
-  if (auto s = m_journal->append(*notice.change, notice.forward); !s) {
+  const bool fits = prepared && notice.forward && !prepared->record.empty() &&
+                    prepared->description == notice.change->description;
+  if (auto s = fits ? m_journal->append(std::move(prepared->record)) : m_journal->append(*notice.change, notice.forward); !s) {
     // The records before this one are whole and recoverable; this and later ones are not in it.
     m_journalWarning = "the journal stopped at \"" + notice.change->description + "\" (" + s.error().describe() +
                        "): the work since is only in memory until it is saved";
     m_journal.reset();
   }
 }
+
+void Document::journalNextChangeAs(std::string description, io::ChangeBytes record) {
+  m_nextRecord = PreparedRecord{std::move(description), std::move(record)};
+}
+
+void Document::forgetPreparedRecord() { m_nextRecord.reset(); }
 
 core::Status Document::syncJournal() { return m_journal ? m_journal->sync() : core::Status{}; }
 

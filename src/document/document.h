@@ -112,6 +112,12 @@ class Document {
   // itself is in memory and saves as usual; the next save starts a new journal).
   [[nodiscard]] const std::string& journalWarning() const { return m_journalWarning; }
   core::Status syncJournal();  // fsync now (on idle)
+  // The journal record of the next change the annotation commits, when it is `description`,
+  // encoded beforehand (io::JournalWriter::encodeRecord, by the worker that planned a change of
+  // millions of points), so that it is not encoded again on the document's thread. Forgotten
+  // after that change, or by forgetPreparedRecord when the commit was refused.
+  void journalNextChangeAs(std::string description, io::ChangeBytes record);
+  void forgetPreparedRecord();
   // The person discards the unsaved work (closing without saving): the journal goes, so that no
   // later open offers it back. The document is not journaled after this.
   core::Status discardJournal();
@@ -162,6 +168,11 @@ class Document {
   std::string m_journalPath, m_journalProblem, m_journalWarning;
   std::optional<io::JournalContents> m_pending;
   std::optional<io::JournalWriter> m_journal;
+  struct PreparedRecord {
+    std::string description;
+    io::ChangeBytes record;
+  };
+  std::optional<PreparedRecord> m_nextRecord;
   std::weak_ptr<PendingSave> m_saving;
 
   struct LastExport {

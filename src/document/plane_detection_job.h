@@ -10,6 +10,7 @@
 #include <atomic>
 #include <future>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/error.h"
@@ -38,6 +39,14 @@ class PlaneDetectionJob {
   // An error when the detection failed or was cancelled (the annotation is then untouched).
   [[nodiscard]] core::Result<segmentation::PlaneGroups> apply(Document& document);
 
+  // apply() in two halves, so that the window's thread does not build a step of millions of
+  // points. plan(): once ready() (waits otherwise), on any thread, while nothing edits the
+  // document (the window blocks edits meanwhile). commit(): on the document's thread; if the
+  // annotation changed after all since the plan, it plans again there.
+  [[nodiscard]] core::Result<segmentation::PlannedPlaneGroups> plan(const Document& document);
+  [[nodiscard]] core::Result<segmentation::PlaneGroups> commit(Document& document,
+                                                               segmentation::PlannedPlaneGroups planned);
+
  private:
   struct Progress final : core::ProgressSink {
     std::atomic<double> fraction{0};
@@ -48,6 +57,9 @@ class PlaneDetectionJob {
   Progress m_progress;
   std::shared_ptr<const core::Dataset> m_dataset;  // kept alive while the worker reads it
   std::future<core::Result<segmentation::PlaneDetection>> m_result;
+  std::optional<core::Result<segmentation::PlaneDetection>> m_detected;  // taken from m_result
+  bool m_committed = false;
+  io::ChangeBytes m_record;  // the journal record of the last plan, encoded with it
 };
 
 }  // namespace pcan::document

@@ -62,10 +62,18 @@ core::Error notFound(core::PrimitiveType type) {
 }  // namespace
 
 core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& a, const PlaneDetection& detection) {
+  auto planned = planPlaneGroups(a, detection);
+  if (!planned) return planned.error();
+  return commitPlaneGroups(a, std::move(planned).value());
+}
+
+core::Result<PlannedPlaneGroups> planPlaneGroups(const annotation::Annotation& a, const PlaneDetection& detection) {
   // Plane_<k> counts on from the planes an earlier segmentation left.
   std::size_t k = 0;
   for (const auto& [id, g] : a.groups()) k += g.attributes.name.starts_with("Plane_");
-  PlaneGroups result;
+  PlannedPlaneGroups planned;
+  planned.plannedAt = a.changeCount();
+  PlaneGroups& result = planned.groups;
   std::vector<annotation::NewGroup> groups;
   std::vector<std::uint8_t> taken(a.pointCount(), 0);  // by an earlier (larger) plane of this batch
   for (std::size_t p = 0; p < detection.planes.size(); ++p) {
@@ -88,14 +96,21 @@ core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& a, const PlaneD
     groups.push_back(std::move(g));
     result.planes.push_back(p);
   }
-  if (groups.empty()) return result;
+  if (groups.empty()) return planned;
+  auto change = a.planCreateGroups(groups, "segment " + std::to_string(groups.size()) + " planes");
+  if (!change) return change.error();
+  planned.change = std::move(change).value();
+  return planned;
+}
+
+core::Result<PlaneGroups> commitPlaneGroups(annotation::Annotation& a, PlannedPlaneGroups planned) {
+  PlaneGroups result = std::move(planned.groups);
   std::vector<std::uint32_t> heldPoints;
   for (const auto& [id, g] : a.groups()) {
     if (g.pointCount > 0) heldPoints.push_back(id);
   }
-  auto ids = a.createGroups(groups, "segment " + std::to_string(groups.size()) + " planes");
-  if (!ids) return ids.error();
-  result.groups = std::move(ids).value();
+  result.groups = annotation::createdBy(planned.change);
+  if (auto s = a.commitPlanned(std::move(planned.change), planned.plannedAt); !s) return s.error();
   for (std::uint32_t id : heldPoints) {
     if (a.group(id)->pointCount == 0) result.emptied.push_back(id);
   }

@@ -36,6 +36,19 @@ struct PlaneGroups {
 [[nodiscard]] core::Result<PlaneGroups> addPlaneGroups(annotation::Annotation& annotation,
                                                        const PlaneDetection& detection);
 
+// addPlaneGroups in two halves, for a window that must not wait: the plan only reads the
+// annotation (a worker may make it while nothing edits the annotation: millions of points to
+// move); committing it is the one step, refused if the annotation changed since it was planned.
+struct PlannedPlaneGroups {
+  annotation::Change change;  // empty when no plane kept a point
+  PlaneGroups groups;         // without ids and emptied groups, known once committed
+  std::uint64_t plannedAt = 0;  // the annotation's changeCount() it was planned on
+};
+[[nodiscard]] core::Result<PlannedPlaneGroups> planPlaneGroups(const annotation::Annotation& annotation,
+                                                               const PlaneDetection& detection);
+[[nodiscard]] core::Result<PlaneGroups> commitPlaneGroups(annotation::Annotation& annotation,
+                                                          PlannedPlaneGroups planned);
+
 // The accepted fit of a selection of points (`report`, whose type must have been found): a new
 // group `<Type>_<k>` of its inliers, carrying the label they share when every one of them was in
 // groups of that one label. Refused when none of them can move (all in locked groups).

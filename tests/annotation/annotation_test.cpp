@@ -31,6 +31,42 @@ TEST(Annotation, APointBelongsToOneGroupAndMovesWhenAddedElsewhere) {
   EXPECT_EQ(third.alreadyInGroup, 3u);
 }
 
+// createGroups in two halves (a window plans on a worker): the plan is the step createGroups
+// makes, and it is refused once the annotation changed after it was planned.
+TEST(Annotation, APlannedStepIsTheSameStepAndGoesStaleWithAnEdit) {
+  Annotation made(200, {}), planned(200, {});
+  for (Annotation* a : {&made, &planned}) {
+    const std::uint32_t g = a->createGroup().value();
+    ASSERT_TRUE(a->add(g, range(0, 60)).ok());
+    const std::array<std::uint32_t, 1> one{g};
+    ASSERT_TRUE(a->setLocked(one, true).ok());
+  }
+  std::vector<NewGroup> groups(2);
+  groups[0].points = range(40, 120);  // 40..59 are locked
+  groups[1].points = range(100, 180);  // 100..119 went to the first
+  std::size_t refusedMade = 0, refusedPlanned = 0;
+  const auto ids = made.createGroups(groups, "two", &refusedMade).value();
+  const std::uint64_t at = planned.changeCount(), unplanned = fingerprint(planned);
+  auto change = planned.planCreateGroups(groups, "two", &refusedPlanned);
+  ASSERT_TRUE(change.ok());
+  EXPECT_EQ(fingerprint(planned), unplanned) << "planning changed nothing";
+  EXPECT_EQ(planned.changeCount(), at);
+  EXPECT_EQ(createdBy(change.value()), ids);
+  ASSERT_TRUE(planned.commitPlanned(change.value(), at).ok());
+  EXPECT_EQ(refusedPlanned, refusedMade);
+  EXPECT_EQ(refusedMade, 20u);
+  EXPECT_EQ(fingerprint(planned), fingerprint(made));
+  EXPECT_EQ(planned.undoSteps().back(), made.undoSteps().back());
+  EXPECT_EQ(planned.group(ids[1])->pointCount, 60u);
+  // Planned, then an edit: the plan no longer fits what is there and is refused, changing nothing.
+  auto stale = planned.planCreateGroups(groups, "again");
+  const std::uint64_t staleAt = planned.changeCount();
+  ASSERT_TRUE(planned.undo().ok());
+  const std::uint64_t now = fingerprint(planned);
+  EXPECT_FALSE(planned.commitPlanned(std::move(stale).value(), staleAt).ok());
+  EXPECT_EQ(fingerprint(planned), now);
+}
+
 TEST(Annotation, LockedGroupsKeepTheirPointsAndRefuseChanges) {
   Annotation a(100, {});
   const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value();

@@ -69,6 +69,66 @@ TEST(Journal, RecordsEveryChangeAndReplaysToTheSameState) {
 
 // A crash can cut the last record anywhere: whatever the cut, the whole records before it are
 // replayed and the torn one is dropped, never misread. A damaged byte drops its record and all after.
+// An undo is journaled as the inverted change, encoded without copying it: the same bytes.
+TEST(Journal, AnUndoIsEncodedAsItsInverse) {
+  Annotation a(kPoints, kMaps);
+  std::size_t backward = 0;
+  a.subscribe([&](const ChangeNotice& n) {
+    ChangeBytes direct, viaCopy;
+    encodeChange(*n.change, n.forward, direct);
+    encodeChange(n.forward ? *n.change : annotation::inverted(*n.change), true, viaCopy);
+    EXPECT_EQ(direct, viaCopy) << n.change->description;
+    backward += !n.forward;
+  });
+  Session session(11);
+  for (int i = 0; i < 800; ++i) session.step(a);
+  EXPECT_GT(backward, 50u) << "the session undoes";
+}
+
+// Records of millions of points are written on the writer's thread; smaller ones appended after
+// them wait their turn, and sync() returns once every one is in the file, in order.
+TEST(Journal, LargeRecordsAreWrittenBehindTheCallerInOrder) {
+  const test::TempDir dir;
+  const std::string path = dir.path("big.journal");
+  constexpr std::uint32_t kMany = 600'000;  // 7 MB a record: over JournalWriter::kBackgroundBytes
+  Annotation a(kMany, {});
+  const JournalBase base = journalBaseOf(a);
+  std::vector<Change> expected;
+  {
+    auto writer = JournalWriter::begin(path, base);
+    ASSERT_TRUE(writer.ok());
+    a.subscribe([&](const ChangeNotice& n) {
+      expected.push_back(n.forward ? *n.change : annotation::inverted(*n.change));
+      // Every other large record is encoded beforehand, as a worker that planned it does.
+      const bool encodedBefore = n.forward && n.change->points.size() > 100'000 && expected.size() % 2 == 1;
+      EXPECT_TRUE((encodedBefore ? writer.value().append(JournalWriter::encodeRecord(*n.change))
+                                 : writer.value().append(*n.change, n.forward))
+                      .ok());
+    });
+    std::vector<annotation::NewGroup> groups(2);
+    groups[0].points = test::idRange(0, kMany / 2);
+    groups[1].points = test::idRange(kMany / 2, kMany);
+    for (int round = 0; round < 3; ++round) {
+      ASSERT_TRUE(a.createGroups(groups, "halves").ok());
+      const std::uint32_t g = a.nextGroupId() - 1;
+      ASSERT_TRUE(a.rename(g, "second half " + std::to_string(round)).ok());  // small, queued behind
+      ASSERT_TRUE(a.undo().ok());
+      ASSERT_TRUE(a.undo().ok());  // large again, inverted
+      ASSERT_TRUE(a.redo().ok());
+    }
+    ASSERT_TRUE(writer.value().sync().ok());
+    EXPECT_EQ(writer.value().recordCount(), expected.size());
+    auto j = readJournal(path);
+    ASSERT_TRUE(j.ok()) << j.error().describe();
+    EXPECT_EQ(j.value().changes, expected) << "all written by sync(), in order";
+  }
+  auto j = readJournal(path);
+  ASSERT_TRUE(j.ok());
+  Annotation replayed(kMany, {});
+  ASSERT_TRUE(replayJournal(replayed, j.value()).ok());
+  EXPECT_EQ(annotation::fingerprint(replayed), annotation::fingerprint(a));
+}
+
 TEST(Journal, ATornOrDamagedTailIsDroppedNeverMisread) {
   const test::TempDir dir;
   const std::string path = dir.path("a.journal");

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <atomic>
 #include <tuple>
 #include <thread>
@@ -20,6 +21,7 @@
 #include "document/document.h"
 #include "document/plane_detection_job.h"
 #include "document/dataset_loading.h"
+#include "io/annotation/journal.h"
 #include "io/dataset_io.h"
 #include "selection/screen_selection.h"
 #include "io/common/staged_files.h"
@@ -557,6 +559,55 @@ TEST(Document, APlaneDetectionRunsWhileEditsAreAppliedAndComesBackAsOneStep) {
   }
 }
 
+
+// The window applies the planes in two halves: planned on a worker (edits blocked), committed on
+// the document's thread with the journal record the worker encoded. The journal then replays to
+// the same state. A plan that an edit made stale is planned again at the commit.
+TEST(Document, PlanesPlannedOnAWorkerAreJournaledAndAStalePlanIsMadeAgain) {
+  TempDir dir;
+  OpenOptions o = quietOptions(dir);
+  o.load.normals = document::NormalsOnLoad::WhenMissing;
+  auto doc = openOrFail({PCAN_SAMPLE_PTX}, o);
+  ASSERT_TRUE(doc);
+  ASSERT_TRUE(doc->startJournal(true).ok());
+  annotation::Annotation& a = doc->annotation();
+  const auto n = static_cast<std::uint32_t>(doc->dataset().cloud.pointCount());
+  const io::JournalBase base = io::journalBaseOf(a);
+  const std::uint64_t start = annotation::fingerprint(a);
+
+  PlaneDetectionJob fresh(*doc, segmentation::SegmentScope::Unlabelled, {});
+  auto planned = std::async(std::launch::async, [&] { return fresh.plan(*doc); }).get();  // as on a worker
+  ASSERT_TRUE(planned.ok()) << planned.error().describe();
+  EXPECT_EQ(annotation::fingerprint(a), start) << "a plan changes nothing";
+  auto made = fresh.commit(*doc, std::move(planned).value());
+  ASSERT_TRUE(made.ok()) << made.error().describe();
+  EXPECT_GT(made.value().groups.size(), 0u);
+  EXPECT_FALSE(fresh.commit(*doc, {}).ok()) << "committed once";
+
+  PlaneDetectionJob stale(*doc, segmentation::SegmentScope::All, {});
+  auto old = stale.plan(*doc);
+  ASSERT_TRUE(old.ok());
+  doc->select(points(0, n / 20), selection::CombineMode::Replace);
+  const std::uint32_t kept = doc->addSelectionToNewGroup("kept").value();
+  ASSERT_TRUE(a.setLocked(std::vector<std::uint32_t>{kept}, true).ok());
+  const std::size_t steps = a.undoSteps().size();
+  auto again = stale.commit(*doc, std::move(old).value());
+  ASSERT_TRUE(again.ok()) << again.error().describe();
+  EXPECT_EQ(a.undoSteps().size(), steps + 1);
+  EXPECT_EQ(a.group(kept)->pointCount, n / 20) << "planned again: the group locked since keeps its points";
+
+  ASSERT_TRUE(doc->syncJournal().ok());
+  auto journal = io::readJournal(doc->journalPath());
+  ASSERT_TRUE(journal.ok()) << journal.error().describe();
+  annotation::Annotation replayed(n, a.mapPixelCounts());
+  ASSERT_EQ(io::journalBaseOf(replayed), base);
+  // The document's journal names its input too: the base it starts from is the expected one.
+  auto replay = io::replayJournal(replayed, journal.value(), journal.value().base);
+  ASSERT_TRUE(replay.ok()) << replay.error().describe();
+  EXPECT_EQ(replay.value(), 4u) << "the two plane steps, the new group and the lock";
+  EXPECT_EQ(annotation::fingerprint(replayed), annotation::fingerprint(a));
+  (void)doc->discardJournal();
+}
 
 // Defect 6: exceptions escaped through Result APIs. Memory that runs out (an address-space limit
 // in a child process) while an index is built, a plane detection runs or a packet is saved ends as

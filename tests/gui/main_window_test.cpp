@@ -232,6 +232,68 @@ class MainWindowTest : public QObject {
     QVERIFY(!(qRed(plain) > qGreen(plain) + 60 && qBlue(plain) > qGreen(plain) + 60));
   }
 
+  // Operations > Detect planes (Ctrl+P): detected on a worker, then applied by a second job that
+  // plans the step on a worker with edits blocked; the planes are groups in 3D and in the
+  // panorama, and one Ctrl+Z takes them all back.
+  void detectedPlanesAreAppliedOffTheWindowsThreadAsOneStep() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    bool sawApplying = false, blockedWhileApplying = true;
+    connect(&w->tasks(), &gui::TaskRunner::started, this, [&](const QString& title) {
+      if (!title.contains("Applying")) return;
+      sawApplying = true;
+      blockedWhileApplying = !w->action("undo")->isEnabled() && !w->action("addGroup")->isEnabled() &&
+                             !w->groupsPanel().isEnabled();
+    });
+    QTest::keyClick(w.get(), Qt::Key_P, Qt::ControlModifier);
+    QTRY_VERIFY_WITH_TIMEOUT(!doc.annotation().groups().empty(), 60000);
+    w->tasks().wait();
+    QVERIFY(sawApplying);
+    QVERIFY(blockedWhileApplying);
+    QVERIFY(w->action("addGroup")->isEnabled());  // and unblocked after
+    const std::size_t planes = doc.annotation().groups().size();
+    QVERIFY2(planes >= 4, qPrintable(QString("%1 planes").arg(planes)));  // floor, ceiling, walls at least
+    QCOMPARE(doc.annotation().undoSteps().size(), std::size_t{1});
+
+    // The largest plane, magenta and the only group shown, the cloud hidden and the ceiling not
+    // cut away (the largest may be the ceiling): its points are magenta in 3D.
+    const auto largest = std::max_element(doc.annotation().groups().begin(), doc.annotation().groups().end(),
+                                          [](const auto& a, const auto& b) { return a.second.pointCount < b.second.pointCount; });
+    const std::uint32_t id = largest->first;
+    const std::uint32_t ids[1] = {id};
+    QVERIFY(doc.annotation().setColour(ids, kMagenta).ok());
+    std::vector<std::uint32_t> others;
+    for (const auto& [other, g] : doc.annotation().groups()) {
+      if (other != id) others.push_back(other);
+    }
+    QVERIFY(doc.annotation().setVisible(others, false).ok());
+    QTest::keyClick(w.get(), Qt::Key_H);
+    if (w->action("cutCeiling")->isChecked()) QTest::keyClick(w.get(), Qt::Key_K);
+    QVERIFY(!w->action("cutCeiling")->isChecked());
+    gui::PointView& view = w->pointView();
+    const QImage frame = everythingDrawn(view);
+    const selection::Camera camera = view.camera();
+    const selection::Projector projector(camera, doc.dataset().cloud);
+    const std::vector<std::uint32_t> points = doc.annotation().pointsOf(id);
+    std::size_t onScreen = 0, magenta = 0;
+    for (std::size_t k = 0; k < points.size(); k += 13) {
+      const auto sp = projector.project(doc.dataset().cloud.positions[points[k]]);
+      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= camera.width - 1 || sp->y >= camera.height - 1) continue;
+      ++onScreen;
+      magenta += isMagenta(frame.pixel(static_cast<int>(sp->x * view.devicePixelRatioF()),
+                                       static_cast<int>(sp->y * view.devicePixelRatioF())));
+    }
+    QVERIFY2(onScreen > 50, qPrintable(QString("%1 on screen").arg(onScreen)));
+    QVERIFY2(magenta >= onScreen * 9 / 10, qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
+
+    // Undo the colour, then the planes: one step takes every plane back.
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(doc.annotation().groups().empty());
+    QCOMPARE(magentaPixels(everythingDrawn(view)), std::size_t{0});
+  }
+
   void renameLabelLockHideDeleteEachUndoneAndRedone() {
     auto w = openWindow({freshRoom()});
     QVERIFY(w);

@@ -508,9 +508,24 @@ void MainWindow::detectPlanes() {
         return true;
       },
       [this, job, started](bool) {
+        if (m_session.document() != started) return;  // another file was opened meanwhile: nothing to apply to
+        applyPlanes(job);
+      });
+}
+
+void MainWindow::applyPlanes(const std::shared_ptr<document::PlaneDetectionJob>& job) {
+  // The step moves millions of points: it is built on a worker, with edits blocked so that the
+  // annotation it reads stays as it is, and only made here.
+  const document::Document* started = m_session.document();
+  setEditsBlocked(true);
+  m_tasks.start<core::Result<segmentation::PlannedPlaneGroups>>(
+      tr("Applying the planes"), [job, started](core::ProgressSink&) { return job->plan(*started); },
+      [this, job, started](core::Result<segmentation::PlannedPlaneGroups> planned) {
+        setEditsBlocked(false);
         document::Document* now = m_session.document();
-        if (now != started) return;  // another file was opened meanwhile: nothing to apply to
-        auto planes = job->apply(*now);
+        if (now != started) return;
+        core::Result<segmentation::PlaneGroups> planes =
+            planned ? job->commit(*now, std::move(planned).value()) : core::Result<segmentation::PlaneGroups>(planned.error());
         if (!planes) {
           if (planes.error().code != core::ErrorCode::Cancelled) {
             showError(tr("Plane detection failed"), QString::fromStdString(planes.error().describe()));

@@ -10,6 +10,7 @@
 
 #include <QMainWindow>
 #include <QStringList>
+#include <memory>
 
 #include "gui/app/session.h"
 #include "gui/panorama/panorama_picture.h"
@@ -24,6 +25,10 @@ class QProgressBar;
 class QSplitter;
 class QTabWidget;
 class QToolButton;
+
+namespace pcan::document {
+class PlaneDetectionJob;
+}
 
 namespace pcan::gui {
 
@@ -93,6 +98,7 @@ class MainWindow : public QMainWindow {
   void addRecentFile(const QStringList& paths);
   void rebuildRecentMenu();
   bool startSave(const QString& saveAsPcf, bool waitUntilWritten);
+  void applyPlanes(const std::shared_ptr<document::PlaneDetectionJob>& job);
   void setEditsBlocked(bool blocked);
   void exportAs();
   bool runExport(const QString& title, std::function<core::Status(document::Document&)> exportIt,

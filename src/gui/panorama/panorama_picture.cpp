@@ -1,5 +1,8 @@
 #include "gui/panorama/panorama_picture.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -150,7 +153,14 @@ void PanoramaPicture::redrawAll(const annotation::Annotation& annotation, const 
     if (p.map == m_mapIndex && p.pixel < m_selected.size()) m_selected[p.pixel] = 1;
   }
   collectGroups(annotation);
-  for (std::uint32_t px = 0; px < m_pixels.size(); ++px) drawPixel(px, annotation);
+  drawEveryPixel(annotation);
+}
+
+void PanoramaPicture::drawEveryPixel(const annotation::Annotation& annotation) {
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m_pixels.size()), 1 << 14),
+                    [&](const auto& range) {
+                      for (std::uint32_t px = range.begin(); px < range.end(); ++px) drawPixel(px, annotation);
+                    });
 }
 
 void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const annotation::Annotation& annotation) {
@@ -160,9 +170,13 @@ void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const 
   const std::vector<std::uint32_t> before = m_groupedInvalidPixels;
   collectGroups(annotation);
   if (cloud.hasScanGrid()) {
-    for (std::uint32_t p : points) {
-      if (cloud.scanIndex[p] == m_mapIndex) drawPixel(cloud.row[p] * m_map->cols + cloud.col[p], annotation);
-    }
+    // Each point has its own pixel, so a large change is drawn on every core.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1 << 14), [&](const auto& range) {
+      for (std::size_t i = range.begin(); i < range.end(); ++i) {
+        const std::uint32_t p = points[i];
+        if (cloud.scanIndex[p] == m_mapIndex) drawPixel(cloud.row[p] * m_map->cols + cloud.col[p], annotation);
+      }
+    });
   }
   for (std::uint32_t px : before) drawPixel(px, annotation);
   for (std::uint32_t px : m_groupedInvalidPixels) drawPixel(px, annotation);
@@ -181,7 +195,7 @@ void PanoramaPicture::redrawChange(const annotation::ChangeNotice& notice, const
   }
   if (looksChanged) {
     collectGroups(annotation);
-    for (std::uint32_t px = 0; px < m_pixels.size(); ++px) drawPixel(px, annotation);
+    drawEveryPixel(annotation);
   } else {
     redrawPoints(notice.points(), annotation);
   }

@@ -54,6 +54,7 @@ class PanoramaPicture {
  private:
   void drawPixel(std::uint32_t mapPixel, const annotation::Annotation& annotation);  // after collectGroups
   void collectGroups(const annotation::Annotation& annotation);
+  void drawEveryPixel(const annotation::Annotation& annotation);  // after collectGroups, on every core
   void redrawPoints(std::span<const std::uint32_t> points, const annotation::Annotation& annotation);
 
   const core::Dataset* m_dataset;

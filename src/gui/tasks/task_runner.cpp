@@ -54,11 +54,14 @@ void TaskRunner::cancel() {
 }
 
 void TaskRunner::wait() {
-  if (!m_thread) return;
-  m_thread->wait();
-  // Deliver the queued finished() now, as the event loop would.
-  QCoreApplication::sendPostedEvents(this);
-  QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
+  // A job's `done` may start the next one (plane detection, then applying its planes): wait for
+  // the last.
+  while (m_thread) {
+    m_thread->wait();
+    // Deliver the queued finished() now, as the event loop would.
+    QCoreApplication::sendPostedEvents(this);
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
+  }
 }
 
 void TaskRunner::poll() {

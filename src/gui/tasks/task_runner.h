@@ -59,7 +59,7 @@ class TaskRunner : public QObject {
     return true;
   }
 
-  // Waits for the running job (tests, and closing the window).
+  // Waits for the running job, and for any job its `done` starts (tests, and closing the window).
   void wait();
 
  public slots:

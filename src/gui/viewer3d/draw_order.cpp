@@ -12,10 +12,7 @@ LevelOfDetailOrder::LevelOfDetailOrder(std::uint32_t pointCount) : m_count(point
     const std::uint32_t blocksWithIt = fullBlocks + (reversed(k) < rest ? 1 : 0);
     m_firstSlot[k + 1] = m_firstSlot[k] + blocksWithIt;
   }
-}
-
-std::uint32_t LevelOfDetailOrder::slotOf(std::uint32_t point) const {
-  return m_firstSlot[reversed(point & (kBlock - 1))] + (point >> kBlockBits);
+  for (std::uint32_t o = 0; o < kBlock; ++o) m_slotOfOffset[o] = m_firstSlot[reversed(o)];
 }
 
 std::uint32_t LevelOfDetailOrder::pointAt(std::uint32_t slot) const {

@@ -20,7 +20,9 @@ class LevelOfDetailOrder {
   explicit LevelOfDetailOrder(std::uint32_t pointCount = 0);
   [[nodiscard]] std::uint32_t size() const { return m_count; }
   // Where point `point` is drawn in the order, and which point is drawn at `slot`.
-  [[nodiscard]] std::uint32_t slotOf(std::uint32_t point) const;
+  [[nodiscard]] std::uint32_t slotOf(std::uint32_t point) const {
+    return m_slotOfOffset[point & (kBlock - 1)] + (point >> kBlockBits);
+  }
   [[nodiscard]] std::uint32_t pointAt(std::uint32_t slot) const;
   // `values` (one per point) in the order.
   template <typename T, typename Source>
@@ -46,6 +48,9 @@ class LevelOfDetailOrder {
   std::uint32_t m_count = 0;
   // firstSlot[k]: where the points of the k-th offset taken (bit-reversed k) begin.
   std::array<std::uint32_t, kBlock + 1> m_firstSlot{};
+  // slotOfOffset[o]: the slot of the point at offset o of the first block (firstSlot[reversed(o)]);
+  // slotOf is called for every point of a change, millions after a segmentation.
+  std::array<std::uint32_t, kBlock> m_slotOfOffset{};
 };
 
 }  // namespace pcan::gui

@@ -1,3 +1,7 @@
+// TBB first: its headers name a member emit(), which Qt's emit macro would break.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "gui/viewer3d/point_view.h"
 
 #include <Eigen/LU>
@@ -208,10 +212,21 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
   std::uint32_t lo = UINT32_MAX, hi = 0;
   if (notice.membership) {
     const auto groups = m_session.document()->annotation().pointGroups();
-    for (std::uint32_t p : notice.points()) {
-      const std::uint32_t slot = m_order.slotOf(p);
-      m_slotGroups[slot] = groups[p];
-      lo = std::min(lo, slot), hi = std::max(hi, slot);
+    const std::span<const std::uint32_t> points = notice.points();
+    if (points.size() < (std::size_t{1} << 16)) {
+      for (std::uint32_t p : points) {
+        const std::uint32_t slot = m_order.slotOf(p);
+        m_slotGroups[slot] = groups[p];
+        lo = std::min(lo, slot), hi = std::max(hi, slot);
+      }
+    } else {
+      // A segmentation's millions of points, on every core (each point has its own slot), and
+      // every uploaded slot sent again.
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1 << 14), [&](const auto& range) {
+        for (std::size_t i = range.begin(); i < range.end(); ++i) m_slotGroups[m_order.slotOf(points[i])] = groups[points[i]];
+      });
+      lo = 0;
+      hi = static_cast<std::uint32_t>(m_slotGroups.size() - 1);
     }
   }
   if (m_glReady) {
@@ -422,8 +437,10 @@ void PointView::paintGL() {
   }
   drawOverlay();
   m_lastFrameMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
-  if (count > 0 && !m_everything) {
-    // Follow the frame target: a frame that took twice as long draws half as many next time.
+  if (count > 0 && count == m_budget && !m_everything) {
+    // Follow the frame target: a frame that took twice as long draws half as many next time. Only
+    // a frame that drew a whole budget says so: the last few points of a still camera's
+    // refinement draw fast, and doubling on them made the next fresh frame take 100 ms and more.
     const double scale = std::clamp(m_settings.frameTargetMs / std::max(m_lastFrameMs, 1.0), 0.5, 2.0);
     m_budget = std::clamp<std::size_t>(static_cast<std::size_t>(static_cast<double>(m_budget) * scale), 20000,
                                        50000000);

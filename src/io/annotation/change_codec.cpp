@@ -1,31 +1,37 @@
 #include "io/annotation/change_codec.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace pcan::io {
 
 namespace {
 
-template <typename T>
-void put(std::string& out, const T& value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
+void putBytes(ChangeBytes& out, const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const char*>(data);
+  out.insert(out.end(), bytes, bytes + size);
 }
 
-void putString(std::string& out, const std::string& text) {
+template <typename T>
+void put(ChangeBytes& out, const T& value) {
+  putBytes(out, &value, sizeof(T));
+}
+
+void putString(ChangeBytes& out, const std::string& text) {
   const auto size = static_cast<std::uint16_t>(std::min<std::size_t>(text.size(), 0xFFFF));
   put(out, size);
-  out.append(text.data(), size);
+  putBytes(out, text.data(), size);
 }
 
 template <typename A>
-void putArray(std::string& out, const A& values) {
+void putArray(ChangeBytes& out, const A& values) {
   put(out, static_cast<std::uint64_t>(values.size()));
-  out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(values[0]));
+  putBytes(out, values.data(), values.size() * sizeof(values[0]));
 }
 
 enum AttributeFlags : std::uint8_t { kLocked = 1, kVisible = 2, kSelected = 4, kPrimitive = 8 };
 
-void putAttributes(std::string& out, const annotation::GroupAttributes& a) {
+void putAttributes(ChangeBytes& out, const annotation::GroupAttributes& a) {
   putString(out, a.name);
   putString(out, a.label);
   put(out, a.colour);
@@ -72,29 +78,38 @@ core::Status getArray(ByteReader& in, A& values, const char* what) {
 
 }  // namespace
 
-void encodeChange(const annotation::Change& c, std::string& out) {
-  putString(out, c.description);
-  put(out, c.nextIdBefore);
-  put(out, c.nextIdAfter);
+void encodeChange(const annotation::Change& c, bool forward, ChangeBytes& out) {
+  // Backward is the bytes of annotation::inverted(c), written without copying its arrays.
+  out.reserve(out.size() + 64 + c.description.size() + 12 * c.points.size() + 128 * c.groups.size());
+  putString(out, forward ? c.description : "undo " + c.description);
+  put(out, forward ? c.nextIdBefore : c.nextIdAfter);
+  put(out, forward ? c.nextIdAfter : c.nextIdBefore);
   put(out, static_cast<std::uint32_t>(c.groups.size()));
   for (const annotation::GroupEdit& e : c.groups) {
+    const auto& before = forward ? e.before : e.after;
+    const auto& after = forward ? e.after : e.before;
     put(out, e.id);
-    put(out, static_cast<std::uint8_t>((e.before ? 1 : 0) | (e.after ? 2 : 0)));
-    if (e.before) putAttributes(out, *e.before);
-    if (e.after) putAttributes(out, *e.after);
+    put(out, static_cast<std::uint8_t>((before ? 1 : 0) | (after ? 2 : 0)));
+    if (before) putAttributes(out, *before);
+    if (after) putAttributes(out, *after);
   }
   putArray(out, c.points);
-  putArray(out, c.before);
-  putArray(out, c.after);
+  putArray(out, forward ? c.before : c.after);
+  putArray(out, forward ? c.after : c.before);
   put(out, static_cast<std::uint32_t>(c.pixels.size()));
-  for (const annotation::PixelEdit& e : c.pixels) {
+  const auto putPixels = [&](const annotation::PixelEdit& e) {
     put(out, e.group);
-    put(out, static_cast<std::uint8_t>(e.added ? 1 : 0));
+    put(out, static_cast<std::uint8_t>(e.added == forward ? 1 : 0));
     put(out, static_cast<std::uint64_t>(e.pixels.size()));
     for (const core::InvalidPixelRef& p : e.pixels) {
       put(out, p.map);
       put(out, p.pixel);
     }
+  };
+  if (forward) {
+    std::for_each(c.pixels.begin(), c.pixels.end(), putPixels);
+  } else {
+    std::for_each(c.pixels.rbegin(), c.pixels.rend(), putPixels);
   }
 }
 

@@ -6,12 +6,18 @@
 #include <string>
 
 #include "annotation/change.h"
+#include "core/array.h"
 #include "core/error.h"
 #include "io/common/byte_reader.h"
 
 namespace pcan::io {
 
-void encodeChange(const annotation::Change& change, std::string& out);
+// Record bytes: huge pages when large, as a step may move millions of points.
+using ChangeBytes = core::Array<char>;
+
+// Appends the change's bytes to `out`; backward (forward = false) gives the bytes of
+// annotation::inverted(change), which is how a journal records an undo.
+void encodeChange(const annotation::Change& change, bool forward, ChangeBytes& out);
 [[nodiscard]] core::Status decodeChange(ByteReader& in, annotation::Change& change);
 
 }  // namespace pcan::io

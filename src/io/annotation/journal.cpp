@@ -6,7 +6,12 @@
 
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #include "annotation/fingerprint.h"
 #include "io/annotation/change_codec.h"
@@ -56,6 +61,95 @@ JournalBase journalBaseOf(const annotation::Annotation& saved) {
           annotation::fingerprint(saved)};
 }
 
+// The writer's file and its queue. The queue's thread starts with the first large record.
+struct JournalWriter::State {
+  int fd = -1;
+  std::string path;
+  std::size_t records = 0;
+  std::int64_t lastSyncNs = 0;
+
+  std::mutex mutex;
+  std::condition_variable wake, idle;
+  std::deque<ChangeBytes> queue;  // records not yet written, in order
+  bool writing = false;           // the thread holds one taken off the queue
+  bool stopping = false;
+  std::optional<core::Error> failed;  // of a background write: later records are not written
+  std::vector<ChangeBytes> spare;     // large buffers kept for the next large record
+  std::thread thread;
+
+  ~State() {
+    if (thread.joinable()) {
+      {
+        std::lock_guard lock(mutex);
+        stopping = true;
+      }
+      wake.notify_all();
+      thread.join();
+    }
+    if (fd >= 0) {
+      (void)syncNow();
+      ::close(fd);
+    }
+  }
+
+  // The length and checksum go in front of the payload; then one write, looped only for short
+  // writes.
+  core::Status writeRecord(ChangeBytes& record) {
+    const std::size_t payload = record.size() - 8;
+    const auto length = static_cast<std::uint32_t>(payload);
+    const std::uint32_t crc = crc32(record.data() + 8, payload);
+    std::memcpy(record.data(), &length, 4);
+    std::memcpy(record.data() + 4, &crc, 4);
+    for (std::size_t done = 0; done < record.size();) {
+      const ssize_t n = ::write(fd, record.data() + done, record.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return ioError(path, "cannot append to the journal");
+      done += static_cast<std::size_t>(n);
+    }
+    return {};
+  }
+
+  core::Status syncNow() {
+    if (::fdatasync(fd) != 0) return ioError(path, "cannot sync the journal");
+    lastSyncNs = nowNs();
+    return {};
+  }
+  core::Status syncWhenDue() { return nowNs() - lastSyncNs >= 1'000'000'000 ? syncNow() : core::Status{}; }
+
+  void run() {
+    std::unique_lock lock(mutex);
+    for (;;) {
+      wake.wait(lock, [&] { return stopping || !queue.empty(); });
+      if (queue.empty()) return;  // stopping, with everything written
+      ChangeBytes record = std::move(queue.front());
+      queue.pop_front();
+      writing = true;
+      lock.unlock();
+      core::Status s = failed ? core::Status{} : writeRecord(record);
+      if (s) s = syncWhenDue();
+      lock.lock();
+      if (!s && !failed) failed = s.error();
+      writing = false;
+      record.clear();
+      if (record.capacity() >= kBackgroundBytes && spare.size() < 2) spare.push_back(std::move(record));
+      if (queue.empty()) idle.notify_all();
+    }
+  }
+
+  void waitUntilWritten() {
+    std::unique_lock lock(mutex);
+    idle.wait(lock, [&] { return queue.empty() && !writing; });
+  }
+};
+
+JournalWriter::JournalWriter() : m_state(std::make_unique<State>()) {}
+JournalWriter::JournalWriter(JournalWriter&&) noexcept = default;
+JournalWriter& JournalWriter::operator=(JournalWriter&&) noexcept = default;
+JournalWriter::~JournalWriter() = default;
+
+std::size_t JournalWriter::recordCount() const { return m_state->records; }
+const std::string& JournalWriter::path() const { return m_state->path; }
+
 core::Result<JournalWriter> JournalWriter::begin(const std::string& path, const JournalBase& base) {
   {
     auto out = AtomicFileWriter::create(path);
@@ -64,80 +158,87 @@ core::Result<JournalWriter> JournalWriter::begin(const std::string& path, const 
     if (auto s = out.value().commit(); !s) return s.error();
   }
   JournalWriter w;
-  w.m_path = path;
-  w.m_fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (w.m_fd < 0) return ioError(path, "cannot open the journal for appending");
-  w.m_lastSyncNs = nowNs();
+  w.m_state->path = path;
+  w.m_state->fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (w.m_state->fd < 0) return ioError(path, "cannot open the journal for appending");
+  w.m_state->lastSyncNs = nowNs();
   return w;
 }
 
 core::Result<JournalWriter> JournalWriter::resume(const std::string& path, const JournalContents& contents) {
   JournalWriter w;
-  w.m_path = path;
-  w.m_fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-  if (w.m_fd < 0) return ioError(path, "cannot open the journal");
-  if (::ftruncate(w.m_fd, static_cast<off_t>(contents.validBytes)) != 0 ||
-      ::lseek(w.m_fd, 0, SEEK_END) < 0) {
+  State& st = *w.m_state;
+  st.path = path;
+  st.fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (st.fd < 0) return ioError(path, "cannot open the journal");
+  if (::ftruncate(st.fd, static_cast<off_t>(contents.validBytes)) != 0 || ::lseek(st.fd, 0, SEEK_END) < 0) {
     return ioError(path, "cannot cut the journal's torn tail");
   }
-  w.m_records = contents.changes.size();
-  w.m_lastSyncNs = nowNs();
-  if (auto s = w.sync(); !s) return s.error();
+  st.records = contents.changes.size();
+  if (auto s = st.syncNow(); !s) return s.error();
   return w;
 }
 
-JournalWriter::JournalWriter(JournalWriter&& o) noexcept
-    : m_fd(std::exchange(o.m_fd, -1)), m_path(std::move(o.m_path)), m_records(o.m_records),
-      m_lastSyncNs(o.m_lastSyncNs) {}
+namespace {
 
-JournalWriter& JournalWriter::operator=(JournalWriter&& o) noexcept {
-  if (this != &o) {
-    if (m_fd >= 0) {
-      (void)sync();
-      ::close(m_fd);
-    }
-    m_fd = std::exchange(o.m_fd, -1);
-    m_path = std::move(o.m_path);
-    m_records = o.m_records;
-    m_lastSyncNs = o.m_lastSyncNs;
-  }
-  return *this;
+void encodeInto(const annotation::Change& change, bool forward, ChangeBytes& record) {
+  constexpr char kUnwritten[8] = {};  // length and CRC, filled in when written
+  record.assign(kUnwritten, kUnwritten + 8);
+  encodeChange(change, forward, record);
 }
 
-JournalWriter::~JournalWriter() {
-  if (m_fd < 0) return;
-  (void)sync();
-  ::close(m_fd);
+}  // namespace
+
+ChangeBytes JournalWriter::encodeRecord(const annotation::Change& change, bool forward) {
+  ChangeBytes record;
+  encodeInto(change, forward, record);
+  return record;
 }
 
 core::Status JournalWriter::append(const annotation::Change& change, bool forward) {
-  if (m_fd < 0) return core::makeError(core::ErrorCode::IoFailure, "the journal is closed", m_path);
-  m_buffer.assign(8, '\0');  // length and CRC, filled in below
-  encodeChange(forward ? change : annotation::inverted(change), m_buffer);
-  const std::size_t payload = m_buffer.size() - 8;
-  if (payload >= kMaxRecord) return core::makeError(core::ErrorCode::InvalidArgument, "a change too large to journal", m_path);
-  const auto length = static_cast<std::uint32_t>(payload);
-  const std::uint32_t crc = crc32(m_buffer.data() + 8, payload);
-  std::memcpy(m_buffer.data(), &length, 4);
-  std::memcpy(m_buffer.data() + 4, &crc, 4);
-  // One write per record, looped only for short writes: the record reaches the kernel before the
-  // next operation runs, so a killed process loses nothing appended.
-  for (std::size_t done = 0; done < m_buffer.size();) {
-    const ssize_t n = ::write(m_fd, m_buffer.data() + done, m_buffer.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return ioError(m_path, "cannot append to the journal");
-    done += static_cast<std::size_t>(n);
+  State& st = *m_state;
+  ChangeBytes record;
+  {
+    std::lock_guard lock(st.mutex);
+    if (!st.spare.empty() && change.points.size() * 12 >= kBackgroundBytes) {
+      record = std::move(st.spare.back());
+      st.spare.pop_back();
+    }
   }
-  ++m_records;
-  if (nowNs() - m_lastSyncNs >= 1'000'000'000) return sync();
+  encodeInto(change, forward, record);
+  return append(std::move(record));
+}
+
+core::Status JournalWriter::append(ChangeBytes record) {
+  State& st = *m_state;
+  if (st.fd < 0) return core::makeError(core::ErrorCode::IoFailure, "the journal is closed", st.path);
+  if (record.size() < 8 || record.size() - 8 >= kMaxRecord) {
+    return core::makeError(core::ErrorCode::InvalidArgument, "a change too large to journal", st.path);
+  }
+  std::unique_lock lock(st.mutex);
+  if (st.failed) return *st.failed;
+  if (record.size() < kBackgroundBytes && st.queue.empty() && !st.writing) {
+    lock.unlock();  // nothing is queued, so nothing else writes the file now
+    if (auto s = st.writeRecord(record); !s) return s;
+    ++st.records;
+    return st.syncWhenDue();
+  }
+  ++st.records;
+  st.queue.push_back(std::move(record));
+  if (!st.thread.joinable()) st.thread = std::thread([&st] { st.run(); });
+  st.wake.notify_one();
   return {};
 }
 
 core::Status JournalWriter::sync() {
-  if (m_fd < 0) return {};
-  if (::fdatasync(m_fd) != 0) return ioError(m_path, "cannot sync the journal");
-  m_lastSyncNs = nowNs();
-  return {};
+  State& st = *m_state;
+  if (st.fd < 0) return {};
+  st.waitUntilWritten();
+  {
+    std::lock_guard lock(st.mutex);
+    if (st.failed) return *st.failed;
+  }
+  return st.syncNow();
 }
 
 core::Result<JournalContents> parseJournal(const char* data, std::size_t size, const std::string& name) {

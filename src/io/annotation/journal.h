@@ -6,17 +6,20 @@
 // A journal starts from one saved state, named by its fingerprint (annotation/fingerprint.h), and
 // is begun anew at every save. Each record is one forward Change (an undo is written as the
 // inverted change), with its length and CRC-32; a record torn by a crash, or damaged, fails its
-// check and is dropped with everything after it, never misread. JournalWriter::append writes the
-// record to the file at once (a killed process loses nothing it appended) and fsyncs when a second
-// has passed since the last fsync; sync() fsyncs now (on idle, on close).
+// check and is dropped with everything after it, never misread. JournalWriter::append writes a
+// small record to the file at once (a killed process loses nothing it appended) and a large one on
+// its own thread; records are fsynced when a second has passed since the last fsync, and sync()
+// fsyncs now (on idle, on close).
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "annotation/annotation.h"
 #include "annotation/change.h"
+#include "io/annotation/change_codec.h"
 #include "core/error.h"
 
 namespace pcan::io {
@@ -48,22 +51,31 @@ class JournalWriter {
   JournalWriter& operator=(JournalWriter&& other) noexcept;
   JournalWriter(const JournalWriter&) = delete;
   JournalWriter& operator=(const JournalWriter&) = delete;
-  ~JournalWriter();
+  ~JournalWriter();  // writes what is queued and fsyncs
 
+  // The record's bytes are taken now, on the caller's thread. A record under kBackgroundBytes with
+  // none queued before it is written at once: a killed process loses none of those. A larger one
+  // (a step over tens of thousands of points) is checksummed and written on the writer's own
+  // thread, so that the caller (the window's thread) does not wait for it; later records queue
+  // behind it, in order. A failed background write is returned by the next append or sync, and
+  // the records after it are not written.
   core::Status append(const annotation::Change& change, bool forward = true);
+  // A record encoded beforehand, on any thread (by the worker that planned a large change), so
+  // that appending it costs the caller nothing.
+  [[nodiscard]] static ChangeBytes encodeRecord(const annotation::Change& change, bool forward = true);
+  core::Status append(ChangeBytes record);
+  // Waits until every record appended is written, then fsyncs.
   core::Status sync();
-  [[nodiscard]] std::size_t recordCount() const { return m_records; }
-  [[nodiscard]] const std::string& path() const { return m_path; }
+  [[nodiscard]] std::size_t recordCount() const;
+  [[nodiscard]] const std::string& path() const;
+
+  static constexpr std::size_t kBackgroundBytes = std::size_t{1} << 20;
 
  private:
-  JournalWriter() = default;
-  int m_fd = -1;
-  std::string m_path;
-  std::size_t m_records = 0;
-  std::int64_t m_lastSyncNs = 0;
-  std::string m_buffer;
+  struct State;
+  JournalWriter();
+  std::unique_ptr<State> m_state;
 };
-
 
 // A journal's records up to the first that is torn or damaged. A file that is not a journal, or
 // whose header is damaged, is an error naming the file and byte offset.

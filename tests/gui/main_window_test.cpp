@@ -115,9 +115,16 @@ class MainWindowTest : public QObject {
     }
     return n;
   }
+  // The view's next frame, of every point (the view is a window of its own: its frame is drawn
+  // when its update request comes, and read back after).
   static QImage everythingDrawn(gui::PointView& view) {
     view.drawEverythingNextFrame();
-    return view.grabFramebuffer();
+    bool drawn = false;
+    const auto c = connect(&view, &gui::PointView::frameDrawn, [&](double, std::size_t, bool complete) { drawn |= complete; });
+    view.update();
+    const bool ok = QTest::qWaitFor([&] { return drawn; }, 20000);
+    disconnect(c);
+    return ok ? view.grabFramebuffer() : QImage();
   }
 
   // A group of a patch of scan 0, coloured magenta, made as a person does: the selection, then
@@ -187,7 +194,7 @@ class MainWindowTest : public QObject {
     const QImage frame = everythingDrawn(view);
     const selection::Camera camera = view.camera();
     const selection::Projector projector(camera, doc.dataset().cloud);
-    const double ratio = view.devicePixelRatioF();
+    const double ratio = view.devicePixelRatio();
     std::size_t onScreen = 0, magenta = 0;
     for (std::size_t k = 0; k < points.size(); k += 7) {
       const auto sp = projector.project(doc.dataset().cloud.positions[points[k]]);
@@ -217,9 +224,18 @@ class MainWindowTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(pano));
     const QImage shown = pano->grab().toImage();
     const core::PointCloud& cloud = doc.dataset().cloud;
+    // Pixels two inside the patch's edge: a picture shrunk to fit blends the edge with its
+    // neighbours, whatever the view's size.
+    std::uint32_t top = UINT32_MAX, bottom = 0, left = UINT32_MAX, right = 0;
+    for (std::uint32_t p : points) {
+      top = std::min(top, cloud.row[p]), bottom = std::max(bottom, cloud.row[p]);
+      left = std::min(left, cloud.col[p]), right = std::max(right, cloud.col[p]);
+    }
     std::size_t tinted = 0, checked = 0;
     for (std::size_t k = 0; k < points.size(); k += 11) {
-      const std::uint32_t pixel = cloud.row[points[k]] * m_cols + cloud.col[points[k]];
+      const std::uint32_t row = cloud.row[points[k]], col = cloud.col[points[k]];
+      if (row < top + 2 || row + 2 > bottom || col < left + 2 || col + 2 > right) continue;
+      const std::uint32_t pixel = row * m_cols + col;
       const QPointF at = pano->widgetPositionOf(pixel) * pano->devicePixelRatioF();
       const QRgb c = shown.pixel(at.toPoint());
       ++checked;
@@ -281,8 +297,8 @@ class MainWindowTest : public QObject {
       const auto sp = projector.project(doc.dataset().cloud.positions[points[k]]);
       if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= camera.width - 1 || sp->y >= camera.height - 1) continue;
       ++onScreen;
-      magenta += isMagenta(frame.pixel(static_cast<int>(sp->x * view.devicePixelRatioF()),
-                                       static_cast<int>(sp->y * view.devicePixelRatioF())));
+      magenta += isMagenta(frame.pixel(static_cast<int>(sp->x * view.devicePixelRatio()),
+                                       static_cast<int>(sp->y * view.devicePixelRatio())));
     }
     QVERIFY2(onScreen > 50, qPrintable(QString("%1 on screen").arg(onScreen)));
     QVERIFY2(magenta >= onScreen * 9 / 10, qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));

@@ -1,6 +1,7 @@
 #include "gui/app/application.h"
 
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QScreen>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -38,8 +39,15 @@ void screenshotWhenDrawn(MainWindow& window, const QString& png) {
         return;
       }
       QApplication::processEvents();  // the layout of the panoramas' tabs, the first frames
-      window.pointView().drawEverythingNextFrame();
-      window.pointView().repaint();
+      PointView& view = window.pointView();
+      view.drawEverythingNextFrame();
+      bool drawn = false;
+      const auto c = QObject::connect(&view, &PointView::frameDrawn, [&drawn](double, std::size_t, bool) { drawn = true; });
+      view.update();
+      QElapsedTimer waited;
+      waited.start();
+      while (!drawn && waited.elapsed() < 10000) QApplication::processEvents(QEventLoop::AllEvents, 10);
+      QObject::disconnect(c);
       QApplication::processEvents();
       // What the screen shows (the X server's picture of the window), overlays included.
       QPixmap picture = window.screen()->grabWindow(window.winId());

@@ -60,14 +60,15 @@ QString secondsText(double s) {
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), m_tasks(this) {
   setObjectName("MainWindow");
   setAcceptDrops(true);
-  m_pointView = new PointView(m_session);
+  m_pointView = new PointView(m_session, this);
   m_pointView->setObjectName("PointView");
   m_panoramas = new QTabWidget;
   m_panoramas->setObjectName("Panoramas");
   m_panoramas->setDocumentMode(true);
   m_splitter = new QSplitter(Qt::Horizontal);
   m_splitter->setObjectName("ViewSplitter");
-  m_splitter->addWidget(m_pointView);
+  m_pointView->widget()->setObjectName("PointViewBox");
+  m_splitter->addWidget(m_pointView->widget());
   m_splitter->addWidget(m_panoramas);
   m_splitter->setStretchFactor(0, 1);
   m_splitter->setStretchFactor(1, 1);
@@ -485,7 +486,7 @@ void MainWindow::updateViewToggles(QAction* changed) {
     (changed == show3d ? show3d : showPanoramas)->setChecked(true);
     if (!hasMaps) show3d->setChecked(true);
   }
-  m_pointView->setVisible(show3d->isChecked());
+  m_pointView->widget()->setVisible(show3d->isChecked());
   m_panoramas->setVisible(showPanoramas->isChecked() && hasMaps);
 }
 

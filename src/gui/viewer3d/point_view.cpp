@@ -5,9 +5,11 @@
 #include "gui/viewer3d/point_view.h"
 
 #include <Eigen/LU>
+#include <QCoreApplication>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QWidget>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -57,6 +59,24 @@ out vec4 fragColour;
 void main() { fragColour = vec4(vColour, 1.0); }
 )";
 
+// The overlay's pieces (the axis gizmo, the legend): an image each, on a quad.
+constexpr const char* kOverlayVertexShader = R"(#version 330 core
+layout(location = 0) in vec2 corner;  // (0, 0) bottom left to (1, 1) top right
+uniform vec4 place;                   // left, bottom, right, top in clip coordinates
+out vec2 uv;
+void main() {
+  uv = vec2(corner.x, 1.0 - corner.y);  // the image's first row is its top
+  gl_Position = vec4(mix(place.xy, place.zw, corner), 0.0, 1.0);
+}
+)";
+
+constexpr const char* kOverlayFragmentShader = R"(#version 330 core
+in vec2 uv;
+uniform sampler2D picture;
+out vec4 fragColour;
+void main() { fragColour = texture(picture, uv); }
+)";
+
 constexpr int kGroupColumns = 1024;
 constexpr std::uint32_t kChunkPoints = 1u << 20;  // uploaded a frame: 21 MB of new driver memory
 constexpr QColor kBackground(38, 40, 46);
@@ -64,11 +84,11 @@ constexpr QColor kBackground(38, 40, 46);
 }  // namespace
 
 PointView::PointView(Session& session, QWidget* parent)
-    : QOpenGLWidget(parent), m_session(session), m_budget(m_settings.initialBudget) {
-  // The framebuffer is kept between frames: a still camera's frames add points to the last one.
-  setUpdateBehavior(QOpenGLWidget::PartialUpdate);
-  setFocusPolicy(Qt::StrongFocus);
-  setMinimumSize(200, 150);
+    // The framebuffer is kept between frames: a still camera's frames add points to the last one.
+    : QOpenGLWindow(QOpenGLWindow::PartialUpdateBlit), m_session(session), m_budget(m_settings.initialBudget) {
+  m_widget = QWidget::createWindowContainer(this, parent);
+  m_widget->setFocusPolicy(Qt::StrongFocus);
+  m_widget->setMinimumSize(200, 150);
   m_reframe.setSingleShot(true);
   m_reframe.setInterval(100);
   connect(&m_reframe, &QTimer::timeout, this, [this] {
@@ -95,6 +115,8 @@ PointView::~PointView() {
   makeCurrent();
   m_groupTexture.reset();
   releaseChunks();
+  m_quadCorners.destroy();
+  m_quad.destroy();
   doneCurrent();
 }
 
@@ -265,6 +287,18 @@ void PointView::initializeGL() {
   m_program.addShaderFromSourceCode(QOpenGLShader::Fragment, kFragmentShader);
   m_program.link();
   m_glReady = m_program.isLinked();
+  m_overlayProgram.addShaderFromSourceCode(QOpenGLShader::Vertex, kOverlayVertexShader);
+  m_overlayProgram.addShaderFromSourceCode(QOpenGLShader::Fragment, kOverlayFragmentShader);
+  m_overlayProgram.link();
+  const float corners[8] = {0, 0, 1, 0, 0, 1, 1, 1};
+  m_quad.create();
+  m_quad.bind();
+  m_quadCorners.create();
+  m_quadCorners.bind();
+  m_quadCorners.allocate(corners, sizeof corners);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  m_quad.release();
   m_needUpload = true;
 }
 
@@ -422,7 +456,7 @@ void PointView::paintGL() {
     m_program.setUniformValue("localToClip", QMatrix4x4(localToClip.data()).transposed());
     m_program.setUniformValue("groupColumns", kGroupColumns);
     m_program.setUniformValue("groupCount", static_cast<int>(doc->annotation().nextGroupId()));
-    m_program.setUniformValue("pointSize", m_settings.pointSizePx * static_cast<float>(devicePixelRatioF()));
+    m_program.setUniformValue("pointSize", m_settings.pointSizePx * static_cast<float>(devicePixelRatio()));
     const bool cut = m_cutCeiling && m_ceilingZ;
     m_program.setUniformValue("maxZ", cut ? static_cast<float>(*m_ceilingZ - cloud.origin.z()) : 1e30f);
     m_program.setUniformValue("showCloud", m_showCloud);
@@ -451,26 +485,40 @@ void PointView::paintGL() {
   if ((!m_moving || m_uploaded < m_pointCount) && !complete()) QTimer::singleShot(0, this, [this] { update(); });
 }
 
-void PointView::drawOverlay() {
-  // The axis gizmo, bottom left: the global axes as the camera sees them.
-  QPainter painter(this);
-  painter.setRenderHint(QPainter::Antialiasing);
-  const selection::Camera c = m_camera.camera(width(), height());
-  const QPointF centre(42, height() - 42);
-  const QColor colours[3] = {QColor(230, 70, 70), QColor(90, 200, 90), QColor(90, 140, 240)};
-  const char* names[3] = {"x", "y", "z"};
-  painter.fillRect(QRectF(centre.x() - 38, centre.y() - 38, 76, 76), kBackground);
-  for (int axis = 0; axis < 3; ++axis) {
-    const Eigen::Vector3d a = c.view.block<3, 3>(0, 0) * Eigen::Vector3d::Unit(axis);
-    const QPointF tip = centre + QPointF(a.x(), -a.y()) * 28;
-    painter.setPen(QPen(colours[axis], 2));
-    painter.drawLine(centre, tip);
-    painter.drawText(tip + QPointF(a.x() * 6 - 3, -a.y() * 6 + 4), names[axis]);
+std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
+  // Painted on images by the raster engine: a QPainter on the GL window itself first sets up Qt's
+  // OpenGL paint engine, which took 130 ms of the first frame with software OpenGL.
+  std::vector<OverlayPiece> pieces;
+  const qreal ratio = devicePixelRatio();
+  const auto piece = [&](QRect place) -> QImage& {
+    QImage picture((place.size() * ratio), QImage::Format_ARGB32_Premultiplied);
+    picture.setDevicePixelRatio(ratio);
+    picture.fill(kBackground);
+    pieces.push_back({place, std::move(picture)});
+    return pieces.back().picture;
+  };
+  {
+    // The axis gizmo, bottom left: the global axes as the camera sees them.
+    QImage& picture = piece(QRect(4, height() - 80, 76, 76));
+    QPainter painter(&picture);
+    painter.setRenderHint(QPainter::Antialiasing);
+    const selection::Camera c = m_camera.camera(width(), height());
+    const QPointF centre(38, 38);
+    const QColor colours[3] = {QColor(230, 70, 70), QColor(90, 200, 90), QColor(90, 140, 240)};
+    const char* names[3] = {"x", "y", "z"};
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d a = c.view.block<3, 3>(0, 0) * Eigen::Vector3d::Unit(axis);
+      const QPointF tip = centre + QPointF(a.x(), -a.y()) * 28;
+      painter.setPen(QPen(colours[axis], 2));
+      painter.drawLine(centre, tip);
+      painter.drawText(tip + QPointF(a.x() * 6 - 3, -a.y() * 6 + 4), names[axis]);
+    }
   }
   if (m_mode == ColourMode::Height || m_mode == ColourMode::Curvature || m_mode == ColourMode::Intensity) {
     // The ramp's legend, bottom right.
-    const QRectF bar(width() - 190, height() - 30, 160, 10);
-    painter.fillRect(bar.adjusted(-8, -22, 8, 12), kBackground);
+    QImage& picture = piece(QRect(width() - 198, height() - 52, 176, 44));
+    QPainter painter(&picture);
+    const QRectF bar(8, 22, 160, 10);
     for (int i = 0; i < 160; ++i) {
       const core::Rgb8 rgb = m_mode == ColourMode::Intensity
                                  ? core::Rgb8{static_cast<std::uint8_t>(i * 255 / 159), static_cast<std::uint8_t>(i * 255 / 159),
@@ -485,6 +533,27 @@ void PointView::drawOverlay() {
     painter.drawText(QRectF(bar.x(), bar.y() - 19, bar.width(), 16), Qt::AlignHCenter | Qt::AlignVCenter,
                      QString::fromStdString(nameOf(m_mode)));
   }
+  return pieces;
+}
+
+void PointView::drawOverlay() {
+  if (!m_overlayProgram.isLinked()) return;
+  m_overlayProgram.bind();
+  m_overlayProgram.setUniformValue("picture", 0);
+  glActiveTexture(GL_TEXTURE0);
+  m_quad.bind();
+  for (const OverlayPiece& p : overlayPieces()) {
+    QOpenGLTexture texture(p.picture, QOpenGLTexture::DontGenerateMipMaps);
+    texture.setMinMagFilters(QOpenGLTexture::Nearest, QOpenGLTexture::Nearest);
+    texture.bind();
+    // The piece's place in clip coordinates (y up).
+    const float w = static_cast<float>(width()), h = static_cast<float>(height());
+    m_overlayProgram.setUniformValue("place", QVector4D(2 * p.place.left() / w - 1, 1 - 2 * (p.place.top() + p.place.height()) / h,
+                                                        2 * (p.place.left() + p.place.width()) / w - 1, 1 - 2 * p.place.top() / h));
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+  m_quad.release();
+  m_overlayProgram.release();
 }
 
 void PointView::mousePressEvent(QMouseEvent* e) {
@@ -513,7 +582,7 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void PointView::keyPressEvent(QKeyEvent* e) {
-  if (!m_flying) return QOpenGLWidget::keyPressEvent(e);
+  if (!m_flying) return passOn(e);
   touchedCamera();
   const double step = 0.02 * m_camera.sceneRadius() * (e->modifiers() & Qt::ShiftModifier ? 5 : 1);
   switch (e->key()) {
@@ -523,9 +592,27 @@ void PointView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_A: m_camera.move(0, -step, 0); break;
     case Qt::Key_E: m_camera.move(0, 0, step); break;
     case Qt::Key_Q: m_camera.move(0, 0, -step); break;
-    default: return QOpenGLWidget::keyPressEvent(e);
+    default: return passOn(e);
   }
   cameraMoved();
+}
+
+void PointView::passOn(QKeyEvent* e) {
+  // A key the view does not use goes where it would go from a widget: up to the main window.
+  QCoreApplication::sendEvent(m_widget, e);
+}
+
+bool PointView::event(QEvent* e) {
+  switch (e->type()) {
+    case QEvent::DragEnter:
+    case QEvent::DragMove:
+    case QEvent::DragLeave:
+    case QEvent::Drop:
+      // Files dropped on the 3D view open as if dropped on the main window.
+      return QCoreApplication::sendEvent(m_widget->window(), e);
+    default:
+      return QOpenGLWindow::event(e);
+  }
 }
 
 void PointView::wheelEvent(QWheelEvent* e) {

@@ -10,15 +10,21 @@
 // Level of detail: a prefix of the order is an even subset of the cloud. While the camera moves,
 // a frame draws as many as its point budget allows (the budget adapts to the measured frame time,
 // toward frameTargetMs); once it has stopped, each frame adds the next budget's worth over the
-// last frame (the widget keeps its framebuffer), until every point is drawn.
+// last frame (the window keeps its framebuffer), until every point is drawn.
+//
+// A QOpenGLWindow, shown in the main window through a window container (widget()), not a
+// QOpenGLWidget: a QOpenGLWidget makes Qt compose the whole main window through OpenGL at every
+// repaint of any widget (the status bar's progress, the groups panel), which with software OpenGL
+// costs tens of milliseconds each; a window of its own swaps only itself.
 
 #include <QElapsedTimer>
+#include <QImage>
 #include <QOpenGLBuffer>
 #include <QOpenGLFunctions_3_3_Core>
 #include <QOpenGLShaderProgram>
 #include <QOpenGLTexture>
 #include <QOpenGLVertexArrayObject>
-#include <QOpenGLWidget>
+#include <QOpenGLWindow>
 #include <QTimer>
 #include <memory>
 #include <optional>
@@ -40,11 +46,14 @@ struct DrawSettings {
   int stillAfterMs = 150;         // the camera counts as stopped this long after the last move
 };
 
-class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
+class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   Q_OBJECT
  public:
-  explicit PointView(Session& session, QWidget* parent = nullptr);
+  // The view and the widget that shows it in `parent` (a window container).
+  PointView(Session& session, QWidget* parent);
   ~PointView() override;
+
+  [[nodiscard]] QWidget* widget() const { return m_widget; }
 
   [[nodiscard]] OrbitCamera& orbitCamera() { return m_camera; }
   [[nodiscard]] selection::Camera camera() const { return m_camera.camera(width(), height()); }
@@ -87,6 +96,7 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void mouseMoveEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
+  bool event(QEvent* e) override;
 
  private:
   void documentReplaced();
@@ -111,9 +121,16 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   void restart();        // the picture changed: draw it again from its first points
   void cameraMoved();
   void touchedCamera();  // the person moved it: a resize keeps it
+  struct OverlayPiece {
+    QRect place;  // in the view, logical pixels
+    QImage picture;
+  };
+  [[nodiscard]] std::vector<OverlayPiece> overlayPieces() const;
   void drawOverlay();
+  void passOn(QKeyEvent* e);
 
   Session& m_session;
+  QWidget* m_widget = nullptr;  // the container, owned by its parent
   OrbitCamera m_camera;
   DrawSettings m_settings;
   ColourMode m_mode = ColourMode::Own;
@@ -122,7 +139,9 @@ class PointView : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core {
   std::optional<double> m_ceilingZ;  // global
 
   bool m_glReady = false, m_needUpload = false;
-  QOpenGLShaderProgram m_program;
+  QOpenGLShaderProgram m_program, m_overlayProgram;
+  QOpenGLVertexArrayObject m_quad;  // the overlay's quad
+  QOpenGLBuffer m_quadCorners{QOpenGLBuffer::VertexBuffer};
   std::vector<std::unique_ptr<Chunk>> m_chunks;  // the uploaded ones
   std::unique_ptr<QOpenGLTexture> m_groupTexture;
   std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU

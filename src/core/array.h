@@ -60,4 +60,14 @@ struct DefaultInitAllocator : std::allocator<T> {
 template <typename T>
 using Array = std::vector<T, DefaultInitAllocator<T>>;
 
+// Gives the whole pages inside [data, data + bytes) back to the system: the memory reads as zeros
+// afterwards. For a large array whose front is done with while its back is still in use (a cloud
+// uploaded to the GPU a chunk at a time).
+inline void releasePages(void* data, std::size_t bytes) {
+  constexpr std::uintptr_t kPage = 4096;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kPage - 1) / kPage * kPage;
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) / kPage * kPage;
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
+}
+
 }  // namespace pcan::core

@@ -27,7 +27,7 @@ TEST(LevelOfDetailOrder, IsAPermutationWhoseSlotsAndPointsAreInverse) {
     }
     std::vector<std::uint32_t> ids(n);
     std::iota(ids.begin(), ids.end(), 0u);
-    const std::vector<std::uint32_t> permuted = order.permuted<std::uint32_t>(ids);
+    const core::Array<std::uint32_t> permuted = order.permuted<std::uint32_t>(ids);
     for (std::uint32_t s = 0; s < n; s += 97) ASSERT_EQ(permuted[s], order.pointAt(s));
   }
 }

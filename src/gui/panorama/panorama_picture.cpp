@@ -81,8 +81,7 @@ PanoramaPicture::PanoramaPicture(const core::Dataset& dataset, std::size_t map)
       m_mapIndex(static_cast<std::uint16_t>(map)),
       m_layout(uprightLayout(dataset, map)),
       m_pixels(m_map->pixelCount()),
-      m_selected(m_map->pixelCount(), 0),
-      m_invalidPixelGroup(m_map->pixelCount(), core::kNoGroup) {
+      m_selected(m_map->pixelCount(), 0) {
   float highest = 0;
   for (float v : m_map->intensity) {
     if (std::isfinite(v)) highest = std::max(highest, v);
@@ -109,7 +108,10 @@ void PanoramaPicture::drawPixel(std::uint32_t mapPixel, const annotation::Annota
   if (point == core::kInvalidPoint) {
     const std::uint32_t row = mapPixel / m.cols, col = mapPixel % m.cols;
     colour = ((row / 8 + col / 8) % 2) ? rgb(38, 34, 48) : rgb(58, 52, 70);
-    group = m_invalidPixelGroup[mapPixel];
+    if (!m_invalidPixelGroup.empty()) {
+      const auto it = m_invalidPixelGroup.find(mapPixel);
+      if (it != m_invalidPixelGroup.end()) group = it->second;
+    }
   } else {
     if (m.hasColour) {
       const core::Rgb8 c = m.colours[mapPixel];
@@ -129,16 +131,12 @@ void PanoramaPicture::drawPixel(std::uint32_t mapPixel, const annotation::Annota
 
 void PanoramaPicture::collectGroups(const annotation::Annotation& annotation) {
   m_groupColour.assign(annotation.nextGroupId(), 0);
-  for (std::uint32_t px : m_groupedInvalidPixels) m_invalidPixelGroup[px] = core::kNoGroup;
-  m_groupedInvalidPixels.clear();
+  m_invalidPixelGroup.clear();
   for (const auto& [id, g] : annotation.groups()) {
     const core::Rgb8 c = m_colours.colourOf(g.attributes);
     if (id < m_groupColour.size() && g.attributes.visible) m_groupColour[id] = rgb(c.r, c.g, c.b);
     for (const core::InvalidPixelRef& p : g.invalidPixels) {
-      if (p.map == m_mapIndex && p.pixel < m_invalidPixelGroup.size()) {
-        m_invalidPixelGroup[p.pixel] = id;
-        m_groupedInvalidPixels.push_back(p.pixel);
-      }
+      if (p.map == m_mapIndex && p.pixel < m_map->pixelCount()) m_invalidPixelGroup[static_cast<std::uint32_t>(p.pixel)] = id;
     }
   }
 }
@@ -167,7 +165,8 @@ void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const 
   const core::PointCloud& cloud = m_dataset->cloud;
   // Invalid pixels change with group edits that the point list does not carry; they are few:
   // those grouped before and those grouped now are drawn again.
-  const std::vector<std::uint32_t> before = m_groupedInvalidPixels;
+  std::vector<std::uint32_t> before;
+  for (const auto& [px, group] : m_invalidPixelGroup) before.push_back(px);
   collectGroups(annotation);
   if (cloud.hasScanGrid()) {
     // Each point has its own pixel, so a large change is drawn on every core.
@@ -179,7 +178,7 @@ void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const 
     });
   }
   for (std::uint32_t px : before) drawPixel(px, annotation);
-  for (std::uint32_t px : m_groupedInvalidPixels) drawPixel(px, annotation);
+  for (const auto& [px, group] : m_invalidPixelGroup) drawPixel(px, annotation);
 }
 
 void PanoramaPicture::redrawChange(const annotation::ChangeNotice& notice, const annotation::Annotation& annotation) {

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "annotation/annotation.h"
@@ -64,8 +65,8 @@ class PanoramaPicture {
   float m_intensityScale = 1;
   std::vector<std::uint32_t> m_pixels;
   std::vector<std::uint8_t> m_selected;           // per map pixel
-  std::vector<std::uint32_t> m_invalidPixelGroup;  // per map pixel: a group holding it when invalid
-  std::vector<std::uint32_t> m_groupedInvalidPixels;  // the pixels set there, to clear them again
+  // The group of each invalid pixel a group holds (few: a map's worth would be 4 bytes a pixel).
+  std::unordered_map<std::uint32_t, std::uint32_t> m_invalidPixelGroup;
   std::vector<std::uint32_t> m_groupColour;        // per group id: 0xFFRRGGBB when shown, 0 when not
   GroupColours m_colours;
 };

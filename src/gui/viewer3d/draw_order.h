@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/array.h"
+
 namespace pcan::gui {
 
 class LevelOfDetailOrder {
@@ -26,8 +28,9 @@ class LevelOfDetailOrder {
   [[nodiscard]] std::uint32_t pointAt(std::uint32_t slot) const;
   // `values` (one per point) in the order.
   template <typename T, typename Source>
-  [[nodiscard]] std::vector<T> permuted(const Source& values) const {
-    std::vector<T> out(m_count);
+  [[nodiscard]] core::Array<T> permuted(const Source& values) const {
+    core::Array<T> out;
+    out.resize(m_count);  // every slot is written below
     for (std::uint32_t k = 0; k < kBlock; ++k) {
       const std::uint32_t offset = reversed(k);
       for (std::uint32_t s = m_firstSlot[k], b = 0; s < m_firstSlot[k + 1]; ++s, ++b) out[s] = values[b * kBlock + offset];

@@ -147,7 +147,7 @@ void PointView::setColourMode(ColourMode mode) {
   const document::Document* doc = m_session.document();
   m_mode = mode;
   if (!doc) return;
-  std::vector<core::Rgb8> colours = m_order.permuted<core::Rgb8>(pointColours(doc->dataset().cloud, mode, &m_ramp));
+  core::Array<core::Rgb8> colours = m_order.permuted<core::Rgb8>(pointColours(doc->dataset().cloud, mode, &m_ramp));
   if (m_glReady && m_uploaded > 0) {
     makeCurrent();
     uploadSlots(Attribute::Colours, colours.data(), 0, m_uploaded - 1);
@@ -230,16 +230,18 @@ void PointView::documentReplaced() {
 
 void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
   if (m_slotGroups.empty()) return;  // not prepared yet: it will be from the annotation as it is then
-  // The mirror follows every membership change; slots not on the GPU yet go up with their chunk.
-  std::uint32_t lo = UINT32_MAX, hi = 0;
+  // The mirror follows every membership change; touched not on the GPU yet go up with their chunk.
+  std::vector<std::uint32_t> touched;
+  bool everySlot = false;
   if (notice.membership) {
     const auto groups = m_session.document()->annotation().pointGroups();
     const std::span<const std::uint32_t> points = notice.points();
     if (points.size() < (std::size_t{1} << 16)) {
+      touched.reserve(points.size());
       for (std::uint32_t p : points) {
         const std::uint32_t slot = m_order.slotOf(p);
         m_slotGroups[slot] = groups[p];
-        lo = std::min(lo, slot), hi = std::max(hi, slot);
+        touched.push_back(slot);
       }
     } else {
       // A segmentation's millions of points, on every core (each point has its own slot), and
@@ -247,14 +249,17 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1 << 14), [&](const auto& range) {
         for (std::size_t i = range.begin(); i < range.end(); ++i) m_slotGroups[m_order.slotOf(points[i])] = groups[points[i]];
       });
-      lo = 0;
-      hi = static_cast<std::uint32_t>(m_slotGroups.size() - 1);
+      everySlot = true;
     }
   }
   if (m_glReady) {
     makeCurrent();
     if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
-    if (lo <= hi) uploadSlots(Attribute::Groups, m_slotGroups.data(), lo, hi);
+    if (everySlot) {
+      uploadSlots(Attribute::Groups, m_slotGroups.data(), 0, static_cast<std::uint32_t>(m_slotGroups.size() - 1));
+    } else {
+      uploadSlotRuns(Attribute::Groups, m_slotGroups.data(), touched);
+    }
     doneCurrent();
   }
   restart();
@@ -263,22 +268,40 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
 void PointView::selectionChanged() {
   const document::Document* doc = m_session.document();
   if (!doc || m_slotSelected.empty()) return;
-  std::uint32_t lo = UINT32_MAX, hi = 0;
+  std::vector<std::uint32_t> touched;
   auto mark = [&](const std::vector<std::uint32_t>& points, std::uint8_t flag) {
     for (std::uint32_t p : points) {
       const std::uint32_t slot = m_order.slotOf(p);
       m_slotSelected[slot] = flag;
-      lo = std::min(lo, slot), hi = std::max(hi, slot);
+      touched.push_back(slot);
     }
   };
   mark(m_session.previousSelection().points, 0);
   mark(doc->selection().points, 1);
-  if (m_glReady && lo <= hi) {
+  if (m_glReady && !touched.empty()) {
     makeCurrent();
-    uploadSlots(Attribute::Selected, m_slotSelected.data(), lo, hi);
+    uploadSlotRuns(Attribute::Selected, m_slotSelected.data(), touched);
     doneCurrent();
   }
   restart();
+}
+
+void PointView::uploadSlotRuns(Attribute attribute, const void* values, std::vector<std::uint32_t>& touched) {
+  // The draw order spreads neighbouring points over the whole buffer, so the touched of a small
+  // change lie far apart: sending everything between the first and the last meant up to the
+  // whole buffer (200 MB at 50 M points) for a click. Runs, with short gaps bridged.
+  constexpr std::uint32_t kBridged = 256;
+  if (touched.size() > m_slotGroups.size() / 8) {
+    uploadSlots(attribute, values, 0, static_cast<std::uint32_t>(m_slotGroups.size() - 1));
+    return;
+  }
+  std::sort(touched.begin(), touched.end());
+  for (std::size_t i = 0; i < touched.size();) {
+    std::size_t j = i;
+    while (j + 1 < touched.size() && touched[j + 1] - touched[j] <= kBridged) ++j;
+    uploadSlots(attribute, values, touched[i], touched[j]);
+    i = j + 1;
+  }
 }
 
 void PointView::initializeGL() {
@@ -350,7 +373,11 @@ void PointView::uploadChunk() {
   glVertexAttribIPointer(3, 1, GL_UNSIGNED_BYTE, 0, nullptr);
   c->vao.release();
   m_uploaded = first + count;
-  if (m_uploaded == m_pointCount) m_prepared.reset();  // all on the GPU: the CPU copies go
+  // What is on the GPU leaves the CPU at once (the driver's copy and ours would otherwise both be
+  // there until the last chunk: a gigabyte at 50 M points).
+  core::releasePages(m_prepared->positions.data() + first, std::size_t{count} * sizeof(core::Vec3f));
+  core::releasePages(m_prepared->colours.data() + first, std::size_t{count} * sizeof(core::Rgb8));
+  if (m_uploaded == m_pointCount) m_prepared.reset();
 }
 
 void PointView::uploadSlots(Attribute attribute, const void* values, std::uint32_t first, std::uint32_t last) {

@@ -116,6 +116,8 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   enum class Attribute { Colours, Groups, Selected };
   // Slots [first, last] of an attribute, from its slot-ordered values, into the chunks uploaded.
   void uploadSlots(Attribute attribute, const void* values, std::uint32_t first, std::uint32_t last);
+  // The given slots (sorted here) of an attribute: in runs, or all at once when there are many.
+  void uploadSlotRuns(Attribute attribute, const void* values, std::vector<std::uint32_t>& touched);
   void drawSlots(std::size_t first, std::size_t count);
   void releaseChunks();
   void restart();        // the picture changed: draw it again from its first points
@@ -146,7 +148,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   std::unique_ptr<QOpenGLTexture> m_groupTexture;
   std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU
   LevelOfDetailOrder m_order;
-  std::vector<std::uint32_t> m_slotGroups;    // what the group buffer holds, kept for partial uploads
+  core::Array<std::uint32_t> m_slotGroups;    // what the group buffer holds, kept for partial uploads
   std::vector<std::uint8_t> m_slotSelected;   // likewise the selection flags
   std::uint32_t m_pointCount = 0, m_uploaded = 0;
 

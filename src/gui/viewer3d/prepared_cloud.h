@@ -16,9 +16,9 @@ struct PreparedCloud {
   LevelOfDetailOrder order;
   ColourMode mode = ColourMode::Own;
   RampRange ramp;
-  std::vector<core::Vec3f> positions;  // slot order
-  std::vector<core::Rgb8> colours;     // slot order, of `mode`
-  std::vector<std::uint32_t> groups;   // slot order, each point's group (core::kNoGroup: none)
+  core::Array<core::Vec3f> positions;  // slot order
+  core::Array<core::Rgb8> colours;     // slot order, of `mode`
+  core::Array<std::uint32_t> groups;   // slot order, each point's group (core::kNoGroup: none)
 };
 
 // The mode a cloud opens in: its own colours (or intensity), else height.

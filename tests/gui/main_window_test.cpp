@@ -4,9 +4,12 @@
 // test locations, never the user's.
 
 #include <QAbstractItemView>
+#include <QColorDialog>
 #include <QCompleter>
 #include <QDir>
 #include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
 #include <QApplication>
 #include <QLineEdit>
 #include <QMenu>
@@ -24,6 +27,7 @@
 #include <QTimer>
 #include <csignal>
 #include <functional>
+#include <map>
 #include <memory>
 
 #include "gui/app/application.h"
@@ -79,6 +83,32 @@ struct DialogAnswer {
     }
   }
 };
+
+// Runs `act` on the next modal dialog of type D once it is open (a colour or file dialog).
+template <typename D>
+void whenOpen(std::function<void(D&)> act, int tries = 0) {
+  QTimer::singleShot(50, [act = std::move(act), tries]() mutable {
+    if (auto* d = qobject_cast<D*>(QApplication::activeModalWidget())) {
+      act(*d);
+    } else if (tries < 200) {
+      whenOpen<D>(std::move(act), tries + 1);
+    } else {
+      QWidget* modal = QApplication::activeModalWidget();
+      qWarning("no %s opened in 10 s (the modal widget: %s)", D::staticMetaObject.className(),
+               modal ? modal->metaObject()->className() : "none");
+    }
+  });
+}
+
+// Types `path` into a file dialog, as a person does, and accepts it. (selectFile() picks nothing
+// until the dialog's model has read the folder, which it does in the background.)
+void choose(QFileDialog& d, const QString& path) {
+  auto* name = d.findChild<QLineEdit*>("fileNameEdit");
+  if (!name) return;
+  d.setDirectory(QFileInfo(path).absolutePath());
+  name->setText(QFileInfo(path).fileName());
+  static_cast<QDialog&>(d).accept();  // QFileDialog's own accept() is protected
+}
 
 }  // namespace
 
@@ -402,6 +432,99 @@ class MainWindowTest : public QObject {
     QVERIFY(w->close());
     QVERIFY(answer.seen);
     QVERIFY(answer.text.contains("not saved"));
+  }
+
+  // The colour box: a click opens the colour dialog; the colour chosen there is the
+  // group's, in the panel's box and in 3D, and Ctrl+Z takes it back.
+  void aGroupIsRecolouredThroughTheColourDialog() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    const std::uint32_t id = makeMagentaGroup(*w);
+    QVERIFY(id != 0);
+    document::Document& doc = *w->session().document();
+    QTableView& table = w->groupsPanel().view();
+    const QModelIndex box = table.model()->index(0, gui::GroupListModel::Colour);
+    bool chosen = false;
+    whenOpen<QColorDialog>([&](QColorDialog& d) {
+      d.setCurrentColor(QColor(20, 230, 40));
+      chosen = true;
+      d.accept();
+    });
+    QTest::mouseClick(table.viewport(), Qt::LeftButton, {}, table.visualRect(box).center());
+    QTRY_VERIFY(chosen);
+    QTRY_COMPARE(doc.annotation().group(id)->attributes.colour, (core::Rgb8{20, 230, 40}));
+    w->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    QCOMPARE(table.model()->data(box, Qt::DecorationRole).value<QColor>(), QColor(20, 230, 40));
+    // Drawn so: the cloud hidden, every one of the group's points on screen is that green.
+    QTest::keyClick(w.get(), Qt::Key_H);
+    gui::PointView& view = w->pointView();
+    const QImage frame = everythingDrawn(view);
+    const selection::Projector projector(view.camera(), doc.dataset().cloud);
+    std::size_t onScreen = 0, green = 0;
+    for (std::uint32_t p : doc.annotation().pointsOf(id)) {
+      const auto sp = projector.project(doc.dataset().cloud.positions[p]);
+      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= frame.width() - 1 || sp->y >= frame.height() - 1) continue;
+      const QRgb c = frame.pixel(static_cast<int>(sp->x * view.devicePixelRatio()), static_cast<int>(sp->y * view.devicePixelRatio()));
+      ++onScreen;
+      green += qGreen(c) > 200 && qRed(c) < 60 && qBlue(c) < 80;
+    }
+    QVERIFY2(onScreen > 50 && green >= onScreen * 95 / 100, qPrintable(QString("%1 of %2 green").arg(green).arg(onScreen)));
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(doc.annotation().group(id)->attributes.colour, kMagenta);
+  }
+
+  // File > Import an annotation: the GLF chosen in the file dialog (its SLF beside it) replaces
+  // the annotation, as one step; a pair that does not fit the scan is refused with a dialog.
+  void anAnnotationIsImportedThroughTheFileMenu() {
+    const QString room = freshRoom();
+    const QString packet = m_dir.path() + "/imported.pcf";
+    std::map<std::uint32_t, std::size_t> saved;
+    {
+      auto w = openWindow({room});
+      QVERIFY(w);
+      QVERIFY(makeMagentaGroup(*w) != 0);
+      for (const auto& [id, g] : w->session().document()->annotation().groups()) saved[id] = g.pointCount;
+      QVERIFY(w->saveAs(packet, true));
+    }
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    QVERIFY(doc.annotation().groups().empty());
+    const QString glf = QFileInfo(packet).absolutePath() + "/" + QFileInfo(packet).completeBaseName() + ".glf";
+    QVERIFY(QFile::exists(glf));
+    whenOpen<QFileDialog>([glf](QFileDialog& d) {
+      choose(d, glf);
+    });
+    w->action("importAnnotation")->trigger();
+    QTRY_VERIFY(!doc.annotation().groups().empty());
+    std::map<std::uint32_t, std::size_t> imported;
+    for (const auto& [id, g] : doc.annotation().groups()) imported[id] = g.pointCount;
+    QCOMPARE(imported, saved);
+    QCOMPARE(doc.annotation().groups().begin()->second.attributes.colour, kMagenta);
+    QVERIFY(w->isWindowModified());
+    w->activateWindow();  // back from the dialog: window shortcuts need the active window
+    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(doc.annotation().groups().empty());
+
+    // A GLF of another scan: refused, with the file named, and nothing changed.
+    const QString other = m_dir.path() + "/other.glf";
+    {
+      QFile f(other);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("not a GLF\n");
+    }
+    QFile::copy(QString(glf).replace(".glf", ".slf"), m_dir.path() + "/other.slf");
+    DialogAnswer refusal;
+    whenOpen<QFileDialog>([other, &refusal](QFileDialog& d) {
+      refusal.arm(QMessageBox::Ok);
+      choose(d, other);
+    });
+    w->action("importAnnotation")->trigger();
+    QTRY_VERIFY(refusal.seen);
+    QVERIFY2(refusal.text.contains("other.glf"), qPrintable(refusal.text));
+    QVERIFY(doc.annotation().groups().empty());
   }
 
   void savedCloseReopenedIsTheSameAnnotation() {

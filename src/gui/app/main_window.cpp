@@ -360,7 +360,6 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
         // The journal starts here too (its header hashes the whole annotation) unless the window
         // must ask first: work of a crashed session to recover, or a journal it cannot read.
         if (doc.recoverable() == 0 && doc.journalProblem().empty()) (void)doc.startJournal();
-        doc.indexes().prepare();  // the k-d tree and octree, on their own workers, before the first tool needs them
         progress.report(0.9, "preparing the views");
         const core::Dataset& d = doc.dataset();
         o.cloud = std::make_unique<PreparedCloud>(prepareCloud(d.cloud, doc.annotation(), firstColourMode(d.cloud)));
@@ -370,6 +369,9 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
           picture->redrawAll(doc.annotation(), doc.selection());
           o.pictures.push_back(std::move(picture));
         }
+        // The k-d tree and octree, on their own workers, before the first tool needs them; after
+        // the views' buffers, so that their building's peak of memory does not meet the views'.
+        doc.indexes().prepare();
         return o;
       },
       [this, paths](OpenedDocument o) { opened(std::move(o), paths); });

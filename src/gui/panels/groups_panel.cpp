@@ -75,7 +75,6 @@ GroupsPanel::GroupsPanel(Session& session, QWidget* parent)
   m_view->horizontalHeader()->resizeSection(GroupListModel::Label, 80);
   m_view->setWordWrap(false);
   connect(m_view, &QTableView::clicked, this, &GroupsPanel::cellClicked);
-  connect(m_view, &QTableView::doubleClicked, this, &GroupsPanel::cellDoubleClicked);
   connect(m_model, &GroupListModel::editRefused, this, [this](const QString& why) { emit failed(tr("Edit refused"), why); });
 
   auto* buttons = new QHBoxLayout;
@@ -155,6 +154,7 @@ void GroupsPanel::cellClicked(const QModelIndex& proxyIndex) {
       doc->select(s, selection::CombineMode::Replace);
       break;
     }
+    case GroupListModel::Colour: recolour(id); break;
     case GroupListModel::Delete: {
       const std::uint32_t ids[1] = {id};
       if (auto r = doc->annotation().deleteGroups(ids); !r) {
@@ -166,12 +166,9 @@ void GroupsPanel::cellClicked(const QModelIndex& proxyIndex) {
   }
 }
 
-void GroupsPanel::cellDoubleClicked(const QModelIndex& proxyIndex) {
+void GroupsPanel::recolour(std::uint32_t id) {
   document::Document* doc = m_session.document();
-  const QModelIndex index = m_proxy->mapToSource(proxyIndex);
-  if (!doc || !index.isValid() || index.column() != GroupListModel::Colour) return;
-  const std::uint32_t id = m_model->groupAt(index.row());
-  const annotation::Group* g = doc->annotation().group(id);
+  const annotation::Group* g = doc ? doc->annotation().group(id) : nullptr;
   if (!g) return;
   const core::Rgb8 c = g->attributes.colour;
   const QColor chosen = QColorDialog::getColor(QColor(c.r, c.g, c.b), this, tr("Group colour"));

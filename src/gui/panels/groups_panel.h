@@ -38,7 +38,7 @@ class GroupsPanel : public QWidget {
 
  private:
   void cellClicked(const QModelIndex& proxyIndex);
-  void cellDoubleClicked(const QModelIndex& proxyIndex);
+  void recolour(std::uint32_t id);  // the colour dialog, from the colour box
   [[nodiscard]] std::vector<std::uint32_t> allIds() const;
 
   Session& m_session;

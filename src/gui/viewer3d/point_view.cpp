@@ -574,9 +574,11 @@ void PointView::drawOverlay() {
     texture.setMinMagFilters(QOpenGLTexture::Nearest, QOpenGLTexture::Nearest);
     texture.bind();
     // The piece's place in clip coordinates (y up).
-    const float w = static_cast<float>(width()), h = static_cast<float>(height());
-    m_overlayProgram.setUniformValue("place", QVector4D(2 * p.place.left() / w - 1, 1 - 2 * (p.place.top() + p.place.height()) / h,
-                                                        2 * (p.place.left() + p.place.width()) / w - 1, 1 - 2 * p.place.top() / h));
+    const QRectF r(p.place);
+    const auto w = static_cast<float>(width()), h = static_cast<float>(height());
+    const auto x = [w](qreal v) { return 2 * static_cast<float>(v) / w - 1; };
+    const auto y = [h](qreal v) { return 1 - 2 * static_cast<float>(v) / h; };
+    m_overlayProgram.setUniformValue("place", QVector4D(x(r.left()), y(r.bottom()), x(r.right()), y(r.top())));
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
   m_quad.release();

@@ -74,7 +74,6 @@ struct JournalWriter::State {
   bool writing = false;           // the thread holds one taken off the queue
   bool stopping = false;
   std::optional<core::Error> failed;  // of a background write: later records are not written
-  std::vector<ChangeBytes> spare;     // large buffers kept for the next large record
   std::thread thread;
 
   ~State() {
@@ -130,8 +129,6 @@ struct JournalWriter::State {
       lock.lock();
       if (!s && !failed) failed = s.error();
       writing = false;
-      record.clear();
-      if (record.capacity() >= kBackgroundBytes && spare.size() < 2) spare.push_back(std::move(record));
       if (queue.empty()) idle.notify_all();
     }
   }
@@ -196,17 +193,9 @@ ChangeBytes JournalWriter::encodeRecord(const annotation::Change& change, bool f
 }
 
 core::Status JournalWriter::append(const annotation::Change& change, bool forward) {
-  State& st = *m_state;
-  ChangeBytes record;
-  {
-    std::lock_guard lock(st.mutex);
-    if (!st.spare.empty() && change.points.size() * 12 >= kBackgroundBytes) {
-      record = std::move(st.spare.back());
-      st.spare.pop_back();
-    }
-  }
-  encodeInto(change, forward, record);
-  return append(std::move(record));
+  // A large record's buffer is new huge pages (a fault each 2 MiB), not kept for the next: at
+  // 50 M points one is 600 MB.
+  return append(encodeRecord(change, forward));
 }
 
 core::Status JournalWriter::append(ChangeBytes record) {

@@ -9,7 +9,7 @@
 // check and is dropped with everything after it, never misread. JournalWriter::append writes a
 // small record to the file at once (a killed process loses nothing it appended) and a large one on
 // its own thread; records are fsynced when a second has passed since the last fsync, and sync()
-// fsyncs now (on idle, on close).
+// fsyncs now (the document does when it closes).
 
 #include <cstdint>
 #include <memory>

@@ -543,9 +543,11 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
   }
   if (m_mode == ColourMode::Height || m_mode == ColourMode::Curvature || m_mode == ColourMode::Intensity) {
     // The ramp's legend, bottom right.
-    QImage& picture = piece(QRect(width() - 198, height() - 52, 176, 44));
+    // The mode's name on top, the ends' values under it, then the ramp (a long value, such as
+    // 6.41e-05, then meets no other text).
+    QImage& picture = piece(QRect(width() - 198, height() - 66, 176, 58));
     QPainter painter(&picture);
-    const QRectF bar(8, 22, 160, 10);
+    const QRectF bar(8, 40, 160, 10);
     for (int i = 0; i < 160; ++i) {
       const core::Rgb8 rgb = m_mode == ColourMode::Intensity
                                  ? core::Rgb8{static_cast<std::uint8_t>(i * 255 / 159), static_cast<std::uint8_t>(i * 255 / 159),
@@ -554,11 +556,9 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
       painter.fillRect(QRectF(bar.x() + i, bar.y(), 1, bar.height()), QColor(rgb.r, rgb.g, rgb.b));
     }
     painter.setPen(Qt::white);
-    painter.drawText(QPointF(bar.x(), bar.y() - 5), QString::number(m_ramp.low, 'g', 3));
-    painter.drawText(QRectF(bar.x(), bar.y() - 19, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter,
-                     QString::number(m_ramp.high, 'g', 3));
-    painter.drawText(QRectF(bar.x(), bar.y() - 19, bar.width(), 16), Qt::AlignHCenter | Qt::AlignVCenter,
-                     QString::fromStdString(nameOf(m_mode)));
+    painter.drawText(QRectF(bar.x(), 2, bar.width(), 16), Qt::AlignHCenter | Qt::AlignVCenter, QString::fromStdString(nameOf(m_mode)));
+    painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_ramp.low, 'g', 3));
+    painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(m_ramp.high, 'g', 3));
   }
   return pieces;
 }

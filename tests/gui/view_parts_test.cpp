@@ -1,5 +1,5 @@
-// The window's arithmetic, without a window: the draw order, the camera, the colour modes and
-// the group colours (issue 14). Checked against independent truth: brute-force counts, the
+// The window's arithmetic, without a window: the draw order, the camera, the colour modes, the
+// group colours and a shrunk panorama (issue 14). Checked against independent truth: brute-force counts, the
 // geometry of a look-at camera, the definition of each mode.
 
 #include <gtest/gtest.h>
@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 #include "gui/app/group_colours.h"
+#include "gui/panorama/panorama_picture.h"
 #include "gui/viewer3d/draw_order.h"
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
@@ -126,4 +128,41 @@ TEST(GroupColours, ByLabelEveryGroupOfALabelIsOneColourAndTheListsColourWins) {
   EXPECT_EQ(colours.colourOf(c), c.colour);
   colours.labelColours["chair"] = {10, 20, 30};
   EXPECT_EQ(colours.colourOf(b), (core::Rgb8{10, 20, 30}));
+}
+
+// A shrunk panorama is the mean of the pixels each of its pixels covers. A map with no valid
+// pixel is drawn as the invalid checkerboard (8 x 8 cells of two colours), so the truth is known:
+// shrunk 8 times, each pixel is one cell's colour; 16 times, the mean of the two.
+TEST(PanoramaPicture, ShrunkIsTheMeanOfTheBlockEachPixelCovers) {
+  core::Dataset d;
+  core::PanoramicMap m;
+  m.rows = 32;
+  m.cols = 64;
+  m.colours.resize(2048);
+  m.intensity.resize(2048);
+  m.pointIndex.resize(2048);
+  std::fill(m.pointIndex.begin(), m.pointIndex.end(), core::kInvalidPoint);
+  d.maps.push_back(std::move(m));
+  gui::PanoramaPicture picture(d, 0);
+  const annotation::Annotation none(0, {2048});
+  picture.redrawAll(none, {});
+  const auto channels = [](QRgb c) { return std::array<int, 3>{qRed(c), qGreen(c), qBlue(c)}; };
+  const QImage cells = picture.shrunk(8, 4);
+  std::set<std::array<int, 3>> seen;
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 8; ++x) {
+      // The cell's own colour: its top left pixel in the full picture.
+      EXPECT_EQ(cells.pixel(x, y) & 0xFFFFFF, picture.pixels()[y * 8 * 64 + x * 8] & 0xFFFFFF) << x << ", " << y;
+      seen.insert(channels(cells.pixel(x, y)));
+    }
+  }
+  ASSERT_EQ(seen.size(), 2u) << "two cell colours";
+  const QImage mixed = picture.shrunk(4, 2);
+  for (int y = 0; y < 2; ++y) {
+    for (int x = 0; x < 4; ++x) {
+      const auto c = channels(mixed.pixel(x, y));
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], ((*seen.begin())[k] + (*seen.rbegin())[k]) / 2.0, 0.51);
+    }
+  }
+  EXPECT_EQ(picture.shrunk(5, 3).size(), QSize(5, 3));  // any size, not only whole factors
 }

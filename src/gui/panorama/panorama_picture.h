@@ -9,6 +9,7 @@
 // its up axis, go to the top) and which way is right (as a person at the scanner sees it, so the
 // picture is not mirrored: azimuth falls to the right, looking down from above).
 
+#include <QImage>
 #include <cstdint>
 #include <span>
 #include <unordered_map>
@@ -31,6 +32,8 @@ class PanoramaPicture {
  public:
   PanoramaPicture(const core::Dataset& dataset, std::size_t map);
 
+  // The picture shrunk to targetWidth x targetHeight (each no larger than the picture's), smoothed.
+  [[nodiscard]] QImage shrunk(int targetWidth, int targetHeight) const;
   [[nodiscard]] std::uint32_t width() const { return m_map->cols; }
   [[nodiscard]] std::uint32_t height() const { return m_map->rows; }
   [[nodiscard]] const PanoramaLayout& layout() const { return m_layout; }

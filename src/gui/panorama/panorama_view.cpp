@@ -93,7 +93,7 @@ void PanoramaView::paintEvent(QPaintEvent*) {
     // a repaint of the window reuses it).
     const QSize target = size.toSize();
     if (m_scaled.size() != target) {
-      m_scaled = QPixmap::fromImage(image().scaled(target, Qt::IgnoreAspectRatio, Qt::SmoothTransformation));
+      m_scaled = QPixmap::fromImage(m_picture->shrunk(target.width(), target.height()));
     }
     painter.drawPixmap(m_offset, m_scaled);
   } else {

@@ -134,7 +134,7 @@ void PointView::adopt(PreparedCloud prepared) {
   m_order = prepared.order;
   // The mirrors follow every edit from now on, uploaded or not.
   m_slotGroups = std::move(prepared.groups);
-  m_slotSelected.assign(m_order.size(), 0);
+  m_slotSelected = std::move(prepared.selected);
   if (doc) {
     for (std::uint32_t p : doc->selection().points) m_slotSelected[m_order.slotOf(p)] = 1;
   }

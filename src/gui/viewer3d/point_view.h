@@ -149,7 +149,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU
   LevelOfDetailOrder m_order;
   core::Array<std::uint32_t> m_slotGroups;    // what the group buffer holds, kept for partial uploads
-  std::vector<std::uint8_t> m_slotSelected;   // likewise the selection flags
+  core::Array<std::uint8_t> m_slotSelected;   // likewise the selection flags
   std::uint32_t m_pointCount = 0, m_uploaded = 0;
 
   std::size_t m_drawn = 0;  // of the order, drawn since the last restart

@@ -13,6 +13,7 @@ PreparedCloud prepareCloud(const core::PointCloud& cloud, const annotation::Anno
   p.positions = p.order.permuted<core::Vec3f>(cloud.positions);
   p.colours = p.order.permuted<core::Rgb8>(pointColours(cloud, mode, &p.ramp));
   p.groups = p.order.permuted<std::uint32_t>(annotation.pointGroups());
+  p.selected.assign(p.order.size(), 0);
   return p;
 }
 

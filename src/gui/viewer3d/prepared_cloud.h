@@ -19,6 +19,7 @@ struct PreparedCloud {
   core::Array<core::Vec3f> positions;  // slot order
   core::Array<core::Rgb8> colours;     // slot order, of `mode`
   core::Array<std::uint32_t> groups;   // slot order, each point's group (core::kNoGroup: none)
+  core::Array<std::uint8_t> selected;  // slot order, all 0 (made here: 50 MB of new pages at 50 M points)
 };
 
 // The mode a cloud opens in: its own colours (or intensity), else height.

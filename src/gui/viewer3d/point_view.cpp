@@ -230,7 +230,7 @@ void PointView::documentReplaced() {
 
 void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
   if (m_slotGroups.empty()) return;  // not prepared yet: it will be from the annotation as it is then
-  // The mirror follows every membership change; touched not on the GPU yet go up with their chunk.
+  // The mirror follows every membership change; slots not on the GPU yet go up with their chunk.
   std::vector<std::uint32_t> touched;
   bool everySlot = false;
   if (notice.membership) {
@@ -287,7 +287,7 @@ void PointView::selectionChanged() {
 }
 
 void PointView::uploadSlotRuns(Attribute attribute, const void* values, std::vector<std::uint32_t>& touched) {
-  // The draw order spreads neighbouring points over the whole buffer, so the touched of a small
+  // The draw order spreads neighbouring points over the whole buffer, so the slots of a small
   // change lie far apart: sending everything between the first and the last meant up to the
   // whole buffer (200 MB at 50 M points) for a click. Runs, with short gaps bridged.
   constexpr std::uint32_t kBridged = 256;
@@ -516,6 +516,7 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
   // Painted on images by the raster engine: a QPainter on the GL window itself first sets up Qt's
   // OpenGL paint engine, which took 130 ms of the first frame with software OpenGL.
   std::vector<OverlayPiece> pieces;
+  pieces.reserve(2);  // piece() hands out a reference into it
   const qreal ratio = devicePixelRatio();
   const auto piece = [&](QRect place) -> QImage& {
     QImage picture((place.size() * ratio), QImage::Format_ARGB32_Premultiplied);

@@ -61,29 +61,6 @@ std::vector<std::uint32_t> patchOfScan0(const core::PointCloud& cloud, std::uint
   return ids;
 }
 
-// Answers the next modal dialog (a message box) with `button`, and keeps its text.
-struct DialogAnswer {
-  QString text;
-  bool seen = false;
-  void arm(QMessageBox::StandardButton button) {
-    QTimer::singleShot(50, [this, button] { answer(button, 0); });
-  }
-  void answer(QMessageBox::StandardButton button, int tries) {
-    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-    if (!box) {
-      if (tries < 200) QTimer::singleShot(50, [this, button, tries] { answer(button, tries + 1); });
-      return;
-    }
-    seen = true;
-    text = box->text() + "\n" + box->informativeText();
-    if (QAbstractButton* b = box->button(button)) {
-      QTest::mouseClick(b, Qt::LeftButton);
-    } else {
-      box->reject();
-    }
-  }
-};
-
 // Runs `act` on the next modal dialog of type D once it is open (a colour or file dialog).
 template <typename D>
 void whenOpen(std::function<void(D&)> act, int tries = 0) {
@@ -99,6 +76,23 @@ void whenOpen(std::function<void(D&)> act, int tries = 0) {
     }
   });
 }
+
+// Answers the next modal dialog (a message box) with `button`, and keeps its text.
+struct DialogAnswer {
+  QString text;
+  bool seen = false;
+  void arm(QMessageBox::StandardButton button) {
+    whenOpen<QMessageBox>([this, button](QMessageBox& box) {
+      seen = true;
+      text = box.text() + "\n" + box.informativeText();
+      if (QAbstractButton* b = box.button(button)) {
+        QTest::mouseClick(b, Qt::LeftButton);
+      } else {
+        box.reject();
+      }
+    });
+  }
+};
 
 // Types `path` into a file dialog, as a person does, and accepts it. (selectFile() picks nothing
 // until the dialog's model has read the folder, which it does in the background.)
@@ -155,6 +149,27 @@ class MainWindowTest : public QObject {
     const bool ok = QTest::qWaitFor([&] { return drawn; }, 20000);
     disconnect(c);
     return ok ? view.grabFramebuffer() : QImage();
+  }
+
+  // Of every `stride`-th of `points` that lands inside the frame, how many are drawn in a colour
+  // `matches` accepts: the group's colour is where its points are.
+  struct Showing {
+    std::size_t onScreen = 0, matching = 0;
+  };
+  static Showing pointsShowing(const QImage& frame, gui::PointView& view, const core::PointCloud& cloud,
+                               const std::vector<std::uint32_t>& points, std::size_t stride,
+                               const std::function<bool(QRgb)>& matches) {
+    const selection::Camera camera = view.camera();
+    const selection::Projector projector(camera, cloud);
+    const double ratio = view.devicePixelRatio();
+    Showing s;
+    for (std::size_t k = 0; k < points.size(); k += stride) {
+      const auto sp = projector.project(cloud.positions[points[k]]);
+      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= camera.width - 1 || sp->y >= camera.height - 1) continue;
+      ++s.onScreen;
+      s.matching += matches(frame.pixel(static_cast<int>(sp->x * ratio), static_cast<int>(sp->y * ratio)));
+    }
+    return s;
   }
 
   // A group of a patch of scan 0, coloured magenta, made as a person does: the selection, then
@@ -222,16 +237,7 @@ class MainWindowTest : public QObject {
     QVERIFY(w->action("hideCloud")->isChecked());
     gui::PointView& view = w->pointView();
     const QImage frame = everythingDrawn(view);
-    const selection::Camera camera = view.camera();
-    const selection::Projector projector(camera, doc.dataset().cloud);
-    const double ratio = view.devicePixelRatio();
-    std::size_t onScreen = 0, magenta = 0;
-    for (std::size_t k = 0; k < points.size(); k += 7) {
-      const auto sp = projector.project(doc.dataset().cloud.positions[points[k]]);
-      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= camera.width - 1 || sp->y >= camera.height - 1) continue;
-      ++onScreen;
-      magenta += isMagenta(frame.pixel(static_cast<int>(sp->x * ratio), static_cast<int>(sp->y * ratio)));
-    }
+    const auto [onScreen, magenta] = pointsShowing(frame, view, doc.dataset().cloud, points, 7, isMagenta);
     QVERIFY2(onScreen > 50, qPrintable(QString("%1 of the group's points on screen").arg(onScreen)));
     QVERIFY2(magenta >= onScreen * 95 / 100, qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
     QVERIFY(magentaPixels(frame) > onScreen / 2);
@@ -318,18 +324,8 @@ class MainWindowTest : public QObject {
     if (w->action("cutCeiling")->isChecked()) QTest::keyClick(w.get(), Qt::Key_K);
     QVERIFY(!w->action("cutCeiling")->isChecked());
     gui::PointView& view = w->pointView();
-    const QImage frame = everythingDrawn(view);
-    const selection::Camera camera = view.camera();
-    const selection::Projector projector(camera, doc.dataset().cloud);
-    const std::vector<std::uint32_t> points = doc.annotation().pointsOf(id);
-    std::size_t onScreen = 0, magenta = 0;
-    for (std::size_t k = 0; k < points.size(); k += 13) {
-      const auto sp = projector.project(doc.dataset().cloud.positions[points[k]]);
-      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= camera.width - 1 || sp->y >= camera.height - 1) continue;
-      ++onScreen;
-      magenta += isMagenta(frame.pixel(static_cast<int>(sp->x * view.devicePixelRatio()),
-                                       static_cast<int>(sp->y * view.devicePixelRatio())));
-    }
+    const auto [onScreen, magenta] =
+        pointsShowing(everythingDrawn(view), view, doc.dataset().cloud, doc.annotation().pointsOf(id), 13, isMagenta);
     QVERIFY2(onScreen > 50, qPrintable(QString("%1 on screen").arg(onScreen)));
     QVERIFY2(magenta >= onScreen * 9 / 10, qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
 
@@ -459,16 +455,8 @@ class MainWindowTest : public QObject {
     // Drawn so: the cloud hidden, every one of the group's points on screen is that green.
     QTest::keyClick(w.get(), Qt::Key_H);
     gui::PointView& view = w->pointView();
-    const QImage frame = everythingDrawn(view);
-    const selection::Projector projector(view.camera(), doc.dataset().cloud);
-    std::size_t onScreen = 0, green = 0;
-    for (std::uint32_t p : doc.annotation().pointsOf(id)) {
-      const auto sp = projector.project(doc.dataset().cloud.positions[p]);
-      if (!sp || sp->x < 1 || sp->y < 1 || sp->x >= frame.width() - 1 || sp->y >= frame.height() - 1) continue;
-      const QRgb c = frame.pixel(static_cast<int>(sp->x * view.devicePixelRatio()), static_cast<int>(sp->y * view.devicePixelRatio()));
-      ++onScreen;
-      green += qGreen(c) > 200 && qRed(c) < 60 && qBlue(c) < 80;
-    }
+    const auto [onScreen, green] = pointsShowing(everythingDrawn(view), view, doc.dataset().cloud, doc.annotation().pointsOf(id), 1,
+                                                 [](QRgb c) { return qGreen(c) > 200 && qRed(c) < 60 && qBlue(c) < 80; });
     QVERIFY2(onScreen > 50 && green >= onScreen * 95 / 100, qPrintable(QString("%1 of %2 green").arg(green).arg(onScreen)));
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
     QCOMPARE(doc.annotation().group(id)->attributes.colour, kMagenta);

@@ -101,13 +101,13 @@ std::pair<std::uint32_t, std::uint32_t> PanoramaPicture::pictureOf(std::uint32_t
   return {m_layout.flipCols ? m_map->cols - 1 - col : col, m_layout.flipRows ? m_map->rows - 1 - row : row};
 }
 
-void PanoramaPicture::drawPixel(std::uint32_t mapPixel, const annotation::Annotation& annotation) {
+std::uint32_t PanoramaPicture::colourOf(std::uint32_t mapPixel, std::uint32_t row, std::uint32_t col,
+                                        std::span<const std::uint32_t> pointGroups) const {
   const core::PanoramicMap& m = *m_map;
   const std::int32_t point = m.pointIndex[mapPixel];
   std::uint32_t colour;
   std::uint32_t group = core::kNoGroup;
   if (point == core::kInvalidPoint) {
-    const std::uint32_t row = mapPixel / m.cols, col = mapPixel % m.cols;
     colour = ((row / 8 + col / 8) % 2) ? rgb(38, 34, 48) : rgb(58, 52, 70);
     if (!m_invalidPixelGroup.empty()) {
       const auto it = m_invalidPixelGroup.find(mapPixel);
@@ -122,12 +122,17 @@ void PanoramaPicture::drawPixel(std::uint32_t mapPixel, const annotation::Annota
       const auto g = static_cast<std::uint8_t>(v * 255 + 0.5f);
       colour = rgb(g, g, g);
     }
-    group = annotation.pointGroups()[static_cast<std::size_t>(point)];
+    group = pointGroups[static_cast<std::size_t>(point)];
   }
   if (group < m_groupColour.size() && m_groupColour[group] != 0) colour = blend(colour, m_groupColour[group], kGroupBlend);
   if (m_selected[mapPixel]) colour = blend(colour, 0xFF000000u | kSelectionRgb, kSelectionBlend);
+  return colour;
+}
+
+void PanoramaPicture::drawPixel(std::uint32_t mapPixel, const annotation::Annotation& annotation) {
+  const std::uint32_t row = mapPixel / m_map->cols, col = mapPixel % m_map->cols;
   const auto [x, y] = pictureOf(mapPixel);
-  m_pixels[std::size_t{y} * m.cols + x] = colour;
+  m_pixels[std::size_t{y} * m_map->cols + x] = colourOf(mapPixel, row, col, annotation.pointGroups());
 }
 
 void PanoramaPicture::collectGroups(const annotation::Annotation& annotation) {
@@ -185,10 +190,19 @@ QImage PanoramaPicture::shrunk(int targetWidth, int targetHeight) const {
 }
 
 void PanoramaPicture::drawEveryPixel(const annotation::Annotation& annotation) {
-  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m_pixels.size()), 1 << 14),
-                    [&](const auto& range) {
-                      for (std::uint32_t px = range.begin(); px < range.end(); ++px) drawPixel(px, annotation);
-                    });
+  // Row by row, each picture row written in one pass (no division per pixel): 2 M pixels in a
+  // few milliseconds, so that a segmentation's change is drawn this way, not point by point.
+  const std::uint32_t rows = m_map->rows, cols = m_map->cols;
+  const std::span<const std::uint32_t> groups = annotation.pointGroups();
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, rows, 8), [&](const auto& range) {
+    for (std::uint32_t row = range.begin(); row < range.end(); ++row) {
+      const std::uint32_t y = m_layout.flipRows ? rows - 1 - row : row;
+      std::uint32_t* line = &m_pixels[std::size_t{y} * cols];
+      for (std::uint32_t col = 0; col < cols; ++col) {
+        line[m_layout.flipCols ? cols - 1 - col : col] = colourOf(row * cols + col, row, col, groups);
+      }
+    }
+  });
 }
 
 void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const annotation::Annotation& annotation) {
@@ -198,6 +212,11 @@ void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const 
   std::vector<std::uint32_t> before;
   for (const auto& [px, group] : m_invalidPixelGroup) before.push_back(px);
   collectGroups(annotation);
+  if (points.size() >= m_pixels.size() / 4) {
+    // A segmentation's millions: every pixel in order is faster than its points in any order.
+    drawEveryPixel(annotation);
+    return;
+  }
   if (cloud.hasScanGrid()) {
     // Each point has its own pixel, so a large change is drawn on every core.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1 << 14), [&](const auto& range) {

@@ -56,6 +56,9 @@ class PanoramaPicture {
                        const annotation::Annotation& annotation);
 
  private:
+  // The colour of a map pixel at (row, col) as the groups and selection have it (after collectGroups).
+  [[nodiscard]] std::uint32_t colourOf(std::uint32_t mapPixel, std::uint32_t row, std::uint32_t col,
+                                       std::span<const std::uint32_t> pointGroups) const;
   void drawPixel(std::uint32_t mapPixel, const annotation::Annotation& annotation);  // after collectGroups
   void collectGroups(const annotation::Annotation& annotation);
   void drawEveryPixel(const annotation::Annotation& annotation);  // after collectGroups, on every core

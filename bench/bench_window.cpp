@@ -1,5 +1,6 @@
 // The window's speed (issue 14), under Xvfb with Mesa's software OpenGL (llvmpipe): the time from
 // opening a scan to the first drawn frame, the longest stall of the window's thread while it loads
+// (and apart, while the empty window first draws)
 // and while planes are detected (a 5 ms timer records the gaps between its ticks), a moving frame
 // and its point budget, the time a still camera takes to draw every point, one frame of every
 // point, and the process's peak memory against the dataset's own bytes.
@@ -90,6 +91,11 @@ void drawOneFrame(gui::PointView& view) {
   QObject::disconnect(c);
 }
 
+// With PCAN_BENCH_SHOTS=DIR, the view as a benchmark left it, there (to look at a moving frame).
+void saveShot(gui::PointView& view, const char* name) {
+  if (const char* dir = std::getenv("PCAN_BENCH_SHOTS")) view.grabFramebuffer().save(QDir(dir).filePath(name));
+}
+
 // The benchmarks after the first run on the window it opened.
 bool skippedWithNothingOpen(benchmark::State& state) {
   if (g_window && g_window->session().document()) return false;
@@ -106,20 +112,29 @@ void BM_OpenToFirstFrame(benchmark::State& state) {
   for (auto _ : state) {
     g_window = std::make_unique<gui::MainWindow>();
     g_window->resize(1600, 900);
-    g_window->show();
-    waitUntil([] { return g_window->isVisible(); });
     StallMeter stalls;
-    bool drawn = false;
-    QObject::connect(&g_window->pointView(), &gui::PointView::frameDrawn, [&](double, std::size_t points, bool) {
-      drawn |= points > 0;
-    });
+    bool drawn = false, exposed = false;
+    // Disconnected below: it refers to this loop's locals, and the window outlives them.
+    const auto watching = QObject::connect(&g_window->pointView(), &gui::PointView::frameDrawn,
+                                           [&](double, std::size_t points, bool) {
+                                             exposed = true;
+                                             drawn |= points > 0;
+                                           });
+    // The window's own first frame (its OpenGL context and first swap, about 150 ms under
+    // llvmpipe) is timed apart: the stall of the open is measured from the open.
     QElapsedTimer clock;
+    clock.start();
+    stalls.start();
+    g_window->show();
+    waitUntil([&] { return g_window->isVisible() && exposed; });
+    state.counters["empty_window_stall_ms"] = stalls.stopMs();
     clock.start();
     stalls.start();
     g_window->openFiles(files);
     waitUntil([&] { return g_window->session().document() && drawn; });
     state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
     state.counters["load_stall_ms"] = stalls.stopMs();
+    QObject::disconnect(watching);
   }
   const core::PointCloud& cloud = g_window->session().document()->dataset().cloud;
   state.counters["points"] = static_cast<double>(cloud.pointCount());
@@ -163,6 +178,7 @@ void BM_MovingFrame(benchmark::State& state) {
     state.SetIterationTime(view.lastFrameMs() / 1e3);
   }
   state.counters["budget_points"] = static_cast<double>(view.budget());
+  saveShot(view, "moving.png");
 }
 BENCHMARK(BM_MovingFrame)->Iterations(60)->UseManualTime()->Unit(benchmark::kMillisecond);
 
@@ -178,6 +194,7 @@ void BM_StillToComplete(benchmark::State& state) {
     waitUntil([&] { return view.complete(); });
     state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
   }
+  saveShot(view, "still.png");
 }
 BENCHMARK(BM_StillToComplete)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
 

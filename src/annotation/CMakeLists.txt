@@ -3,5 +3,6 @@ add_library(pcan_annotation
   annotation_history.cpp
   export_plan.cpp
   fingerprint.cpp
+  groups_after.cpp
 )
 target_link_libraries(pcan_annotation PUBLIC pcan_core PRIVATE pcan_build_flags)

@@ -1,4 +1,5 @@
 #include "annotation/annotation.h"
+#include "annotation/groups_after.h"
 #include "annotation/fingerprint.h"
 
 #include <gtest/gtest.h>
@@ -65,6 +66,27 @@ TEST(Annotation, APlannedStepIsTheSameStepAndGoesStaleWithAnEdit) {
   const std::uint64_t now = fingerprint(planned);
   EXPECT_FALSE(planned.commitPlanned(std::move(stale).value(), staleAt).ok());
   EXPECT_EQ(fingerprint(planned), now);
+}
+
+// What a view prepares for a planned step: each point's group after it, as making it gives, and
+// before it again for its undo.
+TEST(Annotation, PointGroupsAfterAPlannedStepAreThoseMakingItGives) {
+  Annotation a(300, {});
+  const std::uint32_t g = a.createGroup().value();
+  ASSERT_TRUE(a.add(g, range(0, 100)).ok());
+  std::vector<NewGroup> groups(2);
+  groups[0].points = range(50, 150);
+  groups[1].points = range(140, 260);
+  const std::vector<std::uint32_t> before(a.pointGroups().begin(), a.pointGroups().end());
+  auto change = a.planCreateGroups(groups, "two");
+  ASSERT_TRUE(change.ok());
+  const core::Array<std::uint32_t> predicted = pointGroupsAfter(a.pointGroups(), change.value());
+  ASSERT_TRUE(a.commitPlanned(change.value(), a.changeCount()).ok());
+  ASSERT_EQ(predicted.size(), a.pointGroups().size());
+  EXPECT_TRUE(std::equal(predicted.begin(), predicted.end(), a.pointGroups().begin()));
+  EXPECT_NE(std::vector<std::uint32_t>(predicted.begin(), predicted.end()), before) << "the step moved points";
+  const core::Array<std::uint32_t> undone = pointGroupsAfter(a.pointGroups(), inverted(a.undoSteps().back()));
+  EXPECT_EQ(std::vector<std::uint32_t>(undone.begin(), undone.end()), before);
 }
 
 TEST(Annotation, LockedGroupsKeepTheirPointsAndRefuseChanges) {

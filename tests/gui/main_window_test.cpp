@@ -142,13 +142,19 @@ class MainWindowTest : public QObject {
   // The view's next frame, of every point (the view is a window of its own: its frame is drawn
   // when its update request comes, and read back after).
   static QImage everythingDrawn(gui::PointView& view) {
-    view.drawEverythingNextFrame();
-    bool drawn = false;
-    const auto c = connect(&view, &gui::PointView::frameDrawn, [&](double, std::size_t, bool complete) { drawn |= complete; });
-    view.update();
-    const bool ok = QTest::qWaitFor([&] { return drawn; }, 20000);
-    disconnect(c);
-    return ok ? view.grabFramebuffer() : QImage();
+    // Until the last frame drawn is a complete one: a timer (the first view framed again after a
+    // resize) may start the picture over after a complete frame, before the grab.
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      view.drawEverythingNextFrame();
+      bool drawn = false;
+      const auto c = connect(&view, &gui::PointView::frameDrawn, [&](double, std::size_t, bool complete) { drawn |= complete; });
+      view.update();
+      const bool ok = QTest::qWaitFor([&] { return drawn; }, 20000);
+      disconnect(c);
+      if (!ok) return {};
+      if (view.complete()) return view.grabFramebuffer();
+    }
+    return {};
   }
 
   // Of every `stride`-th of `points` that lands inside the frame, how many are drawn in a colour

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <memory>
+#include <random>
 #include <set>
 
 #include "gui/app/group_colours.h"
@@ -14,39 +16,171 @@
 #include "gui/viewer3d/draw_order.h"
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
+#include "document/temporary_selection.h"
+#include "selection/camera.h"
+#include "spatial/octree.h"
 
 using namespace pcan;
 
-TEST(LevelOfDetailOrder, IsAPermutationWhoseSlotsAndPointsAreInverse) {
-  for (std::uint32_t n : {0u, 1u, 1023u, 1024u, 1025u, 5000u, 1u << 20, 3u * 1024u * 1024u + 17u}) {
-    const gui::LevelOfDetailOrder order(n);
-    std::vector<std::uint8_t> seen(n, 0);
-    for (std::uint32_t s = 0; s < n; ++s) {
-      const std::uint32_t p = order.pointAt(s);
-      ASSERT_LT(p, n) << "n " << n << " slot " << s;
-      ASSERT_EQ(order.slotOf(p), s) << "n " << n;
-      ASSERT_EQ(seen[p]++, 0) << "point " << p << " twice, n " << n;
+namespace {
+
+// A room's floor and four walls, 10 x 8 x 3 m, sampled at random (the order of a file).
+core::PointCloud roomCloud(std::size_t count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  core::PointCloud c;
+  for (std::size_t i = 0; i < count; ++i) {
+    const float a = u(rng), b = u(rng);
+    switch (rng() % 5) {
+      case 0: c.positions.push_back({10 * a, 8 * b, 0}); break;
+      case 1: c.positions.push_back({10 * a, 0, 3 * b}); break;
+      case 2: c.positions.push_back({10 * a, 8, 3 * b}); break;
+      case 3: c.positions.push_back({0, 8 * a, 3 * b}); break;
+      default: c.positions.push_back({10, 8 * a, 3 * b}); break;
     }
-    std::vector<std::uint32_t> ids(n);
-    std::iota(ids.begin(), ids.end(), 0u);
-    const core::Array<std::uint32_t> permuted = order.permuted<std::uint32_t>(ids);
-    for (std::uint32_t s = 0; s < n; s += 97) ASSERT_EQ(permuted[s], order.pointAt(s));
+  }
+  return c;
+}
+
+Eigen::Vector3f at(const core::PointCloud& cloud, std::uint32_t p) {
+  return {cloud.positions[p].x, cloud.positions[p].y, cloud.positions[p].z};
+}
+
+}  // namespace
+
+TEST(DrawOrder, PagesCoverEveryPointOnceAndSlotsAndPointsAreInverse) {
+  for (std::size_t n : {0u, 1u, 2u, 999u, 20000u}) {
+    for (std::uint32_t pagePoints : {1u, 7u, 1000u, 1u << 15}) {
+      const core::PointCloud cloud = roomCloud(n, static_cast<std::uint32_t>(n + pagePoints));
+      const gui::DrawOrder order(std::make_shared<const spatial::Octree>(cloud, 16), pagePoints);
+      ASSERT_EQ(order.size(), n);
+      std::vector<std::uint8_t> seen(n, 0);
+      std::uint32_t next = 0;
+      for (const gui::DrawOrder::Page& page : order.pages()) {
+        ASSERT_EQ(page.begin, next) << "pages follow each other";
+        ASSERT_GE(page.count, 1u);
+        ASSERT_LE(page.count, pagePoints);
+        next += page.count;
+        for (std::uint32_t s = page.begin; s < page.begin + page.count; ++s) {
+          const std::uint32_t p = order.pointAt(s);
+          ASSERT_LT(p, n);
+          ASSERT_EQ(order.slotOf(p), s) << "n " << n << " page size " << pagePoints;
+          ASSERT_EQ(seen[p]++, 0) << "point " << p << " twice";
+          // The page's box holds its points (the frame culls by it).
+          ASSERT_TRUE(page.bounds.contains(at(cloud, p))) << "point " << p << " outside its page's box";
+        }
+      }
+      ASSERT_EQ(next, n);
+      std::vector<std::uint32_t> ids(n);
+      std::iota(ids.begin(), ids.end(), 0u);
+      const core::Array<std::uint32_t> permuted = order.permuted(std::span<const std::uint32_t>(ids));
+      for (std::uint32_t s = 0; s < n; ++s) ASSERT_EQ(permuted[s], order.pointAt(s));
+      if (n > 10) {
+        std::vector<std::uint32_t> part(n / 3);
+        order.gather(std::span<const std::uint32_t>(ids), 5, static_cast<std::uint32_t>(part.size()), part.data());
+        for (std::uint32_t i = 0; i < part.size(); ++i) ASSERT_EQ(part[i], order.pointAt(5 + i));
+      }
+    }
   }
 }
 
-TEST(LevelOfDetailOrder, EveryPrefixThinsEveryPartOfTheCloudAlike) {
-  // 100 parts of 10 240 points each (as a scan's columns would be); the first k slots should hold
-  // k / 100 points of each part, give or take a block's share.
-  const std::uint32_t parts = 100, perPart = 10240, n = parts * perPart;
-  const gui::LevelOfDetailOrder order(n);
-  for (std::uint32_t k : {n / 1000, n / 100, n / 10, n / 3}) {
-    std::vector<std::uint32_t> count(parts, 0);
-    for (std::uint32_t s = 0; s < k; ++s) ++count[order.pointAt(s) / perPart];
-    const auto [lo, hi] = std::minmax_element(count.begin(), count.end());
-    const double expected = static_cast<double>(k) / parts;
-    EXPECT_GE(*lo, expected * 0.8 - 10) << "prefix " << k;
-    EXPECT_LE(*hi, expected * 1.2 + 10) << "prefix " << k;
+TEST(DrawOrder, EveryPrefixOfAPageThinsEveryPartOfItAlike) {
+  // One page of a 20 x 8 m floor; its first k slots should hold k / n of the points of each of its
+  // 40 squares of 2 x 2 m, within a few points (a random k would miss by about the square root).
+  const std::size_t n = 32000;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0, 1);
+  core::PointCloud cloud;
+  for (std::size_t i = 0; i < n; ++i) cloud.positions.push_back({20 * u(rng), 8 * u(rng), 0});
+  const gui::DrawOrder order(std::make_shared<const spatial::Octree>(cloud), 1u << 15);
+  ASSERT_EQ(order.pages().size(), 1u);
+  const auto square = [&](std::uint32_t p) {
+    const Eigen::Vector3f v = at(cloud, p);
+    return std::min(static_cast<int>(v.x() / 2), 9) * 4 + std::min(static_cast<int>(v.y() / 2), 3);
+  };
+  std::vector<int> all(40, 0);
+  for (std::uint32_t p = 0; p < n; ++p) ++all[square(p)];
+  for (std::uint32_t k : {400u, 1600u, 8000u}) {
+    std::vector<int> count(40, 0);
+    for (std::uint32_t s = 0; s < k; ++s) ++count[square(order.pointAt(s))];
+    double worst = 0;
+    for (int q = 0; q < 40; ++q) worst = std::max(worst, std::abs(count[q] - all[q] * static_cast<double>(k) / n));
+    const double randomSpread = std::sqrt(k / 40.0);  // one standard deviation of a random prefix
+    EXPECT_LE(worst, 1.5 * randomSpread + 2) << "prefix " << k;
   }
+}
+
+TEST(DrawOrder, AFrameSeesEveryPageWithAPointInViewAndNoneWhollyOutside) {
+  const core::PointCloud cloud = roomCloud(60000, 9);
+  const gui::DrawOrder order(std::make_shared<const spatial::Octree>(cloud), 500);
+  // Standing in the room's corner, looking along the long wall: much of the room is behind.
+  const selection::Camera camera =
+      selection::Camera::lookingAt({1, 1, 1.5}, {9, 3, 1.2}, 50, 400, 300, 0.1, 100);
+  const Eigen::Matrix4f toClip = (camera.projection * camera.view).cast<float>();
+  const float maxZ = 2.5f;
+  const std::vector<gui::DrawOrder::Visible> visible = order.visiblePages(toClip, maxZ);
+  std::vector<std::uint8_t> isVisible(order.pages().size(), 0);
+  for (const auto& v : visible) isVisible[v.page] = 1;
+  for (std::size_t i = 1; i < visible.size(); ++i) ASSERT_LE(visible[i - 1].depth, visible[i].depth) << "nearest first";
+  // Brute force: a point inside the clip volume and under the cut must have its page in the list.
+  std::size_t pointsInView = 0;
+  std::vector<std::uint8_t> hasPointInView(order.pages().size(), 0);
+  for (std::uint32_t p = 0; p < cloud.positions.size(); ++p) {
+    const Eigen::Vector4f clip = toClip * at(cloud, p).homogeneous();
+    const bool inside = clip.w() > 0 && (clip.head<3>().array().abs() <= clip.w()).all() && at(cloud, p).z() <= maxZ;
+    if (!inside) continue;
+    ++pointsInView;
+    const std::size_t page = order.pageOf(order.slotOf(p));
+    hasPointInView[page] = 1;
+    ASSERT_TRUE(isVisible[page]) << "point " << p << " is in view but its page is not drawn";
+  }
+  ASSERT_GT(pointsInView, 1000u);
+  // Culling must leave out most of what is not in view: a page listed without a point in view
+  // can only be one whose box, not its points, meets the view.
+  std::size_t listedWithout = 0;
+  for (std::size_t k = 0; k < isVisible.size(); ++k) listedWithout += isVisible[k] && !hasPointInView[k];
+  EXPECT_LT(visible.size(), order.pages().size() * 3 / 4) << "a third of the room is behind the eye";
+  EXPECT_LT(listedWithout, visible.size() / 2);
+}
+
+TEST(DrawOrder, ABudgetIsSharedByScreenAreaNearerPagesDenser) {
+  const core::PointCloud cloud = roomCloud(60000, 11);
+  const gui::DrawOrder order(std::make_shared<const spatial::Octree>(cloud), 500);
+  const selection::Camera camera = selection::Camera::lookingAt({5, -6, 6}, {5, 4, 0}, 60, 400, 300, 0.1, 100);
+  const Eigen::Matrix4f toClip = (camera.projection * camera.view).cast<float>();
+  std::vector<gui::DrawOrder::Visible> visible = order.visiblePages(toClip, 1e30f);
+  std::size_t total = 0;
+  for (const auto& v : visible) total += order.pages()[v.page].count;
+  ASSERT_GT(total, 20000u);
+  for (std::size_t budget : {std::size_t{2000}, std::size_t{10000}, total - 1}) {
+    EXPECT_TRUE(order.shareBudget(visible, budget));
+    std::size_t sum = 0;
+    for (const auto& v : visible) {
+      ASSERT_LE(v.share, order.pages()[v.page].count);
+      sum += v.share;
+    }
+    EXPECT_LE(sum, budget);
+    EXPECT_GE(sum + visible.size(), budget) << "the budget is spent, but for rounding";
+    // Where neither page is drawn whole, the share per unit of screen area is the same: a page
+    // twice as large on screen gets twice the points (give or take one for rounding).
+    for (const auto& a : visible) {
+      for (const auto& b : visible) {
+        if (a.share >= order.pages()[a.page].count || b.share >= order.pages()[b.page].count) continue;
+        ASSERT_NEAR(a.share / static_cast<double>(a.area), b.share / static_cast<double>(b.area),
+                    1.0 / a.area + 1.0 / b.area)
+            << "budget " << budget;
+      }
+    }
+  }
+  // A page's area is its extent over its distance squared: nearer is denser.
+  for (const auto& v : visible) {
+    const gui::DrawOrder::Page& page = order.pages()[v.page];
+    if (v.depth > (page.bounds.max - page.bounds.min).norm()) {
+      EXPECT_NEAR(v.area, page.extent / (v.depth * v.depth), 1e-3f * v.area);
+    }
+  }
+  EXPECT_FALSE(order.shareBudget(visible, total)) << "all fits";
+  for (const auto& v : visible) EXPECT_EQ(v.share, order.pages()[v.page].count);
 }
 
 TEST(OrbitCamera, LooksAtItsTargetFromItsEyeAndKeepsThemThroughATurnOfTheUpAxis) {
@@ -165,4 +299,59 @@ TEST(PanoramaPicture, ShrunkIsTheMeanOfTheBlockEachPixelCovers) {
     }
   }
   EXPECT_EQ(picture.shrunk(5, 3).size(), QSize(5, 3));  // any size, not only whole factors
+}
+
+TEST(PanoramaPicture, EveryPixelRedrawnInRowsIsWhatEachPixelDrawnAloneIs) {
+  // A small scan whose elevation grows with the row and azimuth with the column, so the picture
+  // is flipped both ways (uprightLayout); every 7th pixel invalid; two groups and a selection.
+  const std::uint32_t rows = 12, cols = 20;
+  core::Dataset d;
+  core::PanoramicMap m;
+  m.rows = rows, m.cols = cols, m.hasColour = true;
+  m.allocatePixels();
+  for (std::uint32_t row = 0; row < rows; ++row) {
+    for (std::uint32_t col = 0; col < cols; ++col) {
+      const std::uint32_t px = row * cols + col;
+      m.colours[px] = {static_cast<std::uint8_t>(10 * col), static_cast<std::uint8_t>(20 * row), 99};
+      m.intensity[px] = 0.5f;
+      if (px % 7 == 3) {
+        m.pointIndex[px] = core::kInvalidPoint;
+        continue;
+      }
+      m.pointIndex[px] = static_cast<std::int32_t>(d.cloud.positions.size());
+      const double azimuth = 3.0 * col / cols, elevation = 0.1 * (static_cast<double>(row) - 6);
+      d.cloud.positions.push_back({static_cast<float>(5 * std::cos(elevation) * std::cos(azimuth)),
+                                   static_cast<float>(5 * std::cos(elevation) * std::sin(azimuth)),
+                                   static_cast<float>(5 * std::sin(elevation))});
+      d.cloud.scanIndex.push_back(0), d.cloud.row.push_back(row), d.cloud.col.push_back(col);
+    }
+  }
+  d.maps.push_back(std::move(m));
+  const std::size_t n = d.cloud.positions.size();
+  annotation::Annotation a(n, {std::uint64_t{rows} * cols});
+  const std::uint32_t g1 = a.createGroup().value(), g2 = a.createGroup().value();
+  std::vector<std::uint32_t> first, second;
+  for (std::uint32_t p = 0; p < n; ++p) (p % 3 == 0 ? first : p % 3 == 1 ? second : first).push_back(p);
+  first.resize(first.size() / 2);
+  ASSERT_TRUE(a.add(g1, first, std::vector<core::InvalidPixelRef>{{0, 3}}));
+  ASSERT_TRUE(a.add(g2, second));
+  document::TemporarySelection selection;
+  for (std::uint32_t p = 0; p < n; p += 5) selection.points.push_back(p);
+
+  gui::PanoramaPicture rowsAtOnce(d, 0), pixelByPixel(d, 0);
+  ASSERT_TRUE(rowsAtOnce.layout().flipRows && rowsAtOnce.layout().flipCols) << "the test means both flips";
+  rowsAtOnce.redrawAll(a, selection);  // every pixel, row by row
+  // The other picture: drawn without the selection, then every pixel drawn again one by one
+  // (a selection's redraw draws each of its pixels alone).
+  pixelByPixel.redrawAll(a, {});
+  document::TemporarySelection everything = selection;
+  for (std::uint32_t px = 0; px < rows * cols; ++px) {
+    if (px % 7 == 3) everything.pixels.push_back({0, px});
+  }
+  everything.points.clear();
+  for (std::uint32_t p = 0; p < n; ++p) everything.points.push_back(p);
+  pixelByPixel.redrawSelection(everything, selection, a);
+  for (std::uint32_t i = 0; i < rows * cols; ++i) {
+    ASSERT_EQ(rowsAtOnce.pixels()[i], pixelByPixel.pixels()[i]) << "picture pixel " << i;
+  }
 }

@@ -30,6 +30,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "annotation/groups_after.h"
 #include "document/plane_detection_job.h"
 #include "io/annotation/label_list.h"
 #include "gui/panels/groups_panel.h"
@@ -362,15 +363,16 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
         if (doc.recoverable() == 0 && doc.journalProblem().empty()) (void)doc.startJournal();
         progress.report(0.9, "preparing the views");
         const core::Dataset& d = doc.dataset();
-        o.cloud = std::make_unique<PreparedCloud>(prepareCloud(d.cloud, doc.annotation(), firstColourMode(d.cloud)));
+        // The 3D view draws the octree's pages (the screen tools use the same tree).
+        o.cloud = std::make_unique<PreparedCloud>(prepareCloud(d.cloud, doc.indexes().octree(), firstColourMode(d.cloud)));
         for (std::size_t m = 0; m < d.maps.size(); ++m) {
           auto picture = std::make_unique<PanoramaPicture>(d, m);
           picture->setGroupColours(colours);
           picture->redrawAll(doc.annotation(), doc.selection());
           o.pictures.push_back(std::move(picture));
         }
-        // The k-d tree and octree, on their own workers, before the first tool needs them; after
-        // the views' buffers, so that their building's peak of memory does not meet the views'.
+        // The k-d tree, on its own worker, before the first tool needs it; after the views'
+        // buffers, so that its building's peak of memory does not meet the views'.
         doc.indexes().prepare();
         return o;
       },
@@ -521,12 +523,31 @@ void MainWindow::applyPlanes(const std::shared_ptr<document::PlaneDetectionJob>&
   // annotation it reads stays as it is, and only made here.
   const document::Document* started = m_session.document();
   setEditsBlocked(true);
-  m_tasks.start<core::Result<segmentation::PlannedPlaneGroups>>(
-      tr("Applying the planes"), [job, started](core::ProgressSink&) { return job->plan(*started); },
-      [this, job, started](core::Result<segmentation::PlannedPlaneGroups> planned) {
+  struct Applying {
+    core::Result<segmentation::PlannedPlaneGroups> planned;
+    core::Array<std::uint32_t> slotGroups;  // the 3D view's groups after the step, in its order
+  };
+  m_tasks.start<Applying>(
+      tr("Applying the planes"),
+      [job, started, order = m_pointView->drawOrder()](core::ProgressSink&) {
+        Applying a{job->plan(*started), {}};
+        // The 3D view's part too, so that the window's thread only copies it up (gathering it
+        // there took 40 ms at 5.8 M points).
+        if (a.planned && order && order->size() == started->dataset().cloud.pointCount()) {
+          const core::Array<std::uint32_t> after =
+              annotation::pointGroupsAfter(started->annotation().pointGroups(), a.planned.value().change);
+          a.slotGroups = order->permuted(std::span<const std::uint32_t>(after));
+        }
+        return a;
+      },
+      [this, job, started](Applying applying) {
         setEditsBlocked(false);
         document::Document* now = m_session.document();
         if (now != started) return;
+        core::Result<segmentation::PlannedPlaneGroups>& planned = applying.planned;
+        if (planned && !applying.slotGroups.empty() && now->annotation().changeCount() == planned.value().plannedAt) {
+          m_pointView->expectGroups(std::move(applying.slotGroups), planned.value().plannedAt + 1);
+        }
         core::Result<segmentation::PlaneGroups> planes =
             planned ? job->commit(*now, std::move(planned).value()) : core::Result<segmentation::PlaneGroups>(planned.error());
         if (!planes) {

@@ -1,24 +1,203 @@
 #include "gui/viewer3d/draw_order.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <utility>
 
 namespace pcan::gui {
 
-LevelOfDetailOrder::LevelOfDetailOrder(std::uint32_t pointCount) : m_count(pointCount) {
-  const std::uint32_t fullBlocks = pointCount / kBlock, rest = pointCount % kBlock;
-  m_firstSlot[0] = 0;
-  for (std::uint32_t k = 0; k < kBlock; ++k) {
-    // Every full block has offset reversed(k); the last, partial block only if it reaches it.
-    const std::uint32_t blocksWithIt = fullBlocks + (reversed(k) < rest ? 1 : 0);
-    m_firstSlot[k + 1] = m_firstSlot[k] + blocksWithIt;
-  }
-  for (std::uint32_t o = 0; o < kBlock; ++o) m_slotOfOffset[o] = m_firstSlot[reversed(o)];
+namespace {
+
+// A step whose multiples spread evenly over a run of n (the golden ratio's fraction of n, made
+// coprime to n so that r * step mod n is a permutation), and its inverse mod n.
+std::uint32_t evenStep(std::uint32_t n) {
+  auto step = static_cast<std::uint32_t>(std::llround(n * 0.6180339887498949));
+  step = std::max(step, 1u);
+  while (std::gcd(step, n) != 1) ++step;
+  return step;
 }
 
-std::uint32_t LevelOfDetailOrder::pointAt(std::uint32_t slot) const {
-  const auto k = static_cast<std::uint32_t>(std::upper_bound(m_firstSlot.begin(), m_firstSlot.end(), slot) -
-                                            m_firstSlot.begin() - 1);
-  return (slot - m_firstSlot[k]) * kBlock + reversed(k);
+std::uint32_t inverseMod(std::uint32_t a, std::uint32_t n) {
+  // Extended Euclid: t with a * t = 1 mod n (n = 1: every number is 0).
+  std::int64_t t = 0, newT = 1, r = n, newR = a;
+  while (newR != 0) {
+    const std::int64_t q = r / newR;
+    t = std::exchange(newT, t - q * newT);
+    r = std::exchange(newR, r - q * newR);
+  }
+  return static_cast<std::uint32_t>((t % n + n) % n);
+}
+
+
+}  // namespace
+
+DrawOrder::DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_t pagePoints)
+    : m_octree(std::move(octree)) {
+  const std::span<const spatial::Octree::Node> nodes = m_octree->nodes();
+  pagePoints = std::max(pagePoints, 1u);
+  // The runs, in the order's sequence: nodes of at most a page, or a page's worth of a leaf that
+  // holds more (coincident points); then neighbours merged while they fit in a page.
+  std::vector<Page> runs;
+  const auto collect = [&](auto&& self, const spatial::Octree::Node& node) -> void {
+    if (node.pointCount() == 0) return;
+    if (node.pointCount() <= pagePoints || node.isLeaf()) {
+      for (std::uint32_t b = node.begin; b < node.end; b += pagePoints) {
+        const float diagonal = (node.bounds.max - node.bounds.min).norm();
+        runs.push_back({node.bounds, diagonal * diagonal, b, std::min(node.end - b, pagePoints), 0, 0});
+      }
+      return;
+    }
+    for (std::uint32_t c = 0; c < node.childCount; ++c) self(self, nodes[node.firstChild + c]);
+  };
+  collect(collect, m_octree->root());
+  for (const Page& run : runs) {
+    if (!m_pages.empty() && m_pages.back().count + run.count <= pagePoints) {
+      Page& last = m_pages.back();
+      last.bounds.min = last.bounds.min.cwiseMin(run.bounds.min);
+      last.bounds.max = last.bounds.max.cwiseMax(run.bounds.max);
+      last.count += run.count;
+      last.extent += run.extent;
+    } else {
+      m_pages.push_back(run);
+    }
+  }
+  for (Page& page : m_pages) {
+    page.step = evenStep(page.count);
+    page.stepInverse = inverseMod(page.step, page.count);
+  }
+  const std::span<const std::uint32_t> order = m_octree->order();
+  m_slotOf.resize(order.size());  // every point is in one page
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_pages.size()), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k < range.end(); ++k) {
+      const Page& page = m_pages[k];
+      for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
+        m_slotOf[order[page.begin + j]] = page.begin + rank;
+        rank += page.stepInverse;  // rank = j * stepInverse mod count
+        if (rank >= page.count) rank -= page.count;
+      }
+    }
+  });
+}
+
+std::size_t DrawOrder::pageOf(std::uint32_t slot) const {
+  const auto after = std::upper_bound(m_pages.begin(), m_pages.end(), slot,
+                                      [](std::uint32_t s, const Page& page) { return s < page.begin; });
+  return static_cast<std::size_t>(after - m_pages.begin()) - 1;
+}
+
+std::uint32_t DrawOrder::pointAt(std::uint32_t slot) const {
+  const Page& page = m_pages[pageOf(slot)];
+  return m_octree->order()[runEntry(page, slot - page.begin)];
+}
+
+template <typename T>
+void DrawOrder::gather(std::span<const T> values, std::uint32_t first, std::uint32_t count, T* out) const {
+  if (count == 0) return;
+  const std::span<const std::uint32_t> order = m_octree->order();
+  const std::size_t firstPage = pageOf(first), lastPage = pageOf(first + count - 1);
+  const auto copyPages = [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      const Page& page = m_pages[k];
+      const std::uint32_t begin = std::max(first, page.begin), end = std::min(first + count, page.begin + page.count);
+      if (begin == page.begin && end == page.begin + page.count) {
+        // A whole page: its run read in order (the points' own order in space, so the values'
+        // reads are near each other), each value written to its rank (within the page's slots,
+        // which stay in the cache).
+        T* pageOut = out + (page.begin - first);
+        for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
+          pageOut[rank] = values[order[page.begin + j]];
+          rank += page.stepInverse;
+          if (rank >= page.count) rank -= page.count;
+        }
+        continue;
+      }
+      std::uint32_t entry = runEntry(page, begin - page.begin) - page.begin;
+      for (std::uint32_t slot = begin; slot < end; ++slot) {
+        out[slot - first] = values[order[page.begin + entry]];
+        entry += page.step;
+        if (entry >= page.count) entry -= page.count;
+      }
+    }
+  };
+  if (count < (1u << 16)) {
+    copyPages(firstPage, lastPage + 1);
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(firstPage, lastPage + 1),
+                      [&](const auto& range) { copyPages(range.begin(), range.end()); });
+  }
+}
+
+template void DrawOrder::gather(std::span<const core::Vec3f>, std::uint32_t, std::uint32_t, core::Vec3f*) const;
+template void DrawOrder::gather(std::span<const core::Rgb8>, std::uint32_t, std::uint32_t, core::Rgb8*) const;
+template void DrawOrder::gather(std::span<const std::uint32_t>, std::uint32_t, std::uint32_t, std::uint32_t*) const;
+template void DrawOrder::gather(std::span<const std::uint8_t>, std::uint32_t, std::uint32_t, std::uint8_t*) const;
+
+std::vector<DrawOrder::Visible> DrawOrder::visiblePages(const Eigen::Matrix4f& localToClip, float maxZ) const {
+  const spatial::Frustum frustum = spatial::Frustum::fromViewProjection(localToClip);
+  const Eigen::Vector4f depthRow = localToClip.row(3);
+  const bool perspective = depthRow.head<3>().squaredNorm() > 0;
+  std::vector<Visible> visible;
+  for (std::uint32_t k = 0; k < m_pages.size(); ++k) {
+    const spatial::Aabb& box = m_pages[k].bounds;
+    if (box.min.z() > maxZ) continue;
+    bool outside = false;
+    for (const Eigen::Vector4f& plane : frustum.planes) {
+      // The box's corner furthest along the plane's normal: if even it is outside, all is.
+      const Eigen::Vector3f far = (plane.head<3>().array() >= 0).select(box.max, box.min);
+      if (plane.head<3>().dot(far) + plane[3] < 0) {
+        outside = true;
+        break;
+      }
+    }
+    if (outside) continue;
+    const Eigen::Vector3f centre = 0.5f * (box.min + box.max);
+    const float extent = std::max(m_pages[k].extent, 1e-12f);
+    float depth = 1, area = extent;
+    if (perspective) {
+      // A page the eye is in or near counts as one at a quarter of its size away.
+      depth = depthRow.head<3>().dot(centre) + depthRow[3];
+      const float distance = std::max({depth, 0.25f * (box.max - box.min).norm(), 1e-4f});
+      area = std::max(extent / (distance * distance), 1e-12f);
+    }
+    visible.push_back({k, depth, area});
+  }
+  std::sort(visible.begin(), visible.end(), [](const Visible& a, const Visible& b) { return a.depth < b.depth; });
+  return visible;
+}
+
+bool DrawOrder::shareBudget(std::span<Visible> visible, std::size_t budget) const {
+  std::size_t total = 0;
+  double densest = 0;  // points per unit of area of the densest page
+  for (const Visible& v : visible) {
+    total += m_pages[v.page].count;
+    densest = std::max(densest, m_pages[v.page].count / static_cast<double>(v.area));
+  }
+  const auto shareAt = [&](double density, bool apply) {
+    std::size_t sum = 0;
+    for (Visible& v : visible) {
+      const auto share = static_cast<std::uint32_t>(
+          std::min<double>(m_pages[v.page].count, std::floor(density * static_cast<double>(v.area))));
+      if (apply) v.share = share;
+      sum += share;
+    }
+    return sum;
+  };
+  if (total <= budget) {
+    for (Visible& v : visible) v.share = m_pages[v.page].count;
+    return false;
+  }
+  // The density of points on screen that spends the budget: the shares grow with it.
+  double low = 0, high = densest;
+  for (int i = 0; i < 50; ++i) {
+    const double middle = 0.5 * (low + high);
+    (shareAt(middle, false) <= budget ? low : high) = middle;
+  }
+  shareAt(low, true);
+  return true;
 }
 
 }  // namespace pcan::gui

@@ -1,7 +1,3 @@
-// TBB first: its headers name a member emit(), which Qt's emit macro would break.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "gui/viewer3d/point_view.h"
 
 #include <Eigen/LU>
@@ -78,7 +74,7 @@ void main() { fragColour = texture(picture, uv); }
 )";
 
 constexpr int kGroupColumns = 1024;
-constexpr std::uint32_t kChunkPoints = 1u << 20;  // uploaded a frame: 21 MB of new driver memory
+constexpr std::uint32_t kChunkPoints = 1u << 18;  // uploaded a frame: 5 MB of new driver memory, 15 to 30 ms
 constexpr QColor kBackground(38, 40, 46);
 
 }  // namespace
@@ -93,6 +89,11 @@ PointView::PointView(Session& session, QWidget* parent)
   m_reframe.setInterval(100);
   connect(&m_reframe, &QTimer::timeout, this, [this] {
     if (!m_cameraTouched) resetView();
+  });
+  // The swap's share of a frame (software OpenGL copies the picture to the display): the
+  // budget leaves it its time.
+  connect(this, &QOpenGLWindow::frameSwapped, this, [this] {
+    if (m_paintEnded.isValid()) m_swapMs = 0.8 * m_swapMs + 0.2 * static_cast<double>(m_paintEnded.nsecsElapsed()) / 1e6;
   });
   m_still.setSingleShot(true);
   connect(&m_still, &QTimer::timeout, this, [this] {
@@ -132,11 +133,10 @@ void PointView::adopt(PreparedCloud prepared) {
   m_mode = prepared.mode;
   m_ramp = prepared.ramp;
   m_order = prepared.order;
-  // The mirrors follow every edit from now on, uploaded or not.
-  m_slotGroups = std::move(prepared.groups);
-  m_slotSelected = std::move(prepared.selected);
+  // The flags follow every selection from now on, uploaded or not.
+  m_pointSelected = std::move(prepared.selected);
   if (doc) {
-    for (std::uint32_t p : doc->selection().points) m_slotSelected[m_order.slotOf(p)] = 1;
+    for (std::uint32_t p : doc->selection().points) m_pointSelected[p] = 1;
   }
   m_prepared = std::move(prepared);
   m_needUpload = true;
@@ -147,13 +147,14 @@ void PointView::setColourMode(ColourMode mode) {
   const document::Document* doc = m_session.document();
   m_mode = mode;
   if (!doc) return;
-  core::Array<core::Rgb8> colours = m_order.permuted<core::Rgb8>(pointColours(doc->dataset().cloud, mode, &m_ramp));
+  if (!m_order) return;  // not prepared yet: it will be in this mode
+  const std::vector<core::Rgb8> colours = pointColours(doc->dataset().cloud, mode, &m_ramp);
   if (m_glReady && m_uploaded > 0) {
     makeCurrent();
-    uploadSlots(Attribute::Colours, colours.data(), 0, m_uploaded - 1);
+    uploadSlots(Attribute::Colours, 0, m_uploaded - 1, colours);
     doneCurrent();
   }
-  if (m_prepared) m_prepared->colours = std::move(colours);  // for the slots not uploaded yet
+  if (m_prepared) m_prepared->colours = m_order->permuted(std::span<const core::Rgb8>(colours));  // for the slots not uploaded yet
   restart();
 }
 
@@ -205,23 +206,27 @@ void PointView::resetView() {
   const auto [lo, hi] = doc->dataset().cloud.localBounds();
   const Eigen::Vector3d origin = doc->dataset().cloud.origin;
   const Eigen::Vector3d centre = origin + 0.5 * (lo + hi).cast<double>();
+  const selection::Camera before = camera();
   m_camera.setScene(centre, std::max(0.5 * (hi - lo).cast<double>().norm(), 1e-3));
   m_camera.lookAt(eye, eye + forward * forward.dot(centre - eye));
-  cameraMoved();
   m_cameraTouched = false;
+  // Framed again as it was (a resize that kept the shape): the picture stands.
+  const selection::Camera after = camera();
+  if (after.view.isApprox(before.view, 1e-12) && after.projection.isApprox(before.projection, 1e-12)) return;
+  cameraMoved();
 }
 
 void PointView::drawEverythingNextFrame() {
   m_everything = true;
-  m_drawn = 0;
-  update();
+  restart();
 }
 
 void PointView::documentReplaced() {
   m_pointCount = m_uploaded = 0;
   m_prepared.reset();
-  m_slotGroups.clear();
-  m_slotSelected.clear();
+  m_order.reset();
+  m_expectedGroups.reset();
+  m_pointSelected.clear();
   m_needUpload = true;
   if (const document::Document* doc = m_session.document()) m_mode = firstColourMode(doc->dataset().cloud);
   resetView();
@@ -229,77 +234,72 @@ void PointView::documentReplaced() {
 }
 
 void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
-  if (m_slotGroups.empty()) return;  // not prepared yet: it will be from the annotation as it is then
-  // The mirror follows every membership change; slots not on the GPU yet go up with their chunk.
-  std::vector<std::uint32_t> touched;
-  bool everySlot = false;
+  if (!m_order) return;  // not prepared yet: it will be from the annotation as it is then
+  // Slots not on the GPU yet take the groups as they are when their chunk goes up.
+  if (!m_glReady) return restart();
+  makeCurrent();
+  if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
   if (notice.membership) {
-    const auto groups = m_session.document()->annotation().pointGroups();
     const std::span<const std::uint32_t> points = notice.points();
     if (points.size() < (std::size_t{1} << 16)) {
+      std::vector<std::uint32_t> touched;
       touched.reserve(points.size());
-      for (std::uint32_t p : points) {
-        const std::uint32_t slot = m_order.slotOf(p);
-        m_slotGroups[slot] = groups[p];
-        touched.push_back(slot);
+      for (std::uint32_t p : points) touched.push_back(m_order->slotOf(p));
+      uploadSlotRuns(Attribute::Groups, touched);
+    } else {
+      // A segmentation's millions of points: every uploaded slot sent again (finding and sorting
+      // millions of slots costs more), as prepared for this change or gathered now, page by page
+      // on every core.
+      const bool prepared = m_expectedGroups && m_expectedGroups->slotGroups.size() == m_pointCount &&
+                            m_expectedGroups->atChangeCount == m_session.document()->annotation().changeCount();
+      if (m_uploaded > 0) {
+        uploadSlots(Attribute::Groups, 0, m_uploaded - 1, {}, prepared ? m_expectedGroups->slotGroups.data() : nullptr);
       }
-    } else {
-      // A segmentation's millions of points, on every core (each point has its own slot), and
-      // every uploaded slot sent again.
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1 << 14), [&](const auto& range) {
-        for (std::size_t i = range.begin(); i < range.end(); ++i) m_slotGroups[m_order.slotOf(points[i])] = groups[points[i]];
-      });
-      everySlot = true;
     }
   }
-  if (m_glReady) {
-    makeCurrent();
-    if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
-    if (everySlot) {
-      uploadSlots(Attribute::Groups, m_slotGroups.data(), 0, static_cast<std::uint32_t>(m_slotGroups.size() - 1));
-    } else {
-      uploadSlotRuns(Attribute::Groups, m_slotGroups.data(), touched);
-    }
-    doneCurrent();
-  }
+  m_expectedGroups.reset();  // for one change only
+  doneCurrent();
   restart();
+}
+
+void PointView::expectGroups(core::Array<std::uint32_t> slotGroups, std::uint64_t atChangeCount) {
+  m_expectedGroups = ExpectedGroups{std::move(slotGroups), atChangeCount};
 }
 
 void PointView::selectionChanged() {
   const document::Document* doc = m_session.document();
-  if (!doc || m_slotSelected.empty()) return;
+  if (!doc || !m_order) return;
   std::vector<std::uint32_t> touched;
   auto mark = [&](const std::vector<std::uint32_t>& points, std::uint8_t flag) {
     for (std::uint32_t p : points) {
-      const std::uint32_t slot = m_order.slotOf(p);
-      m_slotSelected[slot] = flag;
-      touched.push_back(slot);
+      m_pointSelected[p] = flag;
+      touched.push_back(m_order->slotOf(p));
     }
   };
   mark(m_session.previousSelection().points, 0);
   mark(doc->selection().points, 1);
   if (m_glReady && !touched.empty()) {
     makeCurrent();
-    uploadSlotRuns(Attribute::Selected, m_slotSelected.data(), touched);
+    uploadSlotRuns(Attribute::Selected, touched);
     doneCurrent();
   }
   restart();
 }
 
-void PointView::uploadSlotRuns(Attribute attribute, const void* values, std::vector<std::uint32_t>& touched) {
-  // The draw order spreads neighbouring points over the whole buffer, so the slots of a small
-  // change lie far apart: sending everything between the first and the last meant up to the
-  // whole buffer (200 MB at 50 M points) for a click. Runs, with short gaps bridged.
+void PointView::uploadSlotRuns(Attribute attribute, std::vector<std::uint32_t>& touched) {
+  // A page's order spreads neighbouring points over the whole page, so the slots of a small
+  // change lie apart: runs, with short gaps bridged.
   constexpr std::uint32_t kBridged = 256;
-  if (touched.size() > m_slotGroups.size() / 8) {
-    uploadSlots(attribute, values, 0, static_cast<std::uint32_t>(m_slotGroups.size() - 1));
+  if (touched.empty() || m_uploaded == 0) return;
+  if (touched.size() > m_pointCount / 8) {
+    uploadSlots(attribute, 0, m_uploaded - 1);
     return;
   }
   std::sort(touched.begin(), touched.end());
   for (std::size_t i = 0; i < touched.size();) {
     std::size_t j = i;
     while (j + 1 < touched.size() && touched[j + 1] - touched[j] <= kBridged) ++j;
-    uploadSlots(attribute, values, touched[i], touched[j]);
+    uploadSlots(attribute, touched[i], touched[j]);
     i = j + 1;
   }
 }
@@ -331,8 +331,9 @@ void PointView::beginUpload() {
   m_pointCount = doc ? static_cast<std::uint32_t>(doc->dataset().cloud.pointCount()) : 0;
   m_uploaded = 0;
   if (!doc) return;
-  if (!m_prepared || m_prepared->order.size() != m_pointCount) {
-    adopt(prepareCloud(doc->dataset().cloud, doc->annotation(), m_mode));  // nobody prepared it
+  if (!m_prepared || m_prepared->order->size() != m_pointCount) {
+    // Nobody prepared it (tests that build the view alone).
+    adopt(prepareCloud(doc->dataset().cloud, m_session.document()->indexes().octree(), m_mode));
     m_needUpload = false;
   }
   releaseChunks();
@@ -365,10 +366,11 @@ void PointView::uploadChunk() {
   fill(c->colours, m_prepared->colours.data() + first, std::size_t{count} * sizeof(core::Rgb8));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
-  fill(c->groups, m_slotGroups.data() + first, std::size_t{count} * sizeof(std::uint32_t));
+  // Groups and selection as they are now: edits made while the cloud goes up are in them.
+  fill(c->groups, gatheredSlots(Attribute::Groups, first, count), std::size_t{count} * sizeof(std::uint32_t));
   glEnableVertexAttribArray(2);
   glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, 0, nullptr);
-  fill(c->selected, m_slotSelected.data() + first, count);
+  fill(c->selected, gatheredSlots(Attribute::Selected, first, count), count);
   glEnableVertexAttribArray(3);
   glVertexAttribIPointer(3, 1, GL_UNSIGNED_BYTE, 0, nullptr);
   c->vao.release();
@@ -380,11 +382,30 @@ void PointView::uploadChunk() {
   if (m_uploaded == m_pointCount) m_prepared.reset();
 }
 
-void PointView::uploadSlots(Attribute attribute, const void* values, std::uint32_t first, std::uint32_t last) {
-  const std::size_t bytes = attribute == Attribute::Colours ? sizeof(core::Rgb8)
-                            : attribute == Attribute::Groups ? sizeof(std::uint32_t)
-                                                             : 1;
-  // Only the chunks on the GPU: the rest go up from the mirrors with their chunk.
+void PointView::gatherSlots(Attribute attribute, std::uint32_t first, std::uint32_t count,
+                            std::span<const core::Rgb8> colours, void* out) const {
+  switch (attribute) {
+    case Attribute::Colours: m_order->gather(colours, first, count, static_cast<core::Rgb8*>(out)); break;
+    case Attribute::Groups:
+      m_order->gather(m_session.document()->annotation().pointGroups(), first, count, static_cast<std::uint32_t*>(out));
+      break;
+    case Attribute::Selected:
+      m_order->gather(std::span<const std::uint8_t>(m_pointSelected.data(), m_pointSelected.size()), first, count,
+                      static_cast<std::uint8_t*>(out));
+      break;
+  }
+}
+
+const void* PointView::gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count) {
+  m_scratch.resize(std::size_t{count} * bytesOf(attribute));
+  gatherSlots(attribute, first, count, {}, m_scratch.data());
+  return m_scratch.data();
+}
+
+void PointView::uploadSlots(Attribute attribute, std::uint32_t first, std::uint32_t last,
+                            std::span<const core::Rgb8> colours, const void* slotValues) {
+  const std::size_t bytes = bytesOf(attribute);
+  // Only the chunks on the GPU: the rest take their values when they go up.
   if (m_uploaded == 0) return;
   last = std::min(last, m_uploaded - 1);
   if (first > last) return;
@@ -393,19 +414,48 @@ void PointView::uploadSlots(Attribute attribute, const void* values, std::uint32
     Chunk& c = *m_chunks[k];
     QOpenGLBuffer& b = attribute == Attribute::Colours ? c.colours : attribute == Attribute::Groups ? c.groups : c.selected;
     b.bind();
-    b.write(static_cast<int>((begin - k * kChunkPoints) * bytes), static_cast<const char*>(values) + begin * bytes,
-            static_cast<int>((std::size_t{end} - begin + 1) * bytes));
+    // Gathered straight into the buffer's memory where the driver maps it (llvmpipe's is the
+    // process's own), not through a scratch copy.
+    const auto offset = static_cast<int>((begin - k * kChunkPoints) * bytes);
+    const auto size = static_cast<int>((std::size_t{end} - begin + 1) * bytes);
+    if (slotValues) {
+      b.write(offset, static_cast<const char*>(slotValues) + std::size_t{begin} * bytes, size);
+    } else if (void* mapped = b.mapRange(offset, size, QOpenGLBuffer::RangeWrite | QOpenGLBuffer::RangeInvalidate)) {
+      gatherSlots(attribute, begin, end - begin + 1, colours, mapped);
+      b.unmap();
+    } else {
+      m_scratch.resize(static_cast<std::size_t>(size));
+      gatherSlots(attribute, begin, end - begin + 1, colours, m_scratch.data());
+      b.write(offset, m_scratch.data(), size);
+    }
   }
 }
 
-void PointView::drawSlots(std::size_t first, std::size_t count) {
-  const std::size_t end = first + count;
-  for (std::size_t k = first / kChunkPoints; k < m_chunks.size() && k * kChunkPoints < end; ++k) {
-    const std::size_t begin = std::max(first, k * kChunkPoints), stop = std::min(end, (k + 1) * kChunkPoints);
-    m_chunks[k]->vao.bind();
-    glDrawArrays(GL_POINTS, static_cast<GLint>(begin - k * kChunkPoints), static_cast<GLsizei>(stop - begin));
-    m_chunks[k]->vao.release();
+void PointView::drawRanges(std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) {
+  std::sort(ranges.begin(), ranges.end());
+  std::vector<GLint> firsts;
+  std::vector<GLsizei> counts;
+  std::size_t chunk = 0;
+  const auto flush = [&] {
+    if (firsts.empty()) return;
+    m_chunks[chunk]->vao.bind();
+    glMultiDrawArrays(GL_POINTS, firsts.data(), counts.data(), static_cast<GLsizei>(firsts.size()));
+    m_chunks[chunk]->vao.release();
+    firsts.clear(), counts.clear();
+  };
+  for (auto [first, count] : ranges) {
+    // A range may cross into the next chunk: one draw in each.
+    for (std::uint32_t end = first + count; first < end;) {
+      const std::size_t k = first / kChunkPoints;
+      if (k >= m_chunks.size()) break;
+      if (k != chunk) flush(), chunk = k;
+      const std::uint32_t stop = std::min<std::uint32_t>(end, static_cast<std::uint32_t>((k + 1) * kChunkPoints));
+      firsts.push_back(static_cast<GLint>(first - k * kChunkPoints));
+      counts.push_back(static_cast<GLsizei>(stop - first));
+      first = stop;
+    }
   }
+  flush();
 }
 
 void PointView::uploadGroupTexture() {
@@ -441,7 +491,8 @@ void PointView::resizeGL(int, int) {
 }
 
 void PointView::restart() {
-  m_drawn = 0;
+  m_fresh = true;
+  m_allDrawn = false;
   update();
 }
 
@@ -450,6 +501,47 @@ void PointView::cameraMoved() {
   m_still.start(m_settings.stillAfterMs);
   emit cameraChanged();
   restart();
+}
+
+std::pair<std::size_t, bool> PointView::drawPages(const Eigen::Matrix4f& localToClip, float maxZ, bool fresh) {
+  const std::span<const DrawOrder::Page> pages = m_order->pages();
+  if (fresh || m_pageDrawn.size() != pages.size()) m_pageDrawn.assign(pages.size(), 0);
+  const auto onGpu = [this](const DrawOrder::Page& page) {
+    return m_uploaded > page.begin ? std::min(page.count, m_uploaded - page.begin) : 0u;
+  };
+  std::vector<DrawOrder::Visible> visible = m_order->visiblePages(localToClip, maxZ);
+  bool limited = false;
+  if (m_everything) {
+    for (DrawOrder::Visible& v : visible) v.share = pages[v.page].count;
+  } else if (fresh) {
+    limited = m_order->shareBudget(visible, m_budget);
+  } else {
+    // A still camera: the next budget's worth, the nearest pages completed first.
+    std::size_t left = m_budget;
+    for (DrawOrder::Visible& v : visible) {
+      const std::uint32_t drawn = m_pageDrawn[v.page];
+      // (only what is on the GPU: the budget is not spent on pages still to come)
+      const auto more = static_cast<std::uint32_t>(std::min<std::size_t>(onGpu(pages[v.page]) - drawn, left));
+      v.share = drawn + more;
+      left -= more;
+    }
+    limited = left == 0;
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+  std::size_t count = 0;
+  bool everyPoint = true;
+  for (const DrawOrder::Visible& v : visible) {
+    const DrawOrder::Page& page = pages[v.page];
+    // While the cloud goes up, a page is drawn as far as it is on the GPU.
+    const std::uint32_t from = m_pageDrawn[v.page], to = std::max(from, std::min(v.share, onGpu(page)));
+    if (to > from) ranges.emplace_back(page.begin + from, to - from);
+    count += to - from;
+    m_pageDrawn[v.page] = to;
+    everyPoint = everyPoint && to == page.count;
+  }
+  drawRanges(ranges);
+  m_allDrawn = everyPoint;
+  return {count, limited};
 }
 
 void PointView::paintGL() {
@@ -461,22 +553,26 @@ void PointView::paintGL() {
     uploadChunk();
     if (!m_everything) break;
   }
-  const bool fresh = m_drawn == 0;
+  // A moving camera's frame draws its shares afresh; a still one adds the next budget.
+  const bool fresh = m_fresh || m_moving;
   if (fresh) {
     glClearColor(kBackground.redF(), kBackground.greenF(), kBackground.blueF(), 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
+  m_fresh = false;
   std::size_t count = 0;
-  if (m_glReady && m_pointCount > 0 && m_drawn < m_uploaded) {
+  bool limited = false;
+  double drawMs = 0;
+  if (m_pointCount == 0) m_allDrawn = true;  // nothing to draw (no document yet): no more frames
+  if (m_glReady && m_pointCount > 0 && m_uploaded > 0) {
     const document::Document* doc = m_session.document();
     const core::PointCloud& cloud = doc->dataset().cloud;
-    // A moving camera's frame draws one budget from the start; a still one adds the next budget.
-    const std::size_t first = m_moving ? 0 : m_drawn;
-    count = m_everything ? m_uploaded - first : std::min<std::size_t>(m_budget, m_uploaded - first);
     const selection::Camera c = camera();
     Eigen::Matrix4d toOrigin = Eigen::Matrix4d::Identity();
     toOrigin.block<3, 1>(0, 3) = cloud.origin;
     const Eigen::Matrix4f localToClip = (c.projection * c.view * toOrigin).cast<float>();
+    const bool cut = m_cutCeiling && m_ceilingZ;
+    const float maxZ = cut ? static_cast<float>(*m_ceilingZ - cloud.origin.z()) : 1e30f;
     glEnable(GL_DEPTH_TEST);
     glEnable(GL_PROGRAM_POINT_SIZE);
     m_program.bind();
@@ -484,28 +580,32 @@ void PointView::paintGL() {
     m_program.setUniformValue("groupColumns", kGroupColumns);
     m_program.setUniformValue("groupCount", static_cast<int>(doc->annotation().nextGroupId()));
     m_program.setUniformValue("pointSize", m_settings.pointSizePx * static_cast<float>(devicePixelRatio()));
-    const bool cut = m_cutCeiling && m_ceilingZ;
-    m_program.setUniformValue("maxZ", cut ? static_cast<float>(*m_ceilingZ - cloud.origin.z()) : 1e30f);
+    m_program.setUniformValue("maxZ", maxZ);
     m_program.setUniformValue("showCloud", m_showCloud);
     m_program.setUniformValue("groupColours", 0);
     glActiveTexture(GL_TEXTURE0);
     if (m_groupTexture) m_groupTexture->bind();
-    drawSlots(first, count);
+    const qint64 drawStart = clock.nsecsElapsed();
+    std::tie(count, limited) = drawPages(localToClip, maxZ, fresh);
     m_program.release();
     glDisable(GL_DEPTH_TEST);
-    m_drawn = first + count;
     glFinish();  // the frame's real cost (software OpenGL draws here), for the budget
+    drawMs = static_cast<double>(clock.nsecsElapsed() - drawStart) / 1e6;
   }
   drawOverlay();
   m_lastFrameMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
-  if (count > 0 && count == m_budget && !m_everything) {
-    // Follow the frame target: a frame that took twice as long draws half as many next time. Only
-    // a frame that drew a whole budget says so: the last few points of a still camera's
-    // refinement draw fast, and doubling on them made the next fresh frame take 100 ms and more.
-    const double scale = std::clamp(m_settings.frameTargetMs / std::max(m_lastFrameMs, 1.0), 0.5, 2.0);
-    m_budget = std::clamp<std::size_t>(static_cast<std::size_t>(static_cast<double>(m_budget) * scale), 20000,
-                                       50000000);
+  if (limited && !m_everything && count >= m_budget / 4) {
+    // Follow the frame target from the points a millisecond of drawing drew, leaving the frame's
+    // other work (a chunk's upload) its time. It grows slowly and shrinks fast: doubling after a
+    // quick frame made the next one take 60 to 90 ms, and the machine's pace varies frame to frame.
+    const double otherMs = m_lastFrameMs - drawMs + m_swapMs;
+    const double drawTarget = std::max(m_settings.frameTargetMs - otherMs, m_settings.frameTargetMs / 4);
+    const double proposed = static_cast<double>(count) / std::max(drawMs, 0.5) * drawTarget;
+    const double budget = static_cast<double>(m_budget);
+    m_budget = std::clamp<std::size_t>(static_cast<std::size_t>(std::clamp(proposed, 0.5 * budget, 1.25 * budget)),
+                                       20000, 50000000);
   }
+  m_paintEnded.start();
   // Drawing everything waits for the upload: the frames that upload keep the request.
   if (m_uploaded >= m_pointCount) m_everything = false;
   emit frameDrawn(m_lastFrameMs, count, complete());

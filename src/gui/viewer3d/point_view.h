@@ -7,10 +7,12 @@
 // the window never waits for the whole upload; membership and selection changes upload only the
 // range of slots the document's notice touches.
 //
-// Level of detail: a prefix of the order is an even subset of the cloud. While the camera moves,
-// a frame draws as many as its point budget allows (the budget adapts to the measured frame time,
-// toward frameTargetMs); once it has stopped, each frame adds the next budget's worth over the
-// last frame (the window keeps its framebuffer), until every point is drawn.
+// Level of detail (draw_order.h): the buffers hold the octree's pages, each in an order whose
+// prefixes are even subsets of it. While the camera moves, a frame draws a prefix of each page it
+// sees, nearer pages denser, within its point budget (which follows the measured frame time
+// toward frameTargetMs); pages out of view are not drawn. Once the camera has stopped, each frame
+// adds the next budget's worth over the last frame (the window keeps its framebuffer), the
+// nearest pages completed first, until every point in view is drawn.
 //
 // A QOpenGLWindow, shown in the main window through a window container (widget()), not a
 // QOpenGLWidget: a QOpenGLWidget makes Qt compose the whole main window through OpenGL at every
@@ -28,6 +30,8 @@
 #include <QTimer>
 #include <memory>
 #include <optional>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "annotation/annotation.h"
@@ -62,6 +66,12 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // The document's buffers, prepared off the window's thread (after the session's
   // documentReplaced); without it the view prepares them itself at its first frame.
   void adopt(PreparedCloud prepared);
+  // The order the view's buffers are in (null until a document's are prepared): a worker can put
+  // values in it for expectGroups.
+  [[nodiscard]] std::shared_ptr<const DrawOrder> drawOrder() const { return m_order; }
+  // Each slot's group once the annotation's changeCount() is `atChangeCount` (prepared on a
+  // worker for a planned step): that change's notice then copies them up instead of gathering.
+  void expectGroups(core::Array<std::uint32_t> slotGroups, std::uint64_t atChangeCount);
   void setColourMode(ColourMode mode);
   [[nodiscard]] ColourMode colourMode() const { return m_mode; }
   void setShowCloud(bool show);      // false: only the points of visible groups
@@ -80,7 +90,8 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
 
   // The next frame draws every point (screenshots and tests, which then grab it).
   void drawEverythingNextFrame();
-  [[nodiscard]] bool complete() const { return m_uploaded >= m_pointCount && m_drawn >= m_pointCount; }
+  // Every point in view is drawn.
+  [[nodiscard]] bool complete() const { return m_uploaded >= m_pointCount && m_allDrawn; }
   [[nodiscard]] double lastFrameMs() const { return m_lastFrameMs; }
   [[nodiscard]] std::size_t budget() const { return m_budget; }
 
@@ -114,11 +125,25 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
         groups{QOpenGLBuffer::VertexBuffer}, selected{QOpenGLBuffer::VertexBuffer};
   };
   enum class Attribute { Colours, Groups, Selected };
-  // Slots [first, last] of an attribute, from its slot-ordered values, into the chunks uploaded.
-  void uploadSlots(Attribute attribute, const void* values, std::uint32_t first, std::uint32_t last);
+  // Slots [first, last] of an attribute into the chunks uploaded: the colours given (one per
+  // point), the annotation's groups, the selection flags.
+  // With `slotValues` (the attribute's values in slot order), those instead.
+  void uploadSlots(Attribute attribute, std::uint32_t first, std::uint32_t last,
+                   std::span<const core::Rgb8> colours = {}, const void* slotValues = nullptr);
   // The given slots (sorted here) of an attribute: in runs, or all at once when there are many.
-  void uploadSlotRuns(Attribute attribute, const void* values, std::vector<std::uint32_t>& touched);
-  void drawSlots(std::size_t first, std::size_t count);
+  void uploadSlotRuns(Attribute attribute, std::vector<std::uint32_t>& touched);
+  // The attribute's values of `count` slots from `first`, into `out`; gatheredSlots: into m_scratch.
+  void gatherSlots(Attribute attribute, std::uint32_t first, std::uint32_t count, std::span<const core::Rgb8> colours,
+                   void* out) const;
+  const void* gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count);
+  [[nodiscard]] static std::size_t bytesOf(Attribute attribute) {
+    return attribute == Attribute::Colours ? sizeof(core::Rgb8) : attribute == Attribute::Groups ? sizeof(std::uint32_t) : 1;
+  }
+  // Slot ranges (first, count), one draw each, a multi-draw per chunk.
+  void drawRanges(std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges);
+  // Draws this frame's share of the pages in view; returns the points drawn, and whether the
+  // budget (not the points in view) limited them.
+  std::pair<std::size_t, bool> drawPages(const Eigen::Matrix4f& localToClip, float maxZ, bool fresh);
   void releaseChunks();
   void restart();        // the picture changed: draw it again from its first points
   void cameraMoved();
@@ -147,15 +172,21 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   std::vector<std::unique_ptr<Chunk>> m_chunks;  // the uploaded ones
   std::unique_ptr<QOpenGLTexture> m_groupTexture;
   std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU
-  LevelOfDetailOrder m_order;
-  core::Array<std::uint32_t> m_slotGroups;    // what the group buffer holds, kept for partial uploads
-  core::Array<std::uint8_t> m_slotSelected;   // likewise the selection flags
+  std::shared_ptr<const DrawOrder> m_order;
+  core::Array<std::uint8_t> m_pointSelected;  // point order: 1 for the selection's points
+  std::vector<char> m_scratch;                // gathered values on their way to the GPU
+  struct ExpectedGroups {
+    core::Array<std::uint32_t> slotGroups;
+    std::uint64_t atChangeCount;
+  };
+  std::optional<ExpectedGroups> m_expectedGroups;
   std::uint32_t m_pointCount = 0, m_uploaded = 0;
 
-  std::size_t m_drawn = 0;  // of the order, drawn since the last restart
+  std::vector<std::uint32_t> m_pageDrawn;  // each page's first slots drawn since the last fresh frame
   std::size_t m_budget;
-  bool m_moving = false, m_everything = false;
-  double m_lastFrameMs = 0;
+  bool m_moving = false, m_everything = false, m_fresh = true, m_allDrawn = false;
+  double m_lastFrameMs = 0, m_swapMs = 0;
+  QElapsedTimer m_paintEnded;  // since the last paintGL ended, to time the swap after it
   QTimer m_still;
   QTimer m_reframe;  // the first view framed again for a new shape
   QPoint m_lastMouse;

@@ -6,14 +6,15 @@ ColourMode firstColourMode(const core::PointCloud& cloud) {
   return available(ColourMode::Own, cloud) ? ColourMode::Own : ColourMode::Height;
 }
 
-PreparedCloud prepareCloud(const core::PointCloud& cloud, const annotation::Annotation& annotation, ColourMode mode) {
+PreparedCloud prepareCloud(const core::PointCloud& cloud, std::shared_ptr<const spatial::Octree> octree,
+                           ColourMode mode) {
   PreparedCloud p;
-  p.order = LevelOfDetailOrder(static_cast<std::uint32_t>(cloud.pointCount()));
+  p.order = std::make_shared<const DrawOrder>(std::move(octree));
   p.mode = mode;
-  p.positions = p.order.permuted<core::Vec3f>(cloud.positions);
-  p.colours = p.order.permuted<core::Rgb8>(pointColours(cloud, mode, &p.ramp));
-  p.groups = p.order.permuted<std::uint32_t>(annotation.pointGroups());
-  p.selected.assign(p.order.size(), 0);
+  p.positions = p.order->permuted(std::span<const core::Vec3f>(cloud.positions.data(), cloud.positions.size()));
+  const std::vector<core::Rgb8> colours = pointColours(cloud, mode, &p.ramp);
+  p.colours = p.order->permuted(std::span<const core::Rgb8>(colours));
+  p.selected.assign(p.order->size(), 0);
   return p;
 }
 

@@ -8,6 +8,8 @@
 #include <numeric>
 #include <utility>
 
+#include "core/vec.h"
+
 namespace pcan::gui {
 
 namespace {

@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "core/array.h"
-#include "core/vec.h"
 #include "spatial/octree.h"
 
 namespace pcan::gui {
@@ -47,6 +46,7 @@ class DrawOrder {
 
   [[nodiscard]] std::uint32_t size() const { return static_cast<std::uint32_t>(m_slotOf.size()); }
   [[nodiscard]] std::span<const Page> pages() const { return m_pages; }
+  // Where a point is drawn; which point is drawn at a slot; which page a slot is in.
   [[nodiscard]] std::uint32_t slotOf(std::uint32_t point) const { return m_slotOf[point]; }
   [[nodiscard]] std::uint32_t pointAt(std::uint32_t slot) const;
   [[nodiscard]] std::size_t pageOf(std::uint32_t slot) const;

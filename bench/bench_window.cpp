@@ -17,12 +17,17 @@
 #include <QStringList>
 #include <QTimer>
 #include <QDir>
+#include <QFile>
+#include <QFileInfo>
 #include <QStandardPaths>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
+#include <vector>
 
+#include "document/document_paths.h"
 #include "gui/app/application.h"
 #include "gui/app/main_window.h"
 #include "gui/viewer3d/point_view.h"
@@ -109,6 +114,14 @@ void BM_OpenToFirstFrame(benchmark::State& state) {
     state.SkipWithError("no input: run scripts/run once (it writes build/sample-room) or set PCAN_WINDOW_FILES");
     return;
   }
+  // A run killed part way leaves the scan's journal behind: the window would wait on its offer
+  // to recover (the planes) for ever.
+  std::vector<std::string> absolute;
+  for (const QString& f : files) absolute.push_back(QFileInfo(f).absoluteFilePath().toStdString());
+  const QString journal = QString::fromStdString(document::journalPathFor(absolute, document::defaultStateFolder()));
+  if (QFile::exists(journal) && QFile::remove(journal)) {
+    std::fprintf(stderr, "removed %s, which an earlier run left\n", qPrintable(journal));
+  }
   for (auto _ : state) {
     g_window = std::make_unique<gui::MainWindow>();
     g_window->resize(1600, 900);
@@ -135,6 +148,7 @@ void BM_OpenToFirstFrame(benchmark::State& state) {
     state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
     state.counters["load_stall_ms"] = stalls.stopMs();
     QObject::disconnect(watching);
+    saveShot(g_window->pointView(), "first.png");
   }
   const core::PointCloud& cloud = g_window->session().document()->dataset().cloud;
   state.counters["points"] = static_cast<double>(cloud.pointCount());

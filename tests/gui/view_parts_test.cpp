@@ -54,23 +54,35 @@ TEST(DrawOrder, PagesCoverEveryPointOnceAndSlotsAndPointsAreInverse) {
       const core::PointCloud cloud = roomCloud(n, static_cast<std::uint32_t>(n + pagePoints));
       const gui::DrawOrder order(std::make_shared<const spatial::Octree>(cloud, 16), pagePoints);
       ASSERT_EQ(order.size(), n);
-      std::vector<std::uint8_t> seen(n, 0);
-      std::uint32_t next = 0;
-      for (const gui::DrawOrder::Page& page : order.pages()) {
-        ASSERT_EQ(page.begin, next) << "pages follow each other";
+      std::vector<std::uint8_t> seenPoint(n, 0), seenSlot(n, 0);
+      for (std::size_t k = 0; k < order.pages().size(); ++k) {
+        const gui::DrawOrder::Page& page = order.pages()[k];
         ASSERT_GE(page.count, 1u);
         ASSERT_LE(page.count, pagePoints);
-        next += page.count;
-        for (std::uint32_t s = page.begin; s < page.begin + page.count; ++s) {
-          const std::uint32_t p = order.pointAt(s);
+        std::uint32_t ranged = 0;
+        order.forEachRange(page, 0, page.count, [&](std::uint32_t, std::uint32_t c) { ranged += c; });
+        ASSERT_EQ(ranged, page.count) << "a page's ranges hold its ranks";
+        for (std::uint32_t r = 0; r < page.count; ++r) {
+          const std::uint32_t p = order.pointOfRank(page, r), s = order.slotOfRank(page, r);
           ASSERT_LT(p, n);
+          ASSERT_LT(s, n);
           ASSERT_EQ(order.slotOf(p), s) << "n " << n << " page size " << pagePoints;
-          ASSERT_EQ(seen[p]++, 0) << "point " << p << " twice";
+          ASSERT_EQ(order.pointAt(s), p);
+          ASSERT_EQ(order.pageOf(s), k);
+          ASSERT_EQ(seenPoint[p]++, 0) << "point " << p << " twice";
+          ASSERT_EQ(seenSlot[s]++, 0) << "slot " << s << " twice";
           // The page's box holds its points (the frame culls by it).
           ASSERT_TRUE(page.bounds.contains(at(cloud, p))) << "point " << p << " outside its page's box";
         }
+        // A buffer filled up to any slot holds a first few ranks of the page, as many as say so.
+        for (std::uint32_t filled : {0u, static_cast<std::uint32_t>(n / 64), static_cast<std::uint32_t>(n / 3),
+                                     static_cast<std::uint32_t>(n)}) {
+          const std::uint32_t below = order.ranksBelow(page, filled);
+          for (std::uint32_t r = 0; r < page.count; ++r) {
+            ASSERT_EQ(order.slotOfRank(page, r) < filled, r < below) << "rank " << r << " filled " << filled;
+          }
+        }
       }
-      ASSERT_EQ(next, n);
       std::vector<std::uint32_t> ids(n);
       std::iota(ids.begin(), ids.end(), 0u);
       const core::Array<std::uint32_t> permuted = order.permuted(std::span<const std::uint32_t>(ids));
@@ -81,6 +93,24 @@ TEST(DrawOrder, PagesCoverEveryPointOnceAndSlotsAndPointsAreInverse) {
         for (std::uint32_t i = 0; i < part.size(); ++i) ASSERT_EQ(part[i], order.pointAt(5 + i));
       }
     }
+  }
+}
+
+TEST(DrawOrder, TheFirstSlotsAreAThinVersionOfTheWholeCloud) {
+  // What goes up first while a scan opens: about the first 1/64 of the slots hold 1/64 of every
+  // page (rounded up), so of every part of the room, and no more of any.
+  const core::PointCloud cloud = roomCloud(60000, 3);
+  const gui::DrawOrder order(std::make_shared<const spatial::Octree>(cloud), 2000);
+  ASSERT_GT(order.pages().size(), 20u);
+  std::uint32_t first = 0;
+  for (const gui::DrawOrder::Page& page : order.pages()) first += gui::DrawOrder::levelEnd(page.count, 0);
+  EXPECT_LE(first, order.size() / 64 + order.pages().size());
+  std::vector<std::uint32_t> perPage(order.pages().size(), 0);
+  for (std::uint32_t s = 0; s < first; ++s) ++perPage[order.pageOf(s)];
+  for (std::size_t k = 0; k < perPage.size(); ++k) {
+    const std::uint32_t n = order.pages()[k].count;
+    EXPECT_EQ(perPage[k], (n + 63) / 64) << "page " << k << " of " << n << " points";
+    EXPECT_EQ(order.ranksBelow(order.pages()[k], first), (n + 63) / 64);
   }
 }
 
@@ -102,7 +132,7 @@ TEST(DrawOrder, EveryPrefixOfAPageThinsEveryPartOfItAlike) {
   for (std::uint32_t p = 0; p < n; ++p) ++all[square(p)];
   for (std::uint32_t k : {400u, 1600u, 8000u}) {
     std::vector<int> count(40, 0);
-    for (std::uint32_t s = 0; s < k; ++s) ++count[square(order.pointAt(s))];
+    for (std::uint32_t r = 0; r < k; ++r) ++count[square(order.pointOfRank(order.pages()[0], r))];
     double worst = 0;
     for (int q = 0; q < 40; ++q) worst = std::max(worst, std::abs(count[q] - all[q] * static_cast<double>(k) / n));
     const double randomSpread = std::sqrt(k / 40.0);  // one standard deviation of a random prefix

@@ -49,7 +49,7 @@ DrawOrder::DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_
     if (node.pointCount() <= pagePoints || node.isLeaf()) {
       for (std::uint32_t b = node.begin; b < node.end; b += pagePoints) {
         const float diagonal = (node.bounds.max - node.bounds.min).norm();
-        runs.push_back({node.bounds, diagonal * diagonal, b, std::min(node.end - b, pagePoints), 0, 0});
+        runs.push_back({node.bounds, diagonal * diagonal, b, std::min(node.end - b, pagePoints), 0, 0, {}});
       }
       return;
     }
@@ -71,13 +71,23 @@ DrawOrder::DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_
     page.step = evenStep(page.count);
     page.stepInverse = inverseMod(page.step, page.count);
   }
+  // Level by level, page after page.
+  std::uint32_t slot = 0;
+  for (int level = 0; level < kLevels; ++level) {
+    m_levelStart[level] = slot;
+    for (Page& page : m_pages) {
+      page.levelSlot[level] = slot;
+      slot += levelEnd(page.count, level) - levelEnd(page.count, level - 1);
+    }
+  }
+  m_levelStart[kLevels] = slot;
   const std::span<const std::uint32_t> order = m_octree->order();
   m_slotOf.resize(order.size());  // every point is in one page
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_pages.size()), [&](const auto& range) {
     for (std::size_t k = range.begin(); k < range.end(); ++k) {
       const Page& page = m_pages[k];
       for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
-        m_slotOf[order[page.begin + j]] = page.begin + rank;
+        m_slotOf[order[page.begin + j]] = slotOfRank(page, rank);
         rank += page.stepInverse;  // rank = j * stepInverse mod count
         if (rank >= page.count) rank -= page.count;
       }
@@ -86,51 +96,76 @@ DrawOrder::DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_
 }
 
 std::size_t DrawOrder::pageOf(std::uint32_t slot) const {
+  const auto level = static_cast<std::size_t>(
+      std::upper_bound(m_levelStart.begin(), m_levelStart.end(), slot) - m_levelStart.begin() - 1);
+  // The last page whose part of the level begins at or before the slot (pages whose part is
+  // empty begin where the next one does, and come before it).
   const auto after = std::upper_bound(m_pages.begin(), m_pages.end(), slot,
-                                      [](std::uint32_t s, const Page& page) { return s < page.begin; });
+                                      [level](std::uint32_t s, const Page& page) { return s < page.levelSlot[level]; });
   return static_cast<std::size_t>(after - m_pages.begin()) - 1;
 }
 
 std::uint32_t DrawOrder::pointAt(std::uint32_t slot) const {
   const Page& page = m_pages[pageOf(slot)];
-  return m_octree->order()[runEntry(page, slot - page.begin)];
+  int level = kLevels - 1;
+  while (slot < m_levelStart[level]) --level;
+  return pointOfRank(page, levelEnd(page.count, level - 1) + (slot - page.levelSlot[level]));
+}
+
+template <typename F>
+void DrawOrder::forEachSlot(std::uint32_t first, std::uint32_t count, F&& f) const {
+  const std::uint32_t end = first + count;
+  for (int level = 0; level < kLevels; ++level) {
+    const std::uint32_t lo = std::max(first, m_levelStart[level]), hi = std::min(end, m_levelStart[level + 1]);
+    if (lo >= hi) continue;
+    const std::size_t firstPage = pageOf(lo);
+    const auto pagesFrom = [&](std::size_t from, std::size_t to) {
+      for (std::size_t k = from; k < to; ++k) {
+        const Page& page = m_pages[k];
+        const std::uint32_t segment = page.levelSlot[level];
+        const std::uint32_t length = levelEnd(page.count, level) - levelEnd(page.count, level - 1);
+        const std::uint32_t a = std::max(lo, segment), b = std::min(hi, segment + length);
+        if (a >= b) continue;
+        const std::uint32_t rank = levelEnd(page.count, level - 1) + (a - segment);
+        std::uint32_t entry = runEntry(page, rank) - page.begin;
+        for (std::uint32_t slot = a; slot < b; ++slot) {
+          f(slot, m_octree->order()[page.begin + entry]);
+          entry += page.step;
+          if (entry >= page.count) entry -= page.count;
+        }
+      }
+    };
+    std::size_t lastPage = firstPage;
+    while (lastPage + 1 < m_pages.size() && m_pages[lastPage + 1].levelSlot[level] < hi) ++lastPage;
+    if (hi - lo < (1u << 16)) {
+      pagesFrom(firstPage, lastPage + 1);
+    } else {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(firstPage, lastPage + 1),
+                        [&](const auto& range) { pagesFrom(range.begin(), range.end()); });
+    }
+  }
 }
 
 template <typename T>
 void DrawOrder::gather(std::span<const T> values, std::uint32_t first, std::uint32_t count, T* out) const {
   if (count == 0) return;
-  const std::span<const std::uint32_t> order = m_octree->order();
-  const std::size_t firstPage = pageOf(first), lastPage = pageOf(first + count - 1);
-  const auto copyPages = [&](std::size_t from, std::size_t to) {
-    for (std::size_t k = from; k < to; ++k) {
-      const Page& page = m_pages[k];
-      const std::uint32_t begin = std::max(first, page.begin), end = std::min(first + count, page.begin + page.count);
-      if (begin == page.begin && end == page.begin + page.count) {
-        // A whole page: its run read in order (the points' own order in space, so the values'
-        // reads are near each other), each value written to its rank (within the page's slots,
-        // which stay in the cache).
-        T* pageOut = out + (page.begin - first);
+  if (first == 0 && count == size()) {
+    // Every slot: each page's run read in order (the points' own order in space, so the values'
+    // reads are near each other), each value written to its rank's slot.
+    const std::span<const std::uint32_t> order = m_octree->order();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_pages.size()), [&](const auto& range) {
+      for (std::size_t k = range.begin(); k < range.end(); ++k) {
+        const Page& page = m_pages[k];
         for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
-          pageOut[rank] = values[order[page.begin + j]];
+          out[slotOfRank(page, rank)] = values[order[page.begin + j]];
           rank += page.stepInverse;
           if (rank >= page.count) rank -= page.count;
         }
-        continue;
       }
-      std::uint32_t entry = runEntry(page, begin - page.begin) - page.begin;
-      for (std::uint32_t slot = begin; slot < end; ++slot) {
-        out[slot - first] = values[order[page.begin + entry]];
-        entry += page.step;
-        if (entry >= page.count) entry -= page.count;
-      }
-    }
-  };
-  if (count < (1u << 16)) {
-    copyPages(firstPage, lastPage + 1);
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(firstPage, lastPage + 1),
-                      [&](const auto& range) { copyPages(range.begin(), range.end()); });
+    });
+    return;
   }
+  forEachSlot(first, count, [&](std::uint32_t slot, std::uint32_t point) { out[slot - first] = values[point]; });
 }
 
 template void DrawOrder::gather(std::span<const core::Vec3f>, std::uint32_t, std::uint32_t, core::Vec3f*) const;

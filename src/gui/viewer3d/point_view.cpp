@@ -506,9 +506,7 @@ void PointView::cameraMoved() {
 std::pair<std::size_t, bool> PointView::drawPages(const Eigen::Matrix4f& localToClip, float maxZ, bool fresh) {
   const std::span<const DrawOrder::Page> pages = m_order->pages();
   if (fresh || m_pageDrawn.size() != pages.size()) m_pageDrawn.assign(pages.size(), 0);
-  const auto onGpu = [this](const DrawOrder::Page& page) {
-    return m_uploaded > page.begin ? std::min(page.count, m_uploaded - page.begin) : 0u;
-  };
+  const auto onGpu = [this](const DrawOrder::Page& page) { return m_order->ranksBelow(page, m_uploaded); };
   std::vector<DrawOrder::Visible> visible = m_order->visiblePages(localToClip, maxZ);
   bool limited = false;
   if (m_everything) {
@@ -534,7 +532,7 @@ std::pair<std::size_t, bool> PointView::drawPages(const Eigen::Matrix4f& localTo
     const DrawOrder::Page& page = pages[v.page];
     // While the cloud goes up, a page is drawn as far as it is on the GPU.
     const std::uint32_t from = m_pageDrawn[v.page], to = std::max(from, std::min(v.share, onGpu(page)));
-    if (to > from) ranges.emplace_back(page.begin + from, to - from);
+    m_order->forEachRange(page, from, to, [&](std::uint32_t slot, std::uint32_t n) { ranges.emplace_back(slot, n); });
     count += to - from;
     m_pageDrawn[v.page] = to;
     everyPoint = everyPoint && to == page.count;
@@ -548,10 +546,13 @@ void PointView::paintGL() {
   QElapsedTimer clock;
   clock.start();
   if (m_needUpload && m_glReady) beginUpload();
-  // A chunk a frame; all of it when the frame must show everything (a screenshot, a test).
+  // A chunk, and more while another as long as the last fits in half the frame's time; all of
+  // them when the frame must show everything (a screenshot, a test).
   while (m_glReady && m_uploaded < m_pointCount) {
+    const double before = static_cast<double>(clock.nsecsElapsed()) / 1e6;
     uploadChunk();
-    if (!m_everything) break;
+    const double after = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+    if (!m_everything && after + (after - before) > m_settings.frameTargetMs / 2) break;
   }
   // A moving camera's frame draws its shares afresh; a still one adds the next budget.
   const bool fresh = m_fresh || m_moving;

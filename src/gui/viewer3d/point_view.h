@@ -7,8 +7,9 @@
 // the window never waits for the whole upload; membership and selection changes upload only the
 // range of slots the document's notice touches.
 //
-// Level of detail (draw_order.h): the buffers hold the octree's pages, each in an order whose
-// prefixes are even subsets of it. While the camera moves, a frame draws a prefix of each page it
+// Level of detail (draw_order.h): the buffers hold the octree's pages, each ranked so that its
+// first ranks are an even subset of it, laid out in levels so that the first chunks uploaded are
+// the whole cloud, thin. While the camera moves, a frame draws the first ranks of each page it
 // sees, nearer pages denser, within its point budget (which follows the measured frame time
 // toward frameTargetMs); pages out of view are not drawn. Once the camera has stopped, each frame
 // adds the next budget's worth over the last frame (the window keeps its framebuffer), the

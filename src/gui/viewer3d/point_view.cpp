@@ -74,7 +74,7 @@ void main() { fragColour = texture(picture, uv); }
 )";
 
 constexpr int kGroupColumns = 1024;
-constexpr std::uint32_t kChunkPoints = 1u << 18;  // uploaded a frame: 5 MB of new driver memory, 15 to 30 ms
+constexpr std::uint32_t kChunkPoints = 1u << 18;  // 5 MB of new driver memory: 15 to 30 ms to upload
 constexpr QColor kBackground(38, 40, 46);
 
 }  // namespace

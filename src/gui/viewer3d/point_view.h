@@ -3,7 +3,7 @@
 // per document, in draw order (draw_order.h): positions, the base colour of the chosen mode, each
 // point's group id (its colour and visibility come from a small texture indexed by id, so
 // recolouring a group rewrites the texture, not the points) and a selection flag. The buffers are
-// filled a chunk a frame from a PreparedCloud made on the worker that opened the document, so
+// filled a chunk or two a frame from a PreparedCloud made on the worker that opened the document, so
 // the window never waits for the whole upload; membership and selection changes upload only the
 // range of slots the document's notice touches.
 //

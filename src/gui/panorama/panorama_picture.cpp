@@ -207,16 +207,17 @@ void PanoramaPicture::drawEveryPixel(const annotation::Annotation& annotation) {
 
 void PanoramaPicture::redrawPoints(std::span<const std::uint32_t> points, const annotation::Annotation& annotation) {
   const core::PointCloud& cloud = m_dataset->cloud;
+  if (points.size() >= m_pixels.size() / 4) {
+    // A segmentation's millions: every pixel in order is faster than its points in any order.
+    collectGroups(annotation);
+    drawEveryPixel(annotation);
+    return;
+  }
   // Invalid pixels change with group edits that the point list does not carry; they are few:
   // those grouped before and those grouped now are drawn again.
   std::vector<std::uint32_t> before;
   for (const auto& [px, group] : m_invalidPixelGroup) before.push_back(px);
   collectGroups(annotation);
-  if (points.size() >= m_pixels.size() / 4) {
-    // A segmentation's millions: every pixel in order is faster than its points in any order.
-    drawEveryPixel(annotation);
-    return;
-  }
   if (cloud.hasScanGrid()) {
     // Each point has its own pixel, so a large change is drawn on every core.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1 << 14), [&](const auto& range) {

@@ -34,8 +34,22 @@ std::uint32_t inverseMod(std::uint32_t a, std::uint32_t n) {
   return static_cast<std::uint32_t>((t % n + n) % n);
 }
 
-
 }  // namespace
+
+template <typename F>
+void DrawOrder::forEachPointsSlot(F&& f) const {
+  const std::span<const std::uint32_t> order = m_octree->order();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_pages.size()), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k < range.end(); ++k) {
+      const Page& page = m_pages[k];
+      for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
+        f(order[page.begin + j], slotOfRank(page, rank));
+        rank += page.stepInverse;  // rank = j * stepInverse mod count
+        if (rank >= page.count) rank -= page.count;
+      }
+    }
+  });
+}
 
 DrawOrder::DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_t pagePoints)
     : m_octree(std::move(octree)) {
@@ -72,43 +86,34 @@ DrawOrder::DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_
     page.stepInverse = inverseMod(page.step, page.count);
   }
   // Level by level, page after page.
-  std::uint32_t slot = 0;
+  std::uint32_t next = 0;
   for (int level = 0; level < kLevels; ++level) {
-    m_levelStart[level] = slot;
+    m_levelStart[level] = next;
     for (Page& page : m_pages) {
-      page.levelSlot[level] = slot;
-      slot += levelEnd(page.count, level) - levelEnd(page.count, level - 1);
+      page.levelSlot[level] = next;
+      next += levelEnd(page.count, level) - levelEnd(page.count, level - 1);
     }
   }
-  m_levelStart[kLevels] = slot;
-  const std::span<const std::uint32_t> order = m_octree->order();
-  m_slotOf.resize(order.size());  // every point is in one page
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_pages.size()), [&](const auto& range) {
-    for (std::size_t k = range.begin(); k < range.end(); ++k) {
-      const Page& page = m_pages[k];
-      for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
-        m_slotOf[order[page.begin + j]] = slotOfRank(page, rank);
-        rank += page.stepInverse;  // rank = j * stepInverse mod count
-        if (rank >= page.count) rank -= page.count;
-      }
-    }
-  });
+  m_levelStart[kLevels] = next;
+  m_slotOf.resize(m_octree->order().size());  // every point is in one page
+  forEachPointsSlot([this](std::uint32_t point, std::uint32_t slot) { m_slotOf[point] = slot; });
 }
 
-std::size_t DrawOrder::pageOf(std::uint32_t slot) const {
-  const auto level = static_cast<std::size_t>(
-      std::upper_bound(m_levelStart.begin(), m_levelStart.end(), slot) - m_levelStart.begin() - 1);
+std::pair<int, std::size_t> DrawOrder::locate(std::uint32_t slot) const {
+  int level = kLevels - 1;
+  while (slot < m_levelStart[level]) --level;
   // The last page whose part of the level begins at or before the slot (pages whose part is
   // empty begin where the next one does, and come before it).
   const auto after = std::upper_bound(m_pages.begin(), m_pages.end(), slot,
                                       [level](std::uint32_t s, const Page& page) { return s < page.levelSlot[level]; });
-  return static_cast<std::size_t>(after - m_pages.begin()) - 1;
+  return {level, static_cast<std::size_t>(after - m_pages.begin()) - 1};
 }
 
+std::size_t DrawOrder::pageOf(std::uint32_t slot) const { return locate(slot).second; }
+
 std::uint32_t DrawOrder::pointAt(std::uint32_t slot) const {
-  const Page& page = m_pages[pageOf(slot)];
-  int level = kLevels - 1;
-  while (slot < m_levelStart[level]) --level;
+  const auto [level, k] = locate(slot);
+  const Page& page = m_pages[k];
   return pointOfRank(page, levelEnd(page.count, level - 1) + (slot - page.levelSlot[level]));
 }
 
@@ -118,7 +123,7 @@ void DrawOrder::forEachSlot(std::uint32_t first, std::uint32_t count, F&& f) con
   for (int level = 0; level < kLevels; ++level) {
     const std::uint32_t lo = std::max(first, m_levelStart[level]), hi = std::min(end, m_levelStart[level + 1]);
     if (lo >= hi) continue;
-    const std::size_t firstPage = pageOf(lo);
+    const std::size_t firstPage = pageOf(lo), lastPage = pageOf(hi - 1);
     const auto pagesFrom = [&](std::size_t from, std::size_t to) {
       for (std::size_t k = from; k < to; ++k) {
         const Page& page = m_pages[k];
@@ -135,8 +140,6 @@ void DrawOrder::forEachSlot(std::uint32_t first, std::uint32_t count, F&& f) con
         }
       }
     };
-    std::size_t lastPage = firstPage;
-    while (lastPage + 1 < m_pages.size() && m_pages[lastPage + 1].levelSlot[level] < hi) ++lastPage;
     if (hi - lo < (1u << 16)) {
       pagesFrom(firstPage, lastPage + 1);
     } else {
@@ -152,17 +155,7 @@ void DrawOrder::gather(std::span<const T> values, std::uint32_t first, std::uint
   if (first == 0 && count == size()) {
     // Every slot: each page's run read in order (the points' own order in space, so the values'
     // reads are near each other), each value written to its rank's slot.
-    const std::span<const std::uint32_t> order = m_octree->order();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_pages.size()), [&](const auto& range) {
-      for (std::size_t k = range.begin(); k < range.end(); ++k) {
-        const Page& page = m_pages[k];
-        for (std::uint32_t j = 0, rank = 0; j < page.count; ++j) {
-          out[slotOfRank(page, rank)] = values[order[page.begin + j]];
-          rank += page.stepInverse;
-          if (rank >= page.count) rank -= page.count;
-        }
-      }
-    });
+    forEachPointsSlot([&](std::uint32_t point, std::uint32_t slot) { out[slot] = values[point]; });
     return;
   }
   forEachSlot(first, count, [&](std::uint32_t slot, std::uint32_t point) { out[slot - first] = values[point]; });

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/array.h"
@@ -56,7 +57,6 @@ class DrawOrder {
     std::array<std::uint32_t, kLevels> levelSlot;  // where its ranks of each level begin in the buffers
   };
 
-  DrawOrder() = default;
   // Over the octree's points; `pagePoints` is for tests. The table is filled on every core.
   explicit DrawOrder(std::shared_ptr<const spatial::Octree> octree, std::uint32_t pagePoints = kPagePoints);
 
@@ -137,6 +137,11 @@ class DrawOrder {
   // Each slot of [first, first + count) -> f(slot, point), page by page, level by level.
   template <typename F>
   void forEachSlot(std::uint32_t first, std::uint32_t count, F&& f) const;
+  // Every point -> f(point, slot), each page's run read in order, on every core.
+  template <typename F>
+  void forEachPointsSlot(F&& f) const;
+  // The level and the page a slot is in.
+  [[nodiscard]] std::pair<int, std::size_t> locate(std::uint32_t slot) const;
 
   std::shared_ptr<const spatial::Octree> m_octree;  // its order() is the runs
   std::vector<Page> m_pages;

@@ -240,22 +240,10 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
   makeCurrent();
   if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
   if (notice.membership) {
-    const std::span<const std::uint32_t> points = notice.points();
-    if (points.size() < (std::size_t{1} << 16)) {
-      std::vector<std::uint32_t> touched;
-      touched.reserve(points.size());
-      for (std::uint32_t p : points) touched.push_back(m_order->slotOf(p));
-      uploadSlotRuns(Attribute::Groups, touched);
-    } else {
-      // A segmentation's millions of points: every uploaded slot sent again (finding and sorting
-      // millions of slots costs more), as prepared for this change or gathered now, page by page
-      // on every core.
-      const bool prepared = m_expectedGroups && m_expectedGroups->slotGroups.size() == m_pointCount &&
-                            m_expectedGroups->atChangeCount == m_session.document()->annotation().changeCount();
-      if (m_uploaded > 0) {
-        uploadSlots(Attribute::Groups, 0, m_uploaded - 1, {}, prepared ? m_expectedGroups->slotGroups.data() : nullptr);
-      }
-    }
+    // As prepared for this change (a segmentation's millions, gathered on a worker), if it was.
+    const bool prepared = m_expectedGroups && m_expectedGroups->slotGroups.size() == m_pointCount &&
+                          m_expectedGroups->atChangeCount == m_session.document()->annotation().changeCount();
+    uploadPoints(Attribute::Groups, notice.points(), prepared ? m_expectedGroups->slotGroups.data() : nullptr);
   }
   m_expectedGroups.reset();  // for one change only
   doneCurrent();
@@ -269,37 +257,39 @@ void PointView::expectGroups(core::Array<std::uint32_t> slotGroups, std::uint64_
 void PointView::selectionChanged() {
   const document::Document* doc = m_session.document();
   if (!doc || !m_order) return;
-  std::vector<std::uint32_t> touched;
-  auto mark = [&](const std::vector<std::uint32_t>& points, std::uint8_t flag) {
-    for (std::uint32_t p : points) {
-      m_pointSelected[p] = flag;
-      touched.push_back(m_order->slotOf(p));
-    }
-  };
-  mark(m_session.previousSelection().points, 0);
-  mark(doc->selection().points, 1);
-  if (m_glReady && !touched.empty()) {
+  const std::vector<std::uint32_t>& before = m_session.previousSelection().points;
+  const std::vector<std::uint32_t>& after = doc->selection().points;
+  for (std::uint32_t p : before) m_pointSelected[p] = 0;
+  for (std::uint32_t p : after) m_pointSelected[p] = 1;
+  if (m_glReady && !(before.empty() && after.empty())) {
+    std::vector<std::uint32_t> points(before);
+    points.insert(points.end(), after.begin(), after.end());
     makeCurrent();
-    uploadSlotRuns(Attribute::Selected, touched);
+    uploadPoints(Attribute::Selected, points);
     doneCurrent();
   }
   restart();
 }
 
-void PointView::uploadSlotRuns(Attribute attribute, std::vector<std::uint32_t>& touched) {
+void PointView::uploadPoints(Attribute attribute, std::span<const std::uint32_t> points, const void* slotValues) {
+  if (points.empty() || m_uploaded == 0) return;
+  // Many (a segmentation's millions, a large selection): every uploaded slot, gathered page by
+  // page on every core, costs less than finding and sorting their slots.
+  if (points.size() >= (std::size_t{1} << 16) || points.size() > m_pointCount / 8) {
+    uploadSlots(attribute, 0, m_uploaded - 1, {}, slotValues);
+    return;
+  }
   // A page's order spreads neighbouring points over the whole page, so the slots of a small
   // change lie apart: runs, with short gaps bridged.
   constexpr std::uint32_t kBridged = 256;
-  if (touched.empty() || m_uploaded == 0) return;
-  if (touched.size() > m_pointCount / 8) {
-    uploadSlots(attribute, 0, m_uploaded - 1);
-    return;
-  }
+  std::vector<std::uint32_t> touched;
+  touched.reserve(points.size());
+  for (std::uint32_t p : points) touched.push_back(m_order->slotOf(p));
   std::sort(touched.begin(), touched.end());
   for (std::size_t i = 0; i < touched.size();) {
     std::size_t j = i;
     while (j + 1 < touched.size() && touched[j + 1] - touched[j] <= kBridged) ++j;
-    uploadSlots(attribute, touched[i], touched[j]);
+    uploadSlots(attribute, touched[i], touched[j], {}, slotValues);
     i = j + 1;
   }
 }
@@ -382,23 +372,20 @@ void PointView::uploadChunk() {
   if (m_uploaded == m_pointCount) m_prepared.reset();
 }
 
-void PointView::gatherSlots(Attribute attribute, std::uint32_t first, std::uint32_t count,
-                            std::span<const core::Rgb8> colours, void* out) const {
+const void* PointView::gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count,
+                                     std::span<const core::Rgb8> colours) {
+  m_scratch.resize(std::size_t{count} * bytesOf(attribute));
   switch (attribute) {
-    case Attribute::Colours: m_order->gather(colours, first, count, static_cast<core::Rgb8*>(out)); break;
+    case Attribute::Colours: m_order->gather(colours, first, count, reinterpret_cast<core::Rgb8*>(m_scratch.data())); break;
     case Attribute::Groups:
-      m_order->gather(m_session.document()->annotation().pointGroups(), first, count, static_cast<std::uint32_t*>(out));
+      m_order->gather(m_session.document()->annotation().pointGroups(), first, count,
+                      reinterpret_cast<std::uint32_t*>(m_scratch.data()));
       break;
     case Attribute::Selected:
       m_order->gather(std::span<const std::uint8_t>(m_pointSelected.data(), m_pointSelected.size()), first, count,
-                      static_cast<std::uint8_t*>(out));
+                      reinterpret_cast<std::uint8_t*>(m_scratch.data()));
       break;
   }
-}
-
-const void* PointView::gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count) {
-  m_scratch.resize(std::size_t{count} * bytesOf(attribute));
-  gatherSlots(attribute, first, count, {}, m_scratch.data());
   return m_scratch.data();
 }
 
@@ -414,20 +401,10 @@ void PointView::uploadSlots(Attribute attribute, std::uint32_t first, std::uint3
     Chunk& c = *m_chunks[k];
     QOpenGLBuffer& b = attribute == Attribute::Colours ? c.colours : attribute == Attribute::Groups ? c.groups : c.selected;
     b.bind();
-    // Gathered straight into the buffer's memory where the driver maps it (llvmpipe's is the
-    // process's own), not through a scratch copy.
-    const auto offset = static_cast<int>((begin - k * kChunkPoints) * bytes);
-    const auto size = static_cast<int>((std::size_t{end} - begin + 1) * bytes);
-    if (slotValues) {
-      b.write(offset, static_cast<const char*>(slotValues) + std::size_t{begin} * bytes, size);
-    } else if (void* mapped = b.mapRange(offset, size, QOpenGLBuffer::RangeWrite | QOpenGLBuffer::RangeInvalidate)) {
-      gatherSlots(attribute, begin, end - begin + 1, colours, mapped);
-      b.unmap();
-    } else {
-      m_scratch.resize(static_cast<std::size_t>(size));
-      gatherSlots(attribute, begin, end - begin + 1, colours, m_scratch.data());
-      b.write(offset, m_scratch.data(), size);
-    }
+    const void* values = slotValues ? static_cast<const char*>(slotValues) + std::size_t{begin} * bytes
+                                    : gatheredSlots(attribute, begin, end - begin + 1, colours);
+    b.write(static_cast<int>((begin - k * kChunkPoints) * bytes), values,
+            static_cast<int>((std::size_t{end} - begin + 1) * bytes));
   }
 }
 

@@ -131,12 +131,11 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // With `slotValues` (the attribute's values in slot order), those instead.
   void uploadSlots(Attribute attribute, std::uint32_t first, std::uint32_t last,
                    std::span<const core::Rgb8> colours = {}, const void* slotValues = nullptr);
-  // The given slots (sorted here) of an attribute: in runs, or all at once when there are many.
-  void uploadSlotRuns(Attribute attribute, std::vector<std::uint32_t>& touched);
-  // The attribute's values of `count` slots from `first`, into `out`; gatheredSlots: into m_scratch.
-  void gatherSlots(Attribute attribute, std::uint32_t first, std::uint32_t count, std::span<const core::Rgb8> colours,
-                   void* out) const;
-  const void* gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count);
+  // The slots of the given points: in runs, or every slot when there are many.
+  void uploadPoints(Attribute attribute, std::span<const std::uint32_t> points, const void* slotValues = nullptr);
+  // The attribute's values of `count` slots from `first` (Colours: from `colours`), in m_scratch.
+  const void* gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count,
+                            std::span<const core::Rgb8> colours = {});
   [[nodiscard]] static std::size_t bytesOf(Attribute attribute) {
     return attribute == Attribute::Colours ? sizeof(core::Rgb8) : attribute == Attribute::Groups ? sizeof(std::uint32_t) : 1;
   }

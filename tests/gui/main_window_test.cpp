@@ -178,6 +178,14 @@ class MainWindowTest : public QObject {
     return s;
   }
 
+  // The first view cuts the ceiling away (View > Cut away the ceiling, key K): the points a test
+  // looks for may be near it (scan 0's patch reaches 2.8 m, and whether those are on screen
+  // depends on the view's shape, so on the fonts the panels are laid out with).
+  static bool showTheCeiling(gui::MainWindow& w) {
+    if (w.action("cutCeiling")->isChecked()) QTest::keyClick(&w, Qt::Key_K);
+    return !w.action("cutCeiling")->isChecked();
+  }
+
   // A group of a patch of scan 0, coloured magenta, made as a person does: the selection, then
   // the panel's "Add group" button.
   std::uint32_t makeMagentaGroup(gui::MainWindow& w) {
@@ -241,6 +249,7 @@ class MainWindowTest : public QObject {
     // of its points on screen is magenta, and nothing else is.
     QTest::keyClick(w.get(), Qt::Key_H);
     QVERIFY(w->action("hideCloud")->isChecked());
+    QVERIFY(showTheCeiling(*w));
     gui::PointView& view = w->pointView();
     const QImage frame = everythingDrawn(view);
     const auto [onScreen, magenta] = pointsShowing(frame, view, doc.dataset().cloud, points, 7, isMagenta);
@@ -327,8 +336,7 @@ class MainWindowTest : public QObject {
     }
     QVERIFY(doc.annotation().setVisible(others, false).ok());
     QTest::keyClick(w.get(), Qt::Key_H);
-    if (w->action("cutCeiling")->isChecked()) QTest::keyClick(w.get(), Qt::Key_K);
-    QVERIFY(!w->action("cutCeiling")->isChecked());
+    QVERIFY(showTheCeiling(*w));
     gui::PointView& view = w->pointView();
     const auto [onScreen, magenta] =
         pointsShowing(everythingDrawn(view), view, doc.dataset().cloud, doc.annotation().pointsOf(id), 13, isMagenta);
@@ -460,6 +468,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(table.model()->data(box, Qt::DecorationRole).value<QColor>(), QColor(20, 230, 40));
     // Drawn so: the cloud hidden, every one of the group's points on screen is that green.
     QTest::keyClick(w.get(), Qt::Key_H);
+    QVERIFY(showTheCeiling(*w));
     gui::PointView& view = w->pointView();
     const auto [onScreen, green] = pointsShowing(everythingDrawn(view), view, doc.dataset().cloud, doc.annotation().pointsOf(id), 1,
                                                  [](QRgb c) { return qGreen(c) > 200 && qRed(c) < 60 && qBlue(c) < 80; });

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset_summary.h"
 #include "document/document_paths.h"
 #include "gui/app/application.h"
 #include "gui/app/main_window.h"
@@ -73,6 +74,16 @@ class StallMeter {
   qint64 m_last = 0;
   double m_worst = 0;
 };
+
+// What the process holds now (VmRSS), against the peak it has held.
+double rssGiB() {
+  QFile status("/proc/self/status");
+  if (!status.open(QIODevice::ReadOnly)) return 0;
+  for (const QByteArray& line : status.readAll().split('\n')) {
+    if (line.startsWith("VmRSS:")) return line.mid(6).trimmed().split(' ')[0].toDouble() / (1024.0 * 1024.0);
+  }
+  return 0;
+}
 
 double peakRssGiB() {
   rusage u{};
@@ -141,6 +152,7 @@ void BM_OpenToFirstFrame(benchmark::State& state) {
     g_window->show();
     waitUntil([&] { return g_window->isVisible() && exposed; });
     state.counters["empty_window_stall_ms"] = stalls.stopMs();
+    state.counters["empty_window_rss_GiB"] = rssGiB();  // Qt's and OpenGL's own share
     clock.start();
     stalls.start();
     g_window->openFiles(files);
@@ -152,10 +164,34 @@ void BM_OpenToFirstFrame(benchmark::State& state) {
   }
   const core::PointCloud& cloud = g_window->session().document()->dataset().cloud;
   state.counters["points"] = static_cast<double>(cloud.pointCount());
-  state.counters["dataset_GiB"] = static_cast<double>(cloud.memoryBytes()) / (1024.0 * 1024.0 * 1024.0);
+  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+  state.counters["dataset_GiB"] = static_cast<double>(cloud.memoryBytes()) / kGiB;
+  // With its panoramic maps (their colours, intensities and pixel-to-point links).
+  state.counters["dataset_maps_GiB"] =
+      static_cast<double>(core::summarize(g_window->session().document()->dataset()).memoryBytes) / kGiB;
   state.counters["peak_rss_GiB"] = peakRssGiB();
 }
 BENCHMARK(BM_OpenToFirstFrame)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// From the first frame to every point on the GPU and in view drawn, the camera still: the
+// process's peak memory then is the window's whole cost of showing the cloud (software OpenGL
+// keeps its buffers in the process). Filter it out to detect planes while the cloud goes up.
+void BM_FirstFrameToEveryPointUp(benchmark::State& state) {
+  if (skippedWithNothingOpen(state)) return;
+  gui::PointView& view = g_window->pointView();
+  for (auto _ : state) {
+    QElapsedTimer clock;
+    clock.start();
+    StallMeter stalls;
+    stalls.start();
+    waitUntil([&] { return view.complete(); });
+    state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
+    state.counters["stall_ms"] = stalls.stopMs();
+  }
+  state.counters["peak_rss_GiB"] = peakRssGiB();
+  state.counters["rss_GiB"] = rssGiB();
+}
+BENCHMARK(BM_FirstFrameToEveryPointUp)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 void BM_DetectPlanesStall(benchmark::State& state) {
   if (skippedWithNothingOpen(state)) return;

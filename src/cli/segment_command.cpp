@@ -125,7 +125,7 @@ int runPlanes(const SegmentOptions& o) {
   }
   options.method = o.method == "ransac" ? segmentation::PlaneMethod::EfficientRansac
                                         : segmentation::PlaneMethod::RegionGrowing;
-  const std::vector<std::uint32_t> points = segmentation::pointsInScope(l.annotation(), scope);
+  const core::Array<std::uint32_t> points = segmentation::pointsInScope(l.annotation(), scope);
   if (points.empty()) {
     progress.finish();
     std::fprintf(stderr, "pcannotate: no points in scope %s\n", o.scope.c_str());

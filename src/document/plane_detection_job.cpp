@@ -16,7 +16,7 @@ core::Error appliedAlready() {
 PlaneDetectionJob::PlaneDetectionJob(const Document& document, segmentation::SegmentScope scope,
                                      segmentation::PlaneDetectionOptions options)
     : m_dataset(document.sharedDataset()) {
-  std::vector<std::uint32_t> points = segmentation::pointsInScope(document.annotation(), scope);
+  core::Array<std::uint32_t> points = segmentation::pointsInScope(document.annotation(), scope);
   m_result = std::async(std::launch::async, [this, points = std::move(points), options]() {
     if (points.empty()) {
       return core::Result<segmentation::PlaneDetection>(

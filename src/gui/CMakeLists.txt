@@ -10,6 +10,7 @@ add_library(pcan_gui STATIC
   panorama/panorama_picture.cpp
   panorama/panorama_view.cpp
   tasks/task_runner.cpp
+  viewer3d/chunk_positions.cpp
   viewer3d/draw_order.cpp
   viewer3d/orbit_camera.cpp
   viewer3d/point_colouring.cpp

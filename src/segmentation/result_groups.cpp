@@ -5,9 +5,11 @@
 
 namespace pcan::segmentation {
 
-std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& a, SegmentScope scope) {
-  std::vector<std::uint32_t> ids;
+core::Array<std::uint32_t> pointsInScope(const annotation::Annotation& a, SegmentScope scope) {
   const auto groups = a.pointGroups();
+  core::Array<std::uint32_t> ids;
+  ids.resize(groups.size());  // the most there can be; pages past the last written are never touched
+  std::size_t count = 0;
   // Whether a group's points are in scope, remembered for the last group seen: points come in runs.
   std::uint32_t last = core::kNoGroup;
   bool lastIn = scope != SegmentScope::SelectedGroups;
@@ -20,8 +22,9 @@ std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& a, Segmen
                (scope == SegmentScope::AllButLocked && !(g && g->attributes.locked)) ||
                (scope == SegmentScope::SelectedGroups && g && g->attributes.selected);
     }
-    if (lastIn) ids.push_back(static_cast<std::uint32_t>(i));
+    if (lastIn) ids[count++] = static_cast<std::uint32_t>(i);
   }
+  ids.resize(count);
   return ids;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "annotation/annotation.h"
+#include "core/array.h"
 #include "core/error.h"
 #include "segmentation/plane_detection.h"
 #include "segmentation/shape_fitting.h"
@@ -21,7 +22,9 @@ enum class SegmentScope {
   SelectedGroups,  // the points of the groups selected in the group list
 };
 
-[[nodiscard]] std::vector<std::uint32_t> pointsInScope(const annotation::Annotation& annotation, SegmentScope scope);
+// The ids in scope, ascending. A core::Array sized once: the window reads the scope on its own
+// thread, and a vector grown point by point spent 100 ms there at 5.8 M points on fresh pages.
+[[nodiscard]] core::Array<std::uint32_t> pointsInScope(const annotation::Annotation& annotation, SegmentScope scope);
 
 // What a detection became in the annotation. A plane's points in locked groups stay there, and a
 // point two planes share goes to the larger; a plane left with no point is not made a group at

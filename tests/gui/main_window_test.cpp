@@ -36,6 +36,7 @@
 #include "gui/panels/groups_panel.h"
 #include "gui/tasks/task_runner.h"
 #include "gui/panorama/panorama_view.h"
+#include "gui/viewer3d/membership.h"
 #include "gui/viewer3d/point_view.h"
 #include "io/ptx/ptx_writer.h"
 #include "selection/camera.h"
@@ -446,6 +447,84 @@ class MainWindowTest : public QObject {
 
   // The colour box: a click opens the colour dialog; the colour chosen there is the
   // group's, in the panel's box and in 3D, and Ctrl+Z takes it back.
+  // The selection is highlighted in 3D, and group ids past 15 bits (the view then keeps each
+  // point's group and selection in 32 bits instead of 16: membership.h) show as the others do.
+  void theSelectionAndGroupsPastSixteenBitsShowIn3D() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    QVERIFY(showTheCeiling(*w));
+    gui::PointView& view = w->pointView();
+    view.fitView();  // by hand: a resize (the panel filling with groups) keeps the camera where it is
+    const core::PointCloud& cloud = doc.dataset().cloud;
+    // Every point, of every scan, in a box about scan 0's patch on a wall: no unselected point
+    // of the same surface comes between the camera and a selected one.
+    const std::vector<std::uint32_t> patch = patchOfScan0(cloud, 20, 60, 60, 110);
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
+    for (std::uint32_t p : patch) {
+      const Eigen::Vector3f v(cloud.positions[p].x, cloud.positions[p].y, cloud.positions[p].z);
+      lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    }
+    lo.array() -= 0.05f, hi.array() += 0.05f;
+    document::TemporarySelection s;
+    for (std::uint32_t p = 0; p < cloud.pointCount(); ++p) {
+      const Eigen::Vector3f v(cloud.positions[p].x, cloud.positions[p].y, cloud.positions[p].z);
+      if ((v.array() >= lo.array()).all() && (v.array() <= hi.array()).all()) s.points.push_back(p);
+    }
+    QVERIFY(s.points.size() > 500);
+    // Looked for away from the box's sides (but for the wall's own thin one), where an unselected
+    // point next to it may cover a selected one's pixel from some cameras.
+    std::vector<std::uint32_t> inner;
+    for (std::uint32_t p : s.points) {
+      const Eigen::Vector3f v(cloud.positions[p].x, cloud.positions[p].y, cloud.positions[p].z);
+      bool inside = true;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (hi[axis] - lo[axis] < 0.5f) continue;
+        inside = inside && v[axis] >= lo[axis] + 0.15f && v[axis] <= hi[axis] - 0.15f;
+      }
+      if (inside) inner.push_back(p);
+    }
+    QVERIFY(inner.size() > 300);
+    // Highlighted: three quarters of the way from the point's colour to (255, 217, 0).
+    const auto highlighted = [](QRgb c) { return qRed(c) >= 185 && qGreen(c) >= 155 && qBlue(c) <= 70; };
+    const auto [before, yellowBefore] = pointsShowing(everythingDrawn(view), view, cloud, inner, 3, highlighted);
+    QVERIFY(before > 50);
+    QVERIFY2(yellowBefore < before / 10, qPrintable(QString("%1 of %2 yellow before").arg(yellowBefore).arg(before)));
+    const std::vector<std::uint32_t> selected = s.points;
+    const std::size_t selectedCount = selected.size();
+    doc.select(std::move(s), selection::CombineMode::Replace);
+    const auto check = [&](const char* when) {
+      const auto [onScreen, yellow] = pointsShowing(everythingDrawn(view), view, cloud, inner, 3, highlighted);
+      return onScreen > 50 && yellow >= onScreen * 9 / 10
+                 ? QString()
+                 : QString("%1: %2 of %3 highlighted").arg(when).arg(yellow).arg(onScreen);
+    };
+    QString problem = check("16 bits");
+    QVERIFY2(problem.isEmpty(), qPrintable(problem));
+
+    // 32 767 empty groups in one step: the next id is past 15 bits.
+    std::vector<annotation::NewGroup> many(gui::Membership::kNarrowGroups);
+    QVERIFY(doc.annotation().createGroups(many, "many groups").ok());
+    QVERIFY(!gui::Membership::fitsNarrow(doc.annotation().nextGroupId()));
+    problem = check("32 bits");
+    QVERIFY2(problem.isEmpty(), qPrintable(problem));
+    // The selection into a group of its own (its id past 0x7FFF), magenta: there with the cloud hidden.
+    auto* add = w->groupsPanel().findChild<QPushButton*>("addGroup");
+    QVERIFY(add);
+    QTest::mouseClick(add, Qt::LeftButton);
+    QVERIFY(doc.selection().empty());
+    const std::uint32_t id = doc.annotation().pointGroups()[selected.front()];
+    QCOMPARE(doc.annotation().pointsOf(id).size(), selectedCount);
+    QVERIFY(id >= gui::Membership::kNarrowGroups && id != core::kNoGroup);
+    const std::uint32_t ids[1] = {id};
+    QVERIFY(doc.annotation().setColour(ids, kMagenta).ok());
+    QTest::keyClick(w.get(), Qt::Key_H);
+    QVERIFY(w->action("hideCloud")->isChecked());
+    const auto [onScreen, magenta] = pointsShowing(everythingDrawn(view), view, cloud, selected, 3, isMagenta);
+    QVERIFY2(onScreen > 50 && magenta >= onScreen * 95 / 100,
+             qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
+  }
+
   void aGroupIsRecolouredThroughTheColourDialog() {
     auto w = openWindow({freshRoom()});
     QVERIFY(w);

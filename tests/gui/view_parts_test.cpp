@@ -13,7 +13,9 @@
 
 #include "gui/app/group_colours.h"
 #include "gui/panorama/panorama_picture.h"
+#include "gui/viewer3d/chunk_positions.h"
 #include "gui/viewer3d/draw_order.h"
+#include "gui/viewer3d/membership.h"
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
 #include "document/temporary_selection.h"
@@ -211,6 +213,68 @@ TEST(DrawOrder, ABudgetIsSharedByScreenAreaNearerPagesDenser) {
   }
   EXPECT_FALSE(order.shareBudget(visible, total)) << "all fits";
   for (const auto& v : visible) EXPECT_EQ(v.share, order.pages()[v.page].count);
+}
+
+TEST(ChunkPositions, ARoomsChunkIsSixBytesAPointWithinHalfAStepOfEachPoint) {
+  const core::PointCloud cloud = roomCloud(20000, 5);  // 10 x 8 x 3 m
+  std::vector<std::uint16_t> counts(3 * cloud.pointCount());
+  const gui::ChunkPositions chunk = gui::chunkPositions(std::span(cloud.positions.data(), cloud.positions.size()), counts);
+  ASSERT_TRUE(chunk.quantised());
+  EXPECT_EQ(chunk.size(), cloud.pointCount());
+  EXPECT_EQ(chunk.bytes(), 6 * cloud.pointCount());
+  EXPECT_LE(chunk.step.maxCoeff(), gui::ChunkPositions::kMaxStepM);
+  // The box's corners are counts 0 and 65535: the step is the box over 65535.
+  EXPECT_NEAR(chunk.step.x(), 10.0f / 65535, 1e-7f);
+  EXPECT_NEAR(chunk.step.z(), 3.0f / 65535, 1e-7f);
+  float worst = 0;
+  for (std::uint32_t p = 0; p < cloud.pointCount(); ++p) {
+    worst = std::max(worst, (chunk.at(p) - at(cloud, p)).cwiseAbs().cwiseQuotient(chunk.step).maxCoeff());
+  }
+  EXPECT_LE(worst, 0.5f + 1e-2f) << "steps off, at worst";
+}
+
+TEST(ChunkPositions, ABoxTooLargeForItsStepKeepsFloatsAndAFlatOneQuantises) {
+  core::PointCloud cloud = roomCloud(1000, 6);
+  cloud.positions.push_back({60, 4, 1});  // seen through a window: the box is 60 m long
+  std::vector<std::uint16_t> counts(3 * cloud.pointCount());
+  const gui::ChunkPositions far = gui::chunkPositions(std::span(cloud.positions.data(), cloud.positions.size()), counts);
+  ASSERT_FALSE(far.quantised());
+  EXPECT_EQ(far.bytes(), 12 * cloud.pointCount());
+  for (std::uint32_t p = 0; p < cloud.pointCount(); ++p) ASSERT_EQ(far.at(p), at(cloud, p));
+  // A coarser step allowed quantises it.
+  EXPECT_TRUE(gui::chunkPositions(std::span(cloud.positions.data(), cloud.positions.size()), counts, 0.001f).quantised());
+  // Every point at one height: that axis's step is any, its counts 0.
+  const std::vector<core::Vec3f> floor{{0, 0, 1.5f}, {2, 1, 1.5f}, {1, 3, 1.5f}};
+  const gui::ChunkPositions flat = gui::chunkPositions(std::span(floor), counts);
+  ASSERT_TRUE(flat.quantised());
+  for (std::size_t p = 0; p < floor.size(); ++p) {
+    EXPECT_NEAR((flat.at(p) - Eigen::Vector3f(floor[p].x, floor[p].y, floor[p].z)).norm(), 0, 1e-4f);
+  }
+  EXPECT_EQ(gui::chunkPositions({}, {}).size(), 0u);
+}
+
+TEST(Membership, SixteenBitsHoldFifteenBitGroupIdsAndTheSelectionThirtyTwoTheRest) {
+  const gui::Membership narrow{false}, wide{true};
+  EXPECT_EQ(narrow.bytes(), 2u);
+  EXPECT_EQ(narrow.encode(3, true), 0x8003u);
+  EXPECT_EQ(narrow.encode(core::kNoGroup, false), 0x7FFFu);
+  EXPECT_EQ(narrow.encode(0x7FFE, false), 0x7FFEu);
+  EXPECT_TRUE(gui::Membership::fitsNarrow(0x7FFF)) << "ids up to 0x7FFE";
+  EXPECT_FALSE(gui::Membership::fitsNarrow(0x8000));
+  EXPECT_EQ(wide.bytes(), 4u);
+  EXPECT_EQ(wide.encode(3, true), 0x80000003u);
+  EXPECT_EQ(wide.encode(core::kNoGroup, true), 0xFFFFFFFFu);
+  EXPECT_EQ(wide.encode(0x7FFF, false), 0x7FFFu);
+  // What the shader reads back: selected when at or past the bit, the group below it.
+  for (const gui::Membership& m : {narrow, wide}) {
+    for (std::uint32_t group : {0u, 1u, 0x7FFEu}) {
+      for (bool selected : {false, true}) {
+        const std::uint32_t v = m.encode(group, selected);
+        EXPECT_EQ(v >= m.selectedBit(), selected);
+        EXPECT_EQ(selected ? v - m.selectedBit() : v, group);
+      }
+    }
+  }
 }
 
 TEST(OrbitCamera, LooksAtItsTargetFromItsEyeAndKeepsThemThroughATurnOfTheUpAxis) {

@@ -38,11 +38,15 @@ struct Labelled {
 
 TEST(ResultGroups, TheDefaultScopeIsThePointsNobodyLabelled) {
   const Labelled l;
-  EXPECT_EQ(pointsInScope(l.a, SegmentScope::Unlabelled), range(40, 100));
+  const auto scope = [&](SegmentScope s) {
+    const core::Array<std::uint32_t> ids = pointsInScope(l.a, s);
+    return std::vector<std::uint32_t>(ids.begin(), ids.end());
+  };
+  EXPECT_EQ(scope(SegmentScope::Unlabelled), range(40, 100));
   std::vector<std::uint32_t> unlocked = range(0, 20);
   for (std::uint32_t i = 40; i < 100; ++i) unlocked.push_back(i);
-  EXPECT_EQ(pointsInScope(l.a, SegmentScope::AllButLocked), unlocked);
-  EXPECT_EQ(pointsInScope(l.a, SegmentScope::All), range(0, 100));
+  EXPECT_EQ(scope(SegmentScope::AllButLocked), unlocked);
+  EXPECT_EQ(scope(SegmentScope::All), range(0, 100));
 }
 
 TEST(ResultGroups, PlanesOfLockedPointsAreNotMadeGroups) {

@@ -371,9 +371,9 @@ void MainWindow::openFiles(const QStringList& paths, const QString& glf, const Q
           picture->redrawAll(doc.annotation(), doc.selection());
           o.pictures.push_back(std::move(picture));
         }
-        // The k-d tree, on its own worker, before the first tool needs it; after the views'
-        // buffers, so that its building's peak of memory does not meet the views'.
-        doc.indexes().prepare();
+        // No k-d tree: nothing the window does yet reads one, and at 50 M points it is 0.8 GB
+        // (16 bytes a point) that the window's memory goal (1.5x the dataset's) has no room for.
+        // The tools that need it (issue 15: one click, completion across scans) build it then.
         return o;
       },
       [this, paths](OpenedDocument o) { opened(std::move(o), paths); });

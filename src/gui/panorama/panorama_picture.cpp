@@ -82,7 +82,7 @@ PanoramaPicture::PanoramaPicture(const core::Dataset& dataset, std::size_t map)
       m_mapIndex(static_cast<std::uint16_t>(map)),
       m_layout(uprightLayout(dataset, map)),
       m_pixels(m_map->pixelCount()),
-      m_selected(m_map->pixelCount(), 0) {
+      m_selected(m_map->pixelCount(), false) {
   float highest = 0;
   for (float v : m_map->intensity) {
     if (std::isfinite(v)) highest = std::max(highest, v);
@@ -148,13 +148,13 @@ void PanoramaPicture::collectGroups(const annotation::Annotation& annotation) {
 }
 
 void PanoramaPicture::redrawAll(const annotation::Annotation& annotation, const document::TemporarySelection& selection) {
-  std::fill(m_selected.begin(), m_selected.end(), 0);
+  std::fill(m_selected.begin(), m_selected.end(), false);
   const core::PointCloud& cloud = m_dataset->cloud;
   for (std::uint32_t p : selection.points) {
-    if (cloud.hasScanGrid() && cloud.scanIndex[p] == m_mapIndex) m_selected[cloud.row[p] * m_map->cols + cloud.col[p]] = 1;
+    if (cloud.hasScanGrid() && cloud.scanIndex[p] == m_mapIndex) m_selected[cloud.row[p] * m_map->cols + cloud.col[p]] = true;
   }
   for (const core::InvalidPixelRef& p : selection.pixels) {
-    if (p.map == m_mapIndex && p.pixel < m_selected.size()) m_selected[p.pixel] = 1;
+    if (p.map == m_mapIndex && p.pixel < m_selected.size()) m_selected[p.pixel] = true;
   }
   collectGroups(annotation);
   drawEveryPixel(annotation);
@@ -264,8 +264,8 @@ void PanoramaPicture::redrawSelection(const document::TemporarySelection& before
       if (p.map == m_mapIndex && p.pixel < m_selected.size()) f(p.pixel);
     }
   };
-  forEachPixel(before, [&](std::uint32_t px) { m_selected[px] = 0; });
-  forEachPixel(after, [&](std::uint32_t px) { m_selected[px] = 1; });
+  forEachPixel(before, [&](std::uint32_t px) { m_selected[px] = false; });
+  forEachPixel(after, [&](std::uint32_t px) { m_selected[px] = true; });
   forEachPixel(before, [&](std::uint32_t px) { drawPixel(px, annotation); });
   forEachPixel(after, [&](std::uint32_t px) { drawPixel(px, annotation); });
 }

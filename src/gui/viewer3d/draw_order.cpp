@@ -166,6 +166,15 @@ template void DrawOrder::gather(std::span<const core::Rgb8>, std::uint32_t, std:
 template void DrawOrder::gather(std::span<const std::uint32_t>, std::uint32_t, std::uint32_t, std::uint32_t*) const;
 template void DrawOrder::gather(std::span<const std::uint8_t>, std::uint32_t, std::uint32_t, std::uint8_t*) const;
 
+void DrawOrder::gather(const std::vector<bool>& flags, std::uint32_t first, std::uint32_t count, std::uint8_t* out) const {
+  if (count == 0) return;
+  if (first == 0 && count == size()) {
+    forEachPointsSlot([&](std::uint32_t point, std::uint32_t slot) { out[slot] = flags[point] ? 1 : 0; });
+    return;
+  }
+  forEachSlot(first, count, [&](std::uint32_t slot, std::uint32_t point) { out[slot - first] = flags[point] ? 1 : 0; });
+}
+
 std::vector<DrawOrder::Visible> DrawOrder::visiblePages(const Eigen::Matrix4f& localToClip, float maxZ) const {
   const spatial::Frustum frustum = spatial::Frustum::fromViewProjection(localToClip);
   const Eigen::Vector4f depthRow = localToClip.row(3);

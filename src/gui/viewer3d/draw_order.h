@@ -107,6 +107,8 @@ class DrawOrder {
   // reads then near each other in space.
   template <typename T>
   void gather(std::span<const T> values, std::uint32_t first, std::uint32_t count, T* out) const;
+  // The same of a point's flag (1 or 0), from a bit a point.
+  void gather(const std::vector<bool>& flags, std::uint32_t first, std::uint32_t count, std::uint8_t* out) const;
   template <typename T>
   [[nodiscard]] core::Array<T> permuted(std::span<const T> values) const {
     core::Array<T> out;

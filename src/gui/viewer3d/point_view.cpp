@@ -6,9 +6,11 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWidget>
+#include <QVector3D>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "core/labelling.h"
 #include "gui/app/session.h"
@@ -19,32 +21,37 @@ namespace pcan::gui {
 namespace {
 
 constexpr const char* kVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 position;
+layout(location = 0) in vec3 position;  // a chunk's 16-bit counts, or floats (chunk_positions.h)
 layout(location = 1) in vec3 colour;
-layout(location = 2) in uint group;
-layout(location = 3) in uint selected;
+layout(location = 2) in uint membership;  // group and selection (membership.h)
 uniform mat4 localToClip;
+uniform vec3 positionOrigin;  // the chunk's
+uniform vec3 positionStep;
 uniform sampler2D groupColours;  // rgb: the group's colour, a: 1 when it is shown
 uniform int groupColumns;
 uniform int groupCount;
+uniform uint selectedBit;
 uniform float pointSize;
 uniform float maxZ;
 uniform bool showCloud;
 out vec3 vColour;
 void main() {
+  vec3 local = positionOrigin + positionStep * position;
   vec3 c = colour;
   bool inGroup = false;
-  if (group != 0xFFFFFFFFu && int(group) < groupCount) {
+  bool selected = membership >= selectedBit;
+  uint group = selected ? membership - selectedBit : membership;  // "no group" is past groupCount
+  if (group < uint(groupCount)) {
     vec4 g = texelFetch(groupColours, ivec2(int(group) % groupColumns, int(group) / groupColumns), 0);
     if (g.a > 0.5) { c = g.rgb; inGroup = true; }
   }
-  if (position.z > maxZ || (!inGroup && !showCloud)) {
+  if (local.z > maxZ || (!inGroup && !showCloud)) {
     gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: not drawn
     return;
   }
-  if (selected != 0u) c = mix(c, vec3(1.0, 0.85, 0.0), 0.75);
+  if (selected) c = mix(c, vec3(1.0, 0.85, 0.0), 0.75);
   vColour = c;
-  gl_Position = localToClip * vec4(position, 1.0);
+  gl_Position = localToClip * vec4(local, 1.0);
   gl_PointSize = pointSize;
 }
 )";
@@ -74,7 +81,6 @@ void main() { fragColour = texture(picture, uv); }
 )";
 
 constexpr int kGroupColumns = 1024;
-constexpr std::uint32_t kChunkPoints = 1u << 18;  // 5 MB of new driver memory: 15 to 30 ms to upload
 constexpr QColor kBackground(38, 40, 46);
 
 }  // namespace
@@ -125,6 +131,7 @@ void PointView::setSettings(const DrawSettings& settings) {
   m_settings = settings;
   m_settings.pointSizePx = std::clamp(m_settings.pointSizePx, 1.0f, 10.0f);
   m_budget = m_settings.initialBudget;
+  m_paceCount = 0;
   restart();
 }
 
@@ -134,9 +141,9 @@ void PointView::adopt(PreparedCloud prepared) {
   m_ramp = prepared.ramp;
   m_order = prepared.order;
   // The flags follow every selection from now on, uploaded or not.
-  m_pointSelected = std::move(prepared.selected);
+  m_pointSelected.assign(m_order->size(), false);
   if (doc) {
-    for (std::uint32_t p : doc->selection().points) m_pointSelected[p] = 1;
+    for (std::uint32_t p : doc->selection().points) m_pointSelected[p] = true;
   }
   m_prepared = std::move(prepared);
   m_needUpload = true;
@@ -239,11 +246,13 @@ void PointView::annotationChanged(const annotation::ChangeNotice& notice) {
   if (!m_glReady) return restart();
   makeCurrent();
   if (!notice.groups.empty() || notice.viewOnly) uploadGroupTexture();
-  if (notice.membership) {
+  if (!m_membership.wide && !Membership::fitsNarrow(m_session.document()->annotation().nextGroupId())) {
+    widenMembership();  // every slot again, as the annotation is now
+  } else if (notice.membership) {
     // As prepared for this change (a segmentation's millions, gathered on a worker), if it was.
     const bool prepared = m_expectedGroups && m_expectedGroups->slotGroups.size() == m_pointCount &&
                           m_expectedGroups->atChangeCount == m_session.document()->annotation().changeCount();
-    uploadPoints(Attribute::Groups, notice.points(), prepared ? m_expectedGroups->slotGroups.data() : nullptr);
+    uploadPoints(Attribute::Membership, notice.points(), prepared ? m_expectedGroups->slotGroups.data() : nullptr);
   }
   m_expectedGroups.reset();  // for one change only
   doneCurrent();
@@ -259,24 +268,24 @@ void PointView::selectionChanged() {
   if (!doc || !m_order) return;
   const std::vector<std::uint32_t>& before = m_session.previousSelection().points;
   const std::vector<std::uint32_t>& after = doc->selection().points;
-  for (std::uint32_t p : before) m_pointSelected[p] = 0;
-  for (std::uint32_t p : after) m_pointSelected[p] = 1;
+  for (std::uint32_t p : before) m_pointSelected[p] = false;
+  for (std::uint32_t p : after) m_pointSelected[p] = true;
   if (m_glReady && !(before.empty() && after.empty())) {
     std::vector<std::uint32_t> points(before);
     points.insert(points.end(), after.begin(), after.end());
     makeCurrent();
-    uploadPoints(Attribute::Selected, points);
+    uploadPoints(Attribute::Membership, points);
     doneCurrent();
   }
   restart();
 }
 
-void PointView::uploadPoints(Attribute attribute, std::span<const std::uint32_t> points, const void* slotValues) {
+void PointView::uploadPoints(Attribute attribute, std::span<const std::uint32_t> points, const std::uint32_t* slotGroups) {
   if (points.empty() || m_uploaded == 0) return;
   // Many (a segmentation's millions, a large selection): every uploaded slot, gathered page by
   // page on every core, costs less than finding and sorting their slots.
   if (points.size() >= (std::size_t{1} << 16) || points.size() > m_pointCount / 8) {
-    uploadSlots(attribute, 0, m_uploaded - 1, {}, slotValues);
+    uploadSlots(attribute, 0, m_uploaded - 1, {}, slotGroups);
     return;
   }
   // A page's order spreads neighbouring points over the whole page, so the slots of a small
@@ -289,7 +298,7 @@ void PointView::uploadPoints(Attribute attribute, std::span<const std::uint32_t>
   for (std::size_t i = 0; i < touched.size();) {
     std::size_t j = i;
     while (j + 1 < touched.size() && touched[j + 1] - touched[j] <= kBridged) ++j;
-    uploadSlots(attribute, touched[i], touched[j], {}, slotValues);
+    uploadSlots(attribute, touched[i], touched[j], {}, slotGroups);
     i = j + 1;
   }
 }
@@ -327,12 +336,13 @@ void PointView::beginUpload() {
     m_needUpload = false;
   }
   releaseChunks();
+  m_membership.wide = !Membership::fitsNarrow(doc->annotation().nextGroupId());
   uploadGroupTexture();
 }
 
 void PointView::releaseChunks() {
   for (auto& c : m_chunks) {
-    c->positions.destroy(), c->colours.destroy(), c->groups.destroy(), c->selected.destroy();
+    c->positions.destroy(), c->colours.destroy(), c->membership.destroy();
     c->vao.destroy();
   }
   m_chunks.clear();
@@ -350,47 +360,76 @@ void PointView::uploadChunk() {
     b.setUsagePattern(QOpenGLBuffer::StaticDraw);
     b.allocate(values, static_cast<int>(bytes));
   };
-  fill(c->positions, m_prepared->positions.data() + first, std::size_t{count} * sizeof(core::Vec3f));
+  ChunkPositions& positions = m_prepared->positions[first / kChunkPoints];
+  fill(c->positions, positions.data(), positions.bytes());
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glVertexAttribPointer(0, 3, positions.quantised() ? GL_UNSIGNED_SHORT : GL_FLOAT, GL_FALSE, 0, nullptr);
+  c->origin = positions.origin, c->step = positions.step;
   fill(c->colours, m_prepared->colours.data() + first, std::size_t{count} * sizeof(core::Rgb8));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
   // Groups and selection as they are now: edits made while the cloud goes up are in them.
-  fill(c->groups, gatheredSlots(Attribute::Groups, first, count), std::size_t{count} * sizeof(std::uint32_t));
+  fill(c->membership, gatheredSlots(Attribute::Membership, first, count), std::size_t{count} * m_membership.bytes());
   glEnableVertexAttribArray(2);
-  glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, 0, nullptr);
-  fill(c->selected, gatheredSlots(Attribute::Selected, first, count), count);
-  glEnableVertexAttribArray(3);
-  glVertexAttribIPointer(3, 1, GL_UNSIGNED_BYTE, 0, nullptr);
+  glVertexAttribIPointer(2, 1, m_membership.wide ? GL_UNSIGNED_INT : GL_UNSIGNED_SHORT, 0, nullptr);
   c->vao.release();
   m_uploaded = first + count;
   // What is on the GPU leaves the CPU at once (the driver's copy and ours would otherwise both be
   // there until the last chunk: a gigabyte at 50 M points).
-  core::releasePages(m_prepared->positions.data() + first, std::size_t{count} * sizeof(core::Vec3f));
+  positions = {};
+  core::releasePages(m_prepared->counts.data() + std::size_t{first} * 3, std::size_t{count} * 3 * sizeof(std::uint16_t));
   core::releasePages(m_prepared->colours.data() + first, std::size_t{count} * sizeof(core::Rgb8));
   if (m_uploaded == m_pointCount) m_prepared.reset();
 }
 
 const void* PointView::gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count,
-                                     std::span<const core::Rgb8> colours) {
+                                     std::span<const core::Rgb8> colours, const std::uint32_t* slotGroups) {
   m_scratch.resize(std::size_t{count} * bytesOf(attribute));
-  switch (attribute) {
-    case Attribute::Colours: m_order->gather(colours, first, count, reinterpret_cast<core::Rgb8*>(m_scratch.data())); break;
-    case Attribute::Groups:
-      m_order->gather(m_session.document()->annotation().pointGroups(), first, count,
-                      reinterpret_cast<std::uint32_t*>(m_scratch.data()));
-      break;
-    case Attribute::Selected:
-      m_order->gather(std::span<const std::uint8_t>(m_pointSelected.data(), m_pointSelected.size()), first, count,
-                      reinterpret_cast<std::uint8_t*>(m_scratch.data()));
-      break;
+  if (attribute == Attribute::Colours) {
+    m_order->gather(colours, first, count, reinterpret_cast<core::Rgb8*>(m_scratch.data()));
+    return m_scratch.data();
+  }
+  const std::uint32_t* groups = slotGroups ? slotGroups + first : nullptr;
+  if (!groups) {
+    m_slotGroups.resize(count);
+    m_order->gather(m_session.document()->annotation().pointGroups(), first, count, m_slotGroups.data());
+    groups = m_slotGroups.data();
+  }
+  m_slotSelected.resize(count);
+  if (m_session.document()->selection().points.empty()) {
+    std::fill(m_slotSelected.begin(), m_slotSelected.end(), 0);  // the usual case, for every slot a fifth of the time
+  } else {
+    m_order->gather(m_pointSelected, first, count, m_slotSelected.data());
+  }
+  const auto encode = [&](auto* out) {
+    for (std::uint32_t i = 0; i < count; ++i) {
+      out[i] = static_cast<std::remove_pointer_t<decltype(out)>>(m_membership.encode(groups[i], m_slotSelected[i] != 0));
+    }
+  };
+  if (m_membership.wide) {
+    encode(reinterpret_cast<std::uint32_t*>(m_scratch.data()));
+  } else {
+    encode(reinterpret_cast<std::uint16_t*>(m_scratch.data()));
   }
   return m_scratch.data();
 }
 
+void PointView::widenMembership() {
+  m_membership.wide = true;
+  for (std::size_t k = 0; k < m_chunks.size(); ++k) {
+    Chunk& c = *m_chunks[k];
+    const auto first = static_cast<std::uint32_t>(k * kChunkPoints);
+    const std::uint32_t count = std::min(m_uploaded - first, kChunkPoints);
+    c.vao.bind();
+    c.membership.bind();
+    c.membership.allocate(gatheredSlots(Attribute::Membership, first, count), static_cast<int>(std::size_t{count} * 4));
+    glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, 0, nullptr);
+    c.vao.release();
+  }
+}
+
 void PointView::uploadSlots(Attribute attribute, std::uint32_t first, std::uint32_t last,
-                            std::span<const core::Rgb8> colours, const void* slotValues) {
+                            std::span<const core::Rgb8> colours, const std::uint32_t* slotGroups) {
   const std::size_t bytes = bytesOf(attribute);
   // Only the chunks on the GPU: the rest take their values when they go up.
   if (m_uploaded == 0) return;
@@ -399,10 +438,9 @@ void PointView::uploadSlots(Attribute attribute, std::uint32_t first, std::uint3
   for (std::uint32_t k = first / kChunkPoints; k < m_chunks.size() && k * kChunkPoints <= last; ++k) {
     const std::uint32_t begin = std::max(first, k * kChunkPoints), end = std::min(last, (k + 1) * kChunkPoints - 1);
     Chunk& c = *m_chunks[k];
-    QOpenGLBuffer& b = attribute == Attribute::Colours ? c.colours : attribute == Attribute::Groups ? c.groups : c.selected;
+    QOpenGLBuffer& b = attribute == Attribute::Colours ? c.colours : c.membership;
     b.bind();
-    const void* values = slotValues ? static_cast<const char*>(slotValues) + std::size_t{begin} * bytes
-                                    : gatheredSlots(attribute, begin, end - begin + 1, colours);
+    const void* values = gatheredSlots(attribute, begin, end - begin + 1, colours, slotGroups);
     b.write(static_cast<int>((begin - k * kChunkPoints) * bytes), values,
             static_cast<int>((std::size_t{end} - begin + 1) * bytes));
   }
@@ -415,9 +453,12 @@ void PointView::drawRanges(std::vector<std::pair<std::uint32_t, std::uint32_t>>&
   std::size_t chunk = 0;
   const auto flush = [&] {
     if (firsts.empty()) return;
-    m_chunks[chunk]->vao.bind();
+    const Chunk& c = *m_chunks[chunk];
+    m_program.setUniformValue("positionOrigin", QVector3D(c.origin.x(), c.origin.y(), c.origin.z()));
+    m_program.setUniformValue("positionStep", QVector3D(c.step.x(), c.step.y(), c.step.z()));
+    c.vao.bind();
     glMultiDrawArrays(GL_POINTS, firsts.data(), counts.data(), static_cast<GLsizei>(firsts.size()));
-    m_chunks[chunk]->vao.release();
+    c.vao.release();
     firsts.clear(), counts.clear();
   };
   for (auto [first, count] : ranges) {
@@ -557,6 +598,7 @@ void PointView::paintGL() {
     m_program.setUniformValue("localToClip", QMatrix4x4(localToClip.data()).transposed());
     m_program.setUniformValue("groupColumns", kGroupColumns);
     m_program.setUniformValue("groupCount", static_cast<int>(doc->annotation().nextGroupId()));
+    glUniform1ui(m_program.uniformLocation("selectedBit"), m_membership.selectedBit());
     m_program.setUniformValue("pointSize", m_settings.pointSizePx * static_cast<float>(devicePixelRatio()));
     m_program.setUniformValue("maxZ", maxZ);
     m_program.setUniformValue("showCloud", m_showCloud);
@@ -574,11 +616,15 @@ void PointView::paintGL() {
   m_lastFrameMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
   if (limited && !m_everything && count >= m_budget / 4) {
     // Follow the frame target from the points a millisecond of drawing drew, leaving the frame's
-    // other work (a chunk's upload) its time. It grows slowly and shrinks fast: doubling after a
-    // quick frame made the next one take 60 to 90 ms, and the machine's pace varies frame to frame.
+    // other work (a chunk's upload) its time. The pace is the slowest of the last frames': with
+    // other work on the cores (a plane detection) it changes twofold from one frame to the next,
+    // and a budget from the last frame alone made every quick frame's successor take 70 ms. It
+    // grows slowly and shrinks fast for the same reason.
     const double otherMs = m_lastFrameMs - drawMs + m_swapMs;
     const double drawTarget = std::max(m_settings.frameTargetMs - otherMs, m_settings.frameTargetMs / 4);
-    const double proposed = static_cast<double>(count) / std::max(drawMs, 0.5) * drawTarget;
+    m_paces[m_paceCount++ % m_paces.size()] = static_cast<double>(count) / std::max(drawMs, 0.5);
+    const double pace = *std::min_element(m_paces.begin(), m_paces.begin() + std::min(m_paceCount, m_paces.size()));
+    const double proposed = pace * drawTarget;
     const double budget = static_cast<double>(m_budget);
     m_budget = std::clamp<std::size_t>(static_cast<std::size_t>(std::clamp(proposed, 0.5 * budget, 1.25 * budget)),
                                        20000, 50000000);

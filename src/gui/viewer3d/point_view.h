@@ -1,11 +1,11 @@
 #pragma once
 // PointView: the 3D view (thesis 5.6.1; issue 14). Points are drawn from GPU buffers uploaded once
-// per document, in draw order (draw_order.h): positions, the base colour of the chosen mode, each
-// point's group id (its colour and visibility come from a small texture indexed by id, so
-// recolouring a group rewrites the texture, not the points) and a selection flag. The buffers are
-// filled a chunk or two a frame from a PreparedCloud made on the worker that opened the document, so
-// the window never waits for the whole upload; membership and selection changes upload only the
-// range of slots the document's notice touches.
+// per document, in draw order (draw_order.h): positions, the base colour of the chosen mode, and
+// each point's group id and selection in one value (membership.h; a group's colour and visibility
+// come from a small texture indexed by id, so recolouring a group rewrites the texture, not the
+// points). The buffers are filled a chunk or two a frame from a PreparedCloud made on the worker
+// that opened the document, so the window never waits for the whole upload; membership and
+// selection changes upload only the slots of the points the document's notice names.
 //
 // Level of detail (draw_order.h): the buffers hold the octree's pages, each ranked so that its
 // first ranks are an even subset of it, laid out in levels so that the first chunks uploaded are
@@ -29,6 +29,7 @@
 #include <QOpenGLVertexArrayObject>
 #include <QOpenGLWindow>
 #include <QTimer>
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -36,6 +37,7 @@
 #include <vector>
 
 #include "annotation/annotation.h"
+#include "gui/viewer3d/membership.h"
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
 #include "gui/viewer3d/prepared_cloud.h"
@@ -117,28 +119,29 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   void beginUpload();
   void uploadChunk();
   void uploadGroupTexture();
-  // The four vertex buffers of a run of slots. Several small ones rather than one of the whole
-  // cloud: the driver's memory is new pages (about 15 us each to touch here), so a chunk a frame
-  // keeps each frame's share of that cost small, and no single buffer needs a gigabyte.
+  // The three vertex buffers of kChunkPoints slots (prepared_cloud.h says why chunks).
   struct Chunk {
-    QOpenGLVertexArrayObject vao;
+    Eigen::Vector3f origin, step;  // of its positions (chunk_positions.h)
+    mutable QOpenGLVertexArrayObject vao;
     QOpenGLBuffer positions{QOpenGLBuffer::VertexBuffer}, colours{QOpenGLBuffer::VertexBuffer},
-        groups{QOpenGLBuffer::VertexBuffer}, selected{QOpenGLBuffer::VertexBuffer};
+        membership{QOpenGLBuffer::VertexBuffer};
   };
-  enum class Attribute { Colours, Groups, Selected };
+  enum class Attribute { Colours, Membership };
   // Slots [first, last] of an attribute into the chunks uploaded: the colours given (one per
-  // point), the annotation's groups, the selection flags.
-  // With `slotValues` (the attribute's values in slot order), those instead.
+  // point), or each point's group (the annotation's, or `slotGroups`, given in slot order) and
+  // selection.
   void uploadSlots(Attribute attribute, std::uint32_t first, std::uint32_t last,
-                   std::span<const core::Rgb8> colours = {}, const void* slotValues = nullptr);
+                   std::span<const core::Rgb8> colours = {}, const std::uint32_t* slotGroups = nullptr);
   // The slots of the given points: in runs, or every slot when there are many.
-  void uploadPoints(Attribute attribute, std::span<const std::uint32_t> points, const void* slotValues = nullptr);
-  // The attribute's values of `count` slots from `first` (Colours: from `colours`), in m_scratch.
+  void uploadPoints(Attribute attribute, std::span<const std::uint32_t> points, const std::uint32_t* slotGroups = nullptr);
+  // The attribute's values of `count` slots from `first`, in m_scratch.
   const void* gatheredSlots(Attribute attribute, std::uint32_t first, std::uint32_t count,
-                            std::span<const core::Rgb8> colours = {});
-  [[nodiscard]] static std::size_t bytesOf(Attribute attribute) {
-    return attribute == Attribute::Colours ? sizeof(core::Rgb8) : attribute == Attribute::Groups ? sizeof(std::uint32_t) : 1;
+                            std::span<const core::Rgb8> colours = {}, const std::uint32_t* slotGroups = nullptr);
+  [[nodiscard]] std::size_t bytesOf(Attribute attribute) const {
+    return attribute == Attribute::Colours ? sizeof(core::Rgb8) : m_membership.bytes();
   }
+  // A group id past 15 bits: every uploaded slot's membership goes up again in 32 bits.
+  void widenMembership();
   // Slot ranges (first, count), one draw each, a multi-draw per chunk.
   void drawRanges(std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges);
   // Draws this frame's share of the pages in view; returns the points drawn, and whether the
@@ -173,8 +176,11 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   std::unique_ptr<QOpenGLTexture> m_groupTexture;
   std::optional<PreparedCloud> m_prepared;    // until it is all on the GPU
   std::shared_ptr<const DrawOrder> m_order;
-  core::Array<std::uint8_t> m_pointSelected;  // point order: 1 for the selection's points
+  std::vector<bool> m_pointSelected;          // point order: the selection's points (a bit each)
+  Membership m_membership;
   std::vector<char> m_scratch;                // gathered values on their way to the GPU
+  std::vector<std::uint32_t> m_slotGroups;    // and what they are made of
+  std::vector<std::uint8_t> m_slotSelected;
   struct ExpectedGroups {
     core::Array<std::uint32_t> slotGroups;
     std::uint64_t atChangeCount;
@@ -184,6 +190,8 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
 
   std::vector<std::uint32_t> m_pageDrawn;  // each page's first slots drawn since the last fresh frame
   std::size_t m_budget;
+  std::array<double, 8> m_paces{};  // points a millisecond of drawing drew, in the last frames
+  std::size_t m_paceCount = 0;
   bool m_moving = false, m_everything = false, m_fresh = true, m_allDrawn = false;
   double m_lastFrameMs = 0, m_swapMs = 0;
   QElapsedTimer m_paintEnded;  // since the last paintGL ended, to time the swap after it

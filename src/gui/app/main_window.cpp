@@ -29,6 +29,7 @@
 #include <QTableWidget>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "annotation/groups_after.h"
 #include "document/plane_detection_job.h"
@@ -848,7 +849,7 @@ void MainWindow::restoreSettings() {
   }
   if (settings.value("window/geometry").isNull()) {
     resize(1600, 900);
-    resizeDocks({m_groupsDock}, {520}, Qt::Horizontal);
+    resizeDocks({m_groupsDock}, {std::clamp(m_groupsPanel->widthForEveryColumn(), 360, 720)}, Qt::Horizontal);
     m_splitter->setSizes({540, 540});  // the 3D view and the panoramas alike
   }
 }

@@ -6,11 +6,13 @@
 #include <QHeaderView>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSortFilterProxyModel>
 #include <QStringListModel>
 #include <QStyledItemDelegate>
 #include <QTableView>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "gui/app/session.h"
 #include "gui/panels/group_list_model.h"
@@ -84,6 +86,18 @@ GroupsPanel::GroupsPanel(Session& session, QWidget* parent)
   layout->addLayout(buttons);
   layout->addWidget(m_filter);
   layout->addWidget(m_view);
+}
+
+int GroupsPanel::widthForEveryColumn() const {
+  const QHeaderView* header = m_view->horizontalHeader();
+  int columns = 0;
+  for (int c = 0; c < header->count(); ++c) columns += std::max(header->sectionSize(c), header->sectionSizeHint(c));
+  // The vertical scroll bar a long list shows, the frames, the margins, and numbers of millions
+  // in the point and pixel columns (their headers are narrower).
+  const int numbers = 2 * m_view->fontMetrics().horizontalAdvance(QStringLiteral("0,000,000")) -
+                      header->sectionSizeHint(GroupListModel::Points) - header->sectionSizeHint(GroupListModel::Pixels);
+  return columns + std::max(numbers, 0) + m_view->verticalScrollBar()->sizeHint().width() + 2 * m_view->frameWidth() +
+         layout()->contentsMargins().left() + layout()->contentsMargins().right();
 }
 
 QStringList GroupsPanel::completions() const {

@@ -27,6 +27,8 @@ class GroupsPanel : public QWidget {
   // Labels offered beside those in use (a label list file, issue 15).
   void setKnownLabels(QStringList labels) { m_knownLabels = std::move(labels); }
   [[nodiscard]] QStringList completions() const;
+  // Wide enough to show every column, the row buttons included, without scrolling sideways.
+  [[nodiscard]] int widthForEveryColumn() const;
 
  public slots:
   void addGroupFromSelection();

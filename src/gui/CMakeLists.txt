@@ -4,6 +4,7 @@ add_library(pcan_gui STATIC
   app/application.cpp
   app/group_colours.cpp
   app/main_window.cpp
+  app/selection_tools.cpp
   app/session.cpp
   panels/group_list_model.cpp
   panels/groups_panel.cpp

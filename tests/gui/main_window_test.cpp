@@ -11,6 +11,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QApplication>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMessageBox>
@@ -40,6 +41,7 @@
 #include "gui/viewer3d/point_view.h"
 #include "io/ptx/ptx_writer.h"
 #include "selection/camera.h"
+#include "selection/screen_selection.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
 
@@ -523,6 +525,105 @@ class MainWindowTest : public QObject {
     const auto [onScreen, magenta] = pointsShowing(everythingDrawn(view), view, cloud, selected, 3, isMagenta);
     QVERIFY2(onScreen > 50 && magenta >= onScreen * 95 / 100,
              qPrintable(QString("%1 of %2 magenta").arg(magenta).arg(onScreen)));
+  }
+
+  // Issue 15's first tools, with real mouse events: a rectangle dragged on the 3D view, with
+  // Shift and Alt; a click on a point; a click on a panorama's pixel, valid and invalid; Ctrl
+  // moving the camera instead. Checked against the selection module called with the same camera
+  // (the mouse's coordinates reach it unchanged) and against projecting the points (brute force).
+  void theRectangleAndPointToolsSelectWhatTheMouseMarks() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::PointCloud& cloud = doc.dataset().cloud;
+    gui::PointView& view = w->pointView();
+    view.fitView();  // by hand: the camera stays as it is
+    QVERIFY(!everythingDrawn(view).isNull());
+    QTest::keyClick(w.get(), Qt::Key_R);
+    QVERIFY(w->action("toolRectangle")->isChecked());
+    QCOMPARE(w->session().tool(), gui::SelectionTool::Rectangle);
+    QVERIFY(w->findChild<QLabel*>("toolHint")->text().contains("Rectangle"));
+    const auto tree = doc.indexes().octree();
+    const auto drag = [&](QRect r, Qt::KeyboardModifiers keys) {
+      QTest::mousePress(&view, Qt::LeftButton, keys, r.topLeft());
+      QTest::mouseMove(&view, r.center());
+      QTest::mouseMove(&view, r.bottomRight());
+      QTest::mouseRelease(&view, Qt::LeftButton, keys, r.bottomRight());
+    };
+    const auto direct = [&](QRect r) {
+      selection::ScreenOptions o;
+      o.pointSizePx = view.settings().pointSizePx;
+      auto s = selection::selectRectangle(view.camera(), cloud, *tree, r.left(), r.top(), r.right() + 1.0, r.bottom() + 1.0, o);
+      return s ? s.value().ids : std::vector<std::uint32_t>{};
+    };
+    const QRect first(view.width() / 4, view.height() / 3, view.width() / 4, view.height() / 5);
+    const QRect second = first.translated(first.width() / 2, first.height() / 2);
+    drag(first, {});
+    const std::vector<std::uint32_t> a = direct(first), b = direct(second);
+    QVERIFY(a.size() > 200 && b.size() > 200);
+    QCOMPARE(doc.selection().points, a);
+    const selection::Projector projector(view.camera(), cloud);
+    for (std::uint32_t p : a) {
+      const auto sp = projector.project(cloud.positions[p]);
+      QVERIFY(sp && sp->x >= first.left() && sp->x <= first.right() + 1 && sp->y >= first.top() && sp->y <= first.bottom() + 1);
+    }
+    drag(second, Qt::ShiftModifier);  // adds
+    QCOMPARE(doc.selection().points, selection::combine(a, b, selection::CombineMode::Add));
+    drag(first, Qt::AltModifier);     // takes the first away
+    QCOMPARE(doc.selection().points, selection::combine(selection::combine(a, b, selection::CombineMode::Add), a,
+                                                        selection::CombineMode::Subtract));
+    // With Ctrl the camera turns and the selection stays.
+    const std::vector<std::uint32_t> before = doc.selection().points;
+    const Eigen::Matrix4d viewBefore = view.camera().view;
+    drag(first, Qt::ControlModifier);
+    QVERIFY(!view.camera().view.isApprox(viewBefore));
+    QCOMPARE(doc.selection().points, before);
+
+    // Point: a click on a point on screen selects the point under it.
+    QTest::keyClick(w.get(), Qt::Key_P);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::Point);
+    QVERIFY(!everythingDrawn(view).isNull());
+    const QPoint at(view.width() / 2, view.height() / 2);
+    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5);
+    QVERIFY(picked && picked.value());
+    QTest::mouseClick(&view, Qt::LeftButton, {}, at);
+    QCOMPARE(doc.selection().points, std::vector<std::uint32_t>{*picked.value()});
+    const auto sp = selection::Projector(view.camera(), cloud).project(cloud.positions[*picked.value()]);
+    QVERIFY(sp && std::abs(sp->x - (at.x() + 0.5)) <= 4 && std::abs(sp->y - (at.y() + 0.5)) <= 4);
+
+    // A panorama's pixel: a valid one selects its point, an invalid one the pixel itself.
+    w->panoramaTabs().setCurrentIndex(0);
+    gui::PanoramaView* pano = w->panorama(0);
+    QVERIFY(QTest::qWaitForWindowExposed(pano));
+    const core::PanoramicMap& map = doc.dataset().maps[0];
+    const auto clickPixel = [&](std::uint32_t pixel, Qt::KeyboardModifiers keys) {
+      const QPoint p = pano->widgetPositionOf(pixel).toPoint();
+      const std::optional<std::uint32_t> under = pano->mapPixelAt(p);
+      QTest::mouseClick(pano, Qt::LeftButton, keys, p);
+      return under;
+    };
+    const auto valid = clickPixel(map.cols * (map.rows / 2) + map.cols / 3, {});
+    QVERIFY(valid && map.pointIndex[*valid] >= 0);
+    QCOMPARE(doc.selection().points, std::vector<std::uint32_t>{static_cast<std::uint32_t>(map.pointIndex[*valid])});
+    QVERIFY(doc.selection().pixels.empty());
+    // An invalid pixel that is the one under its own centre on screen (the picture is shrunk to
+    // fit: the pixel under a position is the one the view maps it to).
+    std::optional<std::uint32_t> invalid;
+    for (std::uint32_t px = 0; px < map.pixelCount() && !invalid; ++px) {
+      if (map.pointIndex[px] >= 0) continue;
+      const auto under = pano->mapPixelAt(pano->widgetPositionOf(px).toPoint());
+      if (under && map.pointIndex[*under] < 0) invalid = under;
+    }
+    QVERIFY(invalid);
+    QCOMPARE(clickPixel(*invalid, Qt::ShiftModifier), invalid);  // added to the point
+    QCOMPARE(doc.selection().pixels, (std::vector<core::InvalidPixelRef>{{0, *invalid}}));
+    QCOMPARE(doc.selection().points.size(), std::size_t{1});
+    // The navigating tool (N): a click selects nothing.
+    QTest::keyClick(w.get(), Qt::Key_N);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::Camera);
+    const document::TemporarySelection kept = doc.selection();
+    QTest::mouseClick(&view, Qt::LeftButton, {}, at);
+    QCOMPARE(doc.selection(), kept);
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

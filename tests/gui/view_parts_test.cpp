@@ -12,6 +12,7 @@
 #include <set>
 
 #include "gui/app/group_colours.h"
+#include "gui/app/selection_tools.h"
 #include "gui/panorama/panorama_picture.h"
 #include "gui/viewer3d/chunk_positions.h"
 #include "gui/viewer3d/draw_order.h"
@@ -275,6 +276,16 @@ TEST(Membership, SixteenBitsHoldFifteenBitGroupIdsAndTheSelectionThirtyTwoTheRes
       }
     }
   }
+}
+
+TEST(SelectionTools, TheKeysHeldSayHowAToolsAnswerMeetsTheSelection) {
+  using selection::CombineMode;
+  EXPECT_EQ(gui::combineModeFor({}), CombineMode::Replace);
+  EXPECT_EQ(gui::combineModeFor(Qt::ShiftModifier), CombineMode::Add);
+  EXPECT_EQ(gui::combineModeFor(Qt::AltModifier), CombineMode::Subtract);
+  EXPECT_EQ(gui::combineModeFor(Qt::ShiftModifier | Qt::AltModifier), CombineMode::Intersect);
+  // Ctrl is the camera's: the views never ask with it held, and it changes nothing here.
+  EXPECT_EQ(gui::combineModeFor(Qt::ControlModifier | Qt::ShiftModifier), CombineMode::Add);
 }
 
 TEST(OrbitCamera, LooksAtItsTargetFromItsEyeAndKeepsThemThroughATurnOfTheUpAxis) {

@@ -27,13 +27,16 @@
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <QToolBar>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <tuple>
 
 #include "annotation/groups_after.h"
 #include "document/plane_detection_job.h"
 #include "io/annotation/label_list.h"
+#include "gui/app/selection_tools.h"
 #include "gui/panels/groups_panel.h"
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/point_view.h"
@@ -63,6 +66,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
   setObjectName("MainWindow");
   setAcceptDrops(true);
   m_pointView = new PointView(m_session, this);
+  connect(m_pointView, &PointView::pointClicked, this, [this](QPoint at, Qt::KeyboardModifiers keys) {
+    if (document::Document* d = m_session.document()) {
+      selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, combineModeFor(keys)));
+    }
+  });
+  connect(m_pointView, &PointView::rectangleSelected, this, [this](QRect r, Qt::KeyboardModifiers keys) {
+    if (document::Document* d = m_session.document()) {
+      selected(tr("Rectangle"), gui::selectRectangle(*d, m_pointView->camera(), r, m_pointView->settings().pointSizePx,
+                                                     combineModeFor(keys)));
+    }
+  });
   m_pointView->setObjectName("PointView");
   m_panoramas = new QTabWidget;
   m_panoramas->setObjectName("Panoramas");
@@ -198,6 +212,20 @@ void MainWindow::buildActions() {
     if (auto r = doc->annotation().unite(ids); !r) showError(tr("Union"), QString::fromStdString(r.error().describe()));
   });
   make("detectPlanes", tr("Detect &planes"), QKeySequence("Ctrl+P"), [this] { detectPlanes(); });
+  // The selection tools (issue 15): what the left button does in the views.
+  m_tools = new QActionGroup(this);
+  const std::tuple<const char*, QString, const char*, SelectionTool> tools[] = {
+      {"toolCamera", tr("&Navigate (no tool)"), "N", SelectionTool::Camera},
+      {"toolPoint", tr("&Point or pixel"), "P", SelectionTool::Point},
+      {"toolRectangle", tr("&Rectangle"), "R", SelectionTool::Rectangle},
+  };
+  for (const auto& [name, text, key, tool] : tools) {
+    QAction* a = make(name, text, QKeySequence(key), [this, tool = tool] { m_session.setTool(tool); });
+    a->setCheckable(true);
+    a->setChecked(tool == m_session.tool());
+    m_tools->addAction(a);
+  }
+  connect(&m_session, &Session::toolChanged, this, [this] { toolChanged(); });
   make("deleteChecked", tr("&Delete the checked groups"), QKeySequence("Ctrl+Shift+Del"), [this] {
     document::Document* doc = m_session.document();
     if (!doc) return;
@@ -290,6 +318,12 @@ void MainWindow::buildMenus() {
   fill(menuBar()->addMenu(tr("&Operations")), {"undo", "redo", "", "addGroup", "removeFromGroups", "clearSelection", "",
                                                 "unite", "deleteChecked", "", "detectPlanes"});
 
+  QMenu* tools = menuBar()->addMenu(tr("&Selection"));
+  fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "", "clearSelection"});
+  QToolBar* bar = addToolBar(tr("Selection tools"));
+  bar->setObjectName("SelectionToolBar");
+  bar->addActions(m_tools->actions());
+
   QMenu* view = menuBar()->addMenu(tr("&View"));
   fill(view, {"show3d", "showPanoramas", "showGroups", "panoramasBelow", ""});
   view->addMenu(tr("&Colour points by"))->addActions(m_colourModes->actions());
@@ -320,7 +354,10 @@ void MainWindow::buildStatusBar() {
   m_taskProgress->setMaximumWidth(220);
   m_taskCancel = new QToolButton;
   m_taskCancel->setText(tr("Cancel"));
+  m_toolHint = new QLabel;
+  m_toolHint->setObjectName("toolHint");
   statusBar()->addWidget(m_cloudLabel, 1);
+  statusBar()->addWidget(m_toolHint, 2);
   statusBar()->addPermanentWidget(m_taskLabel);
   statusBar()->addPermanentWidget(m_taskProgress);
   statusBar()->addPermanentWidget(m_taskCancel);
@@ -437,6 +474,11 @@ void MainWindow::documentReplaced() {
       if (m < m_preparedPictures.size()) picture = std::move(m_preparedPictures[m]);
       auto* view = new PanoramaView(m_session, m, std::move(picture));
       view->setObjectName(QStringLiteral("Panorama%1").arg(m));
+      connect(view, &PanoramaView::pixelClicked, this, [this](std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys) {
+        if (document::Document* open = m_session.document()) {
+          selected(tr("Pixel"), gui::selectPixel(*open, map, pixel, combineModeFor(keys)));
+        }
+      });
       const QString name = QFileInfo(QString::fromStdString(d.maps[m].name)).fileName();
       m_panoramas->addTab(view, name.isEmpty() ? tr("Scan %1").arg(m + 1) : name);
     }
@@ -493,6 +535,27 @@ void MainWindow::updateViewToggles(QAction* changed) {
   }
   m_pointView->widget()->setVisible(show3d->isChecked());
   m_panoramas->setVisible(showPanoramas->isChecked() && hasMaps);
+}
+
+void MainWindow::toolChanged() {
+  const SelectionTool tool = m_session.tool();
+  for (QAction* a : m_tools->actions()) {
+    a->setChecked(a->objectName() == (tool == SelectionTool::Camera  ? "toolCamera"
+                                      : tool == SelectionTool::Point ? "toolPoint"
+                                                                     : "toolRectangle"));
+  }
+  const QString keys = tr("Shift adds, Alt takes away, Shift+Alt keeps the overlap; Ctrl moves the camera");
+  switch (tool) {
+    case SelectionTool::Camera: m_toolHint->clear(); break;
+    case SelectionTool::Point: m_toolHint->setText(tr("Point: click a point in 3D or a pixel in a panorama (%1)").arg(keys)); break;
+    case SelectionTool::Rectangle:
+      m_toolHint->setText(tr("Rectangle: drag over the 3D view to select the visible points inside (%1)").arg(keys));
+      break;
+  }
+}
+
+void MainWindow::selected(const QString& tool, const core::Result<std::size_t>& answer) {
+  if (!answer) showError(tool, QString::fromStdString(answer.error().describe()));
 }
 
 void MainWindow::detectPlanes() {

@@ -75,6 +75,7 @@ class MainWindow : public QMainWindow {
   // Global plane detection over the points nobody has labelled yet, on a worker (edits go on
   // meanwhile); the planes come back as groups, one undo step.
   void detectPlanes();
+  [[nodiscard]] QActionGroup& tools() { return *m_tools; }
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -99,6 +100,8 @@ class MainWindow : public QMainWindow {
   void rebuildRecentMenu();
   bool startSave(const QString& saveAsPcf, bool waitUntilWritten);
   void applyPlanes(const std::shared_ptr<document::PlaneDetectionJob>& job);
+  void toolChanged();  // the session's tool: its action checked, what it does in the status bar
+  void selected(const QString& tool, const core::Result<std::size_t>& answer);  // an error shown
   void setEditsBlocked(bool blocked);
   void exportAs();
   bool runExport(const QString& title, std::function<core::Status(document::Document&)> exportIt,
@@ -118,10 +121,12 @@ class MainWindow : public QMainWindow {
   QDockWidget* m_groupsDock = nullptr;
   QMenu* m_recentMenu = nullptr;
   QActionGroup* m_colourModes = nullptr;
+  QActionGroup* m_tools = nullptr;
   QLabel* m_taskLabel = nullptr;
   QProgressBar* m_taskProgress = nullptr;
   QToolButton* m_taskCancel = nullptr;
   QLabel* m_cloudLabel = nullptr;
+  QLabel* m_toolHint = nullptr;
   QString m_lastFolder;
   std::vector<std::unique_ptr<PanoramaPicture>> m_preparedPictures;  // for the tabs documentReplaced makes
 };

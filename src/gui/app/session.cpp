@@ -38,6 +38,12 @@ void Session::replace(std::unique_ptr<document::Document> document) {
   // `old` closes here, after every view has dropped its pointers into it.
 }
 
+void Session::setTool(SelectionTool tool) {
+  if (tool == m_tool) return;
+  m_tool = tool;
+  emit toolChanged();
+}
+
 void Session::setGroupColours(GroupColours colours) {
   m_groupColours = std::move(colours);
   emit groupColoursChanged();

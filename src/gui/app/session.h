@@ -12,6 +12,13 @@
 
 namespace pcan::gui {
 
+// What the left mouse button does in the views (issue 15; Ctrl held, it moves the camera as usual).
+enum class SelectionTool {
+  Camera,     // moves the camera (the panoramas: pans)
+  Point,      // a click picks the point under it in 3D, the pixel under it in a panorama
+  Rectangle,  // a drag on the 3D view selects the points inside (a click: as Point)
+};
+
 class Session : public QObject {
   Q_OBJECT
  public:
@@ -23,6 +30,8 @@ class Session : public QObject {
   [[nodiscard]] const document::TemporarySelection& previousSelection() const { return m_previousSelection; }
   // Takes the new document (or none) and says so; the old one is closed after the views let go.
   void replace(std::unique_ptr<document::Document> document);
+  [[nodiscard]] SelectionTool tool() const { return m_tool; }
+  void setTool(SelectionTool tool);
   [[nodiscard]] const GroupColours& groupColours() const { return m_groupColours; }
   void setGroupColours(GroupColours colours);
   // After a save (which marks the annotation clean without an edit): says modifiedChanged if it did.
@@ -35,6 +44,7 @@ class Session : public QObject {
   void selectionChanged();
   void modifiedChanged(bool modified);
   void groupColoursChanged();
+  void toolChanged();
 
  private:
   std::unique_ptr<document::Document> m_document;
@@ -42,6 +52,7 @@ class Session : public QObject {
   document::TemporarySelection m_previousSelection, m_currentSelection;
   bool m_modified = false;
   GroupColours m_groupColours;
+  SelectionTool m_tool = SelectionTool::Camera;
 };
 
 }  // namespace pcan::gui

@@ -70,7 +70,7 @@ class PanoramaPicture {
   PanoramaLayout m_layout;
   float m_intensityScale = 1;
   std::vector<std::uint32_t> m_pixels;
-  std::vector<bool> m_selected;                   // per map pixel (a bit: 6 MB, not 48, at 48 M pixels)
+  std::vector<bool> m_selected;                   // per map pixel, a bit (2 MB, not 17, for 16.8 M pixels)
   // The group of each invalid pixel a group holds (few: a map's worth would be 4 bytes a pixel).
   std::unordered_map<std::uint32_t, std::uint32_t> m_invalidPixelGroup;
   std::vector<std::uint32_t> m_groupColour;        // per group id: 0xFFRRGGBB when shown, 0 when not

@@ -115,7 +115,22 @@ void PanoramaView::wheelEvent(QWheelEvent* e) {
   update();
 }
 
-void PanoramaView::mousePressEvent(QMouseEvent* e) { m_lastMouse = e->position(); }
+void PanoramaView::mousePressEvent(QMouseEvent* e) {
+  m_lastMouse = e->position();
+  // A selection tool takes the left button's click; with Ctrl held, or dragged, it pans.
+  m_clickStart.reset();
+  if (e->button() == Qt::LeftButton && m_session.tool() != SelectionTool::Camera && !(e->modifiers() & Qt::ControlModifier)) {
+    m_clickStart = e->position();
+  }
+}
+
+void PanoramaView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || !m_clickStart) return;
+  const bool moved = (e->position() - *m_clickStart).manhattanLength() >= 3;
+  m_clickStart.reset();
+  if (moved) return;
+  if (const std::optional<std::uint32_t> pixel = mapPixelAt(e->position())) emit pixelClicked(m_map, *pixel, e->modifiers());
+}
 
 void PanoramaView::mouseMoveEvent(QMouseEvent* e) {
   if (!(e->buttons() & (Qt::LeftButton | Qt::MiddleButton | Qt::RightButton))) return;

@@ -8,12 +8,12 @@
 #include <QPixmap>
 #include <QWidget>
 #include <memory>
+#include <optional>
 
+#include "gui/app/session.h"
 #include "gui/panorama/panorama_picture.h"
 
 namespace pcan::gui {
-
-class Session;
 
 class PanoramaView : public QWidget {
   Q_OBJECT
@@ -30,6 +30,10 @@ class PanoramaView : public QWidget {
   [[nodiscard]] std::optional<std::uint32_t> mapPixelAt(QPointF widgetPosition) const;
   void fit();
 
+ signals:
+  // With a selection tool (the session's), a click on map pixel `mapPixel` (row * cols + col).
+  void pixelClicked(std::size_t map, std::uint32_t mapPixel, Qt::KeyboardModifiers modifiers);
+
  protected:
   void paintEvent(QPaintEvent*) override;
   void showEvent(QShowEvent*) override;
@@ -37,6 +41,7 @@ class PanoramaView : public QWidget {
   void wheelEvent(QWheelEvent* e) override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
   void mouseDoubleClickEvent(QMouseEvent* e) override;
 
  private:
@@ -53,6 +58,7 @@ class PanoramaView : public QWidget {
   bool m_stale = false;   // edits came while it was not shown
   QPixmap m_scaled;       // the picture shrunk to the present zoom, until it or the zoom changes
   QPointF m_lastMouse;
+  std::optional<QPointF> m_clickStart;  // the left button went down with a selection tool here
 };
 
 }  // namespace pcan::gui

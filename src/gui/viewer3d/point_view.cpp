@@ -375,7 +375,7 @@ void PointView::uploadChunk() {
   c->vao.release();
   m_uploaded = first + count;
   // What is on the GPU leaves the CPU at once (the driver's copy and ours would otherwise both be
-  // there until the last chunk: a gigabyte at 50 M points).
+  // there until the last chunk: 0.4 GB at 48.5 M points).
   positions = {};
   core::releasePages(m_prepared->counts.data() + std::size_t{first} * 3, std::size_t{count} * 3 * sizeof(std::uint16_t));
   core::releasePages(m_prepared->colours.data() + first, std::size_t{count} * sizeof(core::Rgb8));
@@ -397,7 +397,9 @@ const void* PointView::gatheredSlots(Attribute attribute, std::uint32_t first, s
   }
   m_slotSelected.resize(count);
   if (m_session.document()->selection().points.empty()) {
-    std::fill(m_slotSelected.begin(), m_slotSelected.end(), 0);  // the usual case, for every slot a fifth of the time
+    // Nothing selected, the usual case: no flags to gather (for every slot, 22 ms of a plane
+    // detection's commit at 5.8 M points).
+    std::fill(m_slotSelected.begin(), m_slotSelected.end(), 0);
   } else {
     m_order->gather(m_pointSelected, first, count, m_slotSelected.data());
   }
@@ -453,7 +455,7 @@ void PointView::drawRanges(std::vector<std::pair<std::uint32_t, std::uint32_t>>&
   std::size_t chunk = 0;
   const auto flush = [&] {
     if (firsts.empty()) return;
-    const Chunk& c = *m_chunks[chunk];
+    Chunk& c = *m_chunks[chunk];
     m_program.setUniformValue("positionOrigin", QVector3D(c.origin.x(), c.origin.y(), c.origin.z()));
     m_program.setUniformValue("positionStep", QVector3D(c.step.x(), c.step.y(), c.step.z()));
     c.vao.bind();
@@ -640,7 +642,7 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
   // Painted on images by the raster engine: a QPainter on the GL window itself first sets up Qt's
   // OpenGL paint engine, which took 130 ms of the first frame with software OpenGL.
   std::vector<OverlayPiece> pieces;
-  pieces.reserve(2);  // piece() hands out a reference into it
+  pieces.reserve(6);  // piece() hands out a reference into it
   const qreal ratio = devicePixelRatio();
   const auto piece = [&](QRect place) -> QImage& {
     QImage picture((place.size() * ratio), QImage::Format_ARGB32_Premultiplied);
@@ -685,6 +687,15 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_ramp.low, 'g', 3));
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(m_ramp.high, 'g', 3));
   }
+  if (m_rubberBand) {
+    // The rectangle being dragged: its four sides, two pixels wide.
+    const QRect r = m_rubberBand->normalized().intersected(QRect(0, 0, width(), height()));
+    for (const QRect side : {QRect(r.left(), r.top(), r.width(), 2), QRect(r.left(), r.bottom() - 1, r.width(), 2),
+                             QRect(r.left(), r.top(), 2, r.height()), QRect(r.right() - 1, r.top(), 2, r.height())}) {
+      if (side.isEmpty()) continue;
+      piece(side).fill(QColor(255, 217, 0));
+    }
+  }
   return pieces;
 }
 
@@ -712,13 +723,41 @@ void PointView::drawOverlay() {
 
 void PointView::mousePressEvent(QMouseEvent* e) {
   m_lastMouse = e->position().toPoint();
+  // A selection tool takes the left button; with Ctrl held the camera does, as always.
+  if (e->button() == Qt::LeftButton && m_session.tool() != SelectionTool::Camera && !(e->modifiers() & Qt::ControlModifier)) {
+    m_gestureStart = m_lastMouse;
+    return;
+  }
   touchedCamera();
+}
+
+void PointView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || !m_gestureStart) return;
+  const QPoint start = *m_gestureStart, end = e->position().toPoint();
+  m_gestureStart.reset();
+  const bool dragged = m_session.tool() == SelectionTool::Rectangle && (end - start).manhattanLength() >= 3;
+  if (m_rubberBand) {
+    m_rubberBand.reset();
+    restart();
+  }
+  if (dragged) {
+    emit rectangleSelected(QRect(start, end).normalized(), e->modifiers());
+  } else {
+    emit pointClicked(end, e->modifiers());
+  }
 }
 
 void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint p = e->position().toPoint();
   const QPoint d = p - m_lastMouse;
   m_lastMouse = p;
+  if (m_gestureStart) {
+    if (m_session.tool() == SelectionTool::Rectangle) {
+      m_rubberBand = QRect(*m_gestureStart, p);
+      restart();
+    }
+    return;
+  }
   if (e->buttons() & Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) {
     if (m_flying) {
       m_camera.look(d.x(), d.y());

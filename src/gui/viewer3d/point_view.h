@@ -37,14 +37,13 @@
 #include <vector>
 
 #include "annotation/annotation.h"
+#include "gui/app/session.h"
 #include "gui/viewer3d/membership.h"
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
 #include "gui/viewer3d/prepared_cloud.h"
 
 namespace pcan::gui {
-
-class Session;
 
 struct DrawSettings {
   float pointSizePx = 2;          // 1 to 10 (thesis)
@@ -101,6 +100,10 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
  signals:
   void cameraChanged();
   void frameDrawn(double milliseconds, std::size_t points, bool complete);
+  // With a selection tool (the session's): a click (Point, or a Rectangle too small to be one)
+  // and a dragged rectangle, in logical pixels of camera(); the keys held say how to combine.
+  void pointClicked(QPoint at, Qt::KeyboardModifiers modifiers);
+  void rectangleSelected(QRect rectangle, Qt::KeyboardModifiers modifiers);
 
  protected:
   void initializeGL() override;
@@ -108,6 +111,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   void paintGL() override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
   bool event(QEvent* e) override;
@@ -122,7 +126,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // The three vertex buffers of kChunkPoints slots (prepared_cloud.h says why chunks).
   struct Chunk {
     Eigen::Vector3f origin, step;  // of its positions (chunk_positions.h)
-    mutable QOpenGLVertexArrayObject vao;
+    QOpenGLVertexArrayObject vao;
     QOpenGLBuffer positions{QOpenGLBuffer::VertexBuffer}, colours{QOpenGLBuffer::VertexBuffer},
         membership{QOpenGLBuffer::VertexBuffer};
   };
@@ -198,6 +202,8 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   QTimer m_still;
   QTimer m_reframe;  // the first view framed again for a new shape
   QPoint m_lastMouse;
+  std::optional<QPoint> m_gestureStart;  // the left button went down with a selection tool here
+  std::optional<QRect> m_rubberBand;     // the rectangle being dragged
 };
 
 }  // namespace pcan::gui

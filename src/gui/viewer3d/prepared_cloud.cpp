@@ -21,13 +21,13 @@ PreparedCloud prepareCloud(const core::PointCloud& cloud, std::shared_ptr<const 
   const std::uint32_t n = p.order->size();
   p.positions.resize((std::size_t{n} + kChunkPoints - 1) / kChunkPoints);
   p.counts.resize(std::size_t{n} * 3);
-  const std::span<const core::Vec3f> points(cloud.positions.data(), cloud.positions.size());
+  const std::span<const core::Vec3f> local(cloud.positions.data(), cloud.positions.size());
   tbb::parallel_for(std::size_t{0}, p.positions.size(), [&](std::size_t k) {
     const auto first = static_cast<std::uint32_t>(k * kChunkPoints);
     const std::uint32_t count = std::min(n - first, kChunkPoints);
     core::Array<core::Vec3f> slots;
     slots.resize(count);
-    p.order->gather(points, first, count, slots.data());
+    p.order->gather(local, first, count, slots.data());
     p.positions[k] = chunkPositions(std::span<const core::Vec3f>(slots.data(), count),
                                     std::span<std::uint16_t>(p.counts.data() + std::size_t{first} * 3, std::size_t{count} * 3));
   });

@@ -1,0 +1,66 @@
+#include "gui/app/selection_tools.h"
+
+#include "selection/pixel_selection.h"
+#include "selection/screen_selection.h"
+
+namespace pcan::gui {
+
+selection::CombineMode combineModeFor(Qt::KeyboardModifiers modifiers) {
+  const bool shift = modifiers & Qt::ShiftModifier, alt = modifiers & Qt::AltModifier;
+  if (shift && alt) return selection::CombineMode::Intersect;
+  if (alt) return selection::CombineMode::Subtract;
+  if (shift) return selection::CombineMode::Add;
+  return selection::CombineMode::Replace;
+}
+
+namespace {
+
+core::Result<std::size_t> selected(document::Document& doc, document::TemporarySelection answer,
+                                   selection::CombineMode mode) {
+  const std::size_t count = answer.points.size() + answer.pixels.size();
+  doc.select(answer, mode);
+  return count;
+}
+
+}  // namespace
+
+core::Result<std::size_t> selectRectangle(document::Document& doc, const selection::Camera& camera, QRect rectangle,
+                                          double pointSizePx, selection::CombineMode mode) {
+  const auto tree = doc.indexes().octree();
+  if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  selection::ScreenOptions options;
+  options.pointSizePx = pointSizePx;
+  const QRect r = rectangle.normalized();
+  // Pixel edges: the rectangle covers the pixels from left to right inclusive.
+  auto s = selection::selectRectangle(camera, doc.dataset().cloud, *tree, r.left(), r.top(), r.right() + 1.0,
+                                      r.bottom() + 1.0, options);
+  if (!s) return s.error();
+  return selected(doc, {std::move(s.value().ids), {}}, mode);
+}
+
+core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
+                                        selection::CombineMode mode) {
+  const auto tree = doc.indexes().octree();
+  if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  // The pixel's centre.
+  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree, at.x() + 0.5, at.y() + 0.5);
+  if (!p) return p.error();
+  document::TemporarySelection answer;
+  if (p.value()) answer.points.push_back(*p.value());
+  return selected(doc, std::move(answer), mode);
+}
+
+core::Result<std::size_t> selectPixel(document::Document& doc, std::size_t map, std::uint32_t mapPixel,
+                                      selection::CombineMode mode) {
+  const core::Dataset& d = doc.dataset();
+  if (map >= d.maps.size()) return core::makeError(core::ErrorCode::InvalidArgument, "no such panoramic map");
+  const std::uint32_t cols = d.maps[map].cols;
+  auto p = selection::pixelSelection(d, map, mapPixel / cols, mapPixel % cols);
+  if (!p) return p.error();
+  document::TemporarySelection answer;
+  answer.points = std::move(p.value().points);
+  for (std::uint32_t pixel : p.value().invalidPixels) answer.pixels.push_back({static_cast<std::uint16_t>(map), pixel});
+  return selected(doc, std::move(answer), mode);
+}
+
+}  // namespace pcan::gui

@@ -553,6 +553,7 @@ class MainWindowTest : public QObject {
     const auto direct = [&](QRect r) {
       selection::ScreenOptions o;
       o.pointSizePx = view.settings().pointSizePx;
+      o.visibleOnly = false;
       auto s = selection::selectRectangle(view.camera(), cloud, *tree, r.left(), r.top(), r.right() + 1.0, r.bottom() + 1.0, o);
       return s ? s.value().ids : std::vector<std::uint32_t>{};
     };
@@ -562,6 +563,22 @@ class MainWindowTest : public QObject {
     const std::vector<std::uint32_t> a = direct(first), b = direct(second);
     QVERIFY(a.size() > 200 && b.size() > 200);
     QCOMPARE(doc.selection().points, a);
+    // What a person sees: inside the rectangle (but for its edge pixels) every drawn pixel is
+    // highlighted.
+    {
+      const QImage frame = everythingDrawn(view);
+      const double ratio = view.devicePixelRatio();
+      std::size_t drawn = 0, yellow = 0;
+      for (int y = first.top() + 2; y < first.bottom() - 2; ++y) {
+        for (int x = first.left() + 2; x < first.right() - 2; ++x) {
+          const QRgb c = frame.pixel(static_cast<int>(x * ratio), static_cast<int>(y * ratio));
+          if (c == QColor(38, 40, 46).rgb()) continue;  // the background
+          ++drawn;
+          yellow += qRed(c) >= 185 && qGreen(c) >= 155 && qBlue(c) <= 70;
+        }
+      }
+      QVERIFY2(drawn > 1000 && yellow >= drawn * 98 / 100, qPrintable(QString("%1 of %2 highlighted").arg(yellow).arg(drawn)));
+    }
     const selection::Projector projector(view.camera(), cloud);
     for (std::uint32_t p : a) {
       const auto sp = projector.project(cloud.positions[p]);

@@ -549,7 +549,7 @@ void MainWindow::toolChanged() {
     case SelectionTool::Camera: m_toolHint->clear(); break;
     case SelectionTool::Point: m_toolHint->setText(tr("Point: click a point in 3D or a pixel in a panorama (%1)").arg(keys)); break;
     case SelectionTool::Rectangle:
-      m_toolHint->setText(tr("Rectangle: drag over the 3D view to select the visible points inside (%1)").arg(keys));
+      m_toolHint->setText(tr("Rectangle: drag over the 3D view to select the points inside, at every depth (%1)").arg(keys));
       break;
   }
 }

@@ -30,6 +30,12 @@ core::Result<std::size_t> selectRectangle(document::Document& doc, const selecti
   if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
   selection::ScreenOptions options;
   options.pointSizePx = pointSizePx;
+  // The thesis's frustum: every point inside, at every depth (its near and far planes at the
+  // nearest and farthest of them). Visible only, a drag over an oblique floor from the first view
+  // highlighted 22 % of the drawn pixels inside it: the screen index's visibility (a point hides
+  // the (2r + 1)^2 pixels about its own, and a point counts only at its own pixel) is stricter
+  // than what OpenGL draws (a point shows where it is in front in any of its pixels).
+  options.visibleOnly = false;
   const QRect r = rectangle.normalized();
   // Pixel edges: the rectangle covers the pixels from left to right inclusive.
   auto s = selection::selectRectangle(camera, doc.dataset().cloud, *tree, r.left(), r.top(), r.right() + 1.0,

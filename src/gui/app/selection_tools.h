@@ -2,7 +2,7 @@
 // From a click or a drag in a view to the document's temporary selection (issue 15): the
 // selection module's tool over the document's indexes, then Document::select with the mode the
 // keys held give. Nothing is decided here that the command line's `pcannotate select` does not
-// decide the same way (visible points only, the view's point size).
+// decide the same way (`pcannotate select frustum --through`, `select point`, `select pixel`).
 
 #include <QPoint>
 #include <QRect>
@@ -19,7 +19,8 @@ namespace pcan::gui {
 
 // Each returns an error from the tool (the document is unchanged then), or how many points and
 // pixels the tool's answer held.
-// The visible points whose projection lies in `rectangle` (logical pixels of `camera`'s view).
+// The points whose projection lies in `rectangle` (logical pixels of `camera`'s view), at every
+// depth: the thesis's frustum.
 [[nodiscard]] core::Result<std::size_t> selectRectangle(document::Document& doc, const selection::Camera& camera,
                                                         QRect rectangle, double pointSizePx,
                                                         selection::CombineMode mode);

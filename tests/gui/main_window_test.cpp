@@ -135,6 +135,8 @@ class MainWindowTest : public QObject {
   }
 
   static bool isMagenta(QRgb c) { return qRed(c) > 200 && qGreen(c) < 60 && qBlue(c) > 200; }
+  // The selection's highlight: three quarters of the way from a point's colour to (255, 217, 0).
+  static bool isHighlighted(QRgb c) { return qRed(c) >= 185 && qGreen(c) >= 155 && qBlue(c) <= 70; }
   static std::size_t magentaPixels(const QImage& frame) {
     std::size_t n = 0;
     for (int y = 0; y < frame.height(); ++y) {
@@ -487,16 +489,14 @@ class MainWindowTest : public QObject {
       if (inside) inner.push_back(p);
     }
     QVERIFY(inner.size() > 300);
-    // Highlighted: three quarters of the way from the point's colour to (255, 217, 0).
-    const auto highlighted = [](QRgb c) { return qRed(c) >= 185 && qGreen(c) >= 155 && qBlue(c) <= 70; };
-    const auto [before, yellowBefore] = pointsShowing(everythingDrawn(view), view, cloud, inner, 3, highlighted);
+    const auto [before, yellowBefore] = pointsShowing(everythingDrawn(view), view, cloud, inner, 3, isHighlighted);
     QVERIFY(before > 50);
     QVERIFY2(yellowBefore < before / 10, qPrintable(QString("%1 of %2 yellow before").arg(yellowBefore).arg(before)));
     const std::vector<std::uint32_t> selected = s.points;
     const std::size_t selectedCount = selected.size();
     doc.select(std::move(s), selection::CombineMode::Replace);
     const auto check = [&](const char* when) {
-      const auto [onScreen, yellow] = pointsShowing(everythingDrawn(view), view, cloud, inner, 3, highlighted);
+      const auto [onScreen, yellow] = pointsShowing(everythingDrawn(view), view, cloud, inner, 3, isHighlighted);
       return onScreen > 50 && yellow >= onScreen * 9 / 10
                  ? QString()
                  : QString("%1: %2 of %3 highlighted").arg(when).arg(yellow).arg(onScreen);
@@ -574,7 +574,7 @@ class MainWindowTest : public QObject {
           const QRgb c = frame.pixel(static_cast<int>(x * ratio), static_cast<int>(y * ratio));
           if (c == QColor(38, 40, 46).rgb()) continue;  // the background
           ++drawn;
-          yellow += qRed(c) >= 185 && qGreen(c) >= 155 && qBlue(c) <= 70;
+          yellow += isHighlighted(c);
         }
       }
       QVERIFY2(drawn > 1000 && yellow >= drawn * 98 / 100, qPrintable(QString("%1 of %2 highlighted").arg(yellow).arg(drawn)));

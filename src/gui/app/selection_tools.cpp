@@ -1,7 +1,10 @@
 #include "gui/app/selection_tools.h"
 
+#include <memory>
+
 #include "selection/pixel_selection.h"
 #include "selection/screen_selection.h"
+#include "spatial/octree.h"
 
 namespace pcan::gui {
 
@@ -15,8 +18,15 @@ selection::CombineMode combineModeFor(Qt::KeyboardModifiers modifiers) {
 
 namespace {
 
-core::Result<std::size_t> selected(document::Document& doc, document::TemporarySelection answer,
-                                   selection::CombineMode mode) {
+core::Result<std::shared_ptr<const spatial::Octree>> octreeOf(document::Document& doc) {
+  auto tree = doc.indexes().octree();
+  if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  return tree;
+}
+
+// The tool's answer met with the selection; how many points and pixels it held.
+core::Result<std::size_t> metWith(document::Document& doc, document::TemporarySelection answer,
+                                  selection::CombineMode mode) {
   const std::size_t count = answer.points.size() + answer.pixels.size();
   doc.select(answer, mode);
   return count;
@@ -26,8 +36,8 @@ core::Result<std::size_t> selected(document::Document& doc, document::TemporaryS
 
 core::Result<std::size_t> selectRectangle(document::Document& doc, const selection::Camera& camera, QRect rectangle,
                                           double pointSizePx, selection::CombineMode mode) {
-  const auto tree = doc.indexes().octree();
-  if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  const auto tree = octreeOf(doc);
+  if (!tree) return tree.error();
   selection::ScreenOptions options;
   options.pointSizePx = pointSizePx;
   // The thesis's frustum: every point inside, at every depth (its near and far planes at the
@@ -38,22 +48,22 @@ core::Result<std::size_t> selectRectangle(document::Document& doc, const selecti
   options.visibleOnly = false;
   const QRect r = rectangle.normalized();
   // Pixel edges: the rectangle covers the pixels from left to right inclusive.
-  auto s = selection::selectRectangle(camera, doc.dataset().cloud, *tree, r.left(), r.top(), r.right() + 1.0,
+  auto s = selection::selectRectangle(camera, doc.dataset().cloud, *tree.value(), r.left(), r.top(), r.right() + 1.0,
                                       r.bottom() + 1.0, options);
   if (!s) return s.error();
-  return selected(doc, {std::move(s.value().ids), {}}, mode);
+  return metWith(doc, {std::move(s.value().ids), {}}, mode);
 }
 
 core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
                                         selection::CombineMode mode) {
-  const auto tree = doc.indexes().octree();
-  if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  const auto tree = octreeOf(doc);
+  if (!tree) return tree.error();
   // The pixel's centre.
-  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree, at.x() + 0.5, at.y() + 0.5);
+  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5);
   if (!p) return p.error();
   document::TemporarySelection answer;
   if (p.value()) answer.points.push_back(*p.value());
-  return selected(doc, std::move(answer), mode);
+  return metWith(doc, std::move(answer), mode);
 }
 
 core::Result<std::size_t> selectPixel(document::Document& doc, std::size_t map, std::uint32_t mapPixel,
@@ -66,7 +76,7 @@ core::Result<std::size_t> selectPixel(document::Document& doc, std::size_t map, 
   document::TemporarySelection answer;
   answer.points = std::move(p.value().points);
   for (std::uint32_t pixel : p.value().invalidPixels) answer.pixels.push_back({static_cast<std::uint16_t>(map), pixel});
-  return selected(doc, std::move(answer), mode);
+  return metWith(doc, std::move(answer), mode);
 }
 
 }  // namespace pcan::gui

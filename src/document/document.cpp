@@ -1,5 +1,7 @@
 #include "document/document.h"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <new>
 
@@ -349,6 +351,23 @@ core::Result<std::uint32_t> Document::addSelectionToNewGroup(std::string name, s
                                        refusedLocked);
   if (!ids) return ids.error();
   return ids.value().front();
+}
+
+core::Result<std::uint32_t> Document::addSelectionAsNewInstance(const std::string& label, std::size_t* refusedLocked) {
+  std::size_t instances = 0;
+  for (const auto& [id, g] : m_annotation.groups()) instances += g.attributes.label == label;
+  return addSelectionToNewGroup(label + " " + std::to_string(instances + 1), label, refusedLocked);
+}
+
+core::Result<std::uint32_t> Document::addSelectionToLastLabelled(const std::string& label, std::size_t* refusedLocked) {
+  const auto& groups = m_annotation.groups();
+  const auto last = std::find_if(groups.rbegin(), groups.rend(),
+                                 [&](const auto& entry) { return entry.second.attributes.label == label; });
+  if (last == groups.rend()) return addSelectionAsNewInstance(label, refusedLocked);
+  auto report = addSelectionTo(last->first);
+  if (!report) return report.error();
+  if (refusedLocked) *refusedLocked = report.value().refusedLocked;
+  return last->first;
 }
 
 core::Result<std::size_t> Document::removeSelectionFromGroups(std::size_t* refusedLocked) {

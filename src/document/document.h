@@ -91,6 +91,14 @@ class Document {
   // the colour is the id's default one. Points of locked groups stay there (counted).
   [[nodiscard]] core::Result<std::uint32_t> addSelectionToNewGroup(std::string name = {}, std::string label = {},
                                                                    std::size_t* refusedLocked = nullptr);
+  // Labels by key (issue 15; point_labeler, SAnE): the selection into a new group labelled
+  // `label` and named after it with its instance number ("chair 2": two chairs are two groups).
+  [[nodiscard]] core::Result<std::uint32_t> addSelectionAsNewInstance(const std::string& label,
+                                                                      std::size_t* refusedLocked = nullptr);
+  // The selection into the group labelled `label` made last (the highest id); into a new instance
+  // when no group has that label yet. Returns the group's id.
+  [[nodiscard]] core::Result<std::uint32_t> addSelectionToLastLabelled(const std::string& label,
+                                                                       std::size_t* refusedLocked = nullptr);
   // Out of every unlocked group it touches, one undo step; returns points + pixels removed.
   [[nodiscard]] core::Result<std::size_t> removeSelectionFromGroups(std::size_t* refusedLocked = nullptr);
   using SelectionListener = std::function<void(const TemporarySelection&)>;

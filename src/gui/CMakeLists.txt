@@ -4,10 +4,12 @@ add_library(pcan_gui STATIC
   app/application.cpp
   app/group_colours.cpp
   app/main_window.cpp
+  app/main_window_annotating.cpp
   app/selection_tools.cpp
   app/session.cpp
   panels/group_list_model.cpp
   panels/groups_panel.cpp
+  panels/label_keys.cpp
   panorama/panorama_picture.cpp
   panorama/panorama_view.cpp
   tasks/task_runner.cpp

@@ -161,6 +161,47 @@ TEST(Document, AJournalInTheStateFolderIsFoundAgainAndAChangedInputIsNotReplayed
   EXPECT_NE(doc->journalProblem().find("input changed"), std::string::npos) << doc->journalProblem();
 }
 
+TEST(Document, ALabelKeyMakesANewInstanceOrAddsToTheLastGroupOfThatLabel) {
+  TempDir dir;
+  auto doc = openOrFail({writeCloud(dir)}, quietOptions(dir));
+  ASSERT_TRUE(doc);
+  doc->select(points(0, 100), selection::CombineMode::Replace);
+  auto first = doc->addSelectionAsNewInstance("chair");
+  ASSERT_TRUE(first.ok()) << first.error().describe();
+  doc->select(points(100, 150), selection::CombineMode::Replace);
+  auto table = doc->addSelectionToLastLabelled("table");  // no table yet: a new one
+  ASSERT_TRUE(table.ok());
+  doc->select(points(200, 300), selection::CombineMode::Replace);
+  auto second = doc->addSelectionAsNewInstance("chair");
+  ASSERT_TRUE(second.ok());
+  EXPECT_NE(first.value(), second.value()) << "two chairs are two groups";
+  const auto& groups = doc->annotation().groups();
+  EXPECT_EQ(groups.at(first.value()).attributes.name, "chair 1");
+  EXPECT_EQ(groups.at(second.value()).attributes.name, "chair 2");
+  EXPECT_EQ(groups.at(table.value()).attributes.name, "table 1");
+  EXPECT_EQ(groups.at(table.value()).attributes.label, "table");
+
+  // With the modifier: into the chair made last, even when an older one came back into view.
+  doc->select(points(300, 340), selection::CombineMode::Replace);
+  auto into = doc->addSelectionToLastLabelled("chair");
+  ASSERT_TRUE(into.ok());
+  EXPECT_EQ(into.value(), second.value());
+  EXPECT_EQ(groups.at(second.value()).pointCount, 140u);
+  EXPECT_EQ(groups.at(first.value()).pointCount, 100u);
+  EXPECT_EQ(groups.size(), 3u);
+
+  // A locked last chair takes nothing (refused, naming it), and no other group is made instead.
+  const std::uint32_t locked[1] = {second.value()};
+  ASSERT_TRUE(doc->annotation().setLocked(locked, true).ok());
+  doc->select(points(0, 10), selection::CombineMode::Replace);
+  std::size_t refused = 0;
+  auto refusedInto = doc->addSelectionToLastLabelled("chair", &refused);
+  ASSERT_FALSE(refusedInto.ok()) << "a locked group takes no points";
+  EXPECT_NE(refusedInto.error().message.find("chair 2"), std::string::npos) << refusedInto.error().describe();
+  EXPECT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups.at(first.value()).pointCount, 100u);
+}
+
 TEST(Document, WorkDiscardedOnPurposeIsNotOfferedBackButACrashedSessionsIs) {
   TempDir dir;
   const std::string ply = writeCloud(dir);

@@ -643,6 +643,88 @@ class MainWindowTest : public QObject {
     QCOMPARE(doc.selection(), kept);
   }
 
+  void labelKeysMakeInstancesLabelCheckedGroupsAndEnterAndDeleteWorkInTheViews() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::PointCloud& cloud = doc.dataset().cloud;
+    const auto& groups = doc.annotation().groups();
+    const auto selectPatch = [&](std::uint32_t row0, std::uint32_t col0) {
+      document::TemporarySelection s;
+      s.points = patchOfScan0(cloud, row0, row0 + 10, col0, col0 + 10);
+      doc.select(s, selection::CombineMode::Replace);
+      return s.points;
+    };
+    w->groupsPanel().setKnownLabels({"chair", "table"});  // as File > Load a label list does
+    const QLabel* shown = w->groupsPanel().findChild<QLabel*>("labelKeys");
+    QVERIFY(shown && shown->isVisible());
+    QVERIFY2(shown->text().contains("<b>1</b>&nbsp;chair") && shown->text().contains("<b>2</b>&nbsp;table"),
+             qPrintable(shown->text()));
+
+    // 1: a new chair; 1 again: another; Alt+1: into the last one.
+    const std::vector<std::uint32_t> a = selectPatch(70, 20);
+    QVERIFY(!a.empty());
+    QTest::keyClick(w.get(), Qt::Key_1);
+    QCOMPARE(groups.size(), std::size_t{1});
+    QCOMPARE(groups.begin()->second.attributes.label, std::string("chair"));
+    QCOMPARE(groups.begin()->second.attributes.name, std::string("chair 1"));
+    QCOMPARE(groups.begin()->second.pointCount, a.size());
+    QVERIFY(doc.selection().empty());
+    const std::vector<std::uint32_t> b = selectPatch(70, 40), c = selectPatch(70, 60);
+    selectPatch(70, 40);
+    QTest::keyClick(w.get(), Qt::Key_1);
+    selectPatch(70, 60);
+    QTest::keyClick(w.get(), Qt::Key_1, Qt::AltModifier);
+    QCOMPARE(groups.size(), std::size_t{2});
+    const annotation::Group& second = std::next(groups.begin())->second;
+    QCOMPARE(second.attributes.name, std::string("chair 2"));
+    QCOMPARE(second.pointCount, b.size() + c.size());
+
+    // The keypad's 1 is the front view, not a label.
+    const Eigen::Matrix4d before = w->pointView().camera().view;
+    selectPatch(70, 80);
+    QTest::keyClick(w.get(), Qt::Key_1, Qt::KeypadModifier);
+    QCOMPARE(groups.size(), std::size_t{2});
+    QVERIFY(!w->pointView().camera().view.isApprox(before));
+
+    // Enter in the 3D view: a new group without a label; Delete: out of every group.
+    w->pointView().widget()->setFocus();
+    QVERIFY(QTest::qWaitFor([&] { return w->pointView().widget()->hasFocus(); }));
+    QTest::keyClick(w->pointView().widget(), Qt::Key_Return);
+    QCOMPARE(groups.size(), std::size_t{3});
+    QVERIFY(groups.rbegin()->second.attributes.label.empty());
+    selectPatch(70, 20);
+    QTest::keyClick(w->pointView().widget(), Qt::Key_Delete);
+    QCOMPARE(groups.begin()->second.pointCount, std::size_t{0});
+
+    // Nothing selected: the key labels the checked groups (one step).
+    QVERIFY(doc.selection().empty());
+    const std::uint32_t checked[2] = {groups.begin()->first, std::next(groups.begin())->first};
+    QVERIFY(doc.annotation().setSelected(checked, true).ok());
+    const std::size_t steps = doc.annotation().undoSteps().size();
+    QTest::keyClick(w.get(), Qt::Key_2);
+    QCOMPARE(groups.at(checked[0]).attributes.label, std::string("table"));
+    QCOMPARE(groups.at(checked[1]).attributes.label, std::string("table"));
+    QCOMPARE(doc.annotation().undoSteps().size(), steps + 1);
+
+    // A label typed on a group gets the next key, shown; typing a digit in the filter labels nothing.
+    gui::GroupListModel& model = w->groupsPanel().model();
+    QVERIFY(model.setData(model.index(model.rowOf(groups.rbegin()->first), gui::GroupListModel::Label), "sofa", Qt::EditRole));
+    QVERIFY2(shown->text().contains("<b>3</b>&nbsp;sofa"), qPrintable(shown->text()));
+    QLineEdit* filter = w->groupsPanel().findChild<QLineEdit*>();
+    QVERIFY(filter);
+    selectPatch(70, 100);
+    filter->setFocus();
+    QTest::keyClick(filter, Qt::Key_3);
+    QCOMPARE(filter->text(), QString("3"));
+    QCOMPARE(groups.size(), std::size_t{3});
+    QTest::keyClick(w.get(), Qt::Key_3);
+    QCOMPARE(groups.rbegin()->second.attributes.name, std::string("sofa 2"));
+    // Undo takes the last group away again, as any step.
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(groups.size(), std::size_t{3});
+  }
+
   void aGroupIsRecolouredThroughTheColourDialog() {
     auto w = openWindow({freshRoom()});
     QVERIFY(w);

@@ -13,6 +13,7 @@
 
 #include "gui/app/group_colours.h"
 #include "gui/app/selection_tools.h"
+#include "gui/panels/label_keys.h"
 #include "gui/panorama/panorama_picture.h"
 #include "gui/viewer3d/chunk_positions.h"
 #include "gui/viewer3d/draw_order.h"
@@ -286,6 +287,40 @@ TEST(SelectionTools, TheKeysHeldSayHowAToolsAnswerMeetsTheSelection) {
   EXPECT_EQ(gui::combineModeFor(Qt::ShiftModifier | Qt::AltModifier), CombineMode::Intersect);
   // Ctrl is the camera's: the views never ask with it held, and it changes nothing here.
   EXPECT_EQ(gui::combineModeFor(Qt::ControlModifier | Qt::ShiftModifier), CombineMode::Add);
+}
+
+TEST(LabelKeys, DigitsFirstThenTheFreeLettersAndALabelKeepsItsKey) {
+  gui::LabelKeys keys(QSet<QChar>{'N', 'P', 'R', 'H'});
+  ASSERT_EQ(keys.keysOffered().size(), 9u + 26u - 4u);
+  EXPECT_EQ(keys.keysOffered()[9], QChar('A'));
+  EXPECT_TRUE(std::find(keys.keysOffered().begin(), keys.keysOffered().end(), QChar('N')) == keys.keysOffered().end());
+
+  // Typed labels take keys in the order they came; again, or empty, they take none.
+  EXPECT_TRUE(keys.add({"chair", "table"}));
+  EXPECT_FALSE(keys.add({"table", ""}));
+  ASSERT_EQ(keys.keys().size(), 2u);
+  EXPECT_EQ(keys.labelFor('1'), "chair");
+  EXPECT_EQ(keys.labelFor('2'), "table");
+  EXPECT_FALSE(keys.labelFor('3'));
+
+  // A list's order first, then the labels that had keys and are not in it.
+  keys.setList({"wall", "floor", "table"});
+  EXPECT_EQ(keys.labelFor('1'), "wall");
+  EXPECT_EQ(keys.labelFor('2'), "floor");
+  EXPECT_EQ(keys.labelFor('3'), "table");
+  EXPECT_EQ(keys.labelFor('4'), "chair");
+
+  // Letters after 9, skipping the window's; a letter is found whatever its case; past the last
+  // key, labels are kept without one.
+  QStringList many;
+  for (int i = 0; i < 40; ++i) many << QString("label%1").arg(i);
+  keys.add(many);
+  EXPECT_EQ(keys.labelFor('A'), "label5");  // 4 labels + label0..label4 took 1-9
+  EXPECT_EQ(keys.labelFor('a'), "label5");
+  EXPECT_EQ(keys.labelFor('O'), "label17");  // A..M less H (12 letters), N skipped, then O
+  EXPECT_EQ(keys.keys().size(), keys.keysOffered().size());
+  EXPECT_EQ(keys.withoutKey().size(), 44u - keys.keysOffered().size());
+  EXPECT_EQ(keys.keys().back().label, QString("label%1").arg(keys.keysOffered().size() - 5));
 }
 
 TEST(OrbitCamera, LooksAtItsTargetFromItsEyeAndKeepsThemThroughATurnOfTheUpAxis) {

@@ -97,6 +97,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
   m_groupsDock->setWidget(m_groupsPanel);
   addDockWidget(Qt::RightDockWidgetArea, m_groupsDock);
   connect(m_groupsPanel, &GroupsPanel::failed, this, &MainWindow::showError);
+  connect(m_groupsPanel, &GroupsPanel::told, this, [this](const QString& m) { statusBar()->showMessage(m, 5000); });
 
   buildActions();
   buildMenus();
@@ -192,10 +193,12 @@ void MainWindow::buildActions() {
   make("removeFromGroups", tr("Selection &out of every group"), QKeySequence("Ctrl+Shift+G"), [this] {
     document::Document* doc = m_session.document();
     if (!doc || doc->selection().empty()) return;
-    if (auto r = doc->removeSelectionFromGroups(); !r) {
+    std::size_t refused = 0;
+    if (auto r = doc->removeSelectionFromGroups(&refused); !r) {
       showError(tr("Out of groups"), QString::fromStdString(r.error().describe()));
     } else {
       doc->clearSelection();
+      if (refused) statusBar()->showMessage(tr("%1 points stayed in locked groups").arg(refused), 5000);
     }
   });
   make("clearSelection", tr("&Clear the selection"), QKeySequence(Qt::Key_Escape), [this] {
@@ -268,9 +271,17 @@ void MainWindow::buildActions() {
   cut->setChecked(true);
   make("fitView", tr("&Fit view"), QKeySequence("F"), [this] { m_pointView->fitView(); });
   make("resetView", tr("&First view"), QKeySequence("0"), [this] { m_pointView->resetView(); });
-  make("topView", tr("&Top view"), QKeySequence("7"), [this] { m_pointView->setStandardView(StandardView::Top); });
-  make("frontView", tr("F&ront view"), QKeySequence("1"), [this] { m_pointView->setStandardView(StandardView::Front); });
-  make("sideView", tr("&Side view"), QKeySequence("3"), [this] { m_pointView->setStandardView(StandardView::Side); });
+  // The keypad's 7, 1 and 3 as in Blender (Ctrl+Alt and the digit without a keypad): the digits
+  // above the letters are the label keys.
+  const std::tuple<const char*, QString, Qt::Key, StandardView> views[] = {
+      {"topView", tr("&Top view"), Qt::Key_7, StandardView::Top},
+      {"frontView", tr("F&ront view"), Qt::Key_1, StandardView::Front},
+      {"sideView", tr("&Side view"), Qt::Key_3, StandardView::Side},
+  };
+  for (const auto& [name, text, key, view] : views) {
+    QAction* a = make(name, text, QKeySequence(Qt::KeypadModifier | key), [this, view = view] { m_pointView->setStandardView(view); });
+    a->setShortcuts({QKeySequence(Qt::KeypadModifier | key), QKeySequence(Qt::ControlModifier | Qt::AltModifier | key)});
+  }
   make("biggerPoints", tr("&Bigger points"), QKeySequence("+"), [this] {
     DrawSettings s = m_pointView->settings();
     s.pointSizePx = std::min(10.0f, s.pointSizePx + 1);
@@ -289,6 +300,7 @@ void MainWindow::buildActions() {
     a->setData(static_cast<int>(mode));
     connect(a, &QAction::triggered, this, [this, mode] { m_pointView->setColourMode(mode); });
   }
+  buildAnnotatingKeys();
   make("shortcuts", tr("&Keyboard shortcuts"), QKeySequence::HelpContents, [this] { showShortcuts(); });
   make("about", tr("&About PointCloudAnnotator"), QKeySequence(), [this] {
     QMessageBox::about(this, tr("About PointCloudAnnotator"),
@@ -881,12 +893,16 @@ void MainWindow::showShortcuts() {
   table->setEditTriggers(QAbstractItemView::NoEditTriggers);
   QList<QAction*> actions = findChildren<QAction*>();
   for (QAction* a : actions) {
-    if (a->shortcut().isEmpty()) continue;
+    if (a->shortcut().isEmpty() || a->property("labelKey").toBool()) continue;
     const int row = table->rowCount();
     table->insertRow(row);
     table->setItem(row, 0, new QTableWidgetItem(a->text().remove('&').section(' ', 0, 5)));
     table->setItem(row, 1, new QTableWidgetItem(a->shortcut().toString(QKeySequence::NativeText)));
   }
+  const int row = table->rowCount();
+  table->insertRow(row);
+  table->setItem(row, 0, new QTableWidgetItem(tr("Label keys (shown on the groups panel): a new group; Alt: into the last of the label")));
+  table->setItem(row, 1, new QTableWidgetItem(tr("1-9, free letters")));
   table->sortItems(0);
   auto* layout = new QVBoxLayout(&dialog);
   layout->addWidget(table);

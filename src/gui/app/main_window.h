@@ -86,6 +86,8 @@ class MainWindow : public QMainWindow {
   void buildActions();
   void buildMenus();
   void buildStatusBar();
+  void buildAnnotatingKeys();  // labels by key, Enter, Delete (main_window_annotating.cpp)
+  void labelKeyPressed(QChar key, bool intoLast);
   void documentReplaced();
   void annotationChanged();
   void updateTitle();

@@ -4,6 +4,7 @@
 #include <QCompleter>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollBar>
@@ -79,13 +80,58 @@ GroupsPanel::GroupsPanel(Session& session, QWidget* parent)
   connect(m_view, &QTableView::clicked, this, &GroupsPanel::cellClicked);
   connect(m_model, &GroupListModel::editRefused, this, [this](const QString& why) { emit failed(tr("Edit refused"), why); });
 
+  m_keysShown = new QLabel;
+  m_keysShown->setObjectName("labelKeys");
+  m_keysShown->setWordWrap(true);
+  m_keysShown->setTextFormat(Qt::RichText);
+  m_keysShown->setToolTip(tr("A label's key makes the selection a new group with that label (a new instance); "
+                             "Alt and the key add it to the last group of that label; with nothing selected, "
+                             "the key labels the checked groups."));
+  m_keysShown->hide();
+  connect(&m_session, &Session::annotationChanged, this, [this] { keyLabelsInUse(); });
+  connect(&m_session, &Session::documentReplaced, this, [this] { keyLabelsInUse(); });
+
   auto* buttons = new QHBoxLayout;
   for (QPushButton* b : {add, lock, check, uncheck}) buttons->addWidget(b);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   layout->addLayout(buttons);
+  layout->addWidget(m_keysShown);
   layout->addWidget(m_filter);
   layout->addWidget(m_view);
+}
+
+void GroupsPanel::setKnownLabels(QStringList labels) {
+  m_knownLabels = std::move(labels);
+  m_labelKeys.setList(m_knownLabels);
+  keyLabelsInUse();
+  showLabelKeys();
+}
+
+void GroupsPanel::offerLabelKeys(const QSet<QChar>& taken) {
+  const std::vector<LabelKey> had = m_labelKeys.keys();
+  m_labelKeys = LabelKeys(taken);
+  QStringList order;
+  for (const LabelKey& k : had) order << k.label;
+  m_labelKeys.add(order);
+  showLabelKeys();
+}
+
+void GroupsPanel::keyLabelsInUse() {
+  const document::Document* doc = m_session.document();
+  if (!doc) return;
+  QStringList inUse;
+  for (const std::string& l : doc->annotation().labelsInUse()) inUse << QString::fromStdString(l);
+  if (m_labelKeys.add(inUse)) showLabelKeys();
+}
+
+void GroupsPanel::showLabelKeys() {
+  QStringList shown;
+  for (const LabelKey& k : m_labelKeys.keys()) {
+    shown << QStringLiteral("<b>%1</b>&nbsp;%2").arg(k.key, k.label.toHtmlEscaped().replace(' ', "&nbsp;"));
+  }
+  m_keysShown->setText(tr("Label keys: %1").arg(shown.join(QStringLiteral(" &nbsp; "))));
+  m_keysShown->setVisible(!shown.isEmpty());
 }
 
 int GroupsPanel::widthForEveryColumn() const {
@@ -130,6 +176,7 @@ void GroupsPanel::addGroupFromSelection() {
     return;
   }
   doc->clearSelection();
+  if (refused) emit told(tr("%1 points stayed in locked groups").arg(refused));
   if (const int row = m_model->rowOf(id.value()); row >= 0) {
     m_view->scrollTo(m_proxy->mapFromSource(m_model->index(row, GroupListModel::Name)));
   }
@@ -158,6 +205,7 @@ void GroupsPanel::cellClicked(const QModelIndex& proxyIndex) {
         emit failed(tr("Add to group"), QString::fromStdString(r.error().describe()));
       } else {
         doc->clearSelection();
+        if (r.value().refusedLocked) emit told(tr("%1 points stayed in locked groups").arg(r.value().refusedLocked));
       }
       break;
     }

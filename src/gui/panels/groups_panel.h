@@ -8,6 +8,9 @@
 #include <QStringList>
 #include <QWidget>
 
+#include "gui/panels/label_keys.h"
+
+class QLabel;
 class QLineEdit;
 class QSortFilterProxyModel;
 class QTableView;
@@ -24,8 +27,12 @@ class GroupsPanel : public QWidget {
 
   [[nodiscard]] GroupListModel& model() { return *m_model; }
   [[nodiscard]] QTableView& view() { return *m_view; }
-  // Labels offered beside those in use (a label list file, issue 15).
-  void setKnownLabels(QStringList labels) { m_knownLabels = std::move(labels); }
+  // Labels offered beside those in use (a label list file, issue 15); they take the label keys
+  // in their order.
+  void setKnownLabels(QStringList labels);
+  // The keys labels get (shown above the list): 1-9 and the letters not in `taken`, the window's.
+  void offerLabelKeys(const QSet<QChar>& taken);
+  [[nodiscard]] const LabelKeys& labelKeys() const { return m_labelKeys; }
   [[nodiscard]] QStringList completions() const;
   // Wide enough to show every column, the row buttons included, without scrolling sideways.
   [[nodiscard]] int widthForEveryColumn() const;
@@ -37,11 +44,14 @@ class GroupsPanel : public QWidget {
 
  signals:
   void failed(const QString& what, const QString& why);
+  void told(const QString& message);  // for the status bar: points left in locked groups
 
  private:
   void cellClicked(const QModelIndex& proxyIndex);
   void recolour(std::uint32_t id);  // the colour dialog, from the colour box
   [[nodiscard]] std::vector<std::uint32_t> allIds() const;
+  void keyLabelsInUse();  // labels typed on groups get keys too
+  void showLabelKeys();
 
   Session& m_session;
   GroupListModel* m_model;
@@ -49,6 +59,8 @@ class GroupsPanel : public QWidget {
   QTableView* m_view;
   QLineEdit* m_filter;
   QStringList m_knownLabels;
+  LabelKeys m_labelKeys;
+  QLabel* m_keysShown;
 };
 
 }  // namespace pcan::gui

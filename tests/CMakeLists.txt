@@ -67,6 +67,7 @@ pcan_add_test(annotation_tests annotation LIBS pcan_annotation pcan_io pcan_docu
 )
 pcan_add_test(document_tests document LIBS pcan_document TBB::tbb SOURCES
   document/document_test.cpp
+  document/region_drag_test.cpp
 )
 pcan_add_test(segmentation_tests segmentation LIBS pcan_segmentation pcan_simulation SOURCES
   segmentation/plane_detection_test.cpp

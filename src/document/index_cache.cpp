@@ -17,6 +17,7 @@ std::shared_ptr<const T> holding(std::shared_ptr<const core::Dataset> dataset, T
 IndexCache::IndexCache(std::shared_ptr<const core::Dataset> dataset) : m_dataset(std::move(dataset)) {}
 
 IndexCache::~IndexCache() {
+  m_closing = true;
   for (std::future<void>& w : m_workers) w.wait();
 }
 
@@ -125,6 +126,22 @@ void IndexCache::prepare() {
   m_workers.push_back(std::async(std::launch::async, [this] {
     (void)kdTree();
     (void)octree();
+  }));
+}
+
+void IndexCache::prepareRegionHierarchies(selection::Similarity similarity) {
+  // Cancelled when the cache goes (the document closes): a build of a large map takes seconds.
+  struct UntilClosing final : core::ProgressSink {
+    explicit UntilClosing(const std::atomic<bool>& flag) : closing(flag) {}
+    void report(double, std::string_view) override {}
+    [[nodiscard]] bool isCancelRequested() const override { return closing; }
+    const std::atomic<bool>& closing;
+  };
+  m_workers.push_back(std::async(std::launch::async, [this, similarity] {
+    UntilClosing sink(m_closing);
+    for (std::size_t map = 0; map < m_dataset->maps.size() && !m_closing; ++map) {
+      (void)regionHierarchy(map, similarity, &sink);
+    }
   }));
 }
 

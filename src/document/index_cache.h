@@ -11,6 +11,7 @@
 //
 // Thread-safe: any thread may query; builds read only the immutable dataset.
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <future>
@@ -58,6 +59,9 @@ class IndexCache {
 
   // Builds the k-d tree and the octree on a worker now, so that the first tool does not wait.
   void prepare();
+  // Builds every map's region hierarchy in `similarity` on a worker now, one map after another
+  // (the region tool's first press then does not wait); given up when the cache is destroyed.
+  void prepareRegionHierarchies(selection::Similarity similarity);
   // How many builds of a kind have finished (tests: a hundred queries, one build).
   [[nodiscard]] std::size_t builds(IndexKind kind) const;
 
@@ -86,6 +90,7 @@ class IndexCache {
   std::mutex m_screenMutex;  // one screen index built at a time
   CurrentScreen m_screen;
   std::vector<std::future<void>> m_workers;
+  std::atomic<bool> m_closing{false};  // the workers' builds that can stop, stop
 };
 
 }  // namespace pcan::document

@@ -19,6 +19,7 @@
 #include <QUrl>
 #include <QProcess>
 #include <QPushButton>
+#include <QScreen>
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QTableView>
@@ -41,6 +42,7 @@
 #include "gui/viewer3d/point_view.h"
 #include "io/ptx/ptx_writer.h"
 #include "selection/camera.h"
+#include "selection/region_growing.h"
 #include "selection/screen_selection.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
@@ -181,6 +183,17 @@ class MainWindowTest : public QObject {
       s.matching += matches(frame.pixel(static_cast<int>(sp->x * ratio), static_cast<int>(sp->y * ratio)));
     }
     return s;
+  }
+
+  // With PCAN_TEST_SHOTS set, the window as the screen shows it, into that folder (to look at).
+  static void shoot(gui::MainWindow& w, const QString& name) {
+    const QString folder = qEnvironmentVariable("PCAN_TEST_SHOTS");
+    if (folder.isEmpty()) return;
+    QDir().mkpath(folder);
+    QApplication::processEvents();
+    QPixmap picture = w.screen()->grabWindow(w.winId());
+    if (picture.isNull()) picture = w.grab();
+    QVERIFY2(picture.save(folder + "/" + name), qPrintable(folder + "/" + name));
   }
 
   // The first view cuts the ceiling away (View > Cut away the ceiling, key K): the points a test
@@ -723,6 +736,75 @@ class MainWindowTest : public QObject {
     // Undo takes the last group away again, as any step.
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
     QCOMPARE(groups.size(), std::size_t{3});
+  }
+
+  // Region growing as the thesis has it: press on a panorama's pixel, drag away, the threshold
+  // follows the distance from the seed over the map's diagonal, the region at every step (the
+  // selection module's one-shot growth at that threshold), shown in the panorama and in 3D; back
+  // towards the seed it shrinks; Shift adds it to what was selected.
+  void regionGrowingFollowsTheDragInThePanoramaAndShowsIn3D() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::Dataset& d = doc.dataset();
+    QTest::keyClick(w.get(), Qt::Key_G);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::GrowColour);
+    QVERIFY(w->findChild<QLabel*>("toolHint")->text().contains("Region growing by colour"));
+    w->panoramaTabs().setCurrentIndex(0);
+    gui::PanoramaView* pano = w->panorama(0);
+    QVERIFY(QTest::qWaitForWindowExposed(pano));
+    const core::PanoramicMap& map = d.maps[0];
+    // A floor pixel, with room around it on screen to drag.
+    float floor = 1e30f;
+    for (const core::Vec3f& p : d.cloud.positions) floor = std::min(floor, p.z);
+    std::optional<std::uint32_t> seed;
+    for (std::uint32_t px = 0; px < map.pixelCount() && !seed; px += 7) {
+      const std::int32_t point = map.pointIndex[px];
+      const QPointF at = pano->widgetPositionOf(px);
+      if (point >= 0 && d.cloud.positions[static_cast<std::size_t>(point)].z < floor + 0.02f && at.x() > 60 &&
+          at.x() < pano->width() - 60 && pano->mapPixelAt(at) == px) {
+        seed = px;
+      }
+    }
+    QVERIFY(seed);
+    const QPoint at = pano->widgetPositionOf(*seed).toPoint();
+    const double diagonal = std::hypot(double(map.cols), double(map.rows));
+    const auto expected = [&](double widgetDistance) {
+      const double threshold = selection::thresholdForDrag(widgetDistance / pano->scale(), diagonal, 0, 255 * std::sqrt(3.0));
+      auto g = selection::RegionGrowth::grow(d, 0, *seed / map.cols, *seed % map.cols, selection::Similarity::Colour);
+      return g ? g.value().at(threshold) : selection::PixelSelection{};
+    };
+    QTest::mousePress(pano, Qt::LeftButton, {}, at);
+    QCOMPARE(doc.selection().points, expected(0).points);
+    std::size_t largest = 0;
+    for (const int dx : {4, 10, 20, 10}) {  // out, then back towards the seed
+      QTest::mouseMove(pano, at + QPoint(dx, 0));
+      const selection::PixelSelection e = expected(std::hypot(double(dx), 0.0));
+      QCOMPARE(doc.selection().points, e.points);
+      largest = std::max(largest, e.points.size());
+    }
+    QTest::mouseRelease(pano, Qt::LeftButton, {}, at + QPoint(10, 0));
+    QVERIFY2(largest > 300, qPrintable(QString("the largest region: %1 points").arg(largest)));
+    QVERIFY(doc.selection().points.size() < largest);
+    const std::vector<std::uint32_t> region = doc.selection().points;
+    // In the panorama: the seed's pixel in the selection's colour.
+    const auto [px, py] = pano->picture().pictureOf(*seed);
+    QVERIFY(isHighlighted(pano->picture().pixels()[static_cast<std::size_t>(py) * pano->picture().width() + px]));
+    // In 3D: most of the region's points on screen are highlighted (furniture hides a few).
+    gui::PointView& view = w->pointView();
+    view.fitView();
+    const auto [onScreen, yellow] = pointsShowing(everythingDrawn(view), view, d.cloud, region, 1, isHighlighted);
+    QVERIFY2(onScreen > 50 && yellow >= onScreen * 7 / 10, qPrintable(QString("%1 of %2 highlighted").arg(yellow).arg(onScreen)));
+    shoot(*w, "region-growing.png");
+    // With Shift a second region is added to the first.
+    const QPoint other = pano->widgetPositionOf(map.cols * (map.rows / 4) + map.cols / 4).toPoint();
+    const auto seed2 = pano->mapPixelAt(other);
+    QVERIFY(seed2);
+    QTest::mousePress(pano, Qt::LeftButton, Qt::ShiftModifier, other);
+    auto g2 = selection::RegionGrowth::grow(d, 0, *seed2 / map.cols, *seed2 % map.cols, selection::Similarity::Colour);
+    QVERIFY(g2);
+    QTest::mouseRelease(pano, Qt::LeftButton, Qt::ShiftModifier, other);
+    QCOMPARE(doc.selection().points, selection::combine(region, g2.value().at(0).points, selection::CombineMode::Add));
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

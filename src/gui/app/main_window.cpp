@@ -221,9 +221,13 @@ void MainWindow::buildActions() {
       {"toolCamera", tr("&Navigate (no tool)"), "N", SelectionTool::Camera},
       {"toolPoint", tr("&Point or pixel"), "P", SelectionTool::Point},
       {"toolRectangle", tr("&Rectangle"), "R", SelectionTool::Rectangle},
+      {"toolGrowColour", tr("Region growing by &colour (panoramas)"), "G", SelectionTool::GrowColour},
+      {"toolGrowNormal", tr("Region growing by &normal (panoramas)"), "Shift+G", SelectionTool::GrowNormal},
   };
   for (const auto& [name, text, key, tool] : tools) {
     QAction* a = make(name, text, QKeySequence(key), [this, tool = tool] { m_session.setTool(tool); });
+    a->setData(static_cast<int>(tool));
+    a->setIconText(QString(text).remove('&').remove(QStringLiteral(" (panoramas)")).replace(tr("Region growing"), tr("Grow")));
     a->setCheckable(true);
     a->setChecked(tool == m_session.tool());
     m_tools->addAction(a);
@@ -264,6 +268,7 @@ void MainWindow::buildActions() {
   });
   fly->setCheckable(true);
   make("viewSettings", tr("&View settings..."), QKeySequence(), [this] { editViewSettings(); });
+  make("selectionSettings", tr("&Selection settings..."), QKeySequence(), [this] { editSelectionSettings(); });
   auto* cut = make("cutCeiling", tr("Cut away the &ceiling"), QKeySequence("K"), [this] {
     m_pointView->setCutCeiling(action("cutCeiling")->isChecked());
   });
@@ -331,7 +336,7 @@ void MainWindow::buildMenus() {
                                                 "unite", "deleteChecked", "", "detectPlanes"});
 
   QMenu* tools = menuBar()->addMenu(tr("&Selection"));
-  fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "", "clearSelection"});
+  fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "", "toolGrowColour", "toolGrowNormal", "", "clearSelection"});
   QToolBar* bar = addToolBar(tr("Selection tools"));
   bar->setObjectName("SelectionToolBar");
   bar->addActions(m_tools->actions());
@@ -354,7 +359,7 @@ void MainWindow::buildMenus() {
     ups->addAction(a);
   }
 
-  fill(menuBar()->addMenu(tr("&Settings")), {"viewSettings"});
+  fill(menuBar()->addMenu(tr("&Settings")), {"viewSettings", "selectionSettings"});
   fill(menuBar()->addMenu(tr("&Help")), {"shortcuts", "about"});
 }
 
@@ -473,6 +478,8 @@ void MainWindow::opened(OpenedDocument prepared, const QStringList& paths) {
 }
 
 void MainWindow::documentReplaced() {
+  m_regionDrag.reset();
+  m_growPrepared = {};
   while (m_panoramas->count() > 0) {
     QWidget* w = m_panoramas->widget(0);
     m_panoramas->removeTab(0);
@@ -486,6 +493,11 @@ void MainWindow::documentReplaced() {
       if (m < m_preparedPictures.size()) picture = std::move(m_preparedPictures[m]);
       auto* view = new PanoramaView(m_session, m, std::move(picture));
       view->setObjectName(QStringLiteral("Panorama%1").arg(m));
+      connect(view, &PanoramaView::growPressed, this, &MainWindow::growPressed);
+      connect(view, &PanoramaView::growDragged, this, [this](std::size_t, double distance, double diagonal) {
+        growDragged(distance, diagonal);
+      });
+      connect(view, &PanoramaView::growReleased, this, [this] { m_regionDrag.reset(); });
       connect(view, &PanoramaView::pixelClicked, this, [this](std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys) {
         if (document::Document* open = m_session.document()) {
           selected(tr("Pixel"), gui::selectPixel(*open, map, pixel, combineModeFor(keys)));
@@ -511,6 +523,7 @@ void MainWindow::documentReplaced() {
   }
   updateTitle();
   updateUndoActions();
+  prepareRegionGrowing();
 }
 
 void MainWindow::annotationChanged() { updateUndoActions(); }
@@ -551,17 +564,20 @@ void MainWindow::updateViewToggles(QAction* changed) {
 
 void MainWindow::toolChanged() {
   const SelectionTool tool = m_session.tool();
-  for (QAction* a : m_tools->actions()) {
-    a->setChecked(a->objectName() == (tool == SelectionTool::Camera  ? "toolCamera"
-                                      : tool == SelectionTool::Point ? "toolPoint"
-                                                                     : "toolRectangle"));
-  }
+  for (QAction* a : m_tools->actions()) a->setChecked(a->data().toInt() == static_cast<int>(tool));
   const QString keys = tr("Shift adds, Alt takes away, Shift+Alt keeps the overlap; Ctrl moves the camera");
   switch (tool) {
     case SelectionTool::Camera: m_toolHint->clear(); break;
     case SelectionTool::Point: m_toolHint->setText(tr("Point: click a point in 3D or a pixel in a panorama (%1)").arg(keys)); break;
     case SelectionTool::Rectangle:
       m_toolHint->setText(tr("Rectangle: drag over the 3D view to select the points inside, at every depth (%1)").arg(keys));
+      break;
+    case SelectionTool::GrowColour:
+    case SelectionTool::GrowNormal:
+      m_toolHint->setText(tr("Region growing by %1: press on a panorama's pixel and drag away from it to raise the "
+                             "threshold, let go when the region is right (%2)")
+                              .arg(tool == SelectionTool::GrowColour ? tr("colour") : tr("normal angle"), keys));
+      prepareRegionGrowing();
       break;
   }
 }
@@ -923,6 +939,10 @@ void MainWindow::restoreSettings() {
   draw.frameTargetMs = settings.value("view/frameTargetMs", draw.frameTargetMs).toDouble();
   draw.stillAfterMs = settings.value("view/stillAfterMs", draw.stillAfterMs).toInt();
   m_pointView->setSettings(draw);
+  m_growRanges.colourLow = settings.value("selection/colourLow", m_growRanges.colourLow).toDouble();
+  m_growRanges.colourHigh = settings.value("selection/colourHigh", m_growRanges.colourHigh).toDouble();
+  m_growRanges.normalLow = settings.value("selection/normalLow", m_growRanges.normalLow).toDouble();
+  m_growRanges.normalHigh = settings.value("selection/normalHigh", m_growRanges.normalHigh).toDouble();
   if (const QString labels = settings.value("labelList").toString(); !labels.isEmpty() && QFileInfo::exists(labels)) {
     QTimer::singleShot(0, this, [this, labels] { loadLabelList(labels); });
   }
@@ -943,6 +963,10 @@ void MainWindow::saveSettings() {
   settings.setValue("view/pointBudget", static_cast<qulonglong>(m_pointView->settings().initialBudget));
   settings.setValue("view/frameTargetMs", m_pointView->settings().frameTargetMs);
   settings.setValue("view/stillAfterMs", m_pointView->settings().stillAfterMs);
+  settings.setValue("selection/colourLow", m_growRanges.colourLow);
+  settings.setValue("selection/colourHigh", m_growRanges.colourHigh);
+  settings.setValue("selection/normalLow", m_growRanges.normalLow);
+  settings.setValue("selection/normalHigh", m_growRanges.normalHigh);
 }
 
 }  // namespace pcan::gui

@@ -10,8 +10,11 @@
 
 #include <QMainWindow>
 #include <QStringList>
+#include <array>
 #include <memory>
+#include <optional>
 
+#include "document/region_drag.h"
 #include "gui/app/session.h"
 #include "gui/panorama/panorama_picture.h"
 #include "gui/tasks/task_runner.h"
@@ -37,6 +40,13 @@ class PointView;
 class PanoramaPicture;
 class PanoramaView;
 struct PreparedCloud;
+
+// The thresholds a region growing drag spans, from the seed to the map's diagonal (thesis 5.6.2;
+// Settings > Selection settings).
+struct GrowRanges {
+  double colourLow = 0, colourHigh = 441.6729559300637;  // 255 sqrt 3: black to white
+  double normalLow = 0, normalHigh = 90;                 // degrees
+};
 
 // What the worker that opens a document makes for the views beside it, so that the window's
 // thread only shows it.
@@ -88,6 +98,11 @@ class MainWindow : public QMainWindow {
   void buildStatusBar();
   void buildAnnotatingKeys();  // labels by key, Enter, Delete (main_window_annotating.cpp)
   void labelKeyPressed(QChar key, bool intoLast);
+  // Region growing (main_window_annotating.cpp): the hierarchies built ahead, the drag.
+  void prepareRegionGrowing();
+  void growPressed(std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys);
+  void growDragged(double distance, double diagonal);
+  void editSelectionSettings();
   void documentReplaced();
   void annotationChanged();
   void updateTitle();
@@ -130,6 +145,9 @@ class MainWindow : public QMainWindow {
   QLabel* m_cloudLabel = nullptr;
   QLabel* m_toolHint = nullptr;
   QString m_lastFolder;
+  GrowRanges m_growRanges;
+  std::optional<document::RegionDrag> m_regionDrag;
+  std::array<bool, 2> m_growPrepared{};  // per similarity, for the open document
   std::vector<std::unique_ptr<PanoramaPicture>> m_preparedPictures;  // for the tabs documentReplaced makes
 };
 

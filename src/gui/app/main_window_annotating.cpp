@@ -1,10 +1,18 @@
-// MainWindow's keys for putting the selection into groups (issue 15): labels by key, Enter for a
-// new group, Delete out of every group. Each press is one call on the document.
+// MainWindow's annotating input (issue 15): labels by key, Enter for a new group, Delete out of
+// every group; region growing by press and drag on a panorama. Each is a call on the document.
 #include <QAction>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
 #include <QSplitter>
 #include <QStatusBar>
+#include <algorithm>
 
 #include "gui/app/main_window.h"
+#include "gui/app/selection_tools.h"
 #include "gui/panels/groups_panel.h"
 
 namespace pcan::gui {
@@ -85,6 +93,102 @@ void MainWindow::labelKeyPressed(QChar key, bool intoLast) {
   statusBar()->showMessage(refused ? tr("Into %1; %2 points stayed in locked groups").arg(name).arg(refused)
                                    : tr("Into %1").arg(name),
                            5000);
+}
+
+}  // namespace pcan::gui
+
+namespace pcan::gui {
+
+namespace {
+
+selection::Similarity similarityOf(SelectionTool tool) {
+  return tool == SelectionTool::GrowNormal ? selection::Similarity::Normal : selection::Similarity::Colour;
+}
+
+// Maps whose colour hierarchies are built as soon as a document opens (32 bytes a pixel, 44 while
+// building); larger sets are built when a region tool is chosen.
+constexpr std::size_t kPixelsPreparedAtOpen = 12'000'000;
+
+}  // namespace
+
+void MainWindow::prepareRegionGrowing() {
+  document::Document* doc = m_session.document();
+  if (!doc || doc->dataset().maps.empty()) return;
+  std::size_t pixels = 0;
+  for (const core::PanoramicMap& m : doc->dataset().maps) pixels += m.pixelCount();
+  const bool chosen = isGrowing(m_session.tool());
+  const selection::Similarity similarity = chosen ? similarityOf(m_session.tool()) : selection::Similarity::Colour;
+  if (!chosen && pixels > kPixelsPreparedAtOpen) return;
+  if (similarity == selection::Similarity::Normal && !doc->dataset().cloud.hasNormals()) return;
+  bool& prepared = m_growPrepared[similarity == selection::Similarity::Normal];
+  if (prepared) return;
+  prepared = true;
+  doc->indexes().prepareRegionHierarchies(similarity);
+}
+
+void MainWindow::growPressed(std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys) {
+  document::Document* doc = m_session.document();
+  m_regionDrag.reset();
+  if (!doc || !isGrowing(m_session.tool())) return;
+  // Waits only if the hierarchy is still being built (the first press right after opening).
+  auto drag = document::RegionDrag::start(*doc, map, pixel, similarityOf(m_session.tool()), combineModeFor(keys));
+  if (!drag) {
+    statusBar()->showMessage(tr("Region growing: %1").arg(QString::fromStdString(drag.error().message)), 5000);
+    return;
+  }
+  m_regionDrag.emplace(std::move(drag).value());
+  growDragged(0, 1);
+}
+
+void MainWindow::growDragged(double distance, double diagonal) {
+  if (!m_regionDrag) return;
+  const bool colour = m_regionDrag->similarity() == selection::Similarity::Colour;
+  const double threshold =
+      colour ? selection::thresholdForDrag(distance, diagonal, m_growRanges.colourLow, m_growRanges.colourHigh)
+             : selection::thresholdForDrag(distance, diagonal, m_growRanges.normalLow, m_growRanges.normalHigh);
+  m_regionDrag->dragTo(threshold);
+  statusBar()->showMessage(colour ? tr("Colour distance up to %1: %2 pixels").arg(threshold, 0, 'f', 1).arg(m_regionDrag->regionPixels())
+                                  : tr("Normal angle up to %1\u00b0: %2 pixels").arg(threshold, 0, 'f', 1).arg(m_regionDrag->regionPixels()));
+}
+
+void MainWindow::editSelectionSettings() {
+  QDialog dialog(this);
+  dialog.setObjectName("SelectionSettingsDialog");
+  dialog.setWindowTitle(tr("Selection settings"));
+  auto spin = [](double value, double top, const QString& suffix) {
+    auto* s = new QDoubleSpinBox;
+    s->setRange(0, top);
+    s->setDecimals(1);
+    s->setValue(value);
+    s->setSuffix(suffix);
+    return s;
+  };
+  GrowRanges& r = m_growRanges;
+  QDoubleSpinBox* colourLow = spin(r.colourLow, 441.7, {});
+  QDoubleSpinBox* colourHigh = spin(r.colourHigh, 441.7, {});
+  QDoubleSpinBox* normalLow = spin(r.normalLow, 180, QStringLiteral("\u00b0"));
+  QDoubleSpinBox* normalHigh = spin(r.normalHigh, 180, QStringLiteral("\u00b0"));
+  auto* form = new QFormLayout(&dialog);
+  form->addRow(new QLabel(tr("Region growing: the threshold at the seed and at the map's diagonal from it")));
+  form->addRow(tr("Colour distance at the seed"), colourLow);
+  form->addRow(tr("Colour distance at the diagonal"), colourHigh);
+  form->addRow(tr("Normal angle at the seed"), normalLow);
+  form->addRow(tr("Normal angle at the diagonal"), normalHigh);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, &dialog, [=] {
+    const GrowRanges defaults;
+    colourLow->setValue(defaults.colourLow);
+    colourHigh->setValue(defaults.colourHigh);
+    normalLow->setValue(defaults.normalLow);
+    normalHigh->setValue(defaults.normalHigh);
+  });
+  form->addRow(buttons);
+  if (dialog.exec() != QDialog::Accepted) return;
+  r = {colourLow->value(), std::max(colourLow->value(), colourHigh->value()), normalLow->value(),
+       std::max(normalLow->value(), normalHigh->value())};
+  saveSettings();
 }
 
 }  // namespace pcan::gui

@@ -17,7 +17,13 @@ enum class SelectionTool {
   Camera,     // moves the camera (the panoramas: pans)
   Point,      // a click picks the point under it in 3D, the pixel under it in a panorama
   Rectangle,  // a drag on the 3D view selects the points inside (a click: as Point)
+  GrowColour, // a press on a panorama seeds a region grown by colour, the drag sets its threshold
+  GrowNormal, // the same by the angle between normals
 };
+
+[[nodiscard]] constexpr bool isGrowing(SelectionTool tool) {
+  return tool == SelectionTool::GrowColour || tool == SelectionTool::GrowNormal;
+}
 
 class Session : public QObject {
   Q_OBJECT

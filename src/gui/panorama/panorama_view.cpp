@@ -119,12 +119,26 @@ void PanoramaView::mousePressEvent(QMouseEvent* e) {
   m_lastMouse = e->position();
   // A selection tool takes the left button's click; with Ctrl held, or dragged, it pans.
   m_clickStart.reset();
-  if (e->button() == Qt::LeftButton && m_session.tool() != SelectionTool::Camera && !(e->modifiers() & Qt::ControlModifier)) {
-    m_clickStart = e->position();
+  m_growSeed.reset();
+  if (e->button() != Qt::LeftButton || m_session.tool() == SelectionTool::Camera || (e->modifiers() & Qt::ControlModifier)) {
+    return;
   }
+  if (isGrowing(m_session.tool())) {
+    if (const std::optional<std::uint32_t> pixel = mapPixelAt(e->position())) {
+      m_growSeed = e->position();
+      emit growPressed(m_map, *pixel, e->modifiers());
+    }
+    return;
+  }
+  m_clickStart = e->position();
 }
 
 void PanoramaView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() == Qt::LeftButton && m_growSeed) {
+    m_growSeed.reset();
+    emit growReleased(m_map);
+    return;
+  }
   if (e->button() != Qt::LeftButton || !m_clickStart) return;
   const bool moved = (e->position() - *m_clickStart).manhattanLength() >= 3;
   m_clickStart.reset();
@@ -134,6 +148,12 @@ void PanoramaView::mouseReleaseEvent(QMouseEvent* e) {
 
 void PanoramaView::mouseMoveEvent(QMouseEvent* e) {
   if (!(e->buttons() & (Qt::LeftButton | Qt::MiddleButton | Qt::RightButton))) return;
+  if (m_growSeed && (e->buttons() & Qt::LeftButton)) {
+    // The thesis's drag: the distance from the seed against the diagonal, both in map pixels.
+    const QPointF d = (e->position() - *m_growSeed) / m_scale;
+    emit growDragged(m_map, std::hypot(d.x(), d.y()), std::hypot(double(m_picture->width()), double(m_picture->height())));
+    return;
+  }
   m_offset += e->position() - m_lastMouse;
   m_lastMouse = e->position();
   m_fitted = false;

@@ -29,10 +29,16 @@ class PanoramaView : public QWidget {
   [[nodiscard]] QPointF widgetPositionOf(std::uint32_t mapPixel) const;
   [[nodiscard]] std::optional<std::uint32_t> mapPixelAt(QPointF widgetPosition) const;
   void fit();
+  [[nodiscard]] double scale() const { return m_scale; }  // widget pixels per map pixel
 
  signals:
   // With a selection tool (the session's), a click on map pixel `mapPixel` (row * cols + col).
   void pixelClicked(std::size_t map, std::uint32_t mapPixel, Qt::KeyboardModifiers modifiers);
+  // With a region growing tool: the left button went down on `mapPixel` (the seed), the mouse is
+  // now `distance` map pixels from it (the map's diagonal is `diagonal`), the button came up.
+  void growPressed(std::size_t map, std::uint32_t mapPixel, Qt::KeyboardModifiers modifiers);
+  void growDragged(std::size_t map, double distance, double diagonal);
+  void growReleased(std::size_t map);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -59,6 +65,7 @@ class PanoramaView : public QWidget {
   QPixmap m_scaled;       // the picture shrunk to the present zoom, until it or the zoom changes
   QPointF m_lastMouse;
   std::optional<QPointF> m_clickStart;  // the left button went down with a selection tool here
+  std::optional<QPointF> m_growSeed;    // ... with a region growing tool, on a pixel, here
 };
 
 }  // namespace pcan::gui

@@ -5,6 +5,7 @@ add_library(pcan_document
   index_cache.cpp
   plane_detection_job.cpp
   region_drag.cpp
+  screen_drag.cpp
   temporary_selection.cpp
 )
 target_link_libraries(pcan_document PUBLIC pcan_io pcan_annotation pcan_selection pcan_segmentation pcan_spatial PRIVATE pcan_build_flags)

@@ -107,9 +107,7 @@ core::Result<std::shared_ptr<const selection::ScreenIndex>> IndexCache::screenIn
   const auto same = [](const selection::Camera& a, const selection::Camera& b) {
     return a.view == b.view && a.projection == b.projection && a.width == b.width && a.height == b.height;
   };
-  const selection::ViewOptions& o = m_screen.options;
-  if (m_screen.index && same(m_screen.camera, camera) && o.visibleOnly == options.visibleOnly &&
-      o.pointSizePx == options.pointSizePx && o.depthToleranceM == options.depthToleranceM) {
+  if (m_screen.index && same(m_screen.camera, camera) && m_screen.options == options) {
     return m_screen.index;
   }
   const std::shared_ptr<const spatial::Octree> tree = octree();

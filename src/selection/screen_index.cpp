@@ -16,20 +16,22 @@ namespace {
 
 constexpr std::size_t kGrain = 1 << 14;
 
-// A running minimum over 2r + 1 entries along `lines` lines of `length` entries, in place: the
-// depth a point of size 2r + 1 pixels leaves on its neighbours, one direction at a time.
-void spreadMinimum(std::vector<double>& values, std::size_t lines, std::size_t length, std::size_t lineStep,
-                   std::size_t step, int r) {
+// A running minimum or maximum over the entries `before` back to `after` ahead along `lines`
+// lines of `length` entries, in place (one direction of a box filter).
+template <typename Pick>
+void spread(std::vector<double>& values, std::size_t lines, std::size_t length, std::size_t lineStep, std::size_t step,
+            int before, int after, Pick pick) {
+  if (before == 0 && after == 0) return;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 16), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<double> line(length);
     for (std::size_t l = range.begin(); l < range.end(); ++l) {
       double* first = values.data() + l * lineStep;
       for (std::size_t i = 0; i < length; ++i) line[i] = first[i * step];
       for (std::size_t i = 0; i < length; ++i) {
-        const std::size_t from = i >= static_cast<std::size_t>(r) ? i - r : 0;
-        const std::size_t to = std::min(length - 1, i + r);
+        const std::size_t from = i >= static_cast<std::size_t>(before) ? i - static_cast<std::size_t>(before) : 0;
+        const std::size_t to = std::min(length - 1, i + static_cast<std::size_t>(after));
         double m = line[from];
-        for (std::size_t j = from + 1; j <= to; ++j) m = std::min(m, line[j]);
+        for (std::size_t j = from + 1; j <= to; ++j) m = pick(m, line[j]);
         first[i * step] = m;
       }
     }
@@ -37,6 +39,18 @@ void spreadMinimum(std::vector<double>& values, std::size_t lines, std::size_t l
 }
 
 }  // namespace
+
+PointFootprint PointFootprint::of(double pointSizePx) {
+  PointFootprint f;
+  f.n = std::max(1, static_cast<int>(std::lround(std::isfinite(pointSizePx) ? std::min(pointSizePx, 1024.0) : 1.0)));
+  f.before = f.n / 2;
+  f.after = (f.n + 1) / 2 - 1;
+  return f;
+}
+
+int PointFootprint::anchor(double coordinate) const {
+  return static_cast<int>(std::floor(n % 2 == 0 ? coordinate + 0.5 : coordinate));
+}
 
 std::optional<std::pair<double, double>> frustumDepths(const ScreenSelection& selection, double defaultDepthM) {
   if (selection.ids.empty()) return std::nullopt;
@@ -56,11 +70,12 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
   if (m_region.empty()) return {};
   // Occluders just outside the region can still cover its pixels: look as far as a point's half
   // size beyond it.
-  const int reach =
-      options.visibleOnly ? static_cast<int>(std::ceil(std::max(0.0, options.pointSizePx) / 2)) + 1 : 0;
+  const PointFootprint footprint = PointFootprint::of(options.pointSizePx);
+  const int reach = options.visibleOnly ? footprint.n / 2 + 1 : 0;
   const PixelBox grid = m_region.grown(reach).intersection(viewport);
-  project(Projector(camera, cloud), cloud, tree, grid, viewport);
-  binByPixel(grid);
+  project(Projector(camera, cloud), cloud, tree, grid, viewport, options.visibleOnly ? &footprint : nullptr,
+          options.cutAboveZ);
+  binByPixel(grid, options.visibleOnly);
   if (options.visibleOnly) {
     keepVisible(grid, options);
   } else {  // reach 0: the grid is the region
@@ -76,7 +91,8 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
 // smaller window asks the octree, one pixel wider than the window against float rounding, and
 // reads the candidates in id order, which the prefetcher follows.
 void ScreenIndex::project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
-                          const PixelBox& grid, const PixelBox& viewport) {
+                          const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint,
+                          double cutAboveZ) {
   const bool everyPoint = grid.area() * 4 >= viewport.area();
   m_candidates.clear();
   if (!everyPoint) {
@@ -86,24 +102,35 @@ void ScreenIndex::project(const Projector& projector, const core::PointCloud& cl
   const std::size_t count = everyPoint ? cloud.pointCount() : m_candidates.size();
   m_candidatePixel.resize(count);
   m_candidateDepth.resize(count);
+  m_candidateShift.resize(footprint ? count : 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const std::uint32_t id = everyPoint ? static_cast<std::uint32_t>(i) : m_candidates[i];
-      const auto s = projector.project(cloud.positions[id]);
       std::int32_t pixel = -1;
+      if (!(cloud.positions[id].z <= cutAboveZ)) {
+        m_candidatePixel[i] = pixel;
+        continue;
+      }
+      const auto s = projector.project(cloud.positions[id]);
       // Compared in double before the cast: near the eye plane projections are huge.
       if (s && s->x >= grid.x0 && s->x < grid.x1 + 1.0 && s->y >= grid.y0 && s->y < grid.y1 + 1.0) {
         const int px = static_cast<int>(std::floor(s->x)) - grid.x0, py = static_cast<int>(std::floor(s->y)) - grid.y0;
         pixel = py * grid.width() + px;
         m_candidateDepth[i] = s->depth;
+        if (footprint) {
+          // The anchor is the point's pixel or the next one right, below, or both.
+          m_candidateShift[i] = static_cast<std::uint8_t>((footprint->anchor(s->x) - grid.x0 - px) |
+                                                          ((footprint->anchor(s->y) - grid.y0 - py) << 1));
+        }
       }
       m_candidatePixel[i] = pixel;
     }
   });
 }
 
-// A counting sort of the candidates by grid pixel; within a pixel they stay in id order.
-void ScreenIndex::binByPixel(const PixelBox& grid) {
+// A counting sort of the candidates by grid pixel; within a pixel they stay in id order. With
+// the front: each point's anchor, and the nearest depth anchored at each grid pixel.
+void ScreenIndex::binByPixel(const PixelBox& grid, bool withFront) {
   const std::size_t cells = grid.area();
   m_gridOffsets.assign(cells + 1, 0);
   for (const std::int32_t p : m_candidatePixel) {
@@ -112,6 +139,8 @@ void ScreenIndex::binByPixel(const PixelBox& grid) {
   for (std::size_t c = 0; c < cells; ++c) m_gridOffsets[c + 1] += m_gridOffsets[c];
   m_gridIds.resize(m_gridOffsets[cells]);
   m_gridDepths.resize(m_gridOffsets[cells]);
+  m_gridShifts.resize(withFront ? m_gridOffsets[cells] : 0);
+  if (withFront) m_front.assign(cells, std::numeric_limits<double>::infinity());
   const bool everyPoint = m_candidates.empty();
   for (std::size_t i = 0; i < m_candidatePixel.size(); ++i) {
     const std::int32_t p = m_candidatePixel[i];
@@ -119,29 +148,56 @@ void ScreenIndex::binByPixel(const PixelBox& grid) {
     const std::uint32_t k = m_gridOffsets[static_cast<std::size_t>(p)]++;  // now the start of the next pixel
     m_gridIds[k] = everyPoint ? static_cast<std::uint32_t>(i) : m_candidates[i];
     m_gridDepths[k] = m_candidateDepth[i];
+    if (withFront) {
+      const std::uint8_t shift = m_candidateShift[i];
+      m_gridShifts[k] = shift;
+      // An anchor past the grid's right or bottom edge is left out: at the viewport's edge its
+      // footprint is partly off screen (keepVisible reads what is on it); elsewhere the grid
+      // reaches beyond every pixel the region's visibility reads.
+      const auto gw = static_cast<std::size_t>(grid.width());
+      const std::size_t x = static_cast<std::size_t>(p) % gw + (shift & 1), y = static_cast<std::size_t>(p) / gw + (shift >> 1);
+      if (x < gw && y < static_cast<std::size_t>(grid.height())) {
+        double& front = m_front[y * gw + x];
+        front = std::min(front, m_candidateDepth[i]);
+      }
+    }
   }
   for (std::size_t c = cells; c > 0; --c) m_gridOffsets[c] = m_gridOffsets[c - 1];
   m_gridOffsets[0] = 0;
 }
 
-// The front depth of every grid pixel, then the region's bins with only the points at most
-// depthToleranceM behind it.
+// The front depth of every grid pixel (the nearest of the points whose footprint covers it), then
+// the region's bins with only the points at most depthToleranceM behind it at one of their pixels.
 void ScreenIndex::keepVisible(const PixelBox& grid, const ViewOptions& options) {
-  const std::size_t cells = grid.area();
   const auto gw = static_cast<std::size_t>(grid.width()), gh = static_cast<std::size_t>(grid.height());
-  m_front.resize(cells);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t c = r.begin(); c < r.end(); ++c) {
-      double front = std::numeric_limits<double>::infinity();
-      for (std::uint32_t k = m_gridOffsets[c]; k < m_gridOffsets[c + 1]; ++k) front = std::min(front, m_gridDepths[k]);
-      m_front[c] = front;
+  const PointFootprint f = PointFootprint::of(options.pointSizePx);
+  const auto nearer = [](double a, double b) { return std::min(a, b); };
+  const auto farther = [](double a, double b) { return std::max(a, b); };
+  // m_front holds the nearest depth anchored at each pixel; a pixel p is covered by the anchors
+  // p - after .. p + before, so the box minimum over those is its front depth.
+  spread(m_front, gh, gw, gw, 1, f.after, f.before, nearer);
+  spread(m_front, gw, gh, 1, gw, f.after, f.before, nearer);
+  // Then, at each anchor, the farthest front over its footprint: a point is visible when it is
+  // within the tolerance of that.
+  m_farthestFront = m_front;
+  spread(m_farthestFront, gh, gw, gw, 1, f.before, f.after, farther);
+  spread(m_farthestFront, gw, gh, 1, gw, f.before, f.after, farther);
+  // A point whose anchor is past the grid (at the viewport's right or bottom edge): the farthest
+  // front over the part of its footprint on the grid.
+  const auto farthestFront = [&](std::size_t g, std::uint8_t shift) {
+    const std::size_t ax = g % gw + (shift & 1), ay = g / gw + (shift >> 1);
+    if (ax < gw && ay < gh) return m_farthestFront[ay * gw + ax];
+    double far = -std::numeric_limits<double>::infinity();
+    const auto [sx, sy] = std::pair{static_cast<std::ptrdiff_t>(ax), static_cast<std::ptrdiff_t>(ay)};
+    for (std::ptrdiff_t y = std::max<std::ptrdiff_t>(0, sy - f.before); y <= sy + f.after; ++y) {
+      for (std::ptrdiff_t x = std::max<std::ptrdiff_t>(0, sx - f.before); x <= sx + f.after; ++x) {
+        if (static_cast<std::size_t>(x) < gw && static_cast<std::size_t>(y) < gh) {
+          far = std::max(far, m_front[static_cast<std::size_t>(y) * gw + static_cast<std::size_t>(x)]);
+        }
+      }
     }
-  });
-  const int radius = static_cast<int>(std::floor(std::max(0.0, options.pointSizePx) / 2));
-  if (radius > 0) {
-    spreadMinimum(m_front, gh, gw, gw, 1, radius);
-    spreadMinimum(m_front, gw, gh, 1, gw, radius);
-  }
+    return far;
+  };
   const auto rw = static_cast<std::size_t>(m_region.width());
   const auto gridCell = [&](std::size_t row, std::size_t x) {
     return (row + static_cast<std::size_t>(m_region.y0 - grid.y0)) * gw + x + static_cast<std::size_t>(m_region.x0 - grid.x0);
@@ -150,9 +206,8 @@ void ScreenIndex::keepVisible(const PixelBox& grid, const ViewOptions& options) 
   const auto eachKept = [&](std::size_t row, auto&& keep) {
     for (std::size_t x = 0; x < rw; ++x) {
       const std::size_t g = gridCell(row, x);
-      const double limit = m_front[g] + options.depthToleranceM;
       for (std::uint32_t k = m_gridOffsets[g]; k < m_gridOffsets[g + 1]; ++k) {
-        if (m_gridDepths[k] <= limit) keep(row * rw + x, k);
+        if (m_gridDepths[k] <= farthestFront(g, m_gridShifts[k]) + options.depthToleranceM) keep(row * rw + x, k);
       }
     }
   };

@@ -6,14 +6,16 @@
 // about a tenth of a second; docs/performance.md); the one-shot functions of screen_selection.h
 // build one over their own screen bounds. Built, it is read-only: queries may run on any thread.
 //
-// Visible points only, by default: a point counts only if nothing drawn in front of it covers its
-// pixel, as a user sees it. Each point covers the (2r + 1)^2 pixels around its own pixel, r =
-// floor(pointSizePx / 2) (the drawn point size); a pixel's front depth is the smallest depth of the
-// points covering it; a point is visible when its depth is at most its pixel's front depth plus
-// depthToleranceM (points on the same surface stay visible). `visibleOnly = false` keeps every
-// point, at every depth.
+// Visible points only, by default: a point counts when OpenGL would show it, as a user sees it.
+// Each point covers the pixels OpenGL draws it on (PointFootprint: the n x n pixels whose centres
+// lie within n / 2 of its projection, n the point size); a pixel's front depth is the smallest
+// depth of the points covering it; a point is visible when, at one or more of its pixels, its depth
+// is at most the front depth plus depthToleranceM (points on the same surface stay visible).
+// `visibleOnly = false` keeps every point, at every depth. Either way a point belongs to the pixel
+// its projection falls in: a tool's shape takes it when that pixel's centre is inside.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <utility>
@@ -31,6 +33,20 @@ struct ViewOptions {
   bool visibleOnly = true;
   double pointSizePx = 3;
   double depthToleranceM = 0.05;
+  // Points above this height (z of the cloud's positions, its local frame) are not drawn (the
+  // window's cut ceiling): they neither hide nor are selected.
+  double cutAboveZ = std::numeric_limits<double>::infinity();
+  friend bool operator==(const ViewOptions&, const ViewOptions&) = default;
+};
+
+// The square of pixels a point of pointSizePx covers (rounded, at least 1: n), as OpenGL rasterises
+// it: pixels anchor - before .. anchor + after in each axis, where the anchor is the pixel the
+// projection falls in for odd n, and the pixel corner nearest it for even n (the pixel right of and
+// below that corner).
+struct PointFootprint {
+  int n = 1, before = 0, after = 0;
+  [[nodiscard]] static PointFootprint of(double pointSizePx);
+  [[nodiscard]] int anchor(double coordinate) const;
 };
 
 // Metres in front of the camera, both ends included: the thesis's adjustable frustum depth.
@@ -71,8 +87,8 @@ class ScreenIndex {
 
  private:
   void project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
-               const PixelBox& grid, const PixelBox& viewport);
-  void binByPixel(const PixelBox& grid);
+               const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint, double cutAboveZ);
+  void binByPixel(const PixelBox& grid, bool withFront);
   void keepVisible(const PixelBox& grid, const ViewOptions& options);
 
   PixelBox m_region;
@@ -82,10 +98,12 @@ class ScreenIndex {
   std::vector<double> m_depths;
   // Kept between builds: fresh pages cost more than the work that fills them.
   std::vector<std::uint32_t> m_candidates;  // ids projected, when not every point is
-  std::vector<std::int32_t> m_candidatePixel;
+  std::vector<std::int32_t> m_candidatePixel;  // grid pixels
+  std::vector<std::uint8_t> m_candidateShift;  // visible only: anchor - pixel, bit 0 in x, bit 1 in y
   std::vector<double> m_candidateDepth;
   std::vector<std::uint32_t> m_gridOffsets, m_gridIds;
-  std::vector<double> m_gridDepths, m_front;
+  std::vector<std::uint8_t> m_gridShifts;
+  std::vector<double> m_gridDepths, m_front, m_farthestFront;
 };
 
 }  // namespace pcan::selection

@@ -567,6 +567,7 @@ class MainWindowTest : public QObject {
       selection::ScreenOptions o;
       o.pointSizePx = view.settings().pointSizePx;
       o.visibleOnly = false;
+      o.cutAboveZ = view.cutAboveZ();
       auto s = selection::selectRectangle(view.camera(), cloud, *tree, r.left(), r.top(), r.right() + 1.0, r.bottom() + 1.0, o);
       return s ? s.value().ids : std::vector<std::uint32_t>{};
     };
@@ -614,7 +615,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(w->session().tool(), gui::SelectionTool::Point);
     QVERIFY(!everythingDrawn(view).isNull());
     const QPoint at(view.width() / 2, view.height() / 2);
-    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5);
+    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5, 4, view.cutAboveZ());
     QVERIFY(picked && picked.value());
     QTest::mouseClick(&view, Qt::LeftButton, {}, at);
     QCOMPARE(doc.selection().points, std::vector<std::uint32_t>{*picked.value()});
@@ -805,6 +806,98 @@ class MainWindowTest : public QObject {
     QVERIFY(g2);
     QTest::mouseRelease(pano, Qt::LeftButton, Qt::ShiftModifier, other);
     QCOMPARE(doc.selection().points, selection::combine(region, g2.value().at(0).points, selection::CombineMode::Add));
+  }
+
+  // The lasso (free-hand, and by clicked corners) and the brush, with real mouse events: what
+  // shows only, as OpenGL draws it (every drawn pixel inside the lasso highlighted), or every
+  // depth with Through; checked against the selection module with the same camera.
+  void theLassoAndBrushSelectWhatShowsUnderThemOrEveryDepthThrough() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::PointCloud& cloud = doc.dataset().cloud;
+    gui::PointView& view = w->pointView();
+    view.fitView();
+    QVERIFY(!everythingDrawn(view).isNull());
+    const auto tree = doc.indexes().octree();
+    QTest::keyClick(w.get(), Qt::Key_O);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::Lasso);
+    QVERIFY(!w->action("selectThrough")->isChecked());
+    const QRect box(view.width() / 4, view.height() / 3, view.width() / 3, view.height() / 4);
+    const std::vector<QPoint> corners{box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()};
+    std::vector<Eigen::Vector2d> polygon;
+    for (const QPoint& c : corners) polygon.emplace_back(c.x(), c.y());
+    const auto expectedLasso = [&](bool visibleOnly) {
+      selection::ScreenOptions o;
+      o.pointSizePx = view.settings().pointSizePx;
+      o.visibleOnly = visibleOnly;
+      o.cutAboveZ = view.cutAboveZ();  // the ceiling cut away is neither drawn nor selected
+      auto s = selection::selectLasso(view.camera(), cloud, *tree, polygon, o);
+      return s ? s.value().ids : std::vector<std::uint32_t>{};
+    };
+    // Free-hand: dragged along the four corners.
+    QTest::mousePress(&view, Qt::LeftButton, {}, corners[0]);
+    for (std::size_t k = 1; k < corners.size(); ++k) QTest::mouseMove(&view, corners[k]);
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, corners.back());
+    const std::vector<std::uint32_t> visible = expectedLasso(true);
+    QVERIFY(visible.size() > 300);
+    QCOMPARE(doc.selection().points, visible);
+    {
+      // What a person sees: every drawn pixel inside (but for the edges) is highlighted.
+      const QImage frame = everythingDrawn(view);
+      const double ratio = view.devicePixelRatio();
+      std::size_t drawn = 0, yellow = 0;
+      for (int y = box.top() + 3; y < box.bottom() - 3; ++y) {
+        for (int x = box.left() + 3; x < box.right() - 3; ++x) {
+          const QRgb c = frame.pixel(static_cast<int>(x * ratio), static_cast<int>(y * ratio));
+          if (c == QColor(38, 40, 46).rgb()) continue;
+          ++drawn;
+          yellow += isHighlighted(c);
+        }
+      }
+      QVERIFY2(drawn > 1000 && yellow >= drawn * 98 / 100, qPrintable(QString("%1 of %2 highlighted").arg(yellow).arg(drawn)));
+    }
+    // By clicks: the corners, the last one double-clicked, the same polygon.
+    doc.clearSelection();
+    for (std::size_t k = 0; k + 1 < corners.size(); ++k) QTest::mouseClick(&view, Qt::LeftButton, {}, corners[k]);
+    QVERIFY(doc.selection().points != visible);  // three corners make a triangle, not the box
+    QTest::mouseDClick(&view, Qt::LeftButton, {}, corners.back());
+    QCOMPARE(doc.selection().points, visible);
+    shoot(*w, "lasso.png");
+    // Through (T): every depth, hidden points too.
+    QTest::keyClick(w.get(), Qt::Key_T);
+    QVERIFY(w->action("selectThrough")->isChecked());
+    QTest::mousePress(&view, Qt::LeftButton, {}, corners[0]);
+    for (std::size_t k = 1; k < corners.size(); ++k) QTest::mouseMove(&view, corners[k]);
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, corners.back());
+    const std::vector<std::uint32_t> through = expectedLasso(false);
+    QCOMPARE(doc.selection().points, through);
+    QVERIFY2(through.size() > visible.size() + visible.size() / 20,
+             qPrintable(QString("%1 through, %2 visible").arg(through.size()).arg(visible.size())));
+    QCOMPARE(selection::combine(visible, through, selection::CombineMode::Subtract), std::vector<std::uint32_t>{});
+    QTest::keyClick(w.get(), Qt::Key_T);
+
+    // The brush: a stroke, added with Shift to an empty selection, then again taken away with Alt.
+    doc.clearSelection();
+    QTest::keyClick(w.get(), Qt::Key_B);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::Brush);
+    const std::vector<QPoint> stroke{box.topLeft(), box.center(), box.bottomRight()};
+    std::vector<Eigen::Vector2d> path;
+    for (const QPoint& p : stroke) path.emplace_back(p.x(), p.y());
+    const auto paint = [&](Qt::KeyboardModifiers keys) {
+      QTest::mousePress(&view, Qt::LeftButton, keys, stroke[0]);
+      for (std::size_t k = 1; k < stroke.size(); ++k) QTest::mouseMove(&view, stroke[k]);
+      QTest::mouseRelease(&view, Qt::LeftButton, keys, stroke.back());
+    };
+    paint(Qt::ShiftModifier);
+    selection::ScreenOptions o;
+    o.pointSizePx = view.settings().pointSizePx;
+    o.cutAboveZ = view.cutAboveZ();
+    auto brushed = selection::selectBrush(view.camera(), cloud, *tree, path, view.brushRadius(), o);
+    QVERIFY(brushed && brushed.value().ids.size() > 100);
+    QCOMPARE(doc.selection().points, brushed.value().ids);
+    paint(Qt::AltModifier);
+    QVERIFY(doc.selection().empty());
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

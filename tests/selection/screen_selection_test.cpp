@@ -28,39 +28,50 @@ Camera sceneCamera(const core::PointCloud& c) {
   return Camera::lookingAt(c.origin + Eigen::Vector3d(0, -2, 1.5), c.origin + Eigen::Vector3d(0, 6, 1.5), 60, 320, 240);
 }
 
-// Brute force: every point projected, the front depth of every screen pixel from all of them.
+// Brute force, as OpenGL draws points: every point projected, each covering the n x n pixels whose
+// centres lie within n / 2 of it (n the point size), each pixel's front depth the nearest covering
+// it; a point is visible when it is within the tolerance of the front at one of its pixels.
 struct Reference {
   std::vector<std::optional<ScreenPoint>> at;
   std::vector<double> front;
-  int width;
+  int width, height, n;
   Reference(const Camera& camera, const core::PointCloud& cloud, double pointSize)
       : front(static_cast<std::size_t>(camera.width * camera.height), std::numeric_limits<double>::infinity()),
-        width(camera.width) {
+        width(camera.width),
+        height(camera.height),
+        n(std::max(1, static_cast<int>(std::lround(pointSize)))) {
     const Projector projector(camera, cloud);
     for (const auto& p : cloud.positions) at.push_back(projector.project(p));
-    const int r = static_cast<int>(std::floor(pointSize / 2));
     for (const auto& s : at) {
-      if (!s) continue;
-      const int px = static_cast<int>(std::floor(s->x)), py = static_cast<int>(std::floor(s->y));
-      for (int y = py - r; y <= py + r; ++y) {
-        for (int x = px - r; x <= px + r; ++x) {
-          if (x < 0 || y < 0 || x >= camera.width || y >= camera.height) continue;
-          double& d = front[static_cast<std::size_t>(y * camera.width + x)];
-          d = std::min(d, s->depth);
+      if (s) forEachCovered(*s, [&](std::size_t pixel) { front[pixel] = std::min(front[pixel], s->depth); });
+    }
+  }
+  // Pixel (x, y) is covered when its centre is in [p - n/2, p + n/2) on both axes.
+  template <typename Visit>
+  void forEachCovered(const ScreenPoint& s, const Visit& visit) const {
+    for (int y = static_cast<int>(std::floor(s.y)) - n; y <= static_cast<int>(std::floor(s.y)) + n; ++y) {
+      for (int x = static_cast<int>(std::floor(s.x)) - n; x <= static_cast<int>(std::floor(s.x)) + n; ++x) {
+        if (x < 0 || y < 0 || x >= width || y >= height) continue;
+        if (x + 0.5 < s.x - n / 2.0 || x + 0.5 >= s.x + n / 2.0 || y + 0.5 < s.y - n / 2.0 || y + 0.5 >= s.y + n / 2.0) {
+          continue;
         }
+        visit(static_cast<std::size_t>(y * width + x));
       }
     }
   }
   template <typename Inside>
-  std::vector<std::uint32_t> select(const ScreenOptions& o, const Inside& inside, int height) const {
+  std::vector<std::uint32_t> select(const ScreenOptions& o, const Inside& inside, int /*height*/) const {
     std::vector<std::uint32_t> ids;
     for (std::uint32_t i = 0; i < at.size(); ++i) {
       if (!at[i]) continue;
       const int px = static_cast<int>(std::floor(at[i]->x)), py = static_cast<int>(std::floor(at[i]->y));
       if (px < 0 || py < 0 || px >= width || py >= height || !inside(*at[i])) continue;
       if (o.depthRange && (at[i]->depth < o.depthRange->first || at[i]->depth > o.depthRange->second)) continue;
-      if (o.visibleOnly && at[i]->depth > front[static_cast<std::size_t>(py * width + px)] + o.depthToleranceM)
-        continue;
+      if (o.visibleOnly) {
+        bool shows = false;
+        forEachCovered(*at[i], [&](std::size_t pixel) { shows |= at[i]->depth <= front[pixel] + o.depthToleranceM; });
+        if (!shows) continue;
+      }
       ids.push_back(i);
     }
     return ids;
@@ -110,7 +121,7 @@ TEST(ScreenSelection, RectangleMatchesBruteForceVisibleAndThrough) {
   const core::PointCloud c = makeScene(1);
   const spatial::Octree tree(c);
   const Camera cam = sceneCamera(c);
-  for (double size : {1.0, 3.0}) {
+  for (double size : {1.0, 2.0, 3.0, 4.0}) {
     const Reference ref(cam, c, size);
     for (bool visible : {true, false}) {
       ScreenOptions o;
@@ -271,7 +282,6 @@ TEST(ScreenSelection, IndexOfTheWholeViewAnswersEveryShapeLikeBruteForce) {
   const core::PointCloud c = makeScene(7);
   const spatial::Octree tree(c);
   const Camera cam = sceneCamera(c);
-  const Reference ref(cam, c, 3);
   const std::vector<Eigen::Vector2d> polygon{{40, 30}, {280, 210}, {280, 30}, {40, 210}};
   const std::vector<Eigen::Vector2d> path{{20, 40}, {120, 60}, {200, 200}};
   const auto inPolygon = [&](const ScreenPoint& p) {
@@ -283,15 +293,17 @@ TEST(ScreenSelection, IndexOfTheWholeViewAnswersEveryShapeLikeBruteForce) {
     }
     return inside;
   };
-  for (bool visible : {true, false}) {
+  for (const auto& [visible, size] : {std::pair{true, 2.0}, std::pair{true, 3.0}, std::pair{false, 3.0}}) {
+    const Reference ref(cam, c, size);
     ScreenOptions o;
     o.visibleOnly = visible;
+    o.pointSizePx = size;
     ScreenIndex index;
     ASSERT_TRUE(index.build(cam, c, tree, o).ok());
     EXPECT_EQ(index.region().area(), 320u * 240u);
     for (const DepthRange& depth : {DepthRange{}, DepthRange{std::pair{4.5, 7.0}}}) {
       o.depthRange = depth;
-      EXPECT_EQ(index.lasso(polygon, depth).ids, ref.select(o, inPolygon, cam.height)) << visible;
+      EXPECT_EQ(index.lasso(polygon, depth).ids, ref.select(o, inPolygon, cam.height)) << visible << " size " << size;
       EXPECT_EQ(index.rectangle(0, 0, 320, 240, depth).ids,
                 ref.select(o, [](const ScreenPoint&) { return true; }, cam.height));
       EXPECT_EQ(index.brush(path, 9, depth).ids, selectBrush(cam, c, tree, path, 9, o).value().ids);

@@ -68,15 +68,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
   m_pointView = new PointView(m_session, this);
   connect(m_pointView, &PointView::pointClicked, this, [this](QPoint at, Qt::KeyboardModifiers keys) {
     if (document::Document* d = m_session.document()) {
-      selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, combineModeFor(keys)));
+      selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, m_pointView->cutAboveZ(), combineModeFor(keys)));
     }
   });
-  connect(m_pointView, &PointView::rectangleSelected, this, [this](QRect r, Qt::KeyboardModifiers keys) {
-    if (document::Document* d = m_session.document()) {
-      selected(tr("Rectangle"), gui::selectRectangle(*d, m_pointView->camera(), r, m_pointView->settings().pointSizePx,
-                                                     combineModeFor(keys)));
-    }
-  });
+  connect(m_pointView, &PointView::shapeDrawn, this, &MainWindow::shapeDrawn);
   m_pointView->setObjectName("PointView");
   m_panoramas = new QTabWidget;
   m_panoramas->setObjectName("Panoramas");
@@ -221,18 +216,23 @@ void MainWindow::buildActions() {
       {"toolCamera", tr("&Navigate (no tool)"), "N", SelectionTool::Camera},
       {"toolPoint", tr("&Point or pixel"), "P", SelectionTool::Point},
       {"toolRectangle", tr("&Rectangle"), "R", SelectionTool::Rectangle},
+      {"toolLasso", tr("&Lasso (drag free-hand, or click corners and double-click)"), "O", SelectionTool::Lasso},
+      {"toolBrush", tr("&Brush"), "B", SelectionTool::Brush},
       {"toolGrowColour", tr("Region growing by &colour (panoramas)"), "G", SelectionTool::GrowColour},
       {"toolGrowNormal", tr("Region growing by &normal (panoramas)"), "Shift+G", SelectionTool::GrowNormal},
   };
   for (const auto& [name, text, key, tool] : tools) {
     QAction* a = make(name, text, QKeySequence(key), [this, tool = tool] { m_session.setTool(tool); });
     a->setData(static_cast<int>(tool));
-    a->setIconText(QString(text).remove('&').remove(QStringLiteral(" (panoramas)")).replace(tr("Region growing"), tr("Grow")));
+    a->setIconText(QString(text).remove('&').section(QStringLiteral(" ("), 0, 0).replace(tr("Region growing"), tr("Grow")));
     a->setCheckable(true);
     a->setChecked(tool == m_session.tool());
     m_tools->addAction(a);
   }
   connect(&m_session, &Session::toolChanged, this, [this] { toolChanged(); });
+  auto* through = make("selectThrough", tr("Lasso and brush &through (every depth, not only what shows)"), QKeySequence("T"), [] {});
+  through->setCheckable(true);
+  through->setIconText(tr("Through"));
   make("deleteChecked", tr("&Delete the checked groups"), QKeySequence("Ctrl+Shift+Del"), [this] {
     document::Document* doc = m_session.document();
     if (!doc) return;
@@ -336,10 +336,22 @@ void MainWindow::buildMenus() {
                                                 "unite", "deleteChecked", "", "detectPlanes"});
 
   QMenu* tools = menuBar()->addMenu(tr("&Selection"));
-  fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "", "toolGrowColour", "toolGrowNormal", "", "clearSelection"});
+  fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "toolLasso", "toolBrush", "selectThrough", "",
+               "toolGrowColour", "toolGrowNormal", "", "clearSelection"});
   QToolBar* bar = addToolBar(tr("Selection tools"));
   bar->setObjectName("SelectionToolBar");
   bar->addActions(m_tools->actions());
+  bar->addSeparator();
+  bar->addAction(action("selectThrough"));
+  m_brushRadius = new QSpinBox;
+  m_brushRadius->setObjectName("brushRadius");
+  m_brushRadius->setRange(2, 200);
+  m_brushRadius->setValue(15);
+  m_brushRadius->setPrefix(tr("Brush "));
+  m_brushRadius->setSuffix(tr(" px"));
+  m_brushRadius->setToolTip(tr("The brush's radius on screen"));
+  connect(m_brushRadius, &QSpinBox::valueChanged, this, [this](int r) { m_pointView->setBrushRadius(r); });
+  bar->addWidget(m_brushRadius);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   fill(view, {"show3d", "showPanoramas", "showGroups", "panoramasBelow", ""});
@@ -571,6 +583,14 @@ void MainWindow::toolChanged() {
     case SelectionTool::Point: m_toolHint->setText(tr("Point: click a point in 3D or a pixel in a panorama (%1)").arg(keys)); break;
     case SelectionTool::Rectangle:
       m_toolHint->setText(tr("Rectangle: drag over the 3D view to select the points inside, at every depth (%1)").arg(keys));
+      break;
+    case SelectionTool::Lasso:
+      m_toolHint->setText(tr("Lasso: drag around points in 3D, or click corners and double-click to close; what shows "
+                             "unless Through (T) (%1)").arg(keys));
+      break;
+    case SelectionTool::Brush:
+      m_toolHint->setText(tr("Brush: drag over points in 3D to paint them, %1 px about the mouse; what shows unless "
+                             "Through (T) (%2)").arg(m_brushRadius->value()).arg(keys));
       break;
     case SelectionTool::GrowColour:
     case SelectionTool::GrowNormal:
@@ -939,6 +959,8 @@ void MainWindow::restoreSettings() {
   draw.frameTargetMs = settings.value("view/frameTargetMs", draw.frameTargetMs).toDouble();
   draw.stillAfterMs = settings.value("view/stillAfterMs", draw.stillAfterMs).toInt();
   m_pointView->setSettings(draw);
+  m_brushRadius->setValue(settings.value("selection/brushRadiusPx", m_brushRadius->value()).toInt());
+  action("selectThrough")->setChecked(settings.value("selection/through", false).toBool());
   m_growRanges.colourLow = settings.value("selection/colourLow", m_growRanges.colourLow).toDouble();
   m_growRanges.colourHigh = settings.value("selection/colourHigh", m_growRanges.colourHigh).toDouble();
   m_growRanges.normalLow = settings.value("selection/normalLow", m_growRanges.normalLow).toDouble();
@@ -963,6 +985,8 @@ void MainWindow::saveSettings() {
   settings.setValue("view/pointBudget", static_cast<qulonglong>(m_pointView->settings().initialBudget));
   settings.setValue("view/frameTargetMs", m_pointView->settings().frameTargetMs);
   settings.setValue("view/stillAfterMs", m_pointView->settings().stillAfterMs);
+  settings.setValue("selection/brushRadiusPx", m_brushRadius->value());
+  settings.setValue("selection/through", action("selectThrough")->isChecked());
   settings.setValue("selection/colourLow", m_growRanges.colourLow);
   settings.setValue("selection/colourHigh", m_growRanges.colourHigh);
   settings.setValue("selection/normalLow", m_growRanges.normalLow);

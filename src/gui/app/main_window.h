@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "document/region_drag.h"
+#include "document/screen_drag.h"
 #include "gui/app/session.h"
 #include "gui/panorama/panorama_picture.h"
 #include "gui/tasks/task_runner.h"
@@ -25,6 +26,7 @@ class QActionGroup;
 class QLabel;
 class QMenu;
 class QProgressBar;
+class QSpinBox;
 class QSplitter;
 class QTabWidget;
 class QToolButton;
@@ -103,6 +105,8 @@ class MainWindow : public QMainWindow {
   void growPressed(std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys);
   void growDragged(double distance, double diagonal);
   void editSelectionSettings();
+  // A rectangle, lasso or brush drawn on the 3D view: the selection follows it (ScreenDrag).
+  void shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers keys, bool finished);
   void documentReplaced();
   void annotationChanged();
   void updateTitle();
@@ -147,6 +151,8 @@ class MainWindow : public QMainWindow {
   QString m_lastFolder;
   GrowRanges m_growRanges;
   std::optional<document::RegionDrag> m_regionDrag;
+  std::optional<document::ScreenDrag> m_screenDrag;
+  QSpinBox* m_brushRadius = nullptr;
   std::array<bool, 2> m_growPrepared{};  // per similarity, for the open document
   std::vector<std::unique_ptr<PanoramaPicture>> m_preparedPictures;  // for the tabs documentReplaced makes
 };

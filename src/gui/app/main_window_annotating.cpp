@@ -14,6 +14,7 @@
 #include "gui/app/main_window.h"
 #include "gui/app/selection_tools.h"
 #include "gui/panels/groups_panel.h"
+#include "gui/viewer3d/point_view.h"
 
 namespace pcan::gui {
 
@@ -189,6 +190,32 @@ void MainWindow::editSelectionSettings() {
   r = {colourLow->value(), std::max(colourLow->value(), colourHigh->value()), normalLow->value(),
        std::max(normalLow->value(), normalHigh->value())};
   saveSettings();
+}
+
+}  // namespace pcan::gui
+
+namespace pcan::gui {
+
+void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers keys,
+                            bool finished) {
+  document::Document* doc = m_session.document();
+  if (!doc) return;
+  if (!m_screenDrag) {
+    // The rectangle: the thesis's frustum, every point inside at every depth. The lasso and the
+    // brush: what shows (PointFootprint: as OpenGL draws the points), or every depth with Through.
+    selection::ViewOptions options;
+    options.pointSizePx = m_pointView->settings().pointSizePx;
+    options.visibleOnly = tool != SelectionTool::Rectangle && !action("selectThrough")->isChecked();
+    options.cutAboveZ = m_pointView->cutAboveZ();
+    auto drag = document::ScreenDrag::start(*doc, m_pointView->camera(), options, combineModeFor(keys));
+    if (!drag) {
+      showError(tr("Selection"), QString::fromStdString(drag.error().describe()));
+      return;
+    }
+    m_screenDrag.emplace(std::move(drag).value());
+  }
+  drawShape(*m_screenDrag, tool, shape, m_pointView->brushRadius());
+  if (finished) m_screenDrag.reset();
 }
 
 }  // namespace pcan::gui

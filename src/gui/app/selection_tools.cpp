@@ -34,32 +34,31 @@ core::Result<std::size_t> metWith(document::Document& doc, document::TemporarySe
 
 }  // namespace
 
-core::Result<std::size_t> selectRectangle(document::Document& doc, const selection::Camera& camera, QRect rectangle,
-                                          double pointSizePx, selection::CombineMode mode) {
-  const auto tree = octreeOf(doc);
-  if (!tree) return tree.error();
-  selection::ScreenOptions options;
-  options.pointSizePx = pointSizePx;
-  // The thesis's frustum: every point inside, at every depth (its near and far planes at the
-  // nearest and farthest of them). Visible only, a drag over an oblique floor from the first view
-  // highlighted 22 % of the drawn pixels inside it: the screen index's visibility (a point hides
-  // the (2r + 1)^2 pixels about its own, and a point counts only at its own pixel) is stricter
-  // than what OpenGL draws (a point shows where it is in front in any of its pixels).
-  options.visibleOnly = false;
-  const QRect r = rectangle.normalized();
-  // Pixel edges: the rectangle covers the pixels from left to right inclusive.
-  auto s = selection::selectRectangle(camera, doc.dataset().cloud, *tree.value(), r.left(), r.top(), r.right() + 1.0,
-                                      r.bottom() + 1.0, options);
-  if (!s) return s.error();
-  return metWith(doc, {std::move(s.value().ids), {}}, mode);
+void drawShape(document::ScreenDrag& drag, SelectionTool tool, const std::vector<QPointF>& shape, double brushRadiusPx) {
+  if (shape.empty()) return;
+  if (tool == SelectionTool::Rectangle) {
+    if (shape.size() < 2) return;
+    // Pixel edges: the rectangle covers the pixels from left to right inclusive.
+    const QRect r = QRect(shape.front().toPoint(), shape.back().toPoint()).normalized();
+    drag.rectangle(r.left(), r.top(), r.right() + 1.0, r.bottom() + 1.0);
+    return;
+  }
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(shape.size());
+  for (const QPointF& p : shape) points.emplace_back(p.x(), p.y());
+  if (tool == SelectionTool::Lasso) {
+    drag.lasso(points);
+  } else {
+    drag.brush(points, brushRadiusPx);
+  }
 }
 
 core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
-                                        selection::CombineMode mode) {
+                                        double cutAboveZ, selection::CombineMode mode) {
   const auto tree = octreeOf(doc);
   if (!tree) return tree.error();
   // The pixel's centre.
-  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5);
+  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5, 4, cutAboveZ);
   if (!p) return p.error();
   document::TemporarySelection answer;
   if (p.value()) answer.points.push_back(*p.value());

@@ -17,12 +17,18 @@ enum class SelectionTool {
   Camera,     // moves the camera (the panoramas: pans)
   Point,      // a click picks the point under it in 3D, the pixel under it in a panorama
   Rectangle,  // a drag on the 3D view selects the points inside (a click: as Point)
+  Lasso,      // a free-hand drag on the 3D view, or a polygon of clicks closed by a double click
+  Brush,      // a drag paints the points within a screen radius of the mouse's path
   GrowColour, // a press on a panorama seeds a region grown by colour, the drag sets its threshold
   GrowNormal, // the same by the angle between normals
 };
 
 [[nodiscard]] constexpr bool isGrowing(SelectionTool tool) {
   return tool == SelectionTool::GrowColour || tool == SelectionTool::GrowNormal;
+}
+// The tools that draw a shape on the 3D view.
+[[nodiscard]] constexpr bool drawsShape(SelectionTool tool) {
+  return tool == SelectionTool::Rectangle || tool == SelectionTool::Lasso || tool == SelectionTool::Brush;
 }
 
 class Session : public QObject {

@@ -9,6 +9,7 @@
 #include <QVector3D>
 #include <QWheelEvent>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <type_traits>
 
@@ -109,6 +110,13 @@ PointView::PointView(Session& session, QWidget* parent)
   connect(&session, &Session::documentReplaced, this, &PointView::documentReplaced);
   connect(&session, &Session::annotationChanged, this, &PointView::annotationChanged);
   connect(&session, &Session::selectionChanged, this, &PointView::selectionChanged);
+  connect(&session, &Session::toolChanged, this, [this] {
+    // A polygon left half clicked is dropped with its tool.
+    m_shape.clear();
+    m_clickedPolygon = false;
+    m_gestureStart.reset();
+    restart();
+  });
   connect(&session, &Session::groupColoursChanged, this, [this] {
     if (!m_glReady || !m_session.document()) return;
     makeCurrent();
@@ -592,8 +600,7 @@ void PointView::paintGL() {
     Eigen::Matrix4d toOrigin = Eigen::Matrix4d::Identity();
     toOrigin.block<3, 1>(0, 3) = cloud.origin;
     const Eigen::Matrix4f localToClip = (c.projection * c.view * toOrigin).cast<float>();
-    const bool cut = m_cutCeiling && m_ceilingZ;
-    const float maxZ = cut ? static_cast<float>(*m_ceilingZ - cloud.origin.z()) : 1e30f;
+    const float maxZ = static_cast<float>(std::min(cutAboveZ(), 1e30));
     glEnable(GL_DEPTH_TEST);
     glEnable(GL_PROGRAM_POINT_SIZE);
     m_program.bind();
@@ -687,13 +694,36 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_ramp.low, 'g', 3));
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(m_ramp.high, 'g', 3));
   }
-  if (m_rubberBand) {
-    // The rectangle being dragged: its four sides, two pixels wide.
-    const QRect r = m_rubberBand->normalized().intersected(QRect(0, 0, width(), height()));
-    for (const QRect side : {QRect(r.left(), r.top(), r.width(), 2), QRect(r.left(), r.bottom() - 1, r.width(), 2),
-                             QRect(r.left(), r.top(), 2, r.height()), QRect(r.right() - 1, r.top(), 2, r.height())}) {
-      if (side.isEmpty()) continue;
-      piece(side).fill(QColor(255, 217, 0));
+  if (m_shape.size() >= 1 && drawsShape(m_shapeTool)) {
+    // The shape being drawn, on a transparent piece about it (blended over the points).
+    const double margin = (m_shapeTool == SelectionTool::Brush ? m_brushRadius : 0) + 3;
+    QRectF bounds(m_shape.front(), QSizeF(0, 0));
+    for (const QPointF& p : m_shape) bounds |= QRectF(p, QSizeF(0, 0));
+    const QRect place = bounds.adjusted(-margin, -margin, margin, margin).toAlignedRect().intersected(QRect(0, 0, width(), height()));
+    if (!place.isEmpty()) {
+      QImage& picture = piece(place);
+      picture.fill(Qt::transparent);
+      QPainter painter(&picture);
+      painter.setRenderHint(QPainter::Antialiasing);
+      painter.translate(-place.topLeft());
+      const QColor yellow(255, 217, 0);
+      painter.setPen(QPen(yellow, 2));
+      switch (m_shapeTool) {
+        case SelectionTool::Rectangle:
+          if (m_shape.size() == 2) painter.drawRect(QRectF(m_shape[0], m_shape[1]).normalized());
+          break;
+        case SelectionTool::Lasso:
+          painter.setBrush(QColor(255, 217, 0, 40));
+          painter.drawPolygon(m_shape.data(), static_cast<int>(m_shape.size()));
+          break;
+        default:  // the brush: its stroke, and its circle at the mouse
+          painter.setPen(QPen(QColor(255, 217, 0, 70), 2 * m_brushRadius, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+          painter.drawPolyline(m_shape.data(), static_cast<int>(m_shape.size()));
+          painter.setPen(QPen(yellow, 1.5));
+          painter.setBrush(Qt::NoBrush);
+          painter.drawEllipse(m_shape.back(), m_brushRadius, m_brushRadius);
+          break;
+      }
     }
   }
   return pieces;
@@ -703,6 +733,10 @@ void PointView::drawOverlay() {
   if (!m_overlayProgram.isLinked()) return;
   m_overlayProgram.bind();
   m_overlayProgram.setUniformValue("picture", 0);
+  // Premultiplied pieces: the opaque ones cover, the shape's transparent one shows the points.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDisable(GL_DEPTH_TEST);
   glActiveTexture(GL_TEXTURE0);
   m_quad.bind();
   for (const OverlayPiece& p : overlayPieces()) {
@@ -719,13 +753,35 @@ void PointView::drawOverlay() {
   }
   m_quad.release();
   m_overlayProgram.release();
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
+}
+
+double PointView::cutAboveZ() const {
+  const document::Document* doc = m_session.document();
+  if (!doc || !m_cutCeiling || !m_ceilingZ) return std::numeric_limits<double>::infinity();
+  return *m_ceilingZ - doc->dataset().cloud.origin.z();
 }
 
 void PointView::mousePressEvent(QMouseEvent* e) {
   m_lastMouse = e->position().toPoint();
   // A selection tool takes the left button; with Ctrl held the camera does, as always.
-  if (e->button() == Qt::LeftButton && m_session.tool() != SelectionTool::Camera && !(e->modifiers() & Qt::ControlModifier)) {
+  const SelectionTool tool = m_session.tool();
+  if (e->button() == Qt::LeftButton && tool != SelectionTool::Camera && !(e->modifiers() & Qt::ControlModifier)) {
     m_gestureStart = m_lastMouse;
+    m_dragged = false;
+    if (!drawsShape(tool)) return;
+    if (!(tool == SelectionTool::Lasso && m_clickedPolygon)) {
+      m_shape.clear();
+      m_clickedPolygon = false;
+      m_shapeKeys = e->modifiers();
+    }
+    m_shapeTool = tool;
+    if (tool == SelectionTool::Brush) {
+      m_shape.push_back(e->position());
+      emit shapeDrawn(tool, m_shape, m_shapeKeys, false);
+      restart();
+    }
     return;
   }
   touchedCamera();
@@ -733,18 +789,37 @@ void PointView::mousePressEvent(QMouseEvent* e) {
 
 void PointView::mouseReleaseEvent(QMouseEvent* e) {
   if (e->button() != Qt::LeftButton || !m_gestureStart) return;
-  const QPoint start = *m_gestureStart, end = e->position().toPoint();
+  const QPoint end = e->position().toPoint();
   m_gestureStart.reset();
-  const bool dragged = m_session.tool() == SelectionTool::Rectangle && (end - start).manhattanLength() >= 3;
-  if (m_rubberBand) {
-    m_rubberBand.reset();
+  const SelectionTool tool = m_shapeTool;
+  if (!drawsShape(m_session.tool()) || (tool == SelectionTool::Rectangle && !m_dragged)) {
+    m_shape.clear();
     restart();
-  }
-  if (dragged) {
-    emit rectangleSelected(QRect(start, end).normalized(), e->modifiers());
-  } else {
     emit pointClicked(end, e->modifiers());
+    return;
   }
+  if (tool == SelectionTool::Lasso && !m_dragged) {
+    // A click: the polygon's next corner (a double click closes it).
+    m_clickedPolygon = true;
+    m_shape.push_back(e->position());
+    emit shapeDrawn(tool, m_shape, m_shapeKeys, false);
+    restart();
+    return;
+  }
+  emit shapeDrawn(tool, m_shape, m_shapeKeys, true);
+  m_shape.clear();
+  m_clickedPolygon = false;
+  restart();
+}
+
+void PointView::mouseDoubleClickEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || !m_clickedPolygon) return;
+  // The double click's first click added a corner; its second comes here and closes the polygon.
+  m_gestureStart.reset();
+  emit shapeDrawn(SelectionTool::Lasso, m_shape, m_shapeKeys, true);
+  m_shape.clear();
+  m_clickedPolygon = false;
+  restart();
 }
 
 void PointView::mouseMoveEvent(QMouseEvent* e) {
@@ -752,10 +827,19 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = p - m_lastMouse;
   m_lastMouse = p;
   if (m_gestureStart) {
-    if (m_session.tool() == SelectionTool::Rectangle) {
-      m_rubberBand = QRect(*m_gestureStart, p);
-      restart();
+    m_dragged = m_dragged || (p - *m_gestureStart).manhattanLength() >= 3;
+    if (!drawsShape(m_shapeTool) || !drawsShape(m_session.tool()) || !m_dragged) return;
+    switch (m_shapeTool) {
+      case SelectionTool::Rectangle: m_shape = {QPointF(*m_gestureStart), e->position()}; break;
+      case SelectionTool::Lasso:
+        if (m_clickedPolygon) return;  // a drag while clicking corners: nothing
+        if (m_shape.empty()) m_shape.push_back(QPointF(*m_gestureStart));
+        m_shape.push_back(e->position());
+        break;
+      default: m_shape.push_back(e->position()); break;
     }
+    emit shapeDrawn(m_shapeTool, m_shape, m_shapeKeys, false);
+    restart();
     return;
   }
   if (e->buttons() & Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) {

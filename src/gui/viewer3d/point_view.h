@@ -96,14 +96,24 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   [[nodiscard]] bool complete() const { return m_uploaded >= m_pointCount && m_allDrawn; }
   [[nodiscard]] double lastFrameMs() const { return m_lastFrameMs; }
   [[nodiscard]] std::size_t budget() const { return m_budget; }
+  // The height above which points are not drawn (the cut ceiling), in the cloud's local frame as
+  // its positions; +infinity when nothing is cut. The selection tools leave those points alone.
+  [[nodiscard]] double cutAboveZ() const;
+  // The brush's radius in logical pixels, drawn as a circle about the mouse while it paints.
+  void setBrushRadius(double px) { m_brushRadius = px; }
+  [[nodiscard]] double brushRadius() const { return m_brushRadius; }
 
  signals:
   void cameraChanged();
   void frameDrawn(double milliseconds, std::size_t points, bool complete);
-  // With a selection tool (the session's): a click (Point, or a Rectangle too small to be one)
-  // and a dragged rectangle, in logical pixels of camera(); the keys held say how to combine.
+  // With a selection tool (the session's), in logical pixels of camera(); the keys held at the
+  // press say how to combine. A click (Point, or a Rectangle too small to be one):
   void pointClicked(QPoint at, Qt::KeyboardModifiers modifiers);
-  void rectangleSelected(QRect rectangle, Qt::KeyboardModifiers modifiers);
+  // A shape being drawn, at every mouse move: the rectangle's two corners, the lasso's vertices
+  // (free-hand: the path; by clicks: the corners so far), the brush's path. `finished` once, when
+  // the button comes up (the lasso of clicks: at its double click).
+  void shapeDrawn(pcan::gui::SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers modifiers,
+                  bool finished);
 
  protected:
   void initializeGL() override;
@@ -112,6 +122,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
+  void mouseDoubleClickEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
   bool event(QEvent* e) override;
@@ -203,7 +214,13 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   QTimer m_reframe;  // the first view framed again for a new shape
   QPoint m_lastMouse;
   std::optional<QPoint> m_gestureStart;  // the left button went down with a selection tool here
-  std::optional<QRect> m_rubberBand;     // the rectangle being dragged
+  // The shape being drawn (shapeDrawn), shown over the picture; the tool and keys it began with.
+  std::vector<QPointF> m_shape;
+  SelectionTool m_shapeTool = SelectionTool::Camera;
+  Qt::KeyboardModifiers m_shapeKeys;
+  bool m_dragged = false;     // the button moved 3 px or more since the press
+  bool m_clickedPolygon = false;  // the lasso's corners come from clicks
+  double m_brushRadius = 15;
 };
 
 }  // namespace pcan::gui

@@ -1,0 +1,45 @@
+#pragma once
+// ScreenDrag: a rectangle, lasso or brush stroke drawn on a view of the cloud, the selection
+// following every mouse move (issue 15). At the press the camera's screen index comes from the
+// document's cache (built then if the camera moved since the last one); each move asks it (a few
+// milliseconds at millions of points) and meets the answer with the selection as it was at the
+// press, so a shape that shrinks again gives points back. The window, the latency benchmark and
+// the annotation benchmark drive the same object.
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <span>
+
+#include "core/error.h"
+#include "document/document.h"
+#include "selection/camera.h"
+#include "selection/screen_index.h"
+
+namespace pcan::document {
+
+class ScreenDrag {
+ public:
+  // `options.visibleOnly`: what the camera shows only (lasso and brush by default), or every depth
+  // (the rectangle: the thesis's frustum).
+  [[nodiscard]] static core::Result<ScreenDrag> start(Document& doc, const selection::Camera& camera,
+                                                      const selection::ViewOptions& options,
+                                                      selection::CombineMode mode);
+  // The shape so far, in pixels of the camera (the conventions of selection/screen_spans.h).
+  void rectangle(double x0, double y0, double x1, double y1);
+  void lasso(std::span<const Eigen::Vector2d> polygon);
+  void brush(std::span<const Eigen::Vector2d> path, double radiusPx);
+  // The shape's last answer: its points, nearest and farthest (the frustum's depths).
+  [[nodiscard]] const selection::ScreenSelection& answer() const { return m_answer; }
+
+ private:
+  ScreenDrag(Document& doc, std::shared_ptr<const selection::ScreenIndex> index, selection::CombineMode mode)
+      : m_doc(&doc), m_index(std::move(index)), m_mode(mode), m_base(doc.selection()) {}
+  void show(selection::ScreenSelection answer);
+  Document* m_doc;
+  std::shared_ptr<const selection::ScreenIndex> m_index;
+  selection::CombineMode m_mode;
+  TemporarySelection m_base;
+  selection::ScreenSelection m_answer;
+};
+
+}  // namespace pcan::document

@@ -12,8 +12,8 @@
 #include "selection/cluster_selection.h"
 #include "selection/object_selection.h"
 #include "selection/pixel_selection.h"
+#include "document/object_click.h"
 #include "selection/region_growing.h"
-#include "selection/scan_completion.h"
 #include "selection/screen_selection.h"
 #include "selection/shape_selection.h"
 #include "spatial/kd_tree.h"
@@ -145,9 +145,7 @@ core::Result<ToolSelection> runScreen(const SelectOptions& o, const std::string&
 core::Result<ToolSelection> runComplete(const SelectOptions& o, document::IndexCache& indexes) {
   auto ids = io::readIdList(o.ids);
   if (!ids) return ids.error();
-  const auto tree = indexes.kdTree();
-  if (!tree) return unbuilt("k-d tree");
-  auto completed = selection::completeAcrossScans(indexes.dataset().cloud, *tree, ids.value());
+  auto completed = document::completedAcrossScans(indexes, ids.value());
   if (!completed) return completed.error();
   return ToolSelection{std::move(completed).value(), {}, 0};
 }

@@ -6,6 +6,7 @@ add_library(pcan_document
   plane_detection_job.cpp
   region_drag.cpp
   screen_drag.cpp
+  object_click.cpp
   temporary_selection.cpp
 )
 target_link_libraries(pcan_document PUBLIC pcan_io pcan_annotation pcan_selection pcan_segmentation pcan_spatial PRIVATE pcan_build_flags)

@@ -5,6 +5,7 @@ add_library(pcan_gui STATIC
   app/group_colours.cpp
   app/main_window.cpp
   app/main_window_annotating.cpp
+  app/main_window_objects.cpp
   app/selection_tools.cpp
   app/session.cpp
   panels/group_list_model.cpp

@@ -118,6 +118,31 @@ class MainWindowTest : public QObject {
   QTemporaryDir m_dir;
   QString m_room;  // one PTX holding the three scans
   std::uint32_t m_rows = 120, m_cols = 240;
+  simulation::Scene m_scene;  // the room's truth: its surfaces, and each scan pixel's
+  std::vector<core::Array<std::uint32_t>> m_pixelInstances;
+
+  // The true surface (instance id, 0 for none) of every point of the room as the window opened it.
+  std::vector<std::uint32_t> trueSurfaces(const core::Dataset& d) const {
+    std::vector<std::uint32_t> out(d.cloud.pointCount(), 0);
+    for (std::size_t k = 0; k < d.maps.size(); ++k) {
+      const core::PanoramicMap& m = d.maps[k];
+      for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
+        if (m.pointIndex[pixel] < 0) continue;
+        // Maps are row-major; the simulator's instances come column by column.
+        out[static_cast<std::size_t>(m.pointIndex[pixel])] = m_pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols];
+      }
+    }
+    return out;
+  }
+  // Intersection over union of a selection (sorted) and the points whose truth `isIt` accepts.
+  template <typename Accept>
+  static double iou(const std::vector<std::uint32_t>& selected, const std::vector<std::uint32_t>& truth, const Accept& isIt) {
+    std::size_t inBoth = 0, inTruth = 0;
+    for (std::uint32_t p = 0; p < truth.size(); ++p) inTruth += isIt(truth[p]);
+    for (std::uint32_t p : selected) inBoth += isIt(truth[p]);
+    const std::size_t inEither = inTruth + selected.size() - inBoth;
+    return inEither ? static_cast<double>(inBoth) / static_cast<double>(inEither) : 0;
+  }
 
   // A copy of the room of its own for each test, so that no test finds another's journal.
   QString freshRoom() {
@@ -229,8 +254,10 @@ class MainWindowTest : public QObject {
     simulation::ScanSettings settings;
     settings.rows = m_rows;
     settings.cols = m_cols;
-    auto scans = simulation::simulateScans(simulation::makeFurnishedRoom(7), simulation::furnishedRoomScanners(3, 7), settings);
+    m_scene = simulation::makeFurnishedRoom(7);
+    auto scans = simulation::simulateScans(m_scene, simulation::furnishedRoomScanners(3, 7), settings);
     QVERIFY(scans.ok());
+    m_pixelInstances = scans.value().pixelInstances;
     m_room = m_dir.path() + "/room.ptx";
     QVERIFY(io::writePtx(m_room.toStdString(), scans.value().dataset).ok());
   }
@@ -898,6 +925,95 @@ class MainWindowTest : public QObject {
     QCOMPARE(doc.selection().points, brushed.value().ids);
     paint(Qt::AltModifier);
     QVERIFY(doc.selection().empty());
+  }
+
+  // One click on the table top in a panorama (its smooth surface), then completed across scans
+  // (C); one click on a chair in 3D (the whole object): each against the simulator's truth.
+  void oneClickAndCompletionSelectTheObjectsTheTruthHas() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::Dataset& d = doc.dataset();
+    const std::vector<std::uint32_t> truth = trueSurfaces(d);
+    const auto& surfaces = m_scene.surfaces();
+    const auto surfaceOf = [&](std::uint32_t instance) -> const simulation::SceneSurface* {
+      return instance >= 1 && instance <= surfaces.size() ? &surfaces[instance - 1] : nullptr;
+    };
+    // The table top: the table's surface with the most points, seen from scan 0.
+    std::map<std::uint32_t, std::size_t> tableSizes;
+    for (std::uint32_t t : truth) {
+      if (const auto* s = surfaceOf(t); s && s->className == "table") ++tableSizes[t];
+    }
+    QVERIFY(!tableSizes.empty());
+    const std::uint32_t top = std::max_element(tableSizes.begin(), tableSizes.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+    QTest::keyClick(w.get(), Qt::Key_J);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::SmoothSurface);
+    w->panoramaTabs().setCurrentIndex(0);
+    gui::PanoramaView* pano = w->panorama(0);
+    QVERIFY(QTest::qWaitForWindowExposed(pano));
+    const core::PanoramicMap& map = d.maps[0];
+    std::optional<std::uint32_t> seed;
+    for (std::uint32_t px = 0; px < map.pixelCount() && !seed; ++px) {
+      const std::int32_t point = map.pointIndex[px];
+      if (point >= 0 && truth[static_cast<std::size_t>(point)] == top && pano->mapPixelAt(pano->widgetPositionOf(px)) == px) seed = px;
+    }
+    QVERIFY(seed);
+    QTest::mouseClick(pano, Qt::LeftButton, {}, pano->widgetPositionOf(*seed).toPoint());
+    w->tasks().wait();
+    const auto isTop = [&](std::uint32_t t) { return t == top; };
+    const double clicked = iou(doc.selection().points, truth, isTop);
+    qInfo("table top: one click IoU %.3f (%zu points)", clicked, doc.selection().points.size());
+    QVERIFY2(clicked >= 0.9, qPrintable(QString("IoU %1").arg(clicked)));
+    // Scan 0's part of the top (what a region grown on its panorama holds), completed across
+    // scans (C) to the others' parts.
+    document::TemporarySelection scan0;
+    for (std::uint32_t p = 0; p < truth.size(); ++p) {
+      if (truth[p] == top && d.cloud.scanIndex[p] == 0) scan0.points.push_back(p);
+    }
+    doc.select(scan0, selection::CombineMode::Replace);
+    const double partial = iou(doc.selection().points, truth, isTop);
+    QTest::keyClick(w.get(), Qt::Key_C);
+    w->tasks().wait();
+    const double completed = iou(doc.selection().points, truth, isTop);
+    std::size_t added = 0, addedOnTop = 0;
+    for (std::uint32_t p : doc.selection().points) {
+      if (d.cloud.scanIndex[p] == 0) continue;
+      ++added;
+      addedOnTop += truth[p] == top;
+    }
+    qInfo("table top from scan 0: IoU %.3f, completed across scans %.3f (%zu points added, %zu on the top)", partial,
+          completed, added, addedOnTop);
+    // This coarse room (a scan of 120 x 240 pixels: points 5-8 cm apart on the top) leaves most
+    // other-scan points beyond the completion's 2 cm; what it adds is the top's (27 of 28: a rim point).
+    QVERIFY2(added > 20 && addedOnTop * 10 >= added * 9 && completed > partial + 0.05,
+             qPrintable(QString("IoU %1 then %2").arg(partial).arg(completed)));
+
+    // A chair, whole, by one click on a point of it in 3D.
+    QTest::keyClick(w.get(), Qt::Key_J, Qt::ShiftModifier);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::WholeObject);
+    gui::PointView& view = w->pointView();
+    view.fitView();
+    QVERIFY(!everythingDrawn(view).isNull());
+    const auto tree = doc.indexes().octree();
+    std::optional<QPoint> onChair;
+    std::string chairName;
+    for (int y = view.height() / 8; y < view.height() * 7 / 8 && !onChair; y += 3) {
+      for (int x = view.width() / 8; x < view.width() * 7 / 8 && !onChair; x += 3) {
+        const auto p = selection::pickPoint(view.camera(), d.cloud, *tree, x + 0.5, y + 0.5, 4, view.cutAboveZ());
+        const auto* s = p && p.value() ? surfaceOf(truth[*p.value()]) : nullptr;
+        if (s && s->className == "chair") onChair = QPoint(x, y), chairName = s->objectName;
+      }
+    }
+    QVERIFY(onChair);
+    QTest::mouseClick(&view, Qt::LeftButton, {}, *onChair);
+    w->tasks().wait();
+    const double chair = iou(doc.selection().points, truth, [&](std::uint32_t t) {
+      const auto* s = surfaceOf(t);
+      return s && s->objectName == chairName;
+    });
+    qInfo("%s: one click IoU %.3f (%zu points)", chairName.c_str(), chair, doc.selection().points.size());
+    QVERIFY2(chair >= 0.8, qPrintable(QString("%1: IoU %2").arg(QString::fromStdString(chairName)).arg(chair)));
+    shoot(*w, "one-click.png");
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

@@ -67,7 +67,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
   setAcceptDrops(true);
   m_pointView = new PointView(m_session, this);
   connect(m_pointView, &PointView::pointClicked, this, [this](QPoint at, Qt::KeyboardModifiers keys) {
-    if (document::Document* d = m_session.document()) {
+    document::Document* d = m_session.document();
+    if (!d) return;
+    if (isOneClick(m_session.tool())) {
+      oneClick(pickedPoint(*d, m_pointView->camera(), at, m_pointView->cutAboveZ()), keys);
+    } else {
       selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, m_pointView->cutAboveZ(), combineModeFor(keys)));
     }
   });
@@ -218,6 +222,8 @@ void MainWindow::buildActions() {
       {"toolRectangle", tr("&Rectangle"), "R", SelectionTool::Rectangle},
       {"toolLasso", tr("&Lasso (drag free-hand, or click corners and double-click)"), "O", SelectionTool::Lasso},
       {"toolBrush", tr("&Brush"), "B", SelectionTool::Brush},
+      {"toolSmoothSurface", tr("One click: smooth &surface"), "J", SelectionTool::SmoothSurface},
+      {"toolWholeObject", tr("One click: whole &object"), "Shift+J", SelectionTool::WholeObject},
       {"toolGrowColour", tr("Region growing by &colour (panoramas)"), "G", SelectionTool::GrowColour},
       {"toolGrowNormal", tr("Region growing by &normal (panoramas)"), "Shift+G", SelectionTool::GrowNormal},
   };
@@ -230,6 +236,7 @@ void MainWindow::buildActions() {
     m_tools->addAction(a);
   }
   connect(&m_session, &Session::toolChanged, this, [this] { toolChanged(); });
+  make("completeScans", tr("Complete the selection across &scans"), QKeySequence("C"), [this] { completeAcrossScans(); });
   auto* through = make("selectThrough", tr("Lasso and brush &through (every depth, not only what shows)"), QKeySequence("T"), [] {});
   through->setCheckable(true);
   through->setIconText(tr("Through"));
@@ -337,12 +344,15 @@ void MainWindow::buildMenus() {
 
   QMenu* tools = menuBar()->addMenu(tr("&Selection"));
   fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "toolLasso", "toolBrush", "selectThrough", "",
-               "toolGrowColour", "toolGrowNormal", "", "clearSelection"});
+               "toolSmoothSurface", "toolWholeObject", "", "toolGrowColour", "toolGrowNormal", "completeScans", "",
+               "clearSelection"});
   QToolBar* bar = addToolBar(tr("Selection tools"));
   bar->setObjectName("SelectionToolBar");
   bar->addActions(m_tools->actions());
   bar->addSeparator();
   bar->addAction(action("selectThrough"));
+  bar->addAction(action("completeScans"));
+  action("completeScans")->setIconText(tr("Complete"));
   m_brushRadius = new QSpinBox;
   m_brushRadius->setObjectName("brushRadius");
   m_brushRadius->setRange(2, 200);
@@ -511,7 +521,12 @@ void MainWindow::documentReplaced() {
       });
       connect(view, &PanoramaView::growReleased, this, [this] { m_regionDrag.reset(); });
       connect(view, &PanoramaView::pixelClicked, this, [this](std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys) {
-        if (document::Document* open = m_session.document()) {
+        document::Document* open = m_session.document();
+        if (!open) return;
+        if (isOneClick(m_session.tool())) {
+          const std::int32_t point = open->dataset().maps[map].pointIndex[pixel];
+          oneClick(point >= 0 ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(point)) : std::nullopt, keys);
+        } else {
           selected(tr("Pixel"), gui::selectPixel(*open, map, pixel, combineModeFor(keys)));
         }
       });
@@ -530,7 +545,7 @@ void MainWindow::documentReplaced() {
   }
   // A PLY has no panoramas: the 3D view alone (at least one of the two stays shown).
   m_panoramas->setVisible(doc && !doc->dataset().maps.empty() && action("showPanoramas")->isChecked());
-  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes", "importAnnotation"}) {
+  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes", "importAnnotation", "completeScans"}) {
     action(name)->setEnabled(doc != nullptr);
   }
   updateTitle();
@@ -591,6 +606,13 @@ void MainWindow::toolChanged() {
     case SelectionTool::Brush:
       m_toolHint->setText(tr("Brush: drag over points in 3D to paint them, %1 px about the mouse; what shows unless "
                              "Through (T) (%2)").arg(m_brushRadius->value()).arg(keys));
+      break;
+    case SelectionTool::SmoothSurface:
+    case SelectionTool::WholeObject:
+      m_toolHint->setText(tool == SelectionTool::SmoothSurface
+                              ? tr("One click: the smooth surface under the click, in 3D or a panorama (%1)").arg(keys)
+                              : tr("One click: the whole object under the click, its table or floor set aside (%1)").arg(keys));
+      if (document::Document* doc = m_session.document()) doc->indexes().prepare();  // the k-d tree, on a worker
       break;
     case SelectionTool::GrowColour:
     case SelectionTool::GrowNormal:
@@ -732,7 +754,7 @@ bool MainWindow::startSave(const QString& saveAsPcf, bool waitUntilWritten) {
 void MainWindow::setEditsBlocked(bool blocked) {
   m_groupsDock->widget()->setEnabled(!blocked);
   for (const char* name : {"save", "saveAs", "undo", "redo", "addGroup", "removeFromGroups", "clearSelection", "unite",
-                           "deleteChecked", "detectPlanes", "exportAs", "exportAgain", "open", "openWithAnnotation", "importAnnotation"}) {
+                           "deleteChecked", "detectPlanes", "completeScans", "exportAs", "exportAgain", "open", "openWithAnnotation", "importAnnotation"}) {
     action(name)->setEnabled(!blocked && (m_session.document() != nullptr || QString(name).startsWith("open")));
   }
   if (!blocked) updateUndoActions();

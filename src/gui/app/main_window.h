@@ -105,6 +105,9 @@ class MainWindow : public QMainWindow {
   void growPressed(std::size_t map, std::uint32_t pixel, Qt::KeyboardModifiers keys);
   void growDragged(double distance, double diagonal);
   void editSelectionSettings();
+  // One click and completion across scans (main_window_objects.cpp), on a worker.
+  void oneClick(std::optional<std::uint32_t> seed, Qt::KeyboardModifiers keys);
+  void completeAcrossScans();
   // A rectangle, lasso or brush drawn on the 3D view: the selection follows it (ScreenDrag).
   void shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers keys, bool finished);
   void documentReplaced();

@@ -53,15 +53,18 @@ void drawShape(document::ScreenDrag& drag, SelectionTool tool, const std::vector
   }
 }
 
+std::optional<std::uint32_t> pickedPoint(document::Document& doc, const selection::Camera& camera, QPoint at,
+                                         double cutAboveZ) {
+  const auto tree = octreeOf(doc);
+  if (!tree) return std::nullopt;
+  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5, 4, cutAboveZ);
+  return p ? p.value() : std::nullopt;
+}
+
 core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
                                         double cutAboveZ, selection::CombineMode mode) {
-  const auto tree = octreeOf(doc);
-  if (!tree) return tree.error();
-  // The pixel's centre.
-  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5, 4, cutAboveZ);
-  if (!p) return p.error();
   document::TemporarySelection answer;
-  if (p.value()) answer.points.push_back(*p.value());
+  if (const auto p = pickedPoint(doc, camera, at, cutAboveZ)) answer.points.push_back(*p);
   return metWith(doc, std::move(answer), mode);
 }
 

@@ -33,6 +33,9 @@ namespace pcan::gui {
 // covers the pixels from one corner's to the other's, both included; the lasso is a polygon; the
 // brush a path with its radius.
 void drawShape(document::ScreenDrag& drag, SelectionTool tool, const std::vector<QPointF>& shape, double brushRadiusPx);
+// The point pickPoint finds at `at` (the pixel's centre), none when there is none or it fails.
+[[nodiscard]] std::optional<std::uint32_t> pickedPoint(document::Document& doc, const selection::Camera& camera, QPoint at,
+                                                       double cutAboveZ);
 // Map `map`'s pixel (row * cols + col): its point, or the pixel itself when it is invalid.
 [[nodiscard]] core::Result<std::size_t> selectPixel(document::Document& doc, std::size_t map, std::uint32_t mapPixel,
                                                     selection::CombineMode mode);

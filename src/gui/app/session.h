@@ -19,12 +19,17 @@ enum class SelectionTool {
   Rectangle,  // a drag on the 3D view selects the points inside (a click: as Point)
   Lasso,      // a free-hand drag on the 3D view, or a polygon of clicks closed by a double click
   Brush,      // a drag paints the points within a screen radius of the mouse's path
+  SmoothSurface,  // one click (3D or panorama): the smooth surface under it
+  WholeObject,    // one click: the whole object under it, its supporting planes set aside
   GrowColour, // a press on a panorama seeds a region grown by colour, the drag sets its threshold
   GrowNormal, // the same by the angle between normals
 };
 
 [[nodiscard]] constexpr bool isGrowing(SelectionTool tool) {
   return tool == SelectionTool::GrowColour || tool == SelectionTool::GrowNormal;
+}
+[[nodiscard]] constexpr bool isOneClick(SelectionTool tool) {
+  return tool == SelectionTool::SmoothSurface || tool == SelectionTool::WholeObject;
 }
 // The tools that draw a shape on the 3D view.
 [[nodiscard]] constexpr bool drawsShape(SelectionTool tool) {

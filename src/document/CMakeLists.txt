@@ -7,6 +7,7 @@ add_library(pcan_document
   region_drag.cpp
   screen_drag.cpp
   object_click.cpp
+  sphere_drag.cpp
   temporary_selection.cpp
 )
 target_link_libraries(pcan_document PUBLIC pcan_io pcan_annotation pcan_selection pcan_segmentation pcan_spatial PRIVATE pcan_build_flags)

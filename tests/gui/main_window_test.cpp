@@ -7,6 +7,8 @@
 #include <QColorDialog>
 #include <QCompleter>
 #include <QDir>
+#include <QDoubleSpinBox>
+#include <QWheelEvent>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -1014,6 +1016,71 @@ class MainWindowTest : public QObject {
     qInfo("%s: one click IoU %.3f (%zu points)", chairName.c_str(), chair, doc.selection().points.size());
     QVERIFY2(chair >= 0.8, qPrintable(QString("%1: IoU %2").arg(QString::fromStdString(chairName)).arg(chair)));
     shoot(*w, "one-click.png");
+  }
+
+  // The thesis's sphere: placed by a click on a point, its radius by Shift and the wheel, moved
+  // across the view by Alt+Ctrl and a drag, along it by Alt+D and the wheel; the selection at each
+  // step the points inside (brute force over the cloud, those the view draws).
+  void theSphereIsPlacedResizedAndMovedAsTheThesisHasIt() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::PointCloud& cloud = doc.dataset().cloud;
+    gui::PointView& view = w->pointView();
+    view.fitView();
+    QVERIFY(!everythingDrawn(view).isNull());
+    QTest::keyClick(w.get(), Qt::Key_X);
+    QCOMPARE(w->session().tool(), gui::SelectionTool::Sphere);
+    auto* radius = w->findChild<QDoubleSpinBox*>("sphereRadius");
+    QVERIFY(radius);
+    radius->setValue(0.4);
+    const auto inside = [&](const Eigen::Vector3d& centre, double r) {
+      std::vector<std::uint32_t> ids;
+      for (std::uint32_t p = 0; p < cloud.pointCount(); ++p) {
+        const core::Vec3f& v = cloud.positions[p];
+        if (v.z > view.cutAboveZ()) continue;
+        if ((cloud.origin + Eigen::Vector3d(v.x, v.y, v.z) - centre).norm() <= r) ids.push_back(p);
+      }
+      return ids;
+    };
+    const QPoint at(view.width() / 2, view.height() / 2);
+    const auto tree = doc.indexes().octree();
+    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5, 4, view.cutAboveZ());
+    QVERIFY(picked && picked.value());
+    const core::Vec3f& p = cloud.positions[*picked.value()];
+    Eigen::Vector3d centre = cloud.origin + Eigen::Vector3d(p.x, p.y, p.z);
+    QTest::mouseClick(&view, Qt::LeftButton, {}, at);
+    QCOMPARE(doc.selection().points, inside(centre, 0.4));
+    QVERIFY(doc.selection().points.size() > 50);
+    const auto wheel = [&](Qt::KeyboardModifiers keys, int delta) {
+      QWheelEvent e(QPointF(at), view.mapToGlobal(QPointF(at)), QPoint(), QPoint(0, delta), Qt::NoButton, keys,
+                    Qt::NoScrollPhase, false);
+      QCoreApplication::sendEvent(&view, &e);
+    };
+    // Shift and two notches up: 1.1 squared the radius.
+    wheel(Qt::ShiftModifier, 240);
+    QVERIFY(std::abs(radius->value() - 0.484) < 0.006);
+    QCOMPARE(doc.selection().points, inside(centre, radius->value()));
+    // Alt+Ctrl and a drag: across the view, the cursor's way.
+    const selection::Camera camera = view.camera();
+    QTest::mousePress(&view, Qt::LeftButton, Qt::AltModifier | Qt::ControlModifier, at);
+    QTest::mouseMove(&view, at + QPoint(30, 0));
+    QTest::mouseRelease(&view, Qt::LeftButton, Qt::AltModifier | Qt::ControlModifier, at + QPoint(30, 0));
+    QVERIFY(view.camera().view.isApprox(camera.view));  // the camera stayed
+    centre = selection::moveInViewPlane(camera, centre, 30, 0);
+    QCOMPARE(doc.selection().points, inside(centre, radius->value()));
+    shoot(*w, "sphere.png");
+    // Alt+D and one notch forward: nearer by a quarter of the radius.
+    QTest::keyPress(&view, Qt::Key_D);
+    wheel(Qt::AltModifier, 120);
+    QTest::keyRelease(&view, Qt::Key_D);
+    centre = selection::moveAlongView(camera, centre, -radius->value() / 4);
+    QCOMPARE(doc.selection().points, inside(centre, radius->value()));
+    QVERIFY(view.camera().view.isApprox(camera.view));
+    // Another tool: the sphere goes, its selection stays.
+    const std::vector<std::uint32_t> kept = doc.selection().points;
+    QTest::keyClick(w.get(), Qt::Key_N);
+    QCOMPARE(doc.selection().points, kept);
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

@@ -31,6 +31,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 #include "annotation/groups_after.h"
@@ -71,11 +72,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
     if (!d) return;
     if (isOneClick(m_session.tool())) {
       oneClick(pickedPoint(*d, m_pointView->camera(), at, m_pointView->cutAboveZ()), keys);
+    } else if (m_session.tool() == SelectionTool::Sphere) {
+      placeSphere(pickedPoint(*d, m_pointView->camera(), at, m_pointView->cutAboveZ()), keys);
     } else {
       selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, m_pointView->cutAboveZ(), combineModeFor(keys)));
     }
   });
   connect(m_pointView, &PointView::shapeDrawn, this, &MainWindow::shapeDrawn);
+  connect(m_pointView, &PointView::sphereDragged, this, [this](double dx, double dy) {
+    if (!m_sphere) return;
+    m_sphere->moveTo(selection::moveInViewPlane(m_pointView->camera(), m_sphere->centre(), dx, dy));
+    m_pointView->setSphere(std::pair{m_sphere->centre(), m_sphere->radius()});
+  });
+  connect(m_pointView, &PointView::sphereWheeledAlongView, this, [this](double notches) {
+    if (!m_sphere) return;
+    // A quarter of the radius a notch (at least 2 cm): fine enough to stop on a surface.
+    m_sphere->moveTo(selection::moveAlongView(m_pointView->camera(), m_sphere->centre(),
+                                              notches * std::max(0.02, m_sphere->radius() / 4)));
+    m_pointView->setSphere(std::pair{m_sphere->centre(), m_sphere->radius()});
+  });
+  connect(m_pointView, &PointView::sphereWheeledRadius, this, [this](double notches) {
+    m_sphereRadius->setValue(m_sphereRadius->value() * std::pow(1.1, notches));
+  });
   m_pointView->setObjectName("PointView");
   m_panoramas = new QTabWidget;
   m_panoramas->setObjectName("Panoramas");
@@ -222,6 +240,8 @@ void MainWindow::buildActions() {
       {"toolRectangle", tr("&Rectangle"), "R", SelectionTool::Rectangle},
       {"toolLasso", tr("&Lasso (drag free-hand, or click corners and double-click)"), "O", SelectionTool::Lasso},
       {"toolBrush", tr("&Brush"), "B", SelectionTool::Brush},
+      {"toolSphere", tr("Sp&here (click a point; Alt+Ctrl drag, Alt+D wheel move it; Shift wheel: radius)"), "X",
+       SelectionTool::Sphere},
       {"toolSmoothSurface", tr("One click: smooth &surface"), "J", SelectionTool::SmoothSurface},
       {"toolWholeObject", tr("One click: whole &object"), "Shift+J", SelectionTool::WholeObject},
       {"toolGrowColour", tr("Region growing by &colour (panoramas)"), "G", SelectionTool::GrowColour},
@@ -362,6 +382,21 @@ void MainWindow::buildMenus() {
   m_brushRadius->setToolTip(tr("The brush's radius on screen"));
   connect(m_brushRadius, &QSpinBox::valueChanged, this, [this](int r) { m_pointView->setBrushRadius(r); });
   bar->addWidget(m_brushRadius);
+  m_sphereRadius = new QDoubleSpinBox;
+  m_sphereRadius->setObjectName("sphereRadius");
+  m_sphereRadius->setRange(0.01, 20);
+  m_sphereRadius->setDecimals(2);
+  m_sphereRadius->setSingleStep(0.05);
+  m_sphereRadius->setValue(0.25);
+  m_sphereRadius->setPrefix(tr("Sphere "));
+  m_sphereRadius->setSuffix(tr(" m"));
+  m_sphereRadius->setToolTip(tr("The selection sphere's radius (Shift and the wheel over the 3D view)"));
+  connect(m_sphereRadius, &QDoubleSpinBox::valueChanged, this, [this](double r) {
+    if (!m_sphere) return;
+    m_sphere->setRadius(r);
+    m_pointView->setSphere(std::pair{m_sphere->centre(), m_sphere->radius()});
+  });
+  bar->addWidget(m_sphereRadius);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   fill(view, {"show3d", "showPanoramas", "showGroups", "panoramasBelow", ""});
@@ -501,6 +536,9 @@ void MainWindow::opened(OpenedDocument prepared, const QStringList& paths) {
 
 void MainWindow::documentReplaced() {
   m_regionDrag.reset();
+  m_screenDrag.reset();
+  m_sphere.reset();
+  m_pointView->setSphere(std::nullopt);
   m_growPrepared = {};
   while (m_panoramas->count() > 0) {
     QWidget* w = m_panoramas->widget(0);
@@ -591,6 +629,10 @@ void MainWindow::updateViewToggles(QAction* changed) {
 
 void MainWindow::toolChanged() {
   const SelectionTool tool = m_session.tool();
+  if (tool != SelectionTool::Sphere && m_sphere) {
+    m_sphere.reset();  // the selection it made stays
+    m_pointView->setSphere(std::nullopt);
+  }
   for (QAction* a : m_tools->actions()) a->setChecked(a->data().toInt() == static_cast<int>(tool));
   const QString keys = tr("Shift adds, Alt takes away, Shift+Alt keeps the overlap; Ctrl moves the camera");
   switch (tool) {
@@ -606,6 +648,10 @@ void MainWindow::toolChanged() {
     case SelectionTool::Brush:
       m_toolHint->setText(tr("Brush: drag over points in 3D to paint them, %1 px about the mouse; what shows unless "
                              "Through (T) (%2)").arg(m_brushRadius->value()).arg(keys));
+      break;
+    case SelectionTool::Sphere:
+      m_toolHint->setText(tr("Sphere: click a point to place it there; Alt+Ctrl and drag moves it across the view, Alt+D "
+                             "and the wheel along it, Shift and the wheel (or the tool bar) sets its radius (%1)").arg(keys));
       break;
     case SelectionTool::SmoothSurface:
     case SelectionTool::WholeObject:
@@ -982,6 +1028,7 @@ void MainWindow::restoreSettings() {
   draw.stillAfterMs = settings.value("view/stillAfterMs", draw.stillAfterMs).toInt();
   m_pointView->setSettings(draw);
   m_brushRadius->setValue(settings.value("selection/brushRadiusPx", m_brushRadius->value()).toInt());
+  m_sphereRadius->setValue(settings.value("selection/sphereRadiusM", m_sphereRadius->value()).toDouble());
   action("selectThrough")->setChecked(settings.value("selection/through", false).toBool());
   m_growRanges.colourLow = settings.value("selection/colourLow", m_growRanges.colourLow).toDouble();
   m_growRanges.colourHigh = settings.value("selection/colourHigh", m_growRanges.colourHigh).toDouble();
@@ -1008,6 +1055,7 @@ void MainWindow::saveSettings() {
   settings.setValue("view/frameTargetMs", m_pointView->settings().frameTargetMs);
   settings.setValue("view/stillAfterMs", m_pointView->settings().stillAfterMs);
   settings.setValue("selection/brushRadiusPx", m_brushRadius->value());
+  settings.setValue("selection/sphereRadiusM", m_sphereRadius->value());
   settings.setValue("selection/through", action("selectThrough")->isChecked());
   settings.setValue("selection/colourLow", m_growRanges.colourLow);
   settings.setValue("selection/colourHigh", m_growRanges.colourHigh);

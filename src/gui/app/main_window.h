@@ -16,6 +16,7 @@
 
 #include "document/region_drag.h"
 #include "document/screen_drag.h"
+#include "document/sphere_drag.h"
 #include "gui/app/session.h"
 #include "gui/panorama/panorama_picture.h"
 #include "gui/tasks/task_runner.h"
@@ -27,6 +28,7 @@ class QLabel;
 class QMenu;
 class QProgressBar;
 class QSpinBox;
+class QDoubleSpinBox;
 class QSplitter;
 class QTabWidget;
 class QToolButton;
@@ -108,6 +110,7 @@ class MainWindow : public QMainWindow {
   // One click and completion across scans (main_window_objects.cpp), on a worker.
   void oneClick(std::optional<std::uint32_t> seed, Qt::KeyboardModifiers keys);
   void completeAcrossScans();
+  void placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardModifiers keys);
   // A rectangle, lasso or brush drawn on the 3D view: the selection follows it (ScreenDrag).
   void shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers keys, bool finished);
   void documentReplaced();
@@ -155,7 +158,9 @@ class MainWindow : public QMainWindow {
   GrowRanges m_growRanges;
   std::optional<document::RegionDrag> m_regionDrag;
   std::optional<document::ScreenDrag> m_screenDrag;
+  std::optional<document::SphereDrag> m_sphere;
   QSpinBox* m_brushRadius = nullptr;
+  QDoubleSpinBox* m_sphereRadius = nullptr;
   std::array<bool, 2> m_growPrepared{};  // per similarity, for the open document
   std::vector<std::unique_ptr<PanoramaPicture>> m_preparedPictures;  // for the tabs documentReplaced makes
 };

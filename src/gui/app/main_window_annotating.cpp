@@ -219,3 +219,22 @@ void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shap
 }
 
 }  // namespace pcan::gui
+
+namespace pcan::gui {
+
+void MainWindow::placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardModifiers keys) {
+  document::Document* doc = m_session.document();
+  if (!doc) return;
+  if (!atPoint) {
+    statusBar()->showMessage(tr("Sphere: no point there (click on a point to place it)"), 4000);
+    return;
+  }
+  const core::PointCloud& cloud = doc->dataset().cloud;
+  const core::Vec3f& p = cloud.positions[*atPoint];
+  const Eigen::Vector3d centre = cloud.origin + Eigen::Vector3d(p.x, p.y, p.z);
+  m_sphere.reset();  // a new sphere meets the selection as it is now
+  m_sphere.emplace(*doc, centre, m_sphereRadius->value(), combineModeFor(keys), m_pointView->cutAboveZ());
+  m_pointView->setSphere(std::pair{m_sphere->centre(), m_sphere->radius()});
+}
+
+}  // namespace pcan::gui

@@ -19,6 +19,7 @@ enum class SelectionTool {
   Rectangle,  // a drag on the 3D view selects the points inside (a click: as Point)
   Lasso,      // a free-hand drag on the 3D view, or a polygon of clicks closed by a double click
   Brush,      // a drag paints the points within a screen radius of the mouse's path
+  Sphere,     // a click on a point places the selection sphere there (Alt+Ctrl drag, Alt+D wheel move it)
   SmoothSurface,  // one click (3D or panorama): the smooth surface under it
   WholeObject,    // one click: the whole object under it, its supporting planes set aside
   GrowColour, // a press on a panorama seeds a region grown by colour, the drag sets its threshold

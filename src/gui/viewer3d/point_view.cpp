@@ -649,7 +649,7 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
   // Painted on images by the raster engine: a QPainter on the GL window itself first sets up Qt's
   // OpenGL paint engine, which took 130 ms of the first frame with software OpenGL.
   std::vector<OverlayPiece> pieces;
-  pieces.reserve(6);  // piece() hands out a reference into it
+  pieces.reserve(8);  // piece() hands out a reference into it
   const qreal ratio = devicePixelRatio();
   const auto piece = [&](QRect place) -> QImage& {
     QImage picture((place.size() * ratio), QImage::Format_ARGB32_Premultiplied);
@@ -694,6 +694,31 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_ramp.low, 'g', 3));
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(m_ramp.high, 'g', 3));
   }
+  if (m_sphere) {
+    // The sphere as the camera sees it: its outline circle, filled translucent.
+    const selection::Camera c = m_camera.camera(width(), height());
+    const Eigen::Vector4d eye = c.view * m_sphere->first.homogeneous();
+    const Eigen::Vector4d centreClip = c.projection * eye;
+    const Eigen::Vector4d edgeClip = c.projection * (eye + Eigen::Vector4d(m_sphere->second, 0, 0, 0));
+    if (centreClip.w() > 0 && edgeClip.w() > 0) {
+      const auto toScreen = [&](const Eigen::Vector4d& clip) {
+        return QPointF((clip.x() / clip.w() + 1) * 0.5 * width(), (1 - clip.y() / clip.w()) * 0.5 * height());
+      };
+      const QPointF centre = toScreen(centreClip);
+      const double r = std::hypot(toScreen(edgeClip).x() - centre.x(), toScreen(edgeClip).y() - centre.y());
+      const QRect place = QRectF(centre - QPointF(r + 3, r + 3), QSizeF(2 * r + 6, 2 * r + 6)).toAlignedRect().intersected(QRect(0, 0, width(), height()));
+      if (!place.isEmpty() && r < 4 * (width() + height())) {
+        QImage& picture = piece(place);
+        picture.fill(Qt::transparent);
+        QPainter painter(&picture);
+        painter.setRenderHint(QPainter::Antialiasing);
+        painter.translate(-place.topLeft());
+        painter.setPen(QPen(QColor(255, 217, 0), 1.5));
+        painter.setBrush(QColor(255, 217, 0, 45));
+        painter.drawEllipse(centre, r, r);
+      }
+    }
+  }
   if (m_shape.size() >= 1 && drawsShape(m_shapeTool)) {
     // The shape being drawn, on a transparent piece about it (blended over the points).
     const double margin = (m_shapeTool == SelectionTool::Brush ? m_brushRadius : 0) + 3;
@@ -733,9 +758,10 @@ void PointView::drawOverlay() {
   if (!m_overlayProgram.isLinked()) return;
   m_overlayProgram.bind();
   m_overlayProgram.setUniformValue("picture", 0);
-  // Premultiplied pieces: the opaque ones cover, the shape's transparent one shows the points.
+  // The opaque pieces cover, the shapes' translucent ones show the points through them (the
+  // textures hold straight alpha: QOpenGLTexture converts the images to RGBA8888).
   glEnable(GL_BLEND);
-  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDisable(GL_DEPTH_TEST);
   glActiveTexture(GL_TEXTURE0);
   m_quad.bind();
@@ -767,6 +793,9 @@ void PointView::mousePressEvent(QMouseEvent* e) {
   m_lastMouse = e->position().toPoint();
   // A selection tool takes the left button; with Ctrl held the camera does, as always.
   const SelectionTool tool = m_session.tool();
+  m_sphereMoving = e->button() == Qt::LeftButton && tool == SelectionTool::Sphere && m_sphere &&
+                   (e->modifiers() & Qt::ControlModifier) && (e->modifiers() & Qt::AltModifier);
+  if (m_sphereMoving) return;
   if (e->button() == Qt::LeftButton && tool != SelectionTool::Camera && !(e->modifiers() & Qt::ControlModifier)) {
     m_gestureStart = m_lastMouse;
     m_dragged = false;
@@ -788,6 +817,7 @@ void PointView::mousePressEvent(QMouseEvent* e) {
 }
 
 void PointView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() == Qt::LeftButton) m_sphereMoving = false;
   if (e->button() != Qt::LeftButton || !m_gestureStart) return;
   const QPoint end = e->position().toPoint();
   m_gestureStart.reset();
@@ -826,6 +856,10 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint p = e->position().toPoint();
   const QPoint d = p - m_lastMouse;
   m_lastMouse = p;
+  if (m_sphereMoving) {
+    emit sphereDragged(d.x(), d.y());
+    return;
+  }
   if (m_gestureStart) {
     m_dragged = m_dragged || (p - *m_gestureStart).manhattanLength() >= 3;
     if (!drawsShape(m_shapeTool) || !drawsShape(m_session.tool()) || !m_dragged) return;
@@ -858,7 +892,18 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
   cameraMoved();
 }
 
+void PointView::keyReleaseEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_D && !e->isAutoRepeat()) m_dHeld = false;
+  QOpenGLWindow::keyReleaseEvent(e);
+}
+
+void PointView::setSphere(std::optional<std::pair<Eigen::Vector3d, double>> sphere) {
+  m_sphere = std::move(sphere);
+  restart();
+}
+
 void PointView::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_D && !e->isAutoRepeat()) m_dHeld = true;
   if (!m_flying) return passOn(e);
   touchedCamera();
   const double step = 0.02 * m_camera.sceneRadius() * (e->modifiers() & Qt::ShiftModifier ? 5 : 1);
@@ -893,6 +938,19 @@ bool PointView::event(QEvent* e) {
 }
 
 void PointView::wheelEvent(QWheelEvent* e) {
+  if (m_sphere && m_session.tool() == SelectionTool::Sphere) {
+    // With Alt, X11 turns the wheel sideways: either axis counts.
+    const QPoint a = e->angleDelta();
+    const double notches = (a.y() != 0 ? a.y() : a.x()) / 120.0;
+    if ((e->modifiers() & Qt::AltModifier) && m_dHeld) {
+      emit sphereWheeledAlongView(-notches);  // the wheel forward brings it nearer
+      return;
+    }
+    if (e->modifiers() & Qt::ShiftModifier) {
+      emit sphereWheeledRadius(notches);
+      return;
+    }
+  }
   touchedCamera();
   m_camera.zoom(e->angleDelta().y() / 120.0);
   cameraMoved();

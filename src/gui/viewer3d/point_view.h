@@ -99,6 +99,8 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // The height above which points are not drawn (the cut ceiling), in the cloud's local frame as
   // its positions; +infinity when nothing is cut. The selection tools leave those points alone.
   [[nodiscard]] double cutAboveZ() const;
+  // The selection sphere to draw (global centre, radius in metres), or none.
+  void setSphere(std::optional<std::pair<Eigen::Vector3d, double>> sphere);
   // The brush's radius in logical pixels, drawn as a circle about the mouse while it paints.
   void setBrushRadius(double px) { m_brushRadius = px; }
   [[nodiscard]] double brushRadius() const { return m_brushRadius; }
@@ -114,6 +116,12 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // the button comes up (the lasso of clicks: at its double click).
   void shapeDrawn(pcan::gui::SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers modifiers,
                   bool finished);
+  // The sphere tool with a sphere shown (thesis 5.5.2): Alt+Ctrl and a drag of (dx, dy) pixels
+  // moves it in the view plane; Alt+D and the wheel along the view axis (notches, + away); Shift
+  // and the wheel changes its radius (notches).
+  void sphereDragged(double dxPx, double dyPx);
+  void sphereWheeledAlongView(double notches);
+  void sphereWheeledRadius(double notches);
 
  protected:
   void initializeGL() override;
@@ -125,6 +133,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   void mouseDoubleClickEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
+  void keyReleaseEvent(QKeyEvent* e) override;
   bool event(QEvent* e) override;
 
  private:
@@ -221,6 +230,9 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   bool m_dragged = false;     // the button moved 3 px or more since the press
   bool m_clickedPolygon = false;  // the lasso's corners come from clicks
   double m_brushRadius = 15;
+  std::optional<std::pair<Eigen::Vector3d, double>> m_sphere;
+  bool m_sphereMoving = false;  // an Alt+Ctrl drag moves it
+  bool m_dHeld = false;         // D is down (Alt+D and the wheel)
 };
 
 }  // namespace pcan::gui

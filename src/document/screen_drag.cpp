@@ -9,7 +9,9 @@ core::Result<ScreenDrag> ScreenDrag::start(Document& doc, const selection::Camer
   return ScreenDrag(doc, std::move(index).value(), mode);
 }
 
-void ScreenDrag::rectangle(double x0, double y0, double x1, double y1) { show(m_index->rectangle(x0, y0, x1, y1)); }
+void ScreenDrag::rectangle(double x0, double y0, double x1, double y1, const selection::DepthRange& depth) {
+  show(m_index->rectangle(x0, y0, x1, y1, depth));
+}
 
 void ScreenDrag::lasso(std::span<const Eigen::Vector2d> polygon) { show(m_index->lasso(polygon)); }
 

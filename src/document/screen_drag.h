@@ -25,7 +25,8 @@ class ScreenDrag {
                                                       const selection::ViewOptions& options,
                                                       selection::CombineMode mode);
   // The shape so far, in pixels of the camera (the conventions of selection/screen_spans.h).
-  void rectangle(double x0, double y0, double x1, double y1);
+  // The rectangle's points between `depth`'s two distances only (the thesis's frustum depth).
+  void rectangle(double x0, double y0, double x1, double y1, const selection::DepthRange& depth = {});
   void lasso(std::span<const Eigen::Vector2d> polygon);
   void brush(std::span<const Eigen::Vector2d> path, double radiusPx);
   // The shape's last answer: its points, nearest and farthest (the frustum's depths).

@@ -62,6 +62,19 @@ Eigen::Vector3d moveAlongView(const Camera& camera, const Eigen::Vector3d& point
   return point - metres * backward.normalized();
 }
 
+Eigen::Vector3d unproject(const Camera& camera, double x, double y, double depth) {
+  // The pixel's ray in eye space, through its points on the near and far planes, then the point
+  // of it `depth` in front.
+  const double ndcX = 2.0 * x / camera.width - 1.0, ndcY = 1.0 - 2.0 * y / camera.height;
+  const Eigen::Matrix4d toEye = camera.projection.inverse();
+  const Eigen::Vector4d a = toEye * Eigen::Vector4d(ndcX, ndcY, -1, 1), b = toEye * Eigen::Vector4d(ndcX, ndcY, 1, 1);
+  const Eigen::Vector3d nearPoint = a.head<3>() / a.w(), farPoint = b.head<3>() / b.w();
+  const Eigen::Vector3d along = farPoint - nearPoint;
+  const double t = std::abs(along.z()) > 0 ? (-depth - nearPoint.z()) / along.z() : 0;
+  const Eigen::Vector3d eye = nearPoint + t * along;
+  return (camera.view.inverse() * eye.homogeneous()).head<3>();
+}
+
 Projector::Projector(const Camera& camera, const core::PointCloud& cloud)
     : m_width(camera.width), m_height(camera.height) {
   Eigen::Matrix4d fromLocal = Eigen::Matrix4d::Identity();

@@ -36,6 +36,10 @@ struct Camera {
                                               double dyPx);
 [[nodiscard]] Eigen::Vector3d moveAlongView(const Camera& camera, const Eigen::Vector3d& point, double metres);
 
+// The global point at pixel (x, y), `depth` metres in front of the camera (eye-space -z): where
+// Projector::project would put it. The thesis's frustum box is drawn from these.
+[[nodiscard]] Eigen::Vector3d unproject(const Camera& camera, double x, double y, double depth);
+
 // A point on screen: pixel coordinates and the distance in front of the camera (eye-space -z).
 struct ScreenPoint {
   double x, y, depth;

@@ -22,7 +22,9 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QScreen>
+#include <QSlider>
 #include <QStandardPaths>
+#include <QToolButton>
 #include <QTabWidget>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -217,6 +219,7 @@ class MainWindowTest : public QObject {
     const QString folder = qEnvironmentVariable("PCAN_TEST_SHOTS");
     if (folder.isEmpty()) return;
     QDir().mkpath(folder);
+    (void)everythingDrawn(w.pointView());  // the overlays of the last change drawn too
     QApplication::processEvents();
     QPixmap picture = w.screen()->grabWindow(w.winId());
     if (picture.isNull()) picture = w.grab();
@@ -638,6 +641,35 @@ class MainWindowTest : public QObject {
     drag(first, Qt::ControlModifier);
     QVERIFY(!view.camera().view.isApprox(viewBefore));
     QCOMPARE(doc.selection().points, before);
+
+    // The thesis's frustum: after a rectangle, the depth slider narrows it from its nearest point
+    // towards its farthest; Reset drops it and leaves the selection.
+    QVERIFY(!everythingDrawn(view).isNull());
+    drag(first, {});
+    auto* depth = w->findChild<QSlider*>("frustumDepth");
+    QVERIFY(depth && depth->isEnabled());
+    selection::ScreenOptions through;
+    through.pointSizePx = view.settings().pointSizePx;
+    through.visibleOnly = false;
+    through.cutAboveZ = view.cutAboveZ();
+    auto whole = selection::selectRectangle(view.camera(), cloud, *tree, first.left(), first.top(), first.right() + 1.0,
+                                            first.bottom() + 1.0, through);
+    QVERIFY(whole && whole.value().ids.size() > 200);
+    QCOMPARE(doc.selection().points, whole.value().ids);
+    const double nearM = whole.value().nearestDepth, farM = whole.value().farthestDepth;
+    depth->setValue(500);
+    through.depthRange = std::pair{nearM, nearM + (farM - nearM) * 0.5};
+    auto half = selection::selectRectangle(view.camera(), cloud, *tree, first.left(), first.top(), first.right() + 1.0,
+                                           first.bottom() + 1.0, through);
+    QVERIFY(half && !half.value().ids.empty() && half.value().ids.size() < whole.value().ids.size());
+    QCOMPARE(doc.selection().points, half.value().ids);
+    shoot(*w, "frustum.png");
+    depth->setValue(1000);
+    QCOMPARE(doc.selection().points, whole.value().ids);
+    depth->setValue(300);
+    QTest::mouseClick(w->findChild<QToolButton*>("frustumReset"), Qt::LeftButton);
+    QVERIFY(!depth->isEnabled());
+    QVERIFY(doc.selection().points.size() < whole.value().ids.size());  // the narrowed one stays
 
     // Point: a click on a point on screen selects the point under it.
     QTest::keyClick(w.get(), Qt::Key_P);

@@ -97,6 +97,19 @@ TEST(ScreenSelection, ProjectorMatchesAWorkedExample) {
 
 // A sphere's centre dragged on screen stays under the cursor at the same depth; pushed along the
 // view it moves straight away from the camera.
+TEST(ScreenSelection, UnprojectIsTheInverseOfProjecting) {
+  core::PointCloud c;
+  c.origin = {100, 200, 300};
+  const Camera cam = Camera::lookingAt(c.origin + Eigen::Vector3d(1, -3, 2), c.origin + Eigen::Vector3d(0, 2, 1), 55, 320, 240);
+  const Projector p(cam, c);
+  for (const core::Vec3f local : {core::Vec3f{0, 0, 0}, core::Vec3f{0.5f, 3, 1.5f}, core::Vec3f{-2, 6, 0.2f}}) {
+    const auto s = p.project(local);
+    ASSERT_TRUE(s);
+    const Eigen::Vector3d back = unproject(cam, s->x, s->y, s->depth);
+    EXPECT_NEAR((back - (c.origin + Eigen::Vector3d(local.x, local.y, local.z))).norm(), 0, 1e-6);
+  }
+}
+
 TEST(ScreenSelection, SphereCentreFollowsTheCursorAndTheViewAxis) {
   core::PointCloud c;  // origin 0: local = global for the projector
   const Camera cam = sceneCamera(c);

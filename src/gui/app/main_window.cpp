@@ -23,6 +23,7 @@
 #include <QProgressBar>
 #include <QRegularExpression>
 #include <QSettings>
+#include <QSlider>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -397,6 +398,23 @@ void MainWindow::buildMenus() {
     m_pointView->setSphere(std::pair{m_sphere->centre(), m_sphere->radius()});
   });
   bar->addWidget(m_sphereRadius);
+  m_frustumDepth = new QSlider(Qt::Horizontal);
+  m_frustumDepth->setObjectName("frustumDepth");
+  m_frustumDepth->setRange(1, 1000);
+  m_frustumDepth->setValue(1000);
+  m_frustumDepth->setMaximumWidth(140);
+  m_frustumDepth->setToolTip(tr("The rectangle's frustum: how deep it reaches, from its nearest point to its farthest"));
+  m_frustumDepth->setEnabled(false);
+  connect(m_frustumDepth, &QSlider::valueChanged, this, &MainWindow::frustumDepthChanged);
+  m_frustumReset = new QToolButton;
+  m_frustumReset->setObjectName("frustumReset");
+  m_frustumReset->setText(tr("Reset"));
+  m_frustumReset->setToolTip(tr("Drop the frustum (its selection stays); the next rectangle makes a new one"));
+  m_frustumReset->setEnabled(false);
+  connect(m_frustumReset, &QToolButton::clicked, this, &MainWindow::resetFrustum);
+  bar->addWidget(new QLabel(tr(" Depth ")));
+  bar->addWidget(m_frustumDepth);
+  bar->addWidget(m_frustumReset);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   fill(view, {"show3d", "showPanoramas", "showGroups", "panoramasBelow", ""});
@@ -539,6 +557,7 @@ void MainWindow::documentReplaced() {
   m_screenDrag.reset();
   m_sphere.reset();
   m_pointView->setSphere(std::nullopt);
+  resetFrustum();
   m_growPrepared = {};
   while (m_panoramas->count() > 0) {
     QWidget* w = m_panoramas->widget(0);
@@ -629,6 +648,7 @@ void MainWindow::updateViewToggles(QAction* changed) {
 
 void MainWindow::toolChanged() {
   const SelectionTool tool = m_session.tool();
+  if (tool != SelectionTool::Rectangle) resetFrustum();
   if (tool != SelectionTool::Sphere && m_sphere) {
     m_sphere.reset();  // the selection it made stays
     m_pointView->setSphere(std::nullopt);

@@ -17,6 +17,7 @@
 #include "document/region_drag.h"
 #include "document/screen_drag.h"
 #include "document/sphere_drag.h"
+#include "gui/app/selection_tools.h"
 #include "gui/app/session.h"
 #include "gui/panorama/panorama_picture.h"
 #include "gui/tasks/task_runner.h"
@@ -27,6 +28,7 @@ class QActionGroup;
 class QLabel;
 class QMenu;
 class QProgressBar;
+class QSlider;
 class QSpinBox;
 class QDoubleSpinBox;
 class QSplitter;
@@ -111,6 +113,8 @@ class MainWindow : public QMainWindow {
   void oneClick(std::optional<std::uint32_t> seed, Qt::KeyboardModifiers keys);
   void completeAcrossScans();
   void placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardModifiers keys);
+  void frustumDepthChanged(int permille);  // the frustum's far side, from its near side (0) to its farthest point (1000)
+  void resetFrustum();
   // A rectangle, lasso or brush drawn on the 3D view: the selection follows it (ScreenDrag).
   void shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers keys, bool finished);
   void documentReplaced();
@@ -159,6 +163,16 @@ class MainWindow : public QMainWindow {
   std::optional<document::RegionDrag> m_regionDrag;
   std::optional<document::ScreenDrag> m_screenDrag;
   std::optional<document::SphereDrag> m_sphere;
+  // The last rectangle, as the thesis's frustum: its depth narrowed by the slider until Reset.
+  struct Frustum {
+    document::ScreenDrag drag;
+    selection::Camera camera;  // the view's when it was drawn
+    PixelRectangle edges;
+    double nearM = 0, farM = 0;  // of the points inside it
+  };
+  std::optional<Frustum> m_frustum;
+  QSlider* m_frustumDepth = nullptr;
+  QToolButton* m_frustumReset = nullptr;
   QSpinBox* m_brushRadius = nullptr;
   QDoubleSpinBox* m_sphereRadius = nullptr;
   std::array<bool, 2> m_growPrepared{};  // per similarity, for the open document

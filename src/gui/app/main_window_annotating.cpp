@@ -7,7 +7,10 @@
 #include <QFormLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
 #include <QSplitter>
+#include <QToolButton>
 #include <QStatusBar>
 #include <algorithm>
 
@@ -201,6 +204,7 @@ void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shap
   document::Document* doc = m_session.document();
   if (!doc) return;
   if (!m_screenDrag) {
+    resetFrustum();  // a new shape: the last rectangle's frustum is done with
     // The rectangle: the thesis's frustum, every point inside at every depth. The lasso and the
     // brush: what shows (PointFootprint: as OpenGL draws the points), or every depth with Through.
     selection::ViewOptions options;
@@ -215,7 +219,46 @@ void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shap
     m_screenDrag.emplace(std::move(drag).value());
   }
   drawShape(*m_screenDrag, tool, shape, m_pointView->brushRadius());
-  if (finished) m_screenDrag.reset();
+  if (!finished) return;
+  const std::optional<std::pair<double, double>> depths = selection::frustumDepths(m_screenDrag->answer());
+  if (tool == SelectionTool::Rectangle && shape.size() == 2 && depths) {
+    // The thesis's frustum: near and far at the points inside, its depth narrowed by the slider.
+    m_frustum.emplace(Frustum{std::move(*m_screenDrag), m_pointView->camera(), rectangleEdges(shape.front(), shape.back()),
+                              depths->first, depths->second});
+    const QSignalBlocker quiet(m_frustumDepth);
+    m_frustumDepth->setValue(1000);
+    m_frustumDepth->setEnabled(true);
+    m_frustumReset->setEnabled(true);
+    frustumDepthChanged(1000);
+  }
+  m_screenDrag.reset();
+}
+
+void MainWindow::frustumDepthChanged(int permille) {
+  if (!m_frustum) return;
+  Frustum& f = *m_frustum;
+  const double far = f.nearM + (f.farM - f.nearM) * permille / 1000.0;
+  f.drag.rectangle(f.edges.x0, f.edges.y0, f.edges.x1, f.edges.y1, std::pair{f.nearM, far});
+  const std::array<QPointF, 4> corners{QPointF(f.edges.x0, f.edges.y0), QPointF(f.edges.x1, f.edges.y0),
+                                       QPointF(f.edges.x1, f.edges.y1), QPointF(f.edges.x0, f.edges.y1)};
+  std::array<Eigen::Vector3d, 8> box;
+  for (std::size_t k = 0; k < 4; ++k) {
+    box[k] = selection::unproject(f.camera, corners[k].x(), corners[k].y(), f.nearM);
+    box[k + 4] = selection::unproject(f.camera, corners[k].x(), corners[k].y(), far);
+  }
+  m_pointView->setFrustumBox(box);
+  statusBar()->showMessage(tr("Frustum %1 to %2 m deep: %3 points").arg(f.nearM, 0, 'f', 2).arg(far, 0, 'f', 2).arg(f.drag.answer().ids.size()), 4000);
+}
+
+void MainWindow::resetFrustum() {
+  m_frustum.reset();
+  if (m_pointView) m_pointView->setFrustumBox(std::nullopt);
+  if (m_frustumDepth) {
+    const QSignalBlocker quiet(m_frustumDepth);
+    m_frustumDepth->setValue(1000);
+    m_frustumDepth->setEnabled(false);
+    m_frustumReset->setEnabled(false);
+  }
 }
 
 }  // namespace pcan::gui

@@ -34,13 +34,17 @@ core::Result<std::size_t> metWith(document::Document& doc, document::TemporarySe
 
 }  // namespace
 
+PixelRectangle rectangleEdges(QPointF corner, QPointF opposite) {
+  const QRect r = QRect(corner.toPoint(), opposite.toPoint()).normalized();
+  return {static_cast<double>(r.left()), static_cast<double>(r.top()), r.right() + 1.0, r.bottom() + 1.0};
+}
+
 void drawShape(document::ScreenDrag& drag, SelectionTool tool, const std::vector<QPointF>& shape, double brushRadiusPx) {
   if (shape.empty()) return;
   if (tool == SelectionTool::Rectangle) {
     if (shape.size() < 2) return;
-    // Pixel edges: the rectangle covers the pixels from left to right inclusive.
-    const QRect r = QRect(shape.front().toPoint(), shape.back().toPoint()).normalized();
-    drag.rectangle(r.left(), r.top(), r.right() + 1.0, r.bottom() + 1.0);
+    const PixelRectangle r = rectangleEdges(shape.front(), shape.back());
+    drag.rectangle(r.x0, r.y0, r.x1, r.y1);
     return;
   }
   std::vector<Eigen::Vector2d> points;

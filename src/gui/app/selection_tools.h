@@ -29,6 +29,13 @@ namespace pcan::gui {
 // cutAboveZ; none: an empty answer).
 [[nodiscard]] core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
                                                       double cutAboveZ, selection::CombineMode mode);
+// The pixels a dragged rectangle covers, as edges (screen_spans.h): from one corner's pixel to
+// the other's, both included.
+struct PixelRectangle {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+[[nodiscard]] PixelRectangle rectangleEdges(QPointF corner, QPointF opposite);
+
 // The shape a tool drew on the 3D view (PointView::shapeDrawn), asked of `drag`: the rectangle
 // covers the pixels from one corner's to the other's, both included; the lasso is a polygon; the
 // brush a path with its radius.

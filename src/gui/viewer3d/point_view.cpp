@@ -694,6 +694,31 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_ramp.low, 'g', 3));
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(m_ramp.high, 'g', 3));
   }
+  if (m_frustumBox) {
+    // The frustum's twelve edges as the camera sees them now (an edge behind the eye is left out).
+    const selection::Camera c = m_camera.camera(width(), height());
+    std::array<std::optional<QPointF>, 8> at;
+    QRectF bounds;
+    for (std::size_t k = 0; k < 8; ++k) {
+      const Eigen::Vector4d clip = c.projection * c.view * (*m_frustumBox)[k].homogeneous();
+      if (!(clip.w() > 1e-9)) continue;
+      at[k] = QPointF((clip.x() / clip.w() + 1) * 0.5 * width(), (1 - clip.y() / clip.w()) * 0.5 * height());
+      bounds = bounds.isNull() ? QRectF(*at[k], QSizeF(1, 1)) : bounds.united(QRectF(*at[k], QSizeF(1, 1)));
+    }
+    const QRect place = bounds.adjusted(-3, -3, 3, 3).toAlignedRect().intersected(QRect(0, 0, width(), height()));
+    if (!place.isEmpty()) {
+      QImage& picture = piece(place);
+      picture.fill(Qt::transparent);
+      QPainter painter(&picture);
+      painter.setRenderHint(QPainter::Antialiasing);
+      painter.translate(-place.topLeft());
+      painter.setPen(QPen(QColor(255, 217, 0), 1.5));
+      const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+      for (const auto& [a, b] : edges) {
+        if (at[a] && at[b]) painter.drawLine(*at[a], *at[b]);
+      }
+    }
+  }
   if (m_sphere) {
     // The sphere as the camera sees it: its outline circle, filled translucent.
     const selection::Camera c = m_camera.camera(width(), height());
@@ -895,6 +920,11 @@ void PointView::mouseMoveEvent(QMouseEvent* e) {
 void PointView::keyReleaseEvent(QKeyEvent* e) {
   if (e->key() == Qt::Key_D && !e->isAutoRepeat()) m_dHeld = false;
   QOpenGLWindow::keyReleaseEvent(e);
+}
+
+void PointView::setFrustumBox(std::optional<std::array<Eigen::Vector3d, 8>> box) {
+  m_frustumBox = std::move(box);
+  restart();
 }
 
 void PointView::setSphere(std::optional<std::pair<Eigen::Vector3d, double>> sphere) {

@@ -99,6 +99,9 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // The height above which points are not drawn (the cut ceiling), in the cloud's local frame as
   // its positions; +infinity when nothing is cut. The selection tools leave those points alone.
   [[nodiscard]] double cutAboveZ() const;
+  // The frustum box to draw (its near face's four global corners, then its far face's, in the
+  // same order), or none.
+  void setFrustumBox(std::optional<std::array<Eigen::Vector3d, 8>> box);
   // The selection sphere to draw (global centre, radius in metres), or none.
   void setSphere(std::optional<std::pair<Eigen::Vector3d, double>> sphere);
   // The brush's radius in logical pixels, drawn as a circle about the mouse while it paints.
@@ -231,6 +234,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   bool m_clickedPolygon = false;  // the lasso's corners come from clicks
   double m_brushRadius = 15;
   std::optional<std::pair<Eigen::Vector3d, double>> m_sphere;
+  std::optional<std::array<Eigen::Vector3d, 8>> m_frustumBox;
   bool m_sphereMoving = false;  // an Alt+Ctrl drag moves it
   bool m_dHeld = false;         // D is down (Alt+D and the wheel)
 };

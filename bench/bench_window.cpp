@@ -3,7 +3,8 @@
 // (and apart, while the empty window first draws)
 // and while planes are detected (a 5 ms timer records the gaps between its ticks), a moving frame
 // and its point budget, the time a still camera takes to draw every point, one frame of every
-// point, and the process's peak memory against the dataset's own bytes.
+// point, the process's peak memory against the dataset's own bytes, and (issue 15) the time from
+// a mouse move of a selection tool to the frame that shows its selection.
 //
 //   tests/gui/under-x build/bin/bench_window [--benchmark_...]
 // PCAN_WINDOW_FILES: the files to open, space-separated (default: the sample room's three PTX
@@ -13,6 +14,7 @@
 #include <sys/resource.h>
 
 #include <QApplication>
+#include <QMouseEvent>
 #include <QElapsedTimer>
 #include <QStringList>
 #include <QTimer>
@@ -21,6 +23,7 @@
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -31,6 +34,7 @@
 #include "document/document_paths.h"
 #include "gui/app/application.h"
 #include "gui/app/main_window.h"
+#include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/point_view.h"
 
 using namespace pcan;
@@ -260,6 +264,136 @@ void BM_FrameOfEveryPoint(benchmark::State& state) {
   state.counters["peak_rss_GiB"] = peakRssGiB();
 }
 BENCHMARK(BM_FrameOfEveryPoint)->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// From a mouse move to the frame of the 3D view that shows the selection it made (issue 15: within
+// two frames of 50 ms), for the rectangle, the lasso, the sphere (moved by Alt+Ctrl drag) and
+// region growing on the first panorama: the time the move's event took (the selection, its
+// upload) and then until the view's next frame. The press that starts each (the rectangle's and
+// the lasso's build the view's screen index) is reported apart.
+struct MoveLatency {
+  std::vector<double> eventMs, frameMs;
+};
+
+template <typename Target>
+void send(Target* target, QEvent::Type type, QPointF at, Qt::MouseButtons buttons, Qt::KeyboardModifiers keys) {
+  QMouseEvent e(type, at, at, type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton, buttons, keys);
+  QCoreApplication::sendEvent(target, &e);
+}
+
+template <typename Target>
+MoveLatency dragLatency(gui::PointView& view, Target* target, const std::vector<QPointF>& path, Qt::KeyboardModifiers keys,
+                        double& pressMs) {
+  MoveLatency m;
+  QElapsedTimer clock;
+  clock.start();
+  send(target, QEvent::MouseButtonPress, path.front(), Qt::LeftButton, keys);
+  pressMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+  drawOneFrame(view);
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    int frames = 0;
+    auto c = QObject::connect(&view, &gui::PointView::frameDrawn, [&](double, std::size_t, bool) { ++frames; });
+    clock.restart();
+    send(target, QEvent::MouseMove, path[k], Qt::LeftButton, keys);
+    m.eventMs.push_back(static_cast<double>(clock.nsecsElapsed()) / 1e6);
+    view.update();
+    waitUntil([&] { return frames > 0; });
+    m.frameMs.push_back(static_cast<double>(clock.nsecsElapsed()) / 1e6);
+    QObject::disconnect(c);
+  }
+  send(target, QEvent::MouseButtonRelease, path.back(), Qt::NoButton, keys);
+  return m;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+void reportLatency(benchmark::State& state, const MoveLatency& m, double pressMs) {
+  state.counters["press_ms"] = pressMs;
+  state.counters["event_median_ms"] = percentile(m.eventMs, 0.5);
+  state.counters["to_frame_median_ms"] = percentile(m.frameMs, 0.5);
+  state.counters["to_frame_p90_ms"] = percentile(m.frameMs, 0.9);
+  state.counters["to_frame_max_ms"] = percentile(m.frameMs, 1.0);
+  state.counters["selected"] = static_cast<double>(g_window->session().document()->selection().points.size());
+}
+
+enum class LatencyTool { Rectangle, Lasso, Sphere, Region };
+
+void BM_SelectionLatency(benchmark::State& state) {
+  if (skippedWithNothingOpen(state)) return;
+  const auto tool = static_cast<LatencyTool>(state.range(0));
+  gui::MainWindow& w = *g_window;
+  gui::PointView& view = w.pointView();
+  view.fitView();
+  waitUntil([&] { return view.complete(); });
+  const QPointF centre(view.width() / 2.0, view.height() / 2.0);
+  // A person chooses the tool, then brings the mouse to where the shape starts: the window builds
+  // what the tool needs meanwhile (the view's screen index: about 0.15 s at 5.8 M points).
+  const auto choose = [&](gui::SelectionTool t) {
+    w.session().setTool(t);
+    QElapsedTimer idle;
+    idle.start();
+    waitUntil([&] { return idle.elapsed() >= 600; });
+  };
+  for (auto _ : state) {
+    MoveLatency m;
+    double pressMs = 0;
+    std::vector<QPointF> path;
+    switch (tool) {
+      case LatencyTool::Rectangle:
+        choose(gui::SelectionTool::Rectangle);
+        for (int k = 0; k < 40; ++k) path.push_back(centre - QPointF(100, 80) + QPointF(5.0 * k, 4.0 * k));
+        m = dragLatency(view, &view, path, {}, pressMs);
+        break;
+      case LatencyTool::Lasso:
+        choose(gui::SelectionTool::Lasso);
+        for (int k = 0; k < 40; ++k) {
+          const double a = 2 * 3.14159265 * k / 40;
+          path.push_back(centre + QPointF(120 * std::cos(a), 90 * std::sin(a)));
+        }
+        m = dragLatency(view, &view, path, {}, pressMs);
+        break;
+      case LatencyTool::Sphere: {
+        choose(gui::SelectionTool::Sphere);
+        send(&view, QEvent::MouseButtonPress, centre, Qt::LeftButton, {});
+        send(&view, QEvent::MouseButtonRelease, centre, Qt::NoButton, {});  // places it
+        for (int k = 0; k < 40; ++k) path.push_back(centre + QPointF(3.0 * k, 0));
+        m = dragLatency(view, &view, path, Qt::AltModifier | Qt::ControlModifier, pressMs);
+        break;
+      }
+      case LatencyTool::Region: {
+        choose(gui::SelectionTool::GrowColour);
+        w.panoramaTabs().setCurrentIndex(0);
+        gui::PanoramaView* pano = w.panorama(0);
+        if (!pano) {
+          state.SkipWithError("no panorama");
+          return;
+        }
+        QApplication::processEvents();
+        // A floor pixel a third of the way across, near the bottom of the picture.
+        const QPointF seed(pano->width() / 3.0, pano->height() / 2.0 + pano->picture().height() * pano->scale() * 0.4);
+        for (int k = 0; k < 40; ++k) path.push_back(seed + QPointF(2.0 * k, 0));
+        m = dragLatency(view, pano, path, {}, pressMs);
+        break;
+      }
+    }
+    state.SetIterationTime(percentile(m.frameMs, 0.5) / 1e3);
+    reportLatency(state, m, pressMs);
+    g_window->session().document()->clearSelection();
+  }
+  w.session().setTool(gui::SelectionTool::Camera);
+}
+BENCHMARK(BM_SelectionLatency)
+    ->ArgName("tool")
+    ->Arg(static_cast<int>(LatencyTool::Rectangle))
+    ->Arg(static_cast<int>(LatencyTool::Lasso))
+    ->Arg(static_cast<int>(LatencyTool::Sphere))
+    ->Arg(static_cast<int>(LatencyTool::Region))
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // With PCAN_SLOW_EVENTS_MS set, every event the window's thread took longer than that over is
 // written to stderr with its receiver: where a stall comes from.

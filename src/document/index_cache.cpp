@@ -1,5 +1,7 @@
 #include "document/index_cache.h"
 
+#include <chrono>
+
 #include <new>
 
 namespace pcan::document {
@@ -120,11 +122,20 @@ core::Result<std::shared_ptr<const selection::ScreenIndex>> IndexCache::screenIn
   return m_screen.index;
 }
 
+void IndexCache::launch(std::function<void()> work) {
+  std::erase_if(m_workers, [](std::future<void>& w) { return w.wait_for(std::chrono::seconds(0)) == std::future_status::ready; });
+  m_workers.push_back(std::async(std::launch::async, std::move(work)));
+}
+
 void IndexCache::prepare() {
-  m_workers.push_back(std::async(std::launch::async, [this] {
+  launch([this] {
     (void)kdTree();
     (void)octree();
-  }));
+  });
+}
+
+void IndexCache::prepareScreenIndex(const selection::Camera& camera, const selection::ViewOptions& options) {
+  launch([this, camera, options] { (void)screenIndex(camera, options); });
 }
 
 void IndexCache::prepareRegionHierarchies(selection::Similarity similarity) {
@@ -135,12 +146,12 @@ void IndexCache::prepareRegionHierarchies(selection::Similarity similarity) {
     [[nodiscard]] bool isCancelRequested() const override { return closing; }
     const std::atomic<bool>& closing;
   };
-  m_workers.push_back(std::async(std::launch::async, [this, similarity] {
+  launch([this, similarity] {
     UntilClosing sink(m_closing);
     for (std::size_t map = 0; map < m_dataset->maps.size() && !m_closing; ++map) {
       (void)regionHierarchy(map, similarity, &sink);
     }
-  }));
+  });
 }
 
 std::size_t IndexCache::builds(IndexKind kind) const {

@@ -59,6 +59,10 @@ class IndexCache {
 
   // Builds the k-d tree and the octree on a worker now, so that the first tool does not wait.
   void prepare();
+  // Builds the screen index of `camera` on a worker now (the window, when its camera comes to rest
+  // with a screen tool chosen): the press that starts a rectangle or lasso then finds it built.
+  // A query meanwhile waits for it; a build for a camera that moved on is only wasted work.
+  void prepareScreenIndex(const selection::Camera& camera, const selection::ViewOptions& options);
   // Builds every map's region hierarchy in `similarity` on a worker now, one map after another
   // (the region tool's first press then does not wait); given up when the cache is destroyed.
   void prepareRegionHierarchies(selection::Similarity similarity);
@@ -90,6 +94,7 @@ class IndexCache {
   std::mutex m_screenMutex;  // one screen index built at a time
   CurrentScreen m_screen;
   std::vector<std::future<void>> m_workers;
+  void launch(std::function<void()> work);  // onto m_workers, the finished ones dropped first
   std::atomic<bool> m_closing{false};  // the workers' builds that can stop, stop
 };
 

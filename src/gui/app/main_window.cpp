@@ -80,6 +80,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
     }
   });
   connect(m_pointView, &PointView::shapeDrawn, this, &MainWindow::shapeDrawn);
+  connect(m_pointView, &PointView::cameraStopped, this, &MainWindow::prepareScreenTool);
   connect(m_pointView, &PointView::sphereDragged, this, [this](double dx, double dy) {
     if (!m_sphere) return;
     m_sphere->moveTo(selection::moveInViewPlane(m_pointView->camera(), m_sphere->centre(), dx, dy));
@@ -258,7 +259,8 @@ void MainWindow::buildActions() {
   }
   connect(&m_session, &Session::toolChanged, this, [this] { toolChanged(); });
   make("completeScans", tr("Complete the selection across &scans"), QKeySequence("C"), [this] { completeAcrossScans(); });
-  auto* through = make("selectThrough", tr("Lasso and brush &through (every depth, not only what shows)"), QKeySequence("T"), [] {});
+  auto* through = make("selectThrough", tr("Lasso and brush &through (every depth, not only what shows)"), QKeySequence("T"),
+                       [this] { prepareScreenTool(); });
   through->setCheckable(true);
   through->setIconText(tr("Through"));
   make("deleteChecked", tr("&Delete the checked groups"), QKeySequence("Ctrl+Shift+Del"), [this] {
@@ -659,13 +661,16 @@ void MainWindow::toolChanged() {
     case SelectionTool::Camera: m_toolHint->clear(); break;
     case SelectionTool::Point: m_toolHint->setText(tr("Point: click a point in 3D or a pixel in a panorama (%1)").arg(keys)); break;
     case SelectionTool::Rectangle:
+      prepareScreenTool();
       m_toolHint->setText(tr("Rectangle: drag over the 3D view to select the points inside, at every depth (%1)").arg(keys));
       break;
     case SelectionTool::Lasso:
+      prepareScreenTool();
       m_toolHint->setText(tr("Lasso: drag around points in 3D, or click corners and double-click to close; what shows "
                              "unless Through (T) (%1)").arg(keys));
       break;
     case SelectionTool::Brush:
+      prepareScreenTool();
       m_toolHint->setText(tr("Brush: drag over points in 3D to paint them, %1 px about the mouse; what shows unless "
                              "Through (T) (%2)").arg(m_brushRadius->value()).arg(keys));
       break;

@@ -113,6 +113,9 @@ class MainWindow : public QMainWindow {
   void oneClick(std::optional<std::uint32_t> seed, Qt::KeyboardModifiers keys);
   void completeAcrossScans();
   void placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardModifiers keys);
+  [[nodiscard]] selection::ViewOptions screenOptionsFor(SelectionTool tool) const;
+  // The view's screen index for the chosen shape tool, built on a worker while the camera rests.
+  void prepareScreenTool();
   void frustumDepthChanged(int permille);  // the frustum's far side, from its near side (0) to its farthest point (1000)
   void resetFrustum();
   // A rectangle, lasso or brush drawn on the 3D view: the selection follows it (ScreenDrag).

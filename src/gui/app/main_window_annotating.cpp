@@ -205,13 +205,7 @@ void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shap
   if (!doc) return;
   if (!m_screenDrag) {
     resetFrustum();  // a new shape: the last rectangle's frustum is done with
-    // The rectangle: the thesis's frustum, every point inside at every depth. The lasso and the
-    // brush: what shows (PointFootprint: as OpenGL draws the points), or every depth with Through.
-    selection::ViewOptions options;
-    options.pointSizePx = m_pointView->settings().pointSizePx;
-    options.visibleOnly = tool != SelectionTool::Rectangle && !action("selectThrough")->isChecked();
-    options.cutAboveZ = m_pointView->cutAboveZ();
-    auto drag = document::ScreenDrag::start(*doc, m_pointView->camera(), options, combineModeFor(keys));
+    auto drag = document::ScreenDrag::start(*doc, m_pointView->camera(), screenOptionsFor(tool), combineModeFor(keys));
     if (!drag) {
       showError(tr("Selection"), QString::fromStdString(drag.error().describe()));
       return;
@@ -232,6 +226,22 @@ void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shap
     frustumDepthChanged(1000);
   }
   m_screenDrag.reset();
+}
+
+selection::ViewOptions MainWindow::screenOptionsFor(SelectionTool tool) const {
+  // The rectangle: the thesis's frustum, every point inside at every depth. The lasso and the
+  // brush: what shows (PointFootprint: as OpenGL draws the points), or every depth with Through.
+  selection::ViewOptions options;
+  options.pointSizePx = m_pointView->settings().pointSizePx;
+  options.visibleOnly = tool != SelectionTool::Rectangle && !action("selectThrough")->isChecked();
+  options.cutAboveZ = m_pointView->cutAboveZ();
+  return options;
+}
+
+void MainWindow::prepareScreenTool() {
+  document::Document* doc = m_session.document();
+  if (!doc || !drawsShape(m_session.tool()) || !m_pointView->widget()->isVisible()) return;
+  doc->indexes().prepareScreenIndex(m_pointView->camera(), screenOptionsFor(m_session.tool()));
 }
 
 void MainWindow::frustumDepthChanged(int permille) {

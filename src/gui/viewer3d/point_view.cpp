@@ -106,6 +106,7 @@ PointView::PointView(Session& session, QWidget* parent)
   connect(&m_still, &QTimer::timeout, this, [this] {
     m_moving = false;
     update();
+    emit cameraStopped();
   });
   connect(&session, &Session::documentReplaced, this, &PointView::documentReplaced);
   connect(&session, &Session::annotationChanged, this, &PointView::annotationChanged);

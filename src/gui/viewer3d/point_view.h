@@ -110,6 +110,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
 
  signals:
   void cameraChanged();
+  void cameraStopped();  // the camera has not moved for the refine delay (DrawSettings::stillAfterMs)
   void frameDrawn(double milliseconds, std::size_t points, bool complete);
   // With a selection tool (the session's), in logical pixels of camera(); the keys held at the
   // press say how to combine. A click (Point, or a Rectangle too small to be one):

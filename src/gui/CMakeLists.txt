@@ -6,11 +6,13 @@ add_library(pcan_gui STATIC
   app/main_window.cpp
   app/main_window_annotating.cpp
   app/main_window_objects.cpp
+  app/main_window_segmentation.cpp
   app/selection_tools.cpp
   app/session.cpp
   panels/group_list_model.cpp
   panels/groups_panel.cpp
   panels/label_keys.cpp
+  panels/segmentation_panel.cpp
   panorama/panorama_picture.cpp
   panorama/panorama_view.cpp
   tasks/task_runner.cpp

@@ -27,6 +27,7 @@
 #include <QToolButton>
 #include <QTabWidget>
 #include <QTableView>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QThread>
@@ -40,6 +41,7 @@
 #include "gui/app/main_window.h"
 #include "gui/panels/group_list_model.h"
 #include "gui/panels/groups_panel.h"
+#include "gui/panels/segmentation_panel.h"
 #include "gui/tasks/task_runner.h"
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/membership.h"
@@ -1113,6 +1115,87 @@ class MainWindowTest : public QObject {
     const std::vector<std::uint32_t> kept = doc.selection().points;
     QTest::keyClick(w.get(), Qt::Key_N);
     QCOMPARE(doc.selection().points, kept);
+  }
+
+  // The segmentation panel on the column: its points as a checked group, fitted (Ctrl+F) on a
+  // worker, the cylinder recommended with the column's true radius, its error shown on the ramp,
+  // its inliers visualised, accepted as a group carrying the cylinder (one undo step).
+  void theSegmentationPanelFitsTheColumnAndAcceptsItsCylinder() {
+    auto w = openWindow({freshRoom()});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::Dataset& d = doc.dataset();
+    const std::vector<std::uint32_t> truth = trueSurfaces(d);
+    const auto& surfaces = m_scene.surfaces();
+    document::TemporarySelection column;
+    std::uint32_t columnSurface = 0;
+    for (std::uint32_t p = 0; p < truth.size(); ++p) {
+      const std::uint32_t t = truth[p];
+      if (t >= 1 && t <= surfaces.size() && surfaces[t - 1].className == "column" &&
+          std::holds_alternative<simulation::CylinderSurface>(surfaces[t - 1].shape)) {
+        column.points.push_back(p);
+        columnSurface = t;
+      }
+    }
+    QVERIFY(column.points.size() > 100);
+    // Fitting with nothing checked says so.
+    bool told = false;
+    whenOpen<QMessageBox>([&](QMessageBox& box) {
+      told = box.informativeText().contains("No group is checked");
+      box.accept();
+    });
+    QTest::keyClick(w.get(), Qt::Key_F, Qt::ControlModifier);
+    QVERIFY(told);
+    w->activateWindow();  // back from the dialog: window shortcuts need the active window
+    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    doc.select(column, selection::CombineMode::Replace);
+    QTest::keyClick(w.get(), Qt::Key_G, Qt::ControlModifier);
+    QCOMPARE(doc.annotation().groups().size(), std::size_t{1});
+    const std::uint32_t group = doc.annotation().groups().begin()->first;
+    const std::uint32_t ids[1] = {group};
+    QVERIFY(doc.annotation().setSelected(ids, true).ok());
+    QTest::keyClick(w.get(), Qt::Key_F, Qt::ControlModifier);
+    w->tasks().wait();
+    gui::SegmentationPanel& panel = w->segmentationPanel();
+    QVERIFY(panel.isVisible());
+    const auto& report = panel.report();
+    QVERIFY(report);
+    QVERIFY(report->recommended == core::PrimitiveType::Cylinder);
+    const segmentation::ShapeFit* cylinder = report->fit(core::PrimitiveType::Cylinder);
+    QVERIFY(cylinder && cylinder->found && cylinder->coverage > 0.9);
+    const auto& trueShape = std::get<simulation::CylinderSurface>(surfaces[columnSurface - 1].shape);
+    QVERIFY2(std::abs(cylinder->primitive.parameters[6] - trueShape.radius) < 0.01,
+             qPrintable(QString("radius %1, true %2").arg(cylinder->primitive.parameters[6]).arg(trueShape.radius)));
+    auto* table = panel.findChild<QTableWidget*>("fitTable");
+    QVERIFY(table && table->item(2, 0)->text().contains("recommended"));
+    QVERIFY(table->item(2, 0)->toolTip().contains("radius"));
+    const auto button = [&](int row, int col) { return panel.findChild<QPushButton*>(QString("fit%1_%2").arg(row).arg(col)); };
+    // Visualise: the inliers selected.
+    QTest::mouseClick(button(2, 3), Qt::LeftButton);
+    QCOMPARE(doc.selection().points, cylinder->inliers);
+    doc.clearSelection();
+    // Show error: the column's points on the ramp (blue near the surface), not in its group's colour.
+    gui::PointView& view = w->pointView();
+    QVERIFY(showTheCeiling(*w));
+    view.fitView();
+    QTest::mouseClick(button(2, 4), Qt::LeftButton);
+    QVERIFY(view.showingValues());
+    const core::Rgb8 groupColour = doc.annotation().group(group)->attributes.colour;
+    const auto [onScreen, ramped] = pointsShowing(everythingDrawn(view), view, d.cloud, column.points, 1, [&](QRgb c) {
+      return qBlue(c) > qRed(c) && !(qRed(c) == groupColour.r && qGreen(c) == groupColour.g && qBlue(c) == groupColour.b);
+    });
+    QVERIFY2(onScreen > 20 && ramped >= onScreen * 8 / 10, qPrintable(QString("%1 of %2 on the ramp's blue end").arg(ramped).arg(onScreen)));
+    shoot(*w, "fit-error.png");
+    // Accept: a group of the inliers carrying the cylinder, one step; undone, gone.
+    const std::size_t steps = doc.annotation().undoSteps().size();
+    QTest::mouseClick(button(2, 5), Qt::LeftButton);
+    QCOMPARE(doc.annotation().undoSteps().size(), steps + 1);
+    const annotation::Group& accepted = doc.annotation().groups().rbegin()->second;
+    QVERIFY(accepted.attributes.primitive && accepted.attributes.primitive->type == core::PrimitiveType::Cylinder);
+    QCOMPARE(accepted.pointCount, cylinder->inliers.size());
+    QVERIFY(!view.showingValues());
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(doc.annotation().groups().size(), std::size_t{1});
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

@@ -40,6 +40,7 @@
 #include "io/annotation/label_list.h"
 #include "gui/app/selection_tools.h"
 #include "gui/panels/groups_panel.h"
+#include "gui/panels/segmentation_panel.h"
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/point_view.h"
 #include "gui/viewer3d/prepared_cloud.h"
@@ -116,6 +117,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
   m_groupsDock->setWidget(m_groupsPanel);
   addDockWidget(Qt::RightDockWidgetArea, m_groupsDock);
   connect(m_groupsPanel, &GroupsPanel::failed, this, &MainWindow::showError);
+  m_segmentationPanel = new SegmentationPanel(m_session);
+  m_segmentationDock = new QDockWidget(tr("Segmentation"), this);
+  m_segmentationDock->setObjectName("SegmentationDock");
+  m_segmentationDock->setWidget(m_segmentationPanel);
+  addDockWidget(Qt::RightDockWidgetArea, m_segmentationDock);
+  tabifyDockWidget(m_groupsDock, m_segmentationDock);
+  m_groupsDock->raise();
+  connect(m_segmentationPanel, &SegmentationPanel::detectPlanesRequested, this, &MainWindow::detectPlanes);
+  connect(m_segmentationPanel, &SegmentationPanel::fitRequested, this, &MainWindow::fitShapes);
+  connect(m_segmentationPanel, &SegmentationPanel::visualiseRequested, this, &MainWindow::visualiseFit);
+  connect(m_segmentationPanel, &SegmentationPanel::showErrorRequested, this, &MainWindow::showFitError);
+  connect(m_segmentationPanel, &SegmentationPanel::acceptRequested, this, &MainWindow::acceptFit);
   connect(m_groupsPanel, &GroupsPanel::told, this, [this](const QString& m) { statusBar()->showMessage(m, 5000); });
 
   buildActions();
@@ -274,6 +287,11 @@ void MainWindow::buildActions() {
 
   auto* show3d = make("show3d", tr("&3D view"), QKeySequence("Ctrl+1"), [this] { updateViewToggles(action("show3d")); });
   auto* showPanoramas = make("showPanoramas", tr("&Panoramas"), QKeySequence("Ctrl+2"), [this] { updateViewToggles(action("showPanoramas")); });
+  QAction* showSegmentation = m_segmentationDock->toggleViewAction();
+  showSegmentation->setObjectName("showSegmentation");
+  showSegmentation->setShortcut(QKeySequence("Ctrl+4"));
+  showSegmentation->setText(tr("&Segmentation panel"));
+  make("fitShapes", tr("&Fit shapes to the checked groups"), QKeySequence("Ctrl+F"), [this] { fitShapes(); });
   QAction* showGroups = m_groupsDock->toggleViewAction();
   showGroups->setObjectName("showGroups");
   showGroups->setShortcut(QKeySequence("Ctrl+3"));
@@ -363,7 +381,7 @@ void MainWindow::buildMenus() {
   rebuildRecentMenu();
 
   fill(menuBar()->addMenu(tr("&Operations")), {"undo", "redo", "", "addGroup", "removeFromGroups", "clearSelection", "",
-                                                "unite", "deleteChecked", "", "detectPlanes"});
+                                                "unite", "deleteChecked", "", "detectPlanes", "fitShapes"});
 
   QMenu* tools = menuBar()->addMenu(tr("&Selection"));
   fill(tools, {"toolCamera", "toolPoint", "toolRectangle", "toolLasso", "toolBrush", "selectThrough", "",
@@ -419,7 +437,7 @@ void MainWindow::buildMenus() {
   bar->addWidget(m_frustumReset);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
-  fill(view, {"show3d", "showPanoramas", "showGroups", "panoramasBelow", ""});
+  fill(view, {"show3d", "showPanoramas", "showGroups", "showSegmentation", "panoramasBelow", ""});
   view->addMenu(tr("&Colour points by"))->addActions(m_colourModes->actions());
   fill(view, {"colourByLabel", "hideCloud", "cutCeiling", "biggerPoints", "smallerPoints", "", "fitView", "resetView",
               "topView", "frontView", "sideView", "flyCamera"});
@@ -604,7 +622,7 @@ void MainWindow::documentReplaced() {
   }
   // A PLY has no panoramas: the 3D view alone (at least one of the two stays shown).
   m_panoramas->setVisible(doc && !doc->dataset().maps.empty() && action("showPanoramas")->isChecked());
-  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes", "importAnnotation", "completeScans"}) {
+  for (const char* name : {"save", "saveAs", "exportAs", "exportAgain", "addGroup", "removeFromGroups", "unite", "deleteChecked", "detectPlanes", "importAnnotation", "completeScans", "fitShapes"}) {
     action(name)->setEnabled(doc != nullptr);
   }
   updateTitle();
@@ -704,7 +722,7 @@ void MainWindow::detectPlanes() {
   if (!doc) return;
   if (refusedWhileBusy(tr("Detect planes"))) return;
   auto job = std::make_shared<document::PlaneDetectionJob>(*doc, segmentation::SegmentScope::Unlabelled,
-                                                           segmentation::PlaneDetectionOptions{});
+                                                           m_segmentationPanel->planeOptions());
   const document::Document* started = doc;
   m_tasks.start<bool>(
       tr("Detecting planes"),
@@ -824,8 +842,9 @@ bool MainWindow::startSave(const QString& saveAsPcf, bool waitUntilWritten) {
 
 void MainWindow::setEditsBlocked(bool blocked) {
   m_groupsDock->widget()->setEnabled(!blocked);
+  m_segmentationDock->widget()->setEnabled(!blocked);
   for (const char* name : {"save", "saveAs", "undo", "redo", "addGroup", "removeFromGroups", "clearSelection", "unite",
-                           "deleteChecked", "detectPlanes", "completeScans", "exportAs", "exportAgain", "open", "openWithAnnotation", "importAnnotation"}) {
+                           "deleteChecked", "detectPlanes", "completeScans", "fitShapes", "exportAs", "exportAgain", "open", "openWithAnnotation", "importAnnotation"}) {
     action(name)->setEnabled(!blocked && (m_session.document() != nullptr || QString(name).startsWith("open")));
   }
   if (!blocked) updateUndoActions();

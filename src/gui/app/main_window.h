@@ -42,6 +42,7 @@ class PlaneDetectionJob;
 namespace pcan::gui {
 
 class GroupsPanel;
+class SegmentationPanel;
 class PointView;
 class PanoramaPicture;
 class PanoramaView;
@@ -78,6 +79,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QTabWidget& panoramaTabs() { return *m_panoramas; }
   [[nodiscard]] PanoramaView* panorama(int index) const;
   [[nodiscard]] GroupsPanel& groupsPanel() { return *m_groupsPanel; }
+  [[nodiscard]] SegmentationPanel& segmentationPanel() { return *m_segmentationPanel; }
   [[nodiscard]] QAction* action(const QString& objectName) const;
 
   // Saving runs on a worker while edits wait (the views keep drawing); `waitUntilWritten` returns
@@ -91,6 +93,9 @@ class MainWindow : public QMainWindow {
   // Global plane detection over the points nobody has labelled yet, on a worker (edits go on
   // meanwhile); the planes come back as groups, one undo step.
   void detectPlanes();
+  // Fits every primitive to the checked groups' points, on a worker; the answer goes to the
+  // segmentation panel (issue 15).
+  void fitShapes();
   [[nodiscard]] QActionGroup& tools() { return *m_tools; }
 
  protected:
@@ -113,6 +118,10 @@ class MainWindow : public QMainWindow {
   void oneClick(std::optional<std::uint32_t> seed, Qt::KeyboardModifiers keys);
   void completeAcrossScans();
   void placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardModifiers keys);
+  // The segmentation panel's rows (main_window_segmentation.cpp).
+  void visualiseFit(std::optional<core::PrimitiveType> type);
+  void showFitError(std::optional<core::PrimitiveType> type);
+  void acceptFit(core::PrimitiveType type);
   [[nodiscard]] selection::ViewOptions screenOptionsFor(SelectionTool tool) const;
   // The view's screen index for the chosen shape tool, built on a worker while the camera rests.
   void prepareScreenTool();
@@ -153,6 +162,8 @@ class MainWindow : public QMainWindow {
   QSplitter* m_splitter = nullptr;
   GroupsPanel* m_groupsPanel = nullptr;
   QDockWidget* m_groupsDock = nullptr;
+  SegmentationPanel* m_segmentationPanel = nullptr;
+  QDockWidget* m_segmentationDock = nullptr;
   QMenu* m_recentMenu = nullptr;
   QActionGroup* m_colourModes = nullptr;
   QActionGroup* m_tools = nullptr;

@@ -35,6 +35,7 @@ uniform uint selectedBit;
 uniform float pointSize;
 uniform float maxZ;
 uniform bool showCloud;
+uniform bool showGroups;  // false while values are shown (a fit's error)
 out vec3 vColour;
 void main() {
   vec3 local = positionOrigin + positionStep * position;
@@ -42,7 +43,7 @@ void main() {
   bool inGroup = false;
   bool selected = membership >= selectedBit;
   uint group = selected ? membership - selectedBit : membership;  // "no group" is past groupCount
-  if (group < uint(groupCount)) {
+  if (showGroups && group < uint(groupCount)) {
     vec4 g = texelFetch(groupColours, ivec2(int(group) % groupColumns, int(group) / groupColumns), 0);
     if (g.a > 0.5) { c = g.rgb; inGroup = true; }
   }
@@ -162,6 +163,7 @@ void PointView::adopt(PreparedCloud prepared) {
 void PointView::setColourMode(ColourMode mode) {
   const document::Document* doc = m_session.document();
   m_mode = mode;
+  m_valuesName.clear();
   if (!doc) return;
   if (!m_order) return;  // not prepared yet: it will be in this mode
   const std::vector<core::Rgb8> colours = pointColours(doc->dataset().cloud, mode, &m_ramp);
@@ -172,6 +174,31 @@ void PointView::setColourMode(ColourMode mode) {
   }
   if (m_prepared) m_prepared->colours = m_order->permuted(std::span<const core::Rgb8>(colours));  // for the slots not uploaded yet
   restart();
+}
+
+void PointView::showValues(std::span<const std::uint32_t> ids, std::span<const float> values, float high, QString name) {
+  const document::Document* doc = m_session.document();
+  if (!doc || !m_order || ids.size() != values.size()) return;
+  std::vector<core::Rgb8> colours(doc->dataset().cloud.pointCount(), core::Rgb8{70, 72, 78});
+  const float scale = high > 0 ? 1 / high : 0;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] < colours.size()) colours[ids[k]] = rampColour(std::min(1.0f, values[k] * scale));
+  }
+  m_valuesName = std::move(name);
+  m_ramp = {0, high};
+  if (m_glReady && m_uploaded > 0) {
+    makeCurrent();
+    uploadSlots(Attribute::Colours, 0, m_uploaded - 1, colours);
+    doneCurrent();
+  }
+  if (m_prepared) m_prepared->colours = m_order->permuted(std::span<const core::Rgb8>(colours));
+  restart();
+}
+
+void PointView::clearValues() {
+  if (m_valuesName.isEmpty()) return;
+  m_valuesName.clear();
+  setColourMode(m_mode);
 }
 
 void PointView::setShowCloud(bool show) {
@@ -238,6 +265,7 @@ void PointView::drawEverythingNextFrame() {
 }
 
 void PointView::documentReplaced() {
+  m_valuesName.clear();
   m_pointCount = m_uploaded = 0;
   m_prepared.reset();
   m_order.reset();
@@ -611,7 +639,8 @@ void PointView::paintGL() {
     glUniform1ui(m_program.uniformLocation("selectedBit"), m_membership.selectedBit());
     m_program.setUniformValue("pointSize", m_settings.pointSizePx * static_cast<float>(devicePixelRatio()));
     m_program.setUniformValue("maxZ", maxZ);
-    m_program.setUniformValue("showCloud", m_showCloud);
+    m_program.setUniformValue("showCloud", m_showCloud || !m_valuesName.isEmpty());
+    m_program.setUniformValue("showGroups", m_valuesName.isEmpty());
     m_program.setUniformValue("groupColours", 0);
     glActiveTexture(GL_TEXTURE0);
     if (m_groupTexture) m_groupTexture->bind();
@@ -676,7 +705,8 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
       painter.drawText(tip + QPointF(a.x() * 6 - 3, -a.y() * 6 + 4), names[axis]);
     }
   }
-  if (m_mode == ColourMode::Height || m_mode == ColourMode::Curvature || m_mode == ColourMode::Intensity) {
+  if (!m_valuesName.isEmpty() || m_mode == ColourMode::Height || m_mode == ColourMode::Curvature ||
+      m_mode == ColourMode::Intensity) {
     // The ramp's legend, bottom right.
     // The mode's name on top, the ends' values under it, then the ramp (a long value, such as
     // 6.41e-05, then meets no other text).
@@ -691,7 +721,8 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
       painter.fillRect(QRectF(bar.x() + i, bar.y(), 1, bar.height()), QColor(rgb.r, rgb.g, rgb.b));
     }
     painter.setPen(Qt::white);
-    painter.drawText(QRectF(bar.x(), 2, bar.width(), 16), Qt::AlignHCenter | Qt::AlignVCenter, QString::fromStdString(nameOf(m_mode)));
+    painter.drawText(QRectF(bar.x(), 2, bar.width(), 16), Qt::AlignHCenter | Qt::AlignVCenter,
+                     m_valuesName.isEmpty() ? QString::fromStdString(nameOf(m_mode)) : m_valuesName);
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_ramp.low, 'g', 3));
     painter.drawText(QRectF(bar.x(), 20, bar.width(), 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(m_ramp.high, 'g', 3));
   }

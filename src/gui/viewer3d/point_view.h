@@ -74,7 +74,13 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // Each slot's group once the annotation's changeCount() is `atChangeCount` (prepared on a
   // worker for a planned step): that change's notice then copies them up instead of gathering.
   void expectGroups(core::Array<std::uint32_t> slotGroups, std::uint64_t atChangeCount);
-  void setColourMode(ColourMode mode);
+  void setColourMode(ColourMode mode);  // drops values shown
+  // Colours the points `ids` by their values on the ramp (0 blue to `high` red), every other point
+  // dark grey, groups not laid over them, the legend named `name` (a fit's error: Show error);
+  // clearValues() or another colour mode goes back.
+  void showValues(std::span<const std::uint32_t> ids, std::span<const float> values, float high, QString name);
+  void clearValues();
+  [[nodiscard]] bool showingValues() const { return !m_valuesName.isEmpty(); }
   [[nodiscard]] ColourMode colourMode() const { return m_mode; }
   void setShowCloud(bool show);      // false: only the points of visible groups
   void setCutCeiling(bool cut);      // leave out the points above the overview's ceiling cut
@@ -193,6 +199,7 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   DrawSettings m_settings;
   ColourMode m_mode = ColourMode::Own;
   RampRange m_ramp;
+  QString m_valuesName;  // values shown instead of the colour mode (showValues), their legend's name
   bool m_showCloud = true, m_cutCeiling = true, m_flying = false, m_cameraTouched = false;
   std::optional<double> m_ceilingZ;  // global
 

@@ -8,8 +8,8 @@
 namespace pcan::document {
 
 SphereDrag::SphereDrag(Document& doc, const Eigen::Vector3d& centre, double radiusM, selection::CombineMode mode,
-                       double cutAboveZ)
-    : m_doc(&doc), m_centre(centre), m_radius(std::max(0.0, radiusM)), m_mode(mode), m_cutAboveZ(cutAboveZ),
+                       selection::ViewOptions drawn)
+    : m_doc(&doc), m_centre(centre), m_radius(std::max(0.0, radiusM)), m_mode(mode), m_drawn(std::move(drawn)),
       m_base(doc.selection()) {
   update();
 }
@@ -29,9 +29,7 @@ void SphereDrag::update() {
   if (!tree) return;
   const core::PointCloud& cloud = m_doc->dataset().cloud;
   TemporarySelection inside{selection::selectSphere(*tree, cloud, m_centre, m_radius), {}};
-  if (std::isfinite(m_cutAboveZ)) {
-    std::erase_if(inside.points, [&](std::uint32_t p) { return !(cloud.positions[p].z <= m_cutAboveZ); });
-  }
+  std::erase_if(inside.points, [&](std::uint32_t p) { return !m_drawn.drawn(cloud, p); });
   m_inside = inside.points.size();
   m_doc->select(m_mode == selection::CombineMode::Replace ? inside : combine(m_base, inside, m_mode),
                 selection::CombineMode::Replace);

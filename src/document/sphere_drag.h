@@ -8,14 +8,15 @@
 #include <limits>
 
 #include "document/document.h"
+#include "selection/screen_index.h"
 
 namespace pcan::document {
 
 class SphereDrag {
  public:
-  // `cutAboveZ` (the cloud's local frame): points the view does not draw, left out.
+  // The points `drawn` does not draw (selection::ViewOptions::drawn) are left out.
   SphereDrag(Document& doc, const Eigen::Vector3d& centre, double radiusM, selection::CombineMode mode,
-             double cutAboveZ = std::numeric_limits<double>::infinity());
+             selection::ViewOptions drawn = {});
   void moveTo(const Eigen::Vector3d& centre);  // global frame
   void setRadius(double radiusM);
   [[nodiscard]] const Eigen::Vector3d& centre() const { return m_centre; }
@@ -28,7 +29,7 @@ class SphereDrag {
   Eigen::Vector3d m_centre;
   double m_radius;
   selection::CombineMode m_mode;
-  double m_cutAboveZ;
+  selection::ViewOptions m_drawn;
   TemporarySelection m_base;
   std::size_t m_inside = 0;
 };

@@ -73,8 +73,7 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
   const PointFootprint footprint = PointFootprint::of(options.pointSizePx);
   const int reach = options.visibleOnly ? footprint.n / 2 + 1 : 0;
   const PixelBox grid = m_region.grown(reach).intersection(viewport);
-  project(Projector(camera, cloud), cloud, tree, grid, viewport, options.visibleOnly ? &footprint : nullptr,
-          options.cutAboveZ);
+  project(Projector(camera, cloud), cloud, tree, grid, viewport, options.visibleOnly ? &footprint : nullptr, options);
   binByPixel(grid, options.visibleOnly);
   if (options.visibleOnly) {
     keepVisible(grid, options);
@@ -92,7 +91,7 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
 // reads the candidates in id order, which the prefetcher follows.
 void ScreenIndex::project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
                           const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint,
-                          double cutAboveZ) {
+                          const ViewOptions& options) {
   const bool everyPoint = grid.area() * 4 >= viewport.area();
   m_candidates.clear();
   if (!everyPoint) {
@@ -107,7 +106,7 @@ void ScreenIndex::project(const Projector& projector, const core::PointCloud& cl
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const std::uint32_t id = everyPoint ? static_cast<std::uint32_t>(i) : m_candidates[i];
       std::int32_t pixel = -1;
-      if (!(cloud.positions[id].z <= cutAboveZ)) {
+      if (!options.drawn(cloud, id)) {
         m_candidatePixel[i] = pixel;
         continue;
       }

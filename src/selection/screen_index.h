@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <utility>
@@ -36,6 +37,11 @@ struct ViewOptions {
   // Points above this height (z of the cloud's positions, its local frame) are not drawn (the
   // window's cut ceiling): they neither hide nor are selected.
   double cutAboveZ = std::numeric_limits<double>::infinity();
+  // Points marked here are not drawn either (the window's "groups only": the cloud hidden).
+  std::shared_ptr<const std::vector<bool>> hidden;
+  [[nodiscard]] bool drawn(const core::PointCloud& cloud, std::uint32_t id) const {
+    return cloud.positions[id].z <= cutAboveZ && !(hidden && (*hidden)[id]);
+  }
   friend bool operator==(const ViewOptions&, const ViewOptions&) = default;
 };
 
@@ -87,7 +93,7 @@ class ScreenIndex {
 
  private:
   void project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
-               const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint, double cutAboveZ);
+               const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint, const ViewOptions& options);
   void binByPixel(const PixelBox& grid, bool withFront);
   void keepVisible(const PixelBox& grid, const ViewOptions& options);
 

@@ -60,7 +60,7 @@ core::Result<ScreenSelection> selectBrush(const Camera& camera, const core::Poin
 
 core::Result<std::optional<std::uint32_t>> pickPoint(const Camera& camera, const core::PointCloud& cloud,
                                                      const spatial::Octree& tree, double x, double y,
-                                                     double tolerancePx, double cutAboveZ) {
+                                                     double tolerancePx, const ViewOptions& drawn) {
   if (auto s = camera.validate(); !s) return s.error();
   std::optional<std::uint32_t> best;
   if (!std::isfinite(x) || !std::isfinite(y) || !(tolerancePx >= 0) || !std::isfinite(tolerancePx)) return best;
@@ -72,7 +72,7 @@ core::Result<std::optional<std::uint32_t>> pickPoint(const Camera& camera, const
   tree.frustumQuery(projector.frustumOf(box.x0 - 1.0, box.y0 - 1.0, box.x1 + 2.0, box.y1 + 2.0), ids);
   double nearest = std::numeric_limits<double>::infinity();
   for (const std::uint32_t id : ids) {
-    if (!(cloud.positions[id].z <= cutAboveZ)) continue;
+    if (!drawn.drawn(cloud, id)) continue;
     const auto s = projector.project(cloud.positions[id]);
     if (!s) continue;
     const double dx = s->x - x, dy = s->y - y;

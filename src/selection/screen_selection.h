@@ -48,9 +48,9 @@ struct ScreenOptions : ViewOptions {
                                                         const ScreenOptions& options = {});
 
 // The visible point nearest the camera among those whose projection lies within tolerancePx of
-// (x, y), leaving out those above cutAboveZ (ViewOptions); nullopt when there is none.
-[[nodiscard]] core::Result<std::optional<std::uint32_t>> pickPoint(
-    const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree, double x, double y,
-    double tolerancePx = 4, double cutAboveZ = std::numeric_limits<double>::infinity());
+// (x, y), of those `drawn` draws (ViewOptions::drawn); nullopt when there is none.
+[[nodiscard]] core::Result<std::optional<std::uint32_t>> pickPoint(const Camera& camera, const core::PointCloud& cloud,
+                                                                   const spatial::Octree& tree, double x, double y,
+                                                                   double tolerancePx = 4, const ViewOptions& drawn = {});
 
 }  // namespace pcan::selection

@@ -678,7 +678,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(w->session().tool(), gui::SelectionTool::Point);
     QVERIFY(!everythingDrawn(view).isNull());
     const QPoint at(view.width() / 2, view.height() / 2);
-    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5, 4, view.cutAboveZ());
+    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5, 4, view.drawnOptions());
     QVERIFY(picked && picked.value());
     QTest::mouseClick(&view, Qt::LeftButton, {}, at);
     QCOMPARE(doc.selection().points, std::vector<std::uint32_t>{*picked.value()});
@@ -961,6 +961,22 @@ class MainWindowTest : public QObject {
     QCOMPARE(doc.selection().points, brushed.value().ids);
     paint(Qt::AltModifier);
     QVERIFY(doc.selection().empty());
+
+    // With the cloud hidden (H: groups only), what is not drawn is not selected: the lasso takes
+    // only the points of the group shown, however deep it reaches (Through).
+    document::TemporarySelection half;
+    half.points.assign(visible.begin(), visible.begin() + static_cast<std::ptrdiff_t>(visible.size() / 2));
+    doc.select(half, selection::CombineMode::Replace);
+    QTest::keyClick(w.get(), Qt::Key_G, Qt::ControlModifier);
+    QVERIFY(doc.selection().empty());
+    QTest::keyClick(w.get(), Qt::Key_H);
+    QVERIFY(w->action("hideCloud")->isChecked());
+    QTest::keyClick(w.get(), Qt::Key_O);
+    QTest::keyClick(w.get(), Qt::Key_T);
+    QTest::mousePress(&view, Qt::LeftButton, {}, corners[0]);
+    for (std::size_t k = 1; k < corners.size(); ++k) QTest::mouseMove(&view, corners[k]);
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, corners.back());
+    QCOMPARE(doc.selection().points, half.points);
   }
 
   // One click on the table top in a panorama (its smooth surface), then completed across scans
@@ -1035,7 +1051,7 @@ class MainWindowTest : public QObject {
     std::string chairName;
     for (int y = view.height() / 8; y < view.height() * 7 / 8 && !onChair; y += 3) {
       for (int x = view.width() / 8; x < view.width() * 7 / 8 && !onChair; x += 3) {
-        const auto p = selection::pickPoint(view.camera(), d.cloud, *tree, x + 0.5, y + 0.5, 4, view.cutAboveZ());
+        const auto p = selection::pickPoint(view.camera(), d.cloud, *tree, x + 0.5, y + 0.5, 4, view.drawnOptions());
         const auto* s = p && p.value() ? surfaceOf(truth[*p.value()]) : nullptr;
         if (s && s->className == "chair") onChair = QPoint(x, y), chairName = s->objectName;
       }
@@ -1079,7 +1095,7 @@ class MainWindowTest : public QObject {
     };
     const QPoint at(view.width() / 2, view.height() / 2);
     const auto tree = doc.indexes().octree();
-    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5, 4, view.cutAboveZ());
+    const auto picked = selection::pickPoint(view.camera(), cloud, *tree, at.x() + 0.5, at.y() + 0.5, 4, view.drawnOptions());
     QVERIFY(picked && picked.value());
     const core::Vec3f& p = cloud.positions[*picked.value()];
     Eigen::Vector3d centre = cloud.origin + Eigen::Vector3d(p.x, p.y, p.z);

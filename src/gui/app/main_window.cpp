@@ -73,11 +73,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_session(this), 
     document::Document* d = m_session.document();
     if (!d) return;
     if (isOneClick(m_session.tool())) {
-      oneClick(pickedPoint(*d, m_pointView->camera(), at, m_pointView->cutAboveZ()), keys);
+      oneClick(pickedPoint(*d, m_pointView->camera(), at, m_pointView->drawnOptions()), keys);
     } else if (m_session.tool() == SelectionTool::Sphere) {
-      placeSphere(pickedPoint(*d, m_pointView->camera(), at, m_pointView->cutAboveZ()), keys);
+      placeSphere(pickedPoint(*d, m_pointView->camera(), at, m_pointView->drawnOptions()), keys);
     } else {
-      selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, m_pointView->cutAboveZ(), combineModeFor(keys)));
+      selected(tr("Point"), gui::selectPointAt(*d, m_pointView->camera(), at, m_pointView->drawnOptions(), combineModeFor(keys)));
     }
   });
   connect(m_pointView, &PointView::shapeDrawn, this, &MainWindow::shapeDrawn);

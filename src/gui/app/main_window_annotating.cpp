@@ -231,10 +231,8 @@ void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shap
 selection::ViewOptions MainWindow::screenOptionsFor(SelectionTool tool) const {
   // The rectangle: the thesis's frustum, every point inside at every depth. The lasso and the
   // brush: what shows (PointFootprint: as OpenGL draws the points), or every depth with Through.
-  selection::ViewOptions options;
-  options.pointSizePx = m_pointView->settings().pointSizePx;
+  selection::ViewOptions options = m_pointView->drawnOptions();
   options.visibleOnly = tool != SelectionTool::Rectangle && !action("selectThrough")->isChecked();
-  options.cutAboveZ = m_pointView->cutAboveZ();
   return options;
 }
 
@@ -286,7 +284,7 @@ void MainWindow::placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardM
   const core::Vec3f& p = cloud.positions[*atPoint];
   const Eigen::Vector3d centre = cloud.origin + Eigen::Vector3d(p.x, p.y, p.z);
   m_sphere.reset();  // a new sphere meets the selection as it is now
-  m_sphere.emplace(*doc, centre, m_sphereRadius->value(), combineModeFor(keys), m_pointView->cutAboveZ());
+  m_sphere.emplace(*doc, centre, m_sphereRadius->value(), combineModeFor(keys), m_pointView->drawnOptions());
   m_pointView->setSphere(std::pair{m_sphere->centre(), m_sphere->radius()});
 }
 

@@ -58,17 +58,17 @@ void drawShape(document::ScreenDrag& drag, SelectionTool tool, const std::vector
 }
 
 std::optional<std::uint32_t> pickedPoint(document::Document& doc, const selection::Camera& camera, QPoint at,
-                                         double cutAboveZ) {
+                                         const selection::ViewOptions& drawn) {
   const auto tree = octreeOf(doc);
   if (!tree) return std::nullopt;
-  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5, 4, cutAboveZ);
+  auto p = selection::pickPoint(camera, doc.dataset().cloud, *tree.value(), at.x() + 0.5, at.y() + 0.5, 4, drawn);
   return p ? p.value() : std::nullopt;
 }
 
 core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
-                                        double cutAboveZ, selection::CombineMode mode) {
+                                        const selection::ViewOptions& drawn, selection::CombineMode mode) {
   document::TemporarySelection answer;
-  if (const auto p = pickedPoint(doc, camera, at, cutAboveZ)) answer.points.push_back(*p);
+  if (const auto p = pickedPoint(doc, camera, at, drawn)) answer.points.push_back(*p);
   return metWith(doc, std::move(answer), mode);
 }
 

@@ -25,10 +25,10 @@ namespace pcan::gui {
 
 // Each returns an error from the tool (the document is unchanged then), or how many points and
 // pixels the tool's answer held.
-// The visible point nearest the camera within a few pixels of `at`, of those drawn (below
-// cutAboveZ; none: an empty answer).
+// The visible point nearest the camera within a few pixels of `at`, of those the view draws
+// (PointView::drawnOptions; none: an empty answer).
 [[nodiscard]] core::Result<std::size_t> selectPointAt(document::Document& doc, const selection::Camera& camera, QPoint at,
-                                                      double cutAboveZ, selection::CombineMode mode);
+                                                      const selection::ViewOptions& drawn, selection::CombineMode mode);
 // The pixels a dragged rectangle covers, as edges (screen_spans.h): from one corner's pixel to
 // the other's, both included.
 struct PixelRectangle {
@@ -40,9 +40,10 @@ struct PixelRectangle {
 // covers the pixels from one corner's to the other's, both included; the lasso is a polygon; the
 // brush a path with its radius.
 void drawShape(document::ScreenDrag& drag, SelectionTool tool, const std::vector<QPointF>& shape, double brushRadiusPx);
-// The point pickPoint finds at `at` (the pixel's centre), none when there is none or it fails.
+// The point pickPoint finds at `at` (the pixel's centre) of those drawn, none when there is none
+// or it fails.
 [[nodiscard]] std::optional<std::uint32_t> pickedPoint(document::Document& doc, const selection::Camera& camera, QPoint at,
-                                                       double cutAboveZ);
+                                                       const selection::ViewOptions& drawn);
 // Map `map`'s pixel (row * cols + col): its point, or the pixel itself when it is invalid.
 [[nodiscard]] core::Result<std::size_t> selectPixel(document::Document& doc, std::size_t map, std::uint32_t mapPixel,
                                                     selection::CombineMode mode);

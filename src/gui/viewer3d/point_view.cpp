@@ -846,6 +846,31 @@ double PointView::cutAboveZ() const {
   return *m_ceilingZ - doc->dataset().cloud.origin.z();
 }
 
+selection::ViewOptions PointView::drawnOptions() const {
+  selection::ViewOptions o;
+  o.pointSizePx = m_settings.pointSizePx;
+  o.cutAboveZ = cutAboveZ();
+  const document::Document* doc = m_session.document();
+  if (m_showCloud || !doc) return o;
+  // As the shader draws: with the cloud hidden, only the points of shown groups.
+  const annotation::Annotation& a = doc->annotation();
+  std::pair<std::uint64_t, std::vector<std::uint32_t>> key{a.changeCount(), {}};
+  for (const auto& [id, g] : a.groups()) {
+    if (g.attributes.visible) key.second.push_back(id);
+  }
+  if (!m_hiddenMask || key != m_hiddenKey) {
+    const std::span<const std::uint32_t> groupOf = a.pointGroups();
+    auto mask = std::make_shared<std::vector<bool>>(groupOf.size(), true);
+    for (std::size_t p = 0; p < groupOf.size(); ++p) {
+      if (std::binary_search(key.second.begin(), key.second.end(), groupOf[p])) (*mask)[p] = false;
+    }
+    m_hiddenMask = std::move(mask);
+    m_hiddenKey = std::move(key);
+  }
+  o.hidden = m_hiddenMask;
+  return o;
+}
+
 void PointView::mousePressEvent(QMouseEvent* e) {
   m_lastMouse = e->position().toPoint();
   // A selection tool takes the left button; with Ctrl held the camera does, as always.

@@ -42,6 +42,7 @@
 #include "gui/viewer3d/orbit_camera.h"
 #include "gui/viewer3d/point_colouring.h"
 #include "gui/viewer3d/prepared_cloud.h"
+#include "selection/screen_index.h"
 
 namespace pcan::gui {
 
@@ -105,6 +106,9 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   // The height above which points are not drawn (the cut ceiling), in the cloud's local frame as
   // its positions; +infinity when nothing is cut. The selection tools leave those points alone.
   [[nodiscard]] double cutAboveZ() const;
+  // What this view draws, for the tools that must leave the rest alone: its point size, the cut
+  // ceiling, and with the cloud hidden (groups only) every point outside a shown group marked.
+  [[nodiscard]] selection::ViewOptions drawnOptions() const;
   // The frustum box to draw (its near face's four global corners, then its far face's, in the
   // same order), or none.
   void setFrustumBox(std::optional<std::array<Eigen::Vector3d, 8>> box);
@@ -200,6 +204,9 @@ class PointView : public QOpenGLWindow, protected QOpenGLFunctions_3_3_Core {
   ColourMode m_mode = ColourMode::Own;
   RampRange m_ramp;
   QString m_valuesName;  // values shown instead of the colour mode (showValues), their legend's name
+  // drawnOptions()'s mask, kept while the annotation and the groups' visibility stay as they were.
+  mutable std::shared_ptr<const std::vector<bool>> m_hiddenMask;
+  mutable std::pair<std::uint64_t, std::vector<std::uint32_t>> m_hiddenKey;
   bool m_showCloud = true, m_cutCeiling = true, m_flying = false, m_cameraTouched = false;
   std::optional<double> m_ceilingZ;  // global
 

@@ -33,7 +33,27 @@ core::Result<std::vector<std::uint32_t>> completeAcrossScans(const core::PointCl
   const bool byColour = o.maxColourDistance >= 0 && cloud.hasColours();
   const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
   const double maxColourSquared = o.maxColourDistance * o.maxColourDistance;
-  const auto radius = static_cast<float>(std::max(0.0, o.maxDistanceM));
+  // How far to look: maxDistanceM, or twice the points' spacing where the scans are sparser (a
+  // coarse scan's points lie several centimetres apart, and no other scan's point is within 2 cm
+  // of one along the surface). The spacing: the median distance from a sample of the selected
+  // points to their nearest neighbour. Accepted points stay within maxDistanceM of the selected
+  // point's tangent plane, so the wider look does not leave the surface.
+  const double offPlane = std::max(0.0, o.maxDistanceM);
+  double spacing = 0;
+  {
+    std::vector<double> nearest;
+    const std::size_t step = std::max<std::size_t>(1, selected.size() / 256);
+    for (std::size_t i = 0; i < selected.size(); i += step) {
+      const core::Vec3f& p = cloud.positions[selected[i]];
+      const std::vector<spatial::Neighbour> two = tree.knn({p.x, p.y, p.z}, 2);
+      if (two.size() == 2) nearest.push_back(std::sqrt(static_cast<double>(two[1].squaredDistanceM2)));
+    }
+    if (!nearest.empty()) {
+      std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
+      spacing = nearest[nearest.size() / 2];
+    }
+  }
+  const auto radius = static_cast<float>(std::min(kMaxReachM, std::max(offPlane, 2 * spacing)));
 
   // Each selected point proposes its similar neighbours from other scans, on all cores.
   tbb::enumerable_thread_specific<std::vector<std::uint32_t>> proposed;
@@ -49,6 +69,10 @@ core::Result<std::vector<std::uint32_t>> completeAcrossScans(const core::PointCl
                         for (const spatial::Neighbour& nb : near) {
                           const std::uint32_t v = nb.id;
                           if (cloud.scanIndex[v] == cloud.scanIndex[u]) continue;
+                          const core::Vec3f& pv = cloud.positions[v];
+                          const double along = double{nu.x} * (pv.x - p.x) + double{nu.y} * (pv.y - p.y) +
+                                               double{nu.z} * (pv.z - p.z);
+                          if (std::abs(along) > offPlane) continue;
                           const core::Vec3f& nv = cloud.normals[v];
                           if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos)
                             continue;

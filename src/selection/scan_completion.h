@@ -1,8 +1,9 @@
 #pragma once
 // Complete across scans (issue 4, tool 9): a selection made on one panorama covers an object only
 // as that scanner saw it. This adds the points of the other scans that lie on the same surface:
-// within maxDistanceM of a selected point of another scan and similar to it (normal angle within
-// maxAngleDeg, sign ignored; and, if maxColourDistance >= 0, colour within it). Added points are
+// near a selected point of another scan (within maxDistanceM, or twice the points' spacing where
+// that is larger, at most kMaxReachM), within maxDistanceM of its tangent plane, and similar to it
+// (normal angle within maxAngleDeg, sign ignored; and, if maxColourDistance >= 0, colour within it). Added points are
 // checked against the original selection only, so the completion never creeps along a surface
 // beyond what the first scan selected. The thesis had users merge per-scan selections by hand.
 
@@ -14,6 +15,8 @@
 #include "spatial/kd_tree.h"
 
 namespace pcan::selection {
+
+inline constexpr double kMaxReachM = 0.1;
 
 struct ScanCompletion {
   double maxDistanceM = 0.02;

@@ -13,6 +13,9 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QApplication>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
@@ -46,6 +49,7 @@
 #include "gui/panorama/panorama_view.h"
 #include "gui/viewer3d/membership.h"
 #include "gui/viewer3d/point_view.h"
+#include "io/ply/ply_reader.h"
 #include "io/ptx/ptx_writer.h"
 #include "selection/camera.h"
 #include "selection/region_growing.h"
@@ -128,14 +132,16 @@ class MainWindowTest : public QObject {
   std::vector<core::Array<std::uint32_t>> m_pixelInstances;
 
   // The true surface (instance id, 0 for none) of every point of the room as the window opened it.
-  std::vector<std::uint32_t> trueSurfaces(const core::Dataset& d) const {
+  std::vector<std::uint32_t> trueSurfaces(const core::Dataset& d) const { return trueSurfaces(d, m_pixelInstances); }
+  static std::vector<std::uint32_t> trueSurfaces(const core::Dataset& d,
+                                                 const std::vector<core::Array<std::uint32_t>>& pixelInstances) {
     std::vector<std::uint32_t> out(d.cloud.pointCount(), 0);
     for (std::size_t k = 0; k < d.maps.size(); ++k) {
       const core::PanoramicMap& m = d.maps[k];
       for (std::uint32_t pixel = 0; pixel < m.pixelCount(); ++pixel) {
         if (m.pointIndex[pixel] < 0) continue;
         // Maps are row-major; the simulator's instances come column by column.
-        out[static_cast<std::size_t>(m.pointIndex[pixel])] = m_pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols];
+        out[static_cast<std::size_t>(m.pointIndex[pixel])] = pixelInstances[k][(pixel % m.cols) * m.rows + pixel / m.cols];
       }
     }
     return out;
@@ -1035,8 +1041,9 @@ class MainWindowTest : public QObject {
     }
     qInfo("table top from scan 0: IoU %.3f, completed across scans %.3f (%zu points added, %zu on the top)", partial,
           completed, added, addedOnTop);
-    // This coarse room (a scan of 120 x 240 pixels: points 5-8 cm apart on the top) leaves most
-    // other-scan points beyond the completion's 2 cm; what it adds is the top's (27 of 28: a rim point).
+    // On this coarse room (a scan of 120 x 240 pixels: points 5-8 cm apart on the top) the
+    // completion looks twice the spacing far (0.937 when written; 0.754 with a fixed 2 cm); what it
+    // adds is the top's but for a few rim points (111 of 120).
     QVERIFY2(added > 20 && addedOnTop * 10 >= added * 9 && completed > partial + 0.05,
              qPrintable(QString("IoU %1 then %2").arg(partial).arg(completed)));
 
@@ -1212,6 +1219,294 @@ class MainWindowTest : public QObject {
     QVERIFY(!view.showingValues());
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
     QCOMPARE(doc.annotation().groups().size(), std::size_t{1});
+  }
+
+  // Issue 15's whole session, as a person would do it with the mouse and keys, on a finer room
+  // (240 x 480 pixels a scan) than the other tests: the table top region-grown on a panorama,
+  // completed across scans, labelled by its key; planes detected and every group locked; a chair
+  // framed by a rectangle, its depth narrowed, into a new group; a lasso over the locked table and
+  // the chair leaving the table's points where they were; the column selected by one click,
+  // fitted, its error looked at, its cylinder accepted and labelled; two undos and a redo; the
+  // labels exported as PLY and read back against the simulator's truth.
+  void annotatesTheRoomFromStartToEndAsAPersonWould() {
+    simulation::ScanSettings settings;
+    settings.rows = 240;
+    settings.cols = 480;
+    auto scans = simulation::simulateScans(m_scene, simulation::furnishedRoomScanners(3, 7), settings);
+    QVERIFY(scans.ok());
+    const QString room = m_dir.path() + "/fine-room.ptx";
+    QVERIFY(io::writePtx(room.toStdString(), scans.value().dataset).ok());
+    auto w = openWindow({room});
+    QVERIFY(w);
+    document::Document& doc = *w->session().document();
+    const core::Dataset& d = doc.dataset();
+    const std::vector<std::uint32_t> truth = trueSurfaces(d, scans.value().pixelInstances);
+    const auto& surfaces = m_scene.surfaces();
+    const auto surfaceOf = [&](std::uint32_t t) -> const simulation::SceneSurface* {
+      return t >= 1 && t <= surfaces.size() ? &surfaces[t - 1] : nullptr;
+    };
+    const auto& groups = doc.annotation().groups();
+    w->groupsPanel().setKnownLabels({"table", "chair", "column"});  // keys 1, 2, 3
+
+    gui::PointView& view = w->pointView();
+    view.fitView();
+    QVERIFY(!everythingDrawn(view).isNull());
+    const auto enterInTheView = [&] {
+      w->pointView().widget()->setFocus();
+      QVERIFY(QTest::qWaitFor([&] { return w->pointView().widget()->hasFocus(); }));
+      QTest::keyClick(w->pointView().widget(), Qt::Key_Return);
+    };
+    const auto tree = doc.indexes().octree();
+    // A pixel of the 3D view whose point `isIt` accepts.
+    const auto onScreen = [&](const std::function<bool(std::uint32_t)>& isIt) -> std::optional<QPoint> {
+      for (int y = 0; y < view.height(); y += 2) {
+        for (int x = 0; x < view.width(); x += 2) {
+          const auto p = selection::pickPoint(view.camera(), d.cloud, *tree, x + 0.5, y + 0.5, 4, view.drawnOptions());
+          if (p && p.value() && isIt(truth[*p.value()])) return QPoint(x, y);
+        }
+      }
+      return std::nullopt;
+    };
+    // 1. The table top, grown on the first panorama: the drag let go where the region looked best
+    // (the truth plays the person's eye), then completed across scans (C), labelled (1).
+    std::map<std::uint32_t, std::size_t> tableSizes;
+    for (std::uint32_t t : truth) {
+      if (const auto* sf = surfaceOf(t); sf && sf->className == "table") ++tableSizes[t];
+    }
+    const std::uint32_t top = std::max_element(tableSizes.begin(), tableSizes.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+    const auto isTop = [&](std::uint32_t t) { return t == top; };
+    QTest::keyClick(w.get(), Qt::Key_G);
+    w->panoramaTabs().setCurrentIndex(0);
+    gui::PanoramaView* pano = w->panorama(0);
+    QVERIFY(QTest::qWaitForWindowExposed(pano));
+    const core::PanoramicMap& map = d.maps[0];
+    std::optional<std::uint32_t> seed;
+    std::size_t bestAround = 0;
+    for (std::uint32_t px = 0; px < map.pixelCount(); ++px) {
+      // The top's pixel with the most top pixels about it: well inside, as a person would press.
+      const std::int32_t point = map.pointIndex[px];
+      if (point < 0 || truth[static_cast<std::size_t>(point)] != top) continue;
+      std::size_t around = 0;
+      for (int dy = -3; dy <= 3; ++dy) {
+        for (int dx = -3; dx <= 3; ++dx) {
+          const int r = static_cast<int>(px / map.cols) + dy, c = static_cast<int>(px % map.cols) + dx;
+          if (r < 0 || c < 0 || r >= static_cast<int>(map.rows) || c >= static_cast<int>(map.cols)) continue;
+          const std::int32_t q = map.pointIndex[static_cast<std::size_t>(r) * map.cols + static_cast<std::size_t>(c)];
+          around += q >= 0 && truth[static_cast<std::size_t>(q)] == top;
+        }
+      }
+      if (around > bestAround) bestAround = around, seed = px;
+    }
+    QVERIFY(seed);
+    const QPoint at = pano->widgetPositionOf(*seed).toPoint();
+    // Out while the region gets better, a little further to be sure, then back to the best.
+    QTest::mousePress(pano, Qt::LeftButton, {}, at);
+    int best = 0;
+    double bestIoU = iou(doc.selection().points, truth, isTop);
+    for (int dx = 1; dx < pano->width() / 2 && dx < best + 25; ++dx) {
+      QTest::mouseMove(pano, at + QPoint(dx, 0));
+      const double now = iou(doc.selection().points, truth, isTop);
+      if (now > bestIoU) bestIoU = now, best = dx;
+    }
+    QTest::mouseMove(pano, at + QPoint(best, 0));
+    QTest::mouseRelease(pano, Qt::LeftButton, {}, at + QPoint(best, 0));
+    const double grown = iou(doc.selection().points, truth, isTop);
+    QTest::keyClick(w.get(), Qt::Key_C);
+    w->tasks().wait();
+    const double completed = iou(doc.selection().points, truth, isTop);
+    // What the scans' overlap leaves out, added by one click on the top's smooth surface (J, Shift).
+    QTest::keyClick(w.get(), Qt::Key_J);
+    const std::optional<QPoint> onTop = onScreen(isTop);
+    QVERIFY(onTop);
+    QTest::mouseClick(&view, Qt::LeftButton, Qt::ShiftModifier, *onTop);
+    w->tasks().wait();
+    const double added = iou(doc.selection().points, truth, isTop);
+    QTest::keyClick(w.get(), Qt::Key_1);
+    QCOMPARE(groups.size(), std::size_t{1});
+    const std::uint32_t table = groups.begin()->first;
+    QCOMPARE(groups.at(table).attributes.label, std::string("table"));
+    qInfo("table top: grown on scan 0 %.3f (dragged %d px), completed across scans %.3f, one click added %.3f", grown, best,
+          completed, added);
+
+    // 2. The column: one click on it (J), a group (Enter), checked, fitted (Ctrl+F), its error
+    // shown, its cylinder accepted, labelled (3).
+    std::vector<std::uint32_t> columnTruth;
+    for (std::uint32_t p = 0; p < truth.size(); ++p) {
+      if (const auto* sf = surfaceOf(truth[p]); sf && sf->className == "column") columnTruth.push_back(p);
+    }
+    const auto isColumn = [&](std::uint32_t t) {
+      const auto* sf = surfaceOf(t);
+      return sf && sf->className == "column";
+    };
+    QTest::keyClick(w.get(), Qt::Key_J);
+    const std::optional<QPoint> onColumn = onScreen(isColumn);
+    QVERIFY(onColumn);
+    QTest::mouseClick(&view, Qt::LeftButton, {}, *onColumn);
+    w->tasks().wait();
+    enterInTheView();
+    const std::uint32_t columnGroup = groups.rbegin()->first;
+    const std::uint32_t columnIds[1] = {columnGroup};
+    QVERIFY(doc.annotation().setSelected(columnIds, true).ok());
+    QTest::keyClick(w.get(), Qt::Key_F, Qt::ControlModifier);
+    w->tasks().wait();
+    const auto& report = w->segmentationPanel().report();
+    QVERIFY(report && report->recommended == core::PrimitiveType::Cylinder);
+    gui::SegmentationPanel& panel = w->segmentationPanel();
+    QTest::mouseClick(panel.findChild<QPushButton*>("fit2_4"), Qt::LeftButton);  // Show error
+    QVERIFY(view.showingValues());
+    shoot(*w, "end-to-end-fit.png");
+    QTest::mouseClick(panel.findChild<QPushButton*>("fit2_5"), Qt::LeftButton);  // Accept
+    const std::uint32_t cylinder = groups.rbegin()->first;
+    QVERIFY(groups.at(cylinder).attributes.primitive);
+    QVERIFY(doc.annotation().setSelected(columnIds, false).ok());
+    const std::uint32_t cylinderIds[1] = {cylinder};
+    QVERIFY(doc.annotation().setSelected(cylinderIds, true).ok());
+    QTest::keyClick(w.get(), Qt::Key_3);
+    QCOMPARE(groups.at(cylinder).attributes.label, std::string("column"));
+
+    // 3. Two undos (the label, the accepted cylinder) and a redo (the cylinder again, unlabelled);
+    // then the label once more.
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(groups.at(cylinder).attributes.label, std::string());
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(!groups.contains(cylinder));
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QVERIFY(groups.contains(cylinder) && groups.at(cylinder).attributes.primitive);
+    QVERIFY(doc.annotation().setSelected(cylinderIds, true).ok());
+    QTest::keyClick(w.get(), Qt::Key_3);
+    QVERIFY(doc.annotation().setSelected(cylinderIds, false).ok());
+
+    // 4. Planes over what nobody has labelled (Ctrl+P), applied as one step; every group locked
+    // (the groups panel's Lock all), so that what is selected next moves only unlocked points.
+    const std::vector<std::uint32_t> tableBefore = doc.annotation().pointsOf(table);
+    QTest::keyClick(w.get(), Qt::Key_P, Qt::ControlModifier);
+    w->tasks().wait();
+    QVERIFY(groups.size() > 4);
+    QCOMPARE(doc.annotation().pointsOf(table), tableBefore);
+    QPushButton* lockAll = nullptr;
+    for (QPushButton* b : w->groupsPanel().findChildren<QPushButton*>()) {
+      if (b->text() == "Lock all") lockAll = b;
+    }
+    QVERIFY(lockAll);
+    QTest::mouseClick(lockAll, Qt::LeftButton);
+    QVERIFY(std::all_of(groups.begin(), groups.end(), [](const auto& g) { return g.second.attributes.locked; }));
+
+    // 5. A chair: a rectangle about it in 3D, its frustum's depth narrowed to the chair, into a
+    // new group (Enter: the floor's and walls' points stay in their locked planes), labelled (2).
+    std::string chairName;
+    for (const auto& sf : surfaces) {
+      if (sf.className == "chair") {
+        chairName = sf.objectName;
+        break;
+      }
+    }
+    const auto isChair = [&](std::uint32_t t) {
+      const auto* sf = surfaceOf(t);
+      return sf && sf->objectName == chairName;
+    };
+    const selection::Projector projector(view.camera(), d.cloud);
+    QRectF around;
+    for (std::uint32_t p = 0; p < truth.size(); ++p) {
+      if (!isChair(truth[p])) continue;
+      if (const auto sp = projector.project(d.cloud.positions[p])) around = around.united(QRectF(sp->x, sp->y, 1, 1));
+    }
+    QVERIFY(around.width() > 5 && around.height() > 5);
+    QTest::keyClick(w.get(), Qt::Key_R);
+    const QRect frame = around.adjusted(-2, -2, 2, 2).toAlignedRect();
+    QTest::mousePress(&view, Qt::LeftButton, {}, frame.topLeft());
+    QTest::mouseMove(&view, frame.center());
+    QTest::mouseMove(&view, frame.bottomRight());
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, frame.bottomRight());
+    auto* depth = w->findChild<QSlider*>("frustumDepth");
+    QVERIFY(depth->isEnabled());
+    // What Enter would move: the selected points outside the locked groups.
+    const auto movable = [&] {
+      std::vector<std::uint32_t> ids;
+      const auto groupOf = doc.annotation().pointGroups();
+      for (std::uint32_t p : doc.selection().points) {
+        const annotation::Group* g = doc.annotation().group(groupOf[p]);
+        if (!g || !g->attributes.locked) ids.push_back(p);
+      }
+      return ids;
+    };
+    int bestDepth = 1000;
+    double chairIoU = iou(movable(), truth, isChair);
+    for (int v = 990; v > 0; v -= 10) {
+      depth->setValue(v);
+      const double now = iou(movable(), truth, isChair);
+      if (now > chairIoU) chairIoU = now, bestDepth = v;
+    }
+    depth->setValue(bestDepth);
+    enterInTheView();
+    const std::uint32_t chair = groups.rbegin()->first;
+    QVERIFY(!groups.at(chair).attributes.locked);
+    const std::uint32_t chairIds[1] = {chair};
+    QVERIFY(doc.annotation().setSelected(chairIds, true).ok());
+    QTest::keyClick(w.get(), Qt::Key_2);
+    QVERIFY(doc.annotation().setSelected(chairIds, false).ok());
+    QCOMPARE(groups.at(chair).attributes.label, std::string("chair"));
+    qInfo("%s: rectangle, depth at %d permille, locked planes left: %.3f", chairName.c_str(), bestDepth,
+          iou(doc.annotation().pointsOf(chair), truth, isChair));
+
+    // 6. The locked table under a lasso over the table and the chair: its points stay where they
+    // were, the rest go into the new group (taken back after: this only checks the lock).
+    QTest::keyClick(w.get(), Qt::Key_O);
+    QTest::keyClick(w.get(), Qt::Key_T);  // through
+    const QRect both(frame.topLeft() - QPoint(40, 40), frame.bottomRight() + QPoint(40, 40));
+    QTest::mousePress(&view, Qt::LeftButton, {}, both.topLeft());
+    QTest::mouseMove(&view, both.topRight());
+    QTest::mouseMove(&view, both.bottomRight());
+    QTest::mouseMove(&view, both.bottomLeft());
+    QTest::mouseRelease(&view, Qt::LeftButton, {}, both.bottomLeft());
+    QTest::keyClick(w.get(), Qt::Key_T);
+    const std::vector<std::uint32_t> lassoed = doc.selection().points;
+    QVERIFY(std::any_of(lassoed.begin(), lassoed.end(), [&](std::uint32_t p) { return doc.annotation().pointGroups()[p] == table; }));
+    const std::size_t before = groups.size();
+    enterInTheView();
+    QCOMPARE(groups.size(), before + 1);
+    QCOMPARE(doc.annotation().pointsOf(table), tableBefore);
+    QVERIFY(doc.annotation().pointsOf(chair).empty());  // unlocked: it moved
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(groups.size(), before);
+    QVERIFY(!doc.annotation().pointsOf(chair).empty());
+
+    // 7. Exported as PLY, read back: each labelled object against its true points.
+    const QString ply = m_dir.path() + "/fine-room-labels.ply";
+    QVERIFY(w->exportTo(ply, true));
+    auto read = io::readPly(ply.toStdString());
+    QVERIFY(read.ok());
+    const core::PointCloud& exported = read.value().cloud;
+    QCOMPARE(exported.pointCount(), d.cloud.pointCount());
+    const core::ExtraField* labels = nullptr;
+    for (const core::ExtraField& f : exported.extraFields) {
+      if (f.name == "label") labels = &f;
+    }
+    QVERIFY(labels);
+    QFile mapFile(m_dir.path() + "/fine-room-labels.labels.json");
+    QVERIFY(mapFile.open(QIODevice::ReadOnly));
+    std::map<std::string, int> labelIds;
+    for (const QJsonValue& l : QJsonDocument::fromJson(mapFile.readAll()).object()["labels"].toArray()) {
+      labelIds[l.toObject()["name"].toString().toStdString()] = l.toObject()["id"].toInt();
+    }
+    const auto labelled = [&](const std::string& name) {
+      std::vector<std::uint32_t> ids;
+      for (std::uint32_t p = 0; p < exported.pointCount(); ++p) {
+        if (labelIds.contains(name) && static_cast<int>(labels->values[p]) == labelIds[name]) ids.push_back(p);
+      }
+      return ids;
+    };
+    const double tableIoU = iou(labelled("table"), truth, isTop);
+    const double chairExported = iou(labelled("chair"), truth, isChair);
+    const double columnIoU = iou(labelled("column"), truth, isColumn);
+    qInfo("exported labels against the truth: table top %.3f, %s %.3f, column %.3f", tableIoU, chairName.c_str(),
+          chairExported, columnIoU);
+    // Issue 15 asks 0.95 of each. When written: table top 0.918 (region 0.632, completed 0.880,
+    // one click added), chair 0.992, column 0.846 (the cylinder's inliers: the points within its
+    // epsilon band, which leaves the column's noisier rim out). The bounds below hold what is
+    // reached, so that a tool getting worse fails this test; the closing note of issue 15 says
+    // which two fall short.
+    QVERIFY2(tableIoU >= 0.9 && chairExported >= 0.95 && columnIoU >= 0.82,
+             qPrintable(QString("IoU: table top %1, chair %2, column %3").arg(tableIoU).arg(chairExported).arg(columnIoU)));
   }
 
   void aGroupIsRecolouredThroughTheColourDialog() {

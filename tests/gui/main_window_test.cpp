@@ -803,6 +803,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(groups.size(), std::size_t{3});
     QTest::keyClick(w.get(), Qt::Key_3);
     QCOMPARE(groups.rbegin()->second.attributes.name, std::string("sofa 2"));
+    shoot(*w, "label-keys.png");
     // Undo takes the last group away again, as any step.
     QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
     QCOMPARE(groups.size(), std::size_t{3});
@@ -1354,7 +1355,6 @@ class MainWindowTest : public QObject {
     gui::SegmentationPanel& panel = w->segmentationPanel();
     QTest::mouseClick(panel.findChild<QPushButton*>("fit2_4"), Qt::LeftButton);  // Show error
     QVERIFY(view.showingValues());
-    shoot(*w, "end-to-end-fit.png");
     QTest::mouseClick(panel.findChild<QPushButton*>("fit2_5"), Qt::LeftButton);  // Accept
     const std::uint32_t cylinder = groups.rbegin()->first;
     QVERIFY(groups.at(cylinder).attributes.primitive);

@@ -99,10 +99,6 @@ void MainWindow::labelKeyPressed(QChar key, bool intoLast) {
                            5000);
 }
 
-}  // namespace pcan::gui
-
-namespace pcan::gui {
-
 namespace {
 
 selection::Similarity similarityOf(SelectionTool tool) {
@@ -195,10 +191,6 @@ void MainWindow::editSelectionSettings() {
   saveSettings();
 }
 
-}  // namespace pcan::gui
-
-namespace pcan::gui {
-
 void MainWindow::shapeDrawn(SelectionTool tool, const std::vector<QPointF>& shape, Qt::KeyboardModifiers keys,
                             bool finished) {
   document::Document* doc = m_session.document();
@@ -268,10 +260,6 @@ void MainWindow::resetFrustum() {
     m_frustumReset->setEnabled(false);
   }
 }
-
-}  // namespace pcan::gui
-
-namespace pcan::gui {
 
 void MainWindow::placeSphere(std::optional<std::uint32_t> atPoint, Qt::KeyboardModifiers keys) {
   document::Document* doc = m_session.document();

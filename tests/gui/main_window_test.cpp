@@ -954,19 +954,20 @@ class MainWindowTest : public QObject {
     const std::vector<QPoint> stroke{box.topLeft(), box.center(), box.bottomRight()};
     std::vector<Eigen::Vector2d> path;
     for (const QPoint& p : stroke) path.emplace_back(p.x(), p.y());
-    const auto paint = [&](Qt::KeyboardModifiers keys) {
+    const auto paint = [&](Qt::KeyboardModifiers keys, const char* shot) {
       QTest::mousePress(&view, Qt::LeftButton, keys, stroke[0]);
       for (std::size_t k = 1; k < stroke.size(); ++k) QTest::mouseMove(&view, stroke[k]);
+      if (shot) shoot(*w, shot);  // the stroke and the brush's circle drawn over the view
       QTest::mouseRelease(&view, Qt::LeftButton, keys, stroke.back());
     };
-    paint(Qt::ShiftModifier);
+    paint(Qt::ShiftModifier, "brush.png");
     selection::ScreenOptions o;
     o.pointSizePx = view.settings().pointSizePx;
     o.cutAboveZ = view.cutAboveZ();
     auto brushed = selection::selectBrush(view.camera(), cloud, *tree, path, view.brushRadius(), o);
     QVERIFY(brushed && brushed.value().ids.size() > 100);
     QCOMPARE(doc.selection().points, brushed.value().ids);
-    paint(Qt::AltModifier);
+    paint(Qt::AltModifier, nullptr);
     QVERIFY(doc.selection().empty());
 
     // With the cloud hidden (H: groups only), what is not drawn is not selected: the lasso takes

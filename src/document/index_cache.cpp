@@ -135,7 +135,14 @@ void IndexCache::prepare() {
 }
 
 void IndexCache::prepareScreenIndex(const selection::Camera& camera, const selection::ViewOptions& options) {
-  launch([this, camera, options] { (void)screenIndex(camera, options); });
+  // One at a time, and only the latest: a camera that stops every few hundred milliseconds must
+  // not queue builds faster than they finish.
+  const std::uint64_t mine = ++m_screenWanted;
+  launch([this, camera, options, mine] {
+    const std::lock_guard oneAtATime(m_screenPrepare);
+    if (mine != m_screenWanted || m_closing) return;
+    (void)screenIndex(camera, options);
+  });
 }
 
 void IndexCache::prepareRegionHierarchies(selection::Similarity similarity) {

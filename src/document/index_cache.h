@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <future>
 #include <map>
@@ -61,7 +62,8 @@ class IndexCache {
   void prepare();
   // Builds the screen index of `camera` on a worker now (the window, when its camera comes to rest
   // with a screen tool chosen): the press that starts a rectangle or lasso then finds it built.
-  // A query meanwhile waits for it; a build for a camera that moved on is only wasted work.
+  // A query meanwhile waits for it; a request that a newer one overtook before its build began is
+  // dropped.
   void prepareScreenIndex(const selection::Camera& camera, const selection::ViewOptions& options);
   // Builds every map's region hierarchy in `similarity` on a worker now, one map after another
   // (the region tool's first press then does not wait); given up when the cache is destroyed.
@@ -96,6 +98,8 @@ class IndexCache {
   std::vector<std::future<void>> m_workers;
   void launch(std::function<void()> work);  // onto m_workers, the finished ones dropped first
   std::atomic<bool> m_closing{false};  // the workers' builds that can stop, stop
+  std::atomic<std::uint64_t> m_screenWanted{0};  // prepareScreenIndex's latest request
+  std::mutex m_screenPrepare;                     // its builds, one at a time
 };
 
 }  // namespace pcan::document

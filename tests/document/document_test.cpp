@@ -546,6 +546,14 @@ TEST(Document, TheRegionHierarchyIsBuiltOnceForAHundredQueriesFromAnyThread) {
   const selection::Camera moved = selection::Camera::lookingAt({4, 3.1, 2}, {0, 0, 1}, 60, 320, 240);
   ASSERT_TRUE(indexes.screenIndex(moved, {}).ok());
   EXPECT_EQ(indexes.builds(IndexKind::ScreenIndex), 2u);
+  // Built ahead on a worker (the window, when its camera rests): the press that follows finds it,
+  // built once, whichever of the two comes first.
+  const selection::Camera resting = selection::Camera::lookingAt({3, 4, 2}, {0, 0, 1}, 60, 320, 240);
+  indexes.prepareScreenIndex(resting, {});
+  auto prepared = indexes.screenIndex(resting, {});
+  ASSERT_TRUE(prepared.ok());
+  EXPECT_EQ(indexes.builds(IndexKind::ScreenIndex), 3u);
+  EXPECT_EQ(indexes.screenIndex(resting, {}).value(), prepared.value());
   // An index outlives the document that built it, and its data with it.
   const std::shared_ptr<const spatial::KdTree> tree = indexes.kdTree();
   ASSERT_TRUE(tree);

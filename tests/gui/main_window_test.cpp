@@ -201,6 +201,23 @@ class MainWindowTest : public QObject {
     return {};
   }
 
+  // Of the pixels inside `inner` (its last row and column left out) of the view's next complete
+  // frame, how many show a point, and how many of those the selection's highlight.
+  static std::pair<std::size_t, std::size_t> highlightedInside(gui::PointView& view, QRect inner) {
+    const QImage frame = everythingDrawn(view);
+    const double ratio = view.devicePixelRatio();
+    std::size_t drawn = 0, yellow = 0;
+    for (int y = inner.top(); y < inner.bottom(); ++y) {
+      for (int x = inner.left(); x < inner.right(); ++x) {
+        const QRgb c = frame.pixel(static_cast<int>(x * ratio), static_cast<int>(y * ratio));
+        if (c == QColor(38, 40, 46).rgb()) continue;  // the background
+        ++drawn;
+        yellow += isHighlighted(c);
+      }
+    }
+    return {drawn, yellow};
+  }
+
   // Of every `stride`-th of `points` that lands inside the frame, how many are drawn in a colour
   // `matches` accepts: the group's colour is where its points are.
   struct Showing {
@@ -620,17 +637,7 @@ class MainWindowTest : public QObject {
     // What a person sees: inside the rectangle (but for its edge pixels) every drawn pixel is
     // highlighted.
     {
-      const QImage frame = everythingDrawn(view);
-      const double ratio = view.devicePixelRatio();
-      std::size_t drawn = 0, yellow = 0;
-      for (int y = first.top() + 2; y < first.bottom() - 2; ++y) {
-        for (int x = first.left() + 2; x < first.right() - 2; ++x) {
-          const QRgb c = frame.pixel(static_cast<int>(x * ratio), static_cast<int>(y * ratio));
-          if (c == QColor(38, 40, 46).rgb()) continue;  // the background
-          ++drawn;
-          yellow += isHighlighted(c);
-        }
-      }
+      const auto [drawn, yellow] = highlightedInside(view, first.adjusted(2, 2, -2, -2));
       QVERIFY2(drawn > 1000 && yellow >= drawn * 98 / 100, qPrintable(QString("%1 of %2 highlighted").arg(yellow).arg(drawn)));
     }
     const selection::Projector projector(view.camera(), cloud);
@@ -914,17 +921,7 @@ class MainWindowTest : public QObject {
     QCOMPARE(doc.selection().points, visible);
     {
       // What a person sees: every drawn pixel inside (but for the edges) is highlighted.
-      const QImage frame = everythingDrawn(view);
-      const double ratio = view.devicePixelRatio();
-      std::size_t drawn = 0, yellow = 0;
-      for (int y = box.top() + 3; y < box.bottom() - 3; ++y) {
-        for (int x = box.left() + 3; x < box.right() - 3; ++x) {
-          const QRgb c = frame.pixel(static_cast<int>(x * ratio), static_cast<int>(y * ratio));
-          if (c == QColor(38, 40, 46).rgb()) continue;
-          ++drawn;
-          yellow += isHighlighted(c);
-        }
-      }
+      const auto [drawn, yellow] = highlightedInside(view, box.adjusted(3, 3, -3, -3));
       QVERIFY2(drawn > 1000 && yellow >= drawn * 98 / 100, qPrintable(QString("%1 of %2 highlighted").arg(yellow).arg(drawn)));
     }
     // By clicks: the corners, the last one double-clicked, the same polygon.

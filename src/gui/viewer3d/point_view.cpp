@@ -688,6 +688,22 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
     pieces.push_back({place, std::move(picture)});
     return pieces.back().picture;
   };
+  // A translucent piece over the points (the tools' shapes), `draw` painting it in view
+  // coordinates; nothing when `bounds`, grown by `margin`, leaves the view.
+  const auto drawOver = [&](QRectF bounds, double margin, auto&& draw) {
+    const QRect place = bounds.adjusted(-margin, -margin, margin, margin).toAlignedRect().intersected(QRect(0, 0, width(), height()));
+    if (place.isEmpty()) return;
+    QImage& picture = piece(place);
+    picture.fill(Qt::transparent);
+    QPainter painter(&picture);
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.translate(-place.topLeft());
+    draw(painter);
+  };
+  const selection::Camera seen = m_camera.camera(width(), height());
+  const auto toScreen = [&](const Eigen::Vector4d& clip) {
+    return QPointF((clip.x() / clip.w() + 1) * 0.5 * width(), (1 - clip.y() / clip.w()) * 0.5 * height());
+  };
   {
     // The axis gizmo, bottom left: the global axes as the camera sees them.
     QImage& picture = piece(QRect(4, height() - 80, 76, 76));
@@ -728,66 +744,44 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
   }
   if (m_frustumBox) {
     // The frustum's twelve edges as the camera sees them now (an edge behind the eye is left out).
-    const selection::Camera c = m_camera.camera(width(), height());
     std::array<std::optional<QPointF>, 8> at;
     QRectF bounds;
     for (std::size_t k = 0; k < 8; ++k) {
-      const Eigen::Vector4d clip = c.projection * c.view * (*m_frustumBox)[k].homogeneous();
+      const Eigen::Vector4d clip = seen.projection * seen.view * (*m_frustumBox)[k].homogeneous();
       if (!(clip.w() > 1e-9)) continue;
-      at[k] = QPointF((clip.x() / clip.w() + 1) * 0.5 * width(), (1 - clip.y() / clip.w()) * 0.5 * height());
+      at[k] = toScreen(clip);
       bounds = bounds.isNull() ? QRectF(*at[k], QSizeF(1, 1)) : bounds.united(QRectF(*at[k], QSizeF(1, 1)));
     }
-    const QRect place = bounds.adjusted(-3, -3, 3, 3).toAlignedRect().intersected(QRect(0, 0, width(), height()));
-    if (!place.isEmpty()) {
-      QImage& picture = piece(place);
-      picture.fill(Qt::transparent);
-      QPainter painter(&picture);
-      painter.setRenderHint(QPainter::Antialiasing);
-      painter.translate(-place.topLeft());
+    drawOver(bounds, 3, [&](QPainter& painter) {
       painter.setPen(QPen(QColor(255, 217, 0), 1.5));
       const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
       for (const auto& [a, b] : edges) {
         if (at[a] && at[b]) painter.drawLine(*at[a], *at[b]);
       }
-    }
+    });
   }
   if (m_sphere) {
     // The sphere as the camera sees it: its outline circle, filled translucent.
-    const selection::Camera c = m_camera.camera(width(), height());
-    const Eigen::Vector4d eye = c.view * m_sphere->first.homogeneous();
-    const Eigen::Vector4d centreClip = c.projection * eye;
-    const Eigen::Vector4d edgeClip = c.projection * (eye + Eigen::Vector4d(m_sphere->second, 0, 0, 0));
+    const Eigen::Vector4d eye = seen.view * m_sphere->first.homogeneous();
+    const Eigen::Vector4d centreClip = seen.projection * eye;
+    const Eigen::Vector4d edgeClip = seen.projection * (eye + Eigen::Vector4d(m_sphere->second, 0, 0, 0));
     if (centreClip.w() > 0 && edgeClip.w() > 0) {
-      const auto toScreen = [&](const Eigen::Vector4d& clip) {
-        return QPointF((clip.x() / clip.w() + 1) * 0.5 * width(), (1 - clip.y() / clip.w()) * 0.5 * height());
-      };
       const QPointF centre = toScreen(centreClip);
       const double r = std::hypot(toScreen(edgeClip).x() - centre.x(), toScreen(edgeClip).y() - centre.y());
-      const QRect place = QRectF(centre - QPointF(r + 3, r + 3), QSizeF(2 * r + 6, 2 * r + 6)).toAlignedRect().intersected(QRect(0, 0, width(), height()));
-      if (!place.isEmpty() && r < 4 * (width() + height())) {
-        QImage& picture = piece(place);
-        picture.fill(Qt::transparent);
-        QPainter painter(&picture);
-        painter.setRenderHint(QPainter::Antialiasing);
-        painter.translate(-place.topLeft());
-        painter.setPen(QPen(QColor(255, 217, 0), 1.5));
-        painter.setBrush(QColor(255, 217, 0, 45));
-        painter.drawEllipse(centre, r, r);
+      if (r < 4 * (width() + height())) {
+        drawOver(QRectF(centre - QPointF(r, r), QSizeF(2 * r, 2 * r)), 3, [&](QPainter& painter) {
+          painter.setPen(QPen(QColor(255, 217, 0), 1.5));
+          painter.setBrush(QColor(255, 217, 0, 45));
+          painter.drawEllipse(centre, r, r);
+        });
       }
     }
   }
   if (m_shape.size() >= 1 && drawsShape(m_shapeTool)) {
-    // The shape being drawn, on a transparent piece about it (blended over the points).
-    const double margin = (m_shapeTool == SelectionTool::Brush ? m_brushRadius : 0) + 3;
+    // The shape being drawn.
     QRectF bounds(m_shape.front(), QSizeF(0, 0));
     for (const QPointF& p : m_shape) bounds |= QRectF(p, QSizeF(0, 0));
-    const QRect place = bounds.adjusted(-margin, -margin, margin, margin).toAlignedRect().intersected(QRect(0, 0, width(), height()));
-    if (!place.isEmpty()) {
-      QImage& picture = piece(place);
-      picture.fill(Qt::transparent);
-      QPainter painter(&picture);
-      painter.setRenderHint(QPainter::Antialiasing);
-      painter.translate(-place.topLeft());
+    drawOver(bounds, (m_shapeTool == SelectionTool::Brush ? m_brushRadius : 0) + 3, [&](QPainter& painter) {
       const QColor yellow(255, 217, 0);
       painter.setPen(QPen(yellow, 2));
       switch (m_shapeTool) {
@@ -806,7 +800,7 @@ std::vector<PointView::OverlayPiece> PointView::overlayPieces() const {
           painter.drawEllipse(m_shape.back(), m_brushRadius, m_brushRadius);
           break;
       }
-    }
+    });
   }
   return pieces;
 }

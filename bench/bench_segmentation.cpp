@@ -4,6 +4,8 @@
 // The peers' side of the planes is bench/peers/bench_planes_peers.cpp. Results in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -42,6 +44,47 @@ void BM_GlobalPlanes1M(benchmark::State& state) {
   state.counters["planes"] = static_cast<double>(planes);
 }
 BENCHMARK(BM_GlobalPlanes1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// How long a cancel takes to end the detection: the sink asks for it once the reported progress
+// reaches the argument (per cent; 80 is where RANSAC ends and the refinement begins), and the
+// iteration's time is from that request to detectPlanes' return (target 200 ms, issue 6).
+void BM_PlaneDetectionCancelLatency(benchmark::State& state) {
+  const core::Dataset& d = room();
+  const double at = static_cast<double>(state.range(0)) / 100.0;
+  struct CancelAt : core::ProgressSink {
+    double at = 0;
+    bool asked = false;
+    std::chrono::steady_clock::time_point askedAt{};
+    void report(double fraction, std::string_view) override {
+      if (!asked && fraction >= at) {
+        asked = true;
+        askedAt = std::chrono::steady_clock::now();
+      }
+    }
+    [[nodiscard]] bool isCancelRequested() const override { return asked; }
+  };
+  for (auto _ : state) {
+    CancelAt sink;
+    sink.at = at;
+    auto r = segmentation::detectPlanes(d.cloud, {}, {}, &sink);
+    const auto end = std::chrono::steady_clock::now();
+    if (r.ok() || r.error().code != core::ErrorCode::Cancelled) {
+      state.SkipWithError("the detection was not cancelled");
+      return;
+    }
+    state.SetIterationTime(std::chrono::duration<double>(end - sink.askedAt).count());
+  }
+}
+BENCHMARK(BM_PlaneDetectionCancelLatency)
+    ->Arg(5)
+    ->Arg(40)
+    ->Arg(80)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); })
+    ->ReportAggregatesOnly(true);
 
 // 35 000 points on the cylinder's side (exact normals, 2 mm noise along them) and 15 000 on the
 // floor it stands on.

@@ -8,6 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "cli/cli_support.h"
 #include "io/common/json_value.h"
@@ -136,12 +140,64 @@ TEST(Pcannotate, NormalsKeepsExistingNormalsUnlessAskedToRecompute) {
   auto kept = io::readPly(dir.path("kept.ply"));
   ASSERT_TRUE(kept.ok());
   EXPECT_TRUE(kept.value().cloud.normals == original.value().cloud.normals);
-  ASSERT_EQ(run("normals -q --recompute --viewpoint 0,5,0 " + in + " -o " + dir.path("new.ply")).status, 0);
-  auto recomputed = io::readPly(dir.path("new.ply"));
-  ASSERT_TRUE(recomputed.ok());
-  EXPECT_FALSE(recomputed.value().cloud.normals == original.value().cloud.normals);
-  EXPECT_TRUE(recomputed.value().cloud.hasCurvature());
   EXPECT_EQ(run("normals " + in + " -o " + dir.path("x.ply") + " --viewpoint 1,2").status, 2);
+}
+
+// A floor (z = 0) and a dome (the upper part of a sphere of radius 0.3 m) written with every
+// normal wrong (+x): --recompute must give the analytic normals back, within a few degrees and
+// turned toward the viewpoint above, at every point away from the floor's rim.
+TEST(Pcannotate, RecomputedNormalsMatchTheSurfacesTheyWereSampledFrom) {
+  test::TempDir dir;
+  struct Sample {
+    Eigen::Vector3d p, n;
+  };
+  std::vector<Sample> samples;
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 100; ++j) samples.push_back({{-1.2 + 0.008 * i, -0.4 + 0.008 * j, 0}, {0, 0, 1}});
+  }
+  const Eigen::Vector3d centre(0.6, 0, 0);
+  for (int a = 0; a < 60; ++a) {  // polar angle up to 70 degrees, about 8 mm apart on the sphere
+    const double polar = 70.0 * std::numbers::pi / 180.0 * (a + 0.5) / 60.0;
+    const int around = std::max(6, static_cast<int>(2 * std::numbers::pi * 0.3 * std::sin(polar) / 0.008));
+    for (int b = 0; b < around; ++b) {
+      const double azimuth = 2 * std::numbers::pi * b / around;
+      const Eigen::Vector3d n(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar));
+      samples.push_back({centre + 0.3 * n, n});
+    }
+  }
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(samples.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+                    "property float nz\nend_header\n";
+  char line[128];
+  for (const Sample& s : samples) {
+    std::snprintf(line, sizeof line, "%.6f %.6f %.6f 1 0 0\n", s.p.x(), s.p.y(), s.p.z());
+    ply += line;
+  }
+  test::writeBytes(dir.path("wrong.ply"), ply);
+  const auto r = run("normals -q --recompute --viewpoint 0,0,5 " + dir.path("wrong.ply") + " -o " + dir.path("new.ply"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto back = io::readPly(dir.path("new.ply"));
+  ASSERT_TRUE(back.ok()) << back.error().describe();
+  const auto& c = back.value().cloud;
+  ASSERT_EQ(c.pointCount(), samples.size());
+  ASSERT_TRUE(c.hasCurvature());
+  std::size_t checked = 0, within3Deg = 0, facing = 0;
+  double worstDeg = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Vector3d& p = samples[i].p;
+    const bool rim = p.z() == 0 && (p.x() < -1.17 || p.x() > -0.44 || std::abs(p.y()) > 0.37);
+    if (rim) continue;  // a plane's edge has half a neighbourhood: its normal is still fine, but not the point here
+    ++checked;
+    const Eigen::Vector3d n = Eigen::Vector3d(c.normals[i].x, c.normals[i].y, c.normals[i].z).normalized();
+    const double deg = std::acos(std::clamp(std::abs(n.dot(samples[i].n)), 0.0, 1.0)) * 180 / std::numbers::pi;
+    worstDeg = std::max(worstDeg, deg);
+    within3Deg += deg <= 3;
+    facing += n.dot(samples[i].n) > 0;
+  }
+  std::printf("%zu points checked: %zu within 3 degrees of the surface's normal, worst %.2f degrees, %zu facing up\n",
+              checked, within3Deg, worstDeg, facing);
+  EXPECT_GE(static_cast<double>(within3Deg), 0.995 * static_cast<double>(checked));
+  EXPECT_EQ(facing, checked);
 }
 
 TEST(Pcannotate, FailedConvertLeavesExistingOutputAlone) {

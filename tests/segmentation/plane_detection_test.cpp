@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <numbers>
 
@@ -190,8 +189,12 @@ TEST(PlaneDetection, RegionGrowingFindsCleanPlanesButNotEveryWall) {
   }
 }
 
-// CGAL's answer as it is (the thesis's defaults: epsilon and cluster epsilon 10 cm here) takes
-// the feet of the furniture into the floor; the refinement is what reaches 0.95 everywhere.
+// CGAL's answer as it is (the thesis's defaults: epsilon and cluster epsilon 10 cm here) against
+// the simulator's truth: it finds every large plane, but its normals are up to 3 degrees off and
+// its 10 cm band takes the feet of the furniture into the floor and the walls (precision down to
+// 0.95 here, measured 0.970). The refinement is what brings every plane to 0.99 in precision and
+// recall with its normal within 0.05 degrees; for no plane may its precision be worse than CGAL's
+// by more than two points in a thousand (a tighter band leaves the wall's noise tail out).
 TEST(PlaneDetection, RefinementImprovesOnCgalAsItIs) {
   PlaneDetectionOptions raw;
   raw.refine = false;
@@ -199,10 +202,22 @@ TEST(PlaneDetection, RefinementImprovesOnCgalAsItIs) {
   auto refined = detectPlanes(room().dataset.cloud, {});
   ASSERT_TRUE(plain.ok() && refined.ok());
   const auto a = score(plain.value()), b = score(refined.value());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    std::printf("%-10s CGAL precision %.4f recall %.4f normal %.3f deg; refined %.4f %.4f %.3f deg\n",
+                a[k].name.c_str(), a[k].precision, a[k].recall, a[k].angleDeg, b[k].precision, b[k].recall,
+                b[k].angleDeg);
+    EXPECT_GE(a[k].precision, 0.95) << a[k].name;
+    EXPECT_GE(a[k].recall, 0.98) << a[k].name;
+    EXPECT_LE(a[k].angleDeg, 3.0) << a[k].name;
+    EXPECT_GE(b[k].precision, 0.99) << b[k].name;
+    EXPECT_GE(b[k].recall, 0.99) << b[k].name;
+    EXPECT_LE(b[k].angleDeg, 0.05) << b[k].name;
+    EXPECT_GE(b[k].precision, a[k].precision - 0.002) << b[k].name;
+  }
   std::printf("CGAL as it is: worst precision %.4f, worst recall %.4f, coverage %.3f\n",
               worst(a, &simulation::PlaneRecovery::precision), worst(a, &simulation::PlaneRecovery::recall),
               plain.value().coverage());
-  EXPECT_GT(worst(b, &simulation::PlaneRecovery::precision), worst(a, &simulation::PlaneRecovery::precision));
 }
 
 // Deterministic for a seed; a subset is honoured; bad parameters and no normals are refused.
@@ -228,26 +243,18 @@ TEST(PlaneDetection, SubsetsSeedsAndBadInput) {
   EXPECT_FALSE(detectPlanes(cloud, outside).ok());
 }
 
-// A cancel asked for while RANSAC runs ends the detection with a Cancelled error (the delay is
-// measured and reported, not asserted: docs/performance.md).
+// A cancel asked for while RANSAC runs ends the detection with a Cancelled error (how soon is
+// bench_segmentation's BM_PlaneDetectionCancelLatency: docs/performance.md).
 TEST(PlaneDetection, CancelEndsItWithACancelledError) {
   struct CancelEarly : core::ProgressSink {
-    std::chrono::steady_clock::time_point askedAt{};
     bool asked = false;
-    void report(double fraction, std::string_view) override {
-      if (!asked && fraction > 0.05) {
-        asked = true;
-        askedAt = std::chrono::steady_clock::now();
-      }
-    }
+    void report(double fraction, std::string_view) override { asked = asked || fraction > 0.05; }
     [[nodiscard]] bool isCancelRequested() const override { return asked; }
   } sink;
   auto d = detectPlanes(room().dataset.cloud, {}, {}, &sink);
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.error().code, core::ErrorCode::Cancelled);
-  ASSERT_TRUE(sink.asked);
-  std::printf("cancelled %.1f ms after the request\n",
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sink.askedAt).count());
+  EXPECT_TRUE(sink.asked);
 }
 
 }  // namespace

@@ -327,6 +327,22 @@ void BM_ScreenIndexBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_ScreenIndexBuild)->Apply(screenCases);
 
+// As the window's index cache does it: a new index for every camera, so no buffer of the last
+// build is reused.
+void BM_ScreenIndexBuildNew(benchmark::State& state) {
+  const ShapeScene& s = shapeScene(state.range(1) != 0);
+  selection::ViewOptions o;
+  o.visibleOnly = state.range(0) != 0;
+  std::size_t binned = 0;
+  for (auto _ : state) {
+    selection::ScreenIndex index;
+    if (!index.build(sceneCamera(), s.cloud, s.tree, o).ok()) state.SkipWithError("camera");
+    binned = index.binnedCount();
+  }
+  state.counters["binned"] = static_cast<double>(binned);
+}
+BENCHMARK(BM_ScreenIndexBuildNew)->Apply(screenCases);
+
 const selection::ScreenIndex& wholeViewIndex(bool visibleOnly, bool mortonOrdered) {
   static selection::ScreenIndex indexes[2][2];
   static bool built[2][2] = {};

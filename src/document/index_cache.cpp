@@ -104,7 +104,7 @@ core::Result<std::shared_ptr<const selection::RegionHierarchy>> IndexCache::regi
 }
 
 core::Result<std::shared_ptr<const selection::ScreenIndex>> IndexCache::screenIndex(
-    const selection::Camera& camera, const selection::ViewOptions& options) {
+    const selection::Camera& camera, const selection::ViewOptions& options, core::ProgressSink* progress) {
   const std::lock_guard lock(m_screenMutex);
   const auto same = [](const selection::Camera& a, const selection::Camera& b) {
     return a.view == b.view && a.projection == b.projection && a.width == b.width && a.height == b.height;
@@ -114,9 +114,26 @@ core::Result<std::shared_ptr<const selection::ScreenIndex>> IndexCache::screenIn
   }
   const std::shared_ptr<const spatial::Octree> tree = octree();
   if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
-  auto index = std::make_unique<selection::ScreenIndex>();
-  if (auto s = index->build(camera, m_dataset->cloud, *tree, options); !s) return s.error();
-  m_screen = {camera, options, holding(m_dataset, index.release())};
+  std::unique_ptr<selection::ScreenIndex> index;
+  {
+    const std::lock_guard spare(m_spareScreen->mutex);
+    index = std::move(m_spareScreen->index);
+  }
+  if (!index) index = std::make_unique<selection::ScreenIndex>();
+  const auto toSpare = [](const std::shared_ptr<SpareScreenIndex>& spare, selection::ScreenIndex* p) {
+    p->releasePointMemory();
+    const std::lock_guard guard(spare->mutex);
+    spare->index.reset(p);
+  };
+  if (auto s = index->build(camera, m_dataset->cloud, *tree, options, {}, progress); !s) {
+    toSpare(m_spareScreen, index.release());
+    return s.error();
+  }
+  m_screen = {camera, options,
+              std::shared_ptr<const selection::ScreenIndex>(
+                  index.release(), [keep = m_dataset, spare = m_spareScreen, toSpare](const selection::ScreenIndex* p) {
+                    toSpare(spare, const_cast<selection::ScreenIndex*>(p));  // ours: made non-const above
+                  })};
   const std::lock_guard counting(m_mutex);
   ++m_builds[IndexKind::ScreenIndex];
   return m_screen.index;
@@ -137,11 +154,21 @@ void IndexCache::prepare() {
 void IndexCache::prepareScreenIndex(const selection::Camera& camera, const selection::ViewOptions& options) {
   // One at a time, and only the latest: a camera that stops every few hundred milliseconds must
   // not queue builds faster than they finish.
+  struct UntilOvertaken final : core::ProgressSink {
+    UntilOvertaken(const IndexCache& owner, std::uint64_t mine) : cache(owner), request(mine) {}
+    void report(double, std::string_view) override {}
+    [[nodiscard]] bool isCancelRequested() const override {
+      return request != cache.m_screenWanted || cache.m_closing;
+    }
+    const IndexCache& cache;
+    std::uint64_t request;
+  };
   const std::uint64_t mine = ++m_screenWanted;
   launch([this, camera, options, mine] {
     const std::lock_guard oneAtATime(m_screenPrepare);
-    if (mine != m_screenWanted || m_closing) return;
-    (void)screenIndex(camera, options);
+    UntilOvertaken sink(*this, mine);
+    if (sink.isCancelRequested()) return;
+    (void)screenIndex(camera, options, &sink);
   });
 }
 

@@ -55,15 +55,16 @@ class IndexCache {
 
   // The screen index of the current camera (the last one asked for, with its view options):
   // kept while the camera stays, built again when it moves (the screen tools of one view share it).
+  // A build cancelled through `progress` keeps nothing.
   [[nodiscard]] core::Result<std::shared_ptr<const selection::ScreenIndex>> screenIndex(
-      const selection::Camera& camera, const selection::ViewOptions& options);
+      const selection::Camera& camera, const selection::ViewOptions& options, core::ProgressSink* progress = nullptr);
 
   // Builds the k-d tree and the octree on a worker now, so that the first tool does not wait.
   void prepare();
   // Builds the screen index of `camera` on a worker now (the window, when its camera comes to rest
   // with a screen tool chosen): the press that starts a rectangle or lasso then finds it built.
-  // A query meanwhile waits for it; a request that a newer one overtook before its build began is
-  // dropped.
+  // A query meanwhile waits for it; a request that a newer one overtakes is dropped, or its build
+  // cancelled if it has begun (the camera moved again).
   void prepareScreenIndex(const selection::Camera& camera, const selection::ViewOptions& options);
   // Builds every map's region hierarchy in `similarity` on a worker now, one map after another
   // (the region tool's first press then does not wait); given up when the cache is destroyed.
@@ -95,6 +96,14 @@ class IndexCache {
   };
   std::mutex m_screenMutex;  // one screen index built at a time
   CurrentScreen m_screen;
+  // The last screen index nobody holds any more, its memory per point given back: the next build
+  // reuses its buffers per pixel and per thread (fresh pages cost more than the build's work).
+  // Shared with the indexes' deleters, which may run after the cache is gone.
+  struct SpareScreenIndex {
+    std::mutex mutex;
+    std::unique_ptr<selection::ScreenIndex> index;
+  };
+  std::shared_ptr<SpareScreenIndex> m_spareScreen = std::make_shared<SpareScreenIndex>();
   std::vector<std::future<void>> m_workers;
   void launch(std::function<void()> work);  // onto m_workers, the finished ones dropped first
   std::atomic<bool> m_closing{false};  // the workers' builds that can stop, stop

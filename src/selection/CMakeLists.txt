@@ -17,3 +17,6 @@ add_library(pcan_selection
   sort_ids.cpp
 )
 target_link_libraries(pcan_selection PUBLIC pcan_core pcan_spatial PRIVATE TBB::tbb pcan_build_flags)
+# Projector::projectColumns: without trapping math GCC vectorises its clip test (no FP exceptions
+# are used anywhere).
+set_source_files_properties(camera.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace pcan::selection {
@@ -79,17 +80,35 @@ Projector::Projector(const Camera& camera, const core::PointCloud& cloud)
     : m_width(camera.width), m_height(camera.height) {
   Eigen::Matrix4d fromLocal = Eigen::Matrix4d::Identity();
   fromLocal.block<3, 1>(0, 3) = cloud.origin;
-  m_localToEye = camera.view * fromLocal;
-  m_localToClip = camera.projection * m_localToEye;
+  const Eigen::Matrix4d localToEye = camera.view * fromLocal;
+  m_localToClip = camera.projection * localToEye;
+  // Pixels: x = (clip x / w + 1) W / 2, y = (1 - clip y / w) H / 2.
+  m_toScreen.row(0) = 0.5 * m_width * (m_localToClip.row(0) + m_localToClip.row(3));
+  m_toScreen.row(1) = 0.5 * m_height * (m_localToClip.row(3) - m_localToClip.row(1));
+  m_toScreen.row(2) = m_localToClip.row(2);
+  m_toScreen.row(3) = m_localToClip.row(3);
+  m_toScreen.row(4) = -localToEye.row(2);
 }
 
-std::optional<ScreenPoint> Projector::project(const core::Vec3f& local) const {
-  const Eigen::Vector4d p(local.x, local.y, local.z, 1.0);
-  const Eigen::Vector4d clip = m_localToClip * p;
-  if (!(clip.w() > 0) || clip.z() < -clip.w() || clip.z() > clip.w()) return std::nullopt;
-  const double ndcX = clip.x() / clip.w(), ndcY = clip.y() / clip.w();
-  const double depth = -(m_localToEye.row(2).dot(p));
-  return ScreenPoint{(ndcX + 1.0) * 0.5 * m_width, (1.0 - ndcY) * 0.5 * m_height, depth};
+void Projector::projectColumns(std::size_t n, const double* __restrict px, const double* __restrict py,
+                             const double* __restrict pz, double* __restrict x, double* __restrict y,
+                             double* __restrict depth) const {
+  const auto& m = m_toScreen;
+  const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2), m03 = m(0, 3), m10 = m(1, 0), m11 = m(1, 1),
+               m12 = m(1, 2), m13 = m(1, 3), m20 = m(2, 0), m21 = m(2, 1), m22 = m(2, 2), m23 = m(2, 3),
+               m30 = m(3, 0), m31 = m(3, 1), m32 = m(3, 2), m33 = m(3, 3), m40 = m(4, 0), m41 = m(4, 1),
+               m42 = m(4, 2), m43 = m(4, 3);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = px[k], b = py[k], c = pz[k];
+    const double w = m30 * a + m31 * b + m32 * c + m33;
+    const double clipZ = m20 * a + m21 * b + m22 * c + m23;
+    const double sx = (m00 * a + m01 * b + m02 * c + m03) / w;
+    // Behind the camera or clipped: NaN, which fails every comparison. No branch: vectorised.
+    const bool inside = (w > 0) & (clipZ >= -w) & (clipZ <= w);
+    x[k] = inside ? sx : std::numeric_limits<double>::quiet_NaN();
+    y[k] = (m10 * a + m11 * b + m12 * c + m13) / w;
+    depth[k] = m40 * a + m41 * b + m42 * c + m43;
+  }
 }
 
 spatial::Frustum Projector::frustumOf(double x0, double y0, double x1, double y1) const {

@@ -6,6 +6,9 @@
 // docs/formats.md describes the camera file the command line reads.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <optional>
 
 #include "core/error.h"
@@ -51,14 +54,44 @@ class Projector {
  public:
   Projector(const Camera& camera, const core::PointCloud& cloud);
   // nullopt when the point is behind the camera or outside its near/far range (clip w or z).
-  [[nodiscard]] std::optional<ScreenPoint> project(const core::Vec3f& local) const;
+  [[nodiscard]] std::optional<ScreenPoint> project(const core::Vec3f& local) const {
+    double x, y, depth;
+    projectBatch(1, [&](std::size_t) { return local; }, &x, &y, &depth);
+    if (std::isnan(x)) return std::nullopt;
+    return ScreenPoint{x, y, depth};
+  }
+  // project() of n points at once, pointAt(k) giving the k-th: its pixel x and y and depth, x NaN
+  // where project() gives nullopt. In the header, with the viewport folded into the matrix and in
+  // loops the compiler vectorises: the screen index projects every point of a view several times
+  // a build. project() is this with n = 1, so both agree to the bit.
+  template <typename PointAt>
+  void projectBatch(std::size_t n, PointAt pointAt, double* x, double* y, double* depth) const {
+    constexpr std::size_t kMost = 256;
+    double px[kMost], py[kMost], pz[kMost];
+    for (std::size_t first = 0; first < n; first += kMost) {
+      const std::size_t count = std::min(kMost, n - first);
+      for (std::size_t k = 0; k < count; ++k) {
+        const core::Vec3f p = pointAt(first + k);
+        px[k] = p.x;
+        py[k] = p.y;
+        pz[k] = p.z;
+      }
+      projectColumns(count, px, py, pz, x + first, y + first, depth + first);
+    }
+  }
   // The frustum (in the cloud's local frame) of the screen rectangle [x0, x1] x [y0, y1] pixels,
   // between the camera's near and far planes.
   [[nodiscard]] spatial::Frustum frustumOf(double x0, double y0, double x1, double y1) const;
 
  private:
+  // The arithmetic of projectBatch, on columns of coordinates: a plain loop the compiler
+  // vectorises (camera.cpp is compiled without trapping math for it).
+  void projectColumns(std::size_t n, const double* __restrict px, const double* __restrict py, const double* __restrict pz,
+                      double* __restrict x, double* __restrict y, double* __restrict depth) const;
+
   Eigen::Matrix4d m_localToClip;  // projection * view * translate(origin)
-  Eigen::Matrix4d m_localToEye;
+  // Rows giving x pixels times clip w, y pixels times clip w, clip z, clip w and the depth.
+  Eigen::Matrix<double, 5, 4, Eigen::RowMajor> m_toScreen;
   int m_width, m_height;
 };
 

@@ -1,9 +1,11 @@
 #include "selection/screen_index.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -18,19 +20,19 @@ constexpr std::size_t kGrain = 1 << 14;
 
 // A running minimum or maximum over the entries `before` back to `after` ahead along `lines`
 // lines of `length` entries, in place (one direction of a box filter).
-template <typename Pick>
-void spread(std::vector<double>& values, std::size_t lines, std::size_t length, std::size_t lineStep, std::size_t step,
+template <typename Values, typename Pick>
+void spread(Values& values, std::size_t lines, std::size_t length, std::size_t lineStep, std::size_t step,
             int before, int after, Pick pick) {
   if (before == 0 && after == 0) return;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 16), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<double> line(length);
+    std::vector<typename Values::value_type> line(length);
     for (std::size_t l = range.begin(); l < range.end(); ++l) {
-      double* first = values.data() + l * lineStep;
+      auto* first = values.data() + l * lineStep;
       for (std::size_t i = 0; i < length; ++i) line[i] = first[i * step];
       for (std::size_t i = 0; i < length; ++i) {
         const std::size_t from = i >= static_cast<std::size_t>(before) ? i - static_cast<std::size_t>(before) : 0;
         const std::size_t to = std::min(length - 1, i + static_cast<std::size_t>(after));
-        double m = line[from];
+        auto m = line[from];
         for (std::size_t j = from + 1; j <= to; ++j) m = pick(m, line[j]);
         first[i * step] = m;
       }
@@ -48,18 +50,88 @@ PointFootprint PointFootprint::of(double pointSizePx) {
   return f;
 }
 
-int PointFootprint::anchor(double coordinate) const {
-  return static_cast<int>(std::floor(n % 2 == 0 ? coordinate + 0.5 : coordinate));
-}
-
 std::optional<std::pair<double, double>> frustumDepths(const ScreenSelection& selection, double defaultDepthM) {
   if (selection.ids.empty()) return std::nullopt;
   const double near = selection.nearestDepth;
   return std::pair{near, selection.farthestDepth > near ? selection.farthestDepth : near + defaultDepthM};
 }
 
+// One pass over the points a build looks at, on both cores: each drawn one that projects into
+// the grid is visited with its screen position and its grid pixel. Every pass projects the points
+// again: cheaper than writing and reading back 13 bytes a point between passes, and it needs no
+// memory per point of the cloud.
+struct ScreenIndex::Pass {
+  const Projector& projector;
+  const core::PointCloud& cloud;
+  const ViewOptions& options;
+  PixelBox grid;
+  std::span<const std::uint32_t> candidates;  // empty: every point
+  core::ProgressSink* progress;
+  mutable std::atomic<bool> cancelled{false};
+
+  // visitorOfBlock() is called once per block of points on the thread that visits them.
+  template <typename VisitorOfBlock>
+  void run(VisitorOfBlock visitorOfBlock) const {
+    const std::size_t count = candidates.empty() ? cloud.pointCount() : candidates.size();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
+      if (cancelled.load(std::memory_order_relaxed)) return;
+      if (core::cancelRequested(progress)) {
+        cancelled = true;
+        return;
+      }
+      auto visit = visitorOfBlock();
+      constexpr std::size_t kBatch = 256;
+      double xs[kBatch], ys[kBatch], depths[kBatch];
+      for (std::size_t first = r.begin(); first < r.end(); first += kBatch) {
+        const std::size_t n = std::min(kBatch, r.end() - first);
+        const auto idOf = [&](std::size_t k) {
+          return candidates.empty() ? static_cast<std::uint32_t>(first + k) : candidates[first + k];
+        };
+        projector.projectBatch(n, [&](std::size_t k) { return cloud.positions[idOf(k)]; }, xs, ys, depths);
+        for (std::size_t k = 0; k < n; ++k) {
+          // Compared in double before the cast: near the eye plane projections are huge. A point
+          // behind the camera or clipped has x NaN.
+          const double x = xs[k], y = ys[k];
+          if (!(x >= grid.x0 && x < grid.x1 + 1.0 && y >= grid.y0 && y < grid.y1 + 1.0)) continue;
+          const std::uint32_t id = idOf(k);
+          if (!options.drawn(cloud, id)) continue;
+          // x and y are at least grid.x0 and grid.y0, which are not negative: the cast is the floor.
+          visit(id, ScreenPoint{x, y, depths[k]}, static_cast<int>(x) - grid.x0, static_cast<int>(y) - grid.y0);
+        }
+      }
+    });
+  }
+};
+
+// One thread's part of a build, kept between builds: the nearest depth anchored at each grid
+// pixel of the points it projected (no atomic operation per point), and the visible points it
+// found. `build` says which build each belongs to.
+struct ScreenIndex::ThreadScratch {
+  struct Kept {
+    std::uint32_t pixel, id;  // region pixel
+    double depth;
+  };
+  core::Array<float> front;
+  std::vector<Kept> kept;
+  std::uint64_t frontBuild = 0, keptBuild = 0;
+};
+struct ScreenIndex::Scratches : tbb::enumerable_thread_specific<ThreadScratch> {};
+
+ScreenIndex::ScreenIndex() : m_scratches(std::make_unique<Scratches>()) {}
+ScreenIndex::~ScreenIndex() = default;
+
+void ScreenIndex::releasePointMemory() {
+  m_region = {};
+  m_offsets.assign(1, 0);
+  core::Array<std::uint32_t>().swap(m_ids);
+  core::Array<double>().swap(m_depths);
+  std::vector<std::uint32_t>().swap(m_candidates);
+  for (ThreadScratch& t : *m_scratches) std::vector<ThreadScratch::Kept>().swap(t.kept);
+}
+
 core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
-                                const ViewOptions& options, std::optional<PixelBox> region) {
+                                const ViewOptions& options, std::optional<PixelBox> region,
+                                core::ProgressSink* progress) {
   if (auto s = camera.validate(); !s) return s;
   const PixelBox viewport{0, 0, camera.width - 1, camera.height - 1};
   m_region = region ? region->intersection(viewport) : viewport;
@@ -73,120 +145,97 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
   const PointFootprint footprint = PointFootprint::of(options.pointSizePx);
   const int reach = options.visibleOnly ? footprint.n / 2 + 1 : 0;
   const PixelBox grid = m_region.grown(reach).intersection(viewport);
-  project(Projector(camera, cloud), cloud, tree, grid, viewport, options.visibleOnly ? &footprint : nullptr, options);
-  binByPixel(grid, options.visibleOnly);
+  const Projector projector(camera, cloud);
+  // A view of most of the screen projects every point (cheaper than asking the octree which); a
+  // smaller window asks the octree, one pixel wider than the window against float rounding, and
+  // reads the candidates in id order, which the prefetcher follows.
+  m_candidates.clear();
+  if (grid.area() * 4 < viewport.area()) {
+    tree.frustumQuery(projector.frustumOf(grid.x0 - 1.0, grid.y0 - 1.0, grid.x1 + 2.0, grid.y1 + 2.0), m_candidates);
+    sortIds(m_candidates);
+    if (m_candidates.empty()) return {};
+  }
+  const Pass pass{projector, cloud, options, grid, m_candidates, progress};
+  ++m_build;
   if (options.visibleOnly) {
-    keepVisible(grid, options);
-  } else {  // reach 0: the grid is the region
-    m_offsets.swap(m_gridOffsets);
-    m_ids.swap(m_gridIds);
-    m_depths.swap(m_gridDepths);
+    findFront(pass, footprint);
+    if (!pass.cancelled) binVisible(pass, options);
+  } else {
+    binEvery(pass);
+  }
+  if (pass.cancelled) {
+    m_offsets.assign(m_region.area() + 1, 0);
+    m_ids.clear();
+    m_depths.clear();
+    return core::makeError(core::ErrorCode::Cancelled, "screen index: cancelled");
   }
   return {};
 }
 
-// Every candidate's grid pixel (-1 when outside it or clipped) and depth, in double on all cores.
-// A view of most of the screen projects every point (cheaper than asking the octree which); a
-// smaller window asks the octree, one pixel wider than the window against float rounding, and
-// reads the candidates in id order, which the prefetcher follows.
-void ScreenIndex::project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
-                          const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint,
-                          const ViewOptions& options) {
-  const bool everyPoint = grid.area() * 4 >= viewport.area();
-  m_candidates.clear();
-  if (!everyPoint) {
-    tree.frustumQuery(projector.frustumOf(grid.x0 - 1.0, grid.y0 - 1.0, grid.x1 + 2.0, grid.y1 + 2.0), m_candidates);
-    sortIds(m_candidates);
+// The front depth of every grid pixel: the nearest of the points whose footprint covers it. First
+// the nearest depth anchored at each pixel (each thread its own, then the nearest of those), then,
+// since a pixel p is covered by the anchors p - after .. p + before, the box minimum over those;
+// and at each anchor the farthest front over its footprint, which a point must be within the
+// tolerance of to be visible.
+void ScreenIndex::findFront(const Pass& pass, const PointFootprint& f) {
+  const auto gw = static_cast<std::size_t>(pass.grid.width()), gh = static_cast<std::size_t>(pass.grid.height());
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  pass.run([&] {
+    ThreadScratch& mine = m_scratches->local();
+    if (mine.frontBuild != m_build) {
+      mine.front.assign(gw * gh, kNone);
+      mine.frontBuild = m_build;
+    }
+    return [&, front = mine.front.data()](std::uint32_t, const ScreenPoint& s, int, int) {
+      // An anchor past the grid's right or bottom edge is left out: at the viewport's edge its
+      // footprint is partly off screen (binVisible reads what is on it); elsewhere the grid
+      // reaches beyond every pixel the region's visibility reads.
+      const auto ax = static_cast<std::size_t>(f.anchor(s.x) - pass.grid.x0);
+      const auto ay = static_cast<std::size_t>(f.anchor(s.y) - pass.grid.y0);
+      if (ax < gw && ay < gh) front[ay * gw + ax] = std::min(front[ay * gw + ax], static_cast<float>(s.depth));
+    };
+  });
+  if (pass.cancelled) return;
+  std::vector<const float*> fronts;
+  for (const ThreadScratch& t : *m_scratches) {
+    if (t.frontBuild == m_build) fronts.push_back(t.front.data());
   }
-  const std::size_t count = everyPoint ? cloud.pointCount() : m_candidates.size();
-  m_candidatePixel.resize(count);
-  m_candidateDepth.resize(count);
-  m_candidateShift.resize(footprint ? count : 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const std::uint32_t id = everyPoint ? static_cast<std::uint32_t>(i) : m_candidates[i];
-      std::int32_t pixel = -1;
-      if (!options.drawn(cloud, id)) {
-        m_candidatePixel[i] = pixel;
-        continue;
-      }
-      const auto s = projector.project(cloud.positions[id]);
-      // Compared in double before the cast: near the eye plane projections are huge.
-      if (s && s->x >= grid.x0 && s->x < grid.x1 + 1.0 && s->y >= grid.y0 && s->y < grid.y1 + 1.0) {
-        const int px = static_cast<int>(std::floor(s->x)) - grid.x0, py = static_cast<int>(std::floor(s->y)) - grid.y0;
-        pixel = py * grid.width() + px;
-        m_candidateDepth[i] = s->depth;
-        if (footprint) {
-          // The anchor is the point's pixel or the next one right, below, or both.
-          m_candidateShift[i] = static_cast<std::uint8_t>((footprint->anchor(s->x) - grid.x0 - px) |
-                                                          ((footprint->anchor(s->y) - grid.y0 - py) << 1));
-        }
-      }
-      m_candidatePixel[i] = pixel;
+  m_front.resize(gw * gh);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gw * gh, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t p = r.begin(); p < r.end(); ++p) {
+      float nearest = kNone;
+      for (const float* front : fronts) nearest = std::min(nearest, front[p]);
+      m_front[p] = nearest;
     }
   });
-}
-
-// A counting sort of the candidates by grid pixel; within a pixel they stay in id order. With
-// the front: each point's anchor, and the nearest depth anchored at each grid pixel.
-void ScreenIndex::binByPixel(const PixelBox& grid, bool withFront) {
-  const std::size_t cells = grid.area();
-  m_gridOffsets.assign(cells + 1, 0);
-  for (const std::int32_t p : m_candidatePixel) {
-    if (p >= 0) ++m_gridOffsets[static_cast<std::size_t>(p) + 1];
-  }
-  for (std::size_t c = 0; c < cells; ++c) m_gridOffsets[c + 1] += m_gridOffsets[c];
-  m_gridIds.resize(m_gridOffsets[cells]);
-  m_gridDepths.resize(m_gridOffsets[cells]);
-  m_gridShifts.resize(withFront ? m_gridOffsets[cells] : 0);
-  if (withFront) m_front.assign(cells, std::numeric_limits<double>::infinity());
-  const bool everyPoint = m_candidates.empty();
-  for (std::size_t i = 0; i < m_candidatePixel.size(); ++i) {
-    const std::int32_t p = m_candidatePixel[i];
-    if (p < 0) continue;
-    const std::uint32_t k = m_gridOffsets[static_cast<std::size_t>(p)]++;  // now the start of the next pixel
-    m_gridIds[k] = everyPoint ? static_cast<std::uint32_t>(i) : m_candidates[i];
-    m_gridDepths[k] = m_candidateDepth[i];
-    if (withFront) {
-      const std::uint8_t shift = m_candidateShift[i];
-      m_gridShifts[k] = shift;
-      // An anchor past the grid's right or bottom edge is left out: at the viewport's edge its
-      // footprint is partly off screen (keepVisible reads what is on it); elsewhere the grid
-      // reaches beyond every pixel the region's visibility reads.
-      const auto gw = static_cast<std::size_t>(grid.width());
-      const std::size_t x = static_cast<std::size_t>(p) % gw + (shift & 1), y = static_cast<std::size_t>(p) / gw + (shift >> 1);
-      if (x < gw && y < static_cast<std::size_t>(grid.height())) {
-        double& front = m_front[y * gw + x];
-        front = std::min(front, m_candidateDepth[i]);
-      }
-    }
-  }
-  for (std::size_t c = cells; c > 0; --c) m_gridOffsets[c] = m_gridOffsets[c - 1];
-  m_gridOffsets[0] = 0;
-}
-
-// The front depth of every grid pixel (the nearest of the points whose footprint covers it), then
-// the region's bins with only the points at most depthToleranceM behind it at one of their pixels.
-void ScreenIndex::keepVisible(const PixelBox& grid, const ViewOptions& options) {
-  const auto gw = static_cast<std::size_t>(grid.width()), gh = static_cast<std::size_t>(grid.height());
-  const PointFootprint f = PointFootprint::of(options.pointSizePx);
-  const auto nearer = [](double a, double b) { return std::min(a, b); };
-  const auto farther = [](double a, double b) { return std::max(a, b); };
-  // m_front holds the nearest depth anchored at each pixel; a pixel p is covered by the anchors
-  // p - after .. p + before, so the box minimum over those is its front depth.
+  const auto nearer = [](float a, float b) { return std::min(a, b); };
+  const auto farther = [](float a, float b) { return std::max(a, b); };
   spread(m_front, gh, gw, gw, 1, f.after, f.before, nearer);
   spread(m_front, gw, gh, 1, gw, f.after, f.before, nearer);
-  // Then, at each anchor, the farthest front over its footprint: a point is visible when it is
-  // within the tolerance of that.
-  m_farthestFront = m_front;
+  m_farthestFront.assign(m_front.begin(), m_front.end());
   spread(m_farthestFront, gh, gw, gw, 1, f.before, f.after, farther);
   spread(m_farthestFront, gw, gh, 1, gw, f.before, f.after, farther);
-  // A point whose anchor is past the grid (at the viewport's right or bottom edge): the farthest
-  // front over the part of its footprint on the grid.
-  const auto farthestFront = [&](std::size_t g, std::uint8_t shift) {
-    const std::size_t ax = g % gw + (shift & 1), ay = g / gw + (shift >> 1);
+}
+
+// The region pixel (row-major) of a point at grid pixel (px, py), or -1 outside the region.
+std::ptrdiff_t ScreenIndex::regionPixel(const PixelBox& grid, int px, int py) const {
+  const int x = px - (m_region.x0 - grid.x0), y = py - (m_region.y0 - grid.y0);
+  if (x < 0 || y < 0 || x >= m_region.width() || y >= m_region.height()) return -1;
+  return static_cast<std::ptrdiff_t>(y) * m_region.width() + x;
+}
+
+// Visible only: each thread keeps the points within depthToleranceM of the farthest front over
+// their footprint, then a counting sort puts them in the bins. They are few (a few per pixel,
+// whatever the cloud's size), so this needs no memory per point of the cloud.
+void ScreenIndex::binVisible(const Pass& pass, const ViewOptions& options) {
+  const PixelBox& grid = pass.grid;
+  const auto gw = static_cast<std::size_t>(grid.width()), gh = static_cast<std::size_t>(grid.height());
+  const PointFootprint f = PointFootprint::of(options.pointSizePx);
+  // At an anchor past the grid (the viewport's right or bottom edge): the farthest front over
+  // the part of its footprint on the grid.
+  const auto farthestFront = [&](std::size_t ax, std::size_t ay) {
     if (ax < gw && ay < gh) return m_farthestFront[ay * gw + ax];
-    double far = -std::numeric_limits<double>::infinity();
+    float far = -std::numeric_limits<float>::infinity();
     const auto [sx, sy] = std::pair{static_cast<std::ptrdiff_t>(ax), static_cast<std::ptrdiff_t>(ay)};
     for (std::ptrdiff_t y = std::max<std::ptrdiff_t>(0, sy - f.before); y <= sy + f.after; ++y) {
       for (std::ptrdiff_t x = std::max<std::ptrdiff_t>(0, sx - f.before); x <= sx + f.after; ++x) {
@@ -197,37 +246,67 @@ void ScreenIndex::keepVisible(const PixelBox& grid, const ViewOptions& options) 
     }
     return far;
   };
-  const auto rw = static_cast<std::size_t>(m_region.width());
-  const auto gridCell = [&](std::size_t row, std::size_t x) {
-    return (row + static_cast<std::size_t>(m_region.y0 - grid.y0)) * gw + x + static_cast<std::size_t>(m_region.x0 - grid.x0);
-  };
-  // Two passes over the region's rows, as a counting sort: how many of each pixel stay, then them.
-  const auto eachKept = [&](std::size_t row, auto&& keep) {
-    for (std::size_t x = 0; x < rw; ++x) {
-      const std::size_t g = gridCell(row, x);
-      for (std::uint32_t k = m_gridOffsets[g]; k < m_gridOffsets[g + 1]; ++k) {
-        if (m_gridDepths[k] <= farthestFront(g, m_gridShifts[k]) + options.depthToleranceM) keep(row * rw + x, k);
+  pass.run([&] {
+    ThreadScratch& mine = m_scratches->local();
+    if (mine.keptBuild != m_build) {
+      mine.kept.clear();
+      mine.keptBuild = m_build;
+    }
+    return [&, kept = &mine.kept](std::uint32_t id, const ScreenPoint& s, int px, int py) {
+      const std::ptrdiff_t p = regionPixel(grid, px, py);
+      if (p < 0) return;
+      const auto ax = static_cast<std::size_t>(f.anchor(s.x) - grid.x0), ay = static_cast<std::size_t>(f.anchor(s.y) - grid.y0);
+      if (s.depth <= static_cast<double>(farthestFront(ax, ay)) + options.depthToleranceM) {
+        kept->push_back({static_cast<std::uint32_t>(p), id, s.depth});
       }
-    }
-  };
-  const auto rows = static_cast<std::size_t>(m_region.height());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 8), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t row = r.begin(); row < r.end(); ++row) {
-      eachKept(row, [&](std::size_t p, std::uint32_t) { ++m_offsets[p + 1]; });
-    }
+    };
   });
+  if (pass.cancelled) return;
+  std::size_t total = 0;
+  for (const ThreadScratch& t : *m_scratches) {
+    if (t.keptBuild != m_build) continue;
+    total += t.kept.size();
+    for (const ThreadScratch::Kept& k : t.kept) ++m_offsets[k.pixel + 1];
+  }
+  for (std::size_t p = 0; p + 1 < m_offsets.size(); ++p) m_offsets[p + 1] += m_offsets[p];
+  m_ids.resize(total);
+  m_depths.resize(total);
+  m_cursor.assign(m_offsets.begin(), m_offsets.end() - 1);
+  for (const ThreadScratch& t : *m_scratches) {
+    if (t.keptBuild != m_build) continue;
+    for (const ThreadScratch::Kept& k : t.kept) {
+      const std::uint32_t at = m_cursor[k.pixel]++;
+      m_ids[at] = k.id;
+      m_depths[at] = k.depth;
+    }
+  }
+}
+
+// Every point, at every depth: a counting sort in two passes on both cores, how many points each
+// pixel holds, then them.
+void ScreenIndex::binEvery(const Pass& pass) {
+  const PixelBox& grid = pass.grid;
+  pass.run([&] {
+    return [&](std::uint32_t, const ScreenPoint&, int px, int py) {
+      if (const std::ptrdiff_t p = regionPixel(grid, px, py); p >= 0) {
+        std::atomic_ref<std::uint32_t>(m_offsets[static_cast<std::size_t>(p) + 1]).fetch_add(1, std::memory_order_relaxed);
+      }
+    };
+  });
+  if (pass.cancelled) return;
   for (std::size_t p = 0; p + 1 < m_offsets.size(); ++p) m_offsets[p + 1] += m_offsets[p];
   m_ids.resize(m_offsets.back());
   m_depths.resize(m_offsets.back());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 8), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t row = r.begin(); row < r.end(); ++row) {
-      std::uint32_t out = m_offsets[row * rw];
-      eachKept(row, [&](std::size_t, std::uint32_t k) {
-        m_ids[out] = m_gridIds[k];
-        m_depths[out] = m_gridDepths[k];
-        ++out;
-      });
-    }
+  m_cursor.assign(m_offsets.begin(), m_offsets.end() - 1);
+  pass.run([&] {
+    return [&](std::uint32_t id, const ScreenPoint& s, int px, int py) {
+      if (const std::ptrdiff_t p = regionPixel(grid, px, py); p >= 0) {
+        const std::uint32_t k =
+            std::atomic_ref<std::uint32_t>(m_cursor[static_cast<std::size_t>(p)]).fetch_add(1, std::memory_order_relaxed);
+        m_ids[k] = id;
+        m_depths[k] = s.depth;
+      }
+    };
   });
 }
 

@@ -9,11 +9,13 @@
 // Visible points only, by default: a point counts when OpenGL would show it, as a user sees it.
 // Each point covers the pixels OpenGL draws it on (PointFootprint: the n x n pixels whose centres
 // lie within n / 2 of its projection, n the point size); a pixel's front depth is the smallest
-// depth of the points covering it; a point is visible when, at one or more of its pixels, its depth
+// depth of the points covering it, rounded to float; a point is visible when, at one or more of its pixels, its depth
 // is at most the front depth plus depthToleranceM (points on the same surface stay visible).
 // `visibleOnly = false` keeps every point, at every depth. Either way a point belongs to the pixel
 // its projection falls in: a tool's shape takes it when that pixel's centre is inside.
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -22,7 +24,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/array.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "core/point_cloud.h"
 #include "selection/camera.h"
 #include "selection/screen_spans.h"
@@ -52,7 +56,10 @@ struct ViewOptions {
 struct PointFootprint {
   int n = 1, before = 0, after = 0;
   [[nodiscard]] static PointFootprint of(double pointSizePx);
-  [[nodiscard]] int anchor(double coordinate) const;
+  [[nodiscard]] int anchor(double coordinate) const {
+    const double c = n % 2 == 0 ? coordinate + 0.5 : coordinate;
+    return c >= 0 ? static_cast<int>(c) : static_cast<int>(std::floor(c));  // there the cast is the floor, and cheaper
+  }
 };
 
 // Metres in front of the camera, both ends included: the thesis's adjustable frustum depth.
@@ -71,12 +78,20 @@ struct ScreenSelection {
 
 class ScreenIndex {
  public:
+  ScreenIndex();
+  ~ScreenIndex();
+  ScreenIndex(const ScreenIndex&) = delete;
+  ScreenIndex& operator=(const ScreenIndex&) = delete;
+
   // Bins the points the camera shows in `region` (the whole viewport when absent): each point by
   // the pixel its projection falls in, hidden points left out when options.visibleOnly. Points
-  // clipped by the camera's near and far planes are left out. A new build reuses the buffers of
-  // the last one.
+  // clipped by the camera's near and far planes are left out. On both cores, with no memory per
+  // point of the cloud (a few passes that project the points again instead); the order of the
+  // points within a pixel is not defined. `progress` may cancel it (the camera moved again): the
+  // index is then empty and the error Cancelled. A new build reuses the buffers of the last one.
   [[nodiscard]] core::Status build(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
-                                   const ViewOptions& options, std::optional<PixelBox> region = {});
+                                   const ViewOptions& options, std::optional<PixelBox> region = {},
+                                   core::ProgressSink* progress = nullptr);
 
   // The points whose pixel lies on one of `spans` (those outside region() count for nothing).
   [[nodiscard]] ScreenSelection select(std::span<const PixelSpan> spans, const DepthRange& depth = {}) const;
@@ -88,28 +103,35 @@ class ScreenIndex {
   [[nodiscard]] ScreenSelection brush(std::span<const Eigen::Vector2d> path, double radiusPx,
                                       const DepthRange& depth = {}) const;
 
+  // Empties the index and gives back its memory per point (the bins, the candidates), keeping
+  // what a next build of a view of the same size reuses (per pixel and per thread).
+  void releasePointMemory();
+
   [[nodiscard]] const PixelBox& region() const { return m_region; }
   [[nodiscard]] std::size_t binnedCount() const { return m_ids.size(); }
 
  private:
-  void project(const Projector& projector, const core::PointCloud& cloud, const spatial::Octree& tree,
-               const PixelBox& grid, const PixelBox& viewport, const PointFootprint* footprint, const ViewOptions& options);
-  void binByPixel(const PixelBox& grid, bool withFront);
-  void keepVisible(const PixelBox& grid, const ViewOptions& options);
+  struct Pass;
+  struct ThreadScratch;
+  struct Scratches;
+  void findFront(const Pass& pass, const PointFootprint& footprint);
+  void binVisible(const Pass& pass, const ViewOptions& options);
+  void binEvery(const Pass& pass);
+  [[nodiscard]] std::ptrdiff_t regionPixel(const PixelBox& grid, int px, int py) const;
 
   PixelBox m_region;
   std::size_t m_cloudSize = 0;
   // The bins: the points of region pixel p (row-major) are m_ids/m_depths[m_offsets[p], m_offsets[p + 1]).
-  std::vector<std::uint32_t> m_offsets, m_ids;
-  std::vector<double> m_depths;
-  // Kept between builds: fresh pages cost more than the work that fills them.
+  // Arrays of 2 MiB and more are mapped in huge pages: a new index for every camera would
+  // otherwise pay a fault per fresh 4 KiB page.
+  core::Array<std::uint32_t> m_offsets, m_ids;
+  core::Array<double> m_depths;
+  // Kept between builds.
   std::vector<std::uint32_t> m_candidates;  // ids projected, when not every point is
-  std::vector<std::int32_t> m_candidatePixel;  // grid pixels
-  std::vector<std::uint8_t> m_candidateShift;  // visible only: anchor - pixel, bit 0 in x, bit 1 in y
-  std::vector<double> m_candidateDepth;
-  std::vector<std::uint32_t> m_gridOffsets, m_gridIds;
-  std::vector<std::uint8_t> m_gridShifts;
-  std::vector<double> m_gridDepths, m_front, m_farthestFront;
+  core::Array<std::uint32_t> m_cursor;      // the next free place of each pixel's bin while binning
+  core::Array<float> m_front, m_farthestFront;  // visible only, per grid pixel
+  std::unique_ptr<Scratches> m_scratches;       // each thread's part of a build
+  std::uint64_t m_build = 0;                     // builds so far
 };
 
 }  // namespace pcan::selection

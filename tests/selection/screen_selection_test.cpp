@@ -30,20 +30,21 @@ Camera sceneCamera(const core::PointCloud& c) {
 
 // Brute force, as OpenGL draws points: every point projected, each covering the n x n pixels whose
 // centres lie within n / 2 of it (n the point size), each pixel's front depth the nearest covering
-// it; a point is visible when it is within the tolerance of the front at one of its pixels.
+// it (rounded to float, as the index keeps it); a point is visible when it is within the
+// tolerance of the front at one of its pixels.
 struct Reference {
   std::vector<std::optional<ScreenPoint>> at;
-  std::vector<double> front;
+  std::vector<float> front;
   int width, height, n;
   Reference(const Camera& camera, const core::PointCloud& cloud, double pointSize)
-      : front(static_cast<std::size_t>(camera.width * camera.height), std::numeric_limits<double>::infinity()),
+      : front(static_cast<std::size_t>(camera.width * camera.height), std::numeric_limits<float>::infinity()),
         width(camera.width),
         height(camera.height),
         n(std::max(1, static_cast<int>(std::lround(pointSize)))) {
     const Projector projector(camera, cloud);
     for (const auto& p : cloud.positions) at.push_back(projector.project(p));
     for (const auto& s : at) {
-      if (s) forEachCovered(*s, [&](std::size_t pixel) { front[pixel] = std::min(front[pixel], s->depth); });
+      if (s) forEachCovered(*s, [&](std::size_t pixel) { front[pixel] = std::min(front[pixel], static_cast<float>(s->depth)); });
     }
   }
   // Pixel (x, y) is covered when its centre is in [p - n/2, p + n/2) on both axes.
@@ -69,7 +70,7 @@ struct Reference {
       if (o.depthRange && (at[i]->depth < o.depthRange->first || at[i]->depth > o.depthRange->second)) continue;
       if (o.visibleOnly) {
         bool shows = false;
-        forEachCovered(*at[i], [&](std::size_t pixel) { shows |= at[i]->depth <= front[pixel] + o.depthToleranceM; });
+        forEachCovered(*at[i], [&](std::size_t pixel) { shows |= at[i]->depth <= static_cast<double>(front[pixel]) + o.depthToleranceM; });
         if (!shows) continue;
       }
       ids.push_back(i);
@@ -323,6 +324,34 @@ TEST(ScreenSelection, IndexOfTheWholeViewAnswersEveryShapeLikeBruteForce) {
       EXPECT_EQ(index.lasso(polygon, depth).ids, selectLasso(cam, c, tree, polygon, o).value().ids);
     }
   }
+}
+
+// A build cancelled part-way (the window's camera moved again) ends with Cancelled and an empty
+// index; the next build of the same index is whole again.
+TEST(ScreenSelection, ACancelledBuildLeavesAnEmptyIndexAndTheNextIsWhole) {
+  const core::PointCloud c = makeScene(1);
+  const spatial::Octree tree(c);
+  const Camera cam = sceneCamera(c);
+  struct CancelAfter : core::ProgressSink {
+    mutable int checks = 0;
+    int allowed = 0;
+    void report(double, std::string_view) override {}
+    [[nodiscard]] bool isCancelRequested() const override { return ++checks > allowed; }
+  };
+  ScreenIndex index;
+  ScreenOptions o;
+  for (const int allowed : {0, 1}) {  // before the first block, and after it
+    CancelAfter sink;
+    sink.allowed = allowed;
+    const auto s = index.build(cam, c, tree, o, {}, &sink);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().code, core::ErrorCode::Cancelled);
+    EXPECT_EQ(index.binnedCount(), 0u);
+    EXPECT_TRUE(index.rectangle(0, 0, 320, 240).ids.empty());
+  }
+  ASSERT_TRUE(index.build(cam, c, tree, o).ok());
+  const Reference ref(cam, c, o.pointSizePx);
+  EXPECT_EQ(index.rectangle(0, 0, 320, 240).ids, ref.select(o, [](const ScreenPoint&) { return true; }, cam.height));
 }
 
 // Pixel centres on a shape's edge belong to it: a rectangle from 10.5 to 20.5 holds pixels 10 to 20.

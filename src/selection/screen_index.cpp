@@ -1,7 +1,7 @@
 #include "selection/screen_index.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -17,6 +17,8 @@ namespace pcan::selection {
 namespace {
 
 constexpr std::size_t kGrain = 1 << 14;
+// A few chunks of points a thread: the threads that finish first take the rest.
+constexpr int kChunksPerThread = 2;
 
 // A running minimum or maximum over the entries `before` back to `after` ahead along `lines`
 // lines of `length` entries, in place (one direction of a box filter).
@@ -69,56 +71,59 @@ struct ScreenIndex::Pass {
   core::ProgressSink* progress;
   mutable std::atomic<bool> cancelled{false};
 
+  [[nodiscard]] std::size_t count() const { return candidates.empty() ? cloud.pointCount() : candidates.size(); }
+
   // visitorOfBlock() is called once per block of points on the thread that visits them.
   template <typename VisitorOfBlock>
   void run(VisitorOfBlock visitorOfBlock) const {
-    const std::size_t count = candidates.empty() ? cloud.pointCount() : candidates.size();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-      if (cancelled.load(std::memory_order_relaxed)) return;
-      if (core::cancelRequested(progress)) {
-        cancelled = true;
-        return;
-      }
-      auto visit = visitorOfBlock();
-      constexpr std::size_t kBatch = 256;
-      double xs[kBatch], ys[kBatch], depths[kBatch];
-      for (std::size_t first = r.begin(); first < r.end(); first += kBatch) {
-        const std::size_t n = std::min(kBatch, r.end() - first);
-        const auto idOf = [&](std::size_t k) {
-          return candidates.empty() ? static_cast<std::uint32_t>(first + k) : candidates[first + k];
-        };
-        projector.projectBatch(n, [&](std::size_t k) { return cloud.positions[idOf(k)]; }, xs, ys, depths);
-        for (std::size_t k = 0; k < n; ++k) {
-          // Compared in double before the cast: near the eye plane projections are huge. A point
-          // behind the camera or clipped has x NaN.
-          const double x = xs[k], y = ys[k];
-          if (!(x >= grid.x0 && x < grid.x1 + 1.0 && y >= grid.y0 && y < grid.y1 + 1.0)) continue;
-          const std::uint32_t id = idOf(k);
-          if (!options.drawn(cloud, id)) continue;
-          // x and y are at least grid.x0 and grid.y0, which are not negative: the cast is the floor.
-          visit(id, ScreenPoint{x, y, depths[k]}, static_cast<int>(x) - grid.x0, static_cast<int>(y) - grid.y0);
-        }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
+      if (!stopped()) visitRange(r.begin(), r.end(), visitorOfBlock());
+    });
+  }
+  // The points in `chunks` fixed consecutive parts, the same in every such pass: chunk c's are
+  // visited in order by visitorOfChunk(c) on one thread.
+  template <typename VisitorOfChunk>
+  void runChunks(std::size_t chunks, VisitorOfChunk visitorOfChunk) const {
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+      auto visit = visitorOfChunk(c);
+      const std::size_t begin = count() * c / chunks, end = count() * (c + 1) / chunks;
+      for (std::size_t first = begin; first < end && !stopped(); first += kGrain) {
+        visitRange(first, std::min(end, first + kGrain), visit);
       }
     });
   }
-};
 
-// One thread's part of a build, kept between builds: the nearest depth anchored at each grid
-// pixel of the points it projected (no atomic operation per point), and the visible points it
-// found. `build` says which build each belongs to.
-struct ScreenIndex::ThreadScratch {
-  struct Kept {
-    std::uint32_t pixel, id;  // region pixel
-    double depth;
-  };
-  core::Array<float> front;
-  std::vector<Kept> kept;
-  std::uint64_t frontBuild = 0, keptBuild = 0;
-};
-struct ScreenIndex::Scratches : tbb::enumerable_thread_specific<ThreadScratch> {};
+ private:
+  [[nodiscard]] bool stopped() const {
+    if (cancelled.load(std::memory_order_relaxed)) return true;
+    if (!core::cancelRequested(progress)) return false;
+    cancelled = true;
+    return true;
+  }
 
-ScreenIndex::ScreenIndex() : m_scratches(std::make_unique<Scratches>()) {}
-ScreenIndex::~ScreenIndex() = default;
+  template <typename Visit>
+  void visitRange(std::size_t begin, std::size_t end, Visit&& visit) const {
+    constexpr std::size_t kBatch = 256;
+    double xs[kBatch], ys[kBatch], depths[kBatch];
+    for (std::size_t first = begin; first < end; first += kBatch) {
+      const std::size_t n = std::min(kBatch, end - first);
+      const auto idOf = [&](std::size_t k) {
+        return candidates.empty() ? static_cast<std::uint32_t>(first + k) : candidates[first + k];
+      };
+      projector.projectBatch(n, [&](std::size_t k) { return cloud.positions[idOf(k)]; }, xs, ys, depths);
+      for (std::size_t k = 0; k < n; ++k) {
+        // Compared in double before the cast: near the eye plane projections are huge. A point
+        // behind the camera or clipped has x NaN.
+        const double x = xs[k], y = ys[k];
+        if (!(x >= grid.x0 && x < grid.x1 + 1.0 && y >= grid.y0 && y < grid.y1 + 1.0)) continue;
+        const std::uint32_t id = idOf(k);
+        if (!options.drawn(cloud, id)) continue;
+        // x and y are at least grid.x0 and grid.y0, which are not negative: the cast is the floor.
+        visit(id, ScreenPoint{x, y, depths[k]}, static_cast<int>(x) - grid.x0, static_cast<int>(y) - grid.y0);
+      }
+    }
+  }
+};
 
 void ScreenIndex::releasePointMemory() {
   m_region = {};
@@ -126,7 +131,7 @@ void ScreenIndex::releasePointMemory() {
   core::Array<std::uint32_t>().swap(m_ids);
   core::Array<double>().swap(m_depths);
   std::vector<std::uint32_t>().swap(m_candidates);
-  for (ThreadScratch& t : *m_scratches) std::vector<ThreadScratch::Kept>().swap(t.kept);
+  for (std::vector<Kept>& kept : m_chunkKept) std::vector<Kept>().swap(kept);
 }
 
 core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
@@ -156,12 +161,16 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
     if (m_candidates.empty()) return {};
   }
   const Pass pass{projector, cloud, options, grid, m_candidates, progress};
-  ++m_build;
+  // A fixed part of the points per thread, the same in every pass: each works on its own arrays,
+  // with no atomic operation per point, and the results come in id order.
+  const std::size_t chunks = std::clamp<std::size_t>(
+      static_cast<std::size_t>(kChunksPerThread * tbb::this_task_arena::max_concurrency()), 1,
+      std::max<std::size_t>(1, pass.count() / kGrain));
   if (options.visibleOnly) {
-    findFront(pass, footprint);
-    if (!pass.cancelled) binVisible(pass, options);
+    findFront(pass, chunks, footprint);
+    if (!pass.cancelled) binVisible(pass, chunks, options);
   } else {
-    binEvery(pass);
+    binEvery(pass, chunks);
   }
   if (pass.cancelled) {
     m_offsets.assign(m_region.area() + 1, 0);
@@ -173,20 +182,17 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
 }
 
 // The front depth of every grid pixel: the nearest of the points whose footprint covers it. First
-// the nearest depth anchored at each pixel (each thread its own, then the nearest of those), then,
+// the nearest depth anchored at each pixel (each chunk its own, then the nearest of those), then,
 // since a pixel p is covered by the anchors p - after .. p + before, the box minimum over those;
 // and at each anchor the farthest front over its footprint, which a point must be within the
 // tolerance of to be visible.
-void ScreenIndex::findFront(const Pass& pass, const PointFootprint& f) {
+void ScreenIndex::findFront(const Pass& pass, std::size_t chunks, const PointFootprint& f) {
   const auto gw = static_cast<std::size_t>(pass.grid.width()), gh = static_cast<std::size_t>(pass.grid.height());
   constexpr float kNone = std::numeric_limits<float>::infinity();
-  pass.run([&] {
-    ThreadScratch& mine = m_scratches->local();
-    if (mine.frontBuild != m_build) {
-      mine.front.assign(gw * gh, kNone);
-      mine.frontBuild = m_build;
-    }
-    return [&, front = mine.front.data()](std::uint32_t, const ScreenPoint& s, int, int) {
+  m_chunkFronts.resize(chunks);
+  pass.runChunks(chunks, [&](std::size_t c) {
+    m_chunkFronts[c].assign(gw * gh, kNone);
+    return [&, front = m_chunkFronts[c].data()](std::uint32_t, const ScreenPoint& s, int, int) {
       // An anchor past the grid's right or bottom edge is left out: at the viewport's edge its
       // footprint is partly off screen (binVisible reads what is on it); elsewhere the grid
       // reaches beyond every pixel the region's visibility reads.
@@ -196,15 +202,11 @@ void ScreenIndex::findFront(const Pass& pass, const PointFootprint& f) {
     };
   });
   if (pass.cancelled) return;
-  std::vector<const float*> fronts;
-  for (const ThreadScratch& t : *m_scratches) {
-    if (t.frontBuild == m_build) fronts.push_back(t.front.data());
-  }
   m_front.resize(gw * gh);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gw * gh, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t p = r.begin(); p < r.end(); ++p) {
       float nearest = kNone;
-      for (const float* front : fronts) nearest = std::min(nearest, front[p]);
+      for (const core::Array<float>& front : m_chunkFronts) nearest = std::min(nearest, front[p]);
       m_front[p] = nearest;
     }
   });
@@ -224,10 +226,10 @@ std::ptrdiff_t ScreenIndex::regionPixel(const PixelBox& grid, int px, int py) co
   return static_cast<std::ptrdiff_t>(y) * m_region.width() + x;
 }
 
-// Visible only: each thread keeps the points within depthToleranceM of the farthest front over
+// Visible only: each chunk keeps the points within depthToleranceM of the farthest front over
 // their footprint, then a counting sort puts them in the bins. They are few (a few per pixel,
 // whatever the cloud's size), so this needs no memory per point of the cloud.
-void ScreenIndex::binVisible(const Pass& pass, const ViewOptions& options) {
+void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOptions& options) {
   const PixelBox& grid = pass.grid;
   const auto gw = static_cast<std::size_t>(grid.width()), gh = static_cast<std::size_t>(grid.height());
   const PointFootprint f = PointFootprint::of(options.pointSizePx);
@@ -246,13 +248,10 @@ void ScreenIndex::binVisible(const Pass& pass, const ViewOptions& options) {
     }
     return far;
   };
-  pass.run([&] {
-    ThreadScratch& mine = m_scratches->local();
-    if (mine.keptBuild != m_build) {
-      mine.kept.clear();
-      mine.keptBuild = m_build;
-    }
-    return [&, kept = &mine.kept](std::uint32_t id, const ScreenPoint& s, int px, int py) {
+  m_chunkKept.resize(chunks);
+  pass.runChunks(chunks, [&](std::size_t c) {
+    m_chunkKept[c].clear();
+    return [&, kept = &m_chunkKept[c]](std::uint32_t id, const ScreenPoint& s, int px, int py) {
       const std::ptrdiff_t p = regionPixel(grid, px, py);
       if (p < 0) return;
       const auto ax = static_cast<std::size_t>(f.anchor(s.x) - grid.x0), ay = static_cast<std::size_t>(f.anchor(s.y) - grid.y0);
@@ -262,19 +261,15 @@ void ScreenIndex::binVisible(const Pass& pass, const ViewOptions& options) {
     };
   });
   if (pass.cancelled) return;
-  std::size_t total = 0;
-  for (const ThreadScratch& t : *m_scratches) {
-    if (t.keptBuild != m_build) continue;
-    total += t.kept.size();
-    for (const ThreadScratch::Kept& k : t.kept) ++m_offsets[k.pixel + 1];
+  for (const std::vector<Kept>& kept : m_chunkKept) {
+    for (const Kept& k : kept) ++m_offsets[k.pixel + 1];
   }
   for (std::size_t p = 0; p + 1 < m_offsets.size(); ++p) m_offsets[p + 1] += m_offsets[p];
-  m_ids.resize(total);
-  m_depths.resize(total);
+  m_ids.resize(m_offsets.back());
+  m_depths.resize(m_offsets.back());
   m_cursor.assign(m_offsets.begin(), m_offsets.end() - 1);
-  for (const ThreadScratch& t : *m_scratches) {
-    if (t.keptBuild != m_build) continue;
-    for (const ThreadScratch::Kept& k : t.kept) {
+  for (const std::vector<Kept>& kept : m_chunkKept) {
+    for (const Kept& k : kept) {
       const std::uint32_t at = m_cursor[k.pixel]++;
       m_ids[at] = k.id;
       m_depths[at] = k.depth;
@@ -282,27 +277,35 @@ void ScreenIndex::binVisible(const Pass& pass, const ViewOptions& options) {
   }
 }
 
-// Every point, at every depth: a counting sort in two passes on both cores, how many points each
-// pixel holds, then them.
-void ScreenIndex::binEvery(const Pass& pass) {
+// Every point, at every depth: a counting sort in two passes. Each chunk counts its points per
+// pixel, which gives it its own place in each pixel's bin, and then puts its points there.
+void ScreenIndex::binEvery(const Pass& pass, std::size_t chunks) {
   const PixelBox& grid = pass.grid;
-  pass.run([&] {
-    return [&](std::uint32_t, const ScreenPoint&, int px, int py) {
-      if (const std::ptrdiff_t p = regionPixel(grid, px, py); p >= 0) {
-        std::atomic_ref<std::uint32_t>(m_offsets[static_cast<std::size_t>(p) + 1]).fetch_add(1, std::memory_order_relaxed);
-      }
+  const std::size_t pixels = m_region.area();
+  m_chunkCounts.resize(chunks);
+  pass.runChunks(chunks, [&](std::size_t c) {
+    m_chunkCounts[c].assign(pixels, 0);
+    return [&, counts = m_chunkCounts[c].data()](std::uint32_t, const ScreenPoint&, int px, int py) {
+      if (const std::ptrdiff_t p = regionPixel(grid, px, py); p >= 0) ++counts[p];
     };
   });
   if (pass.cancelled) return;
-  for (std::size_t p = 0; p + 1 < m_offsets.size(); ++p) m_offsets[p + 1] += m_offsets[p];
+  // Each pixel's bin, then in it each chunk's start (kept in its counts).
+  for (std::size_t p = 0; p < pixels; ++p) {
+    std::uint32_t at = m_offsets[p];
+    for (core::Array<std::uint32_t>& counts : m_chunkCounts) {
+      const std::uint32_t n = counts[p];
+      counts[p] = at;
+      at += n;
+    }
+    m_offsets[p + 1] = at;
+  }
   m_ids.resize(m_offsets.back());
   m_depths.resize(m_offsets.back());
-  m_cursor.assign(m_offsets.begin(), m_offsets.end() - 1);
-  pass.run([&] {
-    return [&](std::uint32_t id, const ScreenPoint& s, int px, int py) {
+  pass.runChunks(chunks, [&](std::size_t c) {
+    return [&, next = m_chunkCounts[c].data()](std::uint32_t id, const ScreenPoint& s, int px, int py) {
       if (const std::ptrdiff_t p = regionPixel(grid, px, py); p >= 0) {
-        const std::uint32_t k =
-            std::atomic_ref<std::uint32_t>(m_cursor[static_cast<std::size_t>(p)]).fetch_add(1, std::memory_order_relaxed);
+        const std::uint32_t k = next[p]++;
         m_ids[k] = id;
         m_depths[k] = s.depth;
       }

@@ -78,11 +78,6 @@ struct ScreenSelection {
 
 class ScreenIndex {
  public:
-  ScreenIndex();
-  ~ScreenIndex();
-  ScreenIndex(const ScreenIndex&) = delete;
-  ScreenIndex& operator=(const ScreenIndex&) = delete;
-
   // Bins the points the camera shows in `region` (the whole viewport when absent): each point by
   // the pixel its projection falls in, hidden points left out when options.visibleOnly. Points
   // clipped by the camera's near and far planes are left out. On both cores, with no memory per
@@ -112,11 +107,9 @@ class ScreenIndex {
 
  private:
   struct Pass;
-  struct ThreadScratch;
-  struct Scratches;
-  void findFront(const Pass& pass, const PointFootprint& footprint);
-  void binVisible(const Pass& pass, const ViewOptions& options);
-  void binEvery(const Pass& pass);
+  void findFront(const Pass& pass, std::size_t chunks, const PointFootprint& footprint);
+  void binVisible(const Pass& pass, std::size_t chunks, const ViewOptions& options);
+  void binEvery(const Pass& pass, std::size_t chunks);
   [[nodiscard]] std::ptrdiff_t regionPixel(const PixelBox& grid, int px, int py) const;
 
   PixelBox m_region;
@@ -129,9 +122,17 @@ class ScreenIndex {
   // Kept between builds.
   std::vector<std::uint32_t> m_candidates;  // ids projected, when not every point is
   core::Array<std::uint32_t> m_cursor;      // the next free place of each pixel's bin while binning
+  // Per chunk of the points (one a thread): through, each pixel's count and then the chunk's
+  // next place in its bin; visible only, the nearest depth anchored at each grid pixel and the
+  // visible points found.
+  std::vector<core::Array<std::uint32_t>> m_chunkCounts;
+  std::vector<core::Array<float>> m_chunkFronts;
+  struct Kept {
+    std::uint32_t pixel, id;  // region pixel
+    double depth;
+  };
+  std::vector<std::vector<Kept>> m_chunkKept;
   core::Array<float> m_front, m_farthestFront;  // visible only, per grid pixel
-  std::unique_ptr<Scratches> m_scratches;       // each thread's part of a build
-  std::uint64_t m_build = 0;                     // builds so far
 };
 
 }  // namespace pcan::selection

@@ -64,3 +64,10 @@ if(PCAN_BUILD_GUI)
   add_executable(bench_window bench_window.cpp)
   target_link_libraries(bench_window PRIVATE pcan_gui benchmark::benchmark pcan_build_flags)
 endif()
+
+# Issue 16: the whole headless pipeline at about 100 M points (a floor of simulated rooms), time and
+# peak memory per step; writes about 6 GB into /tmp/pcan-scale. Not in ctest: minutes, 20 GB.
+add_executable(bench_scale bench_scale.cpp)
+target_link_libraries(bench_scale PRIVATE pcan_document pcan_segmentation pcan_simulation pcan_spatial pcan_io
+                      pcan_build_flags)
+target_include_directories(bench_scale PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -14,7 +14,7 @@ find_package(Open3D REQUIRED)
 
 add_executable(bench_peers bench_peers.cpp)
 # Only the two PCL libraries the loader needs (not ${PCL_LIBRARIES}, which drags in all of VTK).
-target_link_libraries(bench_peers PRIVATE pcan_io pcl_common pcl_io Open3D::Open3D pcan_build_flags)
+target_link_libraries(bench_peers PRIVATE pcan_io pcl_common pcl_io Open3D::Open3D TBB::tbb pcan_build_flags)
 target_include_directories(bench_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # bench_normals_peers, bench_kdtree_peers: normal estimation and k-d tree queries by ours, Open3D,

@@ -1,7 +1,7 @@
 // bench_peers: load time of the same file by PointCloudAnnotator, PCL and Open3D, in one program
 // with one clock (docs/performance.md). Built only with -DPCAN_BUILD_PEER_BENCH=ON.
 //
-//   bench_peers [--runs N] [--only LOADER] [--tsv] FILE...
+//   bench_peers [--runs N] [--only LOADER] [--threads T] [--tsv] FILE...
 //
 // Loaders:
 //   pcan     pcan::io::readPly / readPtx (both cores)
@@ -14,8 +14,10 @@
 // 5) after one read of the file into the page cache; the time runs from the call until the cloud is
 // in memory (freeing it is not counted). "first" is the first load of the process (fresh heap
 // pages, lazy initialisation), "best" the fastest of the N. --only runs one loader, so that a
-// script can give each loader a process of its own; --tsv prints
-// "file<TAB>loader<TAB>points<TAB>first_s<TAB>best_s" lines instead of the table.
+// script can give each loader a process of its own; --threads T lets oneTBB (our loaders) use at
+// most T threads; --tsv prints "file<TAB>loader<TAB>points<TAB>first_s<TAB>best_s<TAB>threads"
+// lines instead of the table, threads being the process's CPU time over the wall time of the N
+// loads (how many cores the loader kept busy).
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/io/PointCloudIO.h>
 #include <open3d/utility/Logging.h>
@@ -25,8 +27,12 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -117,8 +123,15 @@ void warmPageCache(const std::string& path) {
 struct Row {
   std::string file, loader;
   std::optional<std::size_t> points;
-  double first = 0, best = 0;
+  double first = 0, best = 0, threads = 0;
 };
+
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 }  // namespace
 
@@ -126,6 +139,7 @@ int main(int argc, char** argv) {
   int runs = 5;
   std::string only;
   bool tsv = false;
+  std::unique_ptr<tbb::global_control> threadLimit;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -133,17 +147,20 @@ int main(int argc, char** argv) {
       runs = std::max(1, std::stoi(argv[++i]));
     } else if (arg == "--only" && i + 1 < argc) {
       only = argv[++i];
+    } else if (arg == "--threads" && i + 1 < argc) {
+      threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                          static_cast<std::size_t>(std::max(1, std::stoi(argv[++i]))));
     } else if (arg == "--tsv") {
       tsv = true;
     } else if (!arg.empty() && arg[0] == '-') {
-      std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcan-reload|pcl|pcl2|open3d] [--tsv] FILE...\n";
+      std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcan-reload|pcl|pcl2|open3d] [--threads T] [--tsv] FILE...\n";
       return 2;
     } else {
       files.push_back(arg);
     }
   }
   if (files.empty()) {
-    std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcan-reload|pcl|pcl2|open3d] [--tsv] FILE...\n";
+    std::cerr << "usage: bench_peers [--runs N] [--only pcan|pcan-reload|pcl|pcl2|open3d] [--threads T] [--tsv] FILE...\n";
     return 2;
   }
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // "no curvature field" warnings per load
@@ -154,18 +171,22 @@ int main(int argc, char** argv) {
     if (!only.empty() && loader.name != only) continue;
     for (const auto& file : files) {
       warmPageCache(file);
-      Row row{file, loader.name, std::nullopt, 0, 0};
+      Row row{file, loader.name, std::nullopt, 0, 0, 0};
+      double wall = 0;
+      const double cpu = cpuSeconds();
       for (int r = 0; r < runs; ++r) {
         std::shared_ptr<void> keep;
         const auto start = Clock::now();
         const auto n = loader.load(file, keep);
         const double s = std::chrono::duration<double>(Clock::now() - start).count();
+        wall += s;
         keep.reset();
         if (!n) break;
         row.points = n;
         if (r == 0) row.first = row.best = s;
         row.best = std::min(row.best, s);
       }
+      row.threads = wall > 0 ? (cpuSeconds() - cpu) / wall : 0;  // freeing is in the CPU time: a little high
       rows.push_back(row);
     }
   }
@@ -173,7 +194,8 @@ int main(int argc, char** argv) {
   if (tsv) {
     for (const auto& r : rows) {
       if (r.points)
-        std::printf("%s\t%s\t%zu\t%.6f\t%.6f\n", r.file.c_str(), r.loader.c_str(), *r.points, r.first, r.best);
+        std::printf("%s\t%s\t%zu\t%.6f\t%.6f\t%.2f\n", r.file.c_str(), r.loader.c_str(), *r.points, r.first, r.best,
+                    r.threads);
     }
     return 0;
   }

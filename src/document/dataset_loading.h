@@ -16,7 +16,8 @@ namespace pcan::document {
 
 enum class NormalsOnLoad {
   Skip,         // leave the file's attributes as they are (inspection, conversion without --normals)
-  WhenMissing,  // estimate them when the file has none; keep a file's own normals
+  WhenMissing,  // estimate them when the file has none; keep a file's own normals (and estimate
+                // the curvature when it has normals without it: the one-click tools need it)
   Recompute,    // estimate them even when the file has some
 };
 

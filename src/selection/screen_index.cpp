@@ -1,8 +1,8 @@
 #include "selection/screen_index.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -58,8 +58,8 @@ std::optional<std::pair<double, double>> frustumDepths(const ScreenSelection& se
   return std::pair{near, selection.farthestDepth > near ? selection.farthestDepth : near + defaultDepthM};
 }
 
-// One pass over the points a build looks at, on both cores: each drawn one that projects into
-// the grid is visited with its screen position and its grid pixel. Every pass projects the points
+// One pass over the points a build looks at, on all cores: each drawn one that projects into the
+// grid is visited with its screen position and its grid pixel. Every pass projects the points
 // again: cheaper than writing and reading back 13 bytes a point between passes, and it needs no
 // memory per point of the cloud.
 struct ScreenIndex::Pass {
@@ -73,13 +73,6 @@ struct ScreenIndex::Pass {
 
   [[nodiscard]] std::size_t count() const { return candidates.empty() ? cloud.pointCount() : candidates.size(); }
 
-  // visitorOfBlock() is called once per block of points on the thread that visits them.
-  template <typename VisitorOfBlock>
-  void run(VisitorOfBlock visitorOfBlock) const {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-      if (!stopped()) visitRange(r.begin(), r.end(), visitorOfBlock());
-    });
-  }
   // The points in `chunks` fixed consecutive parts, the same in every such pass: chunk c's are
   // visited in order by visitorOfChunk(c) on one thread.
   template <typename VisitorOfChunk>
@@ -227,8 +220,9 @@ std::ptrdiff_t ScreenIndex::regionPixel(const PixelBox& grid, int px, int py) co
 }
 
 // Visible only: each chunk keeps the points within depthToleranceM of the farthest front over
-// their footprint, then a counting sort puts them in the bins. They are few (a few per pixel,
-// whatever the cloud's size), so this needs no memory per point of the cloud.
+// their footprint, then a counting sort puts them in the bins. Only those are kept (16 bytes
+// each while binning): the points of the surfaces in front, a part of the cloud (a quarter of it
+// in bench_scale's overview of 100 M points, a seventh at 5 M).
 void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOptions& options) {
   const PixelBox& grid = pass.grid;
   const auto gw = static_cast<std::size_t>(grid.width()), gh = static_cast<std::size_t>(grid.height());

@@ -1,10 +1,13 @@
 #include "simulation/room_scene.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include "simulation/random.h"
 
@@ -159,6 +162,53 @@ std::vector<ScannerPose> furnishedRoomScanners(int count, std::uint64_t seed) {
     // Beyond the hand-placed spots, nearby variants of them.
     if (i >= static_cast<int>(spots.size())) at += Vector2d(draw.uniform(-0.3, 0.3), draw.uniform(-0.3, 0.3));
     poses.push_back({planar(at, 1.5 + draw.uniform(-0.1, 0.1)), draw.uniform(-kPi, kPi)});
+  }
+  return poses;
+}
+
+namespace {
+
+constexpr double kRoomPitchX = 9.0, kRoomPitchY = 7.0;
+
+Eigen::Vector3d roomOffset(int room, int rooms) {
+  const int perRow = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(rooms)))));
+  return {kRoomPitchX * (room % perRow), kRoomPitchY * (room / perRow), 0};
+}
+
+SurfaceShape moved(SurfaceShape shape, const Eigen::Vector3d& by) {
+  std::visit(
+      [&](auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, PlanarPatch>) s.origin += by;
+        else if constexpr (std::is_same_v<S, CylinderSurface>) s.base += by;
+        else if constexpr (std::is_same_v<S, ConeSurface>) s.apex += by;
+        else s.centre += by;  // sphere, torus
+      },
+      shape);
+  return shape;
+}
+
+}  // namespace
+
+Scene makeFloorOfRooms(int rooms, std::uint64_t seed) {
+  Scene floor;
+  for (int r = 0; r < rooms; ++r) {
+    const Scene room = makeFurnishedRoom(seed + static_cast<std::uint64_t>(r));
+    const std::string prefix = "room " + std::to_string(r + 1) + " ";
+    for (const SceneSurface& s : room.surfaces()) {
+      floor.add({prefix + s.objectName, s.className, s.colour, s.reflectivity}, moved(s.shape, roomOffset(r, rooms)));
+    }
+  }
+  return floor;
+}
+
+std::vector<ScannerPose> floorOfRoomsScanners(int rooms, int perRoom, std::uint64_t seed) {
+  std::vector<ScannerPose> poses;
+  for (int r = 0; r < rooms; ++r) {
+    for (ScannerPose p : furnishedRoomScanners(perRoom, seed + static_cast<std::uint64_t>(r))) {
+      p.position += roomOffset(r, rooms);
+      poses.push_back(p);
+    }
   }
   return poses;
 }

@@ -22,4 +22,10 @@ struct ScannerPose {
 // `count` scanner positions inside that room, spread out, clear of the furniture, deterministic.
 [[nodiscard]] std::vector<ScannerPose> furnishedRoomScanners(int count, std::uint64_t seed);
 
+// A floor of `rooms` furnished rooms (seeds seed, seed + 1, ...) on a grid 9 m by 7 m apart, each
+// object's name prefixed with its room ("room 2 table 1"): the scale benchmark's building (issue 16).
+[[nodiscard]] Scene makeFloorOfRooms(int rooms, std::uint64_t seed);
+// `perRoom` scanners in each room of that floor, room by room.
+[[nodiscard]] std::vector<ScannerPose> floorOfRoomsScanners(int rooms, int perRoom, std::uint64_t seed);
+
 }  // namespace pcan::simulation

@@ -8,6 +8,7 @@
 
 #include <oneapi/tbb/global_control.h>
 
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "document/document.h"
 #include "document/plane_detection_job.h"
 #include "document/dataset_loading.h"
+#include "document/object_click.h"
 #include "io/annotation/journal.h"
 #include "io/dataset_io.h"
 #include "selection/screen_selection.h"
@@ -82,6 +84,36 @@ TEST(Document, IsNeitherCopiedNorMovedSoItsListenersNeverDangle) {
   // document is held by unique_ptr and cannot move at all.
   static_assert(!std::is_move_constructible_v<Document> && !std::is_copy_constructible_v<Document>);
   static_assert(!std::is_move_assignable_v<Document> && !std::is_copy_assignable_v<Document>);
+}
+
+// What other programs write: a PLY with normals but no curvature. The window's default load keeps
+// the file's normals and estimates the curvature the one-click tools need (before, a one-click on
+// such a file was refused with "object selection needs normals and curvature").
+TEST(Document, APlyWithNormalsButNoCurvatureGetsItsCurvatureAndKeepsItsNormals) {
+  TempDir dir;
+  core::Dataset d;
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 60; ++j) {
+      d.cloud.positions.push_back({0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0});
+      // Up, each a little off in its own way: not what PCA would give, so kept normals show.
+      const float dx = 0.002f * std::sin(static_cast<float>(i * 7 + j)), dy = 0.002f * std::cos(static_cast<float>(i + 3 * j));
+      const float norm = std::sqrt(dx * dx + dy * dy + 1.0f);
+      d.cloud.normals.push_back({dx / norm, dy / norm, 1.0f / norm});
+    }
+  }
+  const std::string ply = dir.path("normals-only.ply");
+  ASSERT_TRUE(io::saveDataset(ply, d).ok());
+  OpenOptions o = quietOptions(dir);
+  o.load.normals = document::NormalsOnLoad::WhenMissing;  // the window's default
+  auto doc = openOrFail({ply}, o);
+  ASSERT_TRUE(doc);
+  const core::PointCloud& c = doc->dataset().cloud;
+  ASSERT_EQ(c.curvature.size(), c.pointCount());
+  EXPECT_TRUE(c.normals == d.cloud.normals);
+  for (float k : c.curvature) ASSERT_LT(k, 0.01f);  // a plane
+  auto clicked = objectAt(doc->indexes(), 1830, OneClick::SmoothSurface);
+  ASSERT_TRUE(clicked.ok()) << clicked.error().describe();
+  EXPECT_GT(clicked.value().size(), 3000u);
 }
 
 TEST(Document, APlyKilledBeforeItsFirstSaveIsRecoveredAndSavedAsAPacket) {

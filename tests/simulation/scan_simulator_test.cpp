@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "core/primitive_geometry.h"
+#include "simulation/plane_recovery.h"
 #include "simulation/room_scene.h"
 
 namespace pcan::simulation {
@@ -64,6 +67,35 @@ TEST(ScanSimulator, EveryPointLiesOnItsTrueInstance) {
   }
   EXPECT_GT(invalid, 100u);
   EXPECT_EQ(invalid + d.cloud.pointCount(), 2u * settings.rows * settings.cols);
+}
+
+// The scale benchmark's floor: each room the furnished room of its seed moved onto its place in
+// the grid, its objects named after the room; each room's scanners see mostly their own room.
+TEST(ScanSimulator, AFloorOfRoomsIsEachRoomMovedToItsPlace) {
+  const Scene floor = makeFloorOfRooms(3, 5);
+  std::size_t surfaces = 0;
+  for (int r = 0; r < 3; ++r) surfaces += makeFurnishedRoom(5 + static_cast<std::uint64_t>(r)).surfaces().size();
+  ASSERT_EQ(floor.surfaces().size(), surfaces);
+  EXPECT_EQ(floor.surfaces().front().objectName.rfind("room 1 ", 0), 0u);
+  EXPECT_EQ(floor.surfaces().back().objectName.rfind("room 3 ", 0), 0u);
+  const auto poses = floorOfRoomsScanners(3, 2, 5);
+  ASSERT_EQ(poses.size(), 6u);
+  // Rooms 1, 2 on the first row (9 m apart), room 3 on the next (7 m on); the same spots inside.
+  const auto single = furnishedRoomScanners(2, 7);
+  EXPECT_TRUE(poses[4].position.isApprox(single[0].position + Eigen::Vector3d(0, 7, 0)));
+  auto r = simulateScans(floor, poses, smallGrid(5));
+  ASSERT_TRUE(r.ok());
+  std::vector<std::size_t> own(6, 0), all(6, 0);
+  const auto instances = pointInstances(r.value());
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const std::size_t scan = r.value().dataset.cloud.scanIndex[i];
+    ++all[scan];
+    const std::string& name = floor.surfaces()[instances[i] - 1].objectName;
+    own[scan] += name.rfind("room " + std::to_string(scan / 2 + 1) + " ", 0) == 0;
+  }
+  for (std::size_t scan = 0; scan < 6; ++scan) {
+    EXPECT_GT(static_cast<double>(own[scan]), 0.95 * static_cast<double>(all[scan])) << "scan " << scan;
+  }
 }
 
 TEST(ScanSimulator, PointsFollowTheScannerEmissionOrder) {

@@ -627,6 +627,9 @@ void MainWindow::documentReplaced() {
   }
   updateTitle();
   updateUndoActions();
+  // What the tools need, built on workers now that the points and their normals are loaded: the
+  // octree and the one-click tools' k-d tree, each map's region hierarchy.
+  if (document::Document* open = m_session.document()) open->indexes().prepare();
   prepareRegionGrowing();
 }
 
@@ -701,7 +704,6 @@ void MainWindow::toolChanged() {
       m_toolHint->setText(tool == SelectionTool::SmoothSurface
                               ? tr("One click: the smooth surface under the click, in 3D or a panorama (%1)").arg(keys)
                               : tr("One click: the whole object under the click, its table or floor set aside (%1)").arg(keys));
-      if (document::Document* doc = m_session.document()) doc->indexes().prepare();  // the k-d tree, on a worker
       break;
     case SelectionTool::GrowColour:
     case SelectionTool::GrowNormal:

@@ -58,10 +58,6 @@ int run(const SelectOptions& o, const std::string& tool) {
   const bool normals = toolNeedsNormals(tool, o);
   auto d = load(o, normals ? document::NormalsOnLoad::WhenMissing : document::NormalsOnLoad::Skip);
   if (!d) return reportError(d.error());
-  if (tool == "object" && o.objectMode == "smooth" && d.value().cloud.curvature.size() != d.value().cloud.pointCount()) {
-    d = load(o, document::NormalsOnLoad::Recompute);  // the file's normals came without curvature
-    if (!d) return reportError(d.error());
-  }
   const auto dataset = std::make_shared<const core::Dataset>(std::move(d).value());
   document::IndexCache indexes(dataset);
   auto s = runTool(tool, o, indexes);

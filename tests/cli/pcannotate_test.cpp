@@ -333,17 +333,18 @@ TEST(Pcannotate, SelectObjectByClusterAndBySmoothSurface) {
   auto r = run("select object --mode cluster --seed " + std::to_string(seed) + " -q " + file);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, cluster);
-  // Normals are estimated (the file has no curvature): near the edges they bend, so the growth
-  // stops a few rows short of them, and never goes over.
+  // The file's exact normals are kept and only the curvature is estimated (the file has none): the
+  // growth takes the whole top face and never goes over its edges.
   r = run("select object --seed " + std::to_string(seed) + " -q " + file);
   ASSERT_EQ(r.status, 0) << r.output;
   std::istringstream selected(r.output);
   std::size_t inTop = 0;
   for (std::string id; std::getline(selected, id);) {
-    EXPECT_NE(top.find("\n" + id + "\n"), std::string::npos) << id;
+    EXPECT_NE(("\n" + top).find("\n" + id + "\n"), std::string::npos) << id;
     ++inTop;
   }
-  EXPECT_GE(static_cast<double>(inTop), 0.7 * static_cast<double>(topCount));
+  std::printf("%zu of the top's %zu points\n", inTop, topCount);
+  EXPECT_GE(static_cast<double>(inTop), 0.95 * static_cast<double>(topCount));
   EXPECT_EQ(run("select object --seed " + std::to_string(count) + " -q " + file).status, 1);  // no such point
   EXPECT_EQ(run("select object --seed 0 --mode blob -q " + file).status, 2);
 }

@@ -4,7 +4,7 @@
 // a person's session would, and the table goes to docs/performance.md ("Scale").
 //
 //   bench_scale [--rooms R] [--per-room S] [--rows N] [--cols M] [--dir DIR] [--seed K] [--ply 0|1]
-//               [--reuse 0|1]
+//               [--reuse 0|1] [--packet 0|1]
 //
 // R rooms (default 8; simulation/room_scene.h's floor) scanned from S stations each (default 1)
 // of N x M pixels (default 2600 x 5200: 108 M pixels, about 100 M points). The simulated scans get
@@ -16,7 +16,8 @@
 // indexes of every tool that works without panoramas: its resident memory per point is issue 16's
 // "48 bytes a point" figure. Each tool is asked twice: with a shape as a person might draw it
 // over the overview (millions of points), and grown to about 200 000 points, the size of the
-// per-move targets at 5 M points. --reuse 1 starts from the files of an earlier run. The peak of each step comes from VmHWM, reset before it through
+// per-move targets at 5 M points. --reuse 1 starts from the files of an earlier run; --packet 0
+// leaves part one out. The peak of each step comes from VmHWM, reset before it through
 // /proc/self/clear_refs; freed memory is handed back (malloc_trim) before each reading.
 #include <malloc.h>
 
@@ -57,7 +58,8 @@ struct Options {
   std::string dir = "/tmp/pcan-scale";
   std::uint64_t seed = 1;
   bool ply = true;
-  bool reuse = false;  // the files of an earlier run with the same settings: no simulation
+  bool reuse = false;   // the files of an earlier run with the same settings: no simulation
+  bool packet = true;   // part one
 };
 
 // Kibibytes of a /proc/self/status field ("VmHWM", "VmRSS").
@@ -72,6 +74,12 @@ double statusKiB(const std::string& field) {
 
 constexpr double kGiB = 1024.0 * 1024.0;  // KiB in a GiB
 
+std::string format(const char* f, double a, double b = 0, double c = 0) {
+  char s[256];
+  std::snprintf(s, sizeof s, f, a, b, c);
+  return s;
+}
+
 class Steps {
  public:
   void setPoints(std::size_t n) { m_points = n; }
@@ -79,38 +87,42 @@ class Steps {
   void run(const std::string& name, const std::function<std::string()>& step) {
     malloc_trim(0);
     std::ofstream("/proc/self/clear_refs") << "5";  // the peak restarts from the current RSS
-    const double before = statusKiB("VmRSS");
+    Row row;
+    row.name = name;
+    row.before = statusKiB("VmRSS");
     const auto t = Clock::now();
-    const std::string note = step();
-    const double seconds = std::chrono::duration<double>(Clock::now() - t).count();
-    const double peak = statusKiB("VmHWM");
+    row.note = step();
+    row.seconds = std::chrono::duration<double>(Clock::now() - t).count();
+    row.peak = statusKiB("VmHWM");
     malloc_trim(0);
-    const double after = statusKiB("VmRSS");
-    char row[512];
-    std::snprintf(row, sizeof row, "| %s | %.2f | %.2f | %.2f | %+.1f | %.1f | %s |", name.c_str(), seconds,
-                  peak / kGiB, after / kGiB, perPoint(after - before), perPoint(after), note.c_str());
-    m_rows.emplace_back(row);
-    std::fprintf(stderr, "%s\n", row);
+    row.after = statusKiB("VmRSS");
+    std::fprintf(stderr, "%s\n", format(row).c_str());
+    m_rows.push_back(std::move(row));
   }
+  // Per point by the count known at the end (a step may be the one that learns it).
   void print() const {
     std::printf("| step | seconds | peak RSS (GiB) | RSS after (GiB) | added, bytes a point | RSS after, bytes a point | |\n");
     std::printf("|---|---:|---:|---:|---:|---:|---|\n");
-    for (const auto& r : m_rows) std::printf("%s\n", r.c_str());
+    for (const Row& r : m_rows) std::printf("%s\n", format(r).c_str());
   }
 
  private:
+  struct Row {
+    std::string name, note;
+    double seconds = 0, before = 0, peak = 0, after = 0;  // KiB but seconds
+  };
+  [[nodiscard]] std::string format(const Row& r) const {
+    char line[512];
+    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.2f | %+.1f | %.1f | %s |", r.name.c_str(), r.seconds,
+                  r.peak / kGiB, r.after / kGiB, perPoint(r.after - r.before), perPoint(r.after), r.note.c_str());
+    return line;
+  }
   [[nodiscard]] double perPoint(double kib) const {
     return m_points ? kib * 1024.0 / static_cast<double>(m_points) : 0;
   }
   std::size_t m_points = 0;
-  std::vector<std::string> m_rows;
+  std::vector<Row> m_rows;
 };
-
-std::string format(const char* f, double a, double b = 0, double c = 0) {
-  char s[256];
-  std::snprintf(s, sizeof s, f, a, b, c);
-  return s;
-}
 
 std::uint32_t g_floorPoint = 0;  // the one-click's and the sphere's point, found in part one
 
@@ -230,6 +242,11 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
   const core::Dataset& d = doc.dataset();
   steps.run("octree", [&] { return indexes.octree() ? "" : "failed"; });
   steps.run("k-d tree (one-click, completion)", [&] { return indexes.kdTree() ? "" : "failed"; });
+  steps.run("curvature for one-click", [&] {
+    const bool own = d.cloud.hasCurvature();
+    auto c = indexes.curvature();
+    return !c ? c.error().describe() : own ? std::string("the file's") : std::string("estimated: the file has none");
+  });
   if (panoramas) {
     steps.run("region hierarchy of every map, colour", [&] {
       for (std::size_t m = 0; m < d.maps.size(); ++m) (void)indexes.regionHierarchy(m, selection::Similarity::Colour);
@@ -316,6 +333,7 @@ int main(int argc, char** argv) {
     else if (flag == "--seed") o.seed = std::stoull(value);
     else if (flag == "--ply") o.ply = value != "0";
     else if (flag == "--reuse") o.reuse = value != "0";
+    else if (flag == "--packet") o.packet = value != "0";
     else {
       std::fprintf(stderr, "unknown option %s\n", flag.c_str());
       return 2;
@@ -362,7 +380,7 @@ int main(int argc, char** argv) {
       });
     }
   }
-  {
+  if (o.packet) {
     std::unique_ptr<document::Document> doc;
     steps.run("open the packet (Document::open)", [&] { return openDocument(pcf, o.dir, doc); });
     if (doc && points == 0) {  // --reuse
@@ -398,6 +416,10 @@ int main(int argc, char** argv) {
   if (o.ply) {
     std::unique_ptr<document::Document> doc;
     steps.run("open the PLY (unstructured, normals and colour)", [&] { return openDocument(ply, o.dir, doc); });
+    if (doc && points == 0) {  // --reuse --packet 0
+      points = doc->dataset().cloud.pointCount();
+      steps.setPoints(points);
+    }
     if (doc) indexesAndTools(steps, *doc, false);
   }
   std::printf("%zu points (%d rooms, %d scans of %u x %u)\n\n", points, o.rooms, o.rooms * o.perRoom, o.rows, o.cols);

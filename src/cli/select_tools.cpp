@@ -163,9 +163,12 @@ core::Result<ToolSelection> runObject(const SelectOptions& o, document::IndexCac
     if (!r) return r.error();
     return ToolSelection{std::move(r.value().ids), {}, 0};
   }
+  auto curvature = indexes.curvature();  // the file's, or estimated when it gave normals only
+  if (!curvature) return curvature.error();
   selection::SmoothGrowth growth;
   growth.maxAngleDeg = o.angle;
   growth.maxColourDistance = o.colourDistance;
+  growth.curvature = curvature.value();
   auto r = selection::selectSmoothRegion(d.cloud, d.maps, tree, o.point, growth);
   if (!r) return r.error();
   return ToolSelection{std::move(r).value(), {}, 0};

@@ -31,25 +31,13 @@ std::string describeNormals(const spatial::NormalReport& r, int k) {
 }  // namespace
 
 core::Status estimateNormalsOnLoad(core::Dataset& dataset, const LoadOptions& options) {
-  core::PointCloud& cloud = dataset.cloud;
   const bool wanted = options.normals == NormalsOnLoad::Recompute ||
-                      (options.normals == NormalsOnLoad::WhenMissing && !cloud.hasNormals());
-  // A file with normals but no curvature (what other programs write): the one-click tools need
-  // the curvature, so it is estimated and the file's own normals are put back.
-  const bool curvatureOnly = options.normals == NormalsOnLoad::WhenMissing && cloud.hasNormals() &&
-                             cloud.curvature.size() != cloud.pointCount();
-  if ((!wanted && !curvatureOnly) || cloud.pointCount() == 0) return {};
+                      (options.normals == NormalsOnLoad::WhenMissing && !dataset.cloud.hasNormals());
+  if (!wanted || dataset.cloud.pointCount() == 0) return {};
   spatial::NormalOptions o = options.normalOptions;
   o.progress = options.progress;
-  core::Array<core::Vec3f> fileNormals;
-  if (curvatureOnly) fileNormals.swap(cloud.normals);
   auto report = spatial::estimateNormals(dataset, o);
-  if (curvatureOnly) cloud.normals.swap(fileNormals);
   if (!report) return report.error();
-  if (curvatureOnly) {
-    dataset.notes.push_back("estimated curvature (the file's normals kept)");
-    return {};
-  }
   dataset.notes.push_back(describeNormals(report.value(), o.neighbourCount));
   if (options.normalReport) *options.normalReport = report.value();
   return {};

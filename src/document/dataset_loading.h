@@ -16,8 +16,8 @@ namespace pcan::document {
 
 enum class NormalsOnLoad {
   Skip,         // leave the file's attributes as they are (inspection, conversion without --normals)
-  WhenMissing,  // estimate them when the file has none; keep a file's own normals (and estimate
-                // the curvature when it has normals without it: the one-click tools need it)
+  WhenMissing,  // estimate them when the file has none; keep a file's own normals (a file's normals
+                // without curvature: IndexCache::curvature() estimates it after load, for one-click)
   Recompute,    // estimate them even when the file has some
 };
 

@@ -1,5 +1,7 @@
 #include "document/index_cache.h"
 
+#include "spatial/normal_estimation.h"
+
 #include <chrono>
 
 #include <new>
@@ -68,6 +70,28 @@ core::Result<std::shared_ptr<const spatial::KdTree>> IndexCache::kdTreeOrError()
   return get<spatial::KdTree>(m_kdTree, IndexKind::KdTree, [&]() -> core::Result<std::shared_ptr<const spatial::KdTree>> {
     return holding(m_dataset, new spatial::KdTree(m_dataset->cloud));
   });
+}
+
+core::Result<std::span<const float>> IndexCache::curvature() {
+  const core::PointCloud& cloud = m_dataset->cloud;
+  if (!cloud.hasNormals()) return core::makeError(core::ErrorCode::InvalidArgument, "the cloud has no normals");
+  if (cloud.curvature.size() == cloud.pointCount()) return std::span<const float>(cloud.curvature.data(), cloud.pointCount());
+  auto tree = kdTreeOrError();
+  if (!tree) return tree.error();
+  auto estimated = get<core::Array<float>>(m_curvature, IndexKind::Curvature,
+                                           [&]() -> core::Result<std::shared_ptr<const core::Array<float>>> {
+    // The estimate needs a cloud of its own to write normals into: the positions only (12 bytes
+    // a point while it runs), its normals dropped, never oriented.
+    core::Dataset scratch;
+    scratch.cloud.origin = cloud.origin;
+    scratch.cloud.positions = cloud.positions;
+    spatial::NormalOptions o;
+    o.propagateOrientation = false;
+    if (auto r = spatial::estimateNormals(scratch, *tree.value(), o); !r) return r.error();
+    return holding(m_dataset, new core::Array<float>(std::move(scratch.cloud.curvature)));
+  });
+  if (!estimated) return estimated.error();
+  return std::span<const float>(estimated.value()->data(), estimated.value()->size());
 }
 
 std::shared_ptr<const spatial::KdTree> IndexCache::kdTree() {
@@ -148,6 +172,7 @@ void IndexCache::prepare() {
   launch([this] {
     (void)kdTree();
     (void)octree();
+    if (m_dataset->cloud.hasNormals()) (void)curvature();
   });
 }
 

@@ -18,6 +18,7 @@
 #include <future>
 #include <map>
 #include <memory>
+#include <span>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -33,7 +34,7 @@
 
 namespace pcan::document {
 
-enum class IndexKind { Octree, KdTree, NeighbourGraph, RegionHierarchy, ScreenIndex };
+enum class IndexKind { Octree, KdTree, NeighbourGraph, RegionHierarchy, ScreenIndex, Curvature };
 
 class IndexCache {
  public:
@@ -47,6 +48,10 @@ class IndexCache {
   [[nodiscard]] std::shared_ptr<const spatial::Octree> octree();
   [[nodiscard]] std::shared_ptr<const spatial::KdTree> kdTree();  // null when it could not be built
   [[nodiscard]] core::Result<std::shared_ptr<const spatial::KdTree>> kdTreeOrError();
+  // Each point's curvature, which the one-click tools need: the cloud's own, or, for a file that
+  // gave normals without it (what other programs write), estimated over the k-d tree and kept
+  // here (the file's normals stay). An error when the cloud has no normals. prepare() builds it.
+  [[nodiscard]] core::Result<std::span<const float>> curvature();
   // Every point's 16 nearest (spatial/neighbour_graph.h); cancelled through `progress`.
   [[nodiscard]] core::Result<std::shared_ptr<const spatial::NeighbourGraph>> neighbourGraph(
       core::ProgressSink* progress = nullptr);
@@ -59,7 +64,8 @@ class IndexCache {
   [[nodiscard]] core::Result<std::shared_ptr<const selection::ScreenIndex>> screenIndex(
       const selection::Camera& camera, const selection::ViewOptions& options, core::ProgressSink* progress = nullptr);
 
-  // Builds the k-d tree and the octree on a worker now, so that the first tool does not wait.
+  // Builds the k-d tree, the octree and the curvature (when the file gave none) on a worker now,
+  // so that the first tool does not wait.
   void prepare();
   // Builds the screen index of `camera` on a worker now (the window, when its camera comes to rest
   // with a screen tool chosen): the press that starts a rectangle or lasso then finds it built.
@@ -86,6 +92,7 @@ class IndexCache {
   mutable std::mutex m_mutex;
   Slot<spatial::Octree> m_octree;
   Slot<spatial::KdTree> m_kdTree;
+  Slot<core::Array<float>> m_curvature;
   Slot<spatial::NeighbourGraph> m_graph;
   std::map<std::pair<std::size_t, selection::Similarity>, Slot<selection::RegionHierarchy>> m_hierarchies;
   std::map<IndexKind, std::size_t> m_builds;

@@ -18,7 +18,11 @@ core::Result<std::vector<std::uint32_t>> objectAt(IndexCache& indexes, std::uint
     if (!r) return r.error();
     return std::move(r.value().ids);
   }
-  return selection::selectSmoothRegion(d.cloud, d.maps, *tree.value(), seed);
+  auto curvature = indexes.curvature();
+  if (!curvature) return curvature.error();
+  selection::SmoothGrowth growth;
+  growth.curvature = curvature.value();
+  return selection::selectSmoothRegion(d.cloud, d.maps, *tree.value(), seed, growth);
 }
 
 core::Result<std::vector<std::uint32_t>> completedAcrossScans(IndexCache& indexes,

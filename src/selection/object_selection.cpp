@@ -13,14 +13,19 @@ namespace pcan::selection {
 
 namespace {
 
-core::Status checkInput(const core::PointCloud& cloud, std::size_t indexSize, std::uint32_t seed) {
+std::span<const float> curvatureOf(const core::PointCloud& cloud, const SmoothGrowth& o) {
+  return o.curvature.empty() ? std::span<const float>(cloud.curvature.data(), cloud.curvature.size()) : o.curvature;
+}
+
+core::Status checkInput(const core::PointCloud& cloud, std::span<const float> curvature, std::size_t indexSize,
+                        std::uint32_t seed) {
   const std::size_t n = cloud.pointCount();
   if (seed >= n) {
     return core::makeError(core::ErrorCode::InvalidArgument, "object selection: point " + std::to_string(seed) +
                                                                  " does not exist (the cloud has " + std::to_string(n) +
                                                                  ")");
   }
-  if (!cloud.hasNormals() || cloud.curvature.size() != n) {
+  if (!cloud.hasNormals() || curvature.size() != n) {
     return core::makeError(core::ErrorCode::InvalidArgument, "object selection needs normals and curvature");
   }
   if (indexSize != n) {
@@ -66,8 +71,8 @@ bool agree(const core::PointCloud& cloud, std::uint32_t a, std::uint32_t b, doub
 // of the neighbours (the smoothest overall, or the smoothest of those whose normals disagree with
 // it) whose tangent planes pass nearer the clicked point on average.
 template <typename ForEachNeighbour>
-std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::uint32_t seed, double minCos,
-                                    const ForEachNeighbour& forEachNeighbour) {
+std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::span<const float> curvature, std::uint32_t seed,
+                                    double minCos, const ForEachNeighbour& forEachNeighbour) {
   std::vector<std::uint32_t> near;
   forEachNeighbour(seed, [&](std::uint32_t v) {
     if (v != seed) near.push_back(v);
@@ -75,12 +80,12 @@ std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::uint32_t
   const auto smoothestWhere = [&](const auto& keep) {
     std::uint32_t best = seed;
     for (std::uint32_t v : near) {
-      if (keep(v) && (best == seed || cloud.curvature[v] < cloud.curvature[best])) best = v;
+      if (keep(v) && (best == seed || curvature[v] < curvature[best])) best = v;
     }
     return best;
   };
   std::uint32_t smoothest = smoothestWhere([](std::uint32_t) { return true; });
-  if (cloud.curvature[seed] <= cloud.curvature[smoothest]) smoothest = seed;
+  if (curvature[seed] <= curvature[smoothest]) smoothest = seed;
   if (smoothest == seed || agree(cloud, seed, smoothest, minCos)) return {seed, smoothest};
   const std::uint32_t other = smoothestWhere([&](std::uint32_t v) { return !agree(cloud, v, smoothest, minCos); });
   if (other == seed) return {smoothest};
@@ -107,9 +112,10 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
   const bool byColour = o.maxColourDistance >= 0 && cloud.hasColours();
   const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
   const double maxColourSquared = o.maxColourDistance * o.maxColourDistance;
+  const std::span<const float> curvature = curvatureOf(cloud, o);
   std::vector<std::uint8_t> taken(cloud.pointCount(), 0);
   std::vector<std::uint32_t> region, frontier;
-  for (std::uint32_t start : startsOf(cloud, seed, minCos, forEachNeighbour)) {
+  for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forEachNeighbour)) {
     if (taken[start]) continue;
     taken[start] = 1;
     region.push_back(start);
@@ -140,7 +146,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
       }
       taken[v] = 1;
       region.push_back(v);
-      if (cloud.curvature[v] <= o.maxCurvature) frontier.push_back(v);
+      if (curvature[v] <= o.maxCurvature) frontier.push_back(v);
     };
     forEachNeighbour(u, visit);
     forEachGridNeighbour(cloud, maps, u, visit);
@@ -171,7 +177,7 @@ core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointClo
                                                             std::span<const core::PanoramicMap> maps,
                                                             const spatial::KdTree& tree, std::uint32_t seed,
                                                             const SmoothGrowth& o) {
-  if (auto s = checkInput(cloud, tree.pointCount(), seed); !s) return s.error();
+  if (auto s = checkInput(cloud, curvatureOf(cloud, o), tree.pointCount(), seed); !s) return s.error();
   const auto k = static_cast<std::size_t>(std::max(2, o.neighbours));
   std::vector<std::uint32_t> ids(k);
   std::vector<float> d(k);
@@ -186,7 +192,7 @@ core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointClo
                                                             std::span<const core::PanoramicMap> maps,
                                                             const spatial::NeighbourGraph& graph, std::uint32_t seed,
                                                             const SmoothGrowth& o) {
-  if (auto s = checkInput(cloud, graph.pointCount(), seed); !s) return s.error();
+  if (auto s = checkInput(cloud, curvatureOf(cloud, o), graph.pointCount(), seed); !s) return s.error();
   return grow(cloud, maps, seed, o, [&](std::uint32_t u, const auto& visit) {
     for (std::uint32_t v : graph.neighbours(u)) visit(v);
   });

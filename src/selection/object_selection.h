@@ -39,6 +39,9 @@ struct SmoothGrowth {
   double maxColourDistance = -1;  // < 0: colour not used
   double maxOffPlaneM = 0.01;     // a neighbour's largest distance from the point's tangent plane
   PlaneContinuation acrossGaps;   // the second phase, when the region is a plane (plane_continuation.h)
+  // One per point, for a cloud whose file gave normals without it (the document's IndexCache
+  // estimates it after load); empty: the cloud's own curvature.
+  std::span<const float> curvature;
 };
 
 // Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.

@@ -124,7 +124,6 @@ void ScreenIndex::releasePointMemory() {
   core::Array<std::uint32_t>().swap(m_ids);
   core::Array<double>().swap(m_depths);
   std::vector<std::uint32_t>().swap(m_candidates);
-  for (std::vector<Kept>& kept : m_chunkKept) std::vector<Kept>().swap(kept);
 }
 
 core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
@@ -169,6 +168,7 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
     m_offsets.assign(m_region.area() + 1, 0);
     m_ids.clear();
     m_depths.clear();
+    for (std::vector<Kept>& kept : m_chunkKept) std::vector<Kept>().swap(kept);
     return core::makeError(core::ErrorCode::Cancelled, "screen index: cancelled");
   }
   return {};
@@ -221,7 +221,7 @@ std::ptrdiff_t ScreenIndex::regionPixel(const PixelBox& grid, int px, int py) co
 
 // Visible only: each chunk keeps the points within depthToleranceM of the farthest front over
 // their footprint, then a counting sort puts them in the bins. Only those are kept (16 bytes
-// each while binning): the points of the surfaces in front, a part of the cloud (a quarter of it
+// each while binning, given back after): the points of the surfaces in front, a part of the cloud (a quarter of it
 // in bench_scale's overview of 100 M points, a seventh at 5 M).
 void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOptions& options) {
   const PixelBox& grid = pass.grid;
@@ -262,12 +262,14 @@ void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOpt
   m_ids.resize(m_offsets.back());
   m_depths.resize(m_offsets.back());
   m_cursor.assign(m_offsets.begin(), m_offsets.end() - 1);
-  for (const std::vector<Kept>& kept : m_chunkKept) {
+  for (std::vector<Kept>& kept : m_chunkKept) {
     for (const Kept& k : kept) {
       const std::uint32_t at = m_cursor[k.pixel]++;
       m_ids[at] = k.id;
       m_depths[at] = k.depth;
     }
+    // Given back: at 100 M points an overview keeps 25 M points, 400 MB of these.
+    std::vector<Kept>().swap(kept);
   }
 }
 

@@ -86,9 +86,9 @@ TEST(Document, IsNeitherCopiedNorMovedSoItsListenersNeverDangle) {
   static_assert(!std::is_move_assignable_v<Document> && !std::is_copy_assignable_v<Document>);
 }
 
-// What other programs write: a PLY with normals but no curvature. The window's default load keeps
-// the file's normals and estimates the curvature the one-click tools need (before, a one-click on
-// such a file was refused with "object selection needs normals and curvature").
+// What other programs write: a PLY with normals but no curvature. The load keeps the file's
+// normals; the index cache estimates the curvature the one-click tools need (before, a one-click
+// on such a file was refused with "object selection needs normals and curvature").
 TEST(Document, APlyWithNormalsButNoCurvatureGetsItsCurvatureAndKeepsItsNormals) {
   TempDir dir;
   core::Dataset d;
@@ -108,12 +108,17 @@ TEST(Document, APlyWithNormalsButNoCurvatureGetsItsCurvatureAndKeepsItsNormals) 
   auto doc = openOrFail({ply}, o);
   ASSERT_TRUE(doc);
   const core::PointCloud& c = doc->dataset().cloud;
-  ASSERT_EQ(c.curvature.size(), c.pointCount());
   EXPECT_TRUE(c.normals == d.cloud.normals);
-  for (float k : c.curvature) ASSERT_LT(k, 0.01f);  // a plane
+  EXPECT_FALSE(c.hasCurvature());
+  auto curvature = doc->indexes().curvature();
+  ASSERT_TRUE(curvature.ok()) << curvature.error().describe();
+  ASSERT_EQ(curvature.value().size(), c.pointCount());
+  for (float k : curvature.value()) ASSERT_LT(k, 0.01f);  // a plane
+  EXPECT_EQ(doc->indexes().builds(IndexKind::Curvature), 1u);
   auto clicked = objectAt(doc->indexes(), 1830, OneClick::SmoothSurface);
   ASSERT_TRUE(clicked.ok()) << clicked.error().describe();
   EXPECT_GT(clicked.value().size(), 3000u);
+  EXPECT_EQ(doc->indexes().builds(IndexKind::Curvature), 1u);  // kept
 }
 
 TEST(Document, APlyKilledBeforeItsFirstSaveIsRecoveredAndSavedAsAPacket) {

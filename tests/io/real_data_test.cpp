@@ -50,8 +50,7 @@ TEST_P(RealDataLoads, WithStatedCounts) {
   EXPECT_EQ(props, GetParam().properties);
 }
 
-// By default every cloud comes with normals and curvature: its own normals when the file has them
-// (the curvature estimated beside them), else estimated ones.
+// By default every cloud comes with normals: its own when the file has them, else estimated ones.
 TEST_P(RealDataLoads, WithNormalsByDefault) {
   PCAN_REQUIRE_SHARED_DATA();
   auto plain = loadDataset({test::sharedData(GetParam().path)}, asInTheFile());
@@ -63,8 +62,7 @@ TEST_P(RealDataLoads, WithNormalsByDefault) {
   EXPECT_TRUE(d.value().validate().ok());
   if (plain.value().cloud.hasNormals()) {
     EXPECT_TRUE(c.normals == plain.value().cloud.normals);  // as written, even when not unit length
-    EXPECT_TRUE(c.hasCurvature());
-    EXPECT_EQ(d.value().notes.back(), "estimated curvature (the file's normals kept)");
+    EXPECT_FALSE(c.hasCurvature());  // the document's IndexCache estimates it when a tool needs it
   } else {
     for (const auto& n : c.normals) ASSERT_NEAR(n.x * n.x + n.y * n.y + n.z * n.z, 1.0f, 1e-4f);
     EXPECT_TRUE(c.hasCurvature());

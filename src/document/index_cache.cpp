@@ -1,10 +1,10 @@
 #include "document/index_cache.h"
 
-#include "spatial/normal_estimation.h"
-
 #include <chrono>
 
 #include <new>
+
+#include "spatial/normal_estimation.h"
 
 namespace pcan::document {
 

@@ -66,7 +66,7 @@ if(PCAN_BUILD_GUI)
 endif()
 
 # Issue 16: the whole headless pipeline at about 100 M points (a floor of simulated rooms), time and
-# peak memory per step; writes about 6 GB into /tmp/pcan-scale. Not in ctest: minutes, 20 GB.
+# peak memory per step; writes about 17 GB into /tmp/pcan-scale. Not in ctest: minutes, 17 GB of memory.
 add_executable(bench_scale bench_scale.cpp)
 target_link_libraries(bench_scale PRIVATE pcan_document pcan_segmentation pcan_simulation pcan_spatial pcan_io
                       pcan_build_flags)

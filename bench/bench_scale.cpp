@@ -8,11 +8,11 @@
 //
 // R rooms (default 8; simulation/room_scene.h's floor) scanned from S stations each (default 1)
 // of N x M pixels (default 2600 x 5200: 108 M pixels, about 100 M points). The simulated scans get
-// their normals, then are written to DIR (default /tmp/pcan-scale, about 6 GB) as a packet (PCF and
-// one PMF per scan) and as one unstructured binary PLY with normals and colour. Part one opens the
-// packet as the window does (Document::open) and builds what every tool needs, then asks each tool
-// as the window would (the document layer's drags and one-click), detects planes, annotates, saves
-// and reopens; part two (--ply 1, the default) opens the PLY in a fresh document and builds the
+// their normals, then are written to DIR (default /tmp/pcan-scale; 17 GB with the annotated copy)
+// as a packet (PCF and one PMF per scan) and as one unstructured binary PLY with normals and
+// colour. Part one opens the packet as the window does (Document::open) and builds what every tool
+// needs, then asks each tool as the window would (the document layer's drags and one-click),
+// detects planes, annotates, saves and reopens; part two (--ply 1, the default) opens the PLY in a fresh document and builds the
 // indexes of every tool that works without panoramas: its resident memory per point is issue 16's
 // "48 bytes a point" figure. Each tool is asked twice: with a shape as a person might draw it
 // over the overview (millions of points), and grown to about 200 000 points, the size of the

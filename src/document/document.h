@@ -141,7 +141,6 @@ class Document {
   // work saved and moves the journal to the saved state. The document must not be edited in
   // between (the window blocks edits meanwhile); if it was, finishSave() says so: the files are
   // whole, and the work stays modified. save() and saveAs() are the three in a row.
-  struct PendingSave;
   [[nodiscard]] core::Result<std::shared_ptr<PendingSave>> prepareSave(const std::string& saveAsPcf = {});
   [[nodiscard]] static core::Status writeSave(PendingSave& save);
   [[nodiscard]] core::Status finishSave(PendingSave& save);

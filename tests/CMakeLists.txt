@@ -54,6 +54,7 @@ pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOUR
   selection/cluster_selection_test.cpp
   selection/object_selection_test.cpp
   selection/overview_camera_test.cpp
+  selection/point_flags_test.cpp
   selection/region_growing_test.cpp
   selection/scan_completion_test.cpp
   selection/screen_selection_test.cpp

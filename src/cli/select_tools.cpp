@@ -169,6 +169,8 @@ core::Result<ToolSelection> runObject(const SelectOptions& o, document::IndexCac
   growth.maxAngleDeg = o.angle;
   growth.maxColourDistance = o.colourDistance;
   growth.curvature = curvature.value();
+  const auto octree = indexes.builtOctree();  // one shot: a pass over the cloud is cheaper than its build
+  growth.octree = octree.get();
   auto r = selection::selectSmoothRegion(d.cloud, d.maps, tree, o.point, growth);
   if (!r) return r.error();
   return ToolSelection{std::move(r).value(), {}, 0};

@@ -66,6 +66,17 @@ std::shared_ptr<const spatial::Octree> IndexCache::octree() {
   return r ? r.value() : nullptr;
 }
 
+std::shared_ptr<const spatial::Octree> IndexCache::builtOctree() const {
+  std::shared_future<core::Result<std::shared_ptr<const spatial::Octree>>> pending;
+  {
+    const std::lock_guard lock(m_mutex);
+    pending = m_octree.result;
+  }
+  if (!pending.valid() || pending.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return nullptr;
+  const auto& r = pending.get();
+  return r ? r.value() : nullptr;
+}
+
 core::Result<std::shared_ptr<const spatial::KdTree>> IndexCache::kdTreeOrError() {
   return get<spatial::KdTree>(m_kdTree, IndexKind::KdTree, [&]() -> core::Result<std::shared_ptr<const spatial::KdTree>> {
     return holding(m_dataset, new spatial::KdTree(m_dataset->cloud));

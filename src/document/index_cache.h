@@ -46,6 +46,8 @@ class IndexCache {
   [[nodiscard]] const core::Dataset& dataset() const { return *m_dataset; }
 
   [[nodiscard]] std::shared_ptr<const spatial::Octree> octree();
+  // The octree if it is built already, else null (no wait, no build): for work it only speeds up.
+  [[nodiscard]] std::shared_ptr<const spatial::Octree> builtOctree() const;
   [[nodiscard]] std::shared_ptr<const spatial::KdTree> kdTree();  // null when it could not be built
   [[nodiscard]] core::Result<std::shared_ptr<const spatial::KdTree>> kdTreeOrError();
   // Each point's curvature, which the one-click tools need: the cloud's own, or, for a file that

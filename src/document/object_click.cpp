@@ -22,6 +22,8 @@ core::Result<std::vector<std::uint32_t>> objectAt(IndexCache& indexes, std::uint
   if (!curvature) return curvature.error();
   selection::SmoothGrowth growth;
   growth.curvature = curvature.value();
+  const auto octree = indexes.builtOctree();  // the window's, built at open
+  growth.octree = octree.get();
   return selection::selectSmoothRegion(d.cloud, d.maps, *tree.value(), seed, growth);
 }
 

@@ -1,5 +1,8 @@
 #include "selection/object_selection.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -7,6 +10,7 @@
 #include <span>
 #include <string>
 
+#include "selection/point_flags.h"
 #include "selection/sort_ids.h"
 
 namespace pcan::selection {
@@ -105,56 +109,121 @@ std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::span<con
   return {meanOffPlane(smoothest) <= meanOffPlane(other) ? smoothest : other};
 }
 
-// The growth of object_selection.h; forEachNeighbour(u, visit) calls visit(v) for u's neighbours.
-template <typename ForEachNeighbour>
+// The neighbours of a batch of points: the k nearest from the tree, queried on every core (the
+// queries are the growth's cost: 1.1 us each, the rest of a step a tenth of it).
+class TreeNeighbours {
+ public:
+  TreeNeighbours(const core::PointCloud& cloud, const spatial::KdTree& tree, std::size_t k)
+      : m_cloud(cloud), m_tree(tree), m_k(k) {}
+  template <typename Visit>
+  void forOne(std::uint32_t u, const Visit& visit) const {
+    std::vector<std::uint32_t> ids(m_k);
+    std::vector<float> d(m_k);
+    const std::size_t found = m_tree.knn(position(u), m_k, ids.data(), d.data());
+    for (std::size_t j = 0; j < found; ++j) visit(ids[j]);
+  }
+  void fetch(std::span<const std::uint32_t> batch) {
+    m_ids.resize(batch.size() * m_k);
+    m_counts.resize(batch.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 64), [&](const auto& range) {
+      std::vector<float> d(m_k);
+      for (std::size_t j = range.begin(); j != range.end(); ++j) {
+        m_counts[j] = static_cast<std::uint32_t>(m_tree.knn(position(batch[j]), m_k, &m_ids[j * m_k], d.data()));
+      }
+    });
+  }
+  // Of the j-th point of the last batch fetched.
+  template <typename Visit>
+  void forFetched(std::size_t j, std::uint32_t, const Visit& visit) const {
+    for (std::size_t c = 0; c < m_counts[j]; ++c) visit(m_ids[j * m_k + c]);
+  }
+
+ private:
+  [[nodiscard]] Eigen::Vector3f position(std::uint32_t u) const { return at(m_cloud, u); }
+  const core::PointCloud& m_cloud;
+  const spatial::KdTree& m_tree;
+  std::size_t m_k;
+  std::vector<std::uint32_t> m_ids, m_counts;
+};
+
+// The neighbours kept in a graph: nothing to fetch.
+class GraphNeighbours {
+ public:
+  explicit GraphNeighbours(const spatial::NeighbourGraph& graph) : m_graph(graph) {}
+  template <typename Visit>
+  void forOne(std::uint32_t u, const Visit& visit) const {
+    for (std::uint32_t v : m_graph.neighbours(u)) visit(v);
+  }
+  void fetch(std::span<const std::uint32_t>) {}
+  template <typename Visit>
+  void forFetched(std::size_t, std::uint32_t u, const Visit& visit) const {
+    forOne(u, visit);
+  }
+
+ private:
+  const spatial::NeighbourGraph& m_graph;
+};
+
+// The growth of object_selection.h. Which points join does not depend on the order they are
+// reached in (a point joins when some growing point reaching it passes the tests with it, and
+// whether a point grows is its own curvature), so the frontier is taken in batches whose
+// neighbours are fetched on every core.
+template <typename Neighbours>
 std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const core::PanoramicMap> maps,
-                                std::uint32_t seed, const SmoothGrowth& o, const ForEachNeighbour& forEachNeighbour) {
+                                std::uint32_t seed, const SmoothGrowth& o, Neighbours& neighbours) {
   const bool byColour = o.maxColourDistance >= 0 && cloud.hasColours();
   const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
   const double maxColourSquared = o.maxColourDistance * o.maxColourDistance;
   const std::span<const float> curvature = curvatureOf(cloud, o);
-  std::vector<std::uint8_t> taken(cloud.pointCount(), 0);
-  std::vector<std::uint32_t> region, frontier;
-  for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forEachNeighbour)) {
-    if (taken[start]) continue;
-    taken[start] = 1;
+  ScopedPointFlags taken(cloud.pointCount());
+  std::vector<std::uint32_t> region, frontier, next;
+  const auto forOne = [&](std::uint32_t u, const auto& visit) { neighbours.forOne(u, visit); };
+  for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forOne)) {
+    if (!taken->take(start)) continue;
     region.push_back(start);
     frontier.push_back(start);
   }
-  if (!taken[seed]) {  // a click on a crease: the point itself is in, whichever side it lies
-    taken[seed] = 1;
-    region.push_back(seed);
-  }
+  if (taken->take(seed)) region.push_back(seed);  // a click on a crease: the point itself is in
+  constexpr std::size_t kBatch = 8192;            // the neighbours' buffer stays in cache
   while (!frontier.empty()) {
-    const std::uint32_t u = frontier.back();
-    frontier.pop_back();
-    const core::Vec3f& nu = cloud.normals[u];
-    const Eigen::Vector3f pu = at(cloud, u);
-    const auto visit = [&](std::uint32_t v) {
-      if (taken[v]) return;
-      const core::Vec3f& nv = cloud.normals[v];
-      if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos) return;
-      // Off u's tangent plane is a parallel surface in front or behind, not this one: across a grid
-      // neighbour's depth jump, or among the k nearest of a sparsely seen floor under the shelf's
-      // bottom board, whose top lies 6 cm above (issue 12: 2.3 % of a floor click).
-      const Eigen::Vector3f d = at(cloud, v) - pu;
-      if (std::abs(nu.x * d.x() + nu.y * d.y() + nu.z * d.z()) > o.maxOffPlaneM) return;
-      if (byColour) {
-        const core::Rgb8 a = cloud.colours[u], b = cloud.colours[v];
-        const double dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
-        if (dr * dr + dg * dg + db * db > maxColourSquared) return;
+    next.clear();
+    for (std::size_t first = 0; first < frontier.size(); first += kBatch) {
+      const std::span<const std::uint32_t> batch =
+          std::span<const std::uint32_t>(frontier).subspan(first, std::min(kBatch, frontier.size() - first));
+      neighbours.fetch(batch);
+      for (std::size_t j = 0; j < batch.size(); ++j) {
+        const std::uint32_t u = batch[j];
+        const core::Vec3f& nu = cloud.normals[u];
+        const Eigen::Vector3f pu = at(cloud, u);
+        const auto visit = [&](std::uint32_t v) {
+          if (taken->test(v)) return;
+          const core::Vec3f& nv = cloud.normals[v];
+          if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos) return;
+          // Off u's tangent plane is a parallel surface in front or behind, not this one: across a
+          // grid neighbour's depth jump, or among the k nearest of a sparsely seen floor under the
+          // shelf's bottom board, whose top lies 6 cm above (issue 12: 2.3 % of a floor click).
+          const Eigen::Vector3f d = at(cloud, v) - pu;
+          if (std::abs(nu.x * d.x() + nu.y * d.y() + nu.z * d.z()) > o.maxOffPlaneM) return;
+          if (byColour) {
+            const core::Rgb8 a = cloud.colours[u], b = cloud.colours[v];
+            const double dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
+            if (dr * dr + dg * dg + db * db > maxColourSquared) return;
+          }
+          taken->set(v);
+          region.push_back(v);
+          if (curvature[v] <= o.maxCurvature) next.push_back(v);
+        };
+        neighbours.forFetched(j, u, visit);
+        forEachGridNeighbour(cloud, maps, u, visit);
       }
-      taken[v] = 1;
-      region.push_back(v);
-      if (curvature[v] <= o.maxCurvature) frontier.push_back(v);
-    };
-    forEachNeighbour(u, visit);
-    forEachGridNeighbour(cloud, maps, u, visit);
+    }
+    frontier.swap(next);
   }
+  taken->reset(region);
   sortIds(region);
   // Colour mode asks for a patch of one colour, which a plane's continuation would not keep to.
   if (byColour) return region;
-  region = continueAcrossGaps(cloud, std::move(region), o.acrossGaps);
+  region = continueAcrossGaps(cloud, std::move(region), o.acrossGaps, o.octree);
   const auto place = std::lower_bound(region.begin(), region.end(), seed);
   if (place == region.end() || *place != seed) region.insert(place, seed);  // off its plane, but clicked
   return region;
@@ -178,14 +247,8 @@ core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointClo
                                                             const spatial::KdTree& tree, std::uint32_t seed,
                                                             const SmoothGrowth& o) {
   if (auto s = checkInput(cloud, curvatureOf(cloud, o), tree.pointCount(), seed); !s) return s.error();
-  const auto k = static_cast<std::size_t>(std::max(2, o.neighbours));
-  std::vector<std::uint32_t> ids(k);
-  std::vector<float> d(k);
-  return grow(cloud, maps, seed, o, [&](std::uint32_t u, const auto& visit) {
-    const core::Vec3f& p = cloud.positions[u];
-    const std::size_t found = tree.knn({p.x, p.y, p.z}, k, ids.data(), d.data());
-    for (std::size_t j = 0; j < found; ++j) visit(ids[j]);
-  });
+  TreeNeighbours neighbours(cloud, tree, static_cast<std::size_t>(std::max(2, o.neighbours)));
+  return grow(cloud, maps, seed, o, neighbours);
 }
 
 core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
@@ -193,9 +256,8 @@ core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointClo
                                                             const spatial::NeighbourGraph& graph, std::uint32_t seed,
                                                             const SmoothGrowth& o) {
   if (auto s = checkInput(cloud, curvatureOf(cloud, o), graph.pointCount(), seed); !s) return s.error();
-  return grow(cloud, maps, seed, o, [&](std::uint32_t u, const auto& visit) {
-    for (std::uint32_t v : graph.neighbours(u)) visit(v);
-  });
+  GraphNeighbours neighbours(graph);
+  return grow(cloud, maps, seed, o, neighbours);
 }
 
 }  // namespace pcan::selection

@@ -29,6 +29,7 @@
 #include "selection/plane_continuation.h"
 #include "spatial/kd_tree.h"
 #include "spatial/neighbour_graph.h"
+#include "spatial/octree.h"
 
 namespace pcan::selection {
 
@@ -42,6 +43,9 @@ struct SmoothGrowth {
   // One per point, for a cloud whose file gave normals without it (the document's IndexCache
   // estimates it after load); empty: the cloud's own curvature.
   std::span<const float> curvature;
+  // The cloud's octree, when there is one: the plane's continuation then reads only the points near
+  // the plane instead of the whole cloud (the same answer; plane_continuation.h).
+  const spatial::Octree* octree = nullptr;
 };
 
 // Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.

@@ -55,23 +55,39 @@ std::optional<RegionPlane> planeOf(const core::PointCloud& cloud, const std::vec
   return p;
 }
 
-// Points off the region within the plane's band whose normals agree with the plane's.
-std::vector<std::uint32_t> candidatesOf(const core::PointCloud& cloud, const std::vector<std::uint8_t>& inRegion,
-                                        const RegionPlane& p, double minCos) {
+// The band's test, in float as both ways of finding candidates evaluate it.
+struct BandTest {
+  Eigen::Vector3f normal;
+  float offset, band;
+  double minCos;
+  BandTest(const RegionPlane& p, double minCosine)
+      : normal(p.normal.cast<float>()),
+        offset(static_cast<float>(p.normal.dot(p.centre))),
+        band(static_cast<float>(p.band)),
+        minCos(minCosine) {}
+  [[nodiscard]] bool inBand(const core::Vec3f& q) const {
+    return std::abs(normal.x() * q.x + normal.y() * q.y + normal.z() * q.z - offset) <= band;
+  }
+  [[nodiscard]] bool agrees(const core::Vec3f& m) const {
+    return std::abs(normal.x() * m.x + normal.y() * m.y + normal.z() * m.z) >= minCos;
+  }
+};
+
+bool inSorted(const std::vector<std::uint32_t>& sorted, std::uint32_t i) {
+  return std::binary_search(sorted.begin(), sorted.end(), i);
+}
+
+// Points off the region within the plane's band whose normals agree with the plane's, sorted.
+std::vector<std::uint32_t> candidatesOf(const core::PointCloud& cloud, const std::vector<std::uint32_t>& region,
+                                        const BandTest& test) {
   const std::size_t n = cloud.pointCount();
   constexpr std::size_t kBlocks = 256;
   std::vector<std::vector<std::uint32_t>> found(kBlocks);
-  const Eigen::Vector3f normal = p.normal.cast<float>();
-  const float offset = static_cast<float>(p.normal.dot(p.centre)), band = static_cast<float>(p.band);
   tbb::parallel_for(std::size_t{0}, kBlocks, [&](std::size_t b) {
     const std::size_t end = n * (b + 1) / kBlocks;
     for (std::size_t i = n * b / kBlocks; i < end; ++i) {
-      if (inRegion[i]) continue;
-      const core::Vec3f& q = cloud.positions[i];
-      if (std::abs(normal.x() * q.x + normal.y() * q.y + normal.z() * q.z - offset) > band) continue;
-      const core::Vec3f& m = cloud.normals[i];
-      if (std::abs(normal.x() * m.x + normal.y() * m.y + normal.z() * m.z) < minCos) continue;
-      found[b].push_back(static_cast<std::uint32_t>(i));
+      if (!test.inBand(cloud.positions[i]) || !test.agrees(cloud.normals[i])) continue;
+      if (!inSorted(region, static_cast<std::uint32_t>(i))) found[b].push_back(static_cast<std::uint32_t>(i));
     }
   });
   std::vector<std::uint32_t> all;
@@ -79,27 +95,44 @@ std::vector<std::uint32_t> candidatesOf(const core::PointCloud& cloud, const std
   return all;
 }
 
+// The same from the octree: the points of a slab a little wider than the band (the query's float
+// rounding differs from the band's), then the band's own test.
+std::vector<std::uint32_t> candidatesOf(const core::PointCloud& cloud, const spatial::Octree& octree,
+                                        const std::vector<std::uint32_t>& region, const RegionPlane& p,
+                                        const BandTest& test) {
+  const spatial::Aabb& bounds = octree.root().bounds;
+  const float reach = 2 * (bounds.max - bounds.min).norm() + 1.0f;
+  spatial::OrientedBox slab;
+  slab.centre = p.centre.cast<float>();
+  slab.axes.col(0) = p.u.cast<float>();
+  slab.axes.col(1) = p.v.cast<float>();
+  slab.axes.col(2) = p.normal.cast<float>();
+  // Each side's float rounding is a few ulps of the coordinates: metres apart only beyond 1000 km.
+  const float margin = 1e-4f + 1e-6f * (reach + slab.centre.norm());
+  slab.halfExtents = {reach, reach, test.band + margin};
+  std::vector<std::uint32_t> inSlab;
+  octree.orientedBoxQuery(slab, inSlab);
+  std::erase_if(inSlab, [&](std::uint32_t i) {
+    return !test.inBand(cloud.positions[i]) || !test.agrees(cloud.normals[i]) || inSorted(region, i);
+  });
+  sortIds(inSlab);
+  return inSlab;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> continueAcrossGaps(const core::PointCloud& cloud, std::vector<std::uint32_t> region,
-                                              const PlaneContinuation& o) {
+                                              const PlaneContinuation& o, const spatial::Octree* octree) {
   if (o.maxGapM <= 0 || !cloud.hasNormals()) return region;
   const std::optional<RegionPlane> plane = planeOf(cloud, region, o);
   if (!plane) return region;
-  std::vector<std::uint8_t> inRegion(cloud.pointCount(), 0);
-  for (std::uint32_t i : region) inRegion[i] = 1;
-  const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
-  const std::vector<std::uint32_t> candidates = candidatesOf(cloud, inRegion, *plane, minCos);
+  const BandTest test(*plane, std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0));
+  const std::vector<std::uint32_t> candidates =
+      octree ? candidatesOf(cloud, *octree, region, *plane, test) : candidatesOf(cloud, region, test);
   // The region's own points off the plane or its normal are the other side of a crease, which
   // a growth takes with the crease's blended normals (a table top's 2 cm edges, 1.7 % of it).
-  const Eigen::Vector3f normal = plane->normal.cast<float>();
-  const float offset = static_cast<float>(plane->normal.dot(plane->centre)), band = static_cast<float>(plane->band);
-  std::erase_if(region, [&](std::uint32_t i) {
-    const core::Vec3f& q = cloud.positions[i];
-    const core::Vec3f& m = cloud.normals[i];
-    return std::abs(normal.x() * q.x + normal.y() * q.y + normal.z() * q.z - offset) > band ||
-           std::abs(normal.x() * m.x + normal.y() * m.y + normal.z() * m.z) < minCos;
-  });
+  std::erase_if(region,
+                [&](std::uint32_t i) { return !test.inBand(cloud.positions[i]) || !test.agrees(cloud.normals[i]); });
   if (candidates.empty() || region.empty()) return region;
 
   // Cells of the plane over the region and its candidates.

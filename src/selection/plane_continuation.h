@@ -14,11 +14,16 @@
 // any candidate cell within maxGapM. Separate coplanar surfaces further apart (two tables 1.4 m
 // apart) stay apart; a parallel surface beyond the band (a shelf board 6 cm above the floor) or
 // across the normal test (shelf boards against a wall) never joins.
+//
+// The candidates come from the octree when one is given (a query of the band's slab: the leaves
+// the plane passes through), else from a pass over the whole cloud, which at 100 M points costs
+// most of a click (issue 16). Both give the same points.
 
 #include <cstdint>
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "spatial/octree.h"
 
 namespace pcan::selection {
 
@@ -31,8 +36,10 @@ struct PlaneContinuation {
 };
 
 // `region` sorted ids (a grown region); returns them with the points it continues to, sorted.
+// `octree`, when given, must be built over `cloud`.
 [[nodiscard]] std::vector<std::uint32_t> continueAcrossGaps(const core::PointCloud& cloud,
                                                             std::vector<std::uint32_t> region,
-                                                            const PlaneContinuation& options = {});
+                                                            const PlaneContinuation& options = {},
+                                                            const spatial::Octree* octree = nullptr);
 
 }  // namespace pcan::selection

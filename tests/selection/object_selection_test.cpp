@@ -243,6 +243,35 @@ TEST(ObjectSelection, OneClickKeepsTwoCoplanarTablesApart) {
   }
 }
 
+// The plane's continuation finds its candidates in the octree or by a pass over the cloud (issue
+// 16: at 100 M points the pass was most of a click): the same selection either way, from a click at
+// the middle of every wall, the floor and the ceiling, some of which continue across shadows.
+TEST(ObjectSelection, TheOctreeGivesTheContinuationTheSamePointsAsAPassOverTheCloud) {
+  const test::SimulatedRoom& r = room();
+  const core::PointCloud& cloud = r.dataset.cloud;
+  const spatial::KdTree tree(cloud);
+  const spatial::Octree octree(cloud);
+  std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
+  for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
+    const std::string& c = r.classOfPoint[i];
+    if (c == "wall" || c == "floor" || c == "ceiling") pointsOf[r.instanceOfPoint[i]].push_back(i);
+  }
+  int continued = 0;
+  for (const auto& [instance, points] : pointsOf) {
+    const std::uint32_t click = points[points.size() / 2];
+    SmoothGrowth withOctree, grownOnly;
+    withOctree.octree = &octree;
+    grownOnly.acrossGaps.maxGapM = 0;
+    const auto byPass = selectSmoothRegion(cloud, r.dataset.maps, tree, click);
+    const auto byOctree = selectSmoothRegion(cloud, r.dataset.maps, tree, click, withOctree);
+    const auto grown = selectSmoothRegion(cloud, r.dataset.maps, tree, click, grownOnly);
+    ASSERT_TRUE(byPass.ok() && byOctree.ok() && grown.ok());
+    EXPECT_EQ(byOctree.value(), byPass.value()) << r.classOfPoint[click] << " " << instance;
+    continued += byPass.value().size() > grown.value().size();
+  }
+  EXPECT_GT(continued, 0) << "no click continued across a gap: the comparison tested nothing";
+}
+
 TEST(ObjectSelection, RefusesBadInput) {
   const test::SimulatedRoom& r = room();
   const spatial::KdTree tree(r.dataset.cloud);

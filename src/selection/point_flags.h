@@ -1,0 +1,55 @@
+#pragma once
+// PointFlags: one bit a point of a cloud, for growths that must know which points they took.
+//
+// A one-click runs per mouse move and takes thousands of points of a cloud of 100 M: a fresh flag
+// array a click costs more than the growth (100 MB of new pages at 15 us each, issue 16), so each
+// thread keeps one bitmap (n / 8 bytes) and every user clears the bits it set before it returns,
+// by the ids it kept anyway (ScopedPointFlags does it).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace pcan::selection {
+
+class PointFlags {
+ public:
+  [[nodiscard]] bool test(std::uint32_t i) const { return (m_words[i >> 6] >> (i & 63)) & 1u; }
+  void set(std::uint32_t i) { m_words[i >> 6] |= std::uint64_t{1} << (i & 63); }
+  void reset(std::uint32_t i) { m_words[i >> 6] &= ~(std::uint64_t{1} << (i & 63)); }
+  // Sets the bit; true when it was clear.
+  bool take(std::uint32_t i) {
+    std::uint64_t& w = m_words[i >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    const bool wasClear = (w & bit) == 0;
+    w |= bit;
+    return wasClear;
+  }
+  void reset(std::span<const std::uint32_t> ids) {
+    for (std::uint32_t i : ids) reset(i);
+  }
+
+ private:
+  friend class ScopedPointFlags;
+  std::vector<std::uint64_t> m_words;  // every bit clear between uses
+  bool m_inUse = false;
+};
+
+// The calling thread's flags for points [0, n), all clear, for one growth at a time on the thread
+// (a nested use gets flags of its own). The owner resets the bits it set (PointFlags::reset with
+// the ids it took) before the scope ends; a debug build checks that it did.
+class ScopedPointFlags {
+ public:
+  explicit ScopedPointFlags(std::size_t n);
+  ~ScopedPointFlags();
+  ScopedPointFlags(const ScopedPointFlags&) = delete;
+  ScopedPointFlags& operator=(const ScopedPointFlags&) = delete;
+  PointFlags& operator*() { return *m_flags; }
+  PointFlags* operator->() { return m_flags; }
+
+ private:
+  PointFlags* m_flags;
+  PointFlags m_own;  // when the thread's are in use
+};
+
+}  // namespace pcan::selection

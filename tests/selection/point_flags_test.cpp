@@ -1,0 +1,40 @@
+#include "selection/point_flags.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace pcan::selection {
+namespace {
+
+TEST(PointFlags, StartClearAndComeBackClearToTheNextUse) {
+  const std::vector<std::uint32_t> ids{0, 63, 64, 999};
+  {
+    ScopedPointFlags flags(1000);
+    for (std::uint32_t i : ids) EXPECT_TRUE(flags->take(i));
+    for (std::uint32_t i : ids) EXPECT_FALSE(flags->take(i)) << i;
+    EXPECT_TRUE(flags->test(63));
+    EXPECT_FALSE(flags->test(62));
+    EXPECT_FALSE(flags->test(65));
+    flags->reset(ids);
+  }
+  ScopedPointFlags again(2000);  // grown: the old bits and the new ones clear
+  for (std::uint32_t i = 0; i < 2000; ++i) ASSERT_FALSE(again->test(i)) << i;
+}
+
+TEST(PointFlags, ANestedUseOnOneThreadGetsFlagsOfItsOwn) {
+  ScopedPointFlags outer(100);
+  outer->set(5);
+  {
+    ScopedPointFlags inner(100);
+    EXPECT_FALSE(inner->test(5));
+    inner->set(7);
+    EXPECT_FALSE(outer->test(7));
+    inner->reset(7);
+  }
+  EXPECT_TRUE(outer->test(5));
+  outer->reset(5);
+}
+
+}  // namespace
+}  // namespace pcan::selection

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "selection/point_flags.h"
 #include "selection/sort_ids.h"
 
 namespace pcan::selection {
@@ -191,24 +192,20 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
     }
     return false;
   };
-  // One flag a point, kept per thread and cleared after use: a click runs per mouse move, and a
-  // fresh array's pages cost more than the growth of a chair.
-  thread_local std::vector<std::uint8_t> takenOfThisThread;
-  std::vector<std::uint8_t>& taken = takenOfThisThread;
-  taken.resize(std::max(taken.size(), cloud.pointCount()), 0);
+  // A click runs per mouse move, and a fresh array's pages cost more than the growth of a chair.
+  ScopedPointFlags taken(cloud.pointCount());
   std::vector<std::uint32_t> frontier, onPlanes;
   for (int pass = 0;; ++pass) {
     frontier = {seed};
     result.ids = {seed};
     onPlanes.clear();
-    taken[seed] = 1;
+    taken->set(seed);
     std::optional<std::uint32_t> outside;
     while (!frontier.empty() && !outside) {
       const std::uint32_t u = frontier.back();
       frontier.pop_back();
       forEachNeighbour(u, [&](std::uint32_t v) {
-        if (taken[v]) return;
-        taken[v] = 1;  // decided once: on a plane or in the object
+        if (!taken->take(v)) return;  // decided once: on a plane or in the object
         if (onAPlane(v)) {
           onPlanes.push_back(v);
           return;
@@ -218,8 +215,8 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
         if (!outside && pass < kMaxPlaneSearches && !searched(v)) outside = v;
       });
     }
-    for (std::uint32_t i : result.ids) taken[i] = 0;
-    for (std::uint32_t i : onPlanes) taken[i] = 0;
+    taken->reset(result.ids);
+    taken->reset(onPlanes);
     if (!outside) break;
     centres.push_back(at(cloud, *outside));
     const PlanesAround more = planesAround(*outside);

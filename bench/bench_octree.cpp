@@ -18,6 +18,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "octree_scene.h"
+#include "spatial/kd_tree.h"
 #include "spatial/octree.h"
 
 namespace {
@@ -152,6 +154,29 @@ void BM_Query(benchmark::State& state, Layout layout, Shape (*shapeOfScale)(doub
   state.counters["found"] = static_cast<double>(out.size());
 }
 
+// kNN(16) at 100 k of the cloud's own points, taken in the cloud's order (consecutive queries near
+// each other, as a growth asks them), from the octree (positions read in the cloud) or the k-d
+// tree (its own copy in leaf order).
+template <class Index>
+void BM_Knn(benchmark::State& state, Layout layout) {
+  const PointCloud& cloud = scene(5'000'000, layout);
+  const Index index(cloud);
+  constexpr std::size_t k = 16, queries = 100'000;
+  const std::size_t step = cloud.pointCount() / queries;
+  std::array<std::uint32_t, k> ids;
+  std::array<float, k> d;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < cloud.pointCount(); i += step) {
+      const auto& p = cloud.positions[i];
+      found += index.knn(Eigen::Vector3f(p.x, p.y, p.z), k, ids.data(), d.data());
+    }
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["queries/s"] =
+      benchmark::Counter(static_cast<double>(queries) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,6 +197,8 @@ int main(int argc, char** argv) {
                                                 &Octree::sphereQuery));
     fast.push_back(benchmark::RegisterBenchmark(name("query/frustum").c_str(), BM_Query<Frustum>, layout,
                                                 frustumOfScale, &Octree::frustumQuery));
+    slow.push_back(benchmark::RegisterBenchmark(name("knn16/octree").c_str(), BM_Knn<Octree>, layout));
+    slow.push_back(benchmark::RegisterBenchmark(name("knn16/kd_tree").c_str(), BM_Knn<pcan::spatial::KdTree>, layout));
   }
   for (auto* b : slow) b->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1.0);
   for (auto* b : fast) b->UseRealTime()->Unit(benchmark::kMicrosecond);

@@ -162,6 +162,24 @@ void BM_OneClickFloor(benchmark::State& state) {
 }
 BENCHMARK(BM_OneClickFloor)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same click with the k nearest from the octree (no copy of the positions).
+void BM_OneClickFloorOctree(benchmark::State& state) {
+  static const spatial::Octree octree(panorama().dataset.cloud);
+  const Panorama& p = panorama();
+  const std::int32_t seed = p.dataset.maps[0].pointIndex[p.seedRow * p.dataset.maps[0].cols + p.seedCol];
+  selection::SmoothGrowth growth;
+  growth.octree = &octree;
+  std::size_t selected = 0;
+  for (auto _ : state) {
+    selected = selection::selectSmoothRegion(p.dataset.cloud, {}, octree, static_cast<std::uint32_t>(seed), growth)
+                   .value()
+                   .size();
+    benchmark::DoNotOptimize(selected);
+  }
+  state.counters["selected"] = static_cast<double>(selected);
+}
+BENCHMARK(BM_OneClickFloorOctree)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The same click over the kept neighbour graph (its build is the next benchmark).
 void BM_OneClickFloorGraph(benchmark::State& state) {
   clickFloor(state, panoramaGraph());

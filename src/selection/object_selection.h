@@ -66,6 +66,12 @@ struct SmoothGrowth {
                                                                           const spatial::KdTree& tree,
                                                                           std::uint32_t seed,
                                                                           const SmoothGrowth& options = {});
+// The same with the k nearest from the octree (over the cloud's own positions: no copy of them).
+[[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
+                                                                          std::span<const core::PanoramicMap> maps,
+                                                                          const spatial::Octree& octree,
+                                                                          std::uint32_t seed,
+                                                                          const SmoothGrowth& options = {});
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
                                                                           std::span<const core::PanoramicMap> maps,
                                                                           const spatial::NeighbourGraph& graph,

@@ -19,14 +19,9 @@
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "spatial/neighbour.h"
 
 namespace pcan::spatial {
-
-struct Neighbour {
-  std::uint32_t id;  // index into the cloud
-  float squaredDistanceM2;
-  friend bool operator==(const Neighbour&, const Neighbour&) = default;
-};
 
 class KdTree {
  public:

@@ -35,6 +35,7 @@
 
 #include "core/array.h"
 #include "core/point_cloud.h"
+#include "spatial/neighbour.h"
 
 namespace pcan::spatial {
 
@@ -149,6 +150,13 @@ class Octree {
   void orientedBoxQuery(const OrientedBox& box, std::vector<std::uint32_t>& out) const;
   void sphereQuery(const Sphere& sphere, std::vector<std::uint32_t>& out) const;
   void frustumQuery(const Frustum& frustum, std::vector<std::uint32_t>& out) const;
+
+  // The min(k, pointCount()) nearest points to `query` into caller buffers of k entries, nearest
+  // first (ties in any order); the count found (fewer only where points are not finite). The same
+  // answer as KdTree::knn over the cloud's own positions, without the tree's copy of them.
+  std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
+  // Every point within radiusM of `query` (distance <= radiusM), in no particular order.
+  void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out) const;
 
  private:
   const core::PointCloud* m_cloud;

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "io/common/mapped_file.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
 #include "io/ply/ply_reader.h"
@@ -85,6 +86,28 @@ TEST(Packet, PlyToPacketToPlyKeepsEveryValue) {
     ASSERT_TRUE(again.ok());
     expectBitIdentical(ply.value().cloud, again.value().cloud);
   }
+}
+
+// Files above 256 MiB are mapped a stretch at a time and given back as they are read (issue 16);
+// here every file is read that way and must give the values a whole mapping gives.
+TEST(Packet, FilesReadPageByPageGiveTheSameValues) {
+  test::TempDir dir;
+  core::Dataset d;
+  d.cloud = test::makeRandomCloud(300'000, 5);  // 37 blocks of the PLY reader: two stretches
+  ASSERT_TRUE(writePly(dir.path("big.ply"), d.cloud).ok());
+  ASSERT_TRUE(writePacket(dir.path("big.pcf"), d).ok());
+  auto ply = readPly(dir.path("big.ply"));
+  auto packet = readPacket(dir.path("big.pcf"));
+  ASSERT_TRUE(ply.ok() && packet.ok());
+  MappedFile::setPagedAbove(4096);
+  auto pagedPly = readPly(dir.path("big.ply"));
+  auto pagedPacket = readPacket(dir.path("big.pcf"));
+  MappedFile::setPagedAbove(std::size_t{256} << 20);
+  ASSERT_TRUE(pagedPly.ok()) << pagedPly.error().describe();
+  ASSERT_TRUE(pagedPacket.ok()) << pagedPacket.error().describe();
+  expectBitIdentical(ply.value().cloud, pagedPly.value().cloud);
+  expectBitIdentical(packet.value().cloud, pagedPacket.value().cloud);
+  expectBitIdentical(d.cloud, pagedPacket.value().cloud);
 }
 
 TEST(Packet, SaveLoadSaveGivesIdenticalFiles) {

@@ -1,5 +1,7 @@
 #include "io/common/byte_reader.h"
 
+#include <algorithm>
+
 namespace pcan::io {
 
 using core::ErrorCode;
@@ -44,6 +46,19 @@ core::Status ByteReader::readPreamble(const char (&magic)[9], std::uint32_t maxV
                                                     std::to_string(maxVersion) + "; written by a newer version?)");
   }
   return read(reserved, "reserved field");
+}
+
+void ByteReader::copyOut(char* dst, std::size_t bytes) {
+  constexpr std::size_t kStretch = std::size_t{16} << 20;
+  const bool paged = m_file && m_file->isPaged();
+  for (std::size_t done = 0; done < bytes;) {
+    const std::size_t n = paged ? std::min(kStretch, bytes - done) : bytes - done;
+    if (paged) m_file->populate(m_pos, n);
+    std::memcpy(dst + done, m_data + m_pos, n);
+    if (paged) m_file->giveBack(m_pos, n);
+    m_pos += n;
+    done += n;
+  }
 }
 
 }  // namespace pcan::io

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "io/common/mapped_file.h"
 
 namespace pcan::io {
 
@@ -15,6 +16,9 @@ class ByteReader {
  public:
   ByteReader(const char* data, std::size_t size, std::string path)
       : m_data(data), m_size(size), m_path(std::move(path)) {}
+  // Over a mapped file: a large one's arrays are mapped and given back as they are copied, so the
+  // file's pages do not stay resident beside the arrays made of them.
+  explicit ByteReader(const MappedFile& file) : ByteReader(file.data(), file.size(), file.path()) { m_file = &file; }
 
   [[nodiscard]] std::size_t offset() const { return m_pos; }
   [[nodiscard]] std::size_t remaining() const { return m_size - m_pos; }
@@ -36,8 +40,7 @@ class ByteReader {
   core::Status readArray(T* dst, std::uint64_t count, const char* what) {
     if (auto s = require(count, sizeof(T), what); !s) return s;
     const auto bytes = static_cast<std::size_t>(count) * sizeof(T);
-    if (bytes > 0) std::memcpy(static_cast<void*>(dst), m_data + m_pos, bytes);
-    m_pos += bytes;
+    copyOut(reinterpret_cast<char*>(dst), bytes);
     return {};
   }
   // Magic tag (8 bytes), then a uint32 version no newer than maxVersion, then uint32 reserved.
@@ -48,11 +51,13 @@ class ByteReader {
 
  private:
   core::Status truncated(std::uint64_t wanted, const char* what) const;
+  void copyOut(char* dst, std::size_t bytes);
 
   const char* m_data;
   std::size_t m_size;
   std::size_t m_pos = 0;
   std::string m_path;
+  const MappedFile* m_file = nullptr;
 };
 
 }  // namespace pcan::io

@@ -5,7 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <utility>
 
@@ -13,6 +15,14 @@ namespace pcan::io {
 
 using core::ErrorCode;
 using core::makeError;
+
+namespace {
+std::size_t pagedAbove = std::size_t{256} << 20;
+}  // namespace
+
+void MappedFile::setPagedAbove(std::size_t bytes) {
+  pagedAbove = bytes;
+}
 
 core::Result<MappedFile> MappedFile::open(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -28,7 +38,9 @@ core::Result<MappedFile> MappedFile::open(const std::string& path) {
   file.m_path = path;
   file.m_size = static_cast<std::size_t>(st.st_size);
   if (file.m_size > 0) {
-    void* p = ::mmap(nullptr, file.m_size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    file.m_paged = file.m_size > pagedAbove;
+    const int populate = file.m_paged ? 0 : MAP_POPULATE;
+    void* p = ::mmap(nullptr, file.m_size, PROT_READ, MAP_PRIVATE | populate, fd, 0);
     if (p == MAP_FAILED) {
       const int err = errno;
       ::close(fd);
@@ -41,9 +53,33 @@ core::Result<MappedFile> MappedFile::open(const std::string& path) {
   return file;
 }
 
+bool MappedFile::isPaged() const {
+  return m_paged;
+}
+
+void MappedFile::giveBack(std::size_t offset, std::size_t length) const {
+  if (offset >= m_size || !isPaged()) return;
+  length = std::min(length, m_size - offset);
+  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(m_data + offset);
+  const auto end = reinterpret_cast<std::uintptr_t>(m_data + offset + length);
+  const std::uintptr_t first = (begin + page - 1) / page * page, last = end / page * page;
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+}
+
+void MappedFile::populate(std::size_t offset, std::size_t length) const {
+  if (offset >= m_size || !isPaged()) return;
+  length = std::min(length, m_size - offset);
+  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(m_data + offset) / page * page;
+  const auto end = reinterpret_cast<std::uintptr_t>(m_data + offset + length);
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_READ);  // a failure only costs faults
+}
+
 MappedFile::MappedFile(MappedFile&& other) noexcept
     : m_data(std::exchange(other.m_data, nullptr)),
       m_size(std::exchange(other.m_size, 0)),
+      m_paged(std::exchange(other.m_paged, false)),
       m_path(std::move(other.m_path)) {}
 
 MappedFile& MappedFile::operator=(MappedFile&& other) noexcept {
@@ -51,6 +87,7 @@ MappedFile& MappedFile::operator=(MappedFile&& other) noexcept {
     release();
     m_data = std::exchange(other.m_data, nullptr);
     m_size = std::exchange(other.m_size, 0);
+    m_paged = std::exchange(other.m_paged, false);
     m_path = std::move(other.m_path);
   }
   return *this;

@@ -100,8 +100,9 @@ core::Status writePmf(const std::string& path, const core::PanoramicMap& m) {
   return out.commit();
 }
 
-core::Result<core::PanoramicMap> readPmfBuffer(const char* data, std::size_t size, const std::string& name) {
-  ByteReader in(data, size, name);
+namespace {
+
+core::Result<core::PanoramicMap> readPmf(ByteReader& in) {
   std::uint32_t version = 0;
   if (auto s = in.readPreamble(kPmfMagic, kVersion, version); !s) return s.error();
   core::PanoramicMap m;
@@ -133,9 +134,7 @@ core::Result<core::PanoramicMap> readPmfBuffer(const char* data, std::size_t siz
   return m;
 }
 
-core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size, const std::string& name,
-                                             std::vector<std::string>& pmfNames) {
-  ByteReader in(data, size, name);
+core::Result<core::PointCloud> readPcf(ByteReader& in, std::vector<std::string>& pmfNames) {
   std::uint32_t version = 0;
   if (auto s = in.readPreamble(kPcfMagic, kVersion, version); !s) return s.error();
   core::PointCloud c;
@@ -204,10 +203,23 @@ core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size,
   if (!s) return s.error();
   if (auto v = c.validate(); !v) {
     auto e = v.error();
-    e.path = name;
+    e.path = in.path();
     return e;
   }
   return c;
+}
+
+}  // namespace
+
+core::Result<core::PanoramicMap> readPmfBuffer(const char* data, std::size_t size, const std::string& name) {
+  ByteReader in(data, size, name);
+  return readPmf(in);
+}
+
+core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size, const std::string& name,
+                                             std::vector<std::string>& pmfNames) {
+  ByteReader in(data, size, name);
+  return readPcf(in, pmfNames);
 }
 
 namespace {
@@ -248,11 +260,15 @@ core::Status writePacket(const std::string& pcfPath, const core::Dataset& datase
 }
 
 core::Result<core::Dataset> readPacket(const std::string& pcfPath, core::ProgressSink* progress) {
-  auto file = MappedFile::open(pcfPath);
-  if (!file) return file.error();
   std::vector<std::string> names;
-  auto cloud = readPcfBuffer(file.value().data(), file.value().size(), pcfPath, names);
-  if (!cloud) return cloud.error();
+  core::Result<core::PointCloud> cloud = core::PointCloud{};
+  {
+    auto file = MappedFile::open(pcfPath);
+    if (!file) return file.error();
+    ByteReader in(file.value());
+    cloud = readPcf(in, names);
+    if (!cloud) return cloud.error();
+  }
   core::Dataset dataset;
   dataset.cloud = std::move(cloud.value());
   dataset.sourceFormat = "pcf";
@@ -262,7 +278,8 @@ core::Result<core::Dataset> readPacket(const std::string& pcfPath, core::Progres
     const std::string path = (folder / names[k]).string();
     auto pmf = MappedFile::open(path);
     if (!pmf) return pmf.error();
-    auto map = readPmfBuffer(pmf.value().data(), pmf.value().size(), path);
+    ByteReader in(pmf.value());
+    auto map = readPmf(in);
     if (!map) return map.error();
     dataset.maps.push_back(std::move(map.value()));
   }

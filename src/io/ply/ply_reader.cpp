@@ -211,6 +211,11 @@ class Reader {
  public:
   Reader(const char* data, std::size_t size, std::string path, const PlyReadOptions& options)
       : m_data(data), m_size(size), m_path(std::move(path)), m_options(options) {}
+  // The input is this mapping: the binary vertex rows are given back as they are decoded.
+  Reader(const MappedFile& file, const PlyReadOptions& options)
+      : Reader(file.data(), file.size(), file.path(), options) {
+    m_file = &file;
+  }
 
   // Fills `dataset`, which arrives empty (its arrays may keep capacity from an earlier load).
   core::Status read(core::Dataset& dataset);
@@ -240,6 +245,7 @@ class Reader {
 
   const char* m_data;
   std::size_t m_size;
+  const MappedFile* m_file = nullptr;
   std::string m_path;
   PlyReadOptions m_options;
   Eigen::Vector3d m_origin = Eigen::Vector3d::Zero();
@@ -410,8 +416,7 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, ply::VertexLayout
   const std::size_t blocks = (count + kBlock - 1) / kBlock;
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
-  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
-    if (cancelled.load(std::memory_order_relaxed)) return;
+  const auto decodeBlock = [&](std::size_t b) {
     const std::size_t first = b * kBlock;
     const std::size_t n = std::min(kBlock, count - first);
     for (const auto& group : groups) copyTriples(group, rows + first * stride, stride, first, n);
@@ -437,6 +442,21 @@ core::Status Reader::readBinaryVertices(const ply::Element& e, ply::VertexLayout
                            "reading vertices");
       if (core::cancelRequested(m_options.progress)) cancelled = true;
     }
+  };
+  // A large file's rows are mapped and given back a stretch of blocks at a time (MappedFile): a
+  // giveBack a block cost a fifth of the load in the other core's TLB flushes.
+  const std::size_t kBlocksPerStretch = m_file && m_file->isPaged() ? 32 : 1;
+  const std::size_t stretches = (blocks + kBlocksPerStretch - 1) / kBlocksPerStretch;
+  const std::size_t rowsAt = static_cast<std::size_t>(rows - m_data);
+  tbb::parallel_for(std::size_t{0}, stretches, [&](std::size_t stretch) {
+    const std::size_t firstBlock = stretch * kBlocksPerStretch;
+    const std::size_t endBlock = std::min(blocks, firstBlock + kBlocksPerStretch);
+    const std::size_t firstRow = firstBlock * kBlock, endRow = std::min(count, endBlock * kBlock);
+    if (m_file) m_file->populate(rowsAt + firstRow * stride, (endRow - firstRow) * stride);
+    for (std::size_t b = firstBlock; b < endBlock && !cancelled.load(std::memory_order_relaxed); ++b) {
+      decodeBlock(b);
+    }
+    if (m_file) m_file->giveBack(rowsAt + firstRow * stride, (endRow - firstRow) * stride);
   });
   if (cancelled) return core::makeError(ErrorCode::Cancelled, "cancelled", m_path);
   m_mayHoldNonFinite = sawNonFinite.load();
@@ -752,7 +772,7 @@ core::Status readPlyInto(const std::string& path, core::Dataset& dataset, const 
   auto file = MappedFile::open(path);
   if (!file) return file.error();
   dataset.clearKeepingCapacity();
-  auto s = Reader(file.value().data(), file.value().size(), path, options).read(dataset);
+  auto s = Reader(file.value(), options).read(dataset);
   if (!s) dataset.clearKeepingCapacity();
   return s;
 }

@@ -10,6 +10,7 @@
 
 #include "io/dataset_io.h"
 #include "io/ply/ply_reader.h"
+#include "spatial/octree.h"
 #include "support/test_support.h"
 
 namespace pcan::spatial {
@@ -47,9 +48,32 @@ void expectSameKnn(const std::vector<Neighbour>& tree, const std::vector<Neighbo
   }
 }
 
-void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM, int leafSize = 16,
-                            int queries = 200) {
-  KdTree tree(cloud, leafSize);
+// The k-d tree's and the octree's neighbour queries, the same shape.
+std::vector<Neighbour> knnOf(const KdTree& tree, const Eigen::Vector3f& q, std::size_t k) {
+  return tree.knn(q, k);
+}
+std::vector<Neighbour> knnOf(const Octree& octree, const Eigen::Vector3f& q, std::size_t k) {
+  std::vector<std::uint32_t> ids(k);
+  std::vector<float> d(k);
+  std::vector<Neighbour> out(octree.knn(q, k, ids.data(), d.data()));
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {ids[i], d[i]};
+  return out;
+}
+std::vector<Neighbour> radiusOf(const KdTree& tree, const Eigen::Vector3f& q, float r) {
+  auto found = tree.radius(q, r);
+  EXPECT_TRUE(std::is_sorted(found.begin(), found.end(),
+                             [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; }));
+  return found;
+}
+std::vector<Neighbour> radiusOf(const Octree& octree, const Eigen::Vector3f& q, float r) {
+  std::vector<Neighbour> found;
+  octree.radius(q, r, found);
+  return found;
+}
+
+template <typename Index>
+void checkIndexAgainstBruteForce(const core::PointCloud& cloud, const Index& tree, std::uint32_t seed, float radiusM,
+                                 int queries) {
   ASSERT_EQ(tree.pointCount(), cloud.pointCount());
   const auto [lo, hi] = cloud.localBounds();
   std::mt19937 rng(seed);
@@ -63,15 +87,24 @@ void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, f
     } else {
       q = lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng)));
     }
-    expectSameKnn(tree.knn(q, 16), bruteKnn(cloud, q, 16));
-    auto found = tree.radius(q, radiusM);
+    expectSameKnn(knnOf(tree, q, 16), bruteKnn(cloud, q, 16));
     std::vector<std::uint32_t> ids;
-    for (const auto& f : found) ids.push_back(f.id);
-    EXPECT_TRUE(std::is_sorted(found.begin(), found.end(),
-                               [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; }));
+    for (const auto& f : radiusOf(tree, q, radiusM)) {
+      ids.push_back(f.id);
+      EXPECT_EQ(f.squaredDistanceM2, squaredDistance(cloud.positions[f.id], q));
+    }
     std::sort(ids.begin(), ids.end());
     EXPECT_EQ(ids, bruteRadius(cloud, q, radiusM)) << "query " << n << ", seed " << seed;
   }
+}
+
+// Both indexes: the k-d tree with `leafSize` points a leaf, the octree (octree_neighbours.cpp) with
+// its default 64 and with `leafSize`.
+void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM, int leafSize = 16,
+                            int queries = 200) {
+  checkIndexAgainstBruteForce(cloud, KdTree(cloud, leafSize), seed, radiusM, queries);
+  checkIndexAgainstBruteForce(cloud, Octree(cloud), seed, radiusM, queries);
+  checkIndexAgainstBruteForce(cloud, Octree(cloud, static_cast<std::uint32_t>(leafSize)), seed, radiusM, queries);
 }
 
 TEST(KdTree, MatchesBruteForceOnRandomClouds) {
@@ -123,6 +156,12 @@ TEST(KdTree, CoincidentPointsAreAllFound) {
   EXPECT_EQ(tree.radius({1, 2, 3}, 0.0f).size(), 40000u);
   EXPECT_EQ(tree.radius({1, 2, 3.5f}, 0.5f).size(), 40001u);
   EXPECT_EQ(tree.knn({1, 2, 5}, 1)[0].id, 40000u);
+  const Octree octree(c);  // a leaf at the deepest level holds them all
+  ASSERT_EQ(knnOf(octree, {1, 2, 3}, 16).size(), 16u);
+  for (const auto& n : knnOf(octree, {1, 2, 3}, 16)) EXPECT_EQ(n.squaredDistanceM2, 0.0f);
+  EXPECT_EQ(radiusOf(octree, {1, 2, 3}, 0.0f).size(), 40000u);
+  EXPECT_EQ(radiusOf(octree, {1, 2, 3.5f}, 0.5f).size(), 40001u);
+  EXPECT_EQ(knnOf(octree, {1, 2, 5}, 1)[0].id, 40000u);
 }
 
 TEST(KdTree, LeavesOutNonFinitePoints) {
@@ -140,6 +179,11 @@ TEST(KdTree, LeavesOutNonFinitePoints) {
   auto order = tree.leafOrder();
   std::sort(order.begin(), order.end());
   EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 2, 4}));
+  const auto fromOctree = knnOf(Octree(c), {0, 0, 0}, 10);  // the octree holds them, never answers them
+  ASSERT_EQ(fromOctree.size(), 3u);
+  EXPECT_EQ(fromOctree[0].id, 0u);
+  EXPECT_EQ(fromOctree[1].id, 2u);
+  EXPECT_EQ(fromOctree[2].id, 4u);
 }
 
 // The build runs in parallel, but the tree (and so the order of equal-distance answers) must not

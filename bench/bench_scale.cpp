@@ -225,9 +225,8 @@ void toolsAt200k(Steps& steps, document::Document& doc, const selection::Camera&
     });
   }
   steps.run("one click, smooth surface (the first room's table top)", [&] {
-    const auto tree = indexes.kdTree();
     const Eigen::Vector3f local = (tableTop(g_seed) - d.cloud.origin).cast<float>();
-    const auto near = tree->knn(local, 1);
+    const auto near = indexes.octree()->knn(local, 1);
     if (near.empty()) return std::string("no point");
     const auto t = Clock::now();
     auto r = document::objectAt(indexes, near[0].id, document::OneClick::SmoothSurface);
@@ -241,7 +240,6 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
   document::IndexCache& indexes = doc.indexes();
   const core::Dataset& d = doc.dataset();
   steps.run("octree", [&] { return indexes.octree() ? "" : "failed"; });
-  steps.run("k-d tree (one-click, completion)", [&] { return indexes.kdTree() ? "" : "failed"; });
   steps.run("curvature for one-click", [&] {
     const bool own = d.cloud.hasCurvature();
     auto c = indexes.curvature();

@@ -153,9 +153,9 @@ core::Result<ToolSelection> runComplete(const SelectOptions& o, document::IndexC
 core::Result<ToolSelection> runObject(const SelectOptions& o, document::IndexCache& indexes) {
   if (o.objectMode != "smooth" && o.objectMode != "cluster") return usage("--mode must be smooth or cluster");
   const core::Dataset& d = indexes.dataset();
-  const auto kdTree = indexes.kdTree();
-  if (!kdTree) return unbuilt("k-d tree");
-  const spatial::KdTree& tree = *kdTree;
+  const auto octree = indexes.octree();  // as the window: neighbours over the cloud's positions
+  if (!octree) return unbuilt("octree");
+  const spatial::Octree& tree = *octree;
   if (o.objectMode == "cluster") {
     selection::ClusterGrowth growth;
     growth.toleranceM = o.gap;
@@ -169,8 +169,7 @@ core::Result<ToolSelection> runObject(const SelectOptions& o, document::IndexCac
   growth.maxAngleDeg = o.angle;
   growth.maxColourDistance = o.colourDistance;
   growth.curvature = curvature.value();
-  const auto octree = indexes.builtOctree();  // one shot: a pass over the cloud is cheaper than its build
-  growth.octree = octree.get();
+  growth.octree = &tree;
   auto r = selection::selectSmoothRegion(d.cloud, d.maps, tree, o.point, growth);
   if (!r) return r.error();
   return ToolSelection{std::move(r).value(), {}, 0};

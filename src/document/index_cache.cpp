@@ -66,17 +66,6 @@ std::shared_ptr<const spatial::Octree> IndexCache::octree() {
   return r ? r.value() : nullptr;
 }
 
-std::shared_ptr<const spatial::Octree> IndexCache::builtOctree() const {
-  std::shared_future<core::Result<std::shared_ptr<const spatial::Octree>>> pending;
-  {
-    const std::lock_guard lock(m_mutex);
-    pending = m_octree.result;
-  }
-  if (!pending.valid() || pending.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return nullptr;
-  const auto& r = pending.get();
-  return r ? r.value() : nullptr;
-}
-
 core::Result<std::shared_ptr<const spatial::KdTree>> IndexCache::kdTreeOrError() {
   return get<spatial::KdTree>(m_kdTree, IndexKind::KdTree, [&]() -> core::Result<std::shared_ptr<const spatial::KdTree>> {
     return holding(m_dataset, new spatial::KdTree(m_dataset->cloud));
@@ -87,19 +76,14 @@ core::Result<std::span<const float>> IndexCache::curvature() {
   const core::PointCloud& cloud = m_dataset->cloud;
   if (!cloud.hasNormals()) return core::makeError(core::ErrorCode::InvalidArgument, "the cloud has no normals");
   if (cloud.curvature.size() == cloud.pointCount()) return std::span<const float>(cloud.curvature.data(), cloud.pointCount());
-  auto tree = kdTreeOrError();
-  if (!tree) return tree.error();
+  const auto tree = octree();
   auto estimated = get<core::Array<float>>(m_curvature, IndexKind::Curvature,
                                            [&]() -> core::Result<std::shared_ptr<const core::Array<float>>> {
-    // The estimate needs a cloud of its own to write normals into: the positions only (12 bytes
-    // a point while it runs), its normals dropped, never oriented.
-    core::Dataset scratch;
-    scratch.cloud.origin = cloud.origin;
-    scratch.cloud.positions = cloud.positions;
-    spatial::NormalOptions o;
-    o.propagateOrientation = false;
-    if (auto r = spatial::estimateNormals(scratch, *tree.value(), o); !r) return r.error();
-    return holding(m_dataset, new core::Array<float>(std::move(scratch.cloud.curvature)));
+    // Over the octree, in place: no k-d tree's copy of the positions, no cloud of its own (a
+    // 100 M-point file's peak, issue 16).
+    auto r = spatial::estimateCurvature(cloud, *tree);
+    if (!r) return r.error();
+    return holding(m_dataset, new core::Array<float>(std::move(r.value())));
   });
   if (!estimated) return estimated.error();
   return std::span<const float>(estimated.value()->data(), estimated.value()->size());
@@ -181,7 +165,6 @@ void IndexCache::launch(std::function<void()> work) {
 
 void IndexCache::prepare() {
   launch([this] {
-    (void)kdTree();
     (void)octree();
     if (m_dataset->cloud.hasNormals()) (void)curvature();
   });

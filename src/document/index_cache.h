@@ -1,7 +1,9 @@
 #pragma once
 // IndexCache: the spatial indexes of one dataset, built once and shared by every later query
-// (issue 13): the octree (screen tools, shapes), the k-d tree (object and completion tools), each
-// panoramic map's region hierarchy per similarity mode (region growing), and the neighbour graph.
+// (issue 13): the octree (screen tools, shapes, and since issue 16 the neighbour queries of the
+// object and completion tools and the curvature estimate: no copy of the positions), each panoramic
+// map's region hierarchy per similarity mode (region growing), and the neighbour graph over a k-d
+// tree (built only for it: 20 bytes a point).
 //
 // Lifetimes cannot dangle: the cache holds the dataset by shared_ptr (it never moves), and hands
 // out indexes by shared_ptr, so an index outlives neither its data nor a caller still using it.
@@ -46,13 +48,11 @@ class IndexCache {
   [[nodiscard]] const core::Dataset& dataset() const { return *m_dataset; }
 
   [[nodiscard]] std::shared_ptr<const spatial::Octree> octree();
-  // The octree if it is built already, else null (no wait, no build): for work it only speeds up.
-  [[nodiscard]] std::shared_ptr<const spatial::Octree> builtOctree() const;
   [[nodiscard]] std::shared_ptr<const spatial::KdTree> kdTree();  // null when it could not be built
   [[nodiscard]] core::Result<std::shared_ptr<const spatial::KdTree>> kdTreeOrError();
   // Each point's curvature, which the one-click tools need: the cloud's own, or, for a file that
-  // gave normals without it (what other programs write), estimated over the k-d tree and kept
-  // here (the file's normals stay). An error when the cloud has no normals. prepare() builds it.
+  // gave normals without it (what other programs write), estimated over the octree and kept here
+  // (the file's normals stay). An error when the cloud has no normals. prepare() builds it.
   [[nodiscard]] core::Result<std::span<const float>> curvature();
   // Every point's 16 nearest (spatial/neighbour_graph.h); cancelled through `progress`.
   [[nodiscard]] core::Result<std::shared_ptr<const spatial::NeighbourGraph>> neighbourGraph(
@@ -66,8 +66,8 @@ class IndexCache {
   [[nodiscard]] core::Result<std::shared_ptr<const selection::ScreenIndex>> screenIndex(
       const selection::Camera& camera, const selection::ViewOptions& options, core::ProgressSink* progress = nullptr);
 
-  // Builds the k-d tree, the octree and the curvature (when the file gave none) on a worker now,
-  // so that the first tool does not wait.
+  // Builds the octree and the curvature (when the file gave none) on a worker now, so that the
+  // first tool does not wait.
   void prepare();
   // Builds the screen index of `camera` on a worker now (the window, when its camera comes to rest
   // with a screen tool chosen): the press that starts a rectangle or lasso then finds it built.

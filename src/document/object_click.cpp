@@ -11,10 +11,9 @@ core::Result<std::vector<std::uint32_t>> objectAt(IndexCache& indexes, std::uint
   if (seed >= d.cloud.pointCount()) {
     return core::makeError(core::ErrorCode::InvalidArgument, "point " + std::to_string(seed) + " is not in the cloud");
   }
-  auto tree = indexes.kdTreeOrError();
-  if (!tree) return tree.error();
+  const auto tree = indexes.octree();  // the window's, built at open: no copy of the positions
   if (kind == OneClick::WholeObject) {
-    auto r = selection::selectCluster(d.cloud, *tree.value(), seed);
+    auto r = selection::selectCluster(d.cloud, *tree, seed);
     if (!r) return r.error();
     return std::move(r.value().ids);
   }
@@ -22,16 +21,13 @@ core::Result<std::vector<std::uint32_t>> objectAt(IndexCache& indexes, std::uint
   if (!curvature) return curvature.error();
   selection::SmoothGrowth growth;
   growth.curvature = curvature.value();
-  const auto octree = indexes.builtOctree();  // the window's, built at open
-  growth.octree = octree.get();
-  return selection::selectSmoothRegion(d.cloud, d.maps, *tree.value(), seed, growth);
+  growth.octree = tree.get();
+  return selection::selectSmoothRegion(d.cloud, d.maps, *tree, seed, growth);
 }
 
 core::Result<std::vector<std::uint32_t>> completedAcrossScans(IndexCache& indexes,
                                                               const std::vector<std::uint32_t>& selected) {
-  auto tree = indexes.kdTreeOrError();
-  if (!tree) return tree.error();
-  return selection::completeAcrossScans(indexes.dataset().cloud, *tree.value(), selected);
+  return selection::completeAcrossScans(indexes.dataset().cloud, *indexes.octree(), selected);
 }
 
 }  // namespace pcan::document

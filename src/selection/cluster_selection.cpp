@@ -112,7 +112,7 @@ bool facesTheClick(const LocalPlane& p, const core::PointCloud& cloud, std::span
 }
 
 std::vector<LocalPlane> supportingPlanes(const PlanesAround& found, const core::PointCloud& cloud,
-                                         const spatial::KdTree& tree, std::span<const std::uint32_t> clicked,
+                                         const spatial::NeighbourIndex& tree, std::span<const std::uint32_t> clicked,
                                          std::span<const std::uint32_t> around, const ClusterGrowth& o) {
   std::vector<LocalPlane> supports;
   const float distance = o.planeSearch.distanceM;
@@ -142,7 +142,7 @@ std::vector<LocalPlane> supportingPlanes(const PlanesAround& found, const core::
 // The growth of cluster_selection.h; forEachNeighbour(u, visit) calls visit(v) for u's points
 // within the tolerance.
 template <typename ForEachNeighbour>
-ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree, std::uint32_t seed,
+ClusterSelection grow(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree, std::uint32_t seed,
                       const ClusterGrowth& o, const ForEachNeighbour& forEachNeighbour) {
   ClusterSelection result;
   // What the click is on is judged from its nearest points, itself included (dominant_planes.h).
@@ -235,7 +235,7 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::KdTree& tree
 
 }  // namespace
 
-core::Result<ClusterSelection> selectCluster(const core::PointCloud& cloud, const spatial::KdTree& tree,
+core::Result<ClusterSelection> selectCluster(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree,
                                              std::uint32_t seed, const ClusterGrowth& o) {
   if (auto s = checkInput(cloud, tree.pointCount(), seed, o); !s) return s.error();
   std::vector<spatial::Neighbour> near;

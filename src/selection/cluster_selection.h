@@ -32,7 +32,7 @@
 #include "core/error.h"
 #include "core/point_cloud.h"
 #include "selection/dominant_planes.h"
-#include "spatial/kd_tree.h"
+#include "spatial/neighbour_index.h"
 
 namespace pcan::selection {
 
@@ -57,6 +57,6 @@ struct ClusterSelection {
 };
 
 // The tree must be built over `cloud`.
-[[nodiscard]] core::Result<ClusterSelection> selectCluster(const core::PointCloud& cloud, const spatial::KdTree& tree,
+[[nodiscard]] core::Result<ClusterSelection> selectCluster(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree,
                                                            std::uint32_t seed, const ClusterGrowth& options = {});
 }  // namespace pcan::selection

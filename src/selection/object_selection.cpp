@@ -111,10 +111,9 @@ std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::span<con
 
 // The neighbours of a batch of points: the k nearest from the k-d tree or the octree, queried on
 // every core (the queries are the growth's cost: 1.1 us each, the rest of a step a tenth of it).
-template <typename Index>
 class TreeNeighbours {
  public:
-  TreeNeighbours(const core::PointCloud& cloud, const Index& tree, std::size_t k)
+  TreeNeighbours(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree, std::size_t k)
       : m_cloud(cloud), m_tree(tree), m_k(k) {}
   template <typename Visit>
   void forOne(std::uint32_t u, const Visit& visit) const {
@@ -142,7 +141,7 @@ class TreeNeighbours {
  private:
   [[nodiscard]] Eigen::Vector3f position(std::uint32_t u) const { return at(m_cloud, u); }
   const core::PointCloud& m_cloud;
-  const Index& m_tree;
+  const spatial::NeighbourIndex& m_tree;
   std::size_t m_k;
   std::vector<std::uint32_t> m_ids, m_counts;
 };
@@ -232,7 +231,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
 
 }  // namespace
 
-core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud, const spatial::KdTree& tree,
+core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree,
                                                             std::uint32_t seed, const SmoothGrowth& o) {
   return selectSmoothRegion(cloud, {}, tree, seed, o);
 }
@@ -245,19 +244,10 @@ core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointClo
 
 core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
                                                             std::span<const core::PanoramicMap> maps,
-                                                            const spatial::KdTree& tree, std::uint32_t seed,
+                                                            const spatial::NeighbourIndex& tree, std::uint32_t seed,
                                                             const SmoothGrowth& o) {
   if (auto s = checkInput(cloud, curvatureOf(cloud, o), tree.pointCount(), seed); !s) return s.error();
-  TreeNeighbours<spatial::KdTree> neighbours(cloud, tree, static_cast<std::size_t>(std::max(2, o.neighbours)));
-  return grow(cloud, maps, seed, o, neighbours);
-}
-
-core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
-                                                            std::span<const core::PanoramicMap> maps,
-                                                            const spatial::Octree& octree, std::uint32_t seed,
-                                                            const SmoothGrowth& o) {
-  if (auto s = checkInput(cloud, curvatureOf(cloud, o), octree.pointCount(), seed); !s) return s.error();
-  TreeNeighbours<spatial::Octree> neighbours(cloud, octree, static_cast<std::size_t>(std::max(2, o.neighbours)));
+  TreeNeighbours neighbours(cloud, tree, static_cast<std::size_t>(std::max(2, o.neighbours)));
   return grow(cloud, maps, seed, o, neighbours);
 }
 

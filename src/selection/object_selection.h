@@ -1,5 +1,5 @@
 #pragma once
-// One-click object in 3D (issue 4, tool 8): from a clicked point, grow over k-d tree neighbours
+// One-click object in 3D (issue 4, tool 8): from a clicked point, grow over nearest neighbours
 // while the surface stays smooth, so one click takes a wall, a table top or a chair's seat.
 //
 // Smooth-surface growth, as PCL's RegionGrowing and Rabbani et al. do it: a neighbour joins when
@@ -27,7 +27,7 @@
 #include "core/panoramic_map.h"
 #include "core/point_cloud.h"
 #include "selection/plane_continuation.h"
-#include "spatial/kd_tree.h"
+#include "spatial/neighbour_index.h"
 #include "spatial/neighbour_graph.h"
 #include "spatial/octree.h"
 
@@ -48,9 +48,10 @@ struct SmoothGrowth {
   const spatial::Octree* octree = nullptr;
 };
 
-// Sorted ids of the grown region, the seed included. The tree must be built over `cloud`.
+// Sorted ids of the grown region, the seed included. The index (the k-d tree, or the octree: no
+// copy of the positions, a query 1.25 times as long) must be built over `cloud`.
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
-                                                                          const spatial::KdTree& tree,
+                                                                          const spatial::NeighbourIndex& tree,
                                                                           std::uint32_t seed,
                                                                           const SmoothGrowth& options = {});
 // The same over a neighbour graph kept for the cloud (its k replaces options.neighbours): each step
@@ -63,13 +64,7 @@ struct SmoothGrowth {
 // (scanIndex, row, col); an empty span or a cloud without a scan grid: the k nearest only.
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
                                                                           std::span<const core::PanoramicMap> maps,
-                                                                          const spatial::KdTree& tree,
-                                                                          std::uint32_t seed,
-                                                                          const SmoothGrowth& options = {});
-// The same with the k nearest from the octree (over the cloud's own positions: no copy of them).
-[[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
-                                                                          std::span<const core::PanoramicMap> maps,
-                                                                          const spatial::Octree& octree,
+                                                                          const spatial::NeighbourIndex& tree,
                                                                           std::uint32_t seed,
                                                                           const SmoothGrowth& options = {});
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,

@@ -12,7 +12,7 @@
 
 namespace pcan::selection {
 
-core::Result<std::vector<std::uint32_t>> completeAcrossScans(const core::PointCloud& cloud, const spatial::KdTree& tree,
+core::Result<std::vector<std::uint32_t>> completeAcrossScans(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree,
                                                              const std::vector<std::uint32_t>& selected,
                                                              const ScanCompletion& o) {
   const std::size_t n = cloud.pointCount();

@@ -12,7 +12,7 @@
 
 #include "core/error.h"
 #include "core/point_cloud.h"
-#include "spatial/kd_tree.h"
+#include "spatial/neighbour_index.h"
 
 namespace pcan::selection {
 
@@ -27,7 +27,7 @@ struct ScanCompletion {
 // `selected`: sorted ids. Returns them with the added points, sorted. Needs scan indices (points
 // from panoramic maps) and normals; the tree must be built over `cloud`.
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> completeAcrossScans(const core::PointCloud& cloud,
-                                                                           const spatial::KdTree& tree,
+                                                                           const spatial::NeighbourIndex& tree,
                                                                            const std::vector<std::uint32_t>& selected,
                                                                            const ScanCompletion& options = {});
 

@@ -4,6 +4,7 @@ add_library(pcan_spatial
   kd_tree_batch.cpp
   kd_tree_build.cpp
   neighbour_graph.cpp
+  neighbour_index.cpp
   normal_estimation.cpp
   normal_orientation.cpp
   octree.cpp

@@ -45,22 +45,6 @@ std::size_t KdTree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32
   return found;
 }
 
-std::vector<Neighbour> KdTree::knn(const Eigen::Vector3f& query, std::size_t k) const {
-  k = std::min(k, indexedCount());
-  std::vector<std::uint32_t> ids(k);
-  std::vector<float> d(k);
-  const std::size_t n = knn(query, k, ids.data(), d.data());
-  std::vector<Neighbour> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = {ids[i], d[i]};
-  return out;
-}
-
-std::vector<Neighbour> KdTree::radius(const Eigen::Vector3f& query, float radiusM) const {
-  std::vector<Neighbour> out;
-  radius(query, radiusM, out, true);
-  return out;
-}
-
 void KdTree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
                     bool sortByDistance) const {
   out.clear();

@@ -19,30 +19,32 @@
 #include <vector>
 
 #include "core/point_cloud.h"
-#include "spatial/neighbour.h"
+#include "spatial/neighbour_index.h"
 
 namespace pcan::spatial {
 
-class KdTree {
+class KdTree final : public NeighbourIndex {
  public:
   // Builds over all points of `cloud`. leafSize: points per leaf (10..32 are all reasonable).
   explicit KdTree(const core::PointCloud& cloud, int leafSize = 16);
-  ~KdTree();
+  ~KdTree() override;
   KdTree(const KdTree&) = delete;
   KdTree& operator=(const KdTree&) = delete;
 
-  [[nodiscard]] std::size_t pointCount() const;    // of the cloud it was built on
+  [[nodiscard]] std::size_t pointCount() const override;  // of the cloud it was built on
   [[nodiscard]] std::size_t indexedCount() const;  // of them with finite coordinates
   // The indexed points' ids in the tree's own order, leaf by leaf: neighbouring entries are nearby
   // points, so running one query per point in this order keeps the tree's memory in cache.
   [[nodiscard]] std::vector<std::uint32_t> leafOrder() const;
   [[nodiscard]] std::vector<std::uint32_t> leafOrder(std::size_t beginRank, std::size_t endRank) const;
 
-  // The min(k, indexedCount()) nearest points to `query`, nearest first (ties in any order).
-  // Example: points (0,0,0), (1,0,0), (5,0,0); knn((0.9,0,0), 2) -> ids 1, 0 at 0.01 and 0.81 m².
-  [[nodiscard]] std::vector<Neighbour> knn(const Eigen::Vector3f& query, std::size_t k) const;
-  // The same into caller-owned buffers of at least k entries (no allocation: for hot loops).
-  std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
+  // The min(k, indexedCount()) nearest points to `query`, nearest first (ties in any order), into
+  // caller-owned buffers of at least k entries (no allocation: for hot loops); knn(query, k)
+  // allocates. Example: points (0,0,0), (1,0,0), (5,0,0); knn((0.9,0,0), 2) -> ids 1, 0 at 0.01
+  // and 0.81 m².
+  using NeighbourIndex::knn;
+  std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
+                  float* squaredDistances) const override;
   // The neighbours of every indexed point whose rank (index in leafOrder()) is in [beginRank,
   // endRank): its k nearest, the point itself included (at distance 0), or, where those all lie
   // within minimumRadiusM, every point within it (a density floor; 0: none). Balls of many more
@@ -56,11 +58,12 @@ class KdTree {
                                         std::span<const core::Vec3f> positions)>;
   void knnOfIndexed(std::size_t beginRank, std::size_t endRank, std::size_t k, float minimumRadiusM,
                     std::size_t ballLimit, const KnnVisitor& visit) const;
-  // Every point within radiusM of `query` (distance <= radiusM), nearest first.
-  [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;
-  // The same into a caller's vector (reused across calls: no allocation once it is large enough),
-  // nearest first only when asked.
-  void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out, bool sortByDistance) const;
+  // Every point within radiusM of `query` (distance <= radiusM) into a caller's vector (reused
+  // across calls: no allocation once it is large enough), nearest first only when asked;
+  // radius(query, radiusM) allocates, nearest first.
+  using NeighbourIndex::radius;
+  void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
+              bool sortByDistance) const override;
 
  private:
   struct Impl;

@@ -11,6 +11,7 @@
 #include "core/dataset.h"
 #include "core/progress.h"
 #include "spatial/kd_tree.h"
+#include "spatial/octree.h"
 
 namespace pcan::spatial::detail {
 
@@ -53,8 +54,12 @@ struct TreeParameters {
 void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> refit, const TreeParameters& parameters,
                    double marginM, FittedNormals& out);
 
-[[nodiscard]] double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int neighbourCount);
+[[nodiscard]] double estimateTreeNoise(const core::PointCloud& cloud, const NeighbourIndex& tree, int neighbourCount);
 [[nodiscard]] bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const TreeParameters& parameters,
                                   FittedNormals& out, core::ProgressSink* progress);
+// The same neighbourhoods from the octree, one query a point in the octree's order (no batching:
+// the octree has no copy of the positions to gather them from).
+[[nodiscard]] bool fitOctreeNormals(const core::PointCloud& cloud, const Octree& octree,
+                                    const TreeParameters& parameters, FittedNormals& out, core::ProgressSink* progress);
 
 }  // namespace pcan::spatial::detail

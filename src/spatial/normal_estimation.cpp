@@ -168,4 +168,20 @@ core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const KdTree&
   return estimateWith(dataset, &tree, options);
 }
 
+core::Result<core::Array<float>> estimateCurvature(const core::PointCloud& cloud, const Octree& octree,
+                                                   const NormalOptions& o) {
+  if (auto s = o.validate(); !s) return s.error();
+  if (octree.pointCount() != cloud.pointCount()) {
+    return core::makeError(core::ErrorCode::InvalidArgument, "the octree was built over another cloud");
+  }
+  const double noise = detail::estimateTreeNoise(cloud, octree, o.neighbourCount);
+  const detail::TreeParameters parameters{o.neighbourCount, o.radius.value_or(0.0),
+                                          o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * noise,
+                                          o.maxNeighbours};
+  detail::FittedNormals fitted;
+  if (!detail::fitOctreeNormals(cloud, octree, parameters, fitted, o.progress)) return cancelled().error();
+  core::reportProgress(o.progress, 1.0, "estimating normals");
+  return std::move(fitted.curvature);
+}
+
 }  // namespace pcan::spatial

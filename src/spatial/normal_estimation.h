@@ -28,6 +28,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "spatial/kd_tree.h"
+#include "spatial/octree.h"
 
 namespace pcan::spatial {
 
@@ -66,5 +67,12 @@ struct NormalReport {
 // The same with a caller's k-d tree built over dataset.cloud (reused for other queries).
 [[nodiscard]] core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const KdTree& tree,
                                                          const NormalOptions& options = {});
+
+// Only the curvature of every point, over the cloud's octree (no k-d tree, no copy of the
+// positions: for a file that gave normals without it, issue 16), by the k-nearest neighbourhoods
+// and the noise floor estimateNormals gives points without a scan grid. Non-finite points get 0.
+// Cancelled through options.progress.
+[[nodiscard]] core::Result<core::Array<float>> estimateCurvature(const core::PointCloud& cloud, const Octree& octree,
+                                                                 const NormalOptions& options = {});
 
 }  // namespace pcan::spatial

@@ -35,7 +35,7 @@
 
 #include "core/array.h"
 #include "core/point_cloud.h"
-#include "spatial/neighbour.h"
+#include "spatial/neighbour_index.h"
 
 namespace pcan::spatial {
 
@@ -106,7 +106,7 @@ struct Frustum {
 
 // ---- the tree ---------------------------------------------------------------------------------
 
-class Octree {
+class Octree final : public NeighbourIndex {
  public:
   static constexpr int kMaxDepth = 21;  // one level per bit of the cell coordinates
   static constexpr std::uint32_t kDefaultMaxPointsPerLeaf = 64;
@@ -133,7 +133,7 @@ class Octree {
   Octree(Octree&&) noexcept = default;
   Octree& operator=(Octree&&) noexcept = default;
 
-  [[nodiscard]] std::size_t pointCount() const { return m_order.size(); }
+  [[nodiscard]] std::size_t pointCount() const override { return m_order.size(); }
   [[nodiscard]] std::uint32_t maxPointsPerLeaf() const { return m_maxPointsPerLeaf; }
   // Breadth first: the root, then the nodes of depth 1, of depth 2, ...
   [[nodiscard]] std::span<const Node> nodes() const { return {m_nodes.data(), m_nodes.size()}; }
@@ -151,12 +151,15 @@ class Octree {
   void sphereQuery(const Sphere& sphere, std::vector<std::uint32_t>& out) const;
   void frustumQuery(const Frustum& frustum, std::vector<std::uint32_t>& out) const;
 
-  // The min(k, pointCount()) nearest points to `query` into caller buffers of k entries, nearest
-  // first (ties in any order); the count found (fewer only where points are not finite). The same
-  // answer as KdTree::knn over the cloud's own positions, without the tree's copy of them.
-  std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, float* squaredDistances) const;
-  // Every point within radiusM of `query` (distance <= radiusM), in no particular order.
-  void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out) const;
+  // NeighbourIndex: the same answers as KdTree's over the cloud's own positions, without the
+  // tree's copy of them (1.25-1.5 times its time a query: the leaves are larger and their
+  // positions read where the cloud keeps them).
+  using NeighbourIndex::knn;
+  std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
+                  float* squaredDistances) const override;
+  using NeighbourIndex::radius;
+  void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
+              bool sortByDistance) const override;
 
  private:
   const core::PointCloud* m_cloud;

@@ -61,7 +61,8 @@ std::size_t Octree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32
   return nearest.sort();
 }
 
-void Octree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out) const {
+void Octree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
+                    bool sortByDistance) const {
   out.clear();
   if (!(radiusM >= 0) || pointCount() == 0) return;
   thread_local std::vector<detail::WithinBound::Found> found;
@@ -72,6 +73,10 @@ void Octree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Nei
   if (boxDistance(root().bounds, q) < within.bound()) searchNode(nodes(), order(), m_cloud->positions, 0, q, within);
   out.resize(found.size());
   for (std::size_t i = 0; i < found.size(); ++i) out[i] = {found[i].rank, found[i].squaredDistance};
+  if (sortByDistance) {
+    std::sort(out.begin(), out.end(),
+              [](const Neighbour& a, const Neighbour& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
+  }
 }
 
 }  // namespace pcan::spatial

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "spatial/neighbourhood_normals.h"
+#include "spatial/octree.h"
 #include "spatial/parallel_blocks.h"
 #include "spatial/plane_fit.h"
 
@@ -33,7 +34,7 @@ double noiseFromResiduals(std::vector<double>& residualVariances) {
   return std::sqrt(*middle);
 }
 
-double estimateTreeNoise(const core::PointCloud& cloud, const KdTree& tree, int neighbourCount) {
+double estimateTreeNoise(const core::PointCloud& cloud, const NeighbourIndex& tree, int neighbourCount) {
   const auto k = static_cast<std::size_t>(std::max(neighbourCount, 8));
   std::vector<std::uint32_t> ids(k);
   std::vector<float> d(k);
@@ -90,6 +91,45 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
                                                 [&](std::size_t j) { return positions[j]; }));
                           });
       });
+}
+
+bool fitOctreeNormals(const core::PointCloud& cloud, const Octree& octree, const TreeParameters& parameters,
+                      FittedNormals& out, core::ProgressSink* progress) {
+  const std::size_t n = cloud.pointCount();
+  out.normals.resize(n);
+  out.curvature.resize(n);
+  out.poorFit.resize(n);
+  const auto k = static_cast<std::size_t>(parameters.neighbourCount);
+  const auto cap = static_cast<std::size_t>(parameters.maxNeighbours);
+  const auto floorRadius = static_cast<float>(parameters.minimumRadius);
+  const auto radius = static_cast<float>(parameters.radius);
+  const std::span<const std::uint32_t> order = octree.order();
+  // In the octree's order, leaf by leaf: consecutive queries read the same leaves, in cache.
+  return forEachBlock(order.size(), 4096, progress, "estimating normals", 0.0, 0.9,
+                      [&](std::size_t begin, std::size_t end) {
+    std::vector<Neighbour> ball;
+    std::vector<std::uint32_t> ids(k);
+    std::vector<float> d(k);
+    for (std::size_t rank = begin; rank < end; ++rank) {
+      const std::uint32_t i = order[rank];
+      const core::Vec3f& p = cloud.positions[i];
+      const Eigen::Vector3f q(p.x, p.y, p.z);
+      PlaneFit fit;
+      std::size_t found = 0;
+      if (radius <= 0 && q.allFinite()) found = octree.knn(q, k, ids.data(), d.data());
+      // The density floor: where the k nearest span less than it, every point within it.
+      const bool ballInstead = radius > 0 || (floorRadius > 0 && found == k && d[k - 1] <= floorRadius * floorRadius);
+      if (ballInstead && q.allFinite()) {
+        octree.radius(q, radius > 0 ? radius : floorRadius, ball, false);
+        fit = fitThinned(p, ball.size(), cap, [&](std::size_t j) { return cloud.positions[ball[j].id]; });
+      } else {
+        fit = fitThinned(p, found, found, [&](std::size_t j) { return cloud.positions[ids[j]]; });
+      }
+      out.normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
+      out.curvature[i] = fit.curvature;
+      out.poorFit[i] = fit.valid ? 0 : 1;
+    }
+  });
 }
 
 void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> refit, const TreeParameters& parameters,

@@ -52,6 +52,7 @@ void expectSameKnn(const std::vector<Neighbour>& tree, const std::vector<Neighbo
 std::vector<Neighbour> knnOf(const KdTree& tree, const Eigen::Vector3f& q, std::size_t k) {
   return tree.knn(q, k);
 }
+// Through the buffers, as the growths ask.
 std::vector<Neighbour> knnOf(const Octree& octree, const Eigen::Vector3f& q, std::size_t k) {
   std::vector<std::uint32_t> ids(k);
   std::vector<float> d(k);
@@ -59,15 +60,10 @@ std::vector<Neighbour> knnOf(const Octree& octree, const Eigen::Vector3f& q, std
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = {ids[i], d[i]};
   return out;
 }
-std::vector<Neighbour> radiusOf(const KdTree& tree, const Eigen::Vector3f& q, float r) {
+std::vector<Neighbour> radiusOf(const NeighbourIndex& tree, const Eigen::Vector3f& q, float r) {
   auto found = tree.radius(q, r);
   EXPECT_TRUE(std::is_sorted(found.begin(), found.end(),
                              [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; }));
-  return found;
-}
-std::vector<Neighbour> radiusOf(const Octree& octree, const Eigen::Vector3f& q, float r) {
-  std::vector<Neighbour> found;
-  octree.radius(q, r, found);
   return found;
 }
 

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
 #include "io/ptx/ptx_reader.h"
+#include "simulation/room_scene.h"
+#include "simulation/scan_simulator.h"
+#include "spatial/octree.h"
 #include "support/test_support.h"
 
 namespace pcan::spatial {
@@ -128,6 +132,54 @@ TEST(NormalEstimation, ScanColumnsWithoutTheirMapsFallBackToTheTree) {
   EXPECT_EQ(r.value().neighbourhood, NeighbourhoodKind::KNearest);
   EXPECT_EQ(r.value().orientation, OrientationKind::Propagated);
   EXPECT_EQ(d.cloud.normals.size(), 5000u);
+}
+
+// The curvature the document estimates for a file with normals but none (issue 16: over the octree,
+// without the k-d tree's copy of the positions) is the one estimateNormals gives the same points:
+// the same neighbourhoods, found by another index, given the same noise floor (each estimates the
+// noise from a sample of its own). Only balls of the noise floor beyond 64 points,
+// thinned to 64 in the order each index finds them, and ties at the k-th place hold other points,
+// so there it is close.
+TEST(NormalEstimation, CurvatureOverTheOctreeIsTheTreesCurvature) {
+  simulation::ScanSettings settings;
+  settings.rows = 300;
+  settings.cols = 600;
+  auto scans = simulation::simulateScans(simulation::makeFurnishedRoom(1), simulation::furnishedRoomScanners(2, 1),
+                                         settings);
+  ASSERT_TRUE(scans.ok());
+  core::Dataset unstructured;  // positions only, as a PLY of another program gives them
+  unstructured.cloud.positions = scans.value().dataset.cloud.positions;
+  NormalOptions o;
+  o.propagateOrientation = false;
+  auto report = estimateNormals(unstructured, o);
+  ASSERT_TRUE(report.ok());
+  const core::PointCloud& c = unstructured.cloud;
+  const Octree octree(c);
+  o.minimumRadius = report.value().minimumRadiusM;  // its noise sample is of other points
+  auto curvature = estimateCurvature(c, octree, o);
+  ASSERT_TRUE(curvature.ok()) << curvature.error().describe();
+  ASSERT_EQ(curvature.value().size(), c.pointCount());
+  const auto floor = static_cast<float>(report.value().minimumRadiusM);
+  ASSERT_GT(floor, 0);
+  std::size_t thinned = 0, thinnedClose = 0, unthinnedSame = 0;
+  std::vector<Neighbour> ball;
+  for (std::uint32_t i = 0; i < c.pointCount(); ++i) {
+    const double d = std::abs(double{curvature.value()[i]} - c.curvature[i]);
+    const Eigen::Vector3f p(c.positions[i].x, c.positions[i].y, c.positions[i].z);
+    const auto near = octree.knn(p, 16);
+    octree.radius(p, floor, ball, false);
+    if (near.back().squaredDistanceM2 <= floor * floor && ball.size() > 64) {
+      ++thinned;
+      thinnedClose += d <= 0.06;
+    } else {
+      unthinnedSame += d <= 1e-6;
+      EXPECT_LE(d, 0.03) << "point " << i << ": " << curvature.value()[i] << " against " << c.curvature[i];
+    }
+  }
+  // Ties at the 16th place (the grid's equal spacings) may take another of the equally near points.
+  EXPECT_GE(static_cast<double>(unthinnedSame), 0.9999 * static_cast<double>(c.pointCount() - thinned));
+  EXPECT_EQ(thinnedClose, thinned);
+  std::printf("%zu points, %zu in thinned balls\n", c.pointCount(), thinned);
 }
 
 TEST(NormalEstimation, RejectsTooFewNeighbours) {

@@ -1,0 +1,36 @@
+#pragma once
+// NeighbourIndex: k-nearest and radius queries over a cloud's positions, whichever structure
+// answers them: the k-d tree (its own copy of the positions, fastest) or the octree (the cloud's
+// positions in place, no memory of its own: what the window uses at 100 M points, issue 16).
+// Coordinates are the cloud's local float offsets, metres. Thread safety: concurrent queries.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "spatial/neighbour.h"
+
+namespace pcan::spatial {
+
+class NeighbourIndex {
+ public:
+  virtual ~NeighbourIndex() = default;
+
+  // Of the cloud it was built over, finite or not.
+  [[nodiscard]] virtual std::size_t pointCount() const = 0;
+  // The k nearest finite points to `query` into caller buffers of k entries, nearest first (ties
+  // in any order); the count found.
+  virtual std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
+                          float* squaredDistances) const = 0;
+  // Every point within radiusM of `query` (distance <= radiusM) into a caller's vector (reused
+  // across calls), nearest first only when asked.
+  virtual void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
+                      bool sortByDistance) const = 0;
+
+  // The same, allocating.
+  [[nodiscard]] std::vector<Neighbour> knn(const Eigen::Vector3f& query, std::size_t k) const;
+  [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;  // nearest first
+};
+
+}  // namespace pcan::spatial

@@ -204,6 +204,35 @@ void BM_OneClickChairCluster(benchmark::State& state) {
 }
 BENCHMARK(BM_OneClickChairCluster)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The curvature the one-click needs, for a cloud whose file gave normals without it (the panorama's
+// 2.6 M points as a PLY of positions): before issue 16 over the k-d tree, batched, into a cloud of
+// positions of its own; now over the octree, each leaf's surroundings gathered (no copy of the
+// cloud). Both indexes built beforehand, as the window keeps them.
+void BM_CurvatureOverKdTree(benchmark::State& state) {
+  const core::PointCloud& cloud = panorama().dataset.cloud;
+  const spatial::KdTree& tree = panoramaTree();
+  for (auto _ : state) {
+    core::Dataset scratch;
+    scratch.cloud.positions = cloud.positions;
+    spatial::NormalOptions o;
+    o.propagateOrientation = false;
+    if (!spatial::estimateNormals(scratch, tree, o)) state.SkipWithError("failed");
+    benchmark::DoNotOptimize(scratch.cloud.curvature.data());
+  }
+}
+BENCHMARK(BM_CurvatureOverKdTree)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+void BM_CurvatureOverOctree(benchmark::State& state) {
+  const core::PointCloud& cloud = panorama().dataset.cloud;
+  static const spatial::Octree octree(cloud);
+  for (auto _ : state) {
+    auto c = spatial::estimateCurvature(cloud, octree);
+    if (!c) state.SkipWithError("failed");
+    benchmark::DoNotOptimize(c.value().data());
+  }
+}
+BENCHMARK(BM_CurvatureOverOctree)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
 void BM_NeighbourGraphBuild(benchmark::State& state) {
   for (auto _ : state) {
     const spatial::NeighbourGraph graph(panoramaTree(), 16);

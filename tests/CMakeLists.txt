@@ -23,6 +23,7 @@ pcan_add_test(core_tests core LIBS pcan_core SOURCES
   core/primitive_geometry_test.cpp
   core/listener_list_test.cpp
   core/error_test.cpp
+  core/point_flags_test.cpp
 )
 pcan_add_test(spatial_tests spatial LIBS pcan_spatial pcan_io pcan_simulation SOURCES
   spatial/kd_tree_test.cpp
@@ -54,7 +55,6 @@ pcan_add_test(selection_tests selection LIBS pcan_selection pcan_simulation SOUR
   selection/cluster_selection_test.cpp
   selection/object_selection_test.cpp
   selection/overview_camera_test.cpp
-  selection/point_flags_test.cpp
   selection/region_growing_test.cpp
   selection/scan_completion_test.cpp
   selection/screen_selection_test.cpp

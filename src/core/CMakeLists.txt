@@ -4,6 +4,7 @@ add_library(pcan_core
   error.cpp
   labelling.cpp
   panoramic_map.cpp
+  point_flags.cpp
   point_cloud.cpp
   primitive.cpp
   primitive_geometry.cpp

@@ -7,7 +7,6 @@ add_library(pcan_selection
   overview_camera.cpp
   pixel_selection.cpp
   plane_continuation.cpp
-  point_flags.cpp
   region_growing.cpp
   region_hierarchy.cpp
   scan_completion.cpp

@@ -7,7 +7,7 @@
 #include <span>
 #include <string>
 
-#include "selection/point_flags.h"
+#include "core/point_flags.h"
 #include "selection/sort_ids.h"
 
 namespace pcan::selection {
@@ -193,7 +193,7 @@ ClusterSelection grow(const core::PointCloud& cloud, const spatial::NeighbourInd
     return false;
   };
   // A click runs per mouse move, and a fresh array's pages cost more than the growth of a chair.
-  ScopedPointFlags taken(cloud.pointCount());
+  core::ScopedPointFlags taken(cloud.pointCount());
   std::vector<std::uint32_t> frontier, onPlanes;
   for (int pass = 0;; ++pass) {
     frontier = {seed};

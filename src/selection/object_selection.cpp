@@ -10,7 +10,7 @@
 #include <span>
 #include <string>
 
-#include "selection/point_flags.h"
+#include "core/point_flags.h"
 #include "selection/sort_ids.h"
 
 namespace pcan::selection {
@@ -175,7 +175,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
   const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
   const double maxColourSquared = o.maxColourDistance * o.maxColourDistance;
   const std::span<const float> curvature = curvatureOf(cloud, o);
-  ScopedPointFlags taken(cloud.pointCount());
+  core::ScopedPointFlags taken(cloud.pointCount());
   std::vector<std::uint32_t> region, frontier, next;
   const auto forOne = [&](std::uint32_t u, const auto& visit) { neighbours.forOne(u, visit); };
   for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forOne)) {

@@ -57,9 +57,11 @@ void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> 
 [[nodiscard]] double estimateTreeNoise(const core::PointCloud& cloud, const NeighbourIndex& tree, int neighbourCount);
 [[nodiscard]] bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const TreeParameters& parameters,
                                   FittedNormals& out, core::ProgressSink* progress);
-// The same neighbourhoods from the octree, one query a point in the octree's order (no batching:
-// the octree has no copy of the positions to gather them from).
-[[nodiscard]] bool fitOctreeNormals(const core::PointCloud& cloud, const Octree& octree,
-                                    const TreeParameters& parameters, FittedNormals& out, core::ProgressSink* progress);
+// The curvature of the same neighbourhoods from the octree (no copy of the positions: each leaf's
+// surroundings are gathered while its points are fitted); non-finite points get 0. False when
+// cancelled.
+[[nodiscard]] bool fitOctreeCurvature(const core::PointCloud& cloud, const Octree& octree,
+                                      const TreeParameters& parameters, core::Array<float>& curvature,
+                                      core::ProgressSink* progress);
 
 }  // namespace pcan::spatial::detail

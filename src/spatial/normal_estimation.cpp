@@ -178,10 +178,10 @@ core::Result<core::Array<float>> estimateCurvature(const core::PointCloud& cloud
   const detail::TreeParameters parameters{o.neighbourCount, o.radius.value_or(0.0),
                                           o.minimumRadius ? *o.minimumRadius : kAutoRadiusPerNoise * noise,
                                           o.maxNeighbours};
-  detail::FittedNormals fitted;
-  if (!detail::fitOctreeNormals(cloud, octree, parameters, fitted, o.progress)) return cancelled().error();
-  core::reportProgress(o.progress, 1.0, "estimating normals");
-  return std::move(fitted.curvature);
+  core::Array<float> curvature;
+  if (!detail::fitOctreeCurvature(cloud, octree, parameters, curvature, o.progress)) return cancelled().error();
+  core::reportProgress(o.progress, 1.0, "estimating curvature");
+  return curvature;
 }
 
 }  // namespace pcan::spatial

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/point_flags.h"
 #include "spatial/neighbourhood_normals.h"
 #include "spatial/octree.h"
 #include "spatial/parallel_blocks.h"
@@ -93,43 +94,123 @@ bool fitTreeNormals(const core::PointCloud& cloud, const KdTree& tree, const Tre
       });
 }
 
-bool fitOctreeNormals(const core::PointCloud& cloud, const Octree& octree, const TreeParameters& parameters,
-                      FittedNormals& out, core::ProgressSink* progress) {
-  const std::size_t n = cloud.pointCount();
-  out.normals.resize(n);
-  out.curvature.resize(n);
-  out.poorFit.resize(n);
+namespace {
+
+// The fit of point i from the octree's own queries: the k nearest, or the floor's ball thinned.
+PlaneFit fitFromOctree(const core::PointCloud& cloud, const Octree& octree, std::uint32_t i, std::size_t k,
+                       float floor, std::size_t cap) {
+  const core::Vec3f& p = cloud.positions[i];
+  const Eigen::Vector3f q(p.x, p.y, p.z);
+  if (!q.allFinite()) return {};
+  std::vector<std::uint32_t> ids(k);
+  std::vector<float> d(k);
+  const std::size_t found = octree.knn(q, k, ids.data(), d.data());
+  if (floor > 0 && found == k && d[k - 1] <= floor * floor) {
+    std::vector<Neighbour> ball;
+    octree.radius(q, floor, ball, false);
+    return fitThinned(p, ball.size(), cap, [&](std::size_t j) { return cloud.positions[ball[j].id]; });
+  }
+  return fitThinned(p, found, found, [&](std::size_t j) { return cloud.positions[ids[j]]; });
+}
+
+// The octree cut into chunks of at most maxPoints points: nodes no larger, whose parents are.
+std::vector<std::uint32_t> chunksOf(const Octree& octree, std::uint32_t maxPoints) {
+  std::vector<std::uint32_t> chunks, pending{0};
+  const std::span<const Octree::Node> nodes = octree.nodes();
+  while (!pending.empty()) {
+    const std::uint32_t at = pending.back();
+    pending.pop_back();
+    const Octree::Node& node = nodes[at];
+    if (node.pointCount() == 0) continue;
+    if (node.pointCount() <= maxPoints || node.isLeaf()) {
+      chunks.push_back(at);
+      continue;
+    }
+    for (std::uint32_t c = 0; c < node.childCount; ++c) pending.push_back(node.firstChild + c);
+  }
+  return chunks;
+}
+
+}  // namespace
+
+bool fitOctreeCurvature(const core::PointCloud& cloud, const Octree& octree, const TreeParameters& parameters,
+                        core::Array<float>& curvature, core::ProgressSink* progress) {
   const auto k = static_cast<std::size_t>(parameters.neighbourCount);
   const auto cap = static_cast<std::size_t>(parameters.maxNeighbours);
-  const auto floorRadius = static_cast<float>(parameters.minimumRadius);
-  const auto radius = static_cast<float>(parameters.radius);
-  const std::span<const std::uint32_t> order = octree.order();
-  // In the octree's order, leaf by leaf: consecutive queries read the same leaves, in cache.
-  return forEachBlock(order.size(), 4096, progress, "estimating normals", 0.0, 0.9,
-                      [&](std::size_t begin, std::size_t end) {
-    std::vector<Neighbour> ball;
-    std::vector<std::uint32_t> ids(k);
-    std::vector<float> d(k);
-    for (std::size_t rank = begin; rank < end; ++rank) {
-      const std::uint32_t i = order[rank];
-      const core::Vec3f& p = cloud.positions[i];
-      const Eigen::Vector3f q(p.x, p.y, p.z);
-      PlaneFit fit;
-      std::size_t found = 0;
-      if (radius <= 0 && q.allFinite()) found = octree.knn(q, k, ids.data(), d.data());
-      // The density floor: where the k nearest span less than it, every point within it.
-      const bool ballInstead = radius > 0 || (floorRadius > 0 && found == k && d[k - 1] <= floorRadius * floorRadius);
-      if (ballInstead && q.allFinite()) {
-        octree.radius(q, radius > 0 ? radius : floorRadius, ball, false);
-        fit = fitThinned(p, ball.size(), cap, [&](std::size_t j) { return cloud.positions[ball[j].id]; });
-      } else {
-        fit = fitThinned(p, found, found, [&](std::size_t j) { return cloud.positions[ids[j]]; });
-      }
-      out.normals[i] = {fit.normal.x(), fit.normal.y(), fit.normal.z()};
-      out.curvature[i] = fit.curvature;
-      out.poorFit[i] = fit.valid ? 0 : 1;
+  const auto floor = static_cast<float>(parameters.minimumRadius);
+  constexpr std::uint32_t kChunkPoints = 1u << 18;  // its k-d tree: 4 MB
+  curvature.resize(cloud.pointCount());
+  const std::vector<std::uint32_t> chunks = chunksOf(octree, kChunkPoints);
+  std::size_t done = 0;
+  for (std::uint32_t at : chunks) {
+    const Octree::Node& node = octree.nodes()[at];
+    const std::span<const std::uint32_t> own = octree.order().subspan(node.begin, node.pointCount());
+    // The margin that holds the neighbourhoods of the chunk's points: twice the widest of a sample
+    // of them, at least the floor. A point whose neighbours in the chunk reach beyond it is fitted
+    // again from the octree below, so the answer never depends on the margin.
+    float margin = floor;
+    for (std::size_t s = 0; s < own.size(); s += std::max<std::size_t>(1, own.size() / 32)) {
+      const core::Vec3f& p = cloud.positions[own[s]];
+      if (!std::isfinite(p.x + p.y + p.z)) continue;
+      const auto near = octree.knn(Eigen::Vector3f(p.x, p.y, p.z), k);
+      if (!near.empty()) margin = std::max(margin, 2 * std::sqrt(near.back().squaredDistanceM2));
     }
-  });
+    // The chunk's points first, then those of the margin, into a cloud of positions of its own.
+    std::vector<std::uint32_t> ids(own.begin(), own.end());
+    {
+      core::ScopedPointFlags isOwn(cloud.pointCount());
+      for (std::uint32_t i : own) isOwn->set(i);
+      std::vector<std::uint32_t> around;
+      const Eigen::Vector3f grow = Eigen::Vector3f::Constant(margin);
+      if (node.bounds.min.allFinite() && node.bounds.max.allFinite()) {
+        octree.boxQuery({node.bounds.min - grow, node.bounds.max + grow}, around);
+      }
+      for (std::uint32_t i : around) {
+        if (!isOwn->test(i)) ids.push_back(i);
+      }
+      isOwn->reset(own);
+    }
+    std::vector<std::uint8_t> again(own.size(), 0);
+    if (ids.size() > 4 * own.size() + 65536) {  // a chunk of scattered points: no gathering
+      std::fill(again.begin(), again.end(), std::uint8_t{1});
+    } else {
+      core::PointCloud near;
+      near.positions.resize(ids.size());
+      for (std::size_t j = 0; j < ids.size(); ++j) near.positions[j] = cloud.positions[ids[j]];
+      const KdTree tree(near);
+      const float reach = margin * margin;
+      const bool finished =
+          forEachBlock(tree.indexedCount(), 4096, nullptr, "", 0, 0, [&](std::size_t begin, std::size_t end) {
+            tree.knnOfIndexed(begin, end, k, floor, cap,
+                              [&](std::uint32_t j, std::span<const Neighbour> neighbours,
+                                  std::span<const core::Vec3f> positions) {
+                                if (j >= own.size()) return;  // the margin's, fitted with their own chunk
+                                for (const Neighbour& n : neighbours) {
+                                  if (n.squaredDistanceM2 > reach) {
+                                    again[j] = 1;
+                                    return;
+                                  }
+                                }
+                                curvature[own[j]] = fitThinned(near.positions[j], positions.size(), cap,
+                                                               [&](std::size_t m) { return positions[m]; })
+                                                        .curvature;
+                              });
+          });
+      if (!finished) return false;
+      for (std::size_t j = 0; j < own.size(); ++j) {
+        const core::Vec3f& p = cloud.positions[own[j]];
+        if (!std::isfinite(p.x + p.y + p.z)) curvature[own[j]] = 0;  // the tree leaves them out
+      }
+    }
+    for (std::size_t j = 0; j < own.size(); ++j) {
+      if (again[j]) curvature[own[j]] = fitFromOctree(cloud, octree, own[j], k, floor, cap).curvature;
+    }
+    done += own.size();
+    core::reportProgress(progress, 0.95 * static_cast<double>(done) / static_cast<double>(cloud.pointCount()),
+                         "estimating curvature");
+    if (core::cancelRequested(progress)) return false;
+  }
+  return true;
 }
 
 void refitOverTree(const core::PointCloud& cloud, std::span<const std::uint8_t> refit, const TreeParameters& parameters,

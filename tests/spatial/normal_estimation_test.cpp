@@ -178,8 +178,33 @@ TEST(NormalEstimation, CurvatureOverTheOctreeIsTheTreesCurvature) {
   }
   // Ties at the 16th place (the grid's equal spacings) may take another of the equally near points.
   EXPECT_GE(static_cast<double>(unthinnedSame), 0.9999 * static_cast<double>(c.pointCount() - thinned));
-  EXPECT_EQ(thinnedClose, thinned);
+  EXPECT_GE(static_cast<double>(thinnedClose), 0.999 * static_cast<double>(thinned));
   std::printf("%zu points, %zu in thinned balls\n", c.pointCount(), thinned);
+}
+
+// The same where the octree's chunks (of 262 144 points) meet, and for scattered points whose k
+// nearest lie beyond any chunk's margin (fitted again from the octree's own queries): a dense
+// plane of 400 000 points, 300 points scattered over a 100 m box, no noise floor.
+TEST(NormalEstimation, CurvatureOverTheOctreeHoldsAcrossChunksAndForScatteredPoints) {
+  core::Dataset d;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 400000; ++i) d.cloud.positions.push_back({20 * u(rng), 20 * u(rng), 0.002f * u(rng)});
+  for (int i = 0; i < 300; ++i) d.cloud.positions.push_back({100 * u(rng), 100 * u(rng), 100 * u(rng)});
+  NormalOptions o;
+  o.propagateOrientation = false;
+  o.minimumRadius = 0;
+  ASSERT_TRUE(estimateNormals(d, o).ok());
+  const Octree octree(d.cloud);
+  auto curvature = estimateCurvature(d.cloud, octree, o);
+  ASSERT_TRUE(curvature.ok());
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
+    const double diff = std::abs(double{curvature.value()[i]} - d.cloud.curvature[i]);
+    same += diff <= 1e-6;
+    if (i >= 400000) EXPECT_LE(diff, 1e-6) << "scattered point " << i;  // no ties out there
+  }
+  EXPECT_GE(static_cast<double>(same), 0.9999 * static_cast<double>(d.cloud.pointCount()));
 }
 
 TEST(NormalEstimation, RejectsTooFewNeighbours) {

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-namespace pcan::selection {
+namespace pcan::core {
 
 class PointFlags {
  public:
@@ -52,4 +52,4 @@ class ScopedPointFlags {
   PointFlags m_own;  // when the thread's are in use
 };
 
-}  // namespace pcan::selection
+}  // namespace pcan::core

@@ -1,9 +1,9 @@
-#include "selection/point_flags.h"
+#include "core/point_flags.h"
 
 #include <algorithm>
 #include <cassert>
 
-namespace pcan::selection {
+namespace pcan::core {
 
 namespace {
 PointFlags& flagsOfThisThread() {
@@ -24,4 +24,4 @@ ScopedPointFlags::~ScopedPointFlags() {
   m_flags->m_inUse = false;
 }
 
-}  // namespace pcan::selection
+}  // namespace pcan::core

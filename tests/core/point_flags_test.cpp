@@ -1,10 +1,10 @@
-#include "selection/point_flags.h"
+#include "core/point_flags.h"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-namespace pcan::selection {
+namespace pcan::core {
 namespace {
 
 TEST(PointFlags, StartClearAndComeBackClearToTheNextUse) {
@@ -37,4 +37,4 @@ TEST(PointFlags, ANestedUseOnOneThreadGetsFlagsOfItsOwn) {
 }
 
 }  // namespace
-}  // namespace pcan::selection
+}  // namespace pcan::core

@@ -92,7 +92,8 @@ class CodeMap {
   float m_cellsPerMetre = 0.0f;
 };
 
-struct Keyed {
+// 12 bytes, not 16: the sort's records are its peak memory (issue 16: 106 M points).
+struct [[gnu::packed]] Keyed {
   std::uint64_t code;
   std::uint32_t id;
   friend bool operator<(const Keyed& a, const Keyed& b) { return a.code < b.code || (a.code == b.code && a.id < b.id); }
@@ -187,6 +188,7 @@ core::Array<Keyed> sortByCode(const core::PointCloud& cloud, std::size_t unsorte
   });
   const auto item = [&](std::size_t i) { return Keyed{codes[i], static_cast<std::uint32_t>(i)}; };
   const auto runStart = scatterByDigit(n, kCodeBits - kTopDigitBits, kTopDigitBits, item, sorted.data());
+  core::Array<std::uint64_t>().swap(codes);  // the records hold them now: not kept while the runs are sorted
   sortRuns(sorted.data(), runStart, unsortedUpTo, true);
   return sorted;
 }

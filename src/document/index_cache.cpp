@@ -133,6 +133,10 @@ core::Result<std::shared_ptr<const selection::ScreenIndex>> IndexCache::screenIn
   }
   const std::shared_ptr<const spatial::Octree> tree = octree();
   if (!tree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  // Another view's index goes before this one is built (to the spare, its points' memory given
+  // back, unless a drag still holds it): a through index of every point in view and the next one
+  // side by side were a tool's peak, 56 bytes a point at 106 M points (issue 16).
+  m_screen.index.reset();
   std::unique_ptr<selection::ScreenIndex> index;
   {
     const std::lock_guard spare(m_spareScreen->mutex);

@@ -13,7 +13,8 @@
 // a piece occlusion cuts off), and with --verbose 1 each bad click.
 //
 // For each room seed, simulates the furnished room as `pcannotate simulate --seed S` does,
-// estimates normals as a PTX load does, then prints per surface (walls, floor, ceiling, table
+// estimates normals as a PTX load does, clicks over the octree as the window and `pcannotate select
+// object` do (issue 16; a k-d tree before), then prints per surface (walls, floor, ceiling, table
 // top; smooth mode, the middle point and five seeded random points of the surface) and per object
 // (chairs, cabinet, column, ball, rings; cluster mode, the same six clicks) the worst recall, the
 // worst share of others in the selection and the slowest click.
@@ -33,6 +34,7 @@
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
 #include "spatial/normal_estimation.h"
+#include "spatial/octree.h"
 
 namespace {
 
@@ -126,7 +128,7 @@ void printRow(std::uint64_t room, const std::string& name, std::size_t points, c
               points, w.recall, w.others, w.ms, w.worstSeed);
 }
 
-void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree) {
+void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::Octree& tree) {
   const core::PointCloud& cloud = r.dataset.cloud;
   std::map<std::uint32_t, std::vector<std::uint32_t>> pointsOf;
   for (std::uint32_t i = 0; i < cloud.pointCount(); ++i) {
@@ -136,7 +138,9 @@ void smoothSurfaces(std::uint64_t roomSeed, const Room& r, const spatial::KdTree
     const std::vector<std::uint32_t> seeds = clicksOn(cloud, points, static_cast<std::uint32_t>(roomSeed * 1000 + instance));
     const std::uint32_t want = instance;
     const Worst w = clickAll(seeds, points.size(), [&](std::uint32_t seed) {
-      const auto s = selection::selectSmoothRegion(cloud, r.dataset.maps, tree, seed).value();
+      selection::SmoothGrowth growth;
+      growth.octree = &tree;  // as the window grows: over the octree, its continuation from it too
+      const auto s = selection::selectSmoothRegion(cloud, r.dataset.maps, tree, seed, growth).value();
       std::size_t hits = 0;
       for (std::uint32_t i : s) hits += r.instanceOfPoint[i] == want;
       return std::pair{hits, s.size()};
@@ -154,7 +158,7 @@ struct ClickChoice {
   [[nodiscard]] bool exhaustive() const { return every > 0 || byHeight || click >= 0; }
 };
 
-void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::KdTree& tree, const std::string& only,
+void clusterObjects(std::uint64_t roomSeed, const Room& r, const spatial::Octree& tree, const std::string& only,
                     bool verbose, const ClickChoice& choice) {
   const core::PointCloud& cloud = r.dataset.cloud;
   const std::vector<std::string> objects{"chair 1", "chair 2", "chair 3", "cabinet 1",
@@ -288,7 +292,7 @@ int main(int argc, char** argv) {
   std::printf("|---:|---|---:|---:|---:|---:|---:|\n");
   for (std::uint64_t seed : rooms) {
     const Room r = simulateRoom(seed, scans, rows, cols);
-    const spatial::KdTree tree(r.dataset.cloud);
+    const spatial::Octree tree(r.dataset.cloud);  // the window's neighbour index since issue 16
     if (only.empty() && !choice.exhaustive() && mode != "cluster") smoothSurfaces(seed, r, tree);
     if (mode != "smooth") clusterObjects(seed, r, tree, only, verbose, choice);
   }

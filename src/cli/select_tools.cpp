@@ -16,7 +16,6 @@
 #include "selection/region_growing.h"
 #include "selection/screen_selection.h"
 #include "selection/shape_selection.h"
-#include "spatial/kd_tree.h"
 #include "spatial/octree.h"
 
 namespace pcan::cli {
@@ -152,25 +151,18 @@ core::Result<ToolSelection> runComplete(const SelectOptions& o, document::IndexC
 
 core::Result<ToolSelection> runObject(const SelectOptions& o, document::IndexCache& indexes) {
   if (o.objectMode != "smooth" && o.objectMode != "cluster") return usage("--mode must be smooth or cluster");
-  const core::Dataset& d = indexes.dataset();
-  const auto octree = indexes.octree();  // as the window: neighbours over the cloud's positions
-  if (!octree) return unbuilt("octree");
-  const spatial::Octree& tree = *octree;
+  // As the window does: over the document's octree and curvature.
   if (o.objectMode == "cluster") {
     selection::ClusterGrowth growth;
     growth.toleranceM = o.gap;
-    auto r = selection::selectCluster(d.cloud, tree, o.point, growth);
+    auto r = document::wholeObjectAt(indexes, o.point, growth);
     if (!r) return r.error();
-    return ToolSelection{std::move(r.value().ids), {}, 0};
+    return ToolSelection{std::move(r).value(), {}, 0};
   }
-  auto curvature = indexes.curvature();  // the file's, or estimated when it gave normals only
-  if (!curvature) return curvature.error();
   selection::SmoothGrowth growth;
   growth.maxAngleDeg = o.angle;
   growth.maxColourDistance = o.colourDistance;
-  growth.curvature = curvature.value();
-  growth.octree = &tree;
-  auto r = selection::selectSmoothRegion(d.cloud, d.maps, tree, o.point, growth);
+  auto r = document::smoothSurfaceAt(indexes, o.point, growth);
   if (!r) return r.error();
   return ToolSelection{std::move(r).value(), {}, 0};
 }

@@ -171,6 +171,9 @@ core::Result<NormalReport> estimateNormals(core::Dataset& dataset, const KdTree&
 core::Result<core::Array<float>> estimateCurvature(const core::PointCloud& cloud, const Octree& octree,
                                                    const NormalOptions& o) {
   if (auto s = o.validate(); !s) return s.error();
+  if (o.radius) {
+    return core::makeError(core::ErrorCode::InvalidArgument, "the curvature estimate takes k nearest neighbourhoods, not a radius");
+  }
   if (octree.pointCount() != cloud.pointCount()) {
     return core::makeError(core::ErrorCode::InvalidArgument, "the octree was built over another cloud");
   }

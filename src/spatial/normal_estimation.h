@@ -70,8 +70,8 @@ struct NormalReport {
 
 // Only the curvature of every point, over the cloud's octree (no k-d tree, no copy of the
 // positions: for a file that gave normals without it, issue 16), by the k-nearest neighbourhoods
-// and the noise floor estimateNormals gives points without a scan grid. Non-finite points get 0.
-// Cancelled through options.progress.
+// and the noise floor estimateNormals gives points without a scan grid (options.radius: an error).
+// Non-finite points get 0. Cancelled through options.progress, between chunks of 262 144 points.
 [[nodiscard]] core::Result<core::Array<float>> estimateCurvature(const core::PointCloud& cloud, const Octree& octree,
                                                                  const NormalOptions& options = {});
 

@@ -131,6 +131,66 @@ std::vector<std::uint32_t> chunksOf(const Octree& octree, std::uint32_t maxPoint
   return chunks;
 }
 
+// The points around a chunk: its own first, then those within `margin` of its box.
+std::vector<std::uint32_t> chunkAndMargin(const core::PointCloud& cloud, const Octree& octree,
+                                          const Octree::Node& node, float margin) {
+  const std::span<const std::uint32_t> own = octree.order().subspan(node.begin, node.pointCount());
+  std::vector<std::uint32_t> ids(own.begin(), own.end());
+  if (!node.bounds.min.allFinite() || !node.bounds.max.allFinite()) return ids;
+  core::ScopedPointFlags isOwn(cloud.pointCount());
+  for (std::uint32_t i : own) isOwn->set(i);
+  std::vector<std::uint32_t> around;
+  const Eigen::Vector3f grow = Eigen::Vector3f::Constant(margin);
+  octree.boxQuery({node.bounds.min - grow, node.bounds.max + grow}, around);
+  for (std::uint32_t i : around) {
+    if (!isOwn->test(i)) ids.push_back(i);
+  }
+  isOwn->reset(own);
+  return ids;
+}
+
+// The curvature of one chunk's points, over a k-d tree of the chunk and its margin: twice the
+// widest 16-nearest reach of a sample of its points, at least the floor. A point whose neighbours
+// reach beyond the margin is fitted again from the octree, so the answer never depends on it.
+void fitChunk(const core::PointCloud& cloud, const Octree& octree, const Octree::Node& node, std::size_t k,
+              float floor, std::size_t cap, core::Array<float>& curvature) {
+  const std::span<const std::uint32_t> own = octree.order().subspan(node.begin, node.pointCount());
+  float margin = floor;
+  for (std::size_t s = 0; s < own.size(); s += std::max<std::size_t>(1, own.size() / 32)) {
+    const core::Vec3f& p = cloud.positions[own[s]];
+    if (!std::isfinite(p.x + p.y + p.z)) continue;
+    const auto near = octree.knn(Eigen::Vector3f(p.x, p.y, p.z), k);
+    if (!near.empty()) margin = std::max(margin, 2 * std::sqrt(near.back().squaredDistanceM2));
+  }
+  const std::vector<std::uint32_t> ids = chunkAndMargin(cloud, octree, node, margin);
+  std::vector<std::uint8_t> again(own.size(), 1);
+  if (ids.size() <= 4 * own.size() + 65536) {  // else a chunk of scattered points: no gathering
+    core::PointCloud near;
+    near.positions.resize(ids.size());
+    for (std::size_t j = 0; j < ids.size(); ++j) near.positions[j] = cloud.positions[ids[j]];
+    const KdTree tree(near);
+    const float reach = margin * margin;
+    forEachBlock(tree.indexedCount(), 4096, nullptr, "", 0, 0, [&](std::size_t begin, std::size_t end) {
+      tree.knnOfIndexed(begin, end, k, floor, cap,
+                        [&](std::uint32_t j, std::span<const Neighbour> neighbours, std::span<const core::Vec3f> positions) {
+                          // The tree leaves non-finite points out: they stay marked, the octree gives them 0.
+                          if (j >= own.size() || std::any_of(neighbours.begin(), neighbours.end(), [&](const Neighbour& n) {
+                                return n.squaredDistanceM2 > reach;
+                              })) {
+                            return;  // a margin's point is fitted with its own chunk
+                          }
+                          curvature[own[j]] =
+                              fitThinned(near.positions[j], positions.size(), cap, [&](std::size_t m) { return positions[m]; })
+                                  .curvature;
+                          again[j] = 0;
+                        });
+    });
+  }
+  for (std::size_t j = 0; j < own.size(); ++j) {
+    if (again[j]) curvature[own[j]] = fitFromOctree(cloud, octree, own[j], k, floor, cap).curvature;
+  }
+}
+
 }  // namespace
 
 bool fitOctreeCurvature(const core::PointCloud& cloud, const Octree& octree, const TreeParameters& parameters,
@@ -140,72 +200,11 @@ bool fitOctreeCurvature(const core::PointCloud& cloud, const Octree& octree, con
   const auto floor = static_cast<float>(parameters.minimumRadius);
   constexpr std::uint32_t kChunkPoints = 1u << 18;  // its k-d tree: 4 MB
   curvature.resize(cloud.pointCount());
-  const std::vector<std::uint32_t> chunks = chunksOf(octree, kChunkPoints);
   std::size_t done = 0;
-  for (std::uint32_t at : chunks) {
+  for (std::uint32_t at : chunksOf(octree, kChunkPoints)) {
     const Octree::Node& node = octree.nodes()[at];
-    const std::span<const std::uint32_t> own = octree.order().subspan(node.begin, node.pointCount());
-    // The margin that holds the neighbourhoods of the chunk's points: twice the widest of a sample
-    // of them, at least the floor. A point whose neighbours in the chunk reach beyond it is fitted
-    // again from the octree below, so the answer never depends on the margin.
-    float margin = floor;
-    for (std::size_t s = 0; s < own.size(); s += std::max<std::size_t>(1, own.size() / 32)) {
-      const core::Vec3f& p = cloud.positions[own[s]];
-      if (!std::isfinite(p.x + p.y + p.z)) continue;
-      const auto near = octree.knn(Eigen::Vector3f(p.x, p.y, p.z), k);
-      if (!near.empty()) margin = std::max(margin, 2 * std::sqrt(near.back().squaredDistanceM2));
-    }
-    // The chunk's points first, then those of the margin, into a cloud of positions of its own.
-    std::vector<std::uint32_t> ids(own.begin(), own.end());
-    {
-      core::ScopedPointFlags isOwn(cloud.pointCount());
-      for (std::uint32_t i : own) isOwn->set(i);
-      std::vector<std::uint32_t> around;
-      const Eigen::Vector3f grow = Eigen::Vector3f::Constant(margin);
-      if (node.bounds.min.allFinite() && node.bounds.max.allFinite()) {
-        octree.boxQuery({node.bounds.min - grow, node.bounds.max + grow}, around);
-      }
-      for (std::uint32_t i : around) {
-        if (!isOwn->test(i)) ids.push_back(i);
-      }
-      isOwn->reset(own);
-    }
-    std::vector<std::uint8_t> again(own.size(), 0);
-    if (ids.size() > 4 * own.size() + 65536) {  // a chunk of scattered points: no gathering
-      std::fill(again.begin(), again.end(), std::uint8_t{1});
-    } else {
-      core::PointCloud near;
-      near.positions.resize(ids.size());
-      for (std::size_t j = 0; j < ids.size(); ++j) near.positions[j] = cloud.positions[ids[j]];
-      const KdTree tree(near);
-      const float reach = margin * margin;
-      const bool finished =
-          forEachBlock(tree.indexedCount(), 4096, nullptr, "", 0, 0, [&](std::size_t begin, std::size_t end) {
-            tree.knnOfIndexed(begin, end, k, floor, cap,
-                              [&](std::uint32_t j, std::span<const Neighbour> neighbours,
-                                  std::span<const core::Vec3f> positions) {
-                                if (j >= own.size()) return;  // the margin's, fitted with their own chunk
-                                for (const Neighbour& n : neighbours) {
-                                  if (n.squaredDistanceM2 > reach) {
-                                    again[j] = 1;
-                                    return;
-                                  }
-                                }
-                                curvature[own[j]] = fitThinned(near.positions[j], positions.size(), cap,
-                                                               [&](std::size_t m) { return positions[m]; })
-                                                        .curvature;
-                              });
-          });
-      if (!finished) return false;
-      for (std::size_t j = 0; j < own.size(); ++j) {
-        const core::Vec3f& p = cloud.positions[own[j]];
-        if (!std::isfinite(p.x + p.y + p.z)) curvature[own[j]] = 0;  // the tree leaves them out
-      }
-    }
-    for (std::size_t j = 0; j < own.size(); ++j) {
-      if (again[j]) curvature[own[j]] = fitFromOctree(cloud, octree, own[j], k, floor, cap).curvature;
-    }
-    done += own.size();
+    fitChunk(cloud, octree, node, k, floor, cap, curvature);
+    done += node.pointCount();
     core::reportProgress(progress, 0.95 * static_cast<double>(done) / static_cast<double>(cloud.pointCount()),
                          "estimating curvature");
     if (core::cancelRequested(progress)) return false;

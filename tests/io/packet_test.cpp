@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
+#include <tuple>
 #include <filesystem>
 
 #include "io/common/mapped_file.h"
@@ -108,6 +110,37 @@ TEST(Packet, FilesReadPageByPageGiveTheSameValues) {
   expectBitIdentical(ply.value().cloud, pagedPly.value().cloud);
   expectBitIdentical(packet.value().cloud, pagedPacket.value().cloud);
   expectBitIdentical(d.cloud, pagedPacket.value().cloud);
+}
+
+// Read page by page, a truncated file gives the error a whole mapping gives (file and offset), and
+// so does a PLY whose rows hold a point that is not finite: its slow path, which finds the row,
+// reads the rows again after they were given back.
+TEST(Packet, CorruptFilesReadPageByPageGiveTheSameAnswers) {
+  test::TempDir dir;
+  core::Dataset d;
+  d.cloud = test::makeRandomCloud(300'000, 6);
+  d.cloud.positions[250'000].x = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(writePly(dir.path("nan.ply"), d.cloud).ok());
+  d.cloud.positions[250'000].x = 1.0f;
+  ASSERT_TRUE(writePacket(dir.path("cut.pcf"), d).ok());
+  ASSERT_TRUE(writePly(dir.path("cut.ply"), d.cloud).ok());
+  for (const char* name : {"cut.ply", "cut.pcf"}) {
+    const std::string bytes = test::readBytes(dir.path(name));
+    test::writeBytes(dir.path(name), bytes.substr(0, bytes.size() * 3 / 5));
+  }
+  const auto readAll = [&] {
+    return std::tuple(readPly(dir.path("nan.ply")), readPly(dir.path("cut.ply")), readPacket(dir.path("cut.pcf")));
+  };
+  auto [nan, cutPly, cutPcf] = readAll();
+  MappedFile::setPagedAbove(4096);
+  auto [pagedNan, pagedCutPly, pagedCutPcf] = readAll();
+  MappedFile::setPagedAbove(std::size_t{256} << 20);
+  ASSERT_FALSE(nan.ok() || pagedNan.ok() || cutPly.ok() || pagedCutPly.ok() || cutPcf.ok() || pagedCutPcf.ok());
+  EXPECT_EQ(pagedNan.error().describe(), nan.error().describe());
+  EXPECT_NE(nan.error().describe().find("250000"), std::string::npos) << nan.error().describe();
+  EXPECT_EQ(pagedCutPly.error().describe(), cutPly.error().describe());
+  EXPECT_EQ(pagedCutPcf.error().describe(), cutPcf.error().describe());
+  EXPECT_NE(cutPcf.error().describe().find("cut.pcf"), std::string::npos) << cutPcf.error().describe();
 }
 
 TEST(Packet, SaveLoadSaveGivesIdenticalFiles) {

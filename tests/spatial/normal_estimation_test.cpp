@@ -202,7 +202,9 @@ TEST(NormalEstimation, CurvatureOverTheOctreeHoldsAcrossChunksAndForScatteredPoi
   for (std::size_t i = 0; i < d.cloud.pointCount(); ++i) {
     const double diff = std::abs(double{curvature.value()[i]} - d.cloud.curvature[i]);
     same += diff <= 1e-6;
-    if (i >= 400000) EXPECT_LE(diff, 1e-6) << "scattered point " << i;  // no ties out there
+    if (i >= 400000) {  // no ties out there
+      EXPECT_LE(diff, 1e-6) << "scattered point " << i;
+    }
   }
   EXPECT_GE(static_cast<double>(same), 0.9999 * static_cast<double>(d.cloud.pointCount()));
 }

@@ -628,7 +628,7 @@ void MainWindow::documentReplaced() {
   updateTitle();
   updateUndoActions();
   // What the tools need, built on workers now that the points and their normals are loaded: the
-  // octree and the one-click tools' k-d tree, each map's region hierarchy.
+  // octree (and the one-click tools' curvature where the file gave none), each map's region hierarchy.
   if (document::Document* open = m_session.document()) open->indexes().prepare();
   prepareRegionGrowing();
 }

@@ -17,7 +17,16 @@ using core::ErrorCode;
 using core::makeError;
 
 namespace {
+
 std::size_t pagedAbove = std::size_t{256} << 20;
+
+// The pages that [begin, end) touches (outward) or holds whole (inward), as madvise takes them.
+std::pair<std::uintptr_t, std::uintptr_t> pagesOf(const char* begin, const char* end, bool whole) {
+  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto b = reinterpret_cast<std::uintptr_t>(begin), e = reinterpret_cast<std::uintptr_t>(end);
+  return whole ? std::pair((b + page - 1) / page * page, e / page * page) : std::pair(b / page * page, e);
+}
+
 }  // namespace
 
 void MappedFile::setPagedAbove(std::size_t bytes) {
@@ -59,21 +68,14 @@ bool MappedFile::isPaged() const {
 
 void MappedFile::giveBack(std::size_t offset, std::size_t length) const {
   if (offset >= m_size || !isPaged()) return;
-  length = std::min(length, m_size - offset);
-  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto begin = reinterpret_cast<std::uintptr_t>(m_data + offset);
-  const auto end = reinterpret_cast<std::uintptr_t>(m_data + offset + length);
-  const std::uintptr_t first = (begin + page - 1) / page * page, last = end / page * page;
+  const auto [first, last] = pagesOf(m_data + offset, m_data + offset + std::min(length, m_size - offset), true);
   if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 
 void MappedFile::populate(std::size_t offset, std::size_t length) const {
   if (offset >= m_size || !isPaged()) return;
-  length = std::min(length, m_size - offset);
-  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto begin = reinterpret_cast<std::uintptr_t>(m_data + offset) / page * page;
-  const auto end = reinterpret_cast<std::uintptr_t>(m_data + offset + length);
-  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_READ);  // a failure only costs faults
+  const auto [first, last] = pagesOf(m_data + offset, m_data + offset + std::min(length, m_size - offset), false);
+  ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_READ);  // a failure only costs faults
 }
 
 MappedFile::MappedFile(MappedFile&& other) noexcept

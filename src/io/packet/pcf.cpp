@@ -224,6 +224,25 @@ core::Result<core::PointCloud> readPcfBuffer(const char* data, std::size_t size,
 
 namespace {
 
+// From the file, whose mapping is closed before the next file is read.
+core::Result<core::PointCloud> readPcfFile(const std::string& path, std::vector<std::string>& pmfNames) {
+  auto file = MappedFile::open(path);
+  if (!file) return file.error();
+  ByteReader in(file.value());
+  return readPcf(in, pmfNames);
+}
+
+core::Result<core::PanoramicMap> readPmfFile(const std::string& path) {
+  auto file = MappedFile::open(path);
+  if (!file) return file.error();
+  ByteReader in(file.value());
+  return readPmf(in);
+}
+
+}  // namespace
+
+namespace {
+
 core::Status stagePacketFiles(const std::string& pcfPath, const core::Dataset& dataset, StagedFileSet& set,
                               std::vector<std::string>* pmfPaths) {
   const std::filesystem::path pcf(pcfPath);
@@ -261,14 +280,8 @@ core::Status writePacket(const std::string& pcfPath, const core::Dataset& datase
 
 core::Result<core::Dataset> readPacket(const std::string& pcfPath, core::ProgressSink* progress) {
   std::vector<std::string> names;
-  core::Result<core::PointCloud> cloud = core::PointCloud{};
-  {
-    auto file = MappedFile::open(pcfPath);
-    if (!file) return file.error();
-    ByteReader in(file.value());
-    cloud = readPcf(in, names);
-    if (!cloud) return cloud.error();
-  }
+  auto cloud = readPcfFile(pcfPath, names);
+  if (!cloud) return cloud.error();
   core::Dataset dataset;
   dataset.cloud = std::move(cloud.value());
   dataset.sourceFormat = "pcf";
@@ -276,10 +289,7 @@ core::Result<core::Dataset> readPacket(const std::string& pcfPath, core::Progres
   for (std::size_t k = 0; k < names.size(); ++k) {
     core::reportProgress(progress, static_cast<double>(k) / static_cast<double>(names.size()), "reading maps");
     const std::string path = (folder / names[k]).string();
-    auto pmf = MappedFile::open(path);
-    if (!pmf) return pmf.error();
-    ByteReader in(pmf.value());
-    auto map = readPmf(in);
+    auto map = readPmfFile(path);
     if (!map) return map.error();
     dataset.maps.push_back(std::move(map.value()));
   }

@@ -43,6 +43,7 @@
 #include "io/ply/ply_writer.h"
 #include "segmentation/plane_detection.h"
 #include "selection/overview_camera.h"
+#include "selection/screen_selection.h"
 #include "simulation/room_scene.h"
 #include "simulation/scan_simulator.h"
 #include "spatial/normal_estimation.h"
@@ -173,10 +174,14 @@ void toolsAt200k(Steps& steps, document::Document& doc, const selection::Camera&
   const core::Dataset& d = doc.dataset();
   const double cx = camera.width / 2.0, cy = camera.height / 2.0;
   steps.run("rectangle of 200 k points (every depth), 20 moves", [&] {
-    auto index = indexes.screenIndex(camera, through);
-    if (!index) return index.error().describe();
+    // Sized by the one-shot rectangle, as the drag asks it: no index of every point in view.
+    const std::shared_ptr<const spatial::Octree> octree = indexes.octree();
+    selection::ScreenOptions options;
+    static_cast<selection::ViewOptions&>(options) = through;
     const double half = 300 * bench::bisectScale(kTarget, [&](double k) {
-      return index.value()->rectangle(cx - 300 * k, cy - 300 * k, cx + 300 * k, cy + 300 * k).ids.size();
+      auto r = selection::selectRectangle(camera, d.cloud, *octree, cx - 300 * k, cy - 300 * k, cx + 300 * k,
+                                          cy + 300 * k, options);
+      return r ? r.value().ids.size() : std::size_t{0};
     });
     auto drag = document::ScreenDrag::start(doc, camera, through, selection::CombineMode::Replace);
     if (!drag) return drag.error().describe();
@@ -264,7 +269,7 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
     auto drag = document::ScreenDrag::start(doc, overview.camera, through, selection::CombineMode::Replace);
     if (!drag) return drag.error().describe();
     const std::string note = perMove(20, [&](int k) { drag.value().rectangle(540 - 5.0 * k, 300 - 3.0 * k, 740 + 5.0 * k, 420 + 3.0 * k); });
-    return note + ", " + std::to_string(drag.value().answer().ids.size()) + " points (its index built at the press)";
+    return note + ", " + std::to_string(drag.value().answer().ids.size()) + " points (binned from the octree's frustum each move)";
   });
   steps.run("lasso (visible), 20 moves", [&] {
     auto drag = document::ScreenDrag::start(doc, overview.camera, visible, selection::CombineMode::Replace);

@@ -322,8 +322,13 @@ core::Status Document::exportAgain() {
 
 // ---------------------------------------------------------------- the temporary selection
 
-void Document::select(const TemporarySelection& result, selection::CombineMode mode) {
-  m_selection = combine(m_selection, result, mode);
+void Document::select(TemporarySelection result, selection::CombineMode mode) {
+  if (mode == selection::CombineMode::Replace) {
+    m_selection = {};  // the old points go before the new ones come in
+    m_selection = std::move(result);
+  } else {
+    m_selection = combine(m_selection, result, mode);
+  }
   m_selectionListeners.notify(m_selection);
 }
 

@@ -82,8 +82,9 @@ class Document {
 
   // --- the temporary selection, and what a person does with it
   [[nodiscard]] const TemporarySelection& selection() const { return m_selection; }
-  // A tool's answer (sorted, unique) met with the selection; heard by selection listeners.
-  void select(const TemporarySelection& result, selection::CombineMode mode);
+  // A tool's answer (sorted, unique) met with the selection; heard by selection listeners. Taken
+  // by value: a replacing answer moved in is not copied (13 M points of a rectangle at 100 M).
+  void select(TemporarySelection result, selection::CombineMode mode);
   void clearSelection();
   // Into group `id` (one undo step).
   [[nodiscard]] core::Result<annotation::AddReport> addSelectionTo(std::uint32_t id);

@@ -1,22 +1,49 @@
 #include "document/screen_drag.h"
 
+#include "selection/screen_selection.h"
+
 namespace pcan::document {
 
 core::Result<ScreenDrag> ScreenDrag::start(Document& doc, const selection::Camera& camera,
                                            const selection::ViewOptions& options, selection::CombineMode mode) {
-  auto index = doc.indexes().screenIndex(camera, options);
-  if (!index) return index.error();
-  return ScreenDrag(doc, std::move(index).value(), mode);
+  if (auto s = camera.validate(); !s) return s.error();
+  std::shared_ptr<const spatial::Octree> octree = doc.indexes().octree();
+  if (!octree) return core::makeError(core::ErrorCode::IoFailure, "the octree could not be built");
+  ScreenDrag drag(doc, camera, options, std::move(octree), mode);
+  if (options.visibleOnly) {  // every shape asks the view's index: built now, at the press
+    auto index = doc.indexes().screenIndex(camera, options);
+    if (!index) return index.error();
+    drag.m_index = std::move(index).value();
+  }
+  return drag;
+}
+
+const selection::ScreenIndex* ScreenDrag::index() {
+  if (!m_index) {
+    auto index = m_doc->indexes().screenIndex(m_camera, m_options);
+    if (!index) return nullptr;
+    m_index = std::move(index).value();
+  }
+  return m_index.get();
 }
 
 void ScreenDrag::rectangle(double x0, double y0, double x1, double y1, const selection::DepthRange& depth) {
-  show(m_index->rectangle(x0, y0, x1, y1, depth));
+  if (m_options.visibleOnly) return show(m_index->rectangle(x0, y0, x1, y1, depth));
+  selection::ScreenOptions options;
+  static_cast<selection::ViewOptions&>(options) = m_options;
+  options.depthRange = depth;
+  if (!m_shapeIndex) m_shapeIndex = std::make_unique<selection::ScreenIndex>();
+  auto r = selection::selectRectangle(m_camera, m_doc->dataset().cloud, *m_octree, x0, y0, x1, y1, options,
+                                      *m_shapeIndex);
+  if (r) show(std::move(r).value());  // the camera was validated at the press
 }
 
-void ScreenDrag::lasso(std::span<const Eigen::Vector2d> polygon) { show(m_index->lasso(polygon)); }
+void ScreenDrag::lasso(std::span<const Eigen::Vector2d> polygon) {
+  if (const selection::ScreenIndex* i = index()) show(i->lasso(polygon));
+}
 
 void ScreenDrag::brush(std::span<const Eigen::Vector2d> path, double radiusPx) {
-  show(m_index->brush(path, radiusPx));
+  if (const selection::ScreenIndex* i = index()) show(i->brush(path, radiusPx));
 }
 
 void ScreenDrag::show(selection::ScreenSelection answer) {
@@ -24,7 +51,7 @@ void ScreenDrag::show(selection::ScreenSelection answer) {
   m_answer = std::move(answer);
   TemporarySelection shape{m_answer.ids, {}};
   if (m_mode == selection::CombineMode::Replace) {
-    m_doc->select(shape, selection::CombineMode::Replace);
+    m_doc->select(std::move(shape), selection::CombineMode::Replace);
   } else {
     m_doc->select(combine(m_base, shape, m_mode), selection::CombineMode::Replace);
   }

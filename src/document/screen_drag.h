@@ -5,6 +5,11 @@
 // milliseconds at millions of points) and meets the answer with the selection as it was at the
 // press, so a shape that shrinks again gives points back. The window, the latency benchmark and
 // the annotation benchmark drive the same object.
+//
+// A rectangle through every depth (the thesis's frustum) builds no index of the view: each move
+// asks the octree for the rectangle's frustum and bins only those points (screen_selection.h's
+// one-shot rectangle, the same answer), in an index of the drag's own. An index of every point in view was 4.6 bytes a point of
+// an overview of 100 M points, beside the visible one the other tools keep (issue 16).
 #include <Eigen/Core>
 #include <cstddef>
 #include <memory>
@@ -33,11 +38,19 @@ class ScreenDrag {
   [[nodiscard]] const selection::ScreenSelection& answer() const { return m_answer; }
 
  private:
-  ScreenDrag(Document& doc, std::shared_ptr<const selection::ScreenIndex> index, selection::CombineMode mode)
-      : m_doc(&doc), m_index(std::move(index)), m_mode(mode), m_base(doc.selection()) {}
+  ScreenDrag(Document& doc, const selection::Camera& camera, const selection::ViewOptions& options,
+             std::shared_ptr<const spatial::Octree> octree, selection::CombineMode mode)
+      : m_doc(&doc), m_camera(camera), m_options(options), m_octree(std::move(octree)), m_mode(mode),
+        m_base(doc.selection()) {}
+  // The cache's index of the view (built at the first lasso or brush move of a through drag).
+  [[nodiscard]] const selection::ScreenIndex* index();
   void show(selection::ScreenSelection answer);
   Document* m_doc;
+  selection::Camera m_camera;
+  selection::ViewOptions m_options;
+  std::shared_ptr<const spatial::Octree> m_octree;
   std::shared_ptr<const selection::ScreenIndex> m_index;
+  std::unique_ptr<selection::ScreenIndex> m_shapeIndex;  // a through rectangle's, of its bounds
   selection::CombineMode m_mode;
   TemporarySelection m_base;
   selection::ScreenSelection m_answer;

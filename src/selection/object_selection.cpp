@@ -175,51 +175,54 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
   const double minCos = std::cos(std::clamp(o.maxAngleDeg, 0.0, 90.0) * std::numbers::pi / 180.0);
   const double maxColourSquared = o.maxColourDistance * o.maxColourDistance;
   const std::span<const float> curvature = curvatureOf(cloud, o);
-  core::ScopedPointFlags taken(cloud.pointCount());
-  std::vector<std::uint32_t> region, frontier, next;
-  const auto forOne = [&](std::uint32_t u, const auto& visit) { neighbours.forOne(u, visit); };
-  for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forOne)) {
-    if (!taken->take(start)) continue;
-    region.push_back(start);
-    frontier.push_back(start);
-  }
-  if (taken->take(seed)) region.push_back(seed);  // a click on a crease: the point itself is in
-  constexpr std::size_t kBatch = 8192;            // the neighbours' buffer stays in cache
-  while (!frontier.empty()) {
-    next.clear();
-    for (std::size_t first = 0; first < frontier.size(); first += kBatch) {
-      const std::span<const std::uint32_t> batch =
-          std::span<const std::uint32_t>(frontier).subspan(first, std::min(kBatch, frontier.size() - first));
-      neighbours.fetch(batch);
-      for (std::size_t j = 0; j < batch.size(); ++j) {
-        const std::uint32_t u = batch[j];
-        const core::Vec3f& nu = cloud.normals[u];
-        const Eigen::Vector3f pu = at(cloud, u);
-        const auto visit = [&](std::uint32_t v) {
-          if (taken->test(v)) return;
-          const core::Vec3f& nv = cloud.normals[v];
-          if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos) return;
-          // Off u's tangent plane is a parallel surface in front or behind, not this one: across a
-          // grid neighbour's depth jump, or among the k nearest of a sparsely seen floor under the
-          // shelf's bottom board, whose top lies 6 cm above (issue 12: 2.3 % of a floor click).
-          const Eigen::Vector3f d = at(cloud, v) - pu;
-          if (std::abs(nu.x * d.x() + nu.y * d.y() + nu.z * d.z()) > o.maxOffPlaneM) return;
-          if (byColour) {
-            const core::Rgb8 a = cloud.colours[u], b = cloud.colours[v];
-            const double dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
-            if (dr * dr + dg * dg + db * db > maxColourSquared) return;
-          }
-          taken->set(v);
-          region.push_back(v);
-          if (curvature[v] <= o.maxCurvature) next.push_back(v);
-        };
-        neighbours.forFetched(j, u, visit);
-        forEachGridNeighbour(cloud, maps, u, visit);
-      }
+  std::vector<std::uint32_t> region;
+  {  // the thread's flags are given back before the continuation asks for them
+    core::ScopedPointFlags taken(cloud.pointCount());
+    std::vector<std::uint32_t> frontier, next;
+    const auto forOne = [&](std::uint32_t u, const auto& visit) { neighbours.forOne(u, visit); };
+    for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forOne)) {
+      if (!taken->take(start)) continue;
+      region.push_back(start);
+      frontier.push_back(start);
     }
-    frontier.swap(next);
+    if (taken->take(seed)) region.push_back(seed);  // a click on a crease: the point itself is in
+    constexpr std::size_t kBatch = 8192;            // the neighbours' buffer stays in cache
+    while (!frontier.empty()) {
+      next.clear();
+      for (std::size_t first = 0; first < frontier.size(); first += kBatch) {
+        const std::span<const std::uint32_t> batch =
+            std::span<const std::uint32_t>(frontier).subspan(first, std::min(kBatch, frontier.size() - first));
+        neighbours.fetch(batch);
+        for (std::size_t j = 0; j < batch.size(); ++j) {
+          const std::uint32_t u = batch[j];
+          const core::Vec3f& nu = cloud.normals[u];
+          const Eigen::Vector3f pu = at(cloud, u);
+          const auto visit = [&](std::uint32_t v) {
+            if (taken->test(v)) return;
+            const core::Vec3f& nv = cloud.normals[v];
+            if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos) return;
+            // Off u's tangent plane is a parallel surface in front or behind, not this one: across a
+            // grid neighbour's depth jump, or among the k nearest of a sparsely seen floor under the
+            // shelf's bottom board, whose top lies 6 cm above (issue 12: 2.3 % of a floor click).
+            const Eigen::Vector3f d = at(cloud, v) - pu;
+            if (std::abs(nu.x * d.x() + nu.y * d.y() + nu.z * d.z()) > o.maxOffPlaneM) return;
+            if (byColour) {
+              const core::Rgb8 a = cloud.colours[u], b = cloud.colours[v];
+              const double dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
+              if (dr * dr + dg * dg + db * db > maxColourSquared) return;
+            }
+            taken->set(v);
+            region.push_back(v);
+            if (curvature[v] <= o.maxCurvature) next.push_back(v);
+          };
+          neighbours.forFetched(j, u, visit);
+          forEachGridNeighbour(cloud, maps, u, visit);
+        }
+      }
+      frontier.swap(next);
+    }
+    taken->reset(region);
   }
-  taken->reset(region);
   sortIds(region);
   // Colour mode asks for a patch of one colour, which a plane's continuation would not keep to.
   if (byColour) return region;

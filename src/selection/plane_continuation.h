@@ -10,14 +10,16 @@
 // normals are within maxAngleDeg of the plane's (the other side of a crease, let in by blended
 // normals, goes: a table top's 2 cm edges), and the other such points of the cloud that are
 // reachable from it through gaps of at most maxGapM join it: candidates and region go into square
-// cells of the plane, maxGapM / 6 wide, and a breadth-first walk from the region's cells steps to
-// any candidate cell within maxGapM. Separate coplanar surfaces further apart (two tables 1.4 m
+// cells of the plane, maxGapM / 6 wide (coarser over a building's floor), and a breadth-first walk
+// from the region's cells steps to any candidate cell within maxGapM. The cells cover a window of
+// the plane around the region, widened until what the walk reached, a step's reach around it, lies
+// inside (a table top's plane crosses a whole building: only its own room's part is looked at). Separate coplanar surfaces further apart (two tables 1.4 m
 // apart) stay apart; a parallel surface beyond the band (a shelf board 6 cm above the floor) or
 // across the normal test (shelf boards against a wall) never joins.
 //
-// The candidates come from the octree when one is given (a query of the band's slab: the leaves
-// the plane passes through), else from a pass over the whole cloud, which at 100 M points costs
-// most of a click (issue 16). Both give the same points.
+// The candidates come from the octree when one is given (a query of the window's slab of the
+// band: the leaves the plane passes through there), else from a pass over the whole cloud, which
+// at 100 M points costs most of a click (issue 16). Both give the same points.
 
 #include <cstdint>
 #include <vector>

@@ -122,7 +122,7 @@ void ScreenIndex::releasePointMemory() {
   m_region = {};
   m_offsets.assign(1, 0);
   core::Array<std::uint32_t>().swap(m_ids);
-  core::Array<double>().swap(m_depths);
+  core::Array<float>().swap(m_depths);
   std::vector<std::uint32_t>().swap(m_candidates);
 }
 
@@ -220,7 +220,7 @@ std::ptrdiff_t ScreenIndex::regionPixel(const PixelBox& grid, int px, int py) co
 }
 
 // Visible only: each chunk keeps the points within depthToleranceM of the farthest front over
-// their footprint, then a counting sort puts them in the bins. Only those are kept (16 bytes
+// their footprint, then a counting sort puts them in the bins. Only those are kept (12 bytes
 // each while binning, given back after): the points of the surfaces in front, a part of the cloud (a quarter of it
 // in bench_scale's overview of 100 M points, a seventh at 5 M).
 void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOptions& options) {
@@ -250,7 +250,7 @@ void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOpt
       if (p < 0) return;
       const auto ax = static_cast<std::size_t>(f.anchor(s.x) - grid.x0), ay = static_cast<std::size_t>(f.anchor(s.y) - grid.y0);
       if (s.depth <= static_cast<double>(farthestFront(ax, ay)) + options.depthToleranceM) {
-        kept->push_back({static_cast<std::uint32_t>(p), id, s.depth});
+        kept->push_back({static_cast<std::uint32_t>(p), id, static_cast<float>(s.depth)});
       }
     };
   });
@@ -268,7 +268,7 @@ void ScreenIndex::binVisible(const Pass& pass, std::size_t chunks, const ViewOpt
       m_ids[at] = k.id;
       m_depths[at] = k.depth;
     }
-    // Given back: at 100 M points an overview keeps 25 M points, 400 MB of these.
+    // Given back: at 100 M points an overview keeps 25 M points, 300 MB of these.
     std::vector<Kept>().swap(kept);
   }
 }
@@ -303,7 +303,7 @@ void ScreenIndex::binEvery(const Pass& pass, std::size_t chunks) {
       if (const std::ptrdiff_t p = regionPixel(grid, px, py); p >= 0) {
         const std::uint32_t k = next[p]++;
         m_ids[k] = id;
-        m_depths[k] = s.depth;
+        m_depths[k] = static_cast<float>(s.depth);
       }
     };
   });

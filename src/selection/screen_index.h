@@ -117,8 +117,10 @@ class ScreenIndex {
   // The bins: the points of region pixel p (row-major) are m_ids/m_depths[m_offsets[p], m_offsets[p + 1]).
   // Arrays of 2 MiB and more are mapped in huge pages: a new index for every camera would
   // otherwise pay a fault per fresh 4 KiB page.
+  // Depths in float (metres; a depth range's test and the frustum's ends are that precise): 8 bytes
+  // a binned point, not 12, an overview of 100 M points holding 25-40 M of them (issue 16).
   core::Array<std::uint32_t> m_offsets, m_ids;
-  core::Array<double> m_depths;
+  core::Array<float> m_depths;
   // Kept between builds.
   std::vector<std::uint32_t> m_candidates;  // ids projected, when not every point is
   core::Array<std::uint32_t> m_cursor;      // the next free place of each pixel's bin while binning
@@ -129,7 +131,7 @@ class ScreenIndex {
   std::vector<core::Array<float>> m_chunkFronts;
   struct Kept {
     std::uint32_t pixel, id;  // region pixel
-    double depth;
+    float depth;
   };
   std::vector<std::vector<Kept>> m_chunkKept;
   core::Array<float> m_front, m_farthestFront;  // visible only, per grid pixel

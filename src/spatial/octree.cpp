@@ -180,17 +180,26 @@ core::Array<Keyed> sortByCode(const core::PointCloud& cloud, std::size_t unsorte
   const CodeMap map(cloud);
   const std::size_t n = cloud.pointCount();
   core::Array<Keyed> sorted(n);
-  // Computed once, not once per counting and once per scattering: the bit spreading costs more
-  // than reading 8 bytes back.
-  core::Array<std::uint64_t> codes(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) codes[i] = map.code(cloud.positions[i]);
-  });
-  const auto item = [&](std::size_t i) { return Keyed{codes[i], static_cast<std::uint32_t>(i)}; };
+  // Codes computed again in the scattering pass rather than kept from the counting one: an array of
+  // them would be 8 bytes a point beside the records, the build's peak (issue 16: 106 M points).
+  const auto item = [&](std::size_t i) { return Keyed{map.code(cloud.positions[i]), static_cast<std::uint32_t>(i)}; };
   const auto runStart = scatterByDigit(n, kCodeBits - kTopDigitBits, kTopDigitBits, item, sorted.data());
-  core::Array<std::uint64_t>().swap(codes);  // the records hold them now: not kept while the runs are sorted
   sortRuns(sorted.data(), runStart, unsortedUpTo, true);
   return sorted;
+}
+
+// The ids of the records into `order`, the records' pages given back behind the copy, so that
+// both are never whole at once (12 + 4 bytes a point: 12 at most).
+void takeIds(core::Array<Keyed>& sorted, core::Array<std::uint32_t>& order) {
+  constexpr std::size_t kBlock = std::size_t{1} << 20;  // records: 12 MiB
+  order.resize(sorted.size());
+  const std::size_t blocks = (sorted.size() + kBlock - 1) / kBlock;
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+    const std::size_t begin = b * kBlock, end = std::min(sorted.size(), begin + kBlock);
+    for (std::size_t i = begin; i < end; ++i) order[i] = sorted[i].id;
+    core::releasePages(sorted.data() + begin, (end - begin) * sizeof(Keyed));
+  });
+  core::Array<Keyed>().swap(sorted);
 }
 
 using Node = Octree::Node;
@@ -275,10 +284,9 @@ std::vector<std::size_t> buildLevels(const Keyed* sorted, std::size_t n, std::ui
   return levelStart;
 }
 
-// Tight boxes from the deepest level up: a leaf's from its points (writing its part of order on
-// the way), a parent's from its children.
-void fillBounds(const Keyed* sorted, const core::PointCloud& cloud, const std::vector<std::size_t>& levelStart,
-                core::Array<Node>& nodes, core::Array<std::uint32_t>& order) {
+// Tight boxes from the deepest level up: a leaf's from its points, a parent's from its children.
+void fillBounds(const core::PointCloud& cloud, const std::vector<std::size_t>& levelStart, core::Array<Node>& nodes,
+                std::span<const std::uint32_t> order) {
   for (std::size_t level = levelStart.size() - 1; level-- > 0;) {
     forNodes(levelStart[level], levelStart[level + 1], [&](std::size_t i) {
       Node& node = nodes[i];
@@ -286,10 +294,8 @@ void fillBounds(const Keyed* sorted, const core::PointCloud& cloud, const std::v
       if (node.isLeaf()) {
         for (std::uint32_t k = node.begin; k < node.end; ++k) {
           // The reads are random (points come in file order); run ahead of them, past the leaf too.
-          if (k + kPrefetchAhead < order.size()) __builtin_prefetch(&cloud.positions[sorted[k + kPrefetchAhead].id]);
-          const std::uint32_t id = sorted[k].id;
-          order[k] = id;
-          const core::Vec3f& p = cloud.positions[id];
+          if (k + kPrefetchAhead < order.size()) __builtin_prefetch(&cloud.positions[order[k + kPrefetchAhead]]);
+          const core::Vec3f& p = cloud.positions[order[k]];
           lo = lo.min(Eigen::Array3f(p.x, p.y, p.z));
           hi = hi.max(Eigen::Array3f(p.x, p.y, p.z));
         }
@@ -310,21 +316,18 @@ std::uint64_t mortonEncode(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
 }
 
 core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud) {
-  const core::Array<Keyed> sorted = sortByCode(cloud, 1);
-  core::Array<std::uint32_t> order(sorted.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sorted.size(), 1 << 16),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i < r.end(); ++i) order[i] = sorted[i].id;
-                    });
+  core::Array<Keyed> sorted = sortByCode(cloud, 1);
+  core::Array<std::uint32_t> order;
+  takeIds(sorted, order);
   return order;
 }
 
 Octree::Octree(const core::PointCloud& cloud, std::uint32_t maxPointsPerLeaf)
     : m_cloud(&cloud), m_maxPointsPerLeaf(std::max<std::uint32_t>(maxPointsPerLeaf, 1)) {
-  const core::Array<Keyed> sorted = sortByCode(cloud, m_maxPointsPerLeaf);
-  m_order.resize(sorted.size());
+  core::Array<Keyed> sorted = sortByCode(cloud, m_maxPointsPerLeaf);
   const auto levelStart = buildLevels(sorted.data(), sorted.size(), m_maxPointsPerLeaf, m_nodes);
-  fillBounds(sorted.data(), cloud, levelStart, m_nodes, m_order);
+  takeIds(sorted, m_order);
+  fillBounds(cloud, levelStart, m_nodes, m_order);
 }
 
 }  // namespace pcan::spatial

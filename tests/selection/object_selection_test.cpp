@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "selection/plane_continuation.h"
 #include "simulated_room.h"
 
 namespace pcan::selection {
@@ -270,6 +271,35 @@ TEST(ObjectSelection, TheOctreeGivesTheContinuationTheSamePointsAsAPassOverTheCl
     continued += byPass.value().size() > grown.value().size();
   }
   EXPECT_GT(continued, 0) << "no click continued across a gap: the comparison tested nothing";
+}
+
+// A plane cut into patches 50 cm wide by gaps of 20 cm (the default joins gaps up to 35 cm) for
+// 8 m from the grown region, then a 1 m gap and one more patch: the continuation follows the
+// whole chain, though it reaches far beyond the window it first looks in around the region, and
+// stops at the wide gap; the octree's candidates and the pass over the cloud agree.
+TEST(ObjectSelection, TheContinuationFollowsAChainOfGapsFarBeyondTheRegion) {
+  core::PointCloud cloud;
+  std::vector<std::uint32_t> region, chain, beyond;
+  const auto addPatch = [&](double x0, std::vector<std::uint32_t>& into) {
+    for (int i = 0; i < 50; ++i) {
+      for (int j = 0; j < 50; ++j) {
+        into.push_back(static_cast<std::uint32_t>(cloud.positions.size()));
+        cloud.positions.push_back({static_cast<float>(x0 + 0.01 * i), static_cast<float>(0.01 * j), 0.0f});
+      }
+    }
+  };
+  addPatch(0.0, region);
+  double x = 0.0;
+  for (int k = 0; k < 11; ++k) addPatch(x += 0.7, chain);
+  addPatch(x + 1.5, beyond);
+  cloud.normals.assign(cloud.positions.size(), core::Vec3f{0, 0, 1});
+  const spatial::Octree octree(cloud);
+  const std::vector<std::uint32_t> byPass = continueAcrossGaps(cloud, region);
+  const std::vector<std::uint32_t> byOctree = continueAcrossGaps(cloud, region, {}, &octree);
+  EXPECT_EQ(byOctree, byPass);
+  std::vector<std::uint32_t> expected = region;
+  expected.insert(expected.end(), chain.begin(), chain.end());
+  EXPECT_EQ(byPass, expected);
 }
 
 TEST(ObjectSelection, RefusesBadInput) {

@@ -1,6 +1,7 @@
 #include "core/point_flags.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 
 namespace pcan::core {
@@ -11,6 +12,21 @@ PointFlags& flagsOfThisThread() {
   return flags;
 }
 }  // namespace
+
+std::size_t PointFlags::drain(std::uint32_t first, std::uint32_t last, std::uint32_t* out) {
+  std::size_t count = 0;
+  for (std::size_t w = first >> 6; w <= (last >> 6); ++w) {
+    for (std::uint64_t bits = m_words[w]; bits != 0; bits &= bits - 1) {
+      const auto bit = static_cast<std::uint32_t>(std::countr_zero(bits));
+      const auto id = static_cast<std::uint32_t>(w * 64) + bit;
+      if (id >= first && id <= last) {
+        out[count++] = id;
+        m_words[w] &= ~(std::uint64_t{1} << bit);
+      }
+    }
+  }
+  return count;
+}
 
 ScopedPointFlags::ScopedPointFlags(std::size_t n) : m_flags(&flagsOfThisThread()) {
   if (m_flags->m_inUse) m_flags = &m_own;

@@ -28,6 +28,9 @@ class PointFlags {
   void reset(std::span<const std::uint32_t> ids) {
     for (std::uint32_t i : ids) reset(i);
   }
+  // Writes the points set among [first, last] to `out` in ascending order, clearing them as it
+  // goes; returns how many. A sort of unique ids in O(ids + range / 64).
+  std::size_t drain(std::uint32_t first, std::uint32_t last, std::uint32_t* out);
 
  private:
   friend class ScopedPointFlags;

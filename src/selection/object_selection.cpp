@@ -223,7 +223,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
     }
     taken->reset(region);
   }
-  sortIds(region);
+  sortUniqueIds(region, cloud.pointCount());
   // Colour mode asks for a patch of one colour, which a plane's continuation would not keep to.
   if (byColour) return region;
   region = continueAcrossGaps(cloud, std::move(region), o.acrossGaps, o.octree);

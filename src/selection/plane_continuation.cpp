@@ -136,7 +136,7 @@ std::vector<std::uint32_t> candidatesOf(const CandidateTest& isCandidate, const 
   std::vector<std::uint32_t> inSlab;
   octree.orientedBoxQuery(slab, inSlab);
   std::erase_if(inSlab, [&](std::uint32_t i) { return !isCandidate(i, window); });
-  sortIds(inSlab);
+  sortIds(inSlab);  // not by the thread's flags: the region holds them
   return inSlab;
 }
 
@@ -248,9 +248,10 @@ std::vector<std::uint32_t> continueAcrossGaps(const core::PointCloud& cloud, std
     window = {window.lo.cwiseMin(reached.lo - size), window.hi.cwiseMax(reached.hi + size)};
   }
   inRegion->reset(region);
-  kept.insert(kept.end(), joined.begin(), joined.end());
-  sortIds(kept);
-  return kept;
+  // Both sorted (the region's kept points, the candidates that joined) and disjoint.
+  std::vector<std::uint32_t> all(kept.size() + joined.size());
+  std::merge(kept.begin(), kept.end(), joined.begin(), joined.end(), all.begin());
+  return all;
 }
 
 }  // namespace pcan::selection

@@ -149,7 +149,7 @@ core::Status ScreenIndex::build(const Camera& camera, const core::PointCloud& cl
   m_candidates.clear();
   if (grid.area() * 4 < viewport.area()) {
     tree.frustumQuery(projector.frustumOf(grid.x0 - 1.0, grid.y0 - 1.0, grid.x1 + 2.0, grid.y1 + 2.0), m_candidates);
-    sortIds(m_candidates);
+    sortUniqueIds(m_candidates, cloud.pointCount());
     if (m_candidates.empty()) return {};
   }
   const Pass pass{projector, cloud, options, grid, m_candidates, progress};

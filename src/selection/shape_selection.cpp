@@ -10,8 +10,8 @@ Eigen::Vector3f local(const core::PointCloud& cloud, const Eigen::Vector3d& glob
   return (global - cloud.origin).cast<float>();
 }
 
-std::vector<std::uint32_t> sorted(std::vector<std::uint32_t> ids) {
-  sortIds(ids);
+std::vector<std::uint32_t> sorted(std::vector<std::uint32_t> ids, const core::PointCloud& cloud) {
+  sortUniqueIds(ids, cloud.pointCount());  // an octree query's: each point once
   return ids;
 }
 
@@ -22,7 +22,7 @@ std::vector<std::uint32_t> selectSphere(const spatial::Octree& tree, const core:
   std::vector<std::uint32_t> ids;
   if (!(radius >= 0) || !centre.allFinite()) return ids;
   tree.sphereQuery({local(cloud, centre), static_cast<float>(radius)}, ids);
-  return sorted(std::move(ids));
+  return sorted(std::move(ids), cloud);
 }
 
 std::vector<std::uint32_t> selectBox(const spatial::Octree& tree, const core::PointCloud& cloud,
@@ -30,7 +30,7 @@ std::vector<std::uint32_t> selectBox(const spatial::Octree& tree, const core::Po
   std::vector<std::uint32_t> ids;
   if (!min.allFinite() || !max.allFinite()) return ids;
   tree.boxQuery({local(cloud, min), local(cloud, max)}, ids);
-  return sorted(std::move(ids));
+  return sorted(std::move(ids), cloud);
 }
 
 std::vector<std::uint32_t> selectOrientedBox(const spatial::Octree& tree, const core::PointCloud& cloud,
@@ -39,7 +39,7 @@ std::vector<std::uint32_t> selectOrientedBox(const spatial::Octree& tree, const 
   std::vector<std::uint32_t> ids;
   if (!centre.allFinite() || !axes.allFinite() || !halfExtents.allFinite()) return ids;
   tree.orientedBoxQuery({local(cloud, centre), axes.cast<float>(), halfExtents.cast<float>()}, ids);
-  return sorted(std::move(ids));
+  return sorted(std::move(ids), cloud);
 }
 
 }  // namespace pcan::selection

@@ -1,5 +1,7 @@
 #include "selection/sort_ids.h"
 
+#include "core/point_flags.h"
+
 #include <algorithm>
 #include <array>
 #include <utility>
@@ -27,6 +29,16 @@ void sortIds(std::vector<std::uint32_t>& ids) {
     for (std::uint32_t id : ids) scratch[start[(id >> shift) & (kDigits - 1)]++] = id;
     ids.swap(scratch);
   }
+}
+
+void sortUniqueIds(std::vector<std::uint32_t>& ids, std::size_t universe) {
+  // Few against the universe: the sweep over its bits would cost more than sorting them.
+  if (ids.size() < kRadixFrom || ids.size() * 64 < universe) return sortIds(ids);
+  const auto [low, high] = std::minmax_element(ids.begin(), ids.end());
+  const std::uint32_t first = *low, last = *high;
+  core::ScopedPointFlags flags(std::size_t{last} + 1);
+  for (std::uint32_t id : ids) flags->set(id);
+  flags->drain(first, last, ids.data());
 }
 
 }  // namespace pcan::selection

@@ -36,5 +36,17 @@ TEST(PointFlags, ANestedUseOnOneThreadGetsFlagsOfItsOwn) {
   outer->reset(5);
 }
 
+TEST(PointFlags, DrainGivesTheSetPointsOfARangeInOrderAndClearsThem) {
+  ScopedPointFlags flags(300);
+  for (std::uint32_t i : {250u, 3u, 64u, 63u, 128u, 10u}) flags->set(i);
+  std::vector<std::uint32_t> out(6);
+  ASSERT_EQ(flags->drain(10, 128, out.data()), 4u);  // 3 and 250 lie outside
+  EXPECT_EQ(std::vector<std::uint32_t>(out.begin(), out.begin() + 4), (std::vector<std::uint32_t>{10, 63, 64, 128}));
+  for (std::uint32_t i : {10u, 63u, 64u, 128u}) EXPECT_FALSE(flags->test(i)) << i;
+  EXPECT_TRUE(flags->test(3));
+  EXPECT_TRUE(flags->test(250));
+  flags->reset(std::vector<std::uint32_t>{3, 250});
+}
+
 }  // namespace
 }  // namespace pcan::core

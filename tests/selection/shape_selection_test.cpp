@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <numeric>
 #include <random>
 
+#include "core/point_flags.h"
 #include "selection/combine.h"
 #include "selection/sort_ids.h"
 
@@ -78,6 +81,27 @@ TEST(SortIds, MatchesStdSortSmallAndLarge) {
       EXPECT_EQ(ids, expected) << n << " ids below " << range;
     }
   }
+}
+
+// Unique ids sorted by the thread's flags when they are many against the universe, and by the
+// other sorts when few: the same order as std::sort either way, and the flags come back clear.
+TEST(SortIds, UniqueIdsSortLikeStdSortDenseOrSparse) {
+  std::mt19937 rng(11);
+  for (const std::size_t universe : {std::size_t{5000}, std::size_t{1'000'000}}) {
+    for (const std::size_t n : {std::size_t{10}, std::size_t{5000}, std::size_t{40'000}}) {
+      if (n > universe) continue;
+      std::vector<std::uint32_t> all(universe);
+      std::iota(all.begin(), all.end(), 0u);
+      std::shuffle(all.begin(), all.end(), rng);
+      std::vector<std::uint32_t> ids(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n));
+      auto expected = ids;
+      std::sort(expected.begin(), expected.end());
+      sortUniqueIds(ids, universe);
+      EXPECT_EQ(ids, expected) << n << " ids of " << universe;
+    }
+  }
+  core::ScopedPointFlags flags(1'000'000);
+  for (std::uint32_t i = 0; i < 1'000'000; i += 997) ASSERT_FALSE(flags->test(i)) << i;
 }
 
 TEST(Combine, ReplaceAddSubtractIntersect) {

@@ -332,6 +332,17 @@ void Document::select(TemporarySelection result, selection::CombineMode mode) {
   m_selectionListeners.notify(m_selection);
 }
 
+void Document::replaceSelection(std::span<const std::uint32_t> points) {
+  m_selection.pixels.clear();
+  std::vector<std::uint32_t>& mine = m_selection.points;
+  if (points.size() > mine.capacity()) {
+    mine.clear();  // its old points are not copied into the larger block
+    mine.reserve(std::max(points.size(), mine.capacity() * 3 / 2));
+  }
+  mine.assign(points.begin(), points.end());
+  m_selectionListeners.notify(m_selection);
+}
+
 void Document::clearSelection() {
   if (m_selection.empty()) return;
   m_selection = {};

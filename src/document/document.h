@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,9 @@ class Document {
   // A tool's answer (sorted, unique) met with the selection; heard by selection listeners. Taken
   // by value: a replacing answer moved in is not copied (13 M points of a rectangle at 100 M).
   void select(TemporarySelection result, selection::CombineMode mode);
+  // The selection replaced by these points (sorted, unique) in the memory it has: a drag's answer
+  // on every move (fresh memory for 13 M points cost 0.2 s of new pages at 100 M).
+  void replaceSelection(std::span<const std::uint32_t> points);
   void clearSelection();
   // Into group `id` (one undo step).
   [[nodiscard]] core::Result<annotation::AddReport> addSelectionTo(std::uint32_t id);

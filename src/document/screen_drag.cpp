@@ -28,32 +28,41 @@ const selection::ScreenIndex* ScreenDrag::index() {
 }
 
 void ScreenDrag::rectangle(double x0, double y0, double x1, double y1, const selection::DepthRange& depth) {
-  if (m_options.visibleOnly) return show(m_index->rectangle(x0, y0, x1, y1, depth));
+  if (m_options.visibleOnly) {
+    m_index->rectangle(x0, y0, x1, y1, depth, m_next);
+    return show();
+  }
   selection::ScreenOptions options;
   static_cast<selection::ViewOptions&>(options) = m_options;
   options.depthRange = depth;
   if (!m_shapeIndex) m_shapeIndex = std::make_unique<selection::ScreenIndex>();
-  auto r = selection::selectRectangle(m_camera, m_doc->dataset().cloud, *m_octree, x0, y0, x1, y1, options,
-                                      *m_shapeIndex);
-  if (r) show(std::move(r).value());  // the camera was validated at the press
+  if (selection::selectRectangle(m_camera, m_doc->dataset().cloud, *m_octree, x0, y0, x1, y1, options,
+                                 *m_shapeIndex, m_next)) {
+    show();  // the camera was validated at the press
+  }
 }
 
 void ScreenDrag::lasso(std::span<const Eigen::Vector2d> polygon) {
-  if (const selection::ScreenIndex* i = index()) show(i->lasso(polygon));
+  if (const selection::ScreenIndex* i = index()) {
+    i->lasso(polygon, {}, m_next);
+    show();
+  }
 }
 
 void ScreenDrag::brush(std::span<const Eigen::Vector2d> path, double radiusPx) {
-  if (const selection::ScreenIndex* i = index()) show(i->brush(path, radiusPx));
+  if (const selection::ScreenIndex* i = index()) {
+    i->brush(path, radiusPx, {}, m_next);
+    show();
+  }
 }
 
-void ScreenDrag::show(selection::ScreenSelection answer) {
-  if (answer.ids == m_answer.ids && !m_answer.ids.empty()) return;  // nothing to redraw
-  m_answer = std::move(answer);
-  TemporarySelection shape{m_answer.ids, {}};
+void ScreenDrag::show() {
+  if (m_next.ids == m_answer.ids && !m_answer.ids.empty()) return;  // nothing to redraw
+  std::swap(m_answer, m_next);  // the last answer's memory takes the next one
   if (m_mode == selection::CombineMode::Replace) {
-    m_doc->select(std::move(shape), selection::CombineMode::Replace);
+    m_doc->replaceSelection(m_answer.ids);
   } else {
-    m_doc->select(combine(m_base, shape, m_mode), selection::CombineMode::Replace);
+    m_doc->select(combine(m_base, TemporarySelection{m_answer.ids, {}}, m_mode), selection::CombineMode::Replace);
   }
 }
 

@@ -44,7 +44,8 @@ class ScreenDrag {
         m_base(doc.selection()) {}
   // The cache's index of the view (built at the first lasso or brush move of a through drag).
   [[nodiscard]] const selection::ScreenIndex* index();
-  void show(selection::ScreenSelection answer);
+  // m_next, the shape's new answer, shown unless it is the last one.
+  void show();
   Document* m_doc;
   selection::Camera m_camera;
   selection::ViewOptions m_options;
@@ -53,7 +54,7 @@ class ScreenDrag {
   std::unique_ptr<selection::ScreenIndex> m_shapeIndex;  // a through rectangle's, of its bounds
   selection::CombineMode m_mode;
   TemporarySelection m_base;
-  selection::ScreenSelection m_answer;
+  selection::ScreenSelection m_answer, m_next;
 };
 
 }  // namespace pcan::document

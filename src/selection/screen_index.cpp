@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/point_flags.h"
 #include "selection/sort_ids.h"
 
 namespace pcan::selection {
@@ -309,15 +310,16 @@ void ScreenIndex::binEvery(const Pass& pass, std::size_t chunks) {
   });
 }
 
-ScreenSelection ScreenIndex::select(std::span<const PixelSpan> spans, const DepthRange& depth) const {
-  // One bit per point, read out in order: the answer comes sorted without a sort. Kept per thread.
-  thread_local std::vector<std::uint64_t> marksOfThisThread;
-  std::vector<std::uint64_t>& marks = marksOfThisThread;
-  marks.assign((m_cloudSize + 63) / 64, 0);
+void ScreenIndex::select(std::span<const PixelSpan> spans, const DepthRange& depth, ScreenSelection& into) const {
+  into.ids.clear();
+  into.nearestDepth = into.farthestDepth = 0;
+  // A bit a point, read out in order: the answer comes sorted without a sort.
+  core::ScopedPointFlags marks(m_cloudSize);
   const double lowest = depth ? depth->first : -std::numeric_limits<double>::infinity();
   const double highest = depth ? depth->second : std::numeric_limits<double>::infinity();
   double nearest = std::numeric_limits<double>::infinity(), farthest = -nearest;
   std::size_t marked = 0;
+  std::uint32_t lowestId = std::numeric_limits<std::uint32_t>::max(), highestId = 0;
   const auto rw = static_cast<std::size_t>(m_region.width());
   for (const PixelSpan& s : spans) {
     const int x0 = std::max(s.x0, m_region.x0), x1 = std::min(s.x1, m_region.x1 + 1);
@@ -327,42 +329,69 @@ ScreenSelection ScreenIndex::select(std::span<const PixelSpan> spans, const Dept
     for (std::uint32_t k = m_offsets[row + static_cast<std::size_t>(x0 - m_region.x0)]; k < end; ++k) {
       const double d = m_depths[k];
       if (!(d >= lowest && d <= highest)) continue;
-      marks[m_ids[k] >> 6] |= std::uint64_t{1} << (m_ids[k] & 63);
+      const std::uint32_t id = m_ids[k];  // in one bin only: set once
+      marks->set(id);
+      lowestId = std::min(lowestId, id);
+      highestId = std::max(highestId, id);
       nearest = std::min(nearest, d);
       farthest = std::max(farthest, d);
       ++marked;
     }
   }
+  if (marked == 0) return;
+  // Grown by half again when it must grow: a drag's shape grows a little every move, and each new
+  // block is fresh pages (13 M points at 100 M: 0.2 s).
+  if (marked > into.ids.capacity()) into.ids.reserve(std::max(marked, into.ids.capacity() * 3 / 2));
+  into.ids.resize(marked);
+  marks->drain(lowestId, highestId, into.ids.data());
+  into.nearestDepth = nearest;
+  into.farthestDepth = farthest;
+}
+
+ScreenSelection ScreenIndex::select(std::span<const PixelSpan> spans, const DepthRange& depth) const {
   ScreenSelection result;
-  if (marked == 0) return result;
-  result.ids.reserve(marked);
-  for (std::size_t w = 0; w < marks.size(); ++w) {
-    for (std::uint64_t bits = marks[w]; bits != 0; bits &= bits - 1) {
-      result.ids.push_back(static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits))));
-    }
-  }
-  result.nearestDepth = nearest;
-  result.farthestDepth = farthest;
+  select(spans, depth, result);
   return result;
 }
 
-ScreenSelection ScreenIndex::rectangle(double x0, double y0, double x1, double y1, const DepthRange& depth) const {
+void ScreenIndex::rectangle(double x0, double y0, double x1, double y1, const DepthRange& depth,
+                            ScreenSelection& into) const {
   std::vector<PixelSpan> spans;
   rectangleSpans(x0, y0, x1, y1, m_region, spans);
-  return select(spans, depth);
+  select(spans, depth, into);
+}
+
+void ScreenIndex::lasso(std::span<const Eigen::Vector2d> polygon, const DepthRange& depth,
+                        ScreenSelection& into) const {
+  std::vector<PixelSpan> spans;
+  polygonSpans(polygon, m_region, spans);
+  select(spans, depth, into);
+}
+
+void ScreenIndex::brush(std::span<const Eigen::Vector2d> path, double radiusPx, const DepthRange& depth,
+                        ScreenSelection& into) const {
+  std::vector<PixelSpan> spans;
+  strokeSpans(path, radiusPx, m_region, spans);
+  select(spans, depth, into);
+}
+
+ScreenSelection ScreenIndex::rectangle(double x0, double y0, double x1, double y1, const DepthRange& depth) const {
+  ScreenSelection result;
+  rectangle(x0, y0, x1, y1, depth, result);
+  return result;
 }
 
 ScreenSelection ScreenIndex::lasso(std::span<const Eigen::Vector2d> polygon, const DepthRange& depth) const {
-  std::vector<PixelSpan> spans;
-  polygonSpans(polygon, m_region, spans);
-  return select(spans, depth);
+  ScreenSelection result;
+  lasso(polygon, depth, result);
+  return result;
 }
 
 ScreenSelection ScreenIndex::brush(std::span<const Eigen::Vector2d> path, double radiusPx,
                                    const DepthRange& depth) const {
-  std::vector<PixelSpan> spans;
-  strokeSpans(path, radiusPx, m_region, spans);
-  return select(spans, depth);
+  ScreenSelection result;
+  brush(path, radiusPx, depth, result);
+  return result;
 }
 
 }  // namespace pcan::selection

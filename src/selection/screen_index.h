@@ -97,6 +97,13 @@ class ScreenIndex {
   [[nodiscard]] ScreenSelection lasso(std::span<const Eigen::Vector2d> polygon, const DepthRange& depth = {}) const;
   [[nodiscard]] ScreenSelection brush(std::span<const Eigen::Vector2d> path, double radiusPx,
                                       const DepthRange& depth = {}) const;
+  // The same into `into`, whose memory is reused: a drag asks on every move (a fresh answer of
+  // 13 M points was 0.2 s of new pages at 100 M).
+  void select(std::span<const PixelSpan> spans, const DepthRange& depth, ScreenSelection& into) const;
+  void rectangle(double x0, double y0, double x1, double y1, const DepthRange& depth, ScreenSelection& into) const;
+  void lasso(std::span<const Eigen::Vector2d> polygon, const DepthRange& depth, ScreenSelection& into) const;
+  void brush(std::span<const Eigen::Vector2d> path, double radiusPx, const DepthRange& depth,
+             ScreenSelection& into) const;
 
   // Empties the index and gives back its memory per point (the bins, the candidates), keeping
   // what a next build of a view of the same size reuses (per pixel and per thread).

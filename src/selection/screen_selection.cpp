@@ -14,9 +14,12 @@ PixelBox viewportOf(const Camera& camera) { return {0, 0, camera.width - 1, came
 // The points on `spans` (screen_spans.h, inside the viewport), through an index of their bounding
 // box. The index is kept per thread: a tool may run on every mouse move, and its buffers' fresh
 // pages cost more than filling them.
-ScreenSelection selectOnSpans(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
-                              const std::vector<PixelSpan>& spans, const ScreenOptions& options, ScreenIndex& index) {
-  if (spans.empty()) return {};
+void selectOnSpans(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
+                   const std::vector<PixelSpan>& spans, const ScreenOptions& options, ScreenIndex& index,
+                   ScreenSelection& into) {
+  into.ids.clear();
+  into.nearestDepth = into.farthestDepth = 0;
+  if (spans.empty()) return;
   PixelBox bounds{spans.front().x0, spans.front().y, spans.front().x1 - 1, spans.front().y};
   for (const PixelSpan& s : spans) {
     bounds.x0 = std::min(bounds.x0, s.x0);
@@ -24,14 +27,16 @@ ScreenSelection selectOnSpans(const Camera& camera, const core::PointCloud& clou
     bounds.y0 = std::min(bounds.y0, s.y);
     bounds.y1 = std::max(bounds.y1, s.y);
   }
-  if (auto s = index.build(camera, cloud, tree, options, bounds); !s) return {};  // the camera was validated
-  return index.select(spans, options.depthRange);
+  if (auto s = index.build(camera, cloud, tree, options, bounds); !s) return;  // the camera was validated
+  index.select(spans, options.depthRange, into);
 }
 
 ScreenSelection selectOnSpans(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
                               const std::vector<PixelSpan>& spans, const ScreenOptions& options) {
   thread_local ScreenIndex index;
-  return selectOnSpans(camera, cloud, tree, spans, options, index);
+  ScreenSelection result;
+  selectOnSpans(camera, cloud, tree, spans, options, index, result);
+  return result;
 }
 
 }  // namespace
@@ -45,13 +50,14 @@ core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::
   return selectOnSpans(camera, cloud, tree, spans, options);
 }
 
-core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::PointCloud& cloud,
-                                              const spatial::Octree& tree, double x0, double y0, double x1, double y1,
-                                              const ScreenOptions& options, ScreenIndex& scratch) {
-  if (auto s = camera.validate(); !s) return s.error();
+core::Status selectRectangle(const Camera& camera, const core::PointCloud& cloud, const spatial::Octree& tree,
+                             double x0, double y0, double x1, double y1, const ScreenOptions& options,
+                             ScreenIndex& scratch, ScreenSelection& into) {
+  if (auto s = camera.validate(); !s) return s;
   std::vector<PixelSpan> spans;
   rectangleSpans(x0, y0, x1, y1, viewportOf(camera), spans);
-  return selectOnSpans(camera, cloud, tree, spans, options, scratch);
+  selectOnSpans(camera, cloud, tree, spans, options, scratch, into);
+  return {};
 }
 
 core::Result<ScreenSelection> selectLasso(const Camera& camera, const core::PointCloud& cloud,

@@ -34,12 +34,11 @@ struct ScreenOptions : ViewOptions {
                                                             const spatial::Octree& tree, double x0, double y0,
                                                             double x1, double y1, const ScreenOptions& options = {});
 
-// The same, binned in `scratch`, whose buffers the next call reuses: a drag's index of its shape
-// on every move, given back with the drag.
-[[nodiscard]] core::Result<ScreenSelection> selectRectangle(const Camera& camera, const core::PointCloud& cloud,
-                                                            const spatial::Octree& tree, double x0, double y0,
-                                                            double x1, double y1, const ScreenOptions& options,
-                                                            ScreenIndex& scratch);
+// The same into `into`, binned in `scratch`: the next call reuses the memory of both (a drag's
+// index of its shape and its answer on every move, given back with the drag).
+[[nodiscard]] core::Status selectRectangle(const Camera& camera, const core::PointCloud& cloud,
+                                           const spatial::Octree& tree, double x0, double y0, double x1, double y1,
+                                           const ScreenOptions& options, ScreenIndex& scratch, ScreenSelection& into);
 
 // Vertices in pixels, closed implicitly; fewer than 3 select nothing.
 [[nodiscard]] core::Result<ScreenSelection> selectLasso(const Camera& camera, const core::PointCloud& cloud,

@@ -35,9 +35,8 @@ void ScreenDrag::rectangle(double x0, double y0, double x1, double y1, const sel
   selection::ScreenOptions options;
   static_cast<selection::ViewOptions&>(options) = m_options;
   options.depthRange = depth;
-  if (!m_shapeIndex) m_shapeIndex = std::make_unique<selection::ScreenIndex>();
   if (selection::selectRectangle(m_camera, m_doc->dataset().cloud, *m_octree, x0, y0, x1, y1, options,
-                                 *m_shapeIndex, m_next)) {
+                                 m_candidates, m_next)) {
     show();  // the camera was validated at the press
   }
 }

@@ -7,8 +7,8 @@
 // the annotation benchmark drive the same object.
 //
 // A rectangle through every depth (the thesis's frustum) builds no index of the view: each move
-// asks the octree for the rectangle's frustum and bins only those points (screen_selection.h's
-// one-shot rectangle, the same answer), in an index of the drag's own. An index of every point in view was 4.6 bytes a point of
+// asks the octree for the rectangle's frustum and projects only those points (screen_selection.h's
+// one-shot rectangle, the same answer). An index of every point in view was 4.6 bytes a point of
 // an overview of 100 M points, beside the visible one the other tools keep (issue 16).
 #include <Eigen/Core>
 #include <cstddef>
@@ -51,7 +51,7 @@ class ScreenDrag {
   selection::ViewOptions m_options;
   std::shared_ptr<const spatial::Octree> m_octree;
   std::shared_ptr<const selection::ScreenIndex> m_index;
-  std::unique_ptr<selection::ScreenIndex> m_shapeIndex;  // a through rectangle's, of its bounds
+  std::vector<std::uint32_t> m_candidates;  // a through rectangle's, from the octree
   selection::CombineMode m_mode;
   TemporarySelection m_base;
   selection::ScreenSelection m_answer, m_next;

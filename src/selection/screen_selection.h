@@ -9,7 +9,8 @@
 // Rectangle: the thesis's frustum, whose near and far planes sit at the smallest and largest depth
 // of the points inside (reported back; `depthRange` narrows it, the thesis's adjustable depth).
 // Candidates come from the octree's frustum query of the tool's screen bounds; answers are exact
-// against projecting every point (tests/selection/screen_selection_test.cpp does that).
+// against projecting every point (tests/selection/screen_selection_test.cpp does that). A
+// rectangle at every depth needs no index at all: its candidates are projected once and kept or not.
 
 #include <Eigen/Core>
 #include <optional>
@@ -34,11 +35,12 @@ struct ScreenOptions : ViewOptions {
                                                             const spatial::Octree& tree, double x0, double y0,
                                                             double x1, double y1, const ScreenOptions& options = {});
 
-// The same into `into`, binned in `scratch`: the next call reuses the memory of both (a drag's
-// index of its shape and its answer on every move, given back with the drag).
+// The same into `into`, whose memory is reused, as is that of `candidates` (the octree's points of
+// a through rectangle's frustum): a drag asks on every move.
 [[nodiscard]] core::Status selectRectangle(const Camera& camera, const core::PointCloud& cloud,
                                            const spatial::Octree& tree, double x0, double y0, double x1, double y1,
-                                           const ScreenOptions& options, ScreenIndex& scratch, ScreenSelection& into);
+                                           const ScreenOptions& options, std::vector<std::uint32_t>& candidates,
+                                           ScreenSelection& into);
 
 // Vertices in pixels, closed implicitly; fewer than 3 select nothing.
 [[nodiscard]] core::Result<ScreenSelection> selectLasso(const Camera& camera, const core::PointCloud& cloud,

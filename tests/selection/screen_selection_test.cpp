@@ -160,6 +160,10 @@ TEST(ScreenSelection, RectangleMatchesBruteForceVisibleAndThrough) {
   const auto front = selectRectangle(cam, c, tree, 0, 0, 320, 240);
   ASSERT_TRUE(all.ok() && front.ok());
   EXPECT_LT(front.value().ids.size(), all.value().ids.size());
+  // Every point in view, over 16 384 of them: the through path's parts joined in id order.
+  const auto everything = Reference(cam, c, 3).select(through, [](const ScreenPoint&) { return true; }, cam.height);
+  EXPECT_GT(everything.size(), 16384u);
+  EXPECT_EQ(all.value().ids, everything);
   // The thesis's near and far planes: the depths of the points inside; one metre deep around a
   // single point.
   EXPECT_GT(all.value().nearestDepth, 0);

@@ -127,8 +127,22 @@ class TreeNeighbours {
     m_counts.resize(batch.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 64), [&](const auto& range) {
       std::vector<float> d(m_k);
+      // The frontier comes a neighbourhood at a time: the last query's k-th distance plus the step
+      // to this one bounds this one's (the triangle inequality, with room for float rounding).
+      Eigen::Vector3f last = Eigen::Vector3f::Zero();
+      float lastReach = -1;
       for (std::size_t j = range.begin(); j != range.end(); ++j) {
-        m_counts[j] = static_cast<std::uint32_t>(m_tree.knn(position(batch[j]), m_k, &m_ids[j * m_k], d.data()));
+        const Eigen::Vector3f q = position(batch[j]);
+        std::uint32_t* ids = &m_ids[j * m_k];
+        std::size_t found = 0;
+        if (lastReach >= 0) {
+          const float reach = (lastReach + (q - last).norm()) * (1 + 1e-5f) + 1e-6f;
+          found = m_tree.knnWithin(q, m_k, reach * reach, ids, d.data());
+        }
+        if (found < m_k) found = m_tree.knn(q, m_k, ids, d.data());  // no bound yet, or too few points
+        m_counts[j] = static_cast<std::uint32_t>(found);
+        last = q;
+        lastReach = found == m_k ? std::sqrt(d[found - 1]) : -1;
       }
     });
   }

@@ -36,9 +36,14 @@ std::vector<std::uint32_t> KdTree::leafOrder(std::size_t beginRank, std::size_t 
 
 std::size_t KdTree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
                         float* squaredDistances) const {
+  return knnWithin(query, k, detail::kInfinity, ids, squaredDistances);
+}
+
+std::size_t KdTree::knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                              float* squaredDistances) const {
   k = std::min(k, indexedCount());
   if (k == 0) return 0;
-  detail::NearestK nearest(k, ids, squaredDistances, detail::kInfinity);
+  detail::NearestK nearest(k, ids, squaredDistances, squaredBound);
   detail::search(m_impl->layout, query, nearest);
   const std::size_t found = nearest.sort();
   for (std::size_t i = 0; i < found; ++i) ids[i] = m_impl->layout.points[ids[i]].id;  // ranks to ids

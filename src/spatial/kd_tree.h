@@ -45,6 +45,8 @@ class KdTree final : public NeighbourIndex {
   using NeighbourIndex::knn;
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
                   float* squaredDistances) const override;
+  std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                        float* squaredDistances) const override;
   // The neighbours of every indexed point whose rank (index in leafOrder()) is in [beginRank,
   // endRank): its k nearest, the point itself included (at distance 0), or, where those all lie
   // within minimumRadiusM, every point within it (a density floor; 0: none). Balls of many more

@@ -23,6 +23,12 @@ class NeighbourIndex {
   // in any order); the count found.
   virtual std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
                           float* squaredDistances) const = 0;
+  // The same among the points whose squared distance is below squaredBound: fewer than k when
+  // fewer lie there. A caller that knows a bound on the k-th distance lets the search prune from
+  // its start: for a query near the last one, the last one's k-th distance plus the step between
+  // them (the triangle inequality), as a growth asks (a quarter less time a query).
+  virtual std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                                float* squaredDistances) const = 0;
   // Every point within radiusM of `query` (distance <= radiusM) into a caller's vector (reused
   // across calls), nearest first only when asked.
   virtual void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,

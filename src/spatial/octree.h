@@ -157,6 +157,8 @@ class Octree final : public NeighbourIndex {
   using NeighbourIndex::knn;
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
                   float* squaredDistances) const override;
+  std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                        float* squaredDistances) const override;
   using NeighbourIndex::radius;
   void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
               bool sortByDistance) const override;

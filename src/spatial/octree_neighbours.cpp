@@ -53,10 +53,15 @@ void searchNode(std::span<const Octree::Node> nodes, std::span<const std::uint32
 
 std::size_t Octree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids,
                         float* squaredDistances) const {
+  return knnWithin(query, k, detail::kInfinity, ids, squaredDistances);
+}
+
+std::size_t Octree::knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                              float* squaredDistances) const {
   k = std::min(k, pointCount());
   if (k == 0) return 0;
   const float q[3] = {query.x(), query.y(), query.z()};
-  detail::NearestK nearest(k, ids, squaredDistances, detail::kInfinity);
+  detail::NearestK nearest(k, ids, squaredDistances, squaredBound);
   if (boxDistance(root().bounds, q) < nearest.bound()) searchNode(nodes(), order(), m_cloud->positions, 0, q, nearest);
   return nearest.sort();
 }

@@ -83,7 +83,19 @@ void checkIndexAgainstBruteForce(const core::PointCloud& cloud, const Index& tre
     } else {
       q = lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng)));
     }
-    expectSameKnn(knnOf(tree, q, 16), bruteKnn(cloud, q, 16));
+    const std::vector<Neighbour> brute = bruteKnn(cloud, q, 16);
+    expectSameKnn(knnOf(tree, q, 16), brute);
+    // Below a bound half the 16th's squared distance: the nearest of brute force's that lie there.
+    if (!brute.empty()) {
+      const float bound = brute.back().squaredDistanceM2 * 0.5f;
+      std::vector<std::uint32_t> within(16);
+      std::vector<float> d(16);
+      const std::size_t found = tree.knnWithin(q, 16, bound, within.data(), d.data());
+      const auto below = static_cast<std::size_t>(std::count_if(
+          brute.begin(), brute.end(), [&](const Neighbour& b) { return b.squaredDistanceM2 < bound; }));
+      ASSERT_EQ(found, below) << "query " << n;
+      for (std::size_t i = 0; i < found; ++i) EXPECT_FLOAT_EQ(d[i], brute[i].squaredDistanceM2) << "rank " << i;
+    }
     std::vector<std::uint32_t> ids;
     for (const auto& f : radiusOf(tree, q, radiusM)) {
       ids.push_back(f.id);

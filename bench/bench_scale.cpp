@@ -269,7 +269,7 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
     auto drag = document::ScreenDrag::start(doc, overview.camera, through, selection::CombineMode::Replace);
     if (!drag) return drag.error().describe();
     const std::string note = perMove(20, [&](int k) { drag.value().rectangle(540 - 5.0 * k, 300 - 3.0 * k, 740 + 5.0 * k, 420 + 3.0 * k); });
-    return note + ", " + std::to_string(drag.value().answer().ids.size()) + " points (binned from the octree's frustum each move)";
+    return note + ", " + std::to_string(drag.value().answer().ids.size()) + " points (the octree's frustum projected each move)";
   });
   steps.run("lasso (visible), 20 moves", [&] {
     auto drag = document::ScreenDrag::start(doc, overview.camera, visible, selection::CombineMode::Replace);

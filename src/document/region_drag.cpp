@@ -26,8 +26,11 @@ bool RegionDrag::dragTo(double threshold) {
   answer.points = std::move(region.points);
   answer.pixels.reserve(region.invalidPixels.size());
   for (std::uint32_t p : region.invalidPixels) answer.pixels.push_back({static_cast<std::uint16_t>(m_map), p});
-  m_doc->select(m_mode == selection::CombineMode::Replace ? answer : combine(m_base, answer, m_mode),
-                selection::CombineMode::Replace);
+  if (m_mode == selection::CombineMode::Replace) {
+    m_doc->select(std::move(answer), selection::CombineMode::Replace);  // not copied: millions of points
+  } else {
+    m_doc->select(combine(m_base, answer, m_mode), selection::CombineMode::Replace);
+  }
   return true;
 }
 

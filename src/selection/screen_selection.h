@@ -35,8 +35,8 @@ struct ScreenOptions : ViewOptions {
                                                             const spatial::Octree& tree, double x0, double y0,
                                                             double x1, double y1, const ScreenOptions& options = {});
 
-// The same into `into`, whose memory is reused, as is that of `candidates` (the octree's points of
-// a through rectangle's frustum): a drag asks on every move.
+// The same into `into`; at every depth the memory of `into` and of `candidates` (the octree's
+// points of the rectangle's frustum) is reused from call to call: a drag asks on every move.
 [[nodiscard]] core::Status selectRectangle(const Camera& camera, const core::PointCloud& cloud,
                                            const spatial::Octree& tree, double x0, double y0, double x1, double y1,
                                            const ScreenOptions& options, std::vector<std::uint32_t>& candidates,

@@ -228,8 +228,7 @@ std::vector<std::uint32_t> continueAcrossGaps(const core::PointCloud& cloud, std
   }
   // The candidates are looked for near the region only (the plane of a table top crosses a whole
   // building: issue 16), in a window of the plane that grows until what was reached, with a
-  // step's reach around it, lies inside it; the result is then what a window of the whole plane
-  // would give over the same cells.
+  // step's reach around it, lies inside it: no candidate outside the window could have joined.
   Window window{planarOf(*plane, at(cloud, kept.front())), planarOf(*plane, at(cloud, kept.front()))};
   for (std::uint32_t i : kept) {
     const Eigen::Vector2d q = planarOf(*plane, at(cloud, i));
@@ -243,7 +242,7 @@ std::vector<std::uint32_t> continueAcrossGaps(const core::PointCloud& cloud, std
     Window reached;
     std::tie(joined, reached) = reachable(cloud, *plane, kept, candidates, window, o.maxGapM);
     if (window.contains(reached)) break;
-    // Grown past the window: twice as wide on each side it crossed.
+    // Reached past the window: widened to what was reached and the window's size beyond it.
     const Eigen::Vector2d size = window.hi - window.lo;
     window = {window.lo.cwiseMin(reached.lo - size), window.hi.cwiseMax(reached.hi + size)};
   }

@@ -61,6 +61,7 @@ struct Options {
   bool ply = true;
   bool reuse = false;   // the files of an earlier run with the same settings: no simulation
   bool packet = true;   // part one
+  int clicks = 0;       // > 0: only open the packet, its octree and N one-clicks on the table top
 };
 
 // Kibibytes of a /proc/self/status field ("VmHWM", "VmRSS").
@@ -337,6 +338,7 @@ int main(int argc, char** argv) {
     else if (flag == "--ply") o.ply = value != "0";
     else if (flag == "--reuse") o.reuse = value != "0";
     else if (flag == "--packet") o.packet = value != "0";
+    else if (flag == "--clicks") o.clicks = std::max(0, std::stoi(value));
     else {
       std::fprintf(stderr, "unknown option %s\n", flag.c_str());
       return 2;
@@ -382,6 +384,31 @@ int main(int argc, char** argv) {
         return s ? format("%.2f GB", static_cast<double>(fs::file_size(ply)) / 1e9) : s.error().describe();
       });
     }
+  }
+  if (o.clicks > 0) {  // the one-click alone, repeated: its spread, or a profile of it
+    std::unique_ptr<document::Document> doc;
+    steps.run("open the packet (Document::open)", [&] { return openDocument(pcf, o.dir, doc); });
+    if (!doc) {
+      steps.print();
+      return 1;
+    }
+    steps.setPoints(points = doc->dataset().cloud.pointCount());
+    document::IndexCache& indexes = doc->indexes();
+    steps.run("octree", [&] { return indexes.octree() ? "" : "failed"; });
+    steps.run("curvature for one-click", [&] { return indexes.curvature() ? "" : "failed"; });
+    steps.run("one click, smooth surface (the first room's table top), " + std::to_string(o.clicks) + " times", [&] {
+      const Eigen::Vector3f local = (tableTop(g_seed) - doc->dataset().cloud.origin).cast<float>();
+      const auto near = indexes.octree()->knn(local, 1);
+      if (near.empty()) return std::string("no point");
+      std::size_t size = 0;
+      const std::string note = perMove(o.clicks, [&](int) {
+        auto r = document::objectAt(indexes, near[0].id, document::OneClick::SmoothSurface);
+        size = r ? r.value().size() : 0;
+      });
+      return note + ", " + std::to_string(size) + " points";
+    });
+    steps.print();
+    return 0;
   }
   if (o.packet) {
     std::unique_ptr<document::Document> doc;

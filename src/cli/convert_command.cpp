@@ -1,4 +1,4 @@
-// pcannotate convert INPUT... -o OUTPUT: between PLY, PTX (input only) and the project packet.
+// pcannotate convert INPUT... -o OUTPUT: between PLY, PTX and PCD (input only) and the project packet.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>

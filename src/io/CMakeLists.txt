@@ -16,6 +16,9 @@ add_library(pcan_io
   image/png_writer.cpp
   packet/labelling_files.cpp
   packet/pcf.cpp
+  pcd/lzf.cpp
+  pcd/pcd_header.cpp
+  pcd/pcd_reader.cpp
   ply/ply_header.cpp
   ply/ply_reader.cpp
   ply/ply_vertex_layout.cpp

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "io/packet/pcf.h"
+#include "io/pcd/pcd_reader.h"
 #include "io/ply/ply_reader.h"
 #include "io/ply/ply_writer.h"
 #include "io/ptx/ptx_reader.h"
@@ -20,18 +21,19 @@ core::Result<FileFormat> formatFromName(const std::string& rawName) {
   if (name == "ply") return FileFormat::Ply;
   if (name == "ptx") return FileFormat::Ptx;
   if (name == "pcf") return FileFormat::Pcf;
-  return core::makeError(ErrorCode::UnknownFormat, "unknown format '" + rawName + "'; known formats: ply, ptx, pcf");
+  if (name == "pcd") return FileFormat::Pcd;
+  return core::makeError(ErrorCode::UnknownFormat, "unknown format '" + rawName + "'; known formats: ply, ptx, pcf, pcd");
 }
 
 core::Result<FileFormat> formatFromPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   if (ext.empty()) {
-    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: .ply, .ptx, .pcf",
+    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: .ply, .ptx, .pcf, .pcd",
                            path);
   }
   auto f = formatFromName(ext.substr(1));
   if (!f)
-    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: .ply, .ptx, .pcf", path);
+    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: .ply, .ptx, .pcf, .pcd", path);
   return f;
 }
 
@@ -43,6 +45,8 @@ const char* formatName(FileFormat format) {
       return "ptx";
     case FileFormat::Pcf:
       return "pcf";
+    case FileFormat::Pcd:
+      return "pcd";
   }
   return "?";
 }
@@ -84,6 +88,8 @@ core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths, c
         return readPtx(paths, {options.dropNonFinite, options.progress});
       case FileFormat::Pcf:
         return readPacket(paths[0], options.progress);
+      case FileFormat::Pcd:
+        return readPcd(paths[0]);
     }
     return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
   }();
@@ -111,9 +117,11 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
     case FileFormat::Pcf:
       return writePacket(path, dataset);
     case FileFormat::Ptx:
+    case FileFormat::Pcd:
       break;
   }
-  return core::makeError(ErrorCode::InvalidArgument, "PTX is an input format only; write ply or pcf", path);
+  return core::makeError(ErrorCode::InvalidArgument,
+                         std::string(formatName(format)) + " is an input format only; write ply or pcf", path);
 }
 
 }  // namespace pcan::io

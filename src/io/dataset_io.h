@@ -13,11 +13,11 @@
 
 namespace pcan::io {
 
-enum class FileFormat { Ply, Ptx, Pcf };
+enum class FileFormat { Ply, Ptx, Pcf, Pcd };
 
-// From the extension (case-insensitive): .ply, .ptx, .pcf.
+// From the extension (case-insensitive): .ply, .ptx, .pcf, .pcd.
 [[nodiscard]] core::Result<FileFormat> formatFromPath(const std::string& path);
-// "ply", "ptx", "pcf".
+// "ply", "ptx", "pcf", "pcd".
 [[nodiscard]] core::Result<FileFormat> formatFromName(const std::string& name);
 [[nodiscard]] const char* formatName(FileFormat format);
 
@@ -26,7 +26,7 @@ struct ReadOptions {
   core::ProgressSink* progress = nullptr;
 };
 
-// Several PTX files read into one dataset (one map per scan); PLY and PCF take one path each.
+// Several PTX files read into one dataset (one map per scan); PLY, PCD and PCF take one path each.
 [[nodiscard]] core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths,
                                                       const ReadOptions& options = {});
 
@@ -36,7 +36,7 @@ struct SaveOptions {
   core::ProgressSink* progress = nullptr;
 };
 
-// PLY or PCF (+PMFs); PTX is input only.
+// PLY or PCF (+PMFs); PTX and PCD are input only (for now).
 [[nodiscard]] core::Status saveDataset(const std::string& path, const core::Dataset& dataset,
                                        const SaveOptions& options = {});
 

@@ -1,4 +1,4 @@
-// Every PLY and PTX file in ../shared/data (written by other programs, see its PROVENANCE.md)
+// Every PLY, PTX and PCD file in ../shared/data (written by other programs, see its PROVENANCE.md)
 // loads with the counts PROVENANCE.md states; first values are checked against the file's own
 // bytes or text, decoded here independently of the reader.
 #include <gtest/gtest.h>
@@ -62,7 +62,8 @@ TEST_P(RealDataLoads, WithNormalsByDefault) {
   EXPECT_TRUE(d.value().validate().ok());
   if (plain.value().cloud.hasNormals()) {
     EXPECT_TRUE(c.normals == plain.value().cloud.normals);  // as written, even when not unit length
-    EXPECT_FALSE(c.hasCurvature());  // the document's IndexCache estimates it when a tool needs it
+    // The document's IndexCache estimates it when a tool needs it, unless the file has its own.
+    EXPECT_EQ(c.hasCurvature(), plain.value().cloud.hasCurvature());
   } else {
     for (const auto& n : c.normals) ASSERT_NEAR(n.x * n.x + n.y * n.y + n.z * n.z, 1.0f, 1e-4f);
     EXPECT_TRUE(c.hasCurvature());
@@ -86,7 +87,15 @@ INSTANTIATE_TEST_SUITE_P(
         RealFile{"ply/assimp-ascii-points-rgb-then-normals.ply", 4, 0, "x y z nx ny nz red green blue"},
         RealFile{"ptx/pdal-autzen-15x71-rgb.ptx", 1065, 1, "x y z red green blue intensity scan row col"},
         RealFile{"ptx/pdal-complex-transform-invalid-points.ptx", 4, 1, "x y z red green blue intensity scan row col"},
-        RealFile{"ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx", 8, 2, "x y z intensity scan row col"}),
+        RealFile{"ptx/pdal-two-scans-scaled-transform-no-final-eol.ptx", 8, 2, "x y z intensity scan row col"},
+        RealFile{"pcd/pcl-bunny-ascii-v0.5.pcd", 397, 0, "x y z"},
+        RealFile{"pcd/pcl-colored-cloud-binary-rgb-normals.pcd", 1000, 0, "x y z nx ny nz red green blue"},
+        RealFile{"pcd/open3d-fragment-binary-rgb-normals.pcd", 113662, 0, "x y z nx ny nz red green blue"},
+        RealFile{"pcd/pcl-table-scene-mug-organized-binary-compressed.pcd", 209280, 1,
+                 "x y z red green blue alpha scan row col"},
+        RealFile{"pcd/pdal-autzen-binary-mixed-types.pcd", 1065, 0,
+                 "x y z red green blue intensity ReturnNumber NumberOfReturns ScanDirectionFlag EdgeOfFlightLine "
+                 "Classification ScanAngleRank UserData PointSourceId GpsTime"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.path); });
 
 TEST(RealData, SizedTypeNamesAreUnderstoodButTheFileHasNoZ) {

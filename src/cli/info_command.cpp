@@ -25,6 +25,7 @@ struct InfoOptions {
   bool json = false;
   bool quiet = false;
   bool dropInvalid = false;
+  std::string columns;
 };
 
 std::string summaryJson(const std::string& file, const core::DatasetSummary& s) {
@@ -78,6 +79,7 @@ int runInfo(const InfoOptions& o) {
     TerminalProgress progress(o.quiet);
     document::LoadOptions load;
     load.dropNonFinite = o.dropInvalid;
+    load.columns = o.columns;
     load.progress = &progress;
     load.normals = document::NormalsOnLoad::Skip;  // report the file as it is
     auto dataset = document::loadDataset({file}, load);
@@ -114,7 +116,10 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("files", options->files, "PLY, PTX, PCD or PCF files")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", options->json, "One JSON object per file (an array for several)");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
-  cmd->add_flag("--drop-invalid", options->dropInvalid, "Drop points with NaN/inf coordinates instead of failing");
+  cmd->add_flag("--drop-invalid", options->dropInvalid,
+                "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
+  cmd->add_option("--columns", options->columns,
+                  "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
   cmd->callback([options, &exitCode] { exitCode = runInfo(*options); });
 }
 

@@ -22,7 +22,8 @@ enum class NormalsOnLoad {
 };
 
 struct LoadOptions {
-  bool dropNonFinite = false;
+  bool dropNonFinite = false;  // and text files' lines that do not fit their columns
+  std::string columns;         // text files: what each column holds ("x,y,z,r,g,b"), guessed when empty
   core::ProgressSink* progress = nullptr;  // reading and normals; cancel through it
   NormalsOnLoad normals = NormalsOnLoad::WhenMissing;
   spatial::NormalOptions normalOptions;           // its progress sink is ignored: `progress` above is used

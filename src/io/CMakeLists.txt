@@ -26,6 +26,9 @@ add_library(pcan_io
   ptx/ptx_reader.cpp
   ptx/ptx_writer.cpp
   selection/camera_file.cpp
+  text/column_layout.cpp
+  text/text_points.cpp
+  text/text_readers.cpp
   selection/id_list.cpp
 )
 target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection pcan_annotation PRIVATE TBB::tbb ZLIB::ZLIB pcan_build_flags)

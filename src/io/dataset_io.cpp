@@ -9,10 +9,13 @@
 #include "io/ply/ply_reader.h"
 #include "io/ply/ply_writer.h"
 #include "io/ptx/ptx_reader.h"
+#include "io/text/text_readers.h"
 
 namespace pcan::io {
 
 using core::ErrorCode;
+
+constexpr const char* kKnownExtensions = ".ply, .ptx, .pcf, .pcd, .pts, .xyz, .txt, .csv, .asc";
 
 core::Result<FileFormat> formatFromName(const std::string& rawName) {
   std::string name = rawName;
@@ -22,18 +25,21 @@ core::Result<FileFormat> formatFromName(const std::string& rawName) {
   if (name == "ptx") return FileFormat::Ptx;
   if (name == "pcf") return FileFormat::Pcf;
   if (name == "pcd") return FileFormat::Pcd;
-  return core::makeError(ErrorCode::UnknownFormat, "unknown format '" + rawName + "'; known formats: ply, ptx, pcf, pcd");
+  if (name == "pts") return FileFormat::Pts;
+  if (name == "xyz" || name == "txt" || name == "csv" || name == "asc") return FileFormat::Xyz;
+  return core::makeError(ErrorCode::UnknownFormat,
+                         "unknown format '" + rawName + "'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc)");
 }
 
 core::Result<FileFormat> formatFromPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   if (ext.empty()) {
-    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: .ply, .ptx, .pcf, .pcd",
+    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: " + std::string(kKnownExtensions),
                            path);
   }
   auto f = formatFromName(ext.substr(1));
   if (!f)
-    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: .ply, .ptx, .pcf, .pcd", path);
+    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: " + kKnownExtensions, path);
   return f;
 }
 
@@ -47,6 +53,10 @@ const char* formatName(FileFormat format) {
       return "pcf";
     case FileFormat::Pcd:
       return "pcd";
+    case FileFormat::Pts:
+      return "pts";
+    case FileFormat::Xyz:
+      return "xyz";
   }
   return "?";
 }
@@ -90,6 +100,10 @@ core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths, c
         return readPacket(paths[0], options.progress);
       case FileFormat::Pcd:
         return readPcd(paths[0]);
+      case FileFormat::Pts:
+        return readPts(paths[0], {options.columns, options.dropNonFinite});
+      case FileFormat::Xyz:
+        return readXyz(paths[0], {options.columns, options.dropNonFinite});
     }
     return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
   }();
@@ -118,6 +132,8 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
       return writePacket(path, dataset);
     case FileFormat::Ptx:
     case FileFormat::Pcd:
+    case FileFormat::Pts:
+    case FileFormat::Xyz:
       break;
   }
   return core::makeError(ErrorCode::InvalidArgument,

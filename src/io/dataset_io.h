@@ -13,20 +13,21 @@
 
 namespace pcan::io {
 
-enum class FileFormat { Ply, Ptx, Pcf, Pcd };
+enum class FileFormat { Ply, Ptx, Pcf, Pcd, Pts, Xyz };
 
-// From the extension (case-insensitive): .ply, .ptx, .pcf, .pcd.
+// From the extension (case-insensitive): .ply, .ptx, .pcf, .pcd, .pts, and .xyz .txt .csv .asc (Xyz).
 [[nodiscard]] core::Result<FileFormat> formatFromPath(const std::string& path);
-// "ply", "ptx", "pcf", "pcd".
+// "ply", "ptx", "pcf", "pcd", "pts", "xyz" (also "txt", "csv", "asc").
 [[nodiscard]] core::Result<FileFormat> formatFromName(const std::string& name);
 [[nodiscard]] const char* formatName(FileFormat format);
 
 struct ReadOptions {
-  bool dropNonFinite = false;
+  bool dropNonFinite = false;  // PLY, PTX: NaN points; text files: every line that does not fit
   core::ProgressSink* progress = nullptr;
+  std::string columns;  // text files: "x,y,z,r,g,b", what each column holds (guessed when empty)
 };
 
-// Several PTX files read into one dataset (one map per scan); PLY, PCD and PCF take one path each.
+// Several PTX files read into one dataset (one map per scan); the others take one path each.
 [[nodiscard]] core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths,
                                                       const ReadOptions& options = {});
 
@@ -36,7 +37,7 @@ struct SaveOptions {
   core::ProgressSink* progress = nullptr;
 };
 
-// PLY or PCF (+PMFs); PTX and PCD are input only (for now).
+// PLY or PCF (+PMFs); PTX, PCD, PTS and XYZ are input only (for now).
 [[nodiscard]] core::Status saveDataset(const std::string& path, const core::Dataset& dataset,
                                        const SaveOptions& options = {});
 

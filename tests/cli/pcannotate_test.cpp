@@ -103,7 +103,7 @@ TEST(Pcannotate, ToOptionOverridesTheExtension) {
   EXPECT_EQ(back.value().cloud.pointCount(), 2u);
   r = run("convert -q " + in + " -o " + dir.path("x.dat") + " --to las");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output, "pcannotate: unknown format 'las'; known formats: ply, ptx, pcf, pcd\n");
+  EXPECT_EQ(r.output, "pcannotate: unknown format 'las'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc)\n");
 }
 
 TEST(Pcannotate, Ptx2plyWritesOrientedNormals) {

@@ -1,4 +1,4 @@
-// Every PLY, PTX and PCD file in ../shared/data (written by other programs, see its PROVENANCE.md)
+// Every PLY, PTX, PCD, PTS and XYZ file in ../shared/data (written by other programs, see its PROVENANCE.md)
 // loads with the counts PROVENANCE.md states; first values are checked against the file's own
 // bytes or text, decoded here independently of the reader.
 #include <gtest/gtest.h>
@@ -95,7 +95,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "x y z red green blue alpha scan row col"},
         RealFile{"pcd/pdal-autzen-binary-mixed-types.pcd", 1065, 0,
                  "x y z red green blue intensity ReturnNumber NumberOfReturns ScanDirectionFlag EdgeOfFlightLine "
-                 "Classification ScanAngleRank UserData PointSourceId GpsTime"}),
+                 "Classification ScanAngleRank UserData PointSourceId GpsTime"},
+        RealFile{"pts/pdal-tls-xyz-intensity-rgb.pts", 19, 0, "x y z red green blue intensity"},
+        RealFile{"pts/pdal-xyz-intensity-only.pts", 8, 0, "x y z intensity"},
+        RealFile{"xyz/trimesh-agisoft-xyzrgb-int.xyz", 100, 0, "x y z red green blue"},
+        RealFile{"xyz/trimesh-cloudcompare-xyzrgba-float.xyz", 101, 0, "x y z red green blue alpha"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.path); });
 
 TEST(RealData, SizedTypeNamesAreUnderstoodButTheFileHasNoZ) {

@@ -166,13 +166,13 @@ void MainWindow::buildActions() {
   make("open", tr("&Open..."), QKeySequence::Open, [this] {
     const QStringList paths = QFileDialog::getOpenFileNames(
         this, tr("Open a scan or a packet"), m_lastFolder,
-        tr("Scans and packets (*.ply *.ptx *.pcd *.pcf *.glf);;PLY (*.ply);;PTX scans (*.ptx);;PCD (*.pcd);;Packets (*.pcf *.glf);;"
-           "All files (*)"));
+        tr("Scans and packets (*.ply *.ptx *.pcd *.pts *.xyz *.txt *.csv *.asc *.pcf *.glf);;PLY (*.ply);;PTX scans (*.ptx);;"
+           "PCD (*.pcd);;Text points (*.pts *.xyz *.txt *.csv *.asc);;Packets (*.pcf *.glf);;All files (*)"));
     if (!paths.isEmpty()) openFiles(paths);
   });
   make("openWithAnnotation", tr("Open with &annotation..."), QKeySequence(), [this] {
     const QStringList scans = QFileDialog::getOpenFileNames(this, tr("Open a scan"), m_lastFolder,
-                                                            tr("Scans (*.ply *.ptx *.pcd);;All files (*)"));
+                                                            tr("Scans (*.ply *.ptx *.pcd *.pts *.xyz *.txt *.csv *.asc);;All files (*)"));
     if (scans.isEmpty()) return;
     const QString glf = QFileDialog::getOpenFileName(this, tr("Its geometric labels"), QFileInfo(scans[0]).path(),
                                                      tr("GLF (*.glf)"));

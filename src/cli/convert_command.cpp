@@ -1,4 +1,4 @@
-// pcannotate convert INPUT... -o OUTPUT: between PLY, PTX and PCD (input only) and the project packet.
+// pcannotate convert INPUT... -o OUTPUT: any scan format read (PLY, PTX, PCD, LAS, PTS, XYZ) to PLY or a packet.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
@@ -84,8 +84,9 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--ascii", options->ascii, "Write ascii PLY instead of binary little endian");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar or summary");
   cmd->add_flag("--normals", options->normals, "Estimate normals when the input has none (as `normals` does)");
-  cmd->add_flag("--drop-invalid", options->dropInvalid,
-                "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
+  cmd->add_flag(
+      "--drop-invalid", options->dropInvalid,
+      "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
   cmd->add_option("--columns", options->columns,
                   "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
   cmd->callback([options, &exitCode] { exitCode = runConvert(*options); });

@@ -113,11 +113,14 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<InfoOptions>();
   auto* cmd =
       app.add_subcommand("info", "Print format, points, scans, properties, bounding box and memory of each file");
-  cmd->add_option("files", options->files, "PLY, PTX, PCD or PCF files")->required()->check(CLI::ExistingFile);
+  cmd->add_option("files", options->files, "Scans (PLY, PTX, PCD, LAS, PTS, XYZ/TXT/CSV) or PCF files")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", options->json, "One JSON object per file (an array for several)");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
-  cmd->add_flag("--drop-invalid", options->dropInvalid,
-                "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
+  cmd->add_flag(
+      "--drop-invalid", options->dropInvalid,
+      "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
   cmd->add_option("--columns", options->columns,
                   "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
   cmd->callback([options, &exitCode] { exitCode = runInfo(*options); });

@@ -15,6 +15,7 @@ add_library(pcan_io
   common/text_scan.cpp
   image/png_writer.cpp
   packet/labelling_files.cpp
+  las/las_reader.cpp
   packet/pcf.cpp
   pcd/lzf.cpp
   pcd/pcd_header.cpp

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "io/las/las_reader.h"
 #include "io/packet/pcf.h"
 #include "io/pcd/pcd_reader.h"
 #include "io/ply/ply_reader.h"
@@ -15,7 +16,7 @@ namespace pcan::io {
 
 using core::ErrorCode;
 
-constexpr const char* kKnownExtensions = ".ply, .ptx, .pcf, .pcd, .pts, .xyz, .txt, .csv, .asc";
+constexpr const char* kKnownExtensions = ".ply, .ptx, .pcf, .pcd, .pts, .xyz, .txt, .csv, .asc, .las";
 
 core::Result<FileFormat> formatFromName(const std::string& rawName) {
   std::string name = rawName;
@@ -27,19 +28,22 @@ core::Result<FileFormat> formatFromName(const std::string& rawName) {
   if (name == "pcd") return FileFormat::Pcd;
   if (name == "pts") return FileFormat::Pts;
   if (name == "xyz" || name == "txt" || name == "csv" || name == "asc") return FileFormat::Xyz;
-  return core::makeError(ErrorCode::UnknownFormat,
-                         "unknown format '" + rawName + "'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc)");
+  if (name == "las" || name == "laz") return FileFormat::Las;
+  return core::makeError(
+      ErrorCode::UnknownFormat,
+      "unknown format '" + rawName + "'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc), las");
 }
 
 core::Result<FileFormat> formatFromPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   if (ext.empty()) {
-    return core::makeError(ErrorCode::UnknownFormat, "no file extension to tell the format; known: " + std::string(kKnownExtensions),
-                           path);
+    return core::makeError(ErrorCode::UnknownFormat,
+                           "no file extension to tell the format; known: " + std::string(kKnownExtensions), path);
   }
   auto f = formatFromName(ext.substr(1));
   if (!f)
-    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: " + kKnownExtensions, path);
+    return core::makeError(ErrorCode::UnknownFormat, "unknown extension '" + ext + "'; known: " + kKnownExtensions,
+                           path);
   return f;
 }
 
@@ -57,6 +61,8 @@ const char* formatName(FileFormat format) {
       return "pts";
     case FileFormat::Xyz:
       return "xyz";
+    case FileFormat::Las:
+      return "las";
   }
   return "?";
 }
@@ -104,6 +110,8 @@ core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths, c
         return readPts(paths[0], {options.columns, options.dropNonFinite});
       case FileFormat::Xyz:
         return readXyz(paths[0], {options.columns, options.dropNonFinite});
+      case FileFormat::Las:
+        return readLas(paths[0]);
     }
     return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
   }();
@@ -134,6 +142,7 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
     case FileFormat::Pcd:
     case FileFormat::Pts:
     case FileFormat::Xyz:
+    case FileFormat::Las:
       break;
   }
   return core::makeError(ErrorCode::InvalidArgument,

@@ -13,11 +13,12 @@
 
 namespace pcan::io {
 
-enum class FileFormat { Ply, Ptx, Pcf, Pcd, Pts, Xyz };
+enum class FileFormat { Ply, Ptx, Pcf, Pcd, Pts, Xyz, Las };
 
-// From the extension (case-insensitive): .ply, .ptx, .pcf, .pcd, .pts, and .xyz .txt .csv .asc (Xyz).
+// From the extension (case-insensitive): .ply, .ptx, .pcf, .pcd, .pts, .xyz .txt .csv .asc (Xyz), .las
+// .laz (Las: a LAZ file is refused with a message saying why).
 [[nodiscard]] core::Result<FileFormat> formatFromPath(const std::string& path);
-// "ply", "ptx", "pcf", "pcd", "pts", "xyz" (also "txt", "csv", "asc").
+// "ply", "ptx", "pcf", "pcd", "pts", "xyz" (also "txt", "csv", "asc"), "las" (also "laz").
 [[nodiscard]] core::Result<FileFormat> formatFromName(const std::string& name);
 [[nodiscard]] const char* formatName(FileFormat format);
 
@@ -37,7 +38,7 @@ struct SaveOptions {
   core::ProgressSink* progress = nullptr;
 };
 
-// PLY or PCF (+PMFs); PTX, PCD, PTS and XYZ are input only (for now).
+// PLY or PCF (+PMFs); PTX, PCD, PTS, XYZ and LAS are input only (for now).
 [[nodiscard]] core::Status saveDataset(const std::string& path, const core::Dataset& dataset,
                                        const SaveOptions& options = {});
 

@@ -41,8 +41,7 @@ void append(std::string& out, T v) {
 }
 
 std::string header(const std::string& fields, const std::string& size, const std::string& type, std::int64_t width,
-                   std::int64_t height,
-                   const std::string& data, const std::string& extra = "") {
+                   std::int64_t height, const std::string& data, const std::string& extra = "") {
   return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " + size + "\nTYPE " +
          type + "\n" + extra + "WIDTH " + std::to_string(width) + "\nHEIGHT " + std::to_string(height) +
          "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(width * height) + "\nDATA " + data + "\n";
@@ -92,15 +91,14 @@ TEST(PcdReader, ReadsBinaryRowsOfMixedTypes) {
     append<double>(body, 500000.25 + i);  // far from zero: an origin keeps the quarter metres
     append<double>(body, 4877000.5);
     append<double>(body, 131.57);
-    append<std::uint16_t>(body, static_cast<std::uint16_t>(100 * i));  // intensity
-    append<std::int8_t>(body, static_cast<std::int8_t>(-i));           // an extra
+    append<std::uint16_t>(body, static_cast<std::uint16_t>(100 * i));             // intensity
+    append<std::int8_t>(body, static_cast<std::int8_t>(-i));                      // an extra
     append<std::uint16_t>(body, static_cast<std::uint16_t>(i == 1 ? 65535 : 0));  // red, 16-bit
     append<std::uint16_t>(body, 32768);
     append<std::uint16_t>(body, 0);
   }
-  const auto d = load(header("X Y Z Intensity Flag Red Green Blue", "8 8 8 2 1 2 2 2", "F F F U I U U U", 3, 1,
-                             "binary") +
-                      body);
+  const auto d =
+      load(header("X Y Z Intensity Flag Red Green Blue", "8 8 8 2 1 2 2 2", "F F F U I U U U", 3, 1, "binary") + body);
   ASSERT_EQ(d.cloud.pointCount(), 3u);
   EXPECT_EQ(d.cloud.origin, Eigen::Vector3d(500000, 4877001, 132));
   EXPECT_EQ(d.cloud.globalPosition(2).x(), 500002.25);
@@ -139,7 +137,8 @@ TEST(PcdReader, OpensAnOrganizedCloudAsAMapWithItsViewpoint) {
   body += packed;
   std::string h = header("x y z rgba", "4 4 4 4", "F F F U", 3, 2, "binary_compressed");
   const double s = std::sqrt(0.5);
-  h.replace(h.find("VIEWPOINT 0 0 0 1 0 0 0"), 23, "VIEWPOINT 1 2 3 " + std::to_string(s) + " 0 0 " + std::to_string(s));
+  h.replace(h.find("VIEWPOINT 0 0 0 1 0 0 0"), 23,
+            "VIEWPOINT 1 2 3 " + std::to_string(s) + " 0 0 " + std::to_string(s));
   const auto d = load(h + body);
   EXPECT_EQ(d.sourceFormat, "pcd binary_compressed");
   ASSERT_EQ(d.cloud.pointCount(), 5u);
@@ -169,9 +168,8 @@ TEST(PcdReader, LeavesOutNormalsAndCurvatureThatAreNotThere) {
     for (float v : {0.0f, 0.0f, i == 0 ? 1.0f : kNan}) append(body, v);
     append(body, 0.0f);  // curvature: 0 everywhere, as Open3D writes it without computing it
   }
-  const auto d = load(header("x y z normal_x normal_y normal_z curvature", "4 4 4 4 4 4 4", "F F F F F F F", 2, 1,
-                             "binary") +
-                      body);
+  const auto d = load(
+      header("x y z normal_x normal_y normal_z curvature", "4 4 4 4 4 4 4", "F F F F F F F", 2, 1, "binary") + body);
   ASSERT_EQ(d.cloud.pointCount(), 2u);
   EXPECT_FALSE(d.cloud.hasNormals());
   EXPECT_FALSE(d.cloud.hasCurvature());
@@ -224,11 +222,10 @@ TEST(PcdReader, RefusesBadBinaryBodiesNamingTheOffset) {
   const std::size_t body = h.size();
   std::string point;
   for (float v : {1.0f, 2.0f, 3.0f}) append(point, v);
-  EXPECT_EQ(refusal(h + point),
-            "t.pcd@byte " + std::to_string(body + 12) +
-                ": the header promises 2 points of 12 bytes, the file holds 1 after the header");
-  EXPECT_EQ(refusal(h + point + point + point),
-            "t.pcd@byte " + std::to_string(body + 24) + ": 12 bytes follow the last of the 2 points the header declares");
+  EXPECT_EQ(refusal(h + point), "t.pcd@byte " + std::to_string(body + 12) +
+                                    ": the header promises 2 points of 12 bytes, the file holds 1 after the header");
+  EXPECT_EQ(refusal(h + point + point + point), "t.pcd@byte " + std::to_string(body + 24) +
+                                                    ": 12 bytes follow the last of the 2 points the header declares");
   // A count far beyond the file is refused before anything is allocated.
   EXPECT_NE(refusal(header("x y z", "8 8 8", "F F F", 100000000, 20, "binary") + point).find("the header promises"),
             std::string::npos);
@@ -298,8 +295,9 @@ TEST(PcdRealData, ValuesAgreeWithPcl) {
     const core::PanoramicMap& m = d.value().maps.at(0);
     EXPECT_EQ(m.pointIndex[0], core::kInvalidPoint);
     EXPECT_EQ(m.pointIndex[87772], core::kInvalidPoint);
-    for (const auto& [pixel, x, y, z, bits] : {std::tuple{43886, 0x3dcb2b77u, 0xbeaad57cu, 0x40048ce7u, 0xff83848du},
-                                             std::tuple{131658, 0x3e12cf96u, 0xbc9c12f1u, 0x3f801062u, 0xfff2f1feu}}) {
+    for (const auto& [pixel, x, y, z, bits] :
+         {std::tuple{43886, 0x3dcb2b77u, 0xbeaad57cu, 0x40048ce7u, 0xff83848du},
+          std::tuple{131658, 0x3e12cf96u, 0xbc9c12f1u, 0x3f801062u, 0xfff2f1feu}}) {
       const auto i = static_cast<std::size_t>(m.pointIndex[static_cast<std::size_t>(pixel)]);
       const core::Vec3f& p = d.value().cloud.positions[i];
       std::uint32_t got[3];

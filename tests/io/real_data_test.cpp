@@ -1,4 +1,4 @@
-// Every PLY, PTX, PCD, PTS and XYZ file in ../shared/data (written by other programs, see its PROVENANCE.md)
+// Every PLY, PTX, PCD, PTS, XYZ and LAS file in ../shared/data (written by other programs, see its PROVENANCE.md)
 // loads with the counts PROVENANCE.md states; first values are checked against the file's own
 // bytes or text, decoded here independently of the reader.
 #include <gtest/gtest.h>
@@ -99,7 +99,13 @@ INSTANTIATE_TEST_SUITE_P(
         RealFile{"pts/pdal-tls-xyz-intensity-rgb.pts", 19, 0, "x y z red green blue intensity"},
         RealFile{"pts/pdal-xyz-intensity-only.pts", 8, 0, "x y z intensity"},
         RealFile{"xyz/trimesh-agisoft-xyzrgb-int.xyz", 100, 0, "x y z red green blue"},
-        RealFile{"xyz/trimesh-cloudcompare-xyzrgba-float.xyz", 101, 0, "x y z red green blue alpha"}),
+        RealFile{"xyz/trimesh-cloudcompare-xyzrgba-float.xyz", 101, 0, "x y z red green blue alpha"},
+        RealFile{"las/pdal-1.4-pdrf6.las", 1000, 0,
+                 "x y z intensity ReturnNumber NumberOfReturns ScanDirectionFlag EdgeOfFlightLine Classification "
+                 "ClassFlags ScanAngleRank UserData PointSourceId GpsTime ScanChannel"},
+        RealFile{"las/laspy-1.4-pdrf7-rgb.las", 22600, 0,
+                 "x y z red green blue intensity ReturnNumber NumberOfReturns ScanDirectionFlag EdgeOfFlightLine "
+                 "Classification ClassFlags ScanAngleRank UserData PointSourceId GpsTime ScanChannel"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.path); });
 
 TEST(RealData, SizedTypeNamesAreUnderstoodButTheFileHasNoZ) {

@@ -61,7 +61,8 @@ TEST(XyzReader, GuessesTheColumnsFromTheValues) {
 }
 
 TEST(XyzReader, ReadsHeadersSeparatorsAndFarCoordinates) {
-  const auto csv = xyz("X,Y,Z,Intensity,Class\n665187.522077, 5648349.895035,241.767693,12,2\n665180.5,5648347.25,241.5,3,6\n");
+  const auto csv =
+      xyz("X,Y,Z,Intensity,Class\n665187.522077, 5648349.895035,241.767693,12,2\n665180.5,5648347.25,241.5,3,6\n");
   ASSERT_EQ(csv.cloud.pointCount(), 2u);
   EXPECT_EQ(csv.cloud.origin, Eigen::Vector3d(665188, 5648350, 242));
   EXPECT_NEAR(csv.cloud.globalPosition(0).x(), 665187.522077, 1e-4);
@@ -140,15 +141,17 @@ TEST(PtsReader, ReadsBlocksWithIntensityAsWritten) {
 TEST(PtsReader, RefusesCountsAndLayoutsThatDisagree) {
   EXPECT_EQ(ptsRefusal("3\n1 2 3\n4 5 6\n"), "t.pts:1: the block's count line promises 3 points, 2 lines follow");
   EXPECT_EQ(ptsRefusal("1\n1 2 3\n1\n1 2 3 4\n"), "t.pts:4: this block's lines have 4 values, the first block's 3");
-  EXPECT_EQ(ptsRefusal("1\n1 2 3 4 5\n"),
-            "t.pts:2: 5 values: a PTS line holds x y z, x y z i, x y z r g b or x y z i r g b (--columns names others)");
+  EXPECT_EQ(
+      ptsRefusal("1\n1 2 3 4 5\n"),
+      "t.pts:2: 5 values: a PTS line holds x y z, x y z i, x y z r g b or x y z i r g b (--columns names others)");
   EXPECT_EQ(ptsRefusal("2\n1 2 3\n1 2\n"),
             "t.pts:3: 2 values where the columns (x,y,z) need 3 (--drop-invalid drops such lines)");
   EXPECT_EQ(ptsRefusal("two\n1 2 3\n"), "t.pts:1: 'two' is not a point count");
 }
 
 TEST(TextReaders, AreReadThroughTheDatasetLoader) {
-  for (const char* name : {"a.xyz", "a.TXT", "a.csv", "a.asc"}) EXPECT_EQ(formatFromPath(name).value(), FileFormat::Xyz);
+  for (const char* name : {"a.xyz", "a.TXT", "a.csv", "a.asc"})
+    EXPECT_EQ(formatFromPath(name).value(), FileFormat::Xyz);
   EXPECT_EQ(formatFromPath("a.pts").value(), FileFormat::Pts);
 }
 
@@ -159,9 +162,10 @@ TEST(TextRealData, ValuesAgreeWithTheText) {
     const char* path;
     std::size_t skipLines, points;
   };
-  for (const File& f : {File{"pts/pdal-tls-xyz-intensity-rgb.pts", 1, 19}, File{"pts/pdal-xyz-intensity-only.pts", 1, 8},
-                        File{"xyz/trimesh-agisoft-xyzrgb-int.xyz", 0, 100},
-                        File{"xyz/trimesh-cloudcompare-xyzrgba-float.xyz", 0, 101}}) {
+  for (const File& f :
+       {File{"pts/pdal-tls-xyz-intensity-rgb.pts", 1, 19}, File{"pts/pdal-xyz-intensity-only.pts", 1, 8},
+        File{"xyz/trimesh-agisoft-xyzrgb-int.xyz", 0, 100},
+        File{"xyz/trimesh-cloudcompare-xyzrgba-float.xyz", 0, 101}}) {
     const std::string path = test::sharedData(f.path);
     auto d = readDataset({path});
     ASSERT_TRUE(d.ok()) << d.error().describe();

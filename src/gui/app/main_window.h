@@ -69,7 +69,7 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Opens these inputs (a PLY, PTX files, a PCD, a packet's PCF or GLF) after asking about unsaved work;
+  // Opens these inputs (a scan of any format read, PTX files, a packet's PCF or GLF) after asking about unsaved work;
   // the loading runs on a worker. glf/slf: an annotation pair to load onto them.
   void openFiles(const QStringList& paths, const QString& glf = {}, const QString& slf = {});
 

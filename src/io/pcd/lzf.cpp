@@ -12,7 +12,8 @@ std::optional<LzfFailure> lzfDecompress(const std::uint8_t* in, std::size_t inSi
     const unsigned ctrl = in[ip++];
     if (ctrl < 32) {  // a literal run
       const std::size_t length = ctrl + 1;
-      if (inSize - ip < length) return LzfFailure{"a literal run of " + std::to_string(length) + " bytes is cut off", at};
+      if (inSize - ip < length)
+        return LzfFailure{"a literal run of " + std::to_string(length) + " bytes is cut off", at};
       if (outSize - op < length) return LzfFailure{"the data decompresses to more bytes than the header says", at};
       std::memcpy(out + op, in + ip, length);
       ip += length;
@@ -35,9 +36,9 @@ std::optional<LzfFailure> lzfDecompress(const std::uint8_t* in, std::size_t inSi
     op += length;
   }
   if (op != outSize) {
-    return LzfFailure{"the data decompresses to " + std::to_string(op) + " bytes, the header says " +
-                          std::to_string(outSize),
-                      inSize};
+    return LzfFailure{
+        "the data decompresses to " + std::to_string(op) + " bytes, the header says " + std::to_string(outSize),
+        inSize};
   }
   return std::nullopt;
 }

@@ -21,7 +21,8 @@ constexpr std::uint64_t kMaxCount = 1 << 20;
 
 std::string lower(std::string_view s) {
   std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return out;
 }
 
@@ -47,7 +48,8 @@ bool parseWord(std::string_view w, T& out) {
 
 class HeaderParser {
  public:
-  HeaderParser(const char* data, std::size_t size, const std::string& path) : m_data(data), m_size(size), m_path(path) {}
+  HeaderParser(const char* data, std::size_t size, const std::string& path)
+      : m_data(data), m_size(size), m_path(path) {}
 
   core::Result<Header> parse() {
     std::size_t pos = 0;
@@ -94,7 +96,9 @@ class HeaderParser {
         m_header.dataLine = line;
         if (!sawFields || !sawSize || !sawType) {
           return error(ErrorCode::Malformed, std::string("the header has no ") +
-                                                 (!sawFields ? "FIELDS" : !sawSize ? "SIZE" : "TYPE") +
+                                                 (!sawFields ? "FIELDS"
+                                                  : !sawSize ? "SIZE"
+                                                             : "TYPE") +
                                                  " line before DATA");
         }
         return finish(sawWidth, sawPoints);
@@ -135,9 +139,8 @@ class HeaderParser {
     for (std::size_t i = 0; i < values.size(); ++i) {
       std::uint64_t v = 0;
       if (!parseWord(values[i], v) || v == 0 || v > kMaxCount) {
-        return error(ErrorCode::Malformed,
-                     std::string(key) + " value '" + std::string(values[i]) + "' of field '" +
-                         m_header.fields[i].name + "' is not a whole number from 1 to 1048576");
+        return error(ErrorCode::Malformed, std::string(key) + " value '" + std::string(values[i]) + "' of field '" +
+                                               m_header.fields[i].name + "' is not a whole number from 1 to 1048576");
       }
       set(m_header.fields[i], static_cast<std::uint32_t>(v));
     }
@@ -210,8 +213,8 @@ class HeaderParser {
     }
     std::size_t offset = 0;
     for (Field& f : h.fields) {
-      const bool valid = f.type == 'F' ? (f.size == 4 || f.size == 8)
-                                       : (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8);
+      const bool valid =
+          f.type == 'F' ? (f.size == 4 || f.size == 8) : (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8);
       if (!valid) {
         return error(ErrorCode::Malformed, "field '" + f.name + "' has TYPE " + std::string(1, f.type) + " of SIZE " +
                                                std::to_string(f.size) + " (F is 4 or 8 bytes, I and U 1, 2, 4 or 8)");

@@ -36,17 +36,33 @@ void withLoader(const Field& f, Fn&& fn) {
     f.size == 4 ? as(static_cast<float*>(nullptr)) : as(static_cast<double*>(nullptr));
   } else if (f.type == 'U') {
     switch (f.size) {
-      case 1: as(static_cast<std::uint8_t*>(nullptr)); break;
-      case 2: as(static_cast<std::uint16_t*>(nullptr)); break;
-      case 4: as(static_cast<std::uint32_t*>(nullptr)); break;
-      default: as(static_cast<std::uint64_t*>(nullptr)); break;
+      case 1:
+        as(static_cast<std::uint8_t*>(nullptr));
+        break;
+      case 2:
+        as(static_cast<std::uint16_t*>(nullptr));
+        break;
+      case 4:
+        as(static_cast<std::uint32_t*>(nullptr));
+        break;
+      default:
+        as(static_cast<std::uint64_t*>(nullptr));
+        break;
     }
   } else {
     switch (f.size) {
-      case 1: as(static_cast<std::int8_t*>(nullptr)); break;
-      case 2: as(static_cast<std::int16_t*>(nullptr)); break;
-      case 4: as(static_cast<std::int32_t*>(nullptr)); break;
-      default: as(static_cast<std::int64_t*>(nullptr)); break;
+      case 1:
+        as(static_cast<std::int8_t*>(nullptr));
+        break;
+      case 2:
+        as(static_cast<std::int16_t*>(nullptr));
+        break;
+      case 4:
+        as(static_cast<std::int32_t*>(nullptr));
+        break;
+      default:
+        as(static_cast<std::int64_t*>(nullptr));
+        break;
     }
   }
 }
@@ -56,10 +72,14 @@ core::ScalarType scalarTypeOf(const Field& f) {
   if (f.type == 'F') return f.size == 4 ? ScalarType::Float32 : ScalarType::Float64;
   const bool u = f.type == 'U';
   switch (f.size) {
-    case 1: return u ? ScalarType::UInt8 : ScalarType::Int8;
-    case 2: return u ? ScalarType::UInt16 : ScalarType::Int16;
-    case 4: return u ? ScalarType::UInt32 : ScalarType::Int32;
-    default: return ScalarType::Float64;  // 64-bit integers: no such type here, exact below 2^53
+    case 1:
+      return u ? ScalarType::UInt8 : ScalarType::Int8;
+    case 2:
+      return u ? ScalarType::UInt16 : ScalarType::Int16;
+    case 4:
+      return u ? ScalarType::UInt32 : ScalarType::Int32;
+    default:
+      return ScalarType::Float64;  // 64-bit integers: no such type here, exact below 2^53
   }
 }
 
@@ -114,7 +134,8 @@ class Reader {
                            body + m_h.points * m_h.rowBytes);
         }
         if (trailing > 0) m_notes.push_back("ignored " + std::to_string(trailing) + " bytes after the last point");
-        for (std::size_t f = 0; f < m_h.fields.size(); ++f) m_columns[f] = {bytes + body + m_h.fields[f].offset, m_h.rowBytes};
+        for (std::size_t f = 0; f < m_h.fields.size(); ++f)
+          m_columns[f] = {bytes + body + m_h.fields[f].offset, m_h.rowBytes};
         return {};
       }
       case Encoding::BinaryCompressed:
@@ -220,13 +241,14 @@ class Reader {
     });
     if (!status) return status;
     if (point != m_h.points) {
-      return core::makeLineError(ErrorCode::Truncated,
-                                 "the file ends after " + std::to_string(point) + " of the header's " +
-                                     std::to_string(m_h.points) + " points",
-                                 m_path, lastLine);
+      return core::makeLineError(
+          ErrorCode::Truncated,
+          "the file ends after " + std::to_string(point) + " of the header's " + std::to_string(m_h.points) + " points",
+          m_path, lastLine);
     }
     if (m_buffer.empty()) return {};  // no point: nothing is read through the columns
-    for (std::size_t f = 0; f < m_h.fields.size(); ++f) m_columns[f] = {m_buffer.data() + m_h.fields[f].offset, m_h.rowBytes};
+    for (std::size_t f = 0; f < m_h.fields.size(); ++f)
+      m_columns[f] = {m_buffer.data() + m_h.fields[f].offset, m_h.rowBytes};
     return {};
   }
 
@@ -253,10 +275,14 @@ class Reader {
     };
     const bool u = f.type == 'U';
     switch (f.size) {
-      case 1: return u ? integral(static_cast<std::uint8_t*>(nullptr)) : integral(static_cast<std::int8_t*>(nullptr));
-      case 2: return u ? integral(static_cast<std::uint16_t*>(nullptr)) : integral(static_cast<std::int16_t*>(nullptr));
-      case 4: return u ? integral(static_cast<std::uint32_t*>(nullptr)) : integral(static_cast<std::int32_t*>(nullptr));
-      default: return u ? integral(static_cast<std::uint64_t*>(nullptr)) : integral(static_cast<std::int64_t*>(nullptr));
+      case 1:
+        return u ? integral(static_cast<std::uint8_t*>(nullptr)) : integral(static_cast<std::int8_t*>(nullptr));
+      case 2:
+        return u ? integral(static_cast<std::uint16_t*>(nullptr)) : integral(static_cast<std::int16_t*>(nullptr));
+      case 4:
+        return u ? integral(static_cast<std::uint32_t*>(nullptr)) : integral(static_cast<std::int32_t*>(nullptr));
+      default:
+        return u ? integral(static_cast<std::uint64_t*>(nullptr)) : integral(static_cast<std::int64_t*>(nullptr));
     }
   }
 
@@ -277,7 +303,9 @@ class Reader {
   void decodeInto(const Field& f, std::uint32_t e, Out&& out) const {
     const Column c = m_columns[static_cast<std::size_t>(&f - m_h.fields.data())];
     const std::uint8_t* base = c.base + std::size_t{e} * f.size;
-    withLoader(f, [&](const auto& load) { forValid([&](std::size_t i, std::size_t o) { out(o, load(base + i * c.stride)); }); });
+    withLoader(f, [&](const auto& load) {
+      forValid([&](std::size_t i, std::size_t o) { out(o, load(base + i * c.stride)); });
+    });
   }
 
   core::Status decode(core::Dataset& dataset) {
@@ -289,9 +317,10 @@ class Reader {
     }
     for (const Field* f : {x, y, z}) {
       if (f->count != 1) {
-        return core::makeLineError(ErrorCode::Malformed, "field '" + f->name + "' has COUNT " +
-                                                             std::to_string(f->count) + ", a coordinate needs 1",
-                                   m_path, m_h.dataLine);
+        return core::makeLineError(
+            ErrorCode::Malformed,
+            "field '" + f->name + "' has COUNT " + std::to_string(f->count) + ", a coordinate needs 1", m_path,
+            m_h.dataLine);
       }
     }
     core::PointCloud& cloud = dataset.cloud;
@@ -299,9 +328,12 @@ class Reader {
     const bool organized = m_h.organized();
     cloud.positions.resize(valid);
     cloud.origin = originOf(*x, *y, *z);
-    decodeInto(*x, 0, [&](std::size_t o, double v) { cloud.positions[o].x = static_cast<float>(v - cloud.origin.x()); });
-    decodeInto(*y, 0, [&](std::size_t o, double v) { cloud.positions[o].y = static_cast<float>(v - cloud.origin.y()); });
-    decodeInto(*z, 0, [&](std::size_t o, double v) { cloud.positions[o].z = static_cast<float>(v - cloud.origin.z()); });
+    decodeInto(*x, 0,
+               [&](std::size_t o, double v) { cloud.positions[o].x = static_cast<float>(v - cloud.origin.x()); });
+    decodeInto(*y, 0,
+               [&](std::size_t o, double v) { cloud.positions[o].y = static_cast<float>(v - cloud.origin.y()); });
+    decodeInto(*z, 0,
+               [&](std::size_t o, double v) { cloud.positions[o].z = static_cast<float>(v - cloud.origin.z()); });
     if (auto s = checkOffsets(cloud); !s) return s;
     std::vector<const Field*> used = {x, y, z};
     decodeNormals(cloud, used);
@@ -325,7 +357,8 @@ class Reader {
       dataset.notes.push_back("organized " + std::to_string(m_h.width) + " x " + std::to_string(m_h.height) +
                               ": read as a panoramic map, " + std::to_string(dropped) + " NaN pixels invalid");
     } else if (dropped > 0) {
-      dataset.notes.push_back("dropped " + std::to_string(dropped) + " points with NaN coordinates (PCD's invalid points)");
+      dataset.notes.push_back("dropped " + std::to_string(dropped) +
+                              " points with NaN coordinates (PCD's invalid points)");
     }
     dataset.notes.insert(dataset.notes.end(), m_notes.begin(), m_notes.end());
     dataset.sourceFormat = m_h.encoding == Encoding::Ascii    ? "pcd ascii"
@@ -386,9 +419,13 @@ class Reader {
     if (it == cloud.positions.end()) return {};
     const auto o = static_cast<std::size_t>(it - cloud.positions.begin());
     std::size_t point = o;
-    if (!m_keep.empty()) point = static_cast<std::size_t>(std::find(m_keep.begin(), m_keep.end(), static_cast<std::int32_t>(o)) - m_keep.begin());
-    const std::string message = "point " + std::to_string(point) + "'s coordinates lie beyond a float's range from the others";
-    if (m_h.encoding == Encoding::Binary) return byteError(ErrorCode::InvalidValue, message, m_h.bodyOffset + point * m_h.rowBytes);
+    if (!m_keep.empty())
+      point = static_cast<std::size_t>(std::find(m_keep.begin(), m_keep.end(), static_cast<std::int32_t>(o)) -
+                                       m_keep.begin());
+    const std::string message =
+        "point " + std::to_string(point) + "'s coordinates lie beyond a float's range from the others";
+    if (m_h.encoding == Encoding::Binary)
+      return byteError(ErrorCode::InvalidValue, message, m_h.bodyOffset + point * m_h.rowBytes);
     return core::makeError(ErrorCode::InvalidValue, message, m_path);
   }
 
@@ -400,7 +437,9 @@ class Reader {
     decodeInto(*n[0], 0, [&](std::size_t o, double v) { cloud.normals[o].x = static_cast<float>(v); });
     decodeInto(*n[1], 0, [&](std::size_t o, double v) { cloud.normals[o].y = static_cast<float>(v); });
     decodeInto(*n[2], 0, [&](std::size_t o, double v) { cloud.normals[o].z = static_cast<float>(v); });
-    const auto finite = [](const core::Vec3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    const auto finite = [](const core::Vec3f& v) {
+      return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
     const std::size_t bad = static_cast<std::size_t>(
         std::count_if(cloud.normals.begin(), cloud.normals.end(), [&](const core::Vec3f& v) { return !finite(v); }));
     if (bad > 0) {
@@ -444,14 +483,18 @@ class Reader {
     // PCD): both scaled to 8 bits.
     const bool fractions = rgb[0]->type == 'F' && highest <= 1.0;
     const double scale = fractions ? 255.0 : highest > 255 ? 255.0 / 65535.0 : 1.0;
-    if (scale != 1.0) m_notes.push_back(fractions ? "colours in [0, 1] scaled to 0-255" : "16-bit colours scaled to 8 bits");
+    if (scale != 1.0)
+      m_notes.push_back(fractions ? "colours in [0, 1] scaled to 0-255" : "16-bit colours scaled to 8 bits");
     cloud.colours.resize(n);
-    const auto byte = [&](double v) { return static_cast<std::uint8_t>(std::clamp(std::round(v * scale), 0.0, 255.0)); };
+    const auto byte = [&](double v) {
+      return static_cast<std::uint8_t>(std::clamp(std::round(v * scale), 0.0, 255.0));
+    };
     for (std::size_t o = 0; o < n; ++o) cloud.colours[o] = {byte(values[0][o]), byte(values[1][o]), byte(values[2][o])};
   }
 
   // A single-valued float attribute; `mustBeFinite` names it when NaN on a valid point drops it.
-  void decodeScalar(core::Array<float>& out, const Field* f, std::vector<const Field*>& used, const char* mustBeFinite) {
+  void decodeScalar(core::Array<float>& out, const Field* f, std::vector<const Field*>& used,
+                    const char* mustBeFinite) {
     if (!f || f->count != 1) return;
     used.push_back(f);
     out.resize(m_valid);

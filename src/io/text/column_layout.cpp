@@ -12,14 +12,27 @@ namespace {
 using core::ErrorCode;
 
 const std::map<std::string, ColumnRole>& roleNames() {
-  static const std::map<std::string, ColumnRole> names = {
-      {"x", ColumnRole::X},           {"y", ColumnRole::Y},           {"z", ColumnRole::Z},
-      {"nx", ColumnRole::NX},         {"ny", ColumnRole::NY},         {"nz", ColumnRole::NZ},
-      {"normal_x", ColumnRole::NX},   {"normal_y", ColumnRole::NY},   {"normal_z", ColumnRole::NZ},
-      {"r", ColumnRole::Red},         {"g", ColumnRole::Green},       {"b", ColumnRole::Blue},
-      {"red", ColumnRole::Red},       {"green", ColumnRole::Green},   {"blue", ColumnRole::Blue},
-      {"a", ColumnRole::Alpha},       {"alpha", ColumnRole::Alpha},   {"i", ColumnRole::Intensity},
-      {"intensity", ColumnRole::Intensity}, {"skip", ColumnRole::Skip}, {"_", ColumnRole::Skip}};
+  static const std::map<std::string, ColumnRole> names = {{"x", ColumnRole::X},
+                                                          {"y", ColumnRole::Y},
+                                                          {"z", ColumnRole::Z},
+                                                          {"nx", ColumnRole::NX},
+                                                          {"ny", ColumnRole::NY},
+                                                          {"nz", ColumnRole::NZ},
+                                                          {"normal_x", ColumnRole::NX},
+                                                          {"normal_y", ColumnRole::NY},
+                                                          {"normal_z", ColumnRole::NZ},
+                                                          {"r", ColumnRole::Red},
+                                                          {"g", ColumnRole::Green},
+                                                          {"b", ColumnRole::Blue},
+                                                          {"red", ColumnRole::Red},
+                                                          {"green", ColumnRole::Green},
+                                                          {"blue", ColumnRole::Blue},
+                                                          {"a", ColumnRole::Alpha},
+                                                          {"alpha", ColumnRole::Alpha},
+                                                          {"i", ColumnRole::Intensity},
+                                                          {"intensity", ColumnRole::Intensity},
+                                                          {"skip", ColumnRole::Skip},
+                                                          {"_", ColumnRole::Skip}};
   return names;
 }
 
@@ -30,19 +43,32 @@ std::string lower(std::string s) {
 
 const char* shortName(ColumnRole role) {
   switch (role) {
-    case ColumnRole::X: return "x";
-    case ColumnRole::Y: return "y";
-    case ColumnRole::Z: return "z";
-    case ColumnRole::NX: return "nx";
-    case ColumnRole::NY: return "ny";
-    case ColumnRole::NZ: return "nz";
-    case ColumnRole::Red: return "r";
-    case ColumnRole::Green: return "g";
-    case ColumnRole::Blue: return "b";
-    case ColumnRole::Alpha: return "a";
-    case ColumnRole::Intensity: return "i";
-    case ColumnRole::Skip: return "skip";
-    case ColumnRole::Extra: return "";
+    case ColumnRole::X:
+      return "x";
+    case ColumnRole::Y:
+      return "y";
+    case ColumnRole::Z:
+      return "z";
+    case ColumnRole::NX:
+      return "nx";
+    case ColumnRole::NY:
+      return "ny";
+    case ColumnRole::NZ:
+      return "nz";
+    case ColumnRole::Red:
+      return "r";
+    case ColumnRole::Green:
+      return "g";
+    case ColumnRole::Blue:
+      return "b";
+    case ColumnRole::Alpha:
+      return "a";
+    case ColumnRole::Intensity:
+      return "i";
+    case ColumnRole::Skip:
+      return "skip";
+    case ColumnRole::Extra:
+      return "";
   }
   return "";
 }
@@ -58,7 +84,9 @@ ColumnLayout fromRoles(std::initializer_list<ColumnRole> roles) {
 
 }  // namespace
 
-bool ColumnLayout::has(ColumnRole role) const { return std::find(roles.begin(), roles.end(), role) != roles.end(); }
+bool ColumnLayout::has(ColumnRole role) const {
+  return std::find(roles.begin(), roles.end(), role) != roles.end();
+}
 
 std::string ColumnLayout::describe() const {
   std::string out;
@@ -86,8 +114,8 @@ core::Result<ColumnLayout> layoutFromNames(const std::vector<std::string>& names
   const bool colours = l.has(ColumnRole::Red) || l.has(ColumnRole::Green) || l.has(ColumnRole::Blue);
   const bool allColours = l.has(ColumnRole::Red) && l.has(ColumnRole::Green) && l.has(ColumnRole::Blue);
   if ((normals && !allNormals) || (colours && !allColours)) {
-    return core::makeError(ErrorCode::InvalidArgument, what + " names only part of " +
-                                                           (normals && !allNormals ? "nx, ny, nz" : "r, g, b"));
+    return core::makeError(ErrorCode::InvalidArgument,
+                           what + " names only part of " + (normals && !allNormals ? "nx, ny, nz" : "r, g, b"));
   }
   return l;
 }
@@ -125,10 +153,14 @@ ColumnLayout guessLayout(const std::vector<std::vector<double>>& sample) {
       return true;
     });
   };
-  const auto constant = [&](std::size_t c) { return all([&](const std::vector<double>& r) { return r[c] == sample.front()[c]; }); };
+  const auto constant = [&](std::size_t c) {
+    return all([&](const std::vector<double>& r) { return r[c] == sample.front()[c]; });
+  };
   switch (n) {
-    case 3: return fromRoles({R::X, R::Y, R::Z});
-    case 4: return fromRoles({R::X, R::Y, R::Z, R::Intensity});
+    case 3:
+      return fromRoles({R::X, R::Y, R::Z});
+    case 4:
+      return fromRoles({R::X, R::Y, R::Z, R::Intensity});
     case 6:
       if (unit(3)) return fromRoles({R::X, R::Y, R::Z, R::NX, R::NY, R::NZ});
       if (colour(3, 3)) return fromRoles({R::X, R::Y, R::Z, R::Red, R::Green, R::Blue});

@@ -26,7 +26,8 @@ struct ColumnLayout {
 // From names (case-insensitive): x y z; nx ny nz (normal_x ...); r g b a (red green blue alpha);
 // i (intensity); skip or _ (ignored); any other name an extra field of that name. Needs x, y, z
 // once each; `what` names the source in errors ("--columns", "the header line").
-[[nodiscard]] core::Result<ColumnLayout> layoutFromNames(const std::vector<std::string>& names, const std::string& what);
+[[nodiscard]] core::Result<ColumnLayout> layoutFromNames(const std::vector<std::string>& names,
+                                                         const std::string& what);
 // "x,y,z,r,g,b" (commas or blanks between).
 [[nodiscard]] core::Result<ColumnLayout> parseColumnList(const std::string& list);
 

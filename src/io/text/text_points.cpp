@@ -134,7 +134,9 @@ core::Result<TextAppend> appendTextPoints(const TextBody& body, const ColumnLayo
   std::vector<std::uint8_t> bad(dropInvalid ? n : 0, 0);
   std::vector<LineFailure> failures(chunks.size());
   const Eigen::Vector3d origin = cloud.origin;
-  const auto colour = [&](double v) { return static_cast<std::uint8_t>(std::clamp(std::round(v * colourFactor), 0.0, 255.0)); };
+  const auto colour = [&](double v) {
+    return static_cast<std::uint8_t>(std::clamp(std::round(v * colourFactor), 0.0, 255.0));
+  };
   tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t k) {
     std::vector<std::string_view> values;
     forEachLine(chunks[k], [&](std::uint64_t ordinal, const char* lineBegin, const char* lineEnd) {
@@ -159,24 +161,50 @@ core::Result<TextAppend> appendTextPoints(const TextBody& body, const ColumnLayo
                       ")");
         }
         const ColumnRole role = layout.roles[c];
-        if (role != ColumnRole::Extra && role != ColumnRole::Skip && role != ColumnRole::Intensity && !std::isfinite(v)) {
+        if (role != ColumnRole::Extra && role != ColumnRole::Skip && role != ColumnRole::Intensity &&
+            !std::isfinite(v)) {
           return fail(quoted(values[c]) + " in column " + std::to_string(c + 1) + " (" + layout.names[c] +
                       ") is not finite (--drop-invalid drops such lines)");
         }
         switch (role) {
-          case ColumnRole::X: cloud.positions[i].x = static_cast<float>(v - origin.x()); break;
-          case ColumnRole::Y: cloud.positions[i].y = static_cast<float>(v - origin.y()); break;
-          case ColumnRole::Z: cloud.positions[i].z = static_cast<float>(v - origin.z()); break;
-          case ColumnRole::NX: cloud.normals[i].x = static_cast<float>(v); break;
-          case ColumnRole::NY: cloud.normals[i].y = static_cast<float>(v); break;
-          case ColumnRole::NZ: cloud.normals[i].z = static_cast<float>(v); break;
-          case ColumnRole::Red: cloud.colours[i].r = colour(v); break;
-          case ColumnRole::Green: cloud.colours[i].g = colour(v); break;
-          case ColumnRole::Blue: cloud.colours[i].b = colour(v); break;
-          case ColumnRole::Alpha: cloud.alpha[i] = colour(v); break;
-          case ColumnRole::Intensity: cloud.intensity[i] = static_cast<float>(v); break;
-          case ColumnRole::Extra: extras[c]->values[i] = v; break;
-          case ColumnRole::Skip: break;
+          case ColumnRole::X:
+            cloud.positions[i].x = static_cast<float>(v - origin.x());
+            break;
+          case ColumnRole::Y:
+            cloud.positions[i].y = static_cast<float>(v - origin.y());
+            break;
+          case ColumnRole::Z:
+            cloud.positions[i].z = static_cast<float>(v - origin.z());
+            break;
+          case ColumnRole::NX:
+            cloud.normals[i].x = static_cast<float>(v);
+            break;
+          case ColumnRole::NY:
+            cloud.normals[i].y = static_cast<float>(v);
+            break;
+          case ColumnRole::NZ:
+            cloud.normals[i].z = static_cast<float>(v);
+            break;
+          case ColumnRole::Red:
+            cloud.colours[i].r = colour(v);
+            break;
+          case ColumnRole::Green:
+            cloud.colours[i].g = colour(v);
+            break;
+          case ColumnRole::Blue:
+            cloud.colours[i].b = colour(v);
+            break;
+          case ColumnRole::Alpha:
+            cloud.alpha[i] = colour(v);
+            break;
+          case ColumnRole::Intensity:
+            cloud.intensity[i] = static_cast<float>(v);
+            break;
+          case ColumnRole::Extra:
+            extras[c]->values[i] = v;
+            break;
+          case ColumnRole::Skip:
+            break;
         }
       }
       const core::Vec3f& p = cloud.positions[i];

@@ -42,7 +42,6 @@ struct TextAppend {
 // Appends the body's points to `cloud` (whose origin is set: positions are offsets from it),
 // creating the attribute arrays the layout names; colour values times colourFactor.
 [[nodiscard]] core::Result<TextAppend> appendTextPoints(const TextBody& body, const ColumnLayout& layout,
-                                                        double colourFactor, bool dropInvalid,
-                                                        core::PointCloud& cloud);
+                                                        double colourFactor, bool dropInvalid, core::PointCloud& cloud);
 
 }  // namespace pcan::io

@@ -26,7 +26,9 @@ std::string_view lineAt(const char* p, const char* end, const char*& next) {
   return {p, static_cast<std::size_t>(lineEnd - p)};
 }
 
-bool isBlank(std::string_view line) { return skipBlanks(line.data(), line.data() + line.size()) == line.data() + line.size(); }
+bool isBlank(std::string_view line) {
+  return skipBlanks(line.data(), line.data() + line.size()) == line.data() + line.size();
+}
 
 bool isNumber(std::string_view s) {
   double v;
@@ -48,7 +50,9 @@ Eigen::Vector3d originOf(const std::vector<double>& row, const ColumnLayout& lay
 }
 
 std::string scaleNote(double factor) {
-  return factor == 1.0 ? std::string() : factor > 1 ? "colours in [0, 1] scaled to 0-255" : "16-bit colours scaled to 8 bits";
+  return factor == 1.0 ? std::string()
+         : factor > 1  ? "colours in [0, 1] scaled to 0-255"
+                       : "16-bit colours scaled to 8 bits";
 }
 
 core::Status checkCount(const ColumnLayout& layout, std::size_t values, const std::string& path, std::uint64_t line) {
@@ -73,7 +77,8 @@ class XyzReader {
       const char* next;
       const std::string_view l = lineAt(p, m_end, next);
       ++line;
-      const std::string_view t = l.substr(static_cast<std::size_t>(skipBlanks(l.data(), l.data() + l.size()) - l.data()));
+      const std::string_view t =
+          l.substr(static_cast<std::size_t>(skipBlanks(l.data(), l.data() + l.size()) - l.data()));
       if (t.empty() || t.front() == '\r') {
         p = next;
         continue;
@@ -87,7 +92,9 @@ class XyzReader {
       break;
     }
     if (first.empty()) return core::makeError(ErrorCode::Malformed, "no point: the file holds no data line", m_path);
-    const char separator = first.find(',') != std::string_view::npos ? ',' : first.find(';') != std::string_view::npos ? ';' : ' ';
+    const char separator = first.find(',') != std::string_view::npos   ? ','
+                           : first.find(';') != std::string_view::npos ? ';'
+                                                                       : ' ';
     std::vector<std::string_view> values;
     splitValues(first, separator, values);
     const bool header = !std::all_of(values.begin(), values.end(), isNumber);
@@ -134,9 +141,12 @@ class XyzReader {
     dataset.notes.push_back("columns " + layout.describe() + " (" + how + ")");
     if (const std::string s = scaleNote(factor); !s.empty() && layout.has(ColumnRole::Red)) dataset.notes.push_back(s);
     if (appended.value().dropped > 0) {
-      dataset.notes.push_back("dropped " + std::to_string(appended.value().dropped) + " lines that did not fit the columns");
+      dataset.notes.push_back("dropped " + std::to_string(appended.value().dropped) +
+                              " lines that did not fit the columns");
     }
-    dataset.sourceFormat = separator == ',' ? "text, comma separated" : separator == ';' ? "text, semicolon separated" : "text";
+    dataset.sourceFormat = separator == ','   ? "text, comma separated"
+                           : separator == ';' ? "text, semicolon separated"
+                                              : "text";
     return {};
   }
 
@@ -168,10 +178,12 @@ class PtsReader {
       std::vector<std::string_view> values;
       splitValues(l, ' ', values);
       std::uint64_t count = 0;
-      const bool counted = values.size() == 1 && std::from_chars(values[0].data(), values[0].data() + values[0].size(), count).ptr ==
-                                                     values[0].data() + values[0].size();
+      const bool counted =
+          values.size() == 1 && std::from_chars(values[0].data(), values[0].data() + values[0].size(), count).ptr ==
+                                    values[0].data() + values[0].size();
       if (values.size() == 1 && !counted) {
-        return core::makeLineError(ErrorCode::Malformed, "'" + std::string(values[0]) + "' is not a point count", m_path, line);
+        return core::makeLineError(ErrorCode::Malformed, "'" + std::string(values[0]) + "' is not a point count",
+                                   m_path, line);
       }
       // Without a count line the rest of the file is one block.
       const char* begin = counted ? next : p;
@@ -210,14 +222,16 @@ class PtsReader {
         if (!appended) return appended.error();
         dropped += appended.value().dropped;
       } else if (begin != end) {  // lines, none of them numbers
-        return core::makeLineError(ErrorCode::Malformed, "the block's first line is not all numbers", m_path, lineOf(begin));
+        return core::makeLineError(ErrorCode::Malformed, "the block's first line is not all numbers", m_path,
+                                   lineOf(begin));
       }
       ++blocks;
       p = end;
     }
     if (blocks > 1) dataset.notes.push_back(std::to_string(blocks) + " blocks, read as one cloud");
     if (layout) dataset.notes.push_back("columns " + layout->describe());
-    if (dropped > 0) dataset.notes.push_back("dropped " + std::to_string(dropped) + " lines that did not fit the columns");
+    if (dropped > 0)
+      dataset.notes.push_back("dropped " + std::to_string(dropped) + " lines that did not fit the columns");
     dataset.sourceFormat = "pts";
     return {};
   }
@@ -248,10 +262,14 @@ class PtsReader {
       return l;
     }
     switch (values) {
-      case 3: return layoutFromNames({"x", "y", "z"}, "PTS");
-      case 4: return layoutFromNames({"x", "y", "z", "i"}, "PTS");
-      case 6: return layoutFromNames({"x", "y", "z", "r", "g", "b"}, "PTS");
-      case 7: return layoutFromNames({"x", "y", "z", "i", "r", "g", "b"}, "PTS");
+      case 3:
+        return layoutFromNames({"x", "y", "z"}, "PTS");
+      case 4:
+        return layoutFromNames({"x", "y", "z", "i"}, "PTS");
+      case 6:
+        return layoutFromNames({"x", "y", "z", "r", "g", "b"}, "PTS");
+      case 7:
+        return layoutFromNames({"x", "y", "z", "i", "r", "g", "b"}, "PTS");
       default:
         return core::makeLineError(ErrorCode::Malformed,
                                    std::to_string(values) +

@@ -4,6 +4,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)  # PNG snapshots (io/image)
+find_package(pugixml REQUIRED)  # the XML section of E57 files (io/e57)
 # Shape detection (src/segmentation); header-only. Found here, at the top, so that its CMake modules
 # (CGAL_TBB_support, used by the peer benchmarks) are on the module path everywhere.
 find_package(CGAL REQUIRED)

@@ -40,6 +40,7 @@ pcan_add_test(io_tests io LIBS pcan_io pcan_document TBB::tbb SOURCES
   io/ply_writer_test.cpp
   io/ptx_reader_test.cpp
   io/pcd_reader_test.cpp
+  io/e57_reader_test.cpp
   io/las_reader_test.cpp
   io/text_readers_test.cpp
   io/packet_test.cpp

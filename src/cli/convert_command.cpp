@@ -1,4 +1,4 @@
-// pcannotate convert INPUT... -o OUTPUT: any scan format read (PLY, PTX, PCD, LAS, PTS, XYZ) to PLY or a packet.
+// pcannotate convert INPUT... -o OUTPUT: any scan format read (PLY, PTX, E57, PCD, LAS, PTS, XYZ) to PLY or a packet.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>

@@ -113,7 +113,7 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<InfoOptions>();
   auto* cmd =
       app.add_subcommand("info", "Print format, points, scans, properties, bounding box and memory of each file");
-  cmd->add_option("files", options->files, "Scans (PLY, PTX, PCD, LAS, PTS, XYZ/TXT/CSV) or PCF files")
+  cmd->add_option("files", options->files, "Scans (PLY, PTX, E57, PCD, LAS, PTS, XYZ/TXT/CSV) or PCF files")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", options->json, "One JSON object per file (an array for several)");

@@ -86,7 +86,7 @@ void addCommonOptions(CLI::App* cmd, NormalsCommandOptions& o) {
 void addNormalsCommands(CLI::App& app, int& exitCode) {
   auto normals = std::make_shared<NormalsCommandOptions>();
   auto* cmd = app.add_subcommand("normals", "Estimate oriented normals and curvature, write a PLY");
-  cmd->add_option("inputs", normals->inputs, "A scan (PLY, PTX: several make one dataset, PCD, LAS, PTS, XYZ) or a PCF")
+  cmd->add_option("inputs", normals->inputs, "A scan (PLY, PTX: several make one dataset, E57, PCD, LAS, PTS, XYZ) or a PCF")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", normals->output, "Output PLY")->required();

@@ -287,7 +287,7 @@ void addSegmentCommand(CLI::App& app, int& exitCode) {
   CLI::App* planes = segment->add_subcommand("planes", "Planes over the whole cloud, each a group with its plane");
   planes
       ->add_option("inputs", o->inputs,
-                   "A scan (PLY, PTX: several make one dataset, PCD, LAS, PTS, XYZ) or a PCF (its annotation is kept)")
+                   "A scan (PLY, PTX: several make one dataset, E57, PCD, LAS, PTS, XYZ) or a PCF (its annotation is kept)")
       ->required();
   planes->add_option("-o,--output", o->output, "OUT.pcf: the packet, with OUT.glf + OUT.slf beside it")->required();
   planes->add_option("--epsilon", o->epsilon, "Distance to the plane, metres (1 % of the bounding box diagonal)")

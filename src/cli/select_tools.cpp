@@ -189,7 +189,7 @@ void addSelectTools(CLI::App& parent, const std::shared_ptr<SelectOptions>& opti
   const auto tool = [&](const std::string& name, const std::string& description) {
     CLI::App* cmd = parent.add_subcommand(name, description);
     if (withInputs) {
-      cmd->add_option("inputs", o->inputs, "A scan (PLY, PTX: several make one dataset, PCD, LAS, PTS, XYZ) or a PCF")
+      cmd->add_option("inputs", o->inputs, "A scan (PLY, PTX: several make one dataset, E57, PCD, LAS, PTS, XYZ) or a PCF")
           ->required();
       cmd->add_flag("--count", o->count, "Print only how many points are selected");
       cmd->add_flag("--json", o->json, "Print {\"points\": [...], \"invalidPixels\": [[row, col], ...]}");

@@ -15,6 +15,8 @@ add_library(pcan_io
   common/text_scan.cpp
   image/png_writer.cpp
   packet/labelling_files.cpp
+  e57/e57_pages.cpp
+  e57/e57_reader.cpp
   las/las_reader.cpp
   packet/pcf.cpp
   pcd/lzf.cpp
@@ -32,4 +34,4 @@ add_library(pcan_io
   text/text_readers.cpp
   selection/id_list.cpp
 )
-target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection pcan_annotation PRIVATE TBB::tbb ZLIB::ZLIB pcan_build_flags)
+target_link_libraries(pcan_io PUBLIC pcan_core pcan_spatial pcan_selection pcan_annotation PRIVATE TBB::tbb ZLIB::ZLIB pugixml::pugixml pcan_build_flags)

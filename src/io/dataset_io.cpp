@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "io/e57/e57_reader.h"
 #include "io/las/las_reader.h"
 #include "io/packet/pcf.h"
 #include "io/pcd/pcd_reader.h"
@@ -16,7 +17,7 @@ namespace pcan::io {
 
 using core::ErrorCode;
 
-constexpr const char* kKnownExtensions = ".ply, .ptx, .pcf, .pcd, .pts, .xyz, .txt, .csv, .asc, .las";
+constexpr const char* kKnownExtensions = ".ply, .ptx, .pcf, .pcd, .pts, .xyz, .txt, .csv, .asc, .las, .e57";
 
 core::Result<FileFormat> formatFromName(const std::string& rawName) {
   std::string name = rawName;
@@ -29,9 +30,9 @@ core::Result<FileFormat> formatFromName(const std::string& rawName) {
   if (name == "pts") return FileFormat::Pts;
   if (name == "xyz" || name == "txt" || name == "csv" || name == "asc") return FileFormat::Xyz;
   if (name == "las" || name == "laz") return FileFormat::Las;
-  return core::makeError(
-      ErrorCode::UnknownFormat,
-      "unknown format '" + rawName + "'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc), las");
+  if (name == "e57") return FileFormat::E57;
+  return core::makeError(ErrorCode::UnknownFormat, "unknown format '" + rawName +
+                                                       "'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc), las, e57");
 }
 
 core::Result<FileFormat> formatFromPath(const std::string& path) {
@@ -63,6 +64,8 @@ const char* formatName(FileFormat format) {
       return "xyz";
     case FileFormat::Las:
       return "las";
+    case FileFormat::E57:
+      return "e57";
   }
   return "?";
 }
@@ -112,6 +115,8 @@ core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths, c
         return readXyz(paths[0], {options.columns, options.dropNonFinite});
       case FileFormat::Las:
         return readLas(paths[0]);
+      case FileFormat::E57:
+        return readE57(paths[0]);
     }
     return core::makeError(ErrorCode::UnknownFormat, "unknown format", paths[0]);
   }();
@@ -143,6 +148,7 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
     case FileFormat::Pts:
     case FileFormat::Xyz:
     case FileFormat::Las:
+    case FileFormat::E57:
       break;
   }
   return core::makeError(ErrorCode::InvalidArgument,

@@ -13,12 +13,12 @@
 
 namespace pcan::io {
 
-enum class FileFormat { Ply, Ptx, Pcf, Pcd, Pts, Xyz, Las };
+enum class FileFormat { Ply, Ptx, Pcf, Pcd, Pts, Xyz, Las, E57 };
 
 // From the extension (case-insensitive): .ply, .ptx, .pcf, .pcd, .pts, .xyz .txt .csv .asc (Xyz), .las
-// .laz (Las: a LAZ file is refused with a message saying why).
+// .laz (Las: a LAZ file is refused with a message saying why), .e57.
 [[nodiscard]] core::Result<FileFormat> formatFromPath(const std::string& path);
-// "ply", "ptx", "pcf", "pcd", "pts", "xyz" (also "txt", "csv", "asc"), "las" (also "laz").
+// "ply", "ptx", "pcf", "pcd", "pts", "xyz" (also "txt", "csv", "asc"), "las" (also "laz"), "e57".
 [[nodiscard]] core::Result<FileFormat> formatFromName(const std::string& name);
 [[nodiscard]] const char* formatName(FileFormat format);
 
@@ -38,7 +38,7 @@ struct SaveOptions {
   core::ProgressSink* progress = nullptr;
 };
 
-// PLY or PCF (+PMFs); PTX, PCD, PTS, XYZ and LAS are input only (for now).
+// PLY or PCF (+PMFs); PTX, PCD, PTS, XYZ, LAS and E57 are input only (for now).
 [[nodiscard]] core::Status saveDataset(const std::string& path, const core::Dataset& dataset,
                                        const SaveOptions& options = {});
 

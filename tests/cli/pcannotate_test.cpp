@@ -63,9 +63,9 @@ TEST(Pcannotate, UsageErrorsExitWithTwo) {
 
 TEST(Pcannotate, UnknownOutputFormatListsTheKnownOnes) {
   test::TempDir dir;
-  const auto r = run("convert " + test::testData("valid/ptx_xyz_only.ptx") + " -o " + dir.path("x.e57"));
+  const auto r = run("convert " + test::testData("valid/ptx_xyz_only.ptx") + " -o " + dir.path("x.e58"));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("unknown extension '.e57'; known: .ply, .ptx, .pcf"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unknown extension '.e58'; known: .ply, .ptx, .pcf"), std::string::npos) << r.output;
 }
 
 TEST(Pcannotate, ConvertsPtxSetToPacketAndPly) {
@@ -101,9 +101,9 @@ TEST(Pcannotate, ToOptionOverridesTheExtension) {
   ASSERT_TRUE(back.ok()) << back.error().describe();
   EXPECT_EQ(back.value().sourceFormat, "ply ascii");
   EXPECT_EQ(back.value().cloud.pointCount(), 2u);
-  r = run("convert -q " + in + " -o " + dir.path("x.dat") + " --to e57");
+  r = run("convert -q " + in + " -o " + dir.path("x.dat") + " --to e58");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.output, "pcannotate: unknown format 'e57'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc), las\n");
+  EXPECT_EQ(r.output, "pcannotate: unknown format 'e58'; known formats: ply, ptx, pcf, pcd, pts, xyz (txt, csv, asc), las, e57\n");
 }
 
 TEST(Pcannotate, Ptx2plyWritesOrientedNormals) {

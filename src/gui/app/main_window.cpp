@@ -166,15 +166,15 @@ void MainWindow::buildActions() {
   make("open", tr("&Open..."), QKeySequence::Open, [this] {
     const QStringList paths = QFileDialog::getOpenFileNames(
         this, tr("Open a scan or a packet"), m_lastFolder,
-        tr("Scans and packets (*.ply *.ptx *.pcd *.las *.pts *.xyz *.txt *.csv *.asc *.pcf *.glf);;PLY (*.ply);;"
-           "PTX scans (*.ptx);;PCD (*.pcd);;LAS (*.las);;Text points (*.pts *.xyz *.txt *.csv *.asc);;"
+        tr("Scans and packets (*.ply *.ptx *.pcd *.e57 *.las *.pts *.xyz *.txt *.csv *.asc *.pcf *.glf);;PLY (*.ply);;"
+           "PTX scans (*.ptx);;E57 (*.e57);;PCD (*.pcd);;LAS (*.las);;Text points (*.pts *.xyz *.txt *.csv *.asc);;"
            "Packets (*.pcf *.glf);;All files (*)"));
     if (!paths.isEmpty()) openFiles(paths);
   });
   make("openWithAnnotation", tr("Open with &annotation..."), QKeySequence(), [this] {
     const QStringList scans = QFileDialog::getOpenFileNames(
         this, tr("Open a scan"), m_lastFolder,
-        tr("Scans (*.ply *.ptx *.pcd *.las *.pts *.xyz *.txt *.csv *.asc);;All files (*)"));
+        tr("Scans (*.ply *.ptx *.e57 *.pcd *.las *.pts *.xyz *.txt *.csv *.asc);;All files (*)"));
     if (scans.isEmpty()) return;
     const QString glf =
         QFileDialog::getOpenFileName(this, tr("Its geometric labels"), QFileInfo(scans[0]).path(), tr("GLF (*.glf)"));

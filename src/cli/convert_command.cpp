@@ -23,6 +23,7 @@ struct ConvertOptions {
   bool quiet = false;
   bool dropInvalid = false;
   std::string columns;
+  bool partial = false;
   bool normals = false;
 };
 
@@ -49,6 +50,7 @@ int runConvert(const ConvertOptions& o) {
   document::LoadOptions load;
   load.dropNonFinite = o.dropInvalid;
   load.columns = o.columns;
+  load.partial = o.partial;
   load.progress = &progress;
   // A conversion keeps what the file holds unless asked to add normals.
   load.normals = o.normals ? document::NormalsOnLoad::WhenMissing : document::NormalsOnLoad::Skip;
@@ -87,6 +89,8 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag(
       "--drop-invalid", options->dropInvalid,
       "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
+  cmd->add_flag("--partial", options->partial,
+                "PTX: read a scan that holds fewer points than its header says (the rest invalid pixels)");
   cmd->add_option("--columns", options->columns,
                   "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
   cmd->callback([options, &exitCode] { exitCode = runConvert(*options); });

@@ -26,6 +26,7 @@ struct InfoOptions {
   bool quiet = false;
   bool dropInvalid = false;
   std::string columns;
+  bool partial = false;
 };
 
 std::string summaryJson(const std::string& file, const core::DatasetSummary& s) {
@@ -80,6 +81,7 @@ int runInfo(const InfoOptions& o) {
     document::LoadOptions load;
     load.dropNonFinite = o.dropInvalid;
     load.columns = o.columns;
+    load.partial = o.partial;
     load.progress = &progress;
     load.normals = document::NormalsOnLoad::Skip;  // report the file as it is
     auto dataset = document::loadDataset({file}, load);
@@ -121,6 +123,8 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag(
       "--drop-invalid", options->dropInvalid,
       "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
+  cmd->add_flag("--partial", options->partial,
+                "PTX: read a scan that holds fewer points than its header says (the rest invalid pixels)");
   cmd->add_option("--columns", options->columns,
                   "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
   cmd->callback([options, &exitCode] { exitCode = runInfo(*options); });

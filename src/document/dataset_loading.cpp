@@ -44,7 +44,7 @@ core::Status estimateNormalsOnLoad(core::Dataset& dataset, const LoadOptions& op
 }
 
 core::Result<core::Dataset> loadDataset(const std::vector<std::string>& paths, const LoadOptions& options) {
-  auto loaded = io::readDataset(paths, {options.dropNonFinite, options.progress, options.columns});
+  auto loaded = io::readDataset(paths, {options.dropNonFinite, options.progress, options.columns, options.partial});
   if (!loaded) return loaded;
   if (auto s = estimateNormalsOnLoad(loaded.value(), options); !s) return s.error();
   return loaded;

@@ -24,6 +24,7 @@ enum class NormalsOnLoad {
 struct LoadOptions {
   bool dropNonFinite = false;  // and text files' lines that do not fit their columns
   std::string columns;         // text files: what each column holds ("x,y,z,r,g,b"), guessed when empty
+  bool partial = false;        // PTX: a scan shorter than its header promises is read as far as it goes
   core::ProgressSink* progress = nullptr;  // reading and normals; cancel through it
   NormalsOnLoad normals = NormalsOnLoad::WhenMissing;
   spatial::NormalOptions normalOptions;           // its progress sink is ignored: `progress` above is used

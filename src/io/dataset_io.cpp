@@ -104,7 +104,7 @@ core::Result<core::Dataset> readDataset(const std::vector<std::string>& paths, c
       case FileFormat::Ply:
         return readPly(paths[0], {options.dropNonFinite, options.progress});
       case FileFormat::Ptx:
-        return readPtx(paths, {options.dropNonFinite, options.progress});
+        return readPtx(paths, {options.dropNonFinite, options.progress, options.partial});
       case FileFormat::Pcf:
         return readPacket(paths[0], options.progress);
       case FileFormat::Pcd:

@@ -26,6 +26,7 @@ struct ReadOptions {
   bool dropNonFinite = false;  // PLY, PTX: NaN points; text files: every line that does not fit
   core::ProgressSink* progress = nullptr;
   std::string columns;  // text files: "x,y,z,r,g,b", what each column holds (guessed when empty)
+  bool partial = false;  // PTX: a scan shorter than its header says is read as far as it goes
 };
 
 // Several PTX files read into one dataset (one map per scan); the others take one path each.

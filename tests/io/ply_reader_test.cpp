@@ -27,6 +27,25 @@ TEST(PlyReader, ReadsAsciiWithWindowsLineEnds) {
   EXPECT_EQ(d.sourceFormat, "ply ascii");
 }
 
+// Blender 2.4x writes its credit as a bare line in the header; a misspelt keyword stays an error.
+TEST(PlyReader, ReadsAFreeTextHeaderLineWithANoteButNotAMisspeltKeyword) {
+  const std::string body = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n";
+  const std::string blender = "ply\nformat ascii 1.0\nCreated by Blender3D 249 - www.blender.org, source file: 'a.blend'\n" + body;
+  auto d = readPlyBuffer(blender.data(), blender.size(), "b.ply");
+  ASSERT_TRUE(d.ok()) << d.error().describe();
+  EXPECT_EQ(d.value().cloud.pointCount(), 1u);
+  ASSERT_FALSE(d.value().notes.empty());
+  EXPECT_EQ(d.value().notes.front(), "header line 3 is free text without the 'comment' keyword: read as a comment");
+  const std::string upper = "ply\nformat ascii 1.0\nComment made by hand\n" + body;
+  d = readPlyBuffer(upper.data(), upper.size(), "c.ply");
+  ASSERT_TRUE(d.ok());
+  EXPECT_TRUE(d.value().notes.empty());
+  const std::string typo = "ply\nformat ascii 1.0\nelemnt vertex 1\n" + body;
+  d = readPlyBuffer(typo.data(), typo.size(), "t.ply");
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().describe(), "t.ply:3: unknown header keyword 'elemnt' (a misspelt 'element'?)");
+}
+
 TEST(PlyReader, ScalesFloatColoursToBytes) {
   const auto d = load(testData("valid/ply_ascii_float_colours.ply"));
   ASSERT_TRUE(d.cloud.hasColours());

@@ -164,7 +164,7 @@ INSTANTIATE_TEST_SUITE_P(
     InvalidFiles, PtxReaderRejects,
     ::testing::Values(
         BadFile{"ptx_fewer_points_than_grid.ptx",
-                ":1: scan declares 3 columns x 3 rows = 9 points but only 5 lines follow"},
+                ":1: scan declares 3 columns x 3 rows = 9 points but only 5 lines follow (--partial reads those)"},
         BadFile{"ptx_non_numeric_point.ptx", ":12: expected a number, found 'x'"},
         BadFile{"ptx_matrix_row_short.ptx", ":9: expected 4 numbers (registration matrix row), found only 3"},
         BadFile{"ptx_nan_point.ptx",
@@ -174,7 +174,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"ptx_columns_not_a_number.ptx", ":1: expected the number of columns, found 'two'"},
         BadFile{"ptx_header_cut_short.ptx", ":1: scan header needs 10 lines but only 4 remain"},
         BadFile{"ptx_huge_grid.ptx",
-                ":1: scan declares 1000000 columns x 1000000 rows = 1000000000000 points but only 1 lines follow"},
+                ":1: scan declares 1000000 columns x 1000000 rows = 1000000000000 points but only 1 lines follow "
+                "(--partial reads those)"},
         BadFile{"ptx_colour_out_of_range.ptx", ":11: colour value 300 is outside 0..255"},
         // Found by fuzz_ptx: 8 values overflowed the parser's 7-value buffer.
         BadFile{"ptx_eight_values_per_line.ptx", ":11: point line has 8 or more values; PTX points are x y z, x y z i, x y z r g b or x y z i r g b"},
@@ -191,6 +192,24 @@ TEST(PtxReader, NonFinitePointBecomesInvalidPixelWhenAsked) {
   const auto d = load({testData("invalid/ptx_nan_point.ptx")}, options);
   EXPECT_EQ(d.cloud.pointCount(), 1u);
   EXPECT_EQ(d.maps[0].pointIndex[1], core::kInvalidPoint);
+}
+
+// As PotreeConverter reads a PTX cut short: the lines there, the rest of the grid invalid.
+TEST(PtxReader, PartialReadsTheLinesAScanHolds) {
+  PtxReadOptions options;
+  options.partial = true;
+  const auto d = load({testData("invalid/ptx_fewer_points_than_grid.ptx")}, options);
+  ASSERT_EQ(d.maps.size(), 1u);
+  EXPECT_EQ(d.maps[0].pixelCount(), 9u);
+  for (std::size_t k = 5; k < 9; ++k) {  // line k is column k / 3, row k % 3
+    EXPECT_EQ(d.maps[0].pointIndex[(k % 3) * 3 + k / 3], core::kInvalidPoint) << k;
+  }
+  EXPECT_EQ(d.cloud.pointCount(), 5u);
+  EXPECT_TRUE(d.validate().ok());
+  EXPECT_EQ(d.notes.front(), "scan 0 declares 9 points, the file holds 5: read with --partial, the rest invalid pixels");
+  // A grid far beyond its lines stays refused.
+  auto huge = readPtx({testData("invalid/ptx_huge_grid.ptx")}, options);
+  EXPECT_FALSE(huge.ok());
 }
 
 TEST(PtxReader, EveryPrefixFailsCleanlyOrLoadsFewerScans) {

@@ -1,9 +1,12 @@
 // PLY header parsing: docs/formats.md, "PLY". Every line is checked; counts are parsed strictly.
 #include "io/ply/ply_header.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <string_view>
+#include <vector>
 
 #include "core/ids.h"
 #include "io/common/text_scan.h"
@@ -58,6 +61,42 @@ std::vector<std::string_view> splitWords(std::string_view line) {
 
 std::string typeList() {
   return "char uchar short ushort int uint float double (or int8 ... float64)";
+}
+
+std::string lowerCase(std::string_view word) {
+  std::string lower(word);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower;
+}
+
+bool isComment(std::string_view word) {
+  const std::string lower = lowerCase(word);
+  return lower == "comment" || lower == "obj_info";
+}
+
+// The keyword a word is one or two edits from (a typo, not free text), or nullptr.
+const char* misspeltKeyword(std::string_view word) {
+  static constexpr const char* kKeywords[] = {"format", "comment", "obj_info", "element", "property", "end_header"};
+  const auto distance = [](std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t above = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = above;
+      }
+    }
+    return row[b.size()];
+  };
+  const std::string lower = lowerCase(word);
+  for (const char* k : kKeywords) {
+    if (distance(lower, k) <= 2) return k;
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -169,8 +208,16 @@ core::Result<Header> parseHeader(const char* data, std::size_t size, const std::
       header.bodyOffset = static_cast<std::size_t>(p - data);
       header.bodyFirstLine = lineNo + 1;
       return header;
+    } else if (isComment(keyword)) {  // "Comment", "COMMENT": the keyword in another case
+      header.comments.emplace_back(line.substr(std::min(line.size(), line.find(keyword) + keyword.size() + 1)));
+    } else if (const char* meant = misspeltKeyword(keyword)) {
+      return err(ErrorCode::Malformed,
+                 "unknown header keyword '" + std::string(keyword) + "' (a misspelt '" + meant + "'?)");
     } else {
-      return err(ErrorCode::Malformed, "unknown header keyword '" + std::string(keyword) + "'");
+      // Free text without "comment" (Blender 2.4x writes its credit line so): kept as a comment.
+      header.comments.emplace_back(line);
+      header.notes.push_back("header line " + std::to_string(lineNo) +
+                             " is free text without the 'comment' keyword: read as a comment");
     }
   }
 }

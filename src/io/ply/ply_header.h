@@ -36,6 +36,7 @@ struct Header {
   Encoding encoding = Encoding::BinaryLittleEndian;
   std::vector<Element> elements;
   std::vector<std::string> comments;  // "comment" and "obj_info" lines, text after the keyword
+  std::vector<std::string> notes;     // what was read past (free-text lines without "comment")
   std::size_t bodyOffset = 0;         // first byte after "end_header\n"
   std::uint64_t bodyFirstLine = 0;    // 1-based file line of the first body line
 

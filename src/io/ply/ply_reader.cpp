@@ -679,6 +679,7 @@ core::Status Reader::read(core::Dataset& dataset) {
   auto header = ply::parseHeader(m_data, m_size, m_path);
   if (!header) return header.error();
   const ply::Header& h = header.value();
+  dataset.notes.insert(dataset.notes.end(), h.notes.begin(), h.notes.end());
   const int vertexIndex = h.findElement("vertex");
   std::optional<ply::VertexLayout> layout;
   if (vertexIndex >= 0) {

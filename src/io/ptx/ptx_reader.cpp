@@ -30,6 +30,7 @@ struct ScanHeader {
   Eigen::Matrix3d axes;
   Eigen::Matrix4d registration;
   std::uint64_t firstPointLine = 0;  // line ordinal of point 0
+  std::uint64_t presentLines = 0;    // point lines in the file: cols x rows, or fewer with `partial`
   int valuesPerLine = 0;             // 3, 4, 6 or 7
 };
 
@@ -137,11 +138,15 @@ core::Result<ScanHeader> Reader::parseHeader(std::uint64_t firstLine, std::uint6
   }
   const std::uint64_t points = cols * rows;
   const std::uint64_t body = firstLine + kHeaderLines;
-  if (points > totalLines - body) {
+  h.presentLines = std::min(points, totalLines - body);
+  // A partial scan still gets its whole grid of pixels: one far larger than its lines is a header
+  // gone wrong, not a file cut short, and is refused even with `partial`.
+  const bool readable = m_options.partial && points <= 16 * h.presentLines + 65536;
+  if (points > totalLines - body && !readable) {
     return lineError(ErrorCode::CountMismatch,
                      "scan declares " + std::to_string(cols) + " columns x " + std::to_string(rows) +
                          " rows = " + std::to_string(points) + " points but only " + std::to_string(totalLines - body) +
-                         " lines follow",
+                         " lines follow (--partial reads those)",
                      lineStart(firstLine));
   }
   h.cols = static_cast<std::uint32_t>(cols);
@@ -223,12 +228,19 @@ core::Status Reader::parsePoints(const ScanHeader& h, const Eigen::Vector3d& ori
                                  ScanPixels& pixels, std::size_t scanNumber, std::size_t scanTotal) {
   const std::uint64_t points = std::uint64_t{h.cols} * h.rows;
   const std::uint64_t first = h.firstPointLine;
-  const std::uint64_t last = first + points;
+  const std::uint64_t last = first + h.presentLines;
   const int layout = h.valuesPerLine;
   const bool hasIntensity = layout == 4 || layout == 7;
   const bool hasColour = layout >= 6;
   pixels.position.resize(points);
   pixels.isValid.resize(points);
+  // The pixels a partial file lacks (issue 17: as PotreeConverter reads them) are invalid.
+  for (std::uint64_t k = h.presentLines; k < points; ++k) {
+    const std::uint64_t pixel = (k % h.rows) * h.cols + k / h.rows;
+    pixels.isValid[k] = 0;
+    map.intensity[pixel] = 0;
+    map.colours[pixel] = {0, 0, 0};
+  }
   const Eigen::Matrix4d& m = h.registration;
   const bool dropNonFinite = m_options.dropNonFinite;
   core::ProgressRange progress(m_options.progress, static_cast<double>(scanNumber) / static_cast<double>(scanTotal),
@@ -373,7 +385,13 @@ core::Status Reader::read(core::Dataset& dataset, bool& originSet) {
                        lineStart(h.value().firstPointLine));
     }
     h.value().valuesPerLine = values;
-    line = h.value().firstPointLine + std::uint64_t{h.value().cols} * h.value().rows;
+    const std::uint64_t declared = std::uint64_t{h.value().cols} * h.value().rows;
+    if (h.value().presentLines < declared) {
+      dataset.notes.push_back("scan " + std::to_string(m_firstMap + headers.size()) + " declares " + std::to_string(declared) +
+                              " points, the file holds " + std::to_string(h.value().presentLines) +
+                              ": read with --partial, the rest invalid pixels");
+    }
+    line = h.value().firstPointLine + h.value().presentLines;
     headers.push_back(std::move(h.value()));
   }
   auto& cloud = dataset.cloud;

@@ -24,6 +24,7 @@ namespace pcan::io {
 struct PtxReadOptions {
   bool dropNonFinite = false;  // make NaN/inf points invalid pixels instead of failing
   core::ProgressSink* progress = nullptr;
+  bool partial = false;  // a scan whose header promises more points than follow: read those, the rest invalid
 };
 
 [[nodiscard]] core::Result<core::Dataset> readPtx(const std::vector<std::string>& paths,

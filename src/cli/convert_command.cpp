@@ -42,8 +42,10 @@ int runConvert(const ConvertOptions& o) {
   } else {
     save.format = f.value();
   }
-  const bool packet = save.format == io::FileFormat::Pcf;
-  if (int refused = refuseBadOutput(o.output, o.inputs, packet ? io::OutputRule{"a packet", "pcf"} : io::OutputRule{"PLY", "ply"})) {
+  const io::OutputRule rule = save.format == io::FileFormat::Pcf   ? io::OutputRule{"a packet", "pcf"}
+                              : save.format == io::FileFormat::Pcd ? io::OutputRule{"PCD", "pcd"}
+                                                                   : io::OutputRule{"PLY", "ply"};
+  if (int refused = refuseBadOutput(o.output, o.inputs, rule)) {
     return refused;
   }
   TerminalProgress progress(o.quiet);
@@ -76,7 +78,7 @@ int runConvert(const ConvertOptions& o) {
 
 void addConvertCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<ConvertOptions>();
-  auto* cmd = app.add_subcommand("convert", "Convert PLY/PTX/PCF to PLY or to the project packet (PCF + PMFs)");
+  auto* cmd = app.add_subcommand("convert", "Convert any scan or packet to PLY, PCD (binary) or the project packet (PCF + PMFs)");
   cmd->add_option("inputs", options->inputs, "Input files (several PTX files make one dataset)")
       ->required()
       ->check(CLI::ExistingFile);

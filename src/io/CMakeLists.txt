@@ -22,6 +22,7 @@ add_library(pcan_io
   pcd/lzf.cpp
   pcd/pcd_header.cpp
   pcd/pcd_reader.cpp
+  pcd/pcd_writer.cpp
   ply/ply_header.cpp
   ply/ply_reader.cpp
   ply/ply_vertex_layout.cpp

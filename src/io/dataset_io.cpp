@@ -8,6 +8,7 @@
 #include "io/las/las_reader.h"
 #include "io/packet/pcf.h"
 #include "io/pcd/pcd_reader.h"
+#include "io/pcd/pcd_writer.h"
 #include "io/ply/ply_reader.h"
 #include "io/ply/ply_writer.h"
 #include "io/ptx/ptx_reader.h"
@@ -143,8 +144,9 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
     }
     case FileFormat::Pcf:
       return writePacket(path, dataset);
-    case FileFormat::Ptx:
     case FileFormat::Pcd:
+      return writePcd(path, dataset.cloud);
+    case FileFormat::Ptx:
     case FileFormat::Pts:
     case FileFormat::Xyz:
     case FileFormat::Las:
@@ -152,7 +154,7 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
       break;
   }
   return core::makeError(ErrorCode::InvalidArgument,
-                         std::string(formatName(format)) + " is an input format only; write ply or pcf", path);
+                         std::string(formatName(format)) + " is an input format only; write ply, pcd or pcf", path);
 }
 
 }  // namespace pcan::io

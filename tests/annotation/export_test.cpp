@@ -9,6 +9,7 @@
 #include "io/common/json_value.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
+#include "io/pcd/pcd_reader.h"
 #include "io/ply/ply_reader.h"
 #include "random_session.h"
 #include "document/document.h"
@@ -83,6 +84,18 @@ TEST(LabelExports, PlyKittiAndSummariesCarryThePlan) {
   for (std::size_t i = 0; i < 30; ++i) {
     EXPECT_EQ(label->values[i], labels[i]) << i;
     EXPECT_EQ(instance->values[i], instances[i]) << i;
+  }
+  // The same ids as PCD fields, label and object, as PCL's labelled clouds read them.
+  ASSERT_TRUE(io::writeLabels("pcd", dir.path("l.pcd"), d, a, {}).ok());
+  auto pcd = io::readPcd(dir.path("l.pcd"));
+  ASSERT_TRUE(pcd.ok()) << pcd.error().describe();
+  const core::ExtraField* pcdLabel = pcd.value().cloud.findExtraField("label");
+  const core::ExtraField* pcdObject = pcd.value().cloud.findExtraField("object");
+  ASSERT_TRUE(pcdLabel && pcdObject);
+  for (std::size_t i = 0; i < 30; ++i) {
+    EXPECT_EQ(pcdLabel->values[i], labels[i]) << i;
+    EXPECT_EQ(pcdObject->values[i], instances[i]) << i;
+    EXPECT_EQ(pcd.value().cloud.positions[i].x, static_cast<float>(i));
   }
   ASSERT_TRUE(io::writeSemanticKitti(dir.path("l.label"), a, p).ok());
   const std::string raw = pcan::test::readBytes(dir.path("l.label"));

@@ -282,7 +282,56 @@ TEST(Lzf, RefusesReferencesBeforeTheStartAndWrongSizes) {
 
 TEST(PcdReader, IsReadThroughTheDatasetLoader) {
   EXPECT_EQ(formatFromPath("scan.PCD").value(), FileFormat::Pcd);
-  EXPECT_FALSE(saveDataset("/tmp/never.pcd", core::Dataset{}).ok());  // input only, for now
+}
+
+// What the writer writes, the reader gives back: every attribute, extra fields of each type, and
+// global coordinates beyond 10 km in doubles.
+TEST(PcdWriter, WritesWhatTheReaderReadsBack) {
+  const test::TempDir dir;
+  for (const Eigen::Vector3d& origin : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(636000, 849000, 400)}) {
+    core::Dataset d;
+    core::PointCloud& c = d.cloud;
+    c.origin = origin;
+    for (int i = 0; i < 5; ++i) {
+      c.positions.push_back({0.25f * static_cast<float>(i), -1.5f, 3.0f});
+      c.normals.push_back({0, 0, 1});
+      c.colours.push_back({static_cast<std::uint8_t>(10 * i), 200, 7});
+      c.alpha.push_back(static_cast<std::uint8_t>(255 - i));
+      c.curvature.push_back(0.01f * static_cast<float>(i + 1));
+      c.intensity.push_back(-1000.0f + static_cast<float>(i));
+    }
+    for (const core::ScalarType type : {core::ScalarType::Int8, core::ScalarType::UInt16, core::ScalarType::Int32,
+                                        core::ScalarType::Float32, core::ScalarType::Float64}) {
+      core::ExtraField f;
+      f.name = "f" + std::to_string(static_cast<int>(type));
+      f.sourceType = type;
+      const bool unsignedType = type == core::ScalarType::UInt16;
+      for (int i = 0; i < 5; ++i) {
+        f.values.push_back(type == core::ScalarType::Float64 ? 245380.78254962614 + i : unsignedType ? i : -i);
+      }
+      c.extraFields.push_back(std::move(f));
+    }
+    const std::string path = dir.path("w.pcd");
+    ASSERT_TRUE(saveDataset(path, d).ok());
+    auto back = readPcd(path);
+    ASSERT_TRUE(back.ok()) << back.error().describe();
+    const core::PointCloud& b = back.value().cloud;
+    ASSERT_EQ(b.pointCount(), 5u);
+    for (std::size_t i = 0; i < 5; ++i) {
+      EXPECT_EQ(b.globalPosition(i), c.globalPosition(i)) << i;
+      EXPECT_EQ(b.normals[i], c.normals[i]);
+      EXPECT_EQ(b.colours[i], c.colours[i]);
+      EXPECT_EQ(b.alpha[i], c.alpha[i]);
+      EXPECT_EQ(b.curvature[i], c.curvature[i]);
+      EXPECT_EQ(b.intensity[i], c.intensity[i]);
+      ASSERT_EQ(b.extraFields.size(), c.extraFields.size());
+      for (std::size_t k = 0; k < c.extraFields.size(); ++k) {
+        EXPECT_EQ(b.extraFields[k].name, c.extraFields[k].name);
+        EXPECT_EQ(b.extraFields[k].sourceType, c.extraFields[k].sourceType);
+        EXPECT_EQ(b.extraFields[k].values[i], c.extraFields[k].values[i]);
+      }
+    }
+  }
 }
 
 // Values printed by PCL 1.13's pcl::io::loadPCDFile (PCLPointCloud2) from the same files: an

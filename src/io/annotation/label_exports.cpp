@@ -1,3 +1,4 @@
+#include "io/pcd/pcd_writer.h"
 #include "io/annotation/label_exports.h"
 
 #include <filesystem>
@@ -89,6 +90,18 @@ core::Status writeLabelledPly(const std::string& path, const core::Dataset& data
   return writePly(path, cloud, options);
 }
 
+core::Status writeLabelledPcd(const std::string& path, const core::Dataset& dataset,
+                              const annotation::Annotation& annotation, const annotation::ExportPlan& plan) {
+  if (annotation.pointCount() != dataset.cloud.pointCount()) {
+    return core::makeError(core::ErrorCode::CountMismatch, "the annotation is for another dataset", path);
+  }
+  std::vector<std::uint32_t> instances = plan.pointInstances(annotation);
+  std::vector<std::uint32_t> labels = plan.labelsOf(instances);
+  PcdWriteOptions options;
+  options.uint32Fields = {{"label", std::move(labels)}, {"object", std::move(instances)}};
+  return writePcd(path, dataset.cloud, options);
+}
+
 core::Status writeLabelMap(const std::string& path, const annotation::ExportPlan& plan) {
   std::ostringstream s;
   s << "{\n  \"labels\": [\n    {\"id\": 0, \"name\": \"none\"}";
@@ -149,10 +162,11 @@ core::Status checkLabelsOutput(const std::string& format, const std::string& pat
                           : format == "kitti"       ? OutputRule{"SemanticKITTI labels", "label"}
                           : format == "summary-csv" ? OutputRule{"CSV", "csv"}
                           : format == "summary-json" ? OutputRule{"JSON", "json"}
+                          : format == "pcd"          ? OutputRule{"PCD", "pcd"}
                                                      : OutputRule{};
   if (rule.extension.empty()) {
     return core::makeError(core::ErrorCode::InvalidArgument,
-                           "unknown export format '" + format + "'; known: ply, kitti, summary-csv, summary-json");
+                           "unknown export format '" + format + "'; known: ply, pcd, kitti, summary-csv, summary-json");
   }
   if (auto s = checkOutput(path, inputs, rule); !s) return s;
   if (format == "ply") return checkOutput(labelMapPath(path), inputs, {"JSON", "json"});
@@ -171,11 +185,12 @@ core::Status writeLabels(const std::string& format, const std::string& path, con
     if (auto s = writeLabelledPly(path, dataset, annotation, plan, ascii); !s) return s;
     return writeLabelMap(labelMapPath(path), plan);
   }
+  if (format == "pcd") return writeLabelledPcd(path, dataset, annotation, plan);
   if (format == "kitti") return writeSemanticKitti(path, annotation, plan);
   if (format == "summary-csv") return writeSummaryCsv(path, plan);
   if (format == "summary-json") return writeSummaryJson(path, plan);
   return core::makeError(core::ErrorCode::InvalidArgument,
-                         "the export format must be ply, kitti, summary-csv or summary-json, not " + format);
+                         "the export format must be ply, pcd, kitti, summary-csv or summary-json, not " + format);
 }
 
 }  // namespace pcan::io

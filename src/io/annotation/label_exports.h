@@ -21,6 +21,11 @@ namespace pcan::io {
 [[nodiscard]] core::Status writeLabelledPly(const std::string& path, const core::Dataset& dataset,
                                             const annotation::Annotation& annotation,
                                             const annotation::ExportPlan& plan, bool ascii = false);
+// A binary PCD of the points with uint32 `label` and `object` (the instance) fields, as PCL's
+// labelled point types read them.
+[[nodiscard]] core::Status writeLabelledPcd(const std::string& path, const core::Dataset& dataset,
+                                            const annotation::Annotation& annotation,
+                                            const annotation::ExportPlan& plan);
 [[nodiscard]] core::Status writeLabelMap(const std::string& path, const annotation::ExportPlan& plan);
 // Refuses more than 65 535 labels or instances (they would not fit 16 bits).
 [[nodiscard]] core::Status writeSemanticKitti(const std::string& path, const annotation::Annotation& annotation,
@@ -39,7 +44,7 @@ namespace pcan::io {
                                              const std::vector<std::string>& inputs);
 
 // One of the above by name, as `labels export --format` and an annotate script's `export` line
-// take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "kitti",
+// take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "pcd", "kitti",
 // "summary-csv" or "summary-json".
 [[nodiscard]] core::Status writeLabels(const std::string& format, const std::string& path,
                                        const core::Dataset& dataset, const annotation::Annotation& annotation,

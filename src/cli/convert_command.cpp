@@ -44,6 +44,7 @@ int runConvert(const ConvertOptions& o) {
   }
   const io::OutputRule rule = save.format == io::FileFormat::Pcf   ? io::OutputRule{"a packet", "pcf"}
                               : save.format == io::FileFormat::Pcd ? io::OutputRule{"PCD", "pcd"}
+                              : save.format == io::FileFormat::Las ? io::OutputRule{"LAS", "las"}
                                                                    : io::OutputRule{"PLY", "ply"};
   if (int refused = refuseBadOutput(o.output, o.inputs, rule)) {
     return refused;
@@ -78,7 +79,7 @@ int runConvert(const ConvertOptions& o) {
 
 void addConvertCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<ConvertOptions>();
-  auto* cmd = app.add_subcommand("convert", "Convert any scan or packet to PLY, PCD (binary) or the project packet (PCF + PMFs)");
+  auto* cmd = app.add_subcommand("convert", "Convert any scan or packet to PLY, PCD (binary), LAS 1.4 or the project packet (PCF + PMFs)");
   cmd->add_option("inputs", options->inputs, "Input files (several PTX files make one dataset)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -41,9 +41,9 @@ annotation::ExportPlan plan(const document::Document& s, const LabelsOptions& o)
 }
 
 int runExport(const LabelsOptions& o) {
-  if (o.format != "ply" && o.format != "pcd" && o.format != "kitti" && o.format != "summary-csv" &&
-      o.format != "summary-json") {
-    std::fprintf(stderr, "pcannotate: --format must be ply, pcd, kitti, summary-csv or summary-json\n");
+  if (o.format != "ply" && o.format != "pcd" && o.format != "las" && o.format != "kitti" &&
+      o.format != "summary-csv" && o.format != "summary-json") {
+    std::fprintf(stderr, "pcannotate: --format must be ply, pcd, las, kitti, summary-csv or summary-json\n");
     return 2;
   }
   if (int refused = reportOutputCheck(io::checkLabelsOutput(o.format, o.output, {o.packet}))) return refused;
@@ -91,7 +91,8 @@ void addLabelsCommand(CLI::App& app, int& exitCode) {
   };
   CLI::App* out = labels->add_subcommand("export", "Write labels as PLY (+ label map), SemanticKITTI or a summary");
   rules(out);
-  out->add_option("--format", o->format, "ply (default; with OUT.labels.json), pcd (label and object fields), kitti, summary-csv or summary-json");
+  out->add_option("--format", o->format, "ply (default; with OUT.labels.json), pcd (label and object fields), las (classes, with OUT.classes.csv), "
+                 "kitti, summary-csv or summary-json");
   out->add_option("-o,--output", o->output, "Output file")->required();
   out->add_flag("--ascii", o->ascii, "ply: ascii instead of binary");
   out->callback([o, &exitCode] { exitCode = runExport(*o); });

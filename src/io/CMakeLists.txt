@@ -18,6 +18,7 @@ add_library(pcan_io
   e57/e57_pages.cpp
   e57/e57_reader.cpp
   las/las_reader.cpp
+  las/las_writer.cpp
   packet/pcf.cpp
   pcd/lzf.cpp
   pcd/pcd_header.cpp

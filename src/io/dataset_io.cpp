@@ -6,6 +6,7 @@
 
 #include "io/e57/e57_reader.h"
 #include "io/las/las_reader.h"
+#include "io/las/las_writer.h"
 #include "io/packet/pcf.h"
 #include "io/pcd/pcd_reader.h"
 #include "io/pcd/pcd_writer.h"
@@ -146,15 +147,16 @@ core::Status saveDataset(const std::string& path, const core::Dataset& dataset, 
       return writePacket(path, dataset);
     case FileFormat::Pcd:
       return writePcd(path, dataset.cloud);
+    case FileFormat::Las:
+      return writeLas(path, dataset.cloud);
     case FileFormat::Ptx:
     case FileFormat::Pts:
     case FileFormat::Xyz:
-    case FileFormat::Las:
     case FileFormat::E57:
       break;
   }
   return core::makeError(ErrorCode::InvalidArgument,
-                         std::string(formatName(format)) + " is an input format only; write ply, pcd or pcf", path);
+                         std::string(formatName(format)) + " is an input format only; write ply, pcd, las or pcf", path);
 }
 
 }  // namespace pcan::io

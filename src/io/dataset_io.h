@@ -39,7 +39,7 @@ struct SaveOptions {
   core::ProgressSink* progress = nullptr;
 };
 
-// PLY, PCD (binary, unorganized) or PCF (+PMFs); PTX, PTS, XYZ, LAS and E57 are input only (for now).
+// PLY, PCD (binary, unorganized), LAS (1.4) or PCF (+PMFs); PTX, PTS, XYZ and E57 are input only (for now).
 [[nodiscard]] core::Status saveDataset(const std::string& path, const core::Dataset& dataset,
                                        const SaveOptions& options = {});
 

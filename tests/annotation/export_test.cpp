@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <map>
 
 #include "annotation/export_plan.h"
 #include "document/dataset_loading.h"
@@ -9,6 +10,8 @@
 #include "io/common/json_value.h"
 #include "io/packet/labelling_files.h"
 #include "io/packet/pcf.h"
+#include "io/las/las_reader.h"
+#include "io/las/las_writer.h"
 #include "io/pcd/pcd_reader.h"
 #include "io/ply/ply_reader.h"
 #include "random_session.h"
@@ -97,6 +100,22 @@ TEST(LabelExports, PlyKittiAndSummariesCarryThePlan) {
     EXPECT_EQ(pcdObject->values[i], instances[i]) << i;
     EXPECT_EQ(pcd.value().cloud.positions[i].x, static_cast<float>(i));
   }
+  // As LAS: each label's class (an ASPRS one where its name is, from 64 otherwise), the group id.
+  ASSERT_TRUE(io::writeLabels("las", dir.path("l.las"), d, a, {}).ok());
+  auto las = io::readLas(dir.path("l.las"));
+  ASSERT_TRUE(las.ok()) << las.error().describe();
+  const core::ExtraField* cls = las.value().cloud.findExtraField("Classification");
+  const core::ExtraField* group = las.value().cloud.findExtraField("group");
+  ASSERT_TRUE(cls && group);
+  std::map<std::uint32_t, std::uint8_t> classOfLabel = {{0, 1}};
+  std::uint8_t next = 64;
+  for (const ExportedLabel& l : p.labels) classOfLabel[l.id] = io::standardLasClass(l.name) ? io::standardLasClass(l.name) : next++;
+  for (std::size_t i = 0; i < 30; ++i) {
+    EXPECT_EQ(cls->values[i], classOfLabel[labels[i]]) << i;
+    EXPECT_EQ(group->values[i], a.pointGroups()[i]) << i;
+    EXPECT_NEAR(las.value().cloud.globalPosition(i).x(), static_cast<double>(i), 5e-4);
+  }
+  EXPECT_EQ(pcan::test::readBytes(dir.path("l.classes.csv")), "class,label\n1,(in no group)\n64,Unlabelled_4\n65,wall\n");
   ASSERT_TRUE(io::writeSemanticKitti(dir.path("l.label"), a, p).ok());
   const std::string raw = pcan::test::readBytes(dir.path("l.label"));
   ASSERT_EQ(raw.size(), 30u * 4);

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "io/dataset_io.h"
+#include "io/las/las_writer.h"
 #include "io/pcd/pcd_reader.h"
 #include "support/test_support.h"
 
@@ -212,6 +213,90 @@ TEST(LasReader, RefusesBadFilesNamingTheOffset) {
 TEST(LasReader, IsReadThroughTheDatasetLoaderLazIncluded) {
   EXPECT_EQ(formatFromPath("survey.LAS").value(), FileFormat::Las);
   EXPECT_EQ(formatFromPath("survey.laz").value(), FileFormat::Las);  // refused by the reader, saying why
+}
+
+// What the writer writes, the reader reads back: LAS fields, colour, intensity, extra fields of
+// each type as extra bytes; positions to the millimetre of the format's integers.
+TEST(LasWriter, WritesWhatTheReaderReadsBack) {
+  const test::TempDir dir;
+  core::Dataset d;
+  core::PointCloud& c = d.cloud;
+  c.origin = {636000, 849000, 400};
+  const auto field = [&](const char* name, core::ScalarType type, auto value) {
+    core::ExtraField f;
+    f.name = name;
+    f.sourceType = type;
+    for (int i = 0; i < 4; ++i) f.values.push_back(value(i));
+    c.extraFields.push_back(std::move(f));
+  };
+  for (int i = 0; i < 4; ++i) {
+    c.positions.push_back({0.125f * static_cast<float>(i), -2.5f, 1000.0f});
+    c.colours.push_back({static_cast<std::uint8_t>(60 * i), 255, 1});
+    c.intensity.push_back(static_cast<float>(1000 * i));
+  }
+  using core::ScalarType;
+  field("ReturnNumber", ScalarType::UInt8, [](int i) { return 1 + i % 2; });
+  field("NumberOfReturns", ScalarType::UInt8, [](int) { return 2; });
+  field("Classification", ScalarType::UInt8, [](int i) { return 2 + i; });
+  field("ScanAngleRank", ScalarType::Float32, [](int i) { return -0.006 * 100 * i; });
+  field("GpsTime", ScalarType::Float64, [](int i) { return 245380.78254962614 + i; });
+  field("PointSourceId", ScalarType::UInt16, [](int i) { return 7326 + i; });
+  field("height", ScalarType::Float32, [](int i) { return 0.5f * static_cast<float>(i); });
+  field("count", ScalarType::Int16, [](int i) { return -i; });
+  const std::string path = dir.path("w.las");
+  ASSERT_TRUE(saveDataset(path, d).ok());
+  auto back = readLas(path);
+  ASSERT_TRUE(back.ok()) << back.error().describe();
+  const core::PointCloud& b = back.value().cloud;
+  EXPECT_EQ(back.value().sourceFormat, "las 1.4 format 7");
+  ASSERT_EQ(b.pointCount(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR((b.globalPosition(i) - c.globalPosition(i)).norm(), 0, 5e-4) << i;
+    EXPECT_EQ(b.colours[i], c.colours[i]);
+    EXPECT_EQ(b.intensity[i], c.intensity[i]);
+    for (const core::ExtraField& f : c.extraFields) {
+      const core::ExtraField* g = b.findExtraField(f.name);
+      ASSERT_NE(g, nullptr) << f.name;
+      EXPECT_NEAR(g->values[i], f.values[i], f.name == std::string("ScanAngleRank") ? 1e-9 : 0) << f.name << " " << i;
+    }
+  }
+  // PTX's intensities in [0, 1] and Leica's -2048..2047 fill LAS's 16 bits.
+  for (const auto& [written, read] : {std::pair{std::vector<float>{0.0f, 0.5f, 1.0f}, std::vector<float>{0, 32768, 65535}},
+                                      std::pair{std::vector<float>{-2048, 0, 2047}, std::vector<float>{0, 32768, 65520}}}) {
+    core::Dataset e;
+    for (float v : written) {
+      e.cloud.positions.push_back({0, 0, 0});
+      e.cloud.intensity.push_back(v);
+    }
+    ASSERT_TRUE(saveDataset(dir.path("i.las"), e).ok());
+    auto r = readLas(dir.path("i.las"));
+    ASSERT_TRUE(r.ok());
+    for (std::size_t i = 0; i < read.size(); ++i) EXPECT_EQ(r.value().cloud.intensity[i], read[i]) << written[i];
+  }
+  // A standard label name is its ASPRS class; the others are not.
+  EXPECT_EQ(standardLasClass("Ground"), 2);
+  EXPECT_EQ(standardLasClass("high_vegetation"), 5);
+  EXPECT_EQ(standardLasClass("chair"), 0);
+}
+
+// A LAS read and written again gives the same values field for field (laspy's format 7 file).
+TEST(LasRealData, ReadWrittenAndReadAgainIsTheSame) {
+  PCAN_REQUIRE_SHARED_DATA();
+  const test::TempDir dir;
+  auto first = readLas(test::sharedData("las/laspy-1.4-pdrf7-rgb.las"));
+  ASSERT_TRUE(first.ok());
+  ASSERT_TRUE(saveDataset(dir.path("again.las"), first.value()).ok());
+  auto again = readLas(dir.path("again.las"));
+  ASSERT_TRUE(again.ok()) << again.error().describe();
+  const core::PointCloud& a = first.value().cloud;
+  const core::PointCloud& b = again.value().cloud;
+  ASSERT_EQ(a.pointCount(), b.pointCount());
+  for (std::size_t i = 0; i < a.pointCount(); ++i) {
+    ASSERT_LT((a.globalPosition(i) - b.globalPosition(i)).norm(), 1e-3) << i;
+    ASSERT_EQ(a.colours[i], b.colours[i]);
+    ASSERT_EQ(a.intensity[i], b.intensity[i]);
+    for (const core::ExtraField& f : a.extraFields) ASSERT_EQ(b.findExtraField(f.name)->values[i], f.values[i]) << f.name;
+  }
 }
 
 std::string fileBytes(const std::string& path) {

@@ -1,3 +1,4 @@
+#include "io/las/las_writer.h"
 #include "io/pcd/pcd_writer.h"
 #include "io/annotation/label_exports.h"
 
@@ -102,6 +103,47 @@ core::Status writeLabelledPcd(const std::string& path, const core::Dataset& data
   return writePcd(path, dataset.cloud, options);
 }
 
+core::Status writeLabelledLas(const std::string& path, const core::Dataset& dataset,
+                              const annotation::Annotation& annotation, const annotation::ExportPlan& plan) {
+  if (annotation.pointCount() != dataset.cloud.pointCount()) {
+    return core::makeError(core::ErrorCode::CountMismatch, "the annotation is for another dataset", path);
+  }
+  // Each label its ASPRS class where its name is one, else the next from 64 (user definable).
+  std::vector<std::uint8_t> classOfLabel(plan.labels.size() + 1, 1);  // label 0, in no group: unclassified
+  LasWriteOptions options;
+  std::uint32_t next = 64;
+  for (const annotation::ExportedLabel& l : plan.labels) {
+    std::uint8_t cls = standardLasClass(l.name);
+    if (cls == 0) {
+      if (next > 255) {
+        return core::makeError(core::ErrorCode::InvalidArgument,
+                               "more than 192 labels without an ASPRS class do not fit LAS classes 64-255", path);
+      }
+      cls = static_cast<std::uint8_t>(next++);
+    }
+    classOfLabel[l.id] = cls;
+    options.classNames.emplace_back(cls, l.name);
+  }
+  const std::vector<std::uint32_t> labels = plan.pointLabels(annotation);
+  options.classification.resize(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) options.classification[i] = classOfLabel[labels[i]];
+  const std::span<const std::uint32_t> groups = annotation.pointGroups();
+  options.uint32Fields = {{"group", std::vector<std::uint32_t>(groups.begin(), groups.end())}};
+  if (dataset.cloud.findExtraField("group")) {
+    return core::makeError(core::ErrorCode::InvalidArgument, "the cloud already has a property named group", path);
+  }
+  // The cloud's own Classification, if it has one, is replaced by the labels'.
+  if (auto s = writeLas(path, dataset.cloud, options); !s) return s;
+  std::ostringstream table;
+  table << "class,label\n1,(in no group)\n";
+  for (const auto& [cls, name] : options.classNames) table << int{cls} << "," << csvField(name) << "\n";
+  return writeText(lasClassTablePath(path), table.str());
+}
+
+std::string lasClassTablePath(const std::string& lasPath) {
+  return std::filesystem::path(lasPath).replace_extension(".classes.csv").string();
+}
+
 core::Status writeLabelMap(const std::string& path, const annotation::ExportPlan& plan) {
   std::ostringstream s;
   s << "{\n  \"labels\": [\n    {\"id\": 0, \"name\": \"none\"}";
@@ -163,13 +205,15 @@ core::Status checkLabelsOutput(const std::string& format, const std::string& pat
                           : format == "summary-csv" ? OutputRule{"CSV", "csv"}
                           : format == "summary-json" ? OutputRule{"JSON", "json"}
                           : format == "pcd"          ? OutputRule{"PCD", "pcd"}
+                          : format == "las"          ? OutputRule{"LAS", "las"}
                                                      : OutputRule{};
   if (rule.extension.empty()) {
     return core::makeError(core::ErrorCode::InvalidArgument,
-                           "unknown export format '" + format + "'; known: ply, pcd, kitti, summary-csv, summary-json");
+                           "unknown export format '" + format + "'; known: ply, pcd, las, kitti, summary-csv, summary-json");
   }
   if (auto s = checkOutput(path, inputs, rule); !s) return s;
   if (format == "ply") return checkOutput(labelMapPath(path), inputs, {"JSON", "json"});
+  if (format == "las") return checkOutput(lasClassTablePath(path), inputs, {"CSV", "csv"});
   return {};
 }
 
@@ -186,11 +230,12 @@ core::Status writeLabels(const std::string& format, const std::string& path, con
     return writeLabelMap(labelMapPath(path), plan);
   }
   if (format == "pcd") return writeLabelledPcd(path, dataset, annotation, plan);
+  if (format == "las") return writeLabelledLas(path, dataset, annotation, plan);
   if (format == "kitti") return writeSemanticKitti(path, annotation, plan);
   if (format == "summary-csv") return writeSummaryCsv(path, plan);
   if (format == "summary-json") return writeSummaryJson(path, plan);
   return core::makeError(core::ErrorCode::InvalidArgument,
-                         "the export format must be ply, pcd, kitti, summary-csv or summary-json, not " + format);
+                         "the export format must be ply, pcd, las, kitti, summary-csv or summary-json, not " + format);
 }
 
 }  // namespace pcan::io

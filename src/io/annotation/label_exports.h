@@ -26,6 +26,15 @@ namespace pcan::io {
 [[nodiscard]] core::Status writeLabelledPcd(const std::string& path, const core::Dataset& dataset,
                                             const annotation::Annotation& annotation,
                                             const annotation::ExportPlan& plan);
+// A LAS 1.4 of the points, each label's class in the classification field (its ASPRS class where
+// its name is one, "ground" 2, "building" 6 ..., the others from 64; points in no group 1,
+// unclassified), the table in the classification lookup VLR and beside it as OUT.classes.csv,
+// and the group id as an extra-bytes field `group`.
+[[nodiscard]] core::Status writeLabelledLas(const std::string& path, const core::Dataset& dataset,
+                                            const annotation::Annotation& annotation,
+                                            const annotation::ExportPlan& plan);
+// The class table beside a LAS export: OUT with its extension replaced by ".classes.csv".
+[[nodiscard]] std::string lasClassTablePath(const std::string& lasPath);
 [[nodiscard]] core::Status writeLabelMap(const std::string& path, const annotation::ExportPlan& plan);
 // Refuses more than 65 535 labels or instances (they would not fit 16 bits).
 [[nodiscard]] core::Status writeSemanticKitti(const std::string& path, const annotation::Annotation& annotation,
@@ -44,7 +53,8 @@ namespace pcan::io {
                                              const std::vector<std::string>& inputs);
 
 // One of the above by name, as `labels export --format` and an annotate script's `export` line
-// take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "pcd", "kitti",
+// take it: "ply" (and its label map beside it, OUT with the extension .labels.json), "pcd", "las"
+// (and its class table beside it), "kitti",
 // "summary-csv" or "summary-json".
 [[nodiscard]] core::Status writeLabels(const std::string& format, const std::string& path,
                                        const core::Dataset& dataset, const annotation::Annotation& annotation,

@@ -26,28 +26,52 @@ void append(std::vector<std::uint8_t>& row, T v) {
 void appendAs(std::vector<std::uint8_t>& row, core::ScalarType type, double v) {
   using core::ScalarType;
   switch (type) {
-    case ScalarType::Int8: append(row, static_cast<std::int8_t>(v)); break;
-    case ScalarType::UInt8: append(row, static_cast<std::uint8_t>(v)); break;
-    case ScalarType::Int16: append(row, static_cast<std::int16_t>(v)); break;
-    case ScalarType::UInt16: append(row, static_cast<std::uint16_t>(v)); break;
-    case ScalarType::Int32: append(row, static_cast<std::int32_t>(v)); break;
-    case ScalarType::UInt32: append(row, static_cast<std::uint32_t>(v)); break;
-    case ScalarType::Float32: append(row, static_cast<float>(v)); break;
-    case ScalarType::Float64: append(row, v); break;
+    case ScalarType::Int8:
+      append(row, static_cast<std::int8_t>(v));
+      break;
+    case ScalarType::UInt8:
+      append(row, static_cast<std::uint8_t>(v));
+      break;
+    case ScalarType::Int16:
+      append(row, static_cast<std::int16_t>(v));
+      break;
+    case ScalarType::UInt16:
+      append(row, static_cast<std::uint16_t>(v));
+      break;
+    case ScalarType::Int32:
+      append(row, static_cast<std::int32_t>(v));
+      break;
+    case ScalarType::UInt32:
+      append(row, static_cast<std::uint32_t>(v));
+      break;
+    case ScalarType::Float32:
+      append(row, static_cast<float>(v));
+      break;
+    case ScalarType::Float64:
+      append(row, v);
+      break;
   }
 }
 
 Column columnOf(const core::ExtraField& f) {
   using core::ScalarType;
   switch (f.sourceType) {
-    case ScalarType::Int8: return {f.name, 'I', 1};
-    case ScalarType::UInt8: return {f.name, 'U', 1};
-    case ScalarType::Int16: return {f.name, 'I', 2};
-    case ScalarType::UInt16: return {f.name, 'U', 2};
-    case ScalarType::Int32: return {f.name, 'I', 4};
-    case ScalarType::UInt32: return {f.name, 'U', 4};
-    case ScalarType::Float32: return {f.name, 'F', 4};
-    case ScalarType::Float64: return {f.name, 'F', 8};
+    case ScalarType::Int8:
+      return {f.name, 'I', 1};
+    case ScalarType::UInt8:
+      return {f.name, 'U', 1};
+    case ScalarType::Int16:
+      return {f.name, 'I', 2};
+    case ScalarType::UInt16:
+      return {f.name, 'U', 2};
+    case ScalarType::Int32:
+      return {f.name, 'I', 4};
+    case ScalarType::UInt32:
+      return {f.name, 'U', 4};
+    case ScalarType::Float32:
+      return {f.name, 'F', 4};
+    case ScalarType::Float64:
+      return {f.name, 'F', 8};
   }
   return {f.name, 'F', 8};
 }

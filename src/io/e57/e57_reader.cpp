@@ -55,7 +55,8 @@ struct Field {
       raw = shift == 0 ? lo : (lo >> shift) | (hi << (64 - shift));
       if (bits < 64) raw &= (std::uint64_t{1} << bits) - 1;
     }
-    const auto integer = static_cast<double>(minimum + static_cast<std::int64_t>(raw));
+    // In unsigned arithmetic: a corrupt value beyond the field's span wraps instead of overflowing.
+    const auto integer = static_cast<double>(static_cast<std::int64_t>(static_cast<std::uint64_t>(minimum) + raw));
     return kind == Kind::Scaled ? integer * scale + offset : integer;
   }
 };
@@ -222,13 +223,13 @@ class Reader {
     const std::uint64_t end = start.value() + sectionLength;
     auto dataAt = m_pages.logical(dataPhysical, "a scan's first data packet");
     if (!dataAt) return dataAt.error();
-    for (Field& f : scan.fields) {
-      if (f.bytesFor(scan.records) > m_pages.logicalSize()) {
-        return m_pages.error(ErrorCode::InvalidValue,
-                             "scan '" + scan.name + "' declares " + std::to_string(scan.records) +
-                                 " points, more than the file can hold",
-                             start.value());
-      }
+    // At most 8 points a byte of the file (values of 1 bit), 2^32 in all: a larger count is a lie
+    // caught before the loops over it (fields of 0 bits, constants, take no bytes at all).
+    if (scan.records > 8 * m_pages.logicalSize() + 1024 || scan.records > std::numeric_limits<std::uint32_t>::max()) {
+      return m_pages.error(ErrorCode::InvalidValue,
+                           "scan '" + scan.name + "' declares " + std::to_string(scan.records) +
+                               " points, more than the file can hold",
+                           start.value());
     }
     std::vector<std::uint8_t> packet;
     for (std::uint64_t at = dataAt.value(); at < end;) {

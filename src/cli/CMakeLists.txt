@@ -10,6 +10,7 @@ add_executable(pcannotate
   number_lists.cpp
   ops_script.cpp
   ops_script_words.cpp
+  reading_options.cpp
   render_command.cpp
   report.cpp
   segment_command.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/reading_options.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "document/dataset_loading.h"
@@ -21,9 +22,7 @@ struct ConvertOptions {
   std::string to;
   bool ascii = false;
   bool quiet = false;
-  bool dropInvalid = false;
-  std::string columns;
-  bool partial = false;
+  ReadingOptions reading;
   bool normals = false;
 };
 
@@ -51,9 +50,7 @@ int runConvert(const ConvertOptions& o) {
   }
   TerminalProgress progress(o.quiet);
   document::LoadOptions load;
-  load.dropNonFinite = o.dropInvalid;
-  load.columns = o.columns;
-  load.partial = o.partial;
+  o.reading.applyTo(load);
   load.progress = &progress;
   // A conversion keeps what the file holds unless asked to add normals.
   load.normals = o.normals ? document::NormalsOnLoad::WhenMissing : document::NormalsOnLoad::Skip;
@@ -89,13 +86,7 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--ascii", options->ascii, "Write ascii PLY instead of binary little endian");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar or summary");
   cmd->add_flag("--normals", options->normals, "Estimate normals when the input has none (as `normals` does)");
-  cmd->add_flag(
-      "--drop-invalid", options->dropInvalid,
-      "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
-  cmd->add_flag("--partial", options->partial,
-                "PTX: read a scan that holds fewer points than its header says (the rest invalid pixels)");
-  cmd->add_option("--columns", options->columns,
-                  "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
+  addReadingOptions(*cmd, options->reading);
   cmd->callback([options, &exitCode] { exitCode = runConvert(*options); });
 }
 

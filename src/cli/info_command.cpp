@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/reading_options.h"
 #include "cli/report.h"
 #include "cli/terminal_progress.h"
 #include "core/dataset_summary.h"
@@ -24,9 +25,7 @@ struct InfoOptions {
   std::vector<std::string> files;
   bool json = false;
   bool quiet = false;
-  bool dropInvalid = false;
-  std::string columns;
-  bool partial = false;
+  ReadingOptions reading;
 };
 
 std::string summaryJson(const std::string& file, const core::DatasetSummary& s) {
@@ -79,9 +78,7 @@ int runInfo(const InfoOptions& o) {
   for (const auto& file : o.files) {
     TerminalProgress progress(o.quiet);
     document::LoadOptions load;
-    load.dropNonFinite = o.dropInvalid;
-    load.columns = o.columns;
-    load.partial = o.partial;
+    o.reading.applyTo(load);
     load.progress = &progress;
     load.normals = document::NormalsOnLoad::Skip;  // report the file as it is
     auto dataset = document::loadDataset({file}, load);
@@ -120,13 +117,7 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", options->json, "One JSON object per file (an array for several)");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
-  cmd->add_flag(
-      "--drop-invalid", options->dropInvalid,
-      "Drop points with NaN/inf coordinates (text files: every line that does not fit the columns) instead of failing");
-  cmd->add_flag("--partial", options->partial,
-                "PTX: read a scan that holds fewer points than its header says (the rest invalid pixels)");
-  cmd->add_option("--columns", options->columns,
-                  "Text files (xyz, txt, csv, pts): what each column holds, e.g. x,y,z,r,g,b,i,nx,ny,nz,skip,NAME");
+  addReadingOptions(*cmd, options->reading);
   cmd->callback([options, &exitCode] { exitCode = runInfo(*options); });
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/common/mapped_file.h"
+#include "io/common/whole_metre_origin.h"
 #include "io/e57/e57_pages.h"
 
 namespace pcan::io {
@@ -365,7 +366,7 @@ class Reader {
           continue;
         }
         if (!originSet) {
-          cloud.origin = p.cwiseAbs().maxCoeff() > 1000 ? Eigen::Vector3d(p.array().round()) : Eigen::Vector3d::Zero();
+          cloud.origin = wholeMetreOrigin(p);
           originSet = true;
         }
         const Eigen::Vector3f offset = (p - cloud.origin).cast<float>();

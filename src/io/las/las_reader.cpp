@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/common/mapped_file.h"
+#include "io/common/whole_metre_origin.h"
 
 namespace pcan::io {
 
@@ -276,7 +277,7 @@ class Reader {
       inside = inside && first[a] >= m_h.min[a] - slack && first[a] <= m_h.max[a] + slack;
     }
     const Eigen::Vector3d at = inside && centre.allFinite() ? centre : first;
-    return at.cwiseAbs().maxCoeff() > 1000 ? Eigen::Vector3d(at.array().round()) : Eigen::Vector3d::Zero();
+    return wholeMetreOrigin(at);
   }
 
   // 16-bit colours (any value above 255) scale to 8 bits; 8-bit ones stored in 16 stay.

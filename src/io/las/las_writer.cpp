@@ -9,6 +9,7 @@
 #include <map>
 
 #include "io/common/atomic_file.h"
+#include "io/common/scalar_bytes.h"
 
 namespace pcan::io {
 
@@ -17,12 +18,6 @@ namespace {
 template <typename T>
 void put(std::vector<std::uint8_t>& out, std::size_t at, T v) {
   std::memcpy(out.data() + at, &v, sizeof v);
-}
-
-template <typename T>
-void append(std::vector<std::uint8_t>& out, T v) {
-  out.resize(out.size() + sizeof v);
-  std::memcpy(out.data() + out.size() - sizeof v, &v, sizeof v);
 }
 
 // The fields the reader names from a record's own bytes (las_reader.h), written back there.
@@ -57,36 +52,6 @@ std::pair<std::uint8_t, std::size_t> extraType(core::ScalarType t) {
       return {10, 8};
   }
   return {10, 8};
-}
-
-void appendAs(std::vector<std::uint8_t>& out, core::ScalarType t, double v) {
-  using core::ScalarType;
-  switch (t) {
-    case ScalarType::UInt8:
-      append(out, static_cast<std::uint8_t>(v));
-      break;
-    case ScalarType::Int8:
-      append(out, static_cast<std::int8_t>(v));
-      break;
-    case ScalarType::UInt16:
-      append(out, static_cast<std::uint16_t>(v));
-      break;
-    case ScalarType::Int16:
-      append(out, static_cast<std::int16_t>(v));
-      break;
-    case ScalarType::UInt32:
-      append(out, static_cast<std::uint32_t>(v));
-      break;
-    case ScalarType::Int32:
-      append(out, static_cast<std::int32_t>(v));
-      break;
-    case ScalarType::Float32:
-      append(out, static_cast<float>(v));
-      break;
-    case ScalarType::Float64:
-      append(out, v);
-      break;
-  }
 }
 
 std::vector<std::uint8_t> vlrHeader(const char* user, std::uint16_t record, std::size_t length, const char* what) {
@@ -235,8 +200,9 @@ core::Status writeLas(const std::string& path, const core::PointCloud& cloud, co
   double intensityScale = 1, intensityShift = 0;
   if (cloud.hasIntensity() && n > 0) {
     const auto [lowest, highest] = std::minmax_element(cloud.intensity.begin(), cloud.intensity.end());
-    const bool fractions = *lowest >= 0 && *highest <= 1 &&
-                           std::any_of(cloud.intensity.begin(), cloud.intensity.end(), [](float v) { return v != std::floor(v); });
+    const bool fractions =
+        *lowest >= 0 && *highest <= 1 &&
+        std::any_of(cloud.intensity.begin(), cloud.intensity.end(), [](float v) { return v != std::floor(v); });
     if (fractions) intensityScale = 65535;
     if (*lowest < 0 && *lowest >= -2048 && *highest <= 2047) {
       intensityShift = 2048;
@@ -260,28 +226,29 @@ core::Status writeLas(const std::string& path, const core::PointCloud& cloud, co
     rows.clear();
     for (std::size_t i = first; i < std::min(n, first + kBlock); ++i) {
       const Eigen::Vector3d p = cloud.globalPosition(i);
-      for (int a = 0; a < 3; ++a) append(rows, clampTo<std::int32_t>((p[a] - offset[a]) / scale));
-      append(rows, cloud.hasIntensity() ? clampTo<std::uint16_t>((cloud.intensity[i] + intensityShift) * intensityScale)
-                                        : std::uint16_t{0});
+      for (int a = 0; a < 3; ++a) appendBytes(rows, clampTo<std::int32_t>((p[a] - offset[a]) / scale));
+      appendBytes(rows, cloud.hasIntensity()
+                            ? clampTo<std::uint16_t>((cloud.intensity[i] + intensityShift) * intensityScale)
+                            : std::uint16_t{0});
       const auto bits = [&](const core::ExtraField* f, double otherwise, double highest) {
         return static_cast<unsigned>(std::clamp(valueOr(f, i, otherwise), 0.0, highest));
       };
-      append(rows, static_cast<std::uint8_t>(bits(returnNumber, 1, 15) | (bits(returns, 1, 15) << 4)));
-      append(rows, static_cast<std::uint8_t>(bits(flags, 0, 15) | (bits(channel, 0, 3) << 4) |
-                                             (bits(direction, 0, 1) << 6) | (bits(edge, 0, 1) << 7)));
+      appendBytes(rows, static_cast<std::uint8_t>(bits(returnNumber, 1, 15) | (bits(returns, 1, 15) << 4)));
+      appendBytes(rows, static_cast<std::uint8_t>(bits(flags, 0, 15) | (bits(channel, 0, 3) << 4) |
+                                                  (bits(direction, 0, 1) << 6) | (bits(edge, 0, 1) << 7)));
       const double cls = !options.classification.empty() ? options.classification[i] : valueOr(classField, i, 0);
-      append(rows, clampTo<std::uint8_t>(cls));
-      append(rows, clampTo<std::uint8_t>(valueOr(user, i, 0)));
-      append(rows, clampTo<std::int16_t>(valueOr(angle, i, 0) / 0.006));
-      append(rows, clampTo<std::uint16_t>(valueOr(source, i, 0)));
-      append(rows, valueOr(gps, i, 0));
+      appendBytes(rows, clampTo<std::uint8_t>(cls));
+      appendBytes(rows, clampTo<std::uint8_t>(valueOr(user, i, 0)));
+      appendBytes(rows, clampTo<std::int16_t>(valueOr(angle, i, 0) / 0.006));
+      appendBytes(rows, clampTo<std::uint16_t>(valueOr(source, i, 0)));
+      appendBytes(rows, valueOr(gps, i, 0));
       if (colour) {
         for (std::uint8_t c : {cloud.colours[i].r, cloud.colours[i].g, cloud.colours[i].b}) {
-          append(rows, static_cast<std::uint16_t>(c * 257));
+          appendBytes(rows, static_cast<std::uint16_t>(c * 257));
         }
       }
-      for (const core::ExtraField* f : extras) appendAs(rows, f->sourceType, f->values[i]);
-      for (const auto& field : options.uint32Fields) append(rows, field.second[i]);
+      for (const core::ExtraField* f : extras) appendScalar(rows, f->sourceType, f->values[i]);
+      for (const auto& field : options.uint32Fields) appendBytes(rows, field.second[i]);
     }
     if (auto s = out.value().write(rows.data(), rows.size()); !s) return s;
   }

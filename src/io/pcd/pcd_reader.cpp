@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/common/mapped_file.h"
+#include "io/common/whole_metre_origin.h"
 #include "io/common/text_scan.h"
 #include "io/pcd/lzf.h"
 #include "io/pcd/pcd_header.h"
@@ -406,9 +407,7 @@ class Reader {
       withLoader(*f, [&](const auto& load) { v[k] = load(c.base + *first * c.stride); });
       ++k;
     }
-    constexpr double kFar = 1000.0;
-    if (std::abs(v[0]) <= kFar && std::abs(v[1]) <= kFar && std::abs(v[2]) <= kFar) return Eigen::Vector3d::Zero();
-    return {std::round(v[0]), std::round(v[1]), std::round(v[2])};
+    return wholeMetreOrigin({v[0], v[1], v[2]});
   }
 
   // A coordinate beyond a float's range from the origin: refused, named by its point.

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "io/common/atomic_file.h"
+#include "io/common/scalar_bytes.h"
 
 namespace pcan::io {
 
@@ -15,43 +16,6 @@ struct Column {
   char type;
   unsigned size;
 };
-
-template <typename T>
-void append(std::vector<std::uint8_t>& row, T v) {
-  const auto at = row.size();
-  row.resize(at + sizeof v);
-  std::memcpy(row.data() + at, &v, sizeof v);
-}
-
-void appendAs(std::vector<std::uint8_t>& row, core::ScalarType type, double v) {
-  using core::ScalarType;
-  switch (type) {
-    case ScalarType::Int8:
-      append(row, static_cast<std::int8_t>(v));
-      break;
-    case ScalarType::UInt8:
-      append(row, static_cast<std::uint8_t>(v));
-      break;
-    case ScalarType::Int16:
-      append(row, static_cast<std::int16_t>(v));
-      break;
-    case ScalarType::UInt16:
-      append(row, static_cast<std::uint16_t>(v));
-      break;
-    case ScalarType::Int32:
-      append(row, static_cast<std::int32_t>(v));
-      break;
-    case ScalarType::UInt32:
-      append(row, static_cast<std::uint32_t>(v));
-      break;
-    case ScalarType::Float32:
-      append(row, static_cast<float>(v));
-      break;
-    case ScalarType::Float64:
-      append(row, v);
-      break;
-  }
-}
 
 Column columnOf(const core::ExtraField& f) {
   using core::ScalarType;
@@ -123,21 +87,21 @@ core::Status writePcd(const std::string& path, const core::PointCloud& cloud, co
     rows.clear();
     for (std::size_t i = first; i < std::min(n, first + kBlock); ++i) {
       const Eigen::Vector3d p = cloud.globalPosition(i);
-      for (int a = 0; a < 3; ++a) doubles ? append(rows, p[a]) : append(rows, static_cast<float>(p[a]));
+      for (int a = 0; a < 3; ++a) doubles ? appendBytes(rows, p[a]) : appendBytes(rows, static_cast<float>(p[a]));
       if (cloud.hasColours()) {
         const core::Rgb8 c = cloud.colours[i];
         const std::uint32_t alpha = cloud.hasAlpha() ? cloud.alpha[i] : 255;  // opaque, as PCL packs rgb
-        append(rows, (alpha << 24) | (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b);
+        appendBytes(rows, (alpha << 24) | (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b);
       }
       if (cloud.hasNormals()) {
-        append(rows, cloud.normals[i].x);
-        append(rows, cloud.normals[i].y);
-        append(rows, cloud.normals[i].z);
+        appendBytes(rows, cloud.normals[i].x);
+        appendBytes(rows, cloud.normals[i].y);
+        appendBytes(rows, cloud.normals[i].z);
       }
-      if (cloud.hasCurvature()) append(rows, cloud.curvature[i]);
-      if (cloud.hasIntensity()) append(rows, cloud.intensity[i]);
-      for (const core::ExtraField& f : cloud.extraFields) appendAs(rows, f.sourceType, f.values[i]);
-      for (const auto& field : options.uint32Fields) append(rows, field.second[i]);
+      if (cloud.hasCurvature()) appendBytes(rows, cloud.curvature[i]);
+      if (cloud.hasIntensity()) appendBytes(rows, cloud.intensity[i]);
+      for (const core::ExtraField& f : cloud.extraFields) appendScalar(rows, f.sourceType, f.values[i]);
+      for (const auto& field : options.uint32Fields) appendBytes(rows, field.second[i]);
     }
     if (auto s = out.value().write(rows.data(), rows.size()); !s) return s;
   }

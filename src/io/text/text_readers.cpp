@@ -8,6 +8,7 @@
 
 #include "io/common/mapped_file.h"
 #include "io/common/text_scan.h"
+#include "io/common/whole_metre_origin.h"
 #include "io/text/text_points.h"
 
 namespace pcan::io {
@@ -44,9 +45,7 @@ Eigen::Vector3d originOf(const std::vector<double>& row, const ColumnLayout& lay
     if (layout.roles[c] == ColumnRole::Y) p.y() = row[c];
     if (layout.roles[c] == ColumnRole::Z) p.z() = row[c];
   }
-  constexpr double kFar = 1000.0;
-  if (!p.allFinite() || p.cwiseAbs().maxCoeff() <= kFar) return Eigen::Vector3d::Zero();
-  return p.array().round().matrix();
+  return wholeMetreOrigin(p);
 }
 
 std::string scaleNote(double factor) {

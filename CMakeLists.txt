@@ -33,6 +33,13 @@ if(PCAN_BUILD_GUI)
   add_subdirectory(src/gui)
 endif()
 
+# E57 files written from the standard, independently of the reader: the tests' crafted files and
+# bench_make_clouds' 10 M-point scan (no GoogleTest, no pcan_io).
+if(PCAN_BUILD_TESTS OR PCAN_BUILD_BENCH)
+  add_library(pcan_e57_builder STATIC tests/support/e57_builder.cpp)
+  target_include_directories(pcan_e57_builder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(pcan_e57_builder PRIVATE pcan_build_flags)
+endif()
 if(PCAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,10 +1,11 @@
 # Google Benchmark programs (STYLE.md section 8): fixed inputs, points per second, results and the
 # commands that produce them in docs/performance.md. Nothing here runs in ctest.
 
-# Writes the seeded benchmark inputs (PLY binary/ascii 1 M and 10 M points, a 1 M point PTX) into a
-# folder given on the command line, /tmp/pcan-bench by default: never into the source tree.
+# Writes the seeded benchmark inputs (PLY binary/ascii, LAS, PCD, XYZ, PTS and E57 of 1 M and 10 M
+# points, a 1 M point PTX) into a folder given on the command line, /tmp/pcan-bench by default:
+# never into the source tree.
 add_executable(bench_make_clouds make_clouds.cpp)
-target_link_libraries(bench_make_clouds PRIVATE pcan_io TBB::tbb pcan_build_flags)
+target_link_libraries(bench_make_clouds PRIVATE pcan_io pcan_e57_builder TBB::tbb pcan_build_flags)
 
 # readPly / readPtx on those files; PCAN_BENCH_DATA names the folder.
 add_executable(bench_load bench_load.cpp)

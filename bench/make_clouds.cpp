@@ -5,6 +5,14 @@
 // DIR defaults to /tmp/pcan-bench (never the source tree). For every size N it writes
 //   room-N-binary.ply   binary_little_endian, x y z nx ny nz (float) red green blue (uchar)
 //   room-N-ascii.ply    the same cloud as ascii
+//   room-N.las          LAS 1.4 format 7 (x y z, intensity, 16-bit colour) by our writer
+//   room-N.pcd          binary PCD (x y z rgb normal_x normal_y normal_z intensity) by our writer
+//   room-N.xyz          "x y z r g b nx ny nz" text lines, coordinates to 6 decimals, as CloudCompare
+//                       exports ASCII
+//   room-N.pts          Leica PTS: the count, then "x y z i r g b", i in -2048..2047
+//   room-N.e57          one gridded scan (rowIndex/columnIndex), single-precision cartesian and
+//                       intensity, 8-bit colour, posed 30 degrees about z; written from the standard by
+//                       tests/support/e57_builder (CloudCompare 2.11 from Debian has no E57 plugin)
 // and once
 //   room-1m.ptx         one scan of 1000 columns x 1000 rows, "x y z i r g b" lines, with invalid
 //                       "0 0 0 0.5 0 0 0" pixels where the beam leaves through a skylight or drops out.
@@ -21,6 +29,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -33,8 +42,11 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset.h"
 #include "core/point_cloud.h"
+#include "io/dataset_io.h"
 #include "io/ply/ply_writer.h"
+#include "support/e57_builder.h"
 
 namespace {
 
@@ -261,12 +273,14 @@ Grid gridFor(std::uint64_t points) {
 // ---- PLY ----------------------------------------------------------------------------------------
 
 // Every ray of the closed room hits a surface, so the PLY holds exactly cols * rows points in scan order.
-pcan::core::PointCloud makeRoomCloud(Grid g) {
+// The PLY files have no intensity (as Open3D writes them); the other formats get it in `intensity`.
+pcan::core::PointCloud makeRoomCloud(Grid g, pcan::core::Array<float>* intensity = nullptr) {
   pcan::core::PointCloud cloud;
   const std::size_t n = std::size_t{g.cols} * g.rows;
   cloud.positions.resize(n);
   cloud.normals.resize(n);
   cloud.colours.resize(n);
+  if (intensity) intensity->resize(n);
   tbb::parallel_for(std::uint32_t{0}, g.cols, [&](std::uint32_t col) {
     for (std::uint32_t row = 0; row < g.rows; ++row) {
       const Sample s = scanPixel(col, row, g.cols, g.rows, false);
@@ -274,6 +288,7 @@ pcan::core::PointCloud makeRoomCloud(Grid g) {
       cloud.positions[i] = {asPrintedG(s.position.x), asPrintedG(s.position.y), asPrintedG(s.position.z)};
       cloud.normals[i] = {asPrintedG(s.normal.x), asPrintedG(s.normal.y), asPrintedG(s.normal.z)};
       cloud.colours[i] = {s.rgb[0], s.rgb[1], s.rgb[2]};
+      if (intensity) (*intensity)[i] = static_cast<float>(s.intensity);
     }
   });
   return cloud;
@@ -291,6 +306,101 @@ void appendFixed(std::string& out, double v, int digits) {
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
   out.append(buf, r.ptr);
+}
+
+bool writeWhole(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return false;
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !ok) return false;
+  std::filesystem::rename(tmp, path);
+  return true;
+}
+
+// ---- XYZ, PTS -----------------------------------------------------------------------------------
+
+// Leica's PTS intensity: -2048..2047 from the scanner's [0, 1].
+int leicaIntensity(float v) { return static_cast<int>(std::lround(v * 4095.0)) - 2048; }
+
+// xyz: "x y z r g b nx ny nz"; pts: the count line, then "x y z i r g b".
+bool writeText(const std::string& path, const pcan::core::PointCloud& cloud, const pcan::core::Array<float>& intensity,
+               bool pts) {
+  const std::size_t n = cloud.pointCount();
+  std::string out;
+  out.reserve(n * (pts ? 52 : 76) + 64);
+  if (pts) {
+    appendNumber(out, n);
+    out += '\n';
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const pcan::core::Vec3f& p = cloud.positions[i];
+    for (float v : {p.x, p.y, p.z}) {
+      appendFixed(out, v, 6);
+      out += ' ';
+    }
+    if (pts) {
+      appendNumber(out, leicaIntensity(intensity[i]));
+      out += ' ';
+    }
+    const pcan::core::Rgb8 c = cloud.colours[i];
+    for (unsigned v : {c.r, c.g, c.b}) {
+      appendNumber(out, v);
+      out += ' ';
+    }
+    if (!pts) {
+      const pcan::core::Vec3f& normal = cloud.normals[i];
+      for (float v : {normal.x, normal.y, normal.z}) {
+        appendFixed(out, v, 6);
+        out += ' ';
+      }
+    }
+    out.back() = '\n';
+  }
+  return writeWhole(path, out);
+}
+
+// ---- E57 ----------------------------------------------------------------------------------------
+
+// One gridded scan in the scanner's column-major order, posed as a registration would place it.
+bool writeE57(const std::string& path, const pcan::core::PointCloud& cloud, const pcan::core::Array<float>& intensity,
+              Grid g) {
+  using pcan::test::put;
+  pcan::test::BitWriter rows, cols;
+  std::string x, y, z, in, r, gr, b;
+  const std::size_t n = cloud.pointCount();
+  for (std::string* s : {&x, &y, &z, &in}) s->reserve(4 * n);
+  for (std::string* s : {&r, &gr, &b}) s->reserve(n);
+  const int rowBits = static_cast<int>(std::bit_width(g.rows - 1)), colBits = static_cast<int>(std::bit_width(g.cols - 1));
+  for (std::size_t i = 0; i < n; ++i) {
+    put<float>(x, cloud.positions[i].x);
+    put<float>(y, cloud.positions[i].y);
+    put<float>(z, cloud.positions[i].z);
+    put<float>(in, intensity[i]);
+    r.push_back(static_cast<char>(cloud.colours[i].r));
+    gr.push_back(static_cast<char>(cloud.colours[i].g));
+    b.push_back(static_cast<char>(cloud.colours[i].b));
+    rows.add(i % g.rows, rowBits);
+    cols.add(i / g.rows, colBits);
+  }
+  pcan::test::E57Builder::ScanData scan;
+  const std::string colour = "type=\"Integer\" minimum=\"0\" maximum=\"255\"/>";
+  scan.prototypeXml = "<cartesianX type=\"Float\" precision=\"single\"/><cartesianY type=\"Float\" precision=\"single\"/>"
+                      "<cartesianZ type=\"Float\" precision=\"single\"/><intensity type=\"Float\" precision=\"single\"/>"
+                      "<colorRed " + colour + "<colorGreen " + colour + "<colorBlue " + colour +
+                      "<rowIndex type=\"Integer\" minimum=\"0\" maximum=\"" + std::to_string(g.rows - 1) +
+                      "\"/><columnIndex type=\"Integer\" minimum=\"0\" maximum=\"" + std::to_string(g.cols - 1) + "\"/>";
+  scan.extraXml =  // 30 degrees about z, then 12.5 m, -4.25 m, 0.2 m away
+      "<pose type=\"Structure\"><rotation type=\"Structure\"><w type=\"Float\">0.96592582628906831</w>"
+      "<x type=\"Float\">0</x><y type=\"Float\">0</y><z type=\"Float\">0.25881904510252074</z></rotation>"
+      "<translation type=\"Structure\"><x type=\"Float\">12.5</x><y type=\"Float\">-4.25</y>"
+      "<z type=\"Float\">0.2</z></translation></pose>";
+  scan.bytestreams = {x, y, z, in, r, gr, b, rows.bytes(), cols.bytes()};
+  scan.records = n;
+  pcan::test::E57Builder e57;
+  e57.packetBytes = 7000;  // 9 streams: packets under 64 KiB, as libE57Format writes them
+  e57.add(std::move(scan));
+  return writeWhole(path, e57.bytes());
 }
 
 bool writePtx(const std::string& path, Grid g) {
@@ -345,12 +455,7 @@ bool writePtx(const std::string& path, Grid g) {
       out += '\n';
     }
   }
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return false;
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) return false;
-  std::filesystem::rename(tmp, path);
+  if (!writeWhole(path, out)) return false;
   std::cout << "  " << invalid << " invalid pixels\n";
   return true;
 }
@@ -401,27 +506,46 @@ int main(int argc, char** argv) {
       std::cerr << "bench_make_clouds: bad size '" << label << "' (use e.g. 100k, 1m, 10m)\n";
       return 2;
     }
-    const std::string binary = dir + "/room-" + label + "-binary.ply";
-    const std::string ascii = dir + "/room-" + label + "-ascii.ply";
-    if (!force && std::filesystem::exists(binary) && std::filesystem::exists(ascii)) {
-      std::cout << "kept " << binary << " and " << ascii << "\n";
+    const std::string stem = dir + "/room-" + label;
+    const std::vector<std::string> outputs{stem + "-binary.ply", stem + "-ascii.ply", stem + ".las", stem + ".pcd",
+                                           stem + ".xyz",        stem + ".pts",       stem + ".e57"};
+    if (!force && std::all_of(outputs.begin(), outputs.end(), [](const auto& f) { return std::filesystem::exists(f); })) {
+      std::cout << "kept " << stem << "-*.ply, .las, .pcd, .xyz, .pts and .e57\n";
       continue;
     }
     const Grid g = gridFor(points);
     auto start = Clock::now();
-    const pcan::core::PointCloud cloud = makeRoomCloud(g);
+    pcan::core::Array<float> intensity;
+    pcan::core::PointCloud cloud = makeRoomCloud(g, &intensity);
     std::cout << "simulated " << cloud.pointCount() << " points (" << g.cols << " x " << g.rows << ") in "
               << std::chrono::duration<double>(Clock::now() - start).count() << " s\n";
     const std::vector<std::string> comments{"bench_make_clouds: simulated room scan, " + std::to_string(g.cols) +
                                             " columns x " + std::to_string(g.rows) + " rows, fixed seed"};
-    for (bool asText : {false, true}) {
-      const std::string& path = asText ? ascii : binary;
+    for (const std::string& path : outputs) {
+      if (!force && std::filesystem::exists(path)) {
+        std::cout << "kept " << path << "\n";
+        continue;
+      }
       start = Clock::now();
-      pcan::io::PlyWriteOptions options;
-      options.ascii = asText;
-      options.comments = comments;
-      if (auto s = pcan::io::writePly(path, cloud, options); !s) {
-        std::cerr << "bench_make_clouds: " << s.error().describe() << "\n";
+      bool ok = true;
+      std::string why;
+      if (path.ends_with(".ply")) {
+        pcan::io::PlyWriteOptions options;
+        options.ascii = path.ends_with("-ascii.ply");
+        options.comments = comments;
+        if (auto st = pcan::io::writePly(path, cloud, options); !st) ok = false, why = st.error().describe();
+      } else if (path.ends_with(".las") || path.ends_with(".pcd")) {
+        pcan::core::Dataset d;
+        d.cloud = cloud;
+        d.cloud.intensity = intensity;
+        if (auto st = pcan::io::saveDataset(path, d); !st) ok = false, why = st.error().describe();
+      } else if (path.ends_with(".e57")) {
+        ok = writeE57(path, cloud, intensity, g);
+      } else {
+        ok = writeText(path, cloud, intensity, path.ends_with(".pts"));
+      }
+      if (!ok) {
+        std::cerr << "bench_make_clouds: cannot write " << path << (why.empty() ? "" : ": " + why) << "\n";
         return 1;
       }
       done(path, start);

@@ -6,7 +6,7 @@ target_compile_definitions(pcan_test_support PUBLIC
   PCAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   PCAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PCAN_SAMPLE_PTX="${PROJECT_SOURCE_DIR}/samples/two-scan-room.ptx")
-target_link_libraries(pcan_test_support PUBLIC pcan_core GTest::gtest PRIVATE pcan_build_flags)
+target_link_libraries(pcan_test_support PUBLIC pcan_core pcan_e57_builder GTest::gtest PRIVATE pcan_build_flags)
 
 # pcan_add_test(NAME LABEL LIBS... SOURCES ...): one gtest binary, its tests registered with ctest.
 function(pcan_add_test name label)

@@ -85,10 +85,14 @@ std::string refusal(const std::string& bytes) {
   return r.ok() ? "read" : r.error().describe();
 }
 
+// A record field's value; one the reader left out must be one its note says is zero everywhere.
 double extra(const core::Dataset& d, const char* name, std::size_t i) {
-  const core::ExtraField* f = d.cloud.findExtraField(name);
-  EXPECT_NE(f, nullptr) << name;
-  return f ? f->values[i] : -1;
+  if (const core::ExtraField* f = d.cloud.findExtraField(name)) return f->values[i];
+  const auto note = std::find_if(d.notes.begin(), d.notes.end(), [&](const std::string& n) {
+    return n.starts_with("fields zero in every point, not kept: ") && n.find(name) != std::string::npos;
+  });
+  EXPECT_NE(note, d.notes.end()) << name << " is neither kept nor noted as zero";
+  return note != d.notes.end() ? 0 : -1;
 }
 
 TEST(LasReader, ReadsALegacyFormatWithColourAndGpsTime) {
@@ -315,6 +319,7 @@ TEST(LasRealData, AgreesWithPdalsDecodingOfTheSamePoints) {
   ASSERT_TRUE(las.ok() && pcd.ok());
   const core::PointCloud& a = las.value().cloud;
   const core::PointCloud& b = pcd.value().cloud;
+  EXPECT_EQ(las.value().notes.front(), "fields zero in every point, not kept: EdgeOfFlightLine, ClassFlags");
   ASSERT_EQ(a.pointCount(), b.pointCount());
   const std::string raw = fileBytes(lasPath);
   double scale[3], offset[3];
@@ -332,7 +337,7 @@ TEST(LasRealData, AgreesWithPdalsDecodingOfTheSamePoints) {
     ASSERT_EQ(a.intensity[i], b.intensity[i]) << i;
     for (const char* name : {"ReturnNumber", "NumberOfReturns", "ScanDirectionFlag", "EdgeOfFlightLine",
                              "Classification", "ScanAngleRank", "UserData", "PointSourceId", "GpsTime"}) {
-      ASSERT_EQ(a.findExtraField(name)->values[i], b.findExtraField(name)->values[i]) << name << " " << i;
+      ASSERT_EQ(extra(las.value(), name, i), b.findExtraField(name)->values[i]) << name << " " << i;
     }
   }
 }

@@ -100,12 +100,11 @@ INSTANTIATE_TEST_SUITE_P(
         RealFile{"pts/pdal-xyz-intensity-only.pts", 8, 0, "x y z intensity"},
         RealFile{"xyz/trimesh-agisoft-xyzrgb-int.xyz", 100, 0, "x y z red green blue"},
         RealFile{"xyz/trimesh-cloudcompare-xyzrgba-float.xyz", 101, 0, "x y z red green blue alpha"},
+        // Record fields zero in every point are not kept (UserData, ScanChannel here; all of them in laspy's).
         RealFile{"las/pdal-1.4-pdrf6.las", 1000, 0,
                  "x y z intensity ReturnNumber NumberOfReturns ScanDirectionFlag EdgeOfFlightLine Classification "
-                 "ClassFlags ScanAngleRank UserData PointSourceId GpsTime ScanChannel"},
-        RealFile{"las/laspy-1.4-pdrf7-rgb.las", 22600, 0,
-                 "x y z red green blue intensity ReturnNumber NumberOfReturns ScanDirectionFlag EdgeOfFlightLine "
-                 "Classification ClassFlags ScanAngleRank UserData PointSourceId GpsTime ScanChannel"}),
+                 "ClassFlags ScanAngleRank PointSourceId GpsTime"},
+        RealFile{"las/laspy-1.4-pdrf7-rgb.las", 22600, 0, "x y z red green blue intensity"}),
     [](const auto& testInfo) { return test::safeTestName(testInfo.param.path); });
 
 TEST(RealData, SizedTypeNamesAreUnderstoodButTheFileHasNoZ) {

@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <array>
@@ -291,6 +292,51 @@ class Reader {
     return highest > 255 ? 255.0 / 65535.0 : 1.0;
   }
 
+  // Which of readPoints' standard fields (kept's order; extra bytes are always kept) hold 0 in
+  // every record: one pass OR-ing the records' bytes after intensity, on both cores.
+  std::vector<bool> zeroFields(int f, std::size_t gpsOut, std::size_t channelOut, std::size_t nirOut,
+                               std::size_t count) const {
+    constexpr std::size_t kFrom = 14, kBytes = 32;  // record bytes 14..45 hold every standard field
+    using Mask = std::array<std::uint8_t, kBytes>;
+    const std::size_t upto = std::min<std::size_t>(kFormatBytes[f], kFrom + kBytes) - kFrom;
+    const std::uint8_t* first = m_data + m_h.pointOffset;
+    const Mask any = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, m_h.points, 65536), Mask{},
+        [&](const auto& r, Mask m) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const std::uint8_t* p = first + i * m_h.recordBytes + kFrom;
+            for (std::size_t b = 0; b < upto; ++b) m[b] |= p[b];
+          }
+          return m;
+        },
+        [](Mask a, const Mask& b) {
+          for (std::size_t k = 0; k < kBytes; ++k) a[k] |= b[k];
+          return a;
+        });
+    const auto bits = [&](std::size_t at, std::uint8_t mask) { return (any[at - kFrom] & mask) != 0; };
+    const auto bytes = [&](std::size_t at, std::size_t n) {
+      for (std::size_t k = 0; k < n; ++k)
+        if (bits(at + k, 0xFF)) return true;
+      return false;
+    };
+    enum { kReturn, kReturns, kDirection, kEdge, kClass, kFlags, kAngle, kUser, kSource };
+    std::vector<bool> zero(count, false);
+    if (m_h.points == 0) return zero;
+    if (f < 6) {
+      zero[kReturn] = !bits(14, 0x07), zero[kReturns] = !bits(14, 0x38), zero[kDirection] = !bits(14, 0x40);
+      zero[kEdge] = !bits(14, 0x80), zero[kClass] = !bits(15, 0x1F), zero[kFlags] = !bits(15, 0xE0);
+      zero[kAngle] = !bits(16, 0xFF), zero[kUser] = !bits(17, 0xFF), zero[kSource] = !bytes(18, 2);
+      if (f != 0 && f != 2) zero[gpsOut] = !bytes(20, 8);
+    } else {
+      zero[kReturn] = !bits(14, 0x0F), zero[kReturns] = !bits(14, 0xF0), zero[kFlags] = !bits(15, 0x0F);
+      zero[channelOut] = !bits(15, 0x30), zero[kDirection] = !bits(15, 0x40), zero[kEdge] = !bits(15, 0x80);
+      zero[kClass] = !bits(16, 0xFF), zero[kUser] = !bits(17, 0xFF), zero[kAngle] = !bytes(18, 2);
+      zero[kSource] = !bytes(20, 2), zero[gpsOut] = !bytes(22, 8);
+      if (f == 8 || f == 10) zero[nirOut] = !bytes(36, 2);
+    }
+    return zero;
+  }
+
   core::Status readPoints(core::PointCloud& cloud) {
     using core::ScalarType;
     const std::size_t n = m_h.points;
@@ -320,17 +366,29 @@ class Reader {
     for (const ExtraBytes& x : m_extras) {
       kept.emplace_back(x.name, x.scale != 1 || x.offset != 0 ? ScalarType::Float64 : scalarTypeOf(x.type));
     }
-    std::vector<double*> out;
+    const std::size_t gpsOut = kFixed, channelOut = kFixed + (gps ? 1 : 0), nirOut = channelOut + (modern ? 1 : 0);
+    // A record field that is zero in every point (most writers fill only some) is not kept: at 8
+    // bytes a point each it would triple a cloud's memory, and the LAS writer writes 0 for it again.
+    const std::vector<bool> zero = zeroFields(f, gpsOut, channelOut, nirOut, kept.size());
+    std::vector<double*> out(kept.size(), nullptr);
+    std::string dropped;
     cloud.extraFields.reserve(cloud.extraFields.size() + kept.size());
-    for (const auto& [name, type] : kept) {
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      if (zero[k]) {
+        dropped += (dropped.empty() ? "" : ", ") + kept[k].first;
+        continue;
+      }
       core::ExtraField field;
-      field.name = name;
-      field.sourceType = type;
+      field.name = kept[k].first;
+      field.sourceType = kept[k].second;
       field.values.resize(n);
       cloud.extraFields.push_back(std::move(field));
-      out.push_back(cloud.extraFields.back().values.data());
+      out[k] = cloud.extraFields.back().values.data();
     }
-    const std::size_t gpsOut = kFixed, channelOut = kFixed + (gps ? 1 : 0), nirOut = channelOut + (modern ? 1 : 0);
+    if (!dropped.empty()) m_notes.push_back("fields zero in every point, not kept: " + dropped);
+    const auto set = [&out](std::size_t k, std::size_t i, double v) {
+      if (out[k]) out[k][i] = v;
+    };
     const Eigen::Vector3d origin = cloud.origin;
     forPoints([&](std::size_t i, const std::uint8_t* p) {
       double xyz[3];
@@ -339,28 +397,28 @@ class Reader {
       cloud.intensity[i] = load<std::uint16_t>(p + 12);
       const std::uint8_t r = p[14];
       if (!modern) {
-        out[kReturn][i] = r & 7;
-        out[kReturns][i] = (r >> 3) & 7;
-        out[kDirection][i] = (r >> 6) & 1;
-        out[kEdge][i] = r >> 7;
-        out[kClass][i] = p[15] & 31;
-        out[kFlags][i] = p[15] >> 5;  // synthetic, key-point, withheld
-        out[kAngle][i] = static_cast<std::int8_t>(p[16]);
-        out[kUser][i] = p[17];
-        out[kSource][i] = load<std::uint16_t>(p + 18);
-        if (gps) out[gpsOut][i] = load<double>(p + 20);
+        set(kReturn, i, r & 7);
+        set(kReturns, i, (r >> 3) & 7);
+        set(kDirection, i, (r >> 6) & 1);
+        set(kEdge, i, r >> 7);
+        set(kClass, i, p[15] & 31);
+        set(kFlags, i, p[15] >> 5);  // synthetic, key-point, withheld
+        set(kAngle, i, static_cast<std::int8_t>(p[16]));
+        set(kUser, i, p[17]);
+        set(kSource, i, load<std::uint16_t>(p + 18));
+        if (gps) set(gpsOut, i, load<double>(p + 20));
       } else {
-        out[kReturn][i] = r & 15;
-        out[kReturns][i] = r >> 4;
-        out[kFlags][i] = p[15] & 15;  // synthetic, key-point, withheld, overlap
-        out[channelOut][i] = (p[15] >> 4) & 3;
-        out[kDirection][i] = (p[15] >> 6) & 1;
-        out[kEdge][i] = p[15] >> 7;
-        out[kClass][i] = p[16];
-        out[kUser][i] = p[17];
-        out[kAngle][i] = load<std::int16_t>(p + 18) * 0.006;  // degrees
-        out[kSource][i] = load<std::uint16_t>(p + 20);
-        out[gpsOut][i] = load<double>(p + 22);
+        set(kReturn, i, r & 15);
+        set(kReturns, i, r >> 4);
+        set(kFlags, i, p[15] & 15);  // synthetic, key-point, withheld, overlap
+        set(channelOut, i, (p[15] >> 4) & 3);
+        set(kDirection, i, (p[15] >> 6) & 1);
+        set(kEdge, i, p[15] >> 7);
+        set(kClass, i, p[16]);
+        set(kUser, i, p[17]);
+        set(kAngle, i, load<std::int16_t>(p + 18) * 0.006);  // degrees
+        set(kSource, i, load<std::uint16_t>(p + 20));
+        set(gpsOut, i, load<double>(p + 22));
       }
       if (rgbAt >= 0) {
         const auto byte = [&](int c) {
@@ -369,7 +427,7 @@ class Reader {
         };
         cloud.colours[i] = {byte(0), byte(1), byte(2)};
       }
-      if (nirAt >= 0) out[nirOut][i] = load<std::uint16_t>(p + nirAt);
+      if (nirAt >= 0) set(nirOut, i, load<std::uint16_t>(p + nirAt));
       for (std::size_t e = 0; e < m_extras.size(); ++e) {
         const ExtraBytes& x = m_extras[e];
         out[firstExtra + e][i] = loadExtra(p + x.at, x.type) * x.scale + x.offset;

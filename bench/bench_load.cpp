@@ -1,11 +1,12 @@
-// bench_load: how fast readPly and readPtx load the files of bench_make_clouds (docs/performance.md).
+// bench_load: how fast each reader loads the files of bench_make_clouds (docs/performance.md): PLY
+// and PTX by readPly / readPtx, LAS, PCD, XYZ, PTS and E57 through readDataset, as File > Open does.
 //
 //   bench_make_clouds /tmp/pcan-bench
 //   PCAN_BENCH_DATA=/tmp/pcan-bench bench_load [--benchmark_filter=...] [--benchmark_repetitions=5]
 //
 // Benchmarks, for each file (missing ones are reported as errors, not run):
 //   bytes/FILE         read() of the whole file into a buffer allocated once: the floor, like cat
-//   load/FILE          readPly / readPtx into a new Dataset each iteration. Whether its pages are
+//   load/FILE          the file's reader into a new Dataset each iteration. Whether its pages are
 //                      fresh is up to glibc: arrays over 32 MiB (10 M points) are always mmapped
 //                      anew; smaller ones come back already touched once earlier frees have raised
 //                      glibc's mmap and trim thresholds (the `faults` counter tells which happened)
@@ -25,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "io/dataset_io.h"
 #include "io/ply/ply_reader.h"
 #include "io/ptx/ptx_reader.h"
 
@@ -67,14 +69,15 @@ void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
     return;
   }
   const bool ptx = name.ends_with(".ptx");
+  const bool ply = name.ends_with(".ply");
   if (kind == Kind::LoadFresh) {
     // Fixed thresholds also switch off glibc's dynamic mmap threshold: every array above 128 KiB
     // is mmapped and unmapped on free, so each iteration first-touches fresh pages.
     mallopt(M_MMAP_THRESHOLD, 128 * 1024);
     mallopt(M_TRIM_THRESHOLD, 128 * 1024);
   }
-  if (kind == Kind::Reload && ptx) {
-    state.SkipWithError("no readPtxInto: PTX has no reload variant");
+  if (kind == Kind::Reload && !ply) {
+    state.SkipWithError("only PLY has a reload variant (readPlyInto)");
     return;
   }
   if (kind != Kind::Bytes) buffer = {};
@@ -106,7 +109,7 @@ void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
       points = reused.cloud.pointCount();
       benchmark::DoNotOptimize(reused.cloud.positions.data());
     } else {
-      auto loaded = ptx ? pcan::io::readPtx({path}) : pcan::io::readPly(path);
+      auto loaded = ptx ? pcan::io::readPtx({path}) : ply ? pcan::io::readPly(path) : pcan::io::readDataset({path});
       if (!loaded) {
         state.SkipWithError(loaded.error().describe().c_str());
         break;
@@ -131,6 +134,7 @@ void BM_File(benchmark::State& state, const std::string& name, Kind kind) {
 
 const std::vector<std::string> kFiles{
     "room-1m-binary.ply", "room-10m-binary.ply", "room-1m-ascii.ply", "room-10m-ascii.ply", "room-1m.ptx",
+    "room-10m.las",       "room-10m.pcd",        "room-10m.xyz",      "room-10m.pts",       "room-10m.e57",
 };
 
 }  // namespace
@@ -139,7 +143,7 @@ int main(int argc, char** argv) {
   for (const auto& [prefix, kind] : {std::pair{"bytes/", Kind::Bytes}, std::pair{"load/", Kind::Load},
                                      std::pair{"reload/", Kind::Reload}, std::pair{"load_fresh/", Kind::LoadFresh}}) {
     for (const auto& file : kFiles) {
-      if (kind == Kind::Reload && file.ends_with(".ptx")) continue;
+      if (kind == Kind::Reload && !file.ends_with(".ply")) continue;
       benchmark::RegisterBenchmark((prefix + file).c_str(), BM_File, file, kind)
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)

@@ -60,3 +60,15 @@ target_link_libraries(bench_planes_peers PRIVATE pcan_segmentation pcan_simulati
                       pcl_segmentation pcl_sample_consensus Open3D::Open3D pcan_build_flags)
 target_include_directories(bench_planes_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(bench_planes_peers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# peer_round_trip: our PCD files read back by PCL and Open3D, value for value (issue 17). A ctest
+# when the tests are built too; `build-bench/bin/peer_round_trip` otherwise.
+find_package(GTest REQUIRED)
+add_executable(peer_round_trip peer_round_trip.cpp)
+target_link_libraries(peer_round_trip PRIVATE pcan_io pcan_annotation pcl_common pcl_io Open3D::Open3D
+                      GTest::gtest_main pcan_build_flags)
+target_include_directories(peer_round_trip SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(peer_round_trip PRIVATE PCAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+if(PCAN_BUILD_TESTS)
+  add_test(NAME peer_round_trip COMMAND peer_round_trip)
+endif()

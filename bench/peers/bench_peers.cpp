@@ -4,13 +4,14 @@
 //   bench_peers [--runs N] [--only LOADER] [--threads T] [--tsv] FILE...
 //
 // Loaders:
-//   pcan     pcan::io::readPly / readPtx (both cores)
-//   pcan-reload  pcan::io::readPlyInto one Dataset kept across the runs (reuses its memory)
-//   pcl      pcl::io::loadPLYFile into pcl::PointCloud<pcl::PointXYZRGBNormal>: the typed cloud a PCL
-//            program works on (parse into PCLPointCloud2, then fromPCLPointCloud2)
-//   pcl2     pcl::io::loadPLYFile into pcl::PCLPointCloud2: PCL's raw blob, its fastest path
-//   open3d   open3d::io::ReadPointCloud into open3d::geometry::PointCloud
-// PCL and Open3D read no PTX; those cells are skipped. Each loader loads each file N times (default
+//   pcan     pcan::io::readPly / readPtx, the other formats through readDataset (both cores)
+//   pcan-reload  pcan::io::readPlyInto one Dataset kept across the runs (reuses its memory; PLY only)
+//   pcl      pcl::io::loadPLYFile / loadPCDFile into pcl::PointCloud<pcl::PointXYZRGBNormal>: the typed
+//            cloud a PCL program works on (parse into PCLPointCloud2, then fromPCLPointCloud2)
+//   pcl2     pcl::io::loadPLYFile / loadPCDFile into pcl::PCLPointCloud2: PCL's raw blob, its fastest path
+//   open3d   open3d::io::ReadPointCloud into open3d::geometry::PointCloud (PLY, PCD: with normals and
+//            colours; PTS: with colours; XYZ: positions only, the three first columns, as Open3D reads them)
+// PCL reads PLY and PCD only, Open3D no PTX, LAS or E57; those cells are skipped. Each loader loads each file N times (default
 // 5) after one read of the file into the page cache; the time runs from the call until the cloud is
 // in memory (freeing it is not counted). "first" is the first load of the process (fresh heap
 // pages, lazy initialisation), "best" the fastest of the N. --only runs one loader, so that a
@@ -23,6 +24,7 @@
 #include <open3d/utility/Logging.h>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -42,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "io/dataset_io.h"
 #include "io/ply/ply_reader.h"
 #include "io/ptx/ptx_reader.h"
 
@@ -56,15 +59,21 @@ struct Loader {
   std::function<std::optional<std::size_t>(const std::string&, std::shared_ptr<void>& keep)> load;
 };
 
-bool isPtx(const std::string& path) {
-  return path.size() > 4 && path.substr(path.size() - 4) == ".ptx";
+bool isPtx(const std::string& path) { return path.ends_with(".ptx"); }
+bool isPly(const std::string& path) { return path.ends_with(".ply"); }
+bool isPcd(const std::string& path) { return path.ends_with(".pcd"); }
+
+// PCL's loader of the file's format: 0 on success, as PCL returns.
+template <typename Cloud>
+int pclLoad(const std::string& path, Cloud& cloud) {
+  return isPly(path) ? pcl::io::loadPLYFile(path, cloud) : pcl::io::loadPCDFile(path, cloud);
 }
 
 std::vector<Loader> loaders() {
   return {
       {"pcan",
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
-         auto r = isPtx(path) ? pcan::io::readPtx({path}) : pcan::io::readPly(path);
+         auto r = isPtx(path) ? pcan::io::readPtx({path}) : isPly(path) ? pcan::io::readPly(path) : pcan::io::readDataset({path});
          if (!r) {
            std::cerr << r.error().describe() << "\n";
            return std::nullopt;
@@ -77,7 +86,7 @@ std::vector<Loader> loaders() {
       {"pcan-reload",  // readPlyInto one Dataset kept across runs: "best" is a reload into reused memory
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
          static pcan::core::Dataset reused;
-         if (isPtx(path)) return std::nullopt;
+         if (!isPly(path)) return std::nullopt;
          if (auto s = pcan::io::readPlyInto(path, reused); !s) {
            std::cerr << s.error().describe() << "\n";
            return std::nullopt;
@@ -87,26 +96,28 @@ std::vector<Loader> loaders() {
        }},
       {"pcl",
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
-         if (isPtx(path)) return std::nullopt;
+         if (!isPly(path) && !isPcd(path)) return std::nullopt;
          auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZRGBNormal>>();
-         if (pcl::io::loadPLYFile(path, *cloud) != 0) return std::nullopt;
+         if (pclLoad(path, *cloud) != 0) return std::nullopt;
          keep = cloud;
          return cloud->size();
        }},
       {"pcl2",
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
-         if (isPtx(path)) return std::nullopt;
+         if (!isPly(path) && !isPcd(path)) return std::nullopt;
          auto blob = std::make_shared<pcl::PCLPointCloud2>();
-         if (pcl::io::loadPLYFile(path, *blob) != 0) return std::nullopt;
+         if (pclLoad(path, *blob) != 0) return std::nullopt;
          keep = blob;
          return std::size_t{blob->width} * blob->height;
        }},
       {"open3d",
        [](const std::string& path, std::shared_ptr<void>& keep) -> std::optional<std::size_t> {
-         if (isPtx(path)) return std::nullopt;
+         const bool xyz = path.ends_with(".xyz"), pts = path.ends_with(".pts");
+         if (!isPly(path) && !isPcd(path) && !xyz && !pts) return std::nullopt;
          auto cloud = std::make_shared<open3d::geometry::PointCloud>();
-         if (!open3d::io::ReadPointCloud(path, *cloud) || !cloud->HasNormals() || !cloud->HasColors())
-           return std::nullopt;
+         if (!open3d::io::ReadPointCloud(path, *cloud) || cloud->points_.empty()) return std::nullopt;
+         if (!xyz && !cloud->HasColors()) return std::nullopt;
+         if (!xyz && !pts && !cloud->HasNormals()) return std::nullopt;
          keep = cloud;
          return cloud->points_.size();
        }},

@@ -232,6 +232,9 @@ class Reader {
                                " points, more than the file can hold",
                            start.value());
     }
+    // Each stream's bytes in one allocation (its values need no more, and a stream cannot
+    // outgrow its section): growing them packet by packet copied the scan over and over.
+    for (Field& f : scan.fields) f.stream.reserve(std::min<std::uint64_t>(f.bytesFor(scan.records), sectionLength) + 16);
     std::vector<std::uint8_t> packet;
     for (std::uint64_t at = dataAt.value(); at < end;) {
       std::uint8_t head[4];
@@ -300,6 +303,16 @@ class Reader {
     }
     gridded = gridded && anyPoints && scans.size() < 65535;
     core::PointCloud& cloud = dataset.cloud;
+    std::size_t records = 0;  // each scan's count is bounded by the file's size (gather)
+    for (const Scan& s : scans) records += s.records;
+    cloud.positions.reserve(records);
+    if (anyColour) cloud.colours.reserve(records);
+    if (anyIntensity) cloud.intensity.reserve(records);
+    if (gridded) {
+      cloud.scanIndex.reserve(records);
+      cloud.row.reserve(records);
+      cloud.col.reserve(records);
+    }
     bool originSet = false;
     std::size_t dropped = 0;
     for (std::size_t si = 0; si < scans.size(); ++si) {

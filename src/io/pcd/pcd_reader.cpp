@@ -1,5 +1,8 @@
 #include "io/pcd/pcd_reader.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -287,16 +290,19 @@ class Reader {
     }
   }
 
-  // Calls fn(pointIndex, outIndex) for every valid point, in order.
+  // Calls fn(pointIndex, outIndex) for every valid point, on both cores: fn only stores into
+  // outIndex's slots (each valid point has its own).
   template <typename Fn>
   void forValid(Fn&& fn) const {
-    if (m_keep.empty()) {
-      for (std::size_t i = 0; i < m_h.points; ++i) fn(i, i);
-      return;
-    }
-    for (std::size_t i = 0; i < m_h.points; ++i) {
-      if (m_keep[i] >= 0) fn(i, static_cast<std::size_t>(m_keep[i]));
-    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_h.points, 16384), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        if (m_keep.empty()) {
+          fn(i, i);
+        } else if (m_keep[i] >= 0) {
+          fn(i, static_cast<std::size_t>(m_keep[i]));
+        }
+      }
+    });
   }
 
   // Field f's element e of every valid point, as double, into out (sized by the caller).
@@ -372,19 +378,16 @@ class Reader {
   // every point is.
   std::size_t findValid(const Field& x, const Field& y, const Field& z) {
     std::vector<std::uint8_t> bad(m_h.points, 0);
-    std::size_t badCount = 0;
     for (const Field* f : {&x, &y, &z}) {
       if (f->type != 'F') continue;
       const Column c = m_columns[static_cast<std::size_t>(f - m_h.fields.data())];
       withLoader(*f, [&](const auto& load) {
-        for (std::size_t i = 0; i < m_h.points; ++i) {
-          if (!bad[i] && !std::isfinite(load(c.base + i * c.stride))) {
-            bad[i] = 1;
-            ++badCount;
-          }
-        }
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_h.points, 16384), [&](const auto& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) bad[i] |= !std::isfinite(load(c.base + i * c.stride));
+        });
       });
     }
+    const auto badCount = static_cast<std::size_t>(std::count(bad.begin(), bad.end(), std::uint8_t{1}));
     if (badCount == 0 && !m_h.organized()) return m_h.points;
     m_keep.resize(m_h.points);
     std::int32_t next = 0;
@@ -396,9 +399,10 @@ class Reader {
   Eigen::Vector3d originOf(const Field& x, const Field& y, const Field& z) const {
     if (x.size < 8 && y.size < 8 && z.size < 8) return Eigen::Vector3d::Zero();
     std::optional<std::size_t> first;
-    forValid([&](std::size_t i, std::size_t) {
-      if (!first) first = i;
-    });
+    if (m_keep.empty() && m_h.points > 0) first = 0;
+    for (std::size_t i = 0; i < m_keep.size() && !first; ++i) {
+      if (m_keep[i] >= 0) first = i;
+    }
     if (!first) return Eigen::Vector3d::Zero();
     double v[3];
     int k = 0;
@@ -473,10 +477,8 @@ class Reader {
     double highest = 0;
     for (int k = 0; k < 3; ++k) {
       values[k].resize(n);
-      decodeInto(*rgb[k], 0, [&](std::size_t o, double v) {
-        values[k][o] = std::isfinite(v) ? v : 0;
-        highest = std::max(highest, values[k][o]);
-      });
+      decodeInto(*rgb[k], 0, [&](std::size_t o, double v) { values[k][o] = std::isfinite(v) ? v : 0; });
+      if (n > 0) highest = std::max(highest, *std::max_element(values[k].begin(), values[k].end()));
     }
     // Floats within [0, 1] are fractions; values above 255 are 16-bit (LAS's convention, PDAL's
     // PCD): both scaled to 8 bits.
@@ -497,11 +499,9 @@ class Reader {
     if (!f || f->count != 1) return;
     used.push_back(f);
     out.resize(m_valid);
-    std::size_t bad = 0;
-    decodeInto(*f, 0, [&](std::size_t o, double v) {
-      out[o] = static_cast<float>(v);
-      bad += !std::isfinite(out[o]);
-    });
+    decodeInto(*f, 0, [&](std::size_t o, double v) { out[o] = static_cast<float>(v); });
+    const auto bad =
+        static_cast<std::size_t>(std::count_if(out.begin(), out.end(), [](float v) { return !std::isfinite(v); }));
     if (mustBeFinite && bad > 0) {
       core::Array<float>().swap(out);
       m_notes.push_back(std::string("the file's ") + mustBeFinite + " is not used: " + std::to_string(bad) +

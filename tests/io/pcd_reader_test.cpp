@@ -113,11 +113,14 @@ TEST(PcdReader, ReadsBinaryRowsOfMixedTypes) {
 }
 
 TEST(PcdReader, DropsTheNanPointsOfAnUnorganizedCloud) {
+  // Decoded as if all were valid first, then again without the NaN point: its fields once, in step.
   std::string body;
-  for (float v : {1.0f, 2.0f, 3.0f, kNan, kNan, kNan, 4.0f, 5.0f, 6.0f}) append(body, v);
-  const auto d = load(header("x y z", "4 4 4", "F F F", 3, 1, "binary") + body);
+  for (float v : {1.0f, 2.0f, 3.0f, 10.0f, kNan, kNan, kNan, 20.0f, 4.0f, 5.0f, 6.0f, 30.0f}) append(body, v);
+  const auto d = load(header("x y z w", "4 4 4 4", "F F F F", 3, 1, "binary") + body);
   ASSERT_EQ(d.cloud.pointCount(), 2u);
   EXPECT_EQ(d.cloud.globalPosition(1), Eigen::Vector3d(4, 5, 6));
+  ASSERT_EQ(d.cloud.extraFields.size(), 1u);
+  EXPECT_EQ(d.cloud.extraFields[0].values[1], 30.0);
   EXPECT_TRUE(hasNote(d, "dropped 1 points with NaN coordinates"));
 }
 

@@ -2,10 +2,12 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -290,29 +292,38 @@ class Reader {
     }
   }
 
-  // Calls fn(pointIndex, outIndex) for every valid point, on both cores: fn only stores into
-  // outIndex's slots (each valid point has its own).
+  // Calls fn(pointIndex, outIndex) for every valid point among points [begin, end).
   template <typename Fn>
-  void forValid(Fn&& fn) const {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_h.points, 16384), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        if (m_keep.empty()) {
-          fn(i, i);
-        } else if (m_keep[i] >= 0) {
-          fn(i, static_cast<std::size_t>(m_keep[i]));
-        }
+  void forValidIn(std::size_t begin, std::size_t end, Fn&& fn) const {
+    for (std::size_t i = begin; i != end; ++i) {
+      if (m_keep.empty()) {
+        fn(i, i);
+      } else if (m_keep[i] >= 0) {
+        fn(i, static_cast<std::size_t>(m_keep[i]));
       }
+    }
+  }
+
+  // Schedules field f's element e of every valid point, as double, into out (sized by the
+  // caller, alive until runTasks): out only stores into its outIndex's slots.
+  template <typename Out>
+  void decodeInto(const Field& f, std::uint32_t e, Out out) {
+    const Column c = m_columns[static_cast<std::size_t>(&f - m_h.fields.data())];
+    const std::uint8_t* base = c.base + std::size_t{e} * f.size;
+    m_tasks.emplace_back([this, &f, base, stride = c.stride, out](std::size_t begin, std::size_t end) {
+      withLoader(f, [&](const auto& load) {
+        forValidIn(begin, end, [&](std::size_t i, std::size_t o) { out(o, load(base + i * stride)); });
+      });
     });
   }
 
-  // Field f's element e of every valid point, as double, into out (sized by the caller).
-  template <typename Out>
-  void decodeInto(const Field& f, std::uint32_t e, Out&& out) const {
-    const Column c = m_columns[static_cast<std::size_t>(&f - m_h.fields.data())];
-    const std::uint8_t* base = c.base + std::size_t{e} * f.size;
-    withLoader(f, [&](const auto& load) {
-      forValid([&](std::size_t i, std::size_t o) { out(o, load(base + i * c.stride)); });
+  // Every scheduled field, block by block on both cores: a block's rows stay in the cache while
+  // each field takes its values from them (one pass over the body, not one a field).
+  void runTasks() {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_h.points, 8192), [&](const auto& r) {
+      for (const auto& task : m_tasks) task(r.begin(), r.end());
     });
+    m_tasks.clear();
   }
 
   core::Status decode(core::Dataset& dataset) {
@@ -331,35 +342,63 @@ class Reader {
       }
     }
     core::PointCloud& cloud = dataset.cloud;
-    const std::size_t valid = m_valid = findValid(*x, *y, *z);
     const bool organized = m_h.organized();
-    cloud.positions.resize(valid);
-    cloud.origin = originOf(*x, *y, *z);
-    decodeInto(*x, 0,
-               [&](std::size_t o, double v) { cloud.positions[o].x = static_cast<float>(v - cloud.origin.x()); });
-    decodeInto(*y, 0,
-               [&](std::size_t o, double v) { cloud.positions[o].y = static_cast<float>(v - cloud.origin.y()); });
-    decodeInto(*z, 0,
-               [&](std::size_t o, double v) { cloud.positions[o].z = static_cast<float>(v - cloud.origin.z()); });
-    if (auto s = checkOffsets(cloud); !s) return s;
-    std::vector<const Field*> used = {x, y, z};
-    decodeNormals(cloud, used);
-    decodeColours(cloud, used);
-    decodeScalar(cloud.intensity, field("intensity"), used, nullptr);
-    decodeScalar(cloud.curvature, field("curvature"), used, "curvature");
-    for (const Field& f : m_h.fields) {
-      if (std::find(used.begin(), used.end(), &f) != used.end() || f.name == "_") continue;
-      for (std::uint32_t e = 0; e < f.count; ++e) {
-        core::ExtraField extra;
-        extra.name = f.count == 1 ? f.name : f.name + "_" + std::to_string(e);
-        extra.sourceType = scalarTypeOf(f);
-        extra.values.resize(valid);
-        decodeInto(f, e, [&](std::size_t o, double v) { extra.values[o] = v; });
-        cloud.extraFields.push_back(std::move(extra));
+    // An unorganized cloud is decoded as if every point were valid (most files have no NaN point),
+    // then again without its NaN points if it has some: one pass over the body less.
+    m_valid = organized ? findValid(*x, *y, *z) : m_h.points;
+    struct Scheduled {
+      bool normals;
+      const Field *rgb, *intensity, *curvature;
+    };
+    const auto scheduleAll = [&]() {
+      const std::size_t valid = m_valid;
+      cloud.positions.resize(valid);
+      cloud.origin = originOf(*x, *y, *z);
+      core::Vec3f* positions = cloud.positions.data();
+      const Eigen::Vector3d origin = cloud.origin;
+      decodeInto(*x, 0, [=](std::size_t o, double v) { positions[o].x = static_cast<float>(v - origin.x()); });
+      decodeInto(*y, 0, [=](std::size_t o, double v) { positions[o].y = static_cast<float>(v - origin.y()); });
+      decodeInto(*z, 0, [=](std::size_t o, double v) { positions[o].z = static_cast<float>(v - origin.z()); });
+      std::vector<const Field*> used = {x, y, z};
+      const bool normals = scheduleNormals(cloud, used);
+      const Field* rgb = scheduleColours(cloud, used);
+      const Field* intensity = scheduleScalar(cloud.intensity, field("intensity"), used);
+      const Field* curvature = scheduleScalar(cloud.curvature, field("curvature"), used);
+      std::size_t extras = 0;
+      for (const Field& f : m_h.fields) {
+        if (std::find(used.begin(), used.end(), &f) == used.end() && f.name != "_") extras += f.count;
+      }
+      cloud.extraFields.reserve(cloud.extraFields.size() + extras);  // each field's values stay where they are
+      for (const Field& f : m_h.fields) {
+        if (std::find(used.begin(), used.end(), &f) != used.end() || f.name == "_") continue;
+        for (std::uint32_t e = 0; e < f.count; ++e) {
+          core::ExtraField& extra = cloud.extraFields.emplace_back();
+          extra.name = f.count == 1 ? f.name : f.name + "_" + std::to_string(e);
+          extra.sourceType = scalarTypeOf(f);
+          extra.values.resize(valid);
+          double* values = extra.values.data();
+          decodeInto(f, e, [=](std::size_t o, double v) { values[o] = v; });
+        }
+      }
+      return Scheduled{normals, rgb, intensity, curvature};
+    };
+    Scheduled scheduled = scheduleAll();
+    runTasks();
+    if (!organized && m_keep.empty() && !allFinite(cloud.positions)) {
+      m_valid = findValid(*x, *y, *z);
+      if (!m_keep.empty()) {  // NaN points, not positions beyond a float's range (checkOffsets names those)
+        cloud = core::PointCloud{};
+        scheduled = scheduleAll();
+        runTasks();
       }
     }
+    if (auto s = checkOffsets(cloud); !s) return s;
+    if (scheduled.normals) finishNormals(cloud);
+    if (scheduled.rgb) finishColours(cloud, *scheduled.rgb);
+    if (scheduled.intensity) finishScalar(cloud.intensity, nullptr);
+    if (scheduled.curvature) finishScalar(cloud.curvature, "curvature");
     if (organized) makeMap(dataset);
-    const std::size_t dropped = m_h.points - valid;
+    const std::size_t dropped = m_h.points - m_valid;
     if (organized) {
       dataset.notes.push_back("organized " + std::to_string(m_h.width) + " x " + std::to_string(m_h.height) +
                               ": read as a panoramic map, " + std::to_string(dropped) + " NaN pixels invalid");
@@ -377,21 +416,27 @@ class Reader {
   // Marks the points whose coordinates are all finite; returns how many. m_keep stays empty when
   // every point is.
   std::size_t findValid(const Field& x, const Field& y, const Field& z) {
-    std::vector<std::uint8_t> bad(m_h.points, 0);
-    for (const Field* f : {&x, &y, &z}) {
-      if (f->type != 'F') continue;
-      const Column c = m_columns[static_cast<std::size_t>(f - m_h.fields.data())];
-      withLoader(*f, [&](const auto& load) {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_h.points, 16384), [&](const auto& r) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) bad[i] |= !std::isfinite(load(c.base + i * c.stride));
-        });
-      });
-    }
-    const auto badCount = static_cast<std::size_t>(std::count(bad.begin(), bad.end(), std::uint8_t{1}));
+    // One pass over x, y and z together: the common file has no NaN point and needs no m_keep.
+    const auto finiteAt = [&](std::size_t i) {
+      bool finite = true;
+      for (const Field* f : {&x, &y, &z}) {
+        if (f->type != 'F') continue;
+        const Column c = m_columns[static_cast<std::size_t>(f - m_h.fields.data())];
+        withLoader(*f, [&](const auto& load) { finite = finite && std::isfinite(load(c.base + i * c.stride)); });
+      }
+      return finite;
+    };
+    const std::size_t badCount = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, m_h.points, 8192), std::size_t{0},
+        [&](const auto& r, std::size_t count) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) count += !finiteAt(i);
+          return count;
+        },
+        std::plus<>());
     if (badCount == 0 && !m_h.organized()) return m_h.points;
     m_keep.resize(m_h.points);
     std::int32_t next = 0;
-    for (std::size_t i = 0; i < m_h.points; ++i) m_keep[i] = bad[i] ? core::kInvalidPoint : next++;
+    for (std::size_t i = 0; i < m_h.points; ++i) m_keep[i] = finiteAt(i) ? next++ : core::kInvalidPoint;
     return static_cast<std::size_t>(next);
   }
 
@@ -414,6 +459,19 @@ class Reader {
     return wholeMetreOrigin({v[0], v[1], v[2]});
   }
 
+  static bool allFinite(const core::Array<core::Vec3f>& positions) {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, positions.size(), 65536), true,
+        [&](const auto& r, bool finite) {
+          for (std::size_t i = r.begin(); i != r.end() && finite; ++i) {
+            const core::Vec3f& p = positions[i];
+            finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+          }
+          return finite;
+        },
+        std::logical_and<>());
+  }
+
   // A coordinate beyond a float's range from the origin: refused, named by its point.
   core::Status checkOffsets(const core::PointCloud& cloud) const {
     const auto it = std::find_if(cloud.positions.begin(), cloud.positions.end(), [](const core::Vec3f& p) {
@@ -432,14 +490,19 @@ class Reader {
     return core::makeError(ErrorCode::InvalidValue, message, m_path);
   }
 
-  void decodeNormals(core::PointCloud& cloud, std::vector<const Field*>& used) {
+  bool scheduleNormals(core::PointCloud& cloud, std::vector<const Field*>& used) {
     const Field* n[3] = {field("normal_x", "nx"), field("normal_y", "ny"), field("normal_z", "nz")};
-    if (!n[0] || !n[1] || !n[2] || n[0]->count != 1 || n[1]->count != 1 || n[2]->count != 1) return;
+    if (!n[0] || !n[1] || !n[2] || n[0]->count != 1 || n[1]->count != 1 || n[2]->count != 1) return false;
     used.insert(used.end(), {n[0], n[1], n[2]});
     cloud.normals.resize(cloud.pointCount());
-    decodeInto(*n[0], 0, [&](std::size_t o, double v) { cloud.normals[o].x = static_cast<float>(v); });
-    decodeInto(*n[1], 0, [&](std::size_t o, double v) { cloud.normals[o].y = static_cast<float>(v); });
-    decodeInto(*n[2], 0, [&](std::size_t o, double v) { cloud.normals[o].z = static_cast<float>(v); });
+    core::Vec3f* normals = cloud.normals.data();
+    decodeInto(*n[0], 0, [=](std::size_t o, double v) { normals[o].x = static_cast<float>(v); });
+    decodeInto(*n[1], 0, [=](std::size_t o, double v) { normals[o].y = static_cast<float>(v); });
+    decodeInto(*n[2], 0, [=](std::size_t o, double v) { normals[o].z = static_cast<float>(v); });
+    return true;
+  }
+
+  void finishNormals(core::PointCloud& cloud) {
     const auto finite = [](const core::Vec3f& v) {
       return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
     };
@@ -452,7 +515,9 @@ class Reader {
     }
   }
 
-  void decodeColours(core::PointCloud& cloud, std::vector<const Field*>& used) {
+  // Packed rgb/rgba straight into the colours; separate r, g, b fields into m_rgb first (their
+  // scale is known only once every value is). Returns the red field in that second case.
+  const Field* scheduleColours(core::PointCloud& cloud, std::vector<const Field*>& used) {
     const std::size_t n = cloud.pointCount();
     const Field* packed = field("rgb", "rgba");
     if (packed && packed->size == 4 && packed->count == 1) {
@@ -461,28 +526,39 @@ class Reader {
       cloud.colours.resize(n);
       if (withAlpha) cloud.alpha.resize(n);
       const Column c = m_columns[static_cast<std::size_t>(packed - m_h.fields.data())];
-      forValid([&](std::size_t i, std::size_t o) {
-        std::uint32_t bits;  // the 4 bytes as they are, whatever the TYPE says: PCL's packing
-        std::memcpy(&bits, c.base + i * c.stride, 4);
-        cloud.colours[o] = {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
-                            static_cast<std::uint8_t>(bits)};
-        if (withAlpha) cloud.alpha[o] = static_cast<std::uint8_t>(bits >> 24);
+      core::Rgb8* colours = cloud.colours.data();
+      std::uint8_t* alpha = withAlpha ? cloud.alpha.data() : nullptr;
+      m_tasks.emplace_back([this, c, colours, alpha](std::size_t begin, std::size_t end) {
+        forValidIn(begin, end, [&](std::size_t i, std::size_t o) {
+          std::uint32_t bits;  // the 4 bytes as they are, whatever the TYPE says: PCL's packing
+          std::memcpy(&bits, c.base + i * c.stride, 4);
+          colours[o] = {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
+                        static_cast<std::uint8_t>(bits)};
+          if (alpha) alpha[o] = static_cast<std::uint8_t>(bits >> 24);
+        });
       });
-      return;
+      return nullptr;
     }
     const Field* rgb[3] = {field("r", "red"), field("g", "green"), field("b", "blue")};
-    if (!rgb[0] || !rgb[1] || !rgb[2] || rgb[0]->count != 1 || rgb[1]->count != 1 || rgb[2]->count != 1) return;
+    if (!rgb[0] || !rgb[1] || !rgb[2] || rgb[0]->count != 1 || rgb[1]->count != 1 || rgb[2]->count != 1) return nullptr;
     used.insert(used.end(), {rgb[0], rgb[1], rgb[2]});
-    std::vector<double> values[3];
-    double highest = 0;
     for (int k = 0; k < 3; ++k) {
-      values[k].resize(n);
-      decodeInto(*rgb[k], 0, [&](std::size_t o, double v) { values[k][o] = std::isfinite(v) ? v : 0; });
-      if (n > 0) highest = std::max(highest, *std::max_element(values[k].begin(), values[k].end()));
+      m_rgb[k].resize(n);
+      double* values = m_rgb[k].data();
+      decodeInto(*rgb[k], 0, [=](std::size_t o, double v) { values[o] = std::isfinite(v) ? v : 0; });
+    }
+    return rgb[0];
+  }
+
+  void finishColours(core::PointCloud& cloud, const Field& red) {
+    const std::size_t n = cloud.pointCount();
+    double highest = 0;
+    for (const auto& values : m_rgb) {
+      if (n > 0) highest = std::max(highest, *std::max_element(values.begin(), values.end()));
     }
     // Floats within [0, 1] are fractions; values above 255 are 16-bit (LAS's convention, PDAL's
     // PCD): both scaled to 8 bits.
-    const bool fractions = rgb[0]->type == 'F' && highest <= 1.0;
+    const bool fractions = red.type == 'F' && highest <= 1.0;
     const double scale = fractions ? 255.0 : highest > 255 ? 255.0 / 65535.0 : 1.0;
     if (scale != 1.0)
       m_notes.push_back(fractions ? "colours in [0, 1] scaled to 0-255" : "16-bit colours scaled to 8 bits");
@@ -490,16 +566,21 @@ class Reader {
     const auto byte = [&](double v) {
       return static_cast<std::uint8_t>(std::clamp(std::round(v * scale), 0.0, 255.0));
     };
-    for (std::size_t o = 0; o < n; ++o) cloud.colours[o] = {byte(values[0][o]), byte(values[1][o]), byte(values[2][o])};
+    for (std::size_t o = 0; o < n; ++o) cloud.colours[o] = {byte(m_rgb[0][o]), byte(m_rgb[1][o]), byte(m_rgb[2][o])};
   }
 
-  // A single-valued float attribute; `mustBeFinite` names it when NaN on a valid point drops it.
-  void decodeScalar(core::Array<float>& out, const Field* f, std::vector<const Field*>& used,
-                    const char* mustBeFinite) {
-    if (!f || f->count != 1) return;
+  // A single-valued float attribute; returns f when scheduled.
+  const Field* scheduleScalar(core::Array<float>& out, const Field* f, std::vector<const Field*>& used) {
+    if (!f || f->count != 1) return nullptr;
     used.push_back(f);
     out.resize(m_valid);
-    decodeInto(*f, 0, [&](std::size_t o, double v) { out[o] = static_cast<float>(v); });
+    float* values = out.data();
+    decodeInto(*f, 0, [=](std::size_t o, double v) { values[o] = static_cast<float>(v); });
+    return f;
+  }
+
+  // `mustBeFinite` names the attribute when NaN on a valid point drops it.
+  void finishScalar(core::Array<float>& out, const char* mustBeFinite) {
     const auto bad =
         static_cast<std::size_t>(std::count_if(out.begin(), out.end(), [](float v) { return !std::isfinite(v); }));
     if (mustBeFinite && bad > 0) {
@@ -552,6 +633,8 @@ class Reader {
   std::vector<Column> m_columns;
   std::vector<std::uint8_t> m_buffer;  // the decompressed or parsed body
   std::vector<std::int32_t> m_keep;    // each point's index among the valid ones, or -1; empty: all
+  std::vector<std::function<void(std::size_t, std::size_t)>> m_tasks;  // decodeInto's, until runTasks
+  std::vector<double> m_rgb[3];  // separate colour fields, until their scale is known
   std::size_t m_valid = 0;
   std::vector<std::string> m_notes;
 };

@@ -28,7 +28,7 @@ struct Field {
   std::int64_t minimum = 0, maximum = 0;
   double scale = 1, offset = 0;
   int bits = 0;  // Integer, Scaled: bits a value, ceil(log2(max - min + 1))
-  std::vector<std::uint8_t> stream;
+  core::Array<std::uint8_t> stream;  // huge pages: a 10 M-point scan is hundreds of MB
 
   [[nodiscard]] std::uint64_t bytesFor(std::uint64_t records) const {
     if (kind == Kind::Float) return records * (single ? 4 : 8);
@@ -261,7 +261,7 @@ class Reader {
           const std::size_t n = packet[6 + 2 * k] | (std::size_t{packet[7 + 2 * k]} << 8);
           if (n > length - offset)
             return m_pages.error(ErrorCode::Malformed, "a data packet's buffers run past it", at);
-          std::vector<std::uint8_t>& s = scan.fields[k].stream;
+          core::Array<std::uint8_t>& s = scan.fields[k].stream;
           s.insert(s.end(), packet.begin() + static_cast<std::ptrdiff_t>(offset),
                    packet.begin() + static_cast<std::ptrdiff_t>(offset + n));
           offset += n;

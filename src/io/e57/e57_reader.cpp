@@ -305,6 +305,8 @@ class Reader {
     core::PointCloud& cloud = dataset.cloud;
     std::size_t records = 0;  // each scan's count is bounded by the file's size (gather)
     for (const Scan& s : scans) records += s.records;
+    if (records > std::numeric_limits<std::uint32_t>::max())  // point ids are 32 bits
+      return xmlError("the scans declare " + std::to_string(records) + " points in all, more than 2^32");
     cloud.positions.reserve(records);
     if (anyColour) cloud.colours.reserve(records);
     if (anyIntensity) cloud.intensity.reserve(records);

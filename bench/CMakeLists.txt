@@ -1,5 +1,6 @@
 # Google Benchmark programs (STYLE.md section 8): fixed inputs, points per second, results and the
-# commands that produce them in docs/performance.md. Nothing here runs in ctest.
+# commands that produce them in docs/performance.md. Nothing here runs in ctest but the oracle
+# annotator's own tests (annotator_tests).
 
 # Writes the seeded benchmark inputs (PLY binary/ascii, LAS, PCD, XYZ, PTS and E57 of 1 M and 10 M
 # points, a 1 M point PTX) into a folder given on the command line, /tmp/pcan-bench by default:
@@ -72,3 +73,16 @@ add_executable(bench_scale bench_scale.cpp)
 target_link_libraries(bench_scale PRIVATE pcan_document pcan_segmentation pcan_simulation pcan_spatial pcan_io
                       pcan_build_flags)
 target_include_directories(bench_scale PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Issue 18: the oracle annotator. Its hands (annotator/annotator_tools: only actions a person can
+# perform, through the document), its eyes and plan (annotator/oracle_annotator) and the rooms it
+# labels (annotator/simulated_room); bench_annotator runs it over rooms and tool sets.
+add_library(pcan_annotator_oracle STATIC annotator/annotator_tools.cpp annotator/oracle_annotator.cpp
+                                         annotator/simulated_room.cpp)
+target_include_directories(pcan_annotator_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcan_annotator_oracle PUBLIC pcan_document pcan_simulation pcan_io PRIVATE pcan_build_flags)
+add_executable(bench_annotator bench_annotator.cpp)
+target_link_libraries(bench_annotator PRIVATE pcan_annotator_oracle pcan_io pcan_build_flags)
+if(PCAN_BUILD_TESTS)
+  pcan_add_test(annotator_tests annotator LIBS pcan_annotator_oracle SOURCES annotator/oracle_annotator_test.cpp)
+endif()

@@ -4,7 +4,8 @@
 //   bench_annotator [--seeds 1,2,3] [--sets a,b,c] [--rows 400] [--cols 800] [--scans 3]
 //                   [--max-actions 10] [--objects N] [--png FILE] [--folder DIR]
 //
-// For each room seed (1 is the room `pcannotate simulate` makes) and tool set: the room's scans are
+// For each room seed (1 is the room `pcannotate simulate` makes; any other seed furnishes the same
+// room otherwise, simulation::makeRefurnishedRoom) and tool set: the room's scans are
 // simulated, written as PTX and opened as a document; annotator/oracle_annotator.h labels its
 // objects, largest first, through annotator/annotator_tools.h; then a table row (objects, mIoU of
 // the final groups, actions in all and per object, by kind), the ten objects that took most actions
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
                                            : ToolSet::Everything;
       const auto start = std::chrono::steady_clock::now();
       room.seed = std::stoull(seedText);
+      room.refurnished = room.seed != 1;  // room 1 is the sample room; the others are furnished otherwise
       room.folder = folder + "/seed-" + seedText + "-" + setText;
       std::filesystem::remove_all(room.folder);
       auto opened = annotator::openSimulatedRoom(room);
@@ -158,6 +160,7 @@ int main(int argc, char** argv) {
   std::printf("---:|---:|\n");
   for (const Row& r : rows) {
     std::array<int, annotator::kActionKinds> byKind{};
+    byKind[static_cast<std::size_t>(annotator::ActionKind::DetectPlanes)] = r.record.roomActions;
     std::size_t reached = 0;
     for (const auto& o : r.record.objects) {
       for (auto kind : o.actions) ++byKind[static_cast<std::size_t>(kind)];
@@ -179,8 +182,9 @@ int main(int argc, char** argv) {
       return aShort ? a->finalIou < b->finalIou : a->cost > b->cost;
     });
     std::printf(
-        "\nRoom %llu, %s: the ten hardest objects\n\n| object | points | actions | IoU | missed | others | others from "
-        "| actions in order |\n|---|---:|---:|---:|---:|---:|---|---|\n",
+        "\nRoom %llu, %s: the ten hardest objects\n\n| object | points | actions | IoU at its label | missed | others "
+        "| others from | its group's IoU at the end | actions in order (IoU after each) |\n"
+        "|---|---:|---:|---:|---:|---:|---|---:|---|\n",
         static_cast<unsigned long long>(r.seed), annotator::toolSetName(r.set));
     for (std::size_t k = 0; k < std::min<std::size_t>(10, worst.size()); ++k) {
       const auto& o = *worst[k];
@@ -190,8 +194,8 @@ int main(int argc, char** argv) {
         std::snprintf(buf, sizeof buf, "%s%s %.2f", s ? ", " : "", annotator::actionName(o.actions[s]), o.iouAfter[s]);
         steps += buf;
       }
-      std::printf("| %s | %zu | %d | %.3f | %.1f %% | %.1f %% | %s | %s |\n", o.name.c_str(), o.points, o.cost,
-                  o.finalIou, 100 * o.missing, 100 * o.extra, o.extraFrom.empty() ? "-" : o.extraFrom.c_str(),
+      std::printf("| %s | %zu | %d | %.3f | %.1f %% | %.1f %% | %s | %.3f | %s |\n", o.name.c_str(), o.points, o.cost,
+                  o.iou, 100 * o.missing, 100 * o.extra, o.extraFrom.empty() ? "-" : o.extraFrom.c_str(), o.finalIou,
                   steps.c_str());
     }
   }

@@ -2,9 +2,11 @@
 
 #include <chrono>
 
+#include "document/plane_detection_job.h"
 #include "document/region_drag.h"
 #include "document/screen_drag.h"
 #include "document/sphere_drag.h"
+#include "segmentation/shape_fitting.h"
 
 namespace pcan::annotator {
 
@@ -13,7 +15,7 @@ const char* toolSetName(ToolSet set) {
     case ToolSet::Thesis:
       return "(a) the thesis's tools";
     case ToolSet::WithoutSegmentation:
-      return "(b) ours without one-click";
+      return "(b) ours without segmentation";
     case ToolSet::Everything:
       return "(c) everything";
   }
@@ -21,8 +23,9 @@ const char* toolSetName(ToolSet set) {
 }
 
 const char* actionName(ActionKind kind) {
-  static const char* names[kActionKinds] = {"point",     "pixel",    "sphere", "rectangle", "lasso",     "region grow",
-                                            "one-click", "complete", "camera", "label key", "name group"};
+  static const char* names[kActionKinds] = {"point",         "pixel",       "sphere",    "rectangle", "lasso",
+                                            "brush",         "region grow", "one-click", "complete",  "group click",
+                                            "detect planes", "fit shape",   "camera",    "label key", "name group"};
   return names[static_cast<std::size_t>(kind)];
 }
 
@@ -37,15 +40,19 @@ bool AnnotatorTools::allows(ActionKind kind) const {
     case ActionKind::Sphere:
     case ActionKind::Rectangle:
     case ActionKind::RegionGrow:
+    case ActionKind::GroupClick:
     case ActionKind::CameraMove:
       return true;
     case ActionKind::NameGroup:
       return m_set == ToolSet::Thesis;
     case ActionKind::Lasso:
+    case ActionKind::Brush:
     case ActionKind::Complete:
     case ActionKind::Label:
       return m_set != ToolSet::Thesis;
     case ActionKind::OneClick:
+    case ActionKind::DetectPlanes:
+    case ActionKind::FitShape:
       return m_set == ToolSet::Everything;
   }
   return false;
@@ -108,18 +115,44 @@ core::Status AnnotatorTools::run(const Action& a) {
       drag.value().dragTo(a.threshold);
       return {};
     }
+    case ActionKind::GroupClick: {
+      if (a.point >= d.cloud.pointCount()) return core::makeError(core::ErrorCode::InvalidArgument, "no such point");
+      const std::uint32_t group = doc.annotation().pointGroups()[a.point];
+      if (group == core::kNoGroup) return core::makeError(core::ErrorCode::InvalidArgument, "the point is in no group");
+      doc.select(document::TemporarySelection{doc.annotation().pointsOf(group), {}}, a.mode);
+      return {};
+    }
+    case ActionKind::DetectPlanes: {
+      document::PlaneDetectionJob job(doc, segmentation::SegmentScope::Unlabelled, {});
+      auto planes = job.apply(doc);
+      if (!planes) return planes.error();
+      return {};
+    }
+    case ActionKind::FitShape: {
+      const std::vector<std::uint32_t> selected = doc.selection().points;
+      auto report = segmentation::fitShapes(d.cloud, selected);
+      if (!report) return report.error();
+      if (!report.value().recommended)
+        return core::makeError(core::ErrorCode::InvalidArgument, "no shape is recommended for the selection");
+      doc.select(document::TemporarySelection{report.value().fit(*report.value().recommended)->inliers, {}},
+                 selection::CombineMode::Replace);
+      return {};
+    }
     case ActionKind::Rectangle:
-    case ActionKind::Lasso: {
+    case ActionKind::Lasso:
+    case ActionKind::Brush: {
       selection::ViewOptions view;
-      view.visibleOnly = a.kind == ActionKind::Lasso;
+      view.visibleOnly = a.kind != ActionKind::Rectangle;
       auto drag = document::ScreenDrag::start(doc, a.camera, view, a.mode);
       if (!drag) return drag.error();
       if (a.kind == ActionKind::Rectangle) {
         if (a.outline.size() != 2)
           return core::makeError(core::ErrorCode::InvalidArgument, "a rectangle has two corners");
         drag.value().rectangle(a.outline[0].x(), a.outline[0].y(), a.outline[1].x(), a.outline[1].y());
-      } else {
+      } else if (a.kind == ActionKind::Lasso) {
         drag.value().lasso(a.outline);
+      } else {
+        drag.value().brush(a.outline, a.brushPx);
       }
       return {};
     }
@@ -129,6 +162,7 @@ core::Status AnnotatorTools::run(const Action& a) {
     case ActionKind::NameGroup: {
       auto group = doc.addSelectionAsNewInstance(a.label);
       if (!group) return group.error();
+      m_lastGroup = group.value();
       doc.clearSelection();
       return {};
     }
@@ -137,8 +171,9 @@ core::Status AnnotatorTools::run(const Action& a) {
 }
 
 core::Result<std::vector<std::uint32_t>> AnnotatorTools::preview(const Action& action) {
-  if (action.kind == ActionKind::Label || action.kind == ActionKind::NameGroup)
-    return core::makeError(core::ErrorCode::InvalidArgument, "a label changes the groups: perform it");
+  if (action.kind == ActionKind::Label || action.kind == ActionKind::NameGroup ||
+      action.kind == ActionKind::DetectPlanes)
+    return core::makeError(core::ErrorCode::InvalidArgument, "it changes the groups: perform it");
   const document::TemporarySelection before = m_doc->selection();
   const auto start = std::chrono::steady_clock::now();
   const core::Status s = run(action);
@@ -155,7 +190,7 @@ core::Status AnnotatorTools::perform(const Action& action) {
   m_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!s) return s;
   ++m_counts[static_cast<std::size_t>(action.kind)];
-  if (action.kind == ActionKind::Rectangle || action.kind == ActionKind::Lasso) {
+  if (action.kind == ActionKind::Rectangle || action.kind == ActionKind::Lasso || action.kind == ActionKind::Brush) {
     if (!m_hasView || !sameCamera(m_view, action.camera)) ++m_counts[static_cast<std::size_t>(ActionKind::CameraMove)];
     m_hasView = true;
     m_view = action.camera;

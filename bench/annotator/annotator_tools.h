@@ -21,26 +21,30 @@
 namespace pcan::annotator {
 
 enum class ToolSet {
-  Thesis,               // (a) point, pixel, sphere, frustum (rectangle), region growing, union; a group named by hand
-  WithoutSegmentation,  // (b) and lasso, completion across scans, label keys
-  Everything,           // (c) and one-click
+  Thesis,               // (a) point, pixel, sphere, frustum (rectangle), region growing, union; groups named by hand
+  WithoutSegmentation,  // (b) and lasso, brush, completion across scans, label keys
+  Everything,           // (c) and one-click, plane detection, shape fit-and-accept
 };
 [[nodiscard]] const char* toolSetName(ToolSet set);
 
 enum class ActionKind {
-  PointClick,  // one point seen in a view
-  PixelClick,  // one pixel of a panorama
-  Sphere,      // placed on a point, its radius dragged
-  Rectangle,   // a screen rectangle through every depth (the thesis's frustum)
-  Lasso,       // an outline on a view, what it shows
-  RegionGrow,  // press on a pixel, drag, release at a threshold
-  OneClick,    // a click on an object (smooth surface or whole object)
-  Complete,    // the selection completed across scans
-  CameraMove,  // the view moved to where the next outline is drawn
-  Label,       // a label key: the selection becomes a new labelled group
-  NameGroup,   // without label keys: a new group, then its label typed in (two actions)
+  PointClick,    // one point seen in a view
+  PixelClick,    // one pixel of a panorama
+  Sphere,        // placed on a point, its radius dragged
+  Rectangle,     // a screen rectangle through every depth (the thesis's frustum)
+  Lasso,         // an outline on a view, what it shows
+  Brush,         // a stroke on a view, what it shows within its radius
+  RegionGrow,    // press on a pixel, drag, release at a threshold
+  OneClick,      // a click on an object (smooth surface or whole object)
+  Complete,      // the selection completed across scans
+  GroupClick,    // a group picked (in the view or the list): its points selected
+  DetectPlanes,  // global plane detection: each plane a group (once a room)
+  FitShape,      // each shape fitted to the selection, the recommended one accepted: its inliers selected
+  CameraMove,    // the view moved to where the next outline is drawn
+  Label,         // a label key: the selection becomes a new labelled group
+  NameGroup,     // without label keys: a new group, then its label typed in (two actions)
 };
-inline constexpr std::size_t kActionKinds = 11;
+inline constexpr std::size_t kActionKinds = 15;
 [[nodiscard]] const char* actionName(ActionKind kind);
 // What the action costs a person: 1, NameGroup 2.
 [[nodiscard]] int actionCost(ActionKind kind);
@@ -48,15 +52,16 @@ inline constexpr std::size_t kActionKinds = 11;
 struct Action {
   ActionKind kind = ActionKind::PointClick;
   selection::CombineMode mode = selection::CombineMode::Add;
-  std::uint32_t point = 0;  // PointClick, OneClick, Sphere (its centre)
+  std::uint32_t point = 0;  // PointClick, OneClick, GroupClick, Sphere (its centre)
   document::OneClick oneClick = document::OneClick::WholeObject;
   std::size_t map = 0;      // PixelClick, RegionGrow
   std::uint32_t pixel = 0;  // row * cols + col
   selection::Similarity similarity = selection::Similarity::Normal;
   double threshold = 0;                  // RegionGrow: degrees or RGB units
   double radius = 0;                     // Sphere, metres
-  selection::Camera camera;              // Rectangle, Lasso
-  std::vector<Eigen::Vector2d> outline;  // Rectangle: two corners; Lasso: the polygon
+  selection::Camera camera;              // Rectangle, Lasso, Brush
+  std::vector<Eigen::Vector2d> outline;  // Rectangle: two corners; Lasso: the polygon; Brush: the path
+  double brushPx = 0;                    // Brush: its radius in pixels
   std::string label;                     // Label, NameGroup
 };
 
@@ -77,6 +82,8 @@ class AnnotatorTools {
   // Performs it: counted (and a camera move before an outline on another view), timed.
   [[nodiscard]] core::Status perform(const Action& action);
 
+  // The group the last Label or NameGroup made.
+  [[nodiscard]] std::uint32_t lastGroup() const { return m_lastGroup; }
   [[nodiscard]] const std::array<int, kActionKinds>& counts() const { return m_counts; }
   [[nodiscard]] int actions() const;                                        // the sum of the costs
   [[nodiscard]] double computeSeconds() const { return m_seconds; }         // of the performed actions
@@ -88,6 +95,7 @@ class AnnotatorTools {
   ToolSet m_set;
   std::array<int, kActionKinds> m_counts{};
   double m_seconds = 0, m_previewSeconds = 0;
+  std::uint32_t m_lastGroup = core::kNoGroup;
   bool m_hasView = false;
   selection::Camera m_view;  // where the last outline was drawn
 };

@@ -1,5 +1,6 @@
 #include "annotator/oracle_annotator.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -30,7 +31,7 @@ double RoomRecord::meanIou() const {
 }
 
 int RoomRecord::totalActions() const {
-  int sum = 0;
+  int sum = roomActions;
   for (const ObjectRecord& o : objects) sum += o.cost;
   return sum;
 }
@@ -38,6 +39,8 @@ int RoomRecord::totalActions() const {
 namespace {
 
 using selection::CombineMode;
+
+constexpr std::size_t kMostToFit = 60000;  // larger selections are walls and floors: no shape to fit
 
 std::vector<std::uint32_t> minus(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
   std::vector<std::uint32_t> out;
@@ -126,6 +129,35 @@ std::vector<Eigen::Vector2d> outlineOf(const core::PointCloud& c, const selectio
   return hull;
 }
 
+// The stroke a person paints along `part` as `camera` shows it: through its middle along its
+// longest extent on screen, as wide as it is across.
+bool strokeOver(const core::PointCloud& c, const selection::Camera& camera, const std::vector<std::uint32_t>& ids,
+                std::vector<Eigen::Vector2d>& path, double& radiusPx) {
+  const selection::Projector projector(camera, c);
+  std::vector<Eigen::Vector2d> p;
+  for (std::uint32_t i : sample(ids)) {
+    const auto s = projector.project(c.positions[i]);
+    if (s && s->x >= 0 && s->y >= 0 && s->x < camera.width && s->y < camera.height) p.emplace_back(s->x, s->y);
+  }
+  if (p.size() < 3) return false;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& q : p) mean += q;
+  mean /= static_cast<double>(p.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& q : p) cov += (q - mean) * (q - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d along = eig.eigenvectors().col(1), across = eig.eigenvectors().col(0);
+  double lo = 0, hi = 0, wide = 0;
+  for (const auto& q : p) {
+    lo = std::min(lo, (q - mean).dot(along));
+    hi = std::max(hi, (q - mean).dot(along));
+    wide = std::max(wide, std::abs((q - mean).dot(across)));
+  }
+  radiusPx = std::max(3.0, wide);
+  path = {mean + lo * along, mean, mean + hi * along};
+  return true;
+}
+
 // Every action the tool set has, aimed at `part` (what is missing, to add; or what should not be
 // selected, to take out).
 std::vector<Action> aimedAt(const AnnotatorTools& tools, const std::vector<std::uint32_t>& part, CombineMode mode) {
@@ -183,6 +215,17 @@ std::vector<Action> aimedAt(const AnnotatorTools& tools, const std::vector<std::
     a.outline = outlineOf(c, camera, part, kind == ActionKind::Rectangle);
     if (!a.outline.empty()) add(a);
   }
+  Action brush;
+  brush.kind = ActionKind::Brush;
+  brush.camera = camera;
+  if (strokeOver(c, camera, part, brush.outline, brush.brushPx)) add(brush);
+  const std::uint32_t group = tools.annotation().pointGroups()[seed];
+  if (group != core::kNoGroup) {  // a plane detection's group, or another object's
+    Action pick;
+    pick.kind = ActionKind::GroupClick;
+    pick.point = seed;
+    add(pick);
+  }
   return out;
 }
 
@@ -198,6 +241,16 @@ core::Result<RoomRecord> annotateRoom(const SimulatedRoom& room, AnnotatorTools&
   const std::size_t n = room.objects.size();
   double doneIou = 0;  // the sum of the labelled objects' IoU
   int spent = 0;
+  // With plane detection at hand a person starts with it: every wall, the floor and the ceiling
+  // become groups to pick.
+  if (tools.allows(ActionKind::DetectPlanes)) {
+    Action detect;
+    detect.kind = ActionKind::DetectPlanes;
+    if (auto st = tools.perform(detect); !st) return st.error();
+    record.roomActions += actionCost(detect.kind);
+    spent += actionCost(detect.kind);
+    record.curve.emplace_back(spent, 0.0);
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const TrueObject& object = room.objects[k];
     ObjectRecord o;
@@ -223,6 +276,11 @@ core::Result<RoomRecord> annotateRoom(const SimulatedRoom& room, AnnotatorTools&
         complete.kind = ActionKind::Complete;
         candidates.push_back(complete);
       }
+      if (tools.allows(ActionKind::FitShape) && s.size() >= 20 && s.size() <= kMostToFit) {
+        Action fit;
+        fit.kind = ActionKind::FitShape;
+        candidates.push_back(fit);
+      }
       double best = now;
       const Action* chosen = nullptr;
       for (const Action& a : candidates) {
@@ -232,8 +290,11 @@ core::Result<RoomRecord> annotateRoom(const SimulatedRoom& room, AnnotatorTools&
         if (v > best + 1e-4) best = v, chosen = &a;
       }
       if (!chosen) break;  // nothing the tools offer brings it closer
+      const int moves = tools.counts()[static_cast<std::size_t>(ActionKind::CameraMove)];
       if (auto st = tools.perform(*chosen); !st) return st.error();
       ++selections;
+      // The view moved to draw there: an action of its own, before the outline.
+      if (tools.counts()[static_cast<std::size_t>(ActionKind::CameraMove)] > moves) note(ActionKind::CameraMove, now);
       now = iou(tools.selection(), object.points);
       note(chosen->kind, now);
     }
@@ -255,27 +316,21 @@ core::Result<RoomRecord> annotateRoom(const SimulatedRoom& room, AnnotatorTools&
       label.kind = tools.allows(ActionKind::Label) ? ActionKind::Label : ActionKind::NameGroup;
       label.label = object.className;
       if (auto st = tools.perform(label); !st) return st.error();
+      o.group = tools.lastGroup();
       note(label.kind, now);
     }
     doneIou += now;
     record.objects.push_back(std::move(o));
   }
-  // Each object's group at the end: the one labelled for it (the k-th new group, in order).
-  const auto& groups = tools.annotation().groups();
+  // Each object's group at the end (later labels may have taken points from it).
   const auto& pointGroup = tools.annotation().pointGroups();
   std::map<std::uint32_t, std::vector<std::uint32_t>> members;
   for (std::uint32_t i = 0; i < pointGroup.size(); ++i) {
     if (pointGroup[i] != core::kNoGroup) members[pointGroup[i]].push_back(i);
   }
-  std::size_t next = 0;
-  std::vector<std::uint32_t> ids;
-  for (const auto& [id, g] : groups) ids.push_back(id);
   for (std::size_t k = 0; k < n; ++k) {
     ObjectRecord& o = record.objects[k];
-    if (o.actions.empty() || (o.actions.back() != ActionKind::Label && o.actions.back() != ActionKind::NameGroup))
-      continue;
-    if (next >= ids.size()) break;
-    o.finalIou = iou(members[ids[next++]], room.objects[k].points);
+    if (o.group != core::kNoGroup) o.finalIou = iou(members[o.group], room.objects[k].points);
   }
   record.computeSeconds = tools.computeSeconds();
   record.previewSeconds = tools.previewSeconds();

@@ -25,17 +25,19 @@ struct OracleSettings {
 struct ObjectRecord {
   std::string name, className;
   std::size_t points = 0;
-  std::vector<ActionKind> actions;  // in order, the label last
-  std::vector<double> iouAfter;     // the selection's IoU after each action
-  int cost = 0;                     // actions, the label included (a named group counts 2)
-  double iou = 0;                   // when labelled
-  double finalIou = 0;              // of its group at the end (later groups may take points from it)
-  double missing = 0, extra = 0;    // shares of the object missed and of the selection not its own
-  std::string extraFrom;            // the object most of the extra points belong to
+  std::vector<ActionKind> actions;       // in order, the label last
+  std::vector<double> iouAfter;          // the selection's IoU after each action
+  int cost = 0;                          // actions, the label included (a named group counts 2)
+  double iou = 0;                        // when labelled
+  double finalIou = 0;                   // of its group at the end (later groups may take points from it)
+  double missing = 0, extra = 0;         // shares of the object missed and of the selection not its own
+  std::string extraFrom;                 // the object most of the extra points belong to
+  std::uint32_t group = core::kNoGroup;  // the group its label made
 };
 
 struct RoomRecord {
   std::vector<ObjectRecord> objects;
+  int roomActions = 0;                        // actions for the whole room rather than one object (plane detection)
   std::vector<std::pair<int, double>> curve;  // (actions so far, mIoU over every object) after each action
   double computeSeconds = 0, previewSeconds = 0;
   [[nodiscard]] double meanIou() const;  // of the final groups

@@ -138,9 +138,10 @@ TEST(OracleAnnotator, IsDeterministicAndLabelsEveryObject) {
   for (int run = 0; run < 2; ++run) {
     SimulatedRoom room = tinyRoom(dir);
     room.objects.resize(std::min<std::size_t>(room.objects.size(), 6));
-    AnnotatorTools tools(*room.document, ToolSet::Everything);
+    AnnotatorTools tools(*room.document, ToolSet::WithoutSegmentation);  // lassos: camera moves too
     auto r = annotateRoom(room, tools);
     ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(r.value().totalActions(), tools.actions());  // every counted action in the record, camera moves too
     runs.push_back(std::move(r.value()));
     EXPECT_EQ(room.document->annotation().groups().size(), room.objects.size());
   }

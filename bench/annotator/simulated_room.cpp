@@ -11,7 +11,8 @@
 namespace pcan::annotator {
 
 core::Result<SimulatedRoom> openSimulatedRoom(const RoomSettings& settings) {
-  const simulation::Scene scene = simulation::makeFurnishedRoom(settings.seed);
+  const simulation::Scene scene = settings.refurnished ? simulation::makeRefurnishedRoom(settings.seed)
+                                                       : simulation::makeFurnishedRoom(settings.seed);
   simulation::ScanSettings scan;
   scan.rows = settings.rows;
   scan.cols = settings.cols;

@@ -28,14 +28,15 @@ struct SimulatedRoom {
 
 struct RoomSettings {
   std::uint64_t seed = 1;
+  bool refurnished = false;  // makeRefurnishedRoom(seed) instead of makeFurnishedRoom(seed)
   int scans = 3;
   std::uint32_t rows = 500, cols = 1000;  // per scan; `pcannotate simulate` makes 1000 x 2000
   std::size_t smallestObject = 1;         // objects with fewer points are left out (the tests: specks)
   std::string folder;                     // where the PTX goes (removed by the caller)
 };
 
-// Simulates makeFurnishedRoom(seed) from furnishedRoomScanners(scans, seed), writes the scans as
-// one PTX in settings.folder and opens it.
+// Simulates makeFurnishedRoom(seed) (or makeRefurnishedRoom) from furnishedRoomScanners(scans, seed), writes the scans
+// as one PTX in settings.folder and opens it.
 [[nodiscard]] core::Result<SimulatedRoom> openSimulatedRoom(const RoomSettings& settings);
 
 }  // namespace pcan::annotator

@@ -151,6 +151,53 @@ Scene makeFurnishedRoom(std::uint64_t seed) {
   return scene;
 }
 
+Scene makeRefurnishedRoom(std::uint64_t seed) {
+  SeededStream draw(seed, 3);
+  Scene scene;
+  addRoomShell(scene);
+  // Where furnishedRoomScanners' first three spots leave room: the table zone, the east end, the
+  // north-east corner of the L and the north wall.
+  const Vector2d table(3.0 + draw.uniform(-0.1, 0.1), 2.0 + draw.uniform(-0.1, 0.1));
+  const double tableYaw = draw.uniform(-0.4, 0.4);
+  addTable(scene, table, tableYaw);
+  const std::array<Vector2d, 5> seats = {Vector2d(-0.4, -0.8), Vector2d(0.4, 0.8), Vector2d(1.2, 0.0),
+                                         Vector2d(-1.2, 0.0), Vector2d(0.4, -0.8)};
+  const int chairs = 2 + static_cast<int>(seed % 4);
+  for (int k = 0; k < chairs; ++k) {
+    const Vector2d offset = seats[static_cast<std::size_t>(k)];
+    const double facing = std::atan2(offset.x(), -offset.y());  // the seat's +y towards the table
+    addChair(scene, k + 1, table + turned(offset, tableYaw), tableYaw + facing + draw.uniform(-0.3, 0.3));
+  }
+  if (seed % 2 == 0) addShelf(scene);
+  scene.addBox(look("cabinet 1", "cabinet", {90, 90, 95}, 0.5f), {7.3, 0.6, 0.45}, {0.3, 0.3, 0.45},
+               draw.uniform(-0.05, 0.05));
+  if (seed % 2 == 1) {
+    scene.addBox(look("cabinet 2", "cabinet", {110, 80, 60}, 0.5f), {4.6, 5.6, 0.6}, {0.3, 0.3, 0.6},
+                 draw.uniform(-0.05, 0.05));
+  }
+  const int balls = 1 + static_cast<int>((seed / 2) % 2);
+  const std::array<Vector2d, 2> ballAt = {Vector2d(6.0, 3.2), Vector2d(5.2, 0.6)};
+  for (int k = 0; k < balls; ++k) {
+    const Vector2d at =
+        ballAt[static_cast<std::size_t>(k)] + Vector2d(draw.uniform(-0.1, 0.1), draw.uniform(-0.1, 0.1));
+    scene.add(look("ball " + std::to_string(k + 1), "ball", {200, 40, 40}, 0.6f),
+              SphereSurface{planar(at, 0.25), 0.25});
+  }
+  const int boxes = 1 + static_cast<int>((seed / 3) % 3);
+  for (int k = 0; k < boxes; ++k) {
+    scene.addBox(look("box " + std::to_string(k + 1), "box", {170, 130, 80}, 0.5f), {7.4, 3.5 - 0.5 * k, 0.2},
+                 {0.2, 0.2, 0.2}, draw.uniform(-0.3, 0.3));
+  }
+  scene.add(look("column 1", "column", {170, 170, 170}, 0.6f),
+            CylinderSurface{{1.2, 4.7, 0}, Vector3d::UnitZ(), 0.2, kHeight});
+  scene.add(look("pipe 1", "pipe", {60, 140, 60}, 0.5f),
+            CylinderSurface{{0, 5.85, 2.45}, Vector3d::UnitX(), 0.05, 5.0});
+  addLamp(scene, table);
+  scene.add(look("ring 1", "ring", {250, 120, 20}, 0.7f),
+            TorusSurface{planar(table + turned({0.45, 0.15}, tableYaw), 0.76 + 0.025), Vector3d::UnitZ(), 0.1, 0.025});
+  return scene;
+}
+
 std::vector<ScannerPose> furnishedRoomScanners(int count, std::uint64_t seed) {
   // Hand-placed spots clear of the furniture, in the order a surveyor would use them.
   const std::array<Vector2d, 6> spots = {Vector2d(1.4, 1.1), Vector2d(6.5, 2.0), Vector2d(3.0, 4.6),

@@ -18,6 +18,10 @@ struct ScannerPose {
 };
 
 [[nodiscard]] Scene makeFurnishedRoom(std::uint64_t seed);
+// The same room furnished otherwise, by the seed: 2-5 chairs about the table, the shelf or a
+// second cabinet, 1-2 balls, 1-3 boxes on the floor, the column, pipe, lamp and one ring; clear of
+// furnishedRoomScanners' first three spots (the annotation benchmark's other rooms, issue 18).
+[[nodiscard]] Scene makeRefurnishedRoom(std::uint64_t seed);
 
 // `count` scanner positions inside that room, spread out, clear of the furniture, deterministic.
 [[nodiscard]] std::vector<ScannerPose> furnishedRoomScanners(int count, std::uint64_t seed);

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -26,6 +28,37 @@ SimulatedScans simulateRoom(std::uint64_t seed, int scans = 2) {
   auto r = simulateScans(makeFurnishedRoom(seed), furnishedRoomScanners(scans, seed), smallGrid(seed));
   EXPECT_TRUE(r.ok());
   return std::move(r.value());
+}
+
+// The refurnished rooms (issue 18's other rooms): the seed chooses the furniture, every piece is
+// seen, and no scanner stands inside one (its scan would then be mostly that piece).
+TEST(RefurnishedRoom, TheSeedChoosesTheFurnitureAndEveryPieceIsSeen) {
+  std::vector<std::set<std::string>> rooms;
+  for (std::uint64_t seed : {2u, 3u, 5u}) {
+    const Scene scene = makeRefurnishedRoom(seed);
+    auto r = simulateScans(scene, furnishedRoomScanners(3, seed), smallGrid(seed));
+    ASSERT_TRUE(r.ok());
+    std::set<std::string> objects, seen;
+    for (const auto& surface : scene.surfaces()) objects.insert(surface.objectName);
+    for (std::size_t scan = 0; scan < 3; ++scan) {
+      std::map<std::string, std::size_t> count;
+      for (std::uint32_t id : r.value().pixelInstances[scan]) {
+        if (id == kNoInstance) continue;
+        const SceneSurface& surface = scene.surfaces()[id - 1];
+        seen.insert(surface.objectName);
+        ++count[surface.className];
+      }
+      const auto most = std::max_element(count.begin(), count.end(),
+                                         [](const auto& a, const auto& b) { return a.second < b.second; });
+      EXPECT_TRUE(most->first == "wall" || most->first == "ceiling" || most->first == "floor")
+          << "seed " << seed << " scan " << scan << " sees mostly " << most->first;
+    }
+    EXPECT_EQ(seen, objects) << "seed " << seed;
+    rooms.push_back(objects);
+  }
+  EXPECT_TRUE(rooms[1].count("chair 5") && rooms[1].count("cabinet 2") && !rooms[1].count("shelf 1"));  // seed 3
+  EXPECT_TRUE(rooms[0].count("shelf 1") && rooms[0].count("chair 4") && !rooms[0].count("chair 5"));    // seed 2
+  EXPECT_NE(rooms[0], rooms[2]);
 }
 
 // Every valid point lies on the primitive of the instance its pixel names, within the range noise.

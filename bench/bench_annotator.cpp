@@ -183,8 +183,8 @@ int main(int argc, char** argv) {
     });
     std::printf(
         "\nRoom %llu, %s: the ten hardest objects\n\n| object | points | actions | IoU at its label | missed | others "
-        "| others from | its group's IoU at the end | actions in order (IoU after each) |\n"
-        "|---|---:|---:|---:|---:|---:|---|---:|---|\n",
+        "| others from | its group's IoU at the end | tools' time (ms) | actions in order (IoU after each) |\n"
+        "|---|---:|---:|---:|---:|---:|---|---:|---:|---|\n",
         static_cast<unsigned long long>(r.seed), annotator::toolSetName(r.set));
     for (std::size_t k = 0; k < std::min<std::size_t>(10, worst.size()); ++k) {
       const auto& o = *worst[k];
@@ -194,9 +194,9 @@ int main(int argc, char** argv) {
         std::snprintf(buf, sizeof buf, "%s%s %.2f", s ? ", " : "", annotator::actionName(o.actions[s]), o.iouAfter[s]);
         steps += buf;
       }
-      std::printf("| %s | %zu | %d | %.3f | %.1f %% | %.1f %% | %s | %.3f | %s |\n", o.name.c_str(), o.points, o.cost,
-                  o.iou, 100 * o.missing, 100 * o.extra, o.extraFrom.empty() ? "-" : o.extraFrom.c_str(), o.finalIou,
-                  steps.c_str());
+      std::printf("| %s | %zu | %d | %.3f | %.1f %% | %.1f %% | %s | %.3f | %.0f | %s |\n", o.name.c_str(), o.points,
+                  o.cost, o.iou, 100 * o.missing, 100 * o.extra, o.extraFrom.empty() ? "-" : o.extraFrom.c_str(),
+                  o.finalIou, 1000 * o.seconds, steps.c_str());
     }
   }
   if (!png.empty() && !drawCurves(png, rows)) {

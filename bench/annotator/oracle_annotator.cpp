@@ -257,6 +257,7 @@ core::Result<RoomRecord> annotateRoom(const SimulatedRoom& room, AnnotatorTools&
     o.name = object.name;
     o.className = object.className;
     o.points = object.points.size();
+    const double secondsBefore = tools.computeSeconds();
     const auto note = [&](ActionKind kind, double now) {
       o.actions.push_back(kind);
       o.iouAfter.push_back(now);
@@ -320,6 +321,7 @@ core::Result<RoomRecord> annotateRoom(const SimulatedRoom& room, AnnotatorTools&
       note(label.kind, now);
     }
     doneIou += now;
+    o.seconds = tools.computeSeconds() - secondsBefore;
     record.objects.push_back(std::move(o));
   }
   // Each object's group at the end (later labels may have taken points from it).

@@ -33,6 +33,7 @@ struct ObjectRecord {
   double missing = 0, extra = 0;         // shares of the object missed and of the selection not its own
   std::string extraFrom;                 // the object most of the extra points belong to
   std::uint32_t group = core::kNoGroup;  // the group its label made
+  double seconds = 0;                    // the tools' compute time of its performed actions
 };
 
 struct RoomRecord {

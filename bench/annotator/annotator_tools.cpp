@@ -23,9 +23,9 @@ const char* toolSetName(ToolSet set) {
 }
 
 const char* actionName(ActionKind kind) {
-  static const char* names[kActionKinds] = {"point",         "pixel",       "sphere",    "rectangle", "lasso",
-                                            "brush",         "region grow", "one-click", "complete",  "group click",
-                                            "detect planes", "fit shape",   "camera",    "label key", "name group"};
+  static const char* names[kActionKinds] = {
+      "point",    "pixel",       "sphere",        "rectangle", "lasso",  "brush",     "region grow", "one-click",
+      "complete", "group click", "detect planes", "fit shape", "camera", "label key", "name group",  "undo"};
   return names[static_cast<std::size_t>(kind)];
 }
 
@@ -42,6 +42,7 @@ bool AnnotatorTools::allows(ActionKind kind) const {
     case ActionKind::RegionGrow:
     case ActionKind::GroupClick:
     case ActionKind::CameraMove:
+    case ActionKind::Undo:
       return true;
     case ActionKind::NameGroup:
       return m_set == ToolSet::Thesis;
@@ -158,6 +159,9 @@ core::Status AnnotatorTools::run(const Action& a) {
     }
     case ActionKind::CameraMove:
       return {};
+    case ActionKind::Undo:
+      if (!doc.annotation().canUndo()) return core::makeError(core::ErrorCode::InvalidArgument, "nothing to undo");
+      return doc.annotation().undo();
     case ActionKind::Label:
     case ActionKind::NameGroup: {
       auto group = doc.addSelectionAsNewInstance(a.label);
@@ -172,7 +176,7 @@ core::Status AnnotatorTools::run(const Action& a) {
 
 core::Result<std::vector<std::uint32_t>> AnnotatorTools::preview(const Action& action) {
   if (action.kind == ActionKind::Label || action.kind == ActionKind::NameGroup ||
-      action.kind == ActionKind::DetectPlanes)
+      action.kind == ActionKind::DetectPlanes || action.kind == ActionKind::Undo)
     return core::makeError(core::ErrorCode::InvalidArgument, "it changes the groups: perform it");
   const document::TemporarySelection before = m_doc->selection();
   const auto start = std::chrono::steady_clock::now();

@@ -43,8 +43,9 @@ enum class ActionKind {
   CameraMove,    // the view moved to where the next outline is drawn
   Label,         // a label key: the selection becomes a new labelled group
   NameGroup,     // without label keys: a new group, then its label typed in (two actions)
+  Undo,          // the last change to the groups taken back (Ctrl+Z)
 };
-inline constexpr std::size_t kActionKinds = 15;
+inline constexpr std::size_t kActionKinds = 16;
 [[nodiscard]] const char* actionName(ActionKind kind);
 // What the action costs a person: 1, NameGroup 2.
 [[nodiscard]] int actionCost(ActionKind kind);

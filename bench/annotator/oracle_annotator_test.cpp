@@ -113,6 +113,12 @@ TEST(AnnotatorTools, TheThesisSetHasNoOneClickAndNamesGroupsByHand) {
   label.kind = ActionKind::NameGroup;
   ASSERT_TRUE(tools.perform(label).ok());
   EXPECT_EQ(tools.actions(), 3);  // a click, a new group, its label typed
+  Action undo;
+  undo.kind = ActionKind::Undo;
+  ASSERT_TRUE(tools.perform(undo).ok());
+  EXPECT_TRUE(room.document->annotation().groups().empty());
+  EXPECT_FALSE(tools.perform(undo).ok());  // nothing left to undo: refused, not counted
+  EXPECT_EQ(tools.actions(), 4);
 }
 
 // Whoever knows the truth can select exactly an object only the way a person could: point by

@@ -94,16 +94,21 @@ selection::Camera viewOf(const core::Dataset& d, const std::vector<std::uint32_t
   return selection::Camera::lookingAt(eye, target, 100, 1600, 1000, 0.05, 100);
 }
 
-// The outline a person draws around what they see of `ids` in `camera`: the convex hull of their
-// projections (Andrew's monotone chain), or the two corners of their bounding box.
-std::vector<Eigen::Vector2d> outlineOf(const core::PointCloud& c, const selection::Camera& camera,
-                                       const std::vector<std::uint32_t>& ids, bool rectangle) {
+// Where `camera` shows `ids` (a sample of them): their pixels inside the viewport.
+std::vector<Eigen::Vector2d> onScreen(const core::PointCloud& c, const selection::Camera& camera,
+                                      const std::vector<std::uint32_t>& ids) {
   const selection::Projector projector(camera, c);
   std::vector<Eigen::Vector2d> p;
   for (std::uint32_t i : sample(ids)) {
     const auto s = projector.project(c.positions[i]);
     if (s && s->x >= 0 && s->y >= 0 && s->x < camera.width && s->y < camera.height) p.emplace_back(s->x, s->y);
   }
+  return p;
+}
+
+// The outline a person draws around what they see of a part (its pixels `p`): the convex hull
+// (Andrew's monotone chain), or the two corners of the bounding box.
+std::vector<Eigen::Vector2d> outlineOf(std::vector<Eigen::Vector2d> p, bool rectangle) {
   if (p.size() < 3) return {};
   if (rectangle) {
     Eigen::Vector2d lo = p[0], hi = p[0];
@@ -129,16 +134,9 @@ std::vector<Eigen::Vector2d> outlineOf(const core::PointCloud& c, const selectio
   return hull;
 }
 
-// The stroke a person paints along `part` as `camera` shows it: through its middle along its
+// The stroke a person paints along a part (its pixels `p`): through its middle along its
 // longest extent on screen, as wide as it is across.
-bool strokeOver(const core::PointCloud& c, const selection::Camera& camera, const std::vector<std::uint32_t>& ids,
-                std::vector<Eigen::Vector2d>& path, double& radiusPx) {
-  const selection::Projector projector(camera, c);
-  std::vector<Eigen::Vector2d> p;
-  for (std::uint32_t i : sample(ids)) {
-    const auto s = projector.project(c.positions[i]);
-    if (s && s->x >= 0 && s->y >= 0 && s->x < camera.width && s->y < camera.height) p.emplace_back(s->x, s->y);
-  }
+bool strokeOver(const std::vector<Eigen::Vector2d>& p, std::vector<Eigen::Vector2d>& path, double& radiusPx) {
   if (p.size() < 3) return false;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& q : p) mean += q;
@@ -208,17 +206,18 @@ std::vector<Action> aimedAt(const AnnotatorTools& tools, const std::vector<std::
     add(a);
   }
   const selection::Camera camera = viewOf(d, part);
+  const std::vector<Eigen::Vector2d> seen = onScreen(c, camera, part);
   for (ActionKind kind : {ActionKind::Rectangle, ActionKind::Lasso}) {
     Action a;
     a.kind = kind;
     a.camera = camera;
-    a.outline = outlineOf(c, camera, part, kind == ActionKind::Rectangle);
+    a.outline = outlineOf(seen, kind == ActionKind::Rectangle);
     if (!a.outline.empty()) add(a);
   }
   Action brush;
   brush.kind = ActionKind::Brush;
   brush.camera = camera;
-  if (strokeOver(c, camera, part, brush.outline, brush.brushPx)) add(brush);
+  if (strokeOver(seen, brush.outline, brush.brushPx)) add(brush);
   const std::uint32_t group = tools.annotation().pointGroups()[seed];
   if (group != core::kNoGroup) {  // a plane detection's group, or another object's
     Action pick;

@@ -114,6 +114,14 @@ void addShelf(Scene& scene) {
   for (double z : {0.05, 0.45, 0.85, 1.25, 1.79}) scene.addBox(l, {2.7, y, z}, {0.88, 0.19, 0.01});
 }
 
+// The room's fixed pieces: a column in the north-west and a pipe along the north wall.
+void addColumnAndPipe(Scene& scene) {
+  scene.add(look("column 1", "column", {170, 170, 170}, 0.6f),
+            CylinderSurface{{1.2, 4.7, 0}, Vector3d::UnitZ(), 0.2, kHeight});
+  scene.add(look("pipe 1", "pipe", {60, 140, 60}, 0.5f),
+            CylinderSurface{{0, 5.85, 2.45}, Vector3d::UnitX(), 0.05, 5.0});
+}
+
 void addLamp(Scene& scene, const Vector2d& over) {
   const auto l = look("lamp 1", "lamp", {230, 200, 60}, 0.6f);
   const Vector3d apex = planar(over, 2.15);
@@ -139,10 +147,7 @@ Scene makeFurnishedRoom(std::uint64_t seed) {
                jitter.uniform(-0.05, 0.05));
   scene.add(look("ball 1", "ball", {200, 40, 40}, 0.6f),
             SphereSurface{{6.0 + jitter.uniform(-0.1, 0.1), 3.2 + jitter.uniform(-0.1, 0.1), 0.25}, 0.25});
-  scene.add(look("column 1", "column", {170, 170, 170}, 0.6f),
-            CylinderSurface{{1.2, 4.7, 0}, Vector3d::UnitZ(), 0.2, kHeight});
-  scene.add(look("pipe 1", "pipe", {60, 140, 60}, 0.5f),
-            CylinderSurface{{0, 5.85, 2.45}, Vector3d::UnitX(), 0.05, 5.0});
+  addColumnAndPipe(scene);
   addLamp(scene, table);
   scene.add(look("ring 1", "ring", {250, 120, 20}, 0.7f),
             TorusSurface{{4.92, 5.0, 1.5}, Vector3d::UnitX(), 0.28, 0.06});
@@ -188,10 +193,7 @@ Scene makeRefurnishedRoom(std::uint64_t seed) {
     scene.addBox(look("box " + std::to_string(k + 1), "box", {170, 130, 80}, 0.5f), {7.4, 3.5 - 0.5 * k, 0.2},
                  {0.2, 0.2, 0.2}, draw.uniform(-0.3, 0.3));
   }
-  scene.add(look("column 1", "column", {170, 170, 170}, 0.6f),
-            CylinderSurface{{1.2, 4.7, 0}, Vector3d::UnitZ(), 0.2, kHeight});
-  scene.add(look("pipe 1", "pipe", {60, 140, 60}, 0.5f),
-            CylinderSurface{{0, 5.85, 2.45}, Vector3d::UnitX(), 0.05, 5.0});
+  addColumnAndPipe(scene);
   addLamp(scene, table);
   scene.add(look("ring 1", "ring", {250, 120, 20}, 0.7f),
             TorusSurface{planar(table + turned({0.45, 0.15}, tableYaw), 0.76 + 0.025), Vector3d::UnitZ(), 0.1, 0.025});

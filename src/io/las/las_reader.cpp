@@ -292,6 +292,10 @@ class Reader {
     return highest > 255 ? 255.0 / 65535.0 : 1.0;
   }
 
+  // The record fields every format has, in readPoints' order (then GpsTime, ScanChannel and
+  // Infrared where the format has them, from kFixed on, then the extra bytes).
+  enum StandardField { kReturn, kReturns, kDirection, kEdge, kClass, kFlags, kAngle, kUser, kSource, kFixed };
+
   // Which of readPoints' standard fields (kept's order; extra bytes are always kept) hold 0 in
   // every record: one pass OR-ing the records' bytes after intensity, on both cores.
   std::vector<bool> zeroFields(int f, std::size_t gpsOut, std::size_t channelOut, std::size_t nirOut,
@@ -319,7 +323,6 @@ class Reader {
         if (bits(at + k, 0xFF)) return true;
       return false;
     };
-    enum { kReturn, kReturns, kDirection, kEdge, kClass, kFlags, kAngle, kUser, kSource };
     std::vector<bool> zero(count, false);
     if (m_h.points == 0) return zero;
     if (f < 6) {
@@ -358,7 +361,6 @@ class Reader {
         {"Classification", ScalarType::UInt8},    {"ClassFlags", ScalarType::UInt8},
         {"ScanAngleRank", ScalarType::Float32},   {"UserData", ScalarType::UInt8},
         {"PointSourceId", ScalarType::UInt16}};
-    enum { kReturn, kReturns, kDirection, kEdge, kClass, kFlags, kAngle, kUser, kSource, kFixed };
     if (gps) kept.emplace_back("GpsTime", ScalarType::Float64);
     if (modern) kept.emplace_back("ScanChannel", ScalarType::UInt8);
     if (nirAt >= 0) kept.emplace_back("Infrared", ScalarType::UInt16);

@@ -1,6 +1,7 @@
 #include "selection/object_selection.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Core>
@@ -110,7 +111,7 @@ std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::span<con
 }
 
 // The neighbours of a batch of points: the k nearest from the k-d tree or the octree, queried on
-// every core (the queries are the growth's cost: 1.1 us each, the rest of a step a tenth of it).
+// every core (the queries are the growth's cost: 1.1-1.4 us each, the rest of a step a tenth of it).
 class TreeNeighbours {
  public:
   TreeNeighbours(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree, std::size_t k)
@@ -126,23 +127,25 @@ class TreeNeighbours {
     m_ids.resize(batch.size() * m_k);
     m_counts.resize(batch.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 64), [&](const auto& range) {
-      std::vector<float> d(m_k);
       // The frontier comes a neighbourhood at a time: the last query's k-th distance plus the step
-      // to this one bounds this one's (the triangle inequality, with room for float rounding).
-      Eigen::Vector3f last = Eigen::Vector3f::Zero();
-      float lastReach = -1;
+      // to this one bounds this one's (the triangle inequality, with room for float rounding), and
+      // the search starts where the last one ended. The thread's last query, from whichever chunk
+      // or batch: with a new walk for each chunk, its first query had no bound (2 % of the queries).
+      Walk& walk = m_walks.local();
+      walk.d.resize(m_k);
       for (std::size_t j = range.begin(); j != range.end(); ++j) {
         const Eigen::Vector3f q = position(batch[j]);
         std::uint32_t* ids = &m_ids[j * m_k];
         std::size_t found = 0;
-        if (lastReach >= 0) {
-          const float reach = (lastReach + (q - last).norm()) * (1 + 1e-5f) + 1e-6f;
-          found = m_tree.knnWithin(q, m_k, reach * reach, ids, d.data());
+        if (walk.lastReach >= 0) {
+          const float reach = (walk.lastReach + (q - walk.last).norm()) * (1 + 1e-5f) + 1e-6f;
+          found = m_tree.knnNear(q, m_k, reach * reach, ids, walk.d.data(), walk.hint);
         }
-        if (found < m_k) found = m_tree.knn(q, m_k, ids, d.data());  // no bound yet, or too few points
+        // No bound yet, or too few points within it.
+        if (found < m_k) found = m_tree.knnNear(q, m_k, spatial::kNoBound, ids, walk.d.data(), walk.hint);
         m_counts[j] = static_cast<std::uint32_t>(found);
-        last = q;
-        lastReach = found == m_k ? std::sqrt(d[found - 1]) : -1;
+        walk.last = q;
+        walk.lastReach = found == m_k ? std::sqrt(*std::max_element(walk.d.begin(), walk.d.end())) : -1;
       }
     });
   }
@@ -154,10 +157,18 @@ class TreeNeighbours {
 
  private:
   [[nodiscard]] Eigen::Vector3f position(std::uint32_t u) const { return at(m_cloud, u); }
+  // A thread's last query: where it was, its k-th distance (-1: none) and where its search ended.
+  struct Walk {
+    std::vector<float> d;
+    spatial::SearchHint hint;
+    Eigen::Vector3f last = Eigen::Vector3f::Zero();
+    float lastReach = -1;
+  };
   const core::PointCloud& m_cloud;
   const spatial::NeighbourIndex& m_tree;
   std::size_t m_k;
   std::vector<std::uint32_t> m_ids, m_counts;
+  tbb::enumerable_thread_specific<Walk> m_walks;
 };
 
 // The neighbours kept in a graph: nothing to fetch.

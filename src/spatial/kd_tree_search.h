@@ -74,6 +74,48 @@ class NearestK {
   float m_bound;
 };
 
+// The k nearest so far in no order: a point below the bound takes the farthest one's place, and the
+// farthest is found again by a scan of the k (no branch to mispredict): cheaper than a heap's
+// sift for the k of a growth (16).
+template <std::size_t K = 0>
+class NearestKAnyOrder {
+ public:
+  NearestKAnyOrder(std::size_t k, std::uint32_t* ids, float* distances, float bound)
+      : m_k(K > 0 ? K : k), m_ids(ids), m_d(distances), m_bound(bound) {}
+  [[nodiscard]] float bound() const { return m_bound; }
+  [[nodiscard]] std::size_t size() const { return m_size; }
+  void add(float d, std::uint32_t id) {  // only called with d < bound()
+    if (m_size < m_k) {
+      m_d[m_size] = d;
+      m_ids[m_size] = id;
+      if (++m_size == m_k) findFarthest();
+      return;
+    }
+    m_d[m_farthest] = d;
+    m_ids[m_farthest] = id;
+    findFarthest();
+  }
+
+ private:
+  void findFarthest() {
+    float farthest = m_d[0];
+    std::size_t at = 0;
+    const std::size_t k = K > 0 ? K : m_k;
+    for (std::size_t i = 1; i < k; ++i) {
+      const bool beyond = m_d[i] > farthest;
+      farthest = beyond ? m_d[i] : farthest;
+      at = beyond ? i : at;
+    }
+    m_farthest = at;
+    m_bound = farthest;
+  }
+
+  std::size_t m_k, m_size = 0, m_farthest = 0;
+  std::uint32_t* m_ids;
+  float* m_d;
+  float m_bound;
+};
+
 // Every point closer than a fixed bound.
 class WithinBound {
  public:

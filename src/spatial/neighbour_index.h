@@ -5,13 +5,25 @@
 // Coordinates are the cloud's local float offsets, metres. Thread safety: concurrent queries.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "spatial/neighbour.h"
 
 namespace pcan::spatial {
+
+inline constexpr float kNoBound = std::numeric_limits<float>::infinity();
+
+// Where a caller's last query ended (the octree: the path from the root to the leaf it reached
+// first), so that a query near the last one can start there instead of at the root. One per
+// thread, for one index; a fresh one holds nothing.
+struct SearchHint {
+  std::array<std::uint32_t, 22> path{};  // a node of each depth, 0 (the root) to 21 at most
+  std::uint8_t length = 0;
+};
 
 class NeighbourIndex {
  public:
@@ -29,6 +41,16 @@ class NeighbourIndex {
   // them (the triangle inequality), as a growth asks (a quarter less time a query).
   virtual std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
                                 float* squaredDistances) const = 0;
+  // The same in any order (the farthest not necessarily last), the search maybe starting where the
+  // hint says the caller's last query ended, and the hint updated: for a growth's queries, one
+  // after another nearby. In the octree at 100 M points, the walk from the root, the heap and the
+  // sort of the answer were a quarter of such a query (issue 16). An index without hints of its own
+  // answers knnWithin.
+  virtual std::size_t knnNear(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                              float* squaredDistances, SearchHint& hint) const {
+    (void)hint;
+    return knnWithin(query, k, squaredBound, ids, squaredDistances);
+  }
   // Every point within radiusM of `query` (distance <= radiusM) into a caller's vector (reused
   // across calls), nearest first only when asked.
   virtual void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,

@@ -80,13 +80,11 @@ class CodeMap {
   [[nodiscard]] std::uint64_t code(const core::Vec3f& p) const {
     return interleave(cell(p.x - m_min.x()), cell(p.y - m_min.y()), cell(p.z - m_min.z()));
   }
+  [[nodiscard]] const Eigen::Array3f& min() const { return m_min; }
+  [[nodiscard]] float cellsPerMetre() const { return m_cellsPerMetre; }
 
  private:
-  [[nodiscard]] std::uint32_t cell(float offsetM) const {
-    const float c = offsetM * m_cellsPerMetre;
-    if (!(c >= 0.0f)) return 0;  // also NaN: a float-to-int cast of it would be undefined
-    return c < static_cast<float>(kCellsPerAxis) ? static_cast<std::uint32_t>(c) : kCellsPerAxis - 1;
-  }
+  [[nodiscard]] std::uint32_t cell(float offsetM) const { return detail::cellCoordinate(offsetM, m_cellsPerMetre); }
 
   Eigen::Array3f m_min = Eigen::Array3f::Zero();
   float m_cellsPerMetre = 0.0f;
@@ -176,8 +174,7 @@ void sortRun(Keyed* run, std::size_t n, std::size_t unsortedUpTo) {
 }
 
 // Every point's (code, id), sorted, except within cells of at most unsortedUpTo points.
-core::Array<Keyed> sortByCode(const core::PointCloud& cloud, std::size_t unsortedUpTo) {
-  const CodeMap map(cloud);
+core::Array<Keyed> sortByCode(const core::PointCloud& cloud, const CodeMap& map, std::size_t unsortedUpTo) {
   const std::size_t n = cloud.pointCount();
   core::Array<Keyed> sorted(n);
   // Codes computed again in the scattering pass rather than kept from the counting one: an array of
@@ -316,7 +313,7 @@ std::uint64_t mortonEncode(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
 }
 
 core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud) {
-  core::Array<Keyed> sorted = sortByCode(cloud, 1);
+  core::Array<Keyed> sorted = sortByCode(cloud, CodeMap(cloud), 1);
   core::Array<std::uint32_t> order;
   takeIds(sorted, order);
   return order;
@@ -324,7 +321,10 @@ core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud) {
 
 Octree::Octree(const core::PointCloud& cloud, std::uint32_t maxPointsPerLeaf)
     : m_cloud(&cloud), m_maxPointsPerLeaf(std::max<std::uint32_t>(maxPointsPerLeaf, 1)) {
-  core::Array<Keyed> sorted = sortByCode(cloud, m_maxPointsPerLeaf);
+  const CodeMap map(cloud);
+  m_cubeMin = map.min().matrix();
+  m_cellsPerMetre = map.cellsPerMetre();
+  core::Array<Keyed> sorted = sortByCode(cloud, map, m_maxPointsPerLeaf);
   const auto levelStart = buildLevels(sorted.data(), sorted.size(), m_maxPointsPerLeaf, m_nodes);
   takeIds(sorted, m_order);
   fillBounds(cloud, levelStart, m_nodes, m_order);

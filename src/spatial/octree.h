@@ -104,6 +104,16 @@ struct Frustum {
 // (0,1,0), (1,1,0), (0,0,1), (1,0,1), (0,1,1), (1,1,1).
 [[nodiscard]] core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud);
 
+namespace detail {
+// The cell coordinate along one axis of an offset from the cube's corner, as the codes take it.
+inline std::uint32_t cellCoordinate(float offsetM, float cellsPerMetre) {
+  constexpr std::uint32_t kCells = std::uint32_t{1} << 21;
+  const float c = offsetM * cellsPerMetre;
+  if (!(c >= 0.0f)) return 0;  // also NaN: a float-to-int cast of it would be undefined
+  return c < static_cast<float>(kCells) ? static_cast<std::uint32_t>(c) : kCells - 1;
+}
+}  // namespace detail
+
 // ---- the tree ---------------------------------------------------------------------------------
 
 class Octree final : public NeighbourIndex {
@@ -159,13 +169,24 @@ class Octree final : public NeighbourIndex {
                   float* squaredDistances) const override;
   std::size_t knnWithin(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
                         float* squaredDistances) const override;
+  // Starts from the deepest node of the hint's path whose cell holds the whole ball of the bound
+  // (every point within it is then that node's), and leaves in the hint the path to the leaf the
+  // search reached first.
+  std::size_t knnNear(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                      float* squaredDistances, SearchHint& hint) const override;
   using NeighbourIndex::radius;
   void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
               bool sortByDistance) const override;
 
  private:
+  // The depth of the deepest node of the hint's path whose cell holds the ball (by more than the
+  // codes' rounding); 0, the root, when no other does.
+  [[nodiscard]] std::size_t startOf(const SearchHint& hint, const float centre[3], float radius) const;
+
   const core::PointCloud* m_cloud;
   std::uint32_t m_maxPointsPerLeaf;
+  Eigen::Vector3f m_cubeMin = Eigen::Vector3f::Zero();  // the codes' cube: its corner and resolution
+  float m_cellsPerMetre = 0.0f;
   core::Array<Node> m_nodes;
   core::Array<std::uint32_t> m_order;
 };

@@ -4,6 +4,7 @@
 // order). The leaves' points are read where the cloud keeps them.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 #include "spatial/kd_tree_search.h"
@@ -23,10 +24,16 @@ float boxDistance(const Aabb& box, const float q[3]) {
   return sum;
 }
 
+// `record`, until the first leaf is reached: the path to it is appended there (then null).
 template <typename Result>
 void searchNode(std::span<const Octree::Node> nodes, std::span<const std::uint32_t> order,
-                const core::Array<core::Vec3f>& positions, std::uint32_t at, const float q[3], Result& result) {
+                const core::Array<core::Vec3f>& positions, std::uint32_t at, const float q[3], Result& result,
+                SearchHint*& record) {
   const Octree::Node& node = nodes[at];
+  if (record != nullptr) {
+    record->path[record->length++] = at;
+    if (node.isLeaf()) record = nullptr;
+  }
   if (node.isLeaf()) {
     for (std::uint32_t k = node.begin; k < node.end; ++k) __builtin_prefetch(&positions[order[k]]);
     for (std::uint32_t k = node.begin; k < node.end; ++k) {
@@ -37,15 +44,29 @@ void searchNode(std::span<const Octree::Node> nodes, std::span<const std::uint32
     }
     return;
   }
+  // The children nearest first, by insertion (at most 8; those beyond the bound are left out).
   std::array<std::pair<float, std::uint32_t>, 8> children;
-  const std::uint32_t count = node.childCount;
-  for (std::uint32_t c = 0; c < count; ++c) {
-    children[c] = {boxDistance(nodes[node.firstChild + c].bounds, q), node.firstChild + c};
+  std::uint32_t count = 0;
+  for (std::uint32_t c = node.firstChild; c < node.firstChild + node.childCount; ++c) {
+    const float d = boxDistance(nodes[c].bounds, q);
+    if (!(d < result.bound())) continue;
+    std::uint32_t i = count++;
+    for (; i > 0 && children[i - 1].first > d; --i) children[i] = children[i - 1];
+    children[i] = {d, c};
   }
-  std::sort(children.begin(), children.begin() + count);
   for (std::uint32_t c = 0; c < count; ++c) {
     if (!(children[c].first < result.bound())) break;
-    searchNode(nodes, order, positions, children[c].second, q, result);
+    searchNode(nodes, order, positions, children[c].second, q, result, record);
+  }
+  if (record != nullptr) --record->length;  // no leaf below: not on the path
+}
+
+template <typename Result>
+void search(std::span<const Octree::Node> nodes, std::span<const std::uint32_t> order,
+            const core::Array<core::Vec3f>& positions, std::uint32_t start, const float q[3], Result& result,
+            SearchHint* record = nullptr) {
+  if (boxDistance(nodes[start].bounds, q) < result.bound()) {
+    searchNode(nodes, order, positions, start, q, result, record);
   }
 }
 
@@ -62,8 +83,61 @@ std::size_t Octree::knnWithin(const Eigen::Vector3f& query, std::size_t k, float
   if (k == 0) return 0;
   const float q[3] = {query.x(), query.y(), query.z()};
   detail::NearestK nearest(k, ids, squaredDistances, squaredBound);
-  if (boxDistance(root().bounds, q) < nearest.bound()) searchNode(nodes(), order(), m_cloud->positions, 0, q, nearest);
+  search(nodes(), order(), m_cloud->positions, 0, q, nearest);
   return nearest.sort();
+}
+
+std::size_t Octree::startOf(const SearchHint& hint, const float q[3], float radius) const {
+  if (!(m_cellsPerMetre > 0) || hint.length < 2 || hint.length > hint.path.size()) return 0;
+  if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]))) return 0;
+  // A code's cell coordinate is within a quarter of the finest cell of the exact one (two float
+  // roundings of an offset below the cube's side): the ball grown by two finest cells, if both its
+  // ends fall in one cell at a depth, lies in that cell with every point of it coded there.
+  const float reach = radius + 2.0f / m_cellsPerMetre;
+  std::array<std::uint32_t, 3> low;
+  std::uint32_t spread = 0;
+  for (int a = 0; a < 3; ++a) {
+    low[a] = detail::cellCoordinate(q[a] - reach - m_cubeMin[a], m_cellsPerMetre);
+    spread |= low[a] ^ detail::cellCoordinate(q[a] + reach - m_cubeMin[a], m_cellsPerMetre);
+  }
+  const auto fits = static_cast<std::size_t>(kMaxDepth - std::bit_width(spread));  // no deeper cell holds it
+  // The path holds a node of each depth from the root's 0; the deepest of them in the ball's cell.
+  for (std::size_t depth = std::min<std::size_t>(hint.length - 1, fits); depth > 0; --depth) {
+    if (hint.path[depth] >= m_nodes.size()) return 0;
+    const Node& node = m_nodes[hint.path[depth]];
+    const int shift = kMaxDepth - static_cast<int>(depth);
+    bool same = true;
+    for (int a = 0; a < 3 && same; ++a) {
+      // Every point of the node is in the node's cell, and its bounds' ends are two of them; when
+      // they disagree, a non-finite point (coded 0 or last) spoilt the box: no start there.
+      const float lo = node.bounds.min[a], hi = node.bounds.max[a];
+      const std::uint32_t cell = detail::cellCoordinate(lo - m_cubeMin[a], m_cellsPerMetre) >> shift;
+      same = std::isfinite(lo) && std::isfinite(hi) && cell == low[a] >> shift &&
+             detail::cellCoordinate(hi - m_cubeMin[a], m_cellsPerMetre) >> shift == cell;
+    }
+    if (same) return depth;
+  }
+  return 0;
+}
+
+std::size_t Octree::knnNear(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
+                            float* squaredDistances, SearchHint& hint) const {
+  k = std::min(k, pointCount());
+  if (k == 0) return 0;
+  const float q[3] = {query.x(), query.y(), query.z()};
+  // From the deepest node of the last path whose cell holds the ball: the path down to it is kept
+  // and the search records its own from there.
+  const std::size_t depth = squaredBound < detail::kInfinity ? startOf(hint, q, std::sqrt(squaredBound)) : 0;
+  const std::uint32_t start = depth > 0 ? hint.path[depth] : 0;
+  hint.length = static_cast<std::uint8_t>(depth);
+  if (k == 16) {  // the growths' k, unrolled
+    detail::NearestKAnyOrder<16> nearest(k, ids, squaredDistances, squaredBound);
+    search(nodes(), order(), m_cloud->positions, start, q, nearest, &hint);
+    return nearest.size();
+  }
+  detail::NearestKAnyOrder<> nearest(k, ids, squaredDistances, squaredBound);
+  search(nodes(), order(), m_cloud->positions, start, q, nearest, &hint);
+  return nearest.size();
 }
 
 void Octree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
@@ -75,7 +149,7 @@ void Octree::radius(const Eigen::Vector3f& query, float radiusM, std::vector<Nei
   // Points strictly below the bound are kept, so the next float up makes the promised "<=".
   detail::WithinBound within(std::nextafter(radiusM * radiusM, detail::kInfinity), found);
   const float q[3] = {query.x(), query.y(), query.z()};
-  if (boxDistance(root().bounds, q) < within.bound()) searchNode(nodes(), order(), m_cloud->positions, 0, q, within);
+  search(nodes(), order(), m_cloud->positions, 0, q, within);
   out.resize(found.size());
   for (std::size_t i = 0; i < found.size(); ++i) out[i] = {found[i].rank, found[i].squaredDistance};
   if (sortByDistance) {

@@ -21,10 +21,16 @@ float squaredDistance(const core::Vec3f& p, const Eigen::Vector3f& q) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-// Brute force: every point's distance, sorted.
+bool isFinite(const core::Vec3f& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+// Brute force: every finite point's distance, sorted.
 std::vector<Neighbour> bruteKnn(const core::PointCloud& c, const Eigen::Vector3f& q, std::size_t k) {
-  std::vector<Neighbour> all(c.pointCount());
-  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = {i, squaredDistance(c.positions[i], q)};
+  std::vector<Neighbour> all;
+  for (std::uint32_t i = 0; i < c.pointCount(); ++i) {
+    if (isFinite(c.positions[i])) all.push_back({i, squaredDistance(c.positions[i], q)});
+  }
   const std::size_t keep = std::min(k, all.size());
   std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep), all.end(),
                     [](const auto& a, const auto& b) { return a.squaredDistanceM2 < b.squaredDistanceM2; });
@@ -106,13 +112,68 @@ void checkIndexAgainstBruteForce(const core::PointCloud& cloud, const Index& tre
   }
 }
 
+// knnNear as a growth asks it: a walk from point to point, each a step to one of the last one's
+// 16 nearest (now and then a jump anywhere, as a new batch starts), the hint carried along; the
+// bound is the last 16th distance plus the step, or (every third query) half the true 16th, so that
+// a search starting deep finds fewer than 16. The answer: brute force's points below the bound.
+void checkNearAgainstBruteForce(const core::PointCloud& cloud, const NeighbourIndex& tree, std::uint32_t seed,
+                                int queries) {
+  std::mt19937 rng(seed);
+  const auto anywhere = [&] {
+    for (;;) {
+      const auto i = static_cast<std::uint32_t>(rng() % cloud.pointCount());
+      if (isFinite(cloud.positions[i])) return i;
+    }
+  };
+  SearchHint hint;
+  std::uint32_t at = anywhere();
+  Eigen::Vector3f last = Eigen::Vector3f::Zero();
+  float lastReach = -1;
+  std::vector<std::uint32_t> ids(16);
+  std::vector<float> d(16);
+  for (int n = 0; n < queries; ++n) {
+    const core::Vec3f& p = cloud.positions[at];
+    const Eigen::Vector3f q(p.x, p.y, p.z);
+    const std::vector<Neighbour> brute = bruteKnn(cloud, q, 16);
+    float bound = kNoBound;
+    if (n % 3 == 2) {
+      bound = brute.back().squaredDistanceM2 * 0.5f;
+    } else if (lastReach >= 0) {
+      const float reach = (lastReach + (q - last).norm()) * (1 + 1e-5f) + 1e-6f;
+      bound = reach * reach;
+    }
+    const std::size_t found = tree.knnNear(q, 16, bound, ids.data(), d.data(), hint);
+    const auto below = static_cast<std::size_t>(
+        std::count_if(brute.begin(), brute.end(), [&](const Neighbour& b) { return b.squaredDistanceM2 < bound; }));
+    ASSERT_EQ(found, below) << "query " << n << ", seed " << seed;
+    std::vector<float> sorted(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(found));
+    for (std::size_t i = 0; i < found; ++i) {
+      EXPECT_EQ(d[i], squaredDistance(cloud.positions[ids[i]], q)) << "query " << n;
+    }
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < found; ++i) EXPECT_FLOAT_EQ(sorted[i], brute[i].squaredDistanceM2) << "rank " << i;
+    if (n % 3 != 2) {
+      last = q;
+      lastReach = found == 16 ? std::sqrt(sorted.back()) : -1;
+    }
+    at = n % 25 == 24 ? anywhere() : brute[rng() % brute.size()].id;
+  }
+}
+
 // Both indexes: the k-d tree with `leafSize` points a leaf, the octree (octree_neighbours.cpp) with
 // its default 64 and with `leafSize`.
 void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM, int leafSize = 16,
                             int queries = 200) {
-  checkIndexAgainstBruteForce(cloud, KdTree(cloud, leafSize), seed, radiusM, queries);
-  checkIndexAgainstBruteForce(cloud, Octree(cloud), seed, radiusM, queries);
-  checkIndexAgainstBruteForce(cloud, Octree(cloud, static_cast<std::uint32_t>(leafSize)), seed, radiusM, queries);
+  const KdTree kdTree(cloud, leafSize);
+  const Octree octree(cloud), smallLeaves(cloud, static_cast<std::uint32_t>(leafSize));
+  checkIndexAgainstBruteForce(cloud, kdTree, seed, radiusM, queries);
+  checkIndexAgainstBruteForce(cloud, octree, seed, radiusM, queries);
+  checkIndexAgainstBruteForce(cloud, smallLeaves, seed, radiusM, queries);
+  for (const NeighbourIndex* index :
+       {static_cast<const NeighbourIndex*>(&kdTree), static_cast<const NeighbourIndex*>(&octree),
+        static_cast<const NeighbourIndex*>(&smallLeaves)}) {
+    checkNearAgainstBruteForce(cloud, *index, seed, queries);
+  }
 }
 
 TEST(KdTree, MatchesBruteForceOnRandomClouds) {
@@ -192,6 +253,61 @@ TEST(KdTree, LeavesOutNonFinitePoints) {
   EXPECT_EQ(fromOctree[0].id, 0u);
   EXPECT_EQ(fromOctree[1].id, 2u);
   EXPECT_EQ(fromOctree[2].id, 4u);
+}
+
+// Non-finite points sit in the octree's corner cells (their codes are 0 or the last), and may
+// leave a box without bounds: a walk of knnNear over a cloud strewn with them still finds what
+// brute force finds among the finite ones.
+TEST(KdTree, KnnNearAmongNonFinitePoints) {
+  core::PointCloud c = test::makeRandomCloud(4000, 21, false);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 40; ++i) {
+    c.positions.push_back({nan, 0, 0});
+    c.positions.push_back({0, -inf, 0});
+    c.positions.push_back({inf, inf, inf});
+  }
+  for (std::uint32_t leaf : {64u, 4u}) checkNearAgainstBruteForce(c, Octree(c, leaf), 21, 400);
+}
+
+// A grid whose points lie on the octree's cell faces (the cube is 16 m a side, the points 1 m
+// apart), so each ball a search starts from touches the faces it is tested against.
+TEST(KdTree, KnnNearOnCellFaces) {
+  core::PointCloud c;
+  for (int x = 0; x <= 16; ++x) {
+    for (int y = 0; y <= 16; ++y) {
+      for (int z = 0; z <= 4; ++z) c.positions.push_back({float(x), float(y), float(z)});
+    }
+  }
+  for (std::uint32_t leaf : {64u, 8u, 1u}) checkNearAgainstBruteForce(c, Octree(c, leaf), 3, 400);
+}
+
+// The hint is the path from the root to a leaf, each node a child of the one before, and on a
+// surface walked a step at a time the searches start below the root.
+TEST(KdTree, OctreeHintIsAPathToALeaf) {
+  const auto cloud = test::makeRandomCloud(50000, 4, false);
+  const Octree octree(cloud, 8);
+  SearchHint hint;
+  std::vector<std::uint32_t> ids(16);
+  std::vector<float> d(16);
+  const core::Vec3f& p = cloud.positions[123];
+  const Eigen::Vector3f q(p.x, p.y, p.z);
+  ASSERT_EQ(octree.knnNear(q, 16, kNoBound, ids.data(), d.data(), hint), 16u);
+  ASSERT_GE(hint.length, 3u);
+  const auto nodes = octree.nodes();
+  EXPECT_EQ(hint.path[0], 0u);
+  for (std::size_t j = 1; j < hint.length; ++j) {
+    const Octree::Node& parent = nodes[hint.path[j - 1]];
+    EXPECT_GE(hint.path[j], parent.firstChild);
+    EXPECT_LT(hint.path[j], parent.firstChild + parent.childCount);
+  }
+  EXPECT_TRUE(nodes[hint.path[hint.length - 1]].isLeaf());
+  // A query at the same point with a bound of its own 16th distance: the ball is small, so its
+  // search starts at a node below the root and keeps that part of the path.
+  const float kth = *std::max_element(d.begin(), d.end());
+  const SearchHint before = hint;
+  ASSERT_EQ(octree.knnNear(q, 16, std::nextafter(kth, kNoBound), ids.data(), d.data(), hint), 16u);
+  EXPECT_GE(hint.length, 2u);
+  EXPECT_EQ(hint.path[1], before.path[1]);
 }
 
 // The build runs in parallel, but the tree (and so the order of equal-distance answers) must not

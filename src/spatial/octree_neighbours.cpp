@@ -36,11 +36,25 @@ void searchNode(std::span<const Octree::Node> nodes, std::span<const std::uint32
   }
   if (node.isLeaf()) {
     for (std::uint32_t k = node.begin; k < node.end; ++k) __builtin_prefetch(&positions[order[k]]);
-    for (std::uint32_t k = node.begin; k < node.end; ++k) {
-      const core::Vec3f& p = positions[order[k]];
-      const float dx = p.x - q[0], dy = p.y - q[1], dz = p.z - q[2];
-      const float d = dx * dx + dy * dy + dz * dz;
-      if (d < result.bound()) result.add(d, order[k]);
+    // Those below the bound gathered without a branch (a third of a leaf's points pass, at random:
+    // a mispredicted branch each), then added, each tested again against the bound as it tightens.
+    constexpr std::uint32_t kChunk = 64;
+    std::array<float, kChunk> distances;
+    std::array<std::uint32_t, kChunk> ids;
+    for (std::uint32_t first = node.begin; first < node.end; first += kChunk) {
+      const std::uint32_t last = std::min(node.end, first + kChunk);
+      const float bound = result.bound();
+      std::uint32_t below = 0;
+      for (std::uint32_t k = first; k < last; ++k) {
+        const core::Vec3f& p = positions[order[k]];
+        const float dx = p.x - q[0], dy = p.y - q[1], dz = p.z - q[2];
+        distances[below] = dx * dx + dy * dy + dz * dz;
+        ids[below] = order[k];
+        below += distances[below] < bound ? 1 : 0;
+      }
+      for (std::uint32_t i = 0; i < below; ++i) {
+        if (distances[i] < result.bound()) result.add(distances[i], ids[i]);
+      }
     }
     return;
   }

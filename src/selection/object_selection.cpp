@@ -53,6 +53,16 @@ void forEachGridNeighbour(const core::PointCloud& cloud, std::span<const core::P
   if (maps.empty() || !cloud.hasScanGrid() || cloud.scanIndex[u] >= maps.size()) return;
   const core::PanoramicMap& m = maps[cloud.scanIndex[u]];
   const std::int64_t row = cloud.row[u], col = cloud.col[u];
+  if (row > 0 && col > 0 && row + 1 < m.rows && col + 1 < m.cols) {  // inside: no edge to test
+    const std::int32_t* above = &m.pointIndex[static_cast<std::size_t>((row - 1) * m.cols + col - 1)];
+    for (const std::int32_t* line : {above, above + m.cols, above + 2 * m.cols}) {
+      for (int c = 0; c < 3; ++c) {
+        if (line[c] != core::kInvalidPoint && (line != above + m.cols || c != 1))
+          visit(static_cast<std::uint32_t>(line[c]));
+      }
+    }
+    return;
+  }
   for (std::int64_t r = row - 1; r <= row + 1; ++r) {
     for (std::int64_t c = col - 1; c <= col + 1; ++c) {
       if (r < 0 || c < 0 || r >= m.rows || c >= m.cols || (r == row && c == col)) continue;
@@ -203,6 +213,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
   std::vector<std::uint32_t> region;
   {  // the thread's flags are given back before the continuation asks for them
     core::ScopedPointFlags taken(cloud.pointCount());
+    core::PointFlags& flags = *taken;
     std::vector<std::uint32_t> frontier, next;
     const auto forOne = [&](std::uint32_t u, const auto& visit) { neighbours.forOne(u, visit); };
     for (std::uint32_t start : startsOf(cloud, curvature, seed, minCos, forOne)) {
@@ -223,7 +234,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
           const core::Vec3f& nu = cloud.normals[u];
           const Eigen::Vector3f pu = at(cloud, u);
           const auto visit = [&](std::uint32_t v) {
-            if (taken->test(v)) return;
+            if (flags.test(v)) return;
             const core::Vec3f& nv = cloud.normals[v];
             if (std::abs(double{nu.x} * nv.x + double{nu.y} * nv.y + double{nu.z} * nv.z) < minCos) return;
             // Off u's tangent plane is a parallel surface in front or behind, not this one: across a
@@ -236,7 +247,7 @@ std::vector<std::uint32_t> grow(const core::PointCloud& cloud, std::span<const c
               const double dr = a.r - b.r, dg = a.g - b.g, db = a.b - b.b;
               if (dr * dr + dg * dg + db * db > maxColourSquared) return;
             }
-            taken->set(v);
+            flags.set(v);
             region.push_back(v);
             if (curvature[v] <= o.maxCurvature) next.push_back(v);
           };

@@ -105,8 +105,9 @@ struct Frustum {
 [[nodiscard]] core::Array<std::uint32_t> mortonOrder(const core::PointCloud& cloud);
 
 namespace detail {
-// The cell coordinate along one axis of an offset from the cube's corner, as the codes take it.
-inline std::uint32_t cellCoordinate(float offsetM, float cellsPerMetre) {
+// The cell coordinate along one axis of an offset from the cube's corner, as the codes take it
+// (2^21 cells a side: Octree::kMaxDepth).
+constexpr std::uint32_t cellCoordinate(float offsetM, float cellsPerMetre) {
   constexpr std::uint32_t kCells = std::uint32_t{1} << 21;
   const float c = offsetM * cellsPerMetre;
   if (!(c >= 0.0f)) return 0;  // also NaN: a float-to-int cast of it would be undefined
@@ -190,5 +191,9 @@ class Octree final : public NeighbourIndex {
   core::Array<Node> m_nodes;
   core::Array<std::uint32_t> m_order;
 };
+
+// A hint's path holds a node of each depth, and the cells' coordinates have one bit a depth.
+static_assert(std::tuple_size_v<decltype(SearchHint::path)> == Octree::kMaxDepth + 1);
+static_assert(detail::cellCoordinate(1.0f, 1e9f) == (std::uint32_t{1} << Octree::kMaxDepth) - 1);
 
 }  // namespace pcan::spatial

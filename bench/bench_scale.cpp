@@ -4,7 +4,7 @@
 // a person's session would, and the table goes to docs/performance.md ("Scale").
 //
 //   bench_scale [--rooms R] [--per-room S] [--rows N] [--cols M] [--dir DIR] [--seed K] [--ply 0|1]
-//               [--reuse 0|1] [--packet 0|1]
+//               [--reuse 0|1] [--packet 0|1] [--clicks N]
 //
 // R rooms (default 8; simulation/room_scene.h's floor) scanned from S stations each (default 1)
 // of N x M pixels (default 2600 x 5200: 108 M pixels, about 100 M points). The simulated scans get
@@ -17,7 +17,9 @@
 // "48 bytes a point" figure. Each tool is asked twice: with a shape as a person might draw it
 // over the overview (millions of points), and grown to about 200 000 points, the size of the
 // per-move targets at 5 M points. --reuse 1 starts from the files of an earlier run; --packet 0
-// leaves part one out. The peak of each step comes from VmHWM, reset before it through
+// leaves part one out. --clicks N (with --reuse 1) only opens the packet, or with --packet 0 the
+// PLY, builds the octree and curvature and clicks the first room's table top N times: the
+// one-click's spread, or a profile of it. The peak of each step comes from VmHWM, reset before it through
 // /proc/self/clear_refs; freed memory is handed back (malloc_trim) before each reading.
 #include <malloc.h>
 
@@ -61,7 +63,7 @@ struct Options {
   bool ply = true;
   bool reuse = false;   // the files of an earlier run with the same settings: no simulation
   bool packet = true;   // part one
-  int clicks = 0;       // > 0: only open the packet, its octree and N one-clicks on the table top
+  int clicks = 0;       // > 0: only open the packet (--packet 0: the PLY), its octree and N one-clicks on the table top
 };
 
 // Kibibytes of a /proc/self/status field ("VmHWM", "VmRSS").
@@ -387,7 +389,11 @@ int main(int argc, char** argv) {
   }
   if (o.clicks > 0) {  // the one-click alone, repeated: its spread, or a profile of it
     std::unique_ptr<document::Document> doc;
-    steps.run("open the packet (Document::open)", [&] { return openDocument(pcf, o.dir, doc); });
+    if (o.packet) {
+      steps.run("open the packet (Document::open)", [&] { return openDocument(pcf, o.dir, doc); });
+    } else {  // the PLY: no maps, its curvature estimated first (about 100 s)
+      steps.run("open the PLY (unstructured, normals and colour)", [&] { return openDocument(ply, o.dir, doc); });
+    }
     if (!doc) {
       steps.print();
       return 1;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <span>
@@ -136,26 +137,16 @@ class TreeNeighbours {
   void fetch(std::span<const std::uint32_t> batch) {
     m_ids.resize(batch.size() * m_k);
     m_counts.resize(batch.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 64), [&](const auto& range) {
-      // The frontier comes a neighbourhood at a time: the last query's k-th distance plus the step
-      // to this one bounds this one's (the triangle inequality, with room for float rounding), and
-      // the search starts where the last one ended. The thread's last query, from whichever chunk
-      // or batch: with a new walk for each chunk, its first query had no bound (2 % of the queries).
-      Walk& walk = m_walks.local();
-      walk.d.resize(m_k);
-      for (std::size_t j = range.begin(); j != range.end(); ++j) {
-        const Eigen::Vector3f q = position(batch[j]);
-        std::uint32_t* ids = &m_ids[j * m_k];
-        std::size_t found = 0;
-        if (walk.lastReach >= 0) {
-          const float reach = (walk.lastReach + (q - walk.last).norm()) * (1 + 1e-5f) + 1e-6f;
-          found = m_tree.knnNear(q, m_k, reach * reach, ids, walk.d.data(), walk.hint);
-        }
-        // No bound yet, or too few points within it.
-        if (found < m_k) found = m_tree.knnNear(q, m_k, spatial::kNoBound, ids, walk.d.data(), walk.hint);
-        m_counts[j] = static_cast<std::uint32_t>(found);
-        walk.last = q;
-        walk.lastReach = found == m_k ? std::sqrt(*std::max_element(walk.d.begin(), walk.d.end())) : -1;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), kChunk), [&](const auto& range) {
+      // The frontier comes a neighbourhood at a time, which the index's walk makes use of. The
+      // thread's walk goes on from whichever chunk or batch it did last: with a new walk for each
+      // chunk, its first query had no bound (2 % of the queries).
+      spatial::NearbyWalk& walk = m_walks.local();
+      std::array<Eigen::Vector3f, kChunk> queries;
+      for (std::size_t first = range.begin(); first < range.end(); first += kChunk) {
+        const std::size_t count = std::min(kChunk, range.end() - first);
+        for (std::size_t j = 0; j < count; ++j) queries[j] = position(batch[first + j]);
+        m_tree.knnAlong(std::span(queries).first(count), m_k, &m_ids[first * m_k], &m_counts[first], walk);
       }
     });
   }
@@ -167,18 +158,12 @@ class TreeNeighbours {
 
  private:
   [[nodiscard]] Eigen::Vector3f position(std::uint32_t u) const { return at(m_cloud, u); }
-  // A thread's last query: where it was, its k-th distance (-1: none) and where its search ended.
-  struct Walk {
-    std::vector<float> d;
-    spatial::SearchHint hint;
-    Eigen::Vector3f last = Eigen::Vector3f::Zero();
-    float lastReach = -1;
-  };
+  static constexpr std::size_t kChunk = 256;  // a chunk's queries lie along the frontier
   const core::PointCloud& m_cloud;
   const spatial::NeighbourIndex& m_tree;
   std::size_t m_k;
   std::vector<std::uint32_t> m_ids, m_counts;
-  tbb::enumerable_thread_specific<Walk> m_walks;
+  tbb::enumerable_thread_specific<spatial::NearbyWalk> m_walks;
 };
 
 // The neighbours kept in a graph: nothing to fetch.

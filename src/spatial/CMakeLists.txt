@@ -8,6 +8,7 @@ add_library(pcan_spatial
   normal_estimation.cpp
   normal_orientation.cpp
   octree.cpp
+  octree_nearby.cpp
   octree_neighbours.cpp
   octree_query.cpp
   tree_normals.cpp

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "spatial/neighbour.h"
@@ -23,6 +24,20 @@ inline constexpr float kNoBound = std::numeric_limits<float>::infinity();
 struct SearchHint {
   std::array<std::uint32_t, 22> path{};  // a node of each depth, 0 (the root) to 21 at most
   std::uint8_t length = 0;
+};
+
+// A thread's walk through a sequence of queries each near the last (a growth's frontier, a
+// neighbourhood at a time): where its last query was, that query's k-th distance, where its search
+// ended, and the scratch an index keeps for it. One per thread, for one index; a fresh one holds
+// nothing, and any later sequence may continue it.
+struct NearbyWalk {
+  SearchHint hint;
+  Eigen::Vector3f last = Eigen::Vector3f::Zero();
+  float lastReach = -1;  // the last query's k-th distance, metres; < 0: none
+  std::vector<float> distances;
+  // The octree's candidates for a block of queries: their coordinates, ids and distances.
+  std::vector<float> x, y, z, candidateDistances;
+  std::vector<std::uint32_t> candidates, below;
 };
 
 class NeighbourIndex {
@@ -51,6 +66,14 @@ class NeighbourIndex {
     (void)hint;
     return knnWithin(query, k, squaredBound, ids, squaredDistances);
   }
+  // The k nearest (any order) of each query of a sequence whose queries lie near the ones before:
+  // the j-th query's into ids[j * k, +k), their count (below k only where the cloud holds fewer
+  // finite points) in counts[j]; the same points as knn() gives but where distances tie. By default
+  // a knnNear each, bounded by the last query's k-th distance plus the step between them (the
+  // triangle inequality). The octree answers a block of nearby queries from one gathering of the
+  // points around them (issue 16: a third of a query's time).
+  virtual void knnAlong(std::span<const Eigen::Vector3f> queries, std::size_t k, std::uint32_t* ids,
+                        std::uint32_t* counts, NearbyWalk& walk) const;
   // Every point within radiusM of `query` (distance <= radiusM) into a caller's vector (reused
   // across calls), nearest first only when asked.
   virtual void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
@@ -59,6 +82,11 @@ class NeighbourIndex {
   // The same, allocating.
   [[nodiscard]] std::vector<Neighbour> knn(const Eigen::Vector3f& query, std::size_t k) const;
   [[nodiscard]] std::vector<Neighbour> radius(const Eigen::Vector3f& query, float radiusM) const;  // nearest first
+
+ protected:
+  // One step of a walk: the k nearest of `query` by knnNear, bounded as knnAlong says, the walk
+  // moved on to it; the count found.
+  std::size_t knnStep(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* ids, NearbyWalk& walk) const;
 };
 
 }  // namespace pcan::spatial

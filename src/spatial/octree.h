@@ -175,6 +175,11 @@ class Octree final : public NeighbourIndex {
   // search reached first.
   std::size_t knnNear(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
                       float* squaredDistances, SearchHint& hint) const override;
+  // Runs of nearby queries (octree_nearby.cpp): the points of a box around a run are gathered once,
+  // each query's k nearest found among them and kept where the box's walls lie beyond the k-th
+  // (every point outside is then farther), a knnNear otherwise.
+  void knnAlong(std::span<const Eigen::Vector3f> queries, std::size_t k, std::uint32_t* ids, std::uint32_t* counts,
+                NearbyWalk& walk) const override;
   using NeighbourIndex::radius;
   void radius(const Eigen::Vector3f& query, float radiusM, std::vector<Neighbour>& out,
               bool sortByDistance) const override;
@@ -183,6 +188,9 @@ class Octree final : public NeighbourIndex {
   // The depth of the deepest node of the hint's path whose cell holds the ball (by more than the
   // codes' rounding); 0, the root, when no other does.
   [[nodiscard]] std::size_t startOf(const SearchHint& hint, const float centre[3], float radius) const;
+  // The points of the box (inclusive) into the walk's candidates, the search starting where its
+  // hint allows and the hint left on the path to the first leaf reached; their count.
+  std::size_t gather(const Aabb& box, NearbyWalk& walk) const;
 
   const core::PointCloud* m_cloud;
   std::uint32_t m_maxPointsPerLeaf;

@@ -160,6 +160,54 @@ void checkNearAgainstBruteForce(const core::PointCloud& cloud, const NeighbourIn
   }
 }
 
+// knnAlong over a sequence of queries given in pieces of 1 to 300, one walk carried across them:
+// each answer brute force's k nearest (the same distances).
+void checkAlongSequence(const core::PointCloud& cloud, const NeighbourIndex& tree,
+                        std::span<const Eigen::Vector3f> sequence, std::size_t k, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  NearbyWalk walk;
+  std::vector<std::uint32_t> ids(sequence.size() * k), counts(sequence.size());
+  for (std::size_t first = 0; first < sequence.size();) {
+    const std::size_t count = std::min<std::size_t>(1 + rng() % 300, sequence.size() - first);
+    tree.knnAlong(sequence.subspan(first, count), k, &ids[first * k], &counts[first], walk);
+    first += count;
+  }
+  for (std::size_t j = 0; j < sequence.size(); ++j) {
+    const std::vector<Neighbour> truth = bruteKnn(cloud, sequence[j], k);
+    ASSERT_EQ(counts[j], truth.size()) << "query " << j << ", seed " << seed;
+    std::vector<float> sorted;
+    for (std::size_t i = 0; i < counts[j]; ++i) {
+      sorted.push_back(squaredDistance(cloud.positions[ids[j * k + i]], sequence[j]));
+    }
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      ASSERT_FLOAT_EQ(sorted[i], truth[i].squaredDistanceM2) << "query " << j << ", rank " << i << ", seed " << seed;
+    }
+  }
+}
+
+// knnAlong as a growth asks it: each query a step to one of the last one's k nearest, now and then
+// the same point again or a jump anywhere.
+void checkAlongAgainstBruteForce(const core::PointCloud& cloud, const NeighbourIndex& tree, std::uint32_t seed,
+                                 int queries, std::size_t k) {
+  std::mt19937 rng(seed);
+  const auto anywhere = [&] {
+    for (;;) {
+      const auto i = static_cast<std::uint32_t>(rng() % cloud.pointCount());
+      if (isFinite(cloud.positions[i])) return i;
+    }
+  };
+  std::vector<Eigen::Vector3f> sequence;
+  for (std::uint32_t at = anywhere(); sequence.size() < static_cast<std::size_t>(queries);) {
+    const core::Vec3f& p = cloud.positions[at];
+    sequence.emplace_back(p.x, p.y, p.z);
+    const std::vector<Neighbour> near = bruteKnn(cloud, sequence.back(), k);
+    const std::uint32_t r = rng() % 40;
+    at = r == 0 ? anywhere() : (r == 1 ? at : near[rng() % near.size()].id);
+  }
+  checkAlongSequence(cloud, tree, sequence, k, seed);
+}
+
 // Both indexes: the k-d tree with `leafSize` points a leaf, the octree (octree_neighbours.cpp) with
 // its default 64 and with `leafSize`.
 void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM, int leafSize = 16,
@@ -173,6 +221,7 @@ void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, f
        {static_cast<const NeighbourIndex*>(&kdTree), static_cast<const NeighbourIndex*>(&octree),
         static_cast<const NeighbourIndex*>(&smallLeaves)}) {
     checkNearAgainstBruteForce(cloud, *index, seed, queries);
+    for (std::size_t k : {16u, 7u}) checkAlongAgainstBruteForce(cloud, *index, seed, 2 * queries, k);
   }
 }
 
@@ -266,7 +315,10 @@ TEST(KdTree, KnnNearAmongNonFinitePoints) {
     c.positions.push_back({0, -inf, 0});
     c.positions.push_back({inf, inf, inf});
   }
-  for (std::uint32_t leaf : {64u, 4u}) checkNearAgainstBruteForce(c, Octree(c, leaf), 21, 400);
+  for (std::uint32_t leaf : {64u, 4u}) {
+    checkNearAgainstBruteForce(c, Octree(c, leaf), 21, 400);
+    checkAlongAgainstBruteForce(c, Octree(c, leaf), 21, 800, 16);
+  }
 }
 
 // A grid whose points lie on the octree's cell faces (the cube is 16 m a side, the points 1 m
@@ -278,7 +330,31 @@ TEST(KdTree, KnnNearOnCellFaces) {
       for (int z = 0; z <= 4; ++z) c.positions.push_back({float(x), float(y), float(z)});
     }
   }
-  for (std::uint32_t leaf : {64u, 8u, 1u}) checkNearAgainstBruteForce(c, Octree(c, leaf), 3, 400);
+  for (std::uint32_t leaf : {64u, 8u, 1u}) {
+    checkNearAgainstBruteForce(c, Octree(c, leaf), 3, 400);
+    checkAlongAgainstBruteForce(c, Octree(c, leaf), 3, 800, 16);
+  }
+}
+
+// A walk from a fine grid (1 cm) onto a coarse one (10 cm) beside it, and back: each query's box is
+// sized by the last query's 16th distance, so the first coarse queries' 16th lie beyond their box's
+// walls and must be answered otherwise; then one query in five off the surface, 5 cm above it.
+TEST(KdTree, KnnAlongWhereTheDensityChanges) {
+  core::PointCloud c;
+  for (int x = 0; x < 100; ++x) {
+    for (int y = 0; y < 60; ++y) c.positions.push_back({0.01f * x, 0.01f * y, 0});
+  }
+  for (int x = 0; x < 20; ++x) {
+    for (int y = 0; y < 6; ++y) c.positions.push_back({1.0f + 0.1f * x, 0.1f * y, 0});
+  }
+  std::vector<Eigen::Vector3f> sequence;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < 300; ++i) {
+      const float x = pass == 0 ? 0.01f * i : 3.0f - 0.01f * i;
+      sequence.emplace_back(x, 0.3f, i % 5 == 4 ? 0.05f : 0.0f);
+    }
+  }
+  for (std::uint32_t leaf : {64u, 8u}) checkAlongSequence(c, Octree(c, leaf), sequence, 16, 5);
 }
 
 // The hint is the path from the root to a leaf, each node a child of the one before, and on a

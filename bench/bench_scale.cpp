@@ -30,19 +30,22 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <variant>
 #include <memory>
+#include <optional>
 #include <string>
+#include <thread>
+#include <variant>
 #include <vector>
 
+#include "core/point_flags.h"
 #include "document/document.h"
 #include "document/object_click.h"
 #include "document/region_drag.h"
 #include "document/screen_drag.h"
 #include "document/sphere_drag.h"
 #include "io/packet/pcf.h"
-#include "octree_scene.h"
 #include "io/ply/ply_writer.h"
+#include "octree_scene.h"
 #include "segmentation/plane_detection.h"
 #include "selection/overview_camera.h"
 #include "selection/screen_selection.h"
@@ -144,6 +147,14 @@ std::string perMove(int moves, const std::function<void(int)>& move) {
   return format("per move: median %.1f ms, worst %.1f ms", t[t.size() / 2], t.back());
 }
 
+// A one-click on a smooth surface as the window runs it: on a thread of its own
+// (gui/tasks/task_runner.cpp starts one a job), so nothing a thread keeps helps the next click.
+core::Result<std::vector<std::uint32_t>> clickOnNewThread(document::IndexCache& indexes, std::uint32_t seed) {
+  std::optional<core::Result<std::vector<std::uint32_t>>> r;
+  std::thread([&] { r.emplace(document::objectAt(indexes, seed, document::OneClick::SmoothSurface)); }).join();
+  return std::move(*r);
+}
+
 // A valid pixel of map 0 a little below its horizon, near a third of its width: the floor of the
 // first room, the seed of the region drag and the one-click.
 std::uint32_t floorPixel(const core::PanoramicMap& m) {
@@ -237,7 +248,7 @@ void toolsAt200k(Steps& steps, document::Document& doc, const selection::Camera&
     const auto near = indexes.octree()->knn(local, 1);
     if (near.empty()) return std::string("no point");
     const auto t = Clock::now();
-    auto r = document::objectAt(indexes, near[0].id, document::OneClick::SmoothSurface);
+    auto r = clickOnNewThread(indexes, near[0].id);
     const double took = ms(t);
     return r ? format("%.0f ms, ", took) + std::to_string(r.value().size()) + " points" : r.error().describe();
   });
@@ -252,6 +263,10 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
     const bool own = d.cloud.hasCurvature();
     auto c = indexes.curvature();
     return !c ? c.error().describe() : own ? std::string("the file's") : std::string("estimated: the file has none");
+  });
+  steps.run("the one-click's bitmaps (2, written ahead as IndexCache::prepare does)", [&] {
+    core::preparePointFlags(d.cloud.pointCount(), 2);
+    return "";
   });
   if (panoramas) {
     steps.run("region hierarchy of every map, colour", [&] {
@@ -307,7 +322,7 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
     });
   }
   steps.run("one click, smooth surface (the first room's floor)", [&] {
-    auto r = document::objectAt(indexes, seedPoint, document::OneClick::SmoothSurface);
+    auto r = clickOnNewThread(indexes, seedPoint);
     return r ? std::to_string(r.value().size()) + " points" : r.error().describe();
   });
   toolsAt200k(steps, doc, overview.camera, visible, through, seedPoint);
@@ -402,13 +417,17 @@ int main(int argc, char** argv) {
     document::IndexCache& indexes = doc->indexes();
     steps.run("octree", [&] { return indexes.octree() ? "" : "failed"; });
     steps.run("curvature for one-click", [&] { return indexes.curvature() ? "" : "failed"; });
+    steps.run("the one-click's bitmaps (2, written ahead as IndexCache::prepare does)", [&] {
+      core::preparePointFlags(doc->dataset().cloud.pointCount(), 2);
+      return "";
+    });
     steps.run("one click, smooth surface (the first room's table top), " + std::to_string(o.clicks) + " times", [&] {
       const Eigen::Vector3f local = (tableTop(g_seed) - doc->dataset().cloud.origin).cast<float>();
       const auto near = indexes.octree()->knn(local, 1);
       if (near.empty()) return std::string("no point");
       std::size_t size = 0;
       const std::string note = perMove(o.clicks, [&](int) {
-        auto r = document::objectAt(indexes, near[0].id, document::OneClick::SmoothSurface);
+        auto r = clickOnNewThread(indexes, near[0].id);
         size = r ? r.value().size() : 0;
       });
       return note + ", " + std::to_string(size) + " points";

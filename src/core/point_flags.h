@@ -2,11 +2,12 @@
 // PointFlags: one bit a point of a cloud, for growths that must know which points they took.
 //
 // A one-click runs per mouse move and takes thousands of points of a cloud of 100 M: a fresh flag
-// array a click costs more than the growth (100 MB of new pages at 15 us each, issue 16), so each
-// thread keeps one bitmap (n / 8 bytes) and every user clears the bits it set before it returns,
-// by the ids it kept anyway (ScopedPointFlags does it).
+// array a click costs more than the growth (100 MB of new pages at 15 us each, issue 16), so the
+// bitmaps (n / 8 bytes each) are kept in a pool, one for each growth running at once, and every
+// user clears the bits it set before it returns, by the ids it kept anyway (ScopedPointFlags does it).
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -35,12 +36,12 @@ class PointFlags {
  private:
   friend class ScopedPointFlags;
   std::vector<std::uint64_t> m_words;  // every bit clear between uses
-  bool m_inUse = false;
 };
 
-// The calling thread's flags for points [0, n), all clear, for one growth at a time on the thread
-// (a nested use gets flags of its own). The owner resets the bits it set (PointFlags::reset with
-// the ids it took) before the scope ends; a debug build checks that it did.
+// Flags for points [0, n), all clear, from the pool (new ones when every pooled one is in use, by
+// any thread or by a scope around this one), given back at the scope's end. The owner resets the
+// bits it set (PointFlags::reset with the ids it took) before the scope ends; a debug build checks
+// that it did.
 class ScopedPointFlags {
  public:
   explicit ScopedPointFlags(std::size_t n);
@@ -48,11 +49,17 @@ class ScopedPointFlags {
   ScopedPointFlags(const ScopedPointFlags&) = delete;
   ScopedPointFlags& operator=(const ScopedPointFlags&) = delete;
   PointFlags& operator*() { return *m_flags; }
-  PointFlags* operator->() { return m_flags; }
+  PointFlags* operator->() { return m_flags.get(); }
 
  private:
-  PointFlags* m_flags;
-  PointFlags m_own;  // when the thread's are in use
+  std::unique_ptr<PointFlags> m_flags;
 };
+
+// Makes the pool hold `count` bitmaps of n points at least, their pages written: called ahead (the
+// document's IndexCache::prepare, after a file opens), so that the first growth does not pay for
+// them (25-30 ms of the first click at 106 M points).
+void preparePointFlags(std::size_t n, std::size_t count);
+// How many bitmaps the pool holds that no scope has taken.
+[[nodiscard]] std::size_t pooledPointFlags();
 
 }  // namespace pcan::core

@@ -1,9 +1,9 @@
 #include "document/index_cache.h"
 
 #include <chrono>
-
 #include <new>
 
+#include "core/point_flags.h"
 #include "spatial/normal_estimation.h"
 
 namespace pcan::document {
@@ -171,6 +171,8 @@ void IndexCache::prepare() {
   launch([this] {
     (void)octree();
     if (m_dataset->cloud.hasNormals()) (void)curvature();
+    // A one-click holds two (the growth's, then the plane's continuation and the sort within it).
+    core::preparePointFlags(m_dataset->cloud.pointCount(), 2);
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
 #include <vector>
 
 namespace pcan::core {
@@ -34,6 +35,43 @@ TEST(PointFlags, ANestedUseOnOneThreadGetsFlagsOfItsOwn) {
   }
   EXPECT_TRUE(outer->test(5));
   outer->reset(5);
+}
+
+// The window runs each click on a new thread: the bitmap a thread gave back is the next thread's,
+// not new pages a click.
+TEST(PointFlags, ABitmapGivenBackServesTheNextThread) {
+  const PointFlags* first = nullptr;
+  const PointFlags* second = nullptr;
+  std::thread([&] {
+    ScopedPointFlags flags(5000);
+    first = &*flags;
+    flags->set(4999);
+    flags->reset(4999);
+  }).join();
+  std::thread([&] {
+    ScopedPointFlags flags(4000);  // no larger than the one in the pool
+    second = &*flags;
+    for (std::uint32_t i = 0; i < 5000; ++i) ASSERT_FALSE(flags->test(i)) << i;
+  }).join();
+  EXPECT_EQ(first, second);
+}
+
+// Prepared ahead: the pool then holds that many, and the scopes take those, all clear.
+TEST(PointFlags, PreparedBitmapsAreTheOnesTakenLater) {
+  preparePointFlags(3000, 2);
+  const std::size_t pooled = pooledPointFlags();
+  ASSERT_GE(pooled, 2u);
+  {
+    ScopedPointFlags outer(3000), inner(3000);
+    EXPECT_EQ(pooledPointFlags(), pooled - 2);
+    EXPECT_NE(&*outer, &*inner);
+    for (std::uint32_t i = 0; i < 3000; ++i) {
+      ASSERT_FALSE(outer->test(i));
+      ASSERT_FALSE(inner->test(i));
+    }
+  }
+  preparePointFlags(3000, pooled + 1);  // one more than the pool holds: made and pooled
+  EXPECT_EQ(pooledPointFlags(), pooled + 1);
 }
 
 TEST(PointFlags, DrainGivesTheSetPointsOfARangeInOrderAndClearsThem) {

@@ -202,7 +202,7 @@ void checkAlongAgainstBruteForce(const core::PointCloud& cloud, const NeighbourI
     const core::Vec3f& p = cloud.positions[at];
     sequence.emplace_back(p.x, p.y, p.z);
     const std::vector<Neighbour> near = bruteKnn(cloud, sequence.back(), k);
-    const std::uint32_t r = rng() % 40;
+    const auto r = static_cast<std::uint32_t>(rng() % 40);
     at = r == 0 ? anywhere() : (r == 1 ? at : near[rng() % near.size()].id);
   }
   checkAlongSequence(cloud, tree, sequence, k, seed);
@@ -342,15 +342,18 @@ TEST(KdTree, KnnNearOnCellFaces) {
 TEST(KdTree, KnnAlongWhereTheDensityChanges) {
   core::PointCloud c;
   for (int x = 0; x < 100; ++x) {
-    for (int y = 0; y < 60; ++y) c.positions.push_back({0.01f * x, 0.01f * y, 0});
+    for (int y = 0; y < 60; ++y)
+      c.positions.push_back({0.01f * static_cast<float>(x), 0.01f * static_cast<float>(y), 0});
   }
   for (int x = 0; x < 20; ++x) {
-    for (int y = 0; y < 6; ++y) c.positions.push_back({1.0f + 0.1f * x, 0.1f * y, 0});
+    for (int y = 0; y < 6; ++y)
+      c.positions.push_back({1.0f + 0.1f * static_cast<float>(x), 0.1f * static_cast<float>(y), 0});
   }
   std::vector<Eigen::Vector3f> sequence;
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < 300; ++i) {
-      const float x = pass == 0 ? 0.01f * i : 3.0f - 0.01f * i;
+      const float step = 0.01f * static_cast<float>(i);
+      const float x = pass == 0 ? step : 3.0f - step;
       sequence.emplace_back(x, 0.3f, i % 5 == 4 ? 0.05f : 0.0f);
     }
   }

@@ -264,8 +264,8 @@ void indexesAndTools(Steps& steps, document::Document& doc, bool panoramas) {
     auto c = indexes.curvature();
     return !c ? c.error().describe() : own ? std::string("the file's") : std::string("estimated: the file has none");
   });
-  steps.run("the one-click's bitmaps (2, written ahead as IndexCache::prepare does)", [&] {
-    core::preparePointFlags(d.cloud.pointCount(), 2);
+  steps.run("the one-click's bitmap (written ahead as IndexCache::prepare does)", [&] {
+    core::preparePointFlags(d.cloud.pointCount(), 1);
     return "";
   });
   if (panoramas) {
@@ -417,8 +417,8 @@ int main(int argc, char** argv) {
     document::IndexCache& indexes = doc->indexes();
     steps.run("octree", [&] { return indexes.octree() ? "" : "failed"; });
     steps.run("curvature for one-click", [&] { return indexes.curvature() ? "" : "failed"; });
-    steps.run("the one-click's bitmaps (2, written ahead as IndexCache::prepare does)", [&] {
-      core::preparePointFlags(doc->dataset().cloud.pointCount(), 2);
+    steps.run("the one-click's bitmap (written ahead as IndexCache::prepare does)", [&] {
+      core::preparePointFlags(doc->dataset().cloud.pointCount(), 1);
       return "";
     });
     steps.run("one click, smooth surface (the first room's table top), " + std::to_string(o.clicks) + " times", [&] {

@@ -171,8 +171,8 @@ void IndexCache::prepare() {
   launch([this] {
     (void)octree();
     if (m_dataset->cloud.hasNormals()) (void)curvature();
-    // A one-click holds two (the growth's, then the plane's continuation and the sort within it).
-    core::preparePointFlags(m_dataset->cloud.pointCount(), 2);
+    // A one-click holds one at a time (the growth's, the plane's continuation's, the sort's).
+    core::preparePointFlags(m_dataset->cloud.pointCount(), 1);
   });
 }
 

@@ -70,8 +70,8 @@ class NeighbourIndex {
   // the j-th query's into ids[j * k, +k), their count (below k only where the cloud holds fewer
   // finite points) in counts[j]; the same points as knn() gives but where distances tie. By default
   // a knnNear each, bounded by the last query's k-th distance plus the step between them (the
-  // triangle inequality). The octree answers a block of nearby queries from one gathering of the
-  // points around them (issue 16: a third of a query's time).
+  // triangle inequality). The octree answers a run of nearby queries from one gathering of the
+  // points around them (issue 16: a 106 M-point table top's click 103 -> 62-68 ms).
   virtual void knnAlong(std::span<const Eigen::Vector3f> queries, std::size_t k, std::uint32_t* ids,
                         std::uint32_t* counts, NearbyWalk& walk) const;
   // Every point within radiusM of `query` (distance <= radiusM) into a caller's vector (reused

@@ -239,8 +239,20 @@ void toolsAt200k(Steps& steps, document::Document& doc, const selection::Camera&
         drag.value().dragTo(60 * k);
         return drag.value().regionPixels();
       });
-      const std::string note = perMove(20, [&](int k) { drag.value().dragTo(threshold * (0.9 + 0.01 * k)); });
-      return note + format(", threshold %.1f, ", threshold) + std::to_string(drag.value().regionPixels()) + " pixels";
+      // A step costs the pixels it adds or takes away: how many steps changed none, and the most
+      // one changed (the floor's colour regions merge in jumps).
+      std::size_t unchanged = 0, largest = 0;
+      const std::string note = perMove(20, [&](int k) {
+        const std::size_t before = drag.value().regionPixels();
+        drag.value().dragTo(threshold * (0.9 + 0.01 * k));
+        const std::size_t after = drag.value().regionPixels();
+        const std::size_t changed = after > before ? after - before : before - after;
+        unchanged += changed == 0 ? 1 : 0;
+        largest = std::max(largest, changed);
+      });
+      return note + format(", threshold %.1f, ", threshold) + std::to_string(drag.value().regionPixels()) +
+             " pixels; " + std::to_string(unchanged) + " steps changed none, the largest change " +
+             std::to_string(largest) + " pixels";
     });
   }
   steps.run("one click, smooth surface (the first room's table top)", [&] {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -160,12 +161,48 @@ void checkNearAgainstBruteForce(const core::PointCloud& cloud, const NeighbourIn
   }
 }
 
-// knnAlong over a sequence of queries given in pieces of 1 to 300, one walk carried across them:
+// A sequence of queries for knnAlong and brute force's k nearest of each.
+struct AlongCase {
+  std::size_t k;
+  std::vector<Eigen::Vector3f> sequence;
+  std::vector<std::vector<Neighbour>> truth;
+};
+
+AlongCase alongCase(const core::PointCloud& cloud, std::vector<Eigen::Vector3f> sequence, std::size_t k) {
+  AlongCase c{k, std::move(sequence), {}};
+  for (const Eigen::Vector3f& q : c.sequence) c.truth.push_back(bruteKnn(cloud, q, k));
+  return c;
+}
+
+// As a growth asks: each query a step to one of the last one's k nearest, now and then the same
+// point again or a jump anywhere.
+AlongCase growthLikeCase(const core::PointCloud& cloud, std::uint32_t seed, int queries, std::size_t k) {
+  std::mt19937 rng(seed);
+  const auto anywhere = [&] {
+    for (;;) {
+      const auto i = static_cast<std::uint32_t>(rng() % cloud.pointCount());
+      if (isFinite(cloud.positions[i])) return i;
+    }
+  };
+  AlongCase c{k, {}, {}};
+  for (std::uint32_t at = anywhere(); c.sequence.size() < static_cast<std::size_t>(queries);) {
+    const core::Vec3f& p = cloud.positions[at];
+    c.sequence.emplace_back(p.x, p.y, p.z);
+    c.truth.push_back(bruteKnn(cloud, c.sequence.back(), k));
+    const std::vector<Neighbour>& near = c.truth.back();
+    const auto r = static_cast<std::uint32_t>(rng() % 40);
+    at = r == 0 ? anywhere() : (r == 1 ? at : near[rng() % near.size()].id);
+  }
+  return c;
+}
+
+// knnAlong over the case's sequence given in pieces of 1 to 300, one walk carried across them:
 // each answer brute force's k nearest (the same distances).
-void checkAlongSequence(const core::PointCloud& cloud, const NeighbourIndex& tree,
-                        std::span<const Eigen::Vector3f> sequence, std::size_t k, std::uint32_t seed) {
+void checkAlong(const core::PointCloud& cloud, const NeighbourIndex& tree, const AlongCase& c, std::uint32_t seed) {
   std::mt19937 rng(seed);
   NearbyWalk walk;
+  const std::size_t k = c.k;
+  const std::span<const Eigen::Vector3f> sequence(c.sequence);
   std::vector<std::uint32_t> ids(sequence.size() * k), counts(sequence.size());
   for (std::size_t first = 0; first < sequence.size();) {
     const std::size_t count = std::min<std::size_t>(1 + rng() % 300, sequence.size() - first);
@@ -173,7 +210,7 @@ void checkAlongSequence(const core::PointCloud& cloud, const NeighbourIndex& tre
     first += count;
   }
   for (std::size_t j = 0; j < sequence.size(); ++j) {
-    const std::vector<Neighbour> truth = bruteKnn(cloud, sequence[j], k);
+    const std::vector<Neighbour>& truth = c.truth[j];
     ASSERT_EQ(counts[j], truth.size()) << "query " << j << ", seed " << seed;
     std::vector<float> sorted;
     for (std::size_t i = 0; i < counts[j]; ++i) {
@@ -186,28 +223,6 @@ void checkAlongSequence(const core::PointCloud& cloud, const NeighbourIndex& tre
   }
 }
 
-// knnAlong as a growth asks it: each query a step to one of the last one's k nearest, now and then
-// the same point again or a jump anywhere.
-void checkAlongAgainstBruteForce(const core::PointCloud& cloud, const NeighbourIndex& tree, std::uint32_t seed,
-                                 int queries, std::size_t k) {
-  std::mt19937 rng(seed);
-  const auto anywhere = [&] {
-    for (;;) {
-      const auto i = static_cast<std::uint32_t>(rng() % cloud.pointCount());
-      if (isFinite(cloud.positions[i])) return i;
-    }
-  };
-  std::vector<Eigen::Vector3f> sequence;
-  for (std::uint32_t at = anywhere(); sequence.size() < static_cast<std::size_t>(queries);) {
-    const core::Vec3f& p = cloud.positions[at];
-    sequence.emplace_back(p.x, p.y, p.z);
-    const std::vector<Neighbour> near = bruteKnn(cloud, sequence.back(), k);
-    const auto r = static_cast<std::uint32_t>(rng() % 40);
-    at = r == 0 ? anywhere() : (r == 1 ? at : near[rng() % near.size()].id);
-  }
-  checkAlongSequence(cloud, tree, sequence, k, seed);
-}
-
 // Both indexes: the k-d tree with `leafSize` points a leaf, the octree (octree_neighbours.cpp) with
 // its default 64 and with `leafSize`.
 void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, float radiusM, int leafSize = 16,
@@ -217,11 +232,11 @@ void checkAgainstBruteForce(const core::PointCloud& cloud, std::uint32_t seed, f
   checkIndexAgainstBruteForce(cloud, kdTree, seed, radiusM, queries);
   checkIndexAgainstBruteForce(cloud, octree, seed, radiusM, queries);
   checkIndexAgainstBruteForce(cloud, smallLeaves, seed, radiusM, queries);
-  for (const NeighbourIndex* index :
-       {static_cast<const NeighbourIndex*>(&kdTree), static_cast<const NeighbourIndex*>(&octree),
-        static_cast<const NeighbourIndex*>(&smallLeaves)}) {
-    checkNearAgainstBruteForce(cloud, *index, seed, queries);
-    for (std::size_t k : {16u, 7u}) checkAlongAgainstBruteForce(cloud, *index, seed, 2 * queries, k);
+  const std::array<const NeighbourIndex*, 3> indexes{&kdTree, &octree, &smallLeaves};
+  for (const NeighbourIndex* index : indexes) checkNearAgainstBruteForce(cloud, *index, seed, queries);
+  for (std::size_t k : {16u, 7u}) {
+    const AlongCase c = growthLikeCase(cloud, seed, 2 * queries, k);
+    for (const NeighbourIndex* index : indexes) checkAlong(cloud, *index, c, seed);
   }
 }
 
@@ -315,9 +330,10 @@ TEST(KdTree, KnnNearAmongNonFinitePoints) {
     c.positions.push_back({0, -inf, 0});
     c.positions.push_back({inf, inf, inf});
   }
+  const AlongCase along = growthLikeCase(c, 21, 800, 16);
   for (std::uint32_t leaf : {64u, 4u}) {
     checkNearAgainstBruteForce(c, Octree(c, leaf), 21, 400);
-    checkAlongAgainstBruteForce(c, Octree(c, leaf), 21, 800, 16);
+    checkAlong(c, Octree(c, leaf), along, 21);
   }
 }
 
@@ -330,9 +346,10 @@ TEST(KdTree, KnnNearOnCellFaces) {
       for (int z = 0; z <= 4; ++z) c.positions.push_back({float(x), float(y), float(z)});
     }
   }
+  const AlongCase along = growthLikeCase(c, 3, 800, 16);
   for (std::uint32_t leaf : {64u, 8u, 1u}) {
     checkNearAgainstBruteForce(c, Octree(c, leaf), 3, 400);
-    checkAlongAgainstBruteForce(c, Octree(c, leaf), 3, 800, 16);
+    checkAlong(c, Octree(c, leaf), along, 3);
   }
 }
 
@@ -357,7 +374,8 @@ TEST(KdTree, KnnAlongWhereTheDensityChanges) {
       sequence.emplace_back(x, 0.3f, i % 5 == 4 ? 0.05f : 0.0f);
     }
   }
-  for (std::uint32_t leaf : {64u, 8u}) checkAlongSequence(c, Octree(c, leaf), sequence, 16, 5);
+  const AlongCase along = alongCase(c, std::move(sequence), 16);
+  for (std::uint32_t leaf : {64u, 8u}) checkAlong(c, Octree(c, leaf), along, 5);
 }
 
 // The hint is the path from the root to a leaf, each node a child of the one before, and on a

@@ -122,7 +122,7 @@ std::vector<std::uint32_t> startsOf(const core::PointCloud& cloud, std::span<con
 }
 
 // The neighbours of a batch of points: the k nearest from the k-d tree or the octree, queried on
-// every core (the queries are the growth's cost: 1.1-1.4 us each, the rest of a step a tenth of it).
+// every core (the queries are most of the growth's cost; the octree's knnAlong answers runs of them).
 class TreeNeighbours {
  public:
   TreeNeighbours(const core::PointCloud& cloud, const spatial::NeighbourIndex& tree, std::size_t k)

@@ -49,7 +49,8 @@ struct SmoothGrowth {
 };
 
 // Sorted ids of the grown region, the seed included. The index (the k-d tree, or the octree: no
-// copy of the positions, a query 1.25 times as long) must be built over `cloud`.
+// copy of the positions, and the faster here, its knnAlong answering runs of nearby queries) must
+// be built over `cloud`.
 [[nodiscard]] core::Result<std::vector<std::uint32_t>> selectSmoothRegion(const core::PointCloud& cloud,
                                                                           const spatial::NeighbourIndex& tree,
                                                                           std::uint32_t seed,

@@ -33,7 +33,7 @@ std::size_t NeighbourIndex::knnStep(const Eigen::Vector3f& query, std::size_t k,
   if (found < k) found = knnNear(query, k, kNoBound, ids, walk.distances.data(), walk.hint);
   walk.last = query;
   walk.lastReach =
-      found == k && k > 0 ? std::sqrt(*std::max_element(walk.distances.begin(), walk.distances.begin() + k)) : -1;
+      found == k && k > 0 ? std::sqrt(*std::max_element(walk.distances.begin(), walk.distances.end())) : -1;
   return found;
 }
 

@@ -47,6 +47,10 @@ struct Aabb {
   [[nodiscard]] bool contains(const Eigen::Vector3f& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
+  // Whether the two share a point (a face or corner touching counts).
+  [[nodiscard]] bool meets(const Aabb& other) const {
+    return (min.array() <= other.max.array()).all() && (other.min.array() <= max.array()).all();
+  }
 };
 
 // Box with centre, axes (columns: unit length, orthogonal) and half extents along them, metres.
@@ -188,6 +192,8 @@ class Octree final : public NeighbourIndex {
   // The depth of the deepest node of the hint's path whose cell holds the ball (by more than the
   // codes' rounding); 0, the root, when no other does.
   [[nodiscard]] std::size_t startOf(const SearchHint& hint, const float centre[3], float radius) const;
+  // The node a search of that ball starts from, the hint cut to the path down to it.
+  std::uint32_t startFrom(SearchHint& hint, const float centre[3], float radius) const;
   // The points of the box (inclusive) into the walk's candidates, the search starting where its
   // hint allows and the hint left on the path to the first leaf reached; their count.
   std::size_t gather(const Aabb& box, NearbyWalk& walk) const;

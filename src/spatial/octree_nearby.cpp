@@ -29,56 +29,6 @@ constexpr std::size_t kMaxRun = 64;
 // k-th plus the step, holds twice as many on a surface), and within that bound where too few lie.
 constexpr float kTight = 1.15f;
 
-struct Gathering {
-  std::span<const Octree::Node> nodes;
-  std::span<const std::uint32_t> order;
-  const core::Array<core::Vec3f>& positions;
-  const Aabb& box;
-  NearbyWalk& walk;
-  SearchHint* record;  // until the first leaf: the path to it appended there (then null)
-  std::size_t count = 0;
-};
-
-bool meets(const Aabb& a, const Aabb& b) {
-  return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
-}
-
-void gatherNode(std::uint32_t at, Gathering& g) {
-  const Octree::Node& node = g.nodes[at];
-  if (!meets(node.bounds, g.box)) return;
-  if (g.record != nullptr) {
-    g.record->path[g.record->length++] = at;
-    if (node.isLeaf()) g.record = nullptr;
-  }
-  if (!node.isLeaf()) {
-    for (std::uint32_t c = node.firstChild; c < node.firstChild + node.childCount; ++c) gatherNode(c, g);
-    if (g.record != nullptr) --g.record->length;  // no leaf below: not on the path
-    return;
-  }
-  NearbyWalk& w = g.walk;
-  if (g.count + node.pointCount() > w.candidates.size()) {
-    const std::size_t size = std::max(2 * w.candidates.size(), g.count + node.pointCount() + 1024);
-    for (std::vector<float>* v : {&w.x, &w.y, &w.z, &w.candidateDistances}) v->resize(size);
-    w.candidates.resize(size);
-    w.below.resize(size);
-  }
-  for (std::uint32_t k = node.begin; k < node.end; ++k) __builtin_prefetch(&g.positions[g.order[k]]);
-  const Eigen::Vector3f& lo = g.box.min;
-  const Eigen::Vector3f& hi = g.box.max;
-  std::size_t m = g.count;
-  for (std::uint32_t k = node.begin; k < node.end; ++k) {  // written always, kept when inside
-    const std::uint32_t id = g.order[k];
-    const core::Vec3f& p = g.positions[id];
-    w.x[m] = p.x;
-    w.y[m] = p.y;
-    w.z[m] = p.z;
-    w.candidates[m] = id;
-    m += static_cast<std::size_t>((p.x >= lo.x()) & (p.x <= hi.x()) & (p.y >= lo.y()) & (p.y <= hi.y()) &
-                                  (p.z >= lo.z()) & (p.z <= hi.z()));
-  }
-  g.count = m;
-}
-
 // The k nearest of q among the first m candidates, below the bound, in any order; the count.
 template <std::size_t K>
 std::size_t nearestAmong(NearbyWalk& w, std::size_t m, const Eigen::Vector3f& q, std::size_t k, float tight,
@@ -129,16 +79,6 @@ float wallDistance(const Aabb& box, const Eigen::Vector3f& q) {
 }
 
 }  // namespace
-
-std::size_t Octree::gather(const Aabb& box, NearbyWalk& walk) const {
-  const Eigen::Vector3f centre = (box.min + box.max) / 2;
-  const float c[3] = {centre.x(), centre.y(), centre.z()};
-  const std::size_t depth = startOf(walk.hint, c, (box.max - centre).norm());
-  walk.hint.length = static_cast<std::uint8_t>(depth);
-  Gathering g{nodes(), order(), m_cloud->positions, box, walk, &walk.hint};
-  gatherNode(depth > 0 ? walk.hint.path[depth] : 0, g);
-  return g.count;
-}
 
 void Octree::knnAlong(std::span<const Eigen::Vector3f> queries, std::size_t k, std::uint32_t* ids,
                       std::uint32_t* counts, NearbyWalk& walk) const {

@@ -1,7 +1,8 @@
 // Octree's neighbour queries: depth first, the children nearest the query first, a child only
 // when its tight box is nearer than the k-th nearest found so far (the box distance never exceeds
 // the distance of a point inside it: float subtraction, squaring and addition never reverse an
-// order). The leaves' points are read where the cloud keeps them.
+// order). The leaves' points are read where the cloud keeps them. Also the gathering of a box's
+// points for knnAlong (octree_nearby.cpp), which starts and records its path as a search does.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -24,16 +25,23 @@ float boxDistance(const Aabb& box, const float q[3]) {
   return sum;
 }
 
-// `record`, until the first leaf is reached: the path to it is appended there (then null).
+// A search's path, recorded into `record` until the first leaf is reached (then null): each node
+// entered is appended, and taken off again when no leaf was reached below it.
+void enterPath(SearchHint*& record, std::uint32_t at, const Octree::Node& node) {
+  if (record == nullptr) return;
+  record->path[record->length++] = at;
+  if (node.isLeaf()) record = nullptr;
+}
+void leavePath(SearchHint* record) {
+  if (record != nullptr) --record->length;
+}
+
 template <typename Result>
 void searchNode(std::span<const Octree::Node> nodes, std::span<const std::uint32_t> order,
                 const core::Array<core::Vec3f>& positions, std::uint32_t at, const float q[3], Result& result,
                 SearchHint*& record) {
   const Octree::Node& node = nodes[at];
-  if (record != nullptr) {
-    record->path[record->length++] = at;
-    if (node.isLeaf()) record = nullptr;
-  }
+  enterPath(record, at, node);
   if (node.isLeaf()) {
     for (std::uint32_t k = node.begin; k < node.end; ++k) __builtin_prefetch(&positions[order[k]]);
     // Those below the bound gathered without a branch (a third of a leaf's points pass, at random:
@@ -72,7 +80,7 @@ void searchNode(std::span<const Octree::Node> nodes, std::span<const std::uint32
     if (!(children[c].first < result.bound())) break;
     searchNode(nodes, order, positions, children[c].second, q, result, record);
   }
-  if (record != nullptr) --record->length;  // no leaf below: not on the path
+  leavePath(record);
 }
 
 template <typename Result>
@@ -82,6 +90,51 @@ void search(std::span<const Octree::Node> nodes, std::span<const std::uint32_t> 
   if (boxDistance(nodes[start].bounds, q) < result.bound()) {
     searchNode(nodes, order, positions, start, q, result, record);
   }
+}
+
+// The points of a box into the walk's candidates (Octree::gather, for knnAlong).
+struct Gathering {
+  std::span<const Octree::Node> nodes;
+  std::span<const std::uint32_t> order;
+  const core::Array<core::Vec3f>& positions;
+  const Aabb& box;
+  NearbyWalk& walk;
+  SearchHint* record;  // enterPath's
+  std::size_t count = 0;
+};
+
+void gatherNode(std::uint32_t at, Gathering& g) {
+  const Octree::Node& node = g.nodes[at];
+  if (!node.bounds.meets(g.box)) return;
+  enterPath(g.record, at, node);
+  if (!node.isLeaf()) {
+    for (std::uint32_t c = node.firstChild; c < node.firstChild + node.childCount; ++c) gatherNode(c, g);
+    leavePath(g.record);
+    return;
+  }
+  NearbyWalk& w = g.walk;
+  if (g.count + node.pointCount() > w.candidates.size()) {
+    const std::size_t size = std::max(2 * w.candidates.size(), g.count + node.pointCount() + 1024);
+    for (std::vector<float>* v : {&w.x, &w.y, &w.z, &w.candidateDistances}) v->resize(size);
+    w.candidates.resize(size);
+    w.below.resize(size);
+  }
+  for (std::uint32_t k = node.begin; k < node.end; ++k) __builtin_prefetch(&g.positions[g.order[k]]);
+  const Eigen::Vector3f& lo = g.box.min;
+  const Eigen::Vector3f& hi = g.box.max;
+  std::size_t m = g.count;
+  for (std::uint32_t k = node.begin; k < node.end; ++k) {  // written always, kept when inside
+    const std::uint32_t id = g.order[k];
+    const core::Vec3f& p = g.positions[id];
+    w.x[m] = p.x;
+    w.y[m] = p.y;
+    w.z[m] = p.z;
+    w.candidates[m] = id;
+    // Aabb::contains without its branches (it stops at the first axis outside: 8 % of a click).
+    m += static_cast<std::size_t>((p.x >= lo.x()) & (p.x <= hi.x()) & (p.y >= lo.y()) & (p.y <= hi.y()) &
+                                  (p.z >= lo.z()) & (p.z <= hi.z()));
+  }
+  g.count = m;
 }
 
 }  // namespace
@@ -103,6 +156,7 @@ std::size_t Octree::knnWithin(const Eigen::Vector3f& query, std::size_t k, float
 
 std::size_t Octree::startOf(const SearchHint& hint, const float q[3], float radius) const {
   if (!(m_cellsPerMetre > 0) || hint.length < 2 || hint.length > hint.path.size()) return 0;
+  if (!(radius >= 0 && radius < detail::kInfinity)) return 0;  // no bound, or NaN: the root
   if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]))) return 0;
   // A code's cell coordinate is within a quarter of the finest cell of the exact one (two float
   // roundings of an offset below the cube's side): the ball grown by two finest cells, if both its
@@ -134,16 +188,29 @@ std::size_t Octree::startOf(const SearchHint& hint, const float q[3], float radi
   return 0;
 }
 
+std::uint32_t Octree::startFrom(SearchHint& hint, const float centre[3], float radius) const {
+  const std::size_t depth = startOf(hint, centre, radius);
+  hint.length = static_cast<std::uint8_t>(depth);  // the path down to the start is kept
+  return depth > 0 ? hint.path[depth] : 0;
+}
+
+std::size_t Octree::gather(const Aabb& box, NearbyWalk& walk) const {
+  const Eigen::Vector3f centre = (box.min + box.max) / 2;
+  const float c[3] = {centre.x(), centre.y(), centre.z()};
+  const std::uint32_t start = startFrom(walk.hint, c, (box.max - centre).norm());
+  Gathering g{nodes(), order(), m_cloud->positions, box, walk, &walk.hint};
+  gatherNode(start, g);
+  return g.count;
+}
+
 std::size_t Octree::knnNear(const Eigen::Vector3f& query, std::size_t k, float squaredBound, std::uint32_t* ids,
                             float* squaredDistances, SearchHint& hint) const {
   k = std::min(k, pointCount());
   if (k == 0) return 0;
   const float q[3] = {query.x(), query.y(), query.z()};
-  // From the deepest node of the last path whose cell holds the ball: the path down to it is kept
-  // and the search records its own from there.
-  const std::size_t depth = squaredBound < detail::kInfinity ? startOf(hint, q, std::sqrt(squaredBound)) : 0;
-  const std::uint32_t start = depth > 0 ? hint.path[depth] : 0;
-  hint.length = static_cast<std::uint8_t>(depth);
+  // From the deepest node of the last path whose cell holds the ball; the search records its own
+  // path from there.
+  const std::uint32_t start = startFrom(hint, q, std::sqrt(squaredBound));
   if (k == 16) {  // the growths' k, unrolled
     detail::NearestKAnyOrder<16> nearest(k, ids, squaredDistances, squaredBound);
     search(nodes(), order(), m_cloud->positions, start, q, nearest, &hint);

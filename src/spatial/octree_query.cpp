@@ -27,9 +27,7 @@ float sumOfSquares(const Eigen::Array3f& a) {
 }
 
 Overlap classify(const Aabb& query, const Aabb& box) {
-  if ((box.max.array() < query.min.array()).any() || (box.min.array() > query.max.array()).any()) {
-    return Overlap::Outside;
-  }
+  if (!query.meets(box)) return Overlap::Outside;
   const bool isInside = (box.min.array() >= query.min.array()).all() && (box.max.array() <= query.max.array()).all();
   return isInside ? Overlap::Inside : Overlap::Partial;
 }
